@@ -1,0 +1,17 @@
+import sys
+from pathlib import Path
+
+import pytest
+
+ROOT = Path(__file__).resolve().parents[1]
+sys.path.insert(0, str(ROOT))
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+
+PAPER_SYSTEM = ROOT / "systems" / "paper_uvmms.yaml"
+
+
+@pytest.fixture(scope="session")
+def paper_model():
+    import uvmms_physics as up
+
+    return up.load_model(PAPER_SYSTEM)

@@ -1,0 +1,162 @@
+"""The coarse approach (paper Section 5.3, Algorithm 5) as a monolithic simulator.
+
+The whole state x = [p, Q, nu, q, qd] (see ``dynamics``) is integrated at once, either
+with fixed-step classical RK4 (compiled, inputs held over each step: the sampled-data
+setting the co-simulation is compared in) or with scipy's adaptive DOP853 over the same
+hold intervals, as a cross-check. This is the accuracy reference for co-simulation work.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from typing import Callable
+
+import numpy as np
+
+from . import kernels, spatial
+from .dynamics import _fee, _fluid, data_args, model_args, thrust_wrench
+from .model import Model, create_data
+
+
+@dataclass
+class Inputs:
+    """Inputs held over one control interval."""
+
+    tau: np.ndarray  # (nq,) N m or N
+    w_thr: np.ndarray  # (6,) thruster wrench [n; f] at O_0, vehicle axes
+    f_ee: np.ndarray | None = None  # (K,6)
+    fluid_velocity: np.ndarray | None = None  # (3,) world
+    fluid_acceleration: np.ndarray | None = None
+
+
+Controller = Callable[[float, np.ndarray], Inputs]
+
+
+def initial_state(model: Model, p=(0, 0, 0), rpy=(0, 0, 0), nu=None, q=None, qd=None) -> np.ndarray:
+    """State vector from a position, roll/pitch/yaw (rad), twist and joint values."""
+    x = np.zeros(model.nx)
+    x[0:3] = p
+    x[3:7] = spatial.quat_from_rpy(*rpy)
+    if nu is not None:
+        x[7:13] = nu
+    nq = model.nq
+    if q is not None:
+        x[13:13 + nq] = q
+    if qd is not None:
+        x[13 + nq:] = qd
+    return x
+
+
+@dataclass
+class SimulationResult:
+    t: np.ndarray  # (N,) s
+    x: np.ndarray  # (N, nx) states
+    rpy: np.ndarray  # (N, 3) rad, roll pitch yaw (ZYX, eq. 11)
+    w_arm_on_vehicle: np.ndarray  # (N, K, 6) each arm's reaction wrench on the vehicle at O_0
+    tau: np.ndarray  # (N, nq) inputs applied over the interval starting at t
+    w_thr: np.ndarray  # (N, 6)
+    info: dict = field(default_factory=dict)
+
+    def q(self, model: Model) -> np.ndarray:
+        return self.x[:, 13:13 + model.nq]
+
+    def qd(self, model: Model) -> np.ndarray:
+        return self.x[:, 13 + model.nq:]
+
+
+class CoarseSimulator:
+    """Monolithic simulator: owns a model, a workspace and a state."""
+
+    def __init__(self, model: Model, x0: np.ndarray):
+        self.model = model
+        self.data = create_data(model)
+        x0 = np.array(x0, dtype=float)
+        if x0.shape != (model.nx,):
+            raise ValueError(f"x0: expected shape ({model.nx},), got {x0.shape}")
+        if not np.all(np.isfinite(x0)):
+            raise ValueError("x0: contains NaN or inf")
+        x0[3:7] /= np.linalg.norm(x0[3:7])
+        self.x = x0
+        self._margs = model_args(model)
+        self._dargs = data_args(self.data)
+        self._xdot = np.zeros(model.nx)
+
+    def derivative(self, x, inp: Inputs) -> np.ndarray:
+        m = self.model
+        v_f, a_f = _fluid(m, inp.fluid_velocity, inp.fluid_acceleration)
+        out = np.zeros(m.nx)
+        kernels.state_derivative(*self._margs, m.fixed_base, np.ascontiguousarray(x, float),
+                                 np.asarray(inp.tau, float), np.asarray(inp.w_thr, float), _fee(m, inp.f_ee),
+                                 m.gravity, v_f, a_f, *self._dargs, out)
+        return out
+
+    def step_rk4(self, dt: float, inp: Inputs, n_steps: int = 1) -> None:
+        m = self.model
+        v_f, a_f = _fluid(m, inp.fluid_velocity, inp.fluid_acceleration)
+        kernels.rk4_steps(*self._margs, m.fixed_base, self.x, dt, n_steps, np.asarray(inp.tau, float),
+                          np.asarray(inp.w_thr, float), _fee(m, inp.f_ee), m.gravity, v_f, a_f, *self._dargs)
+
+    def step_scipy(self, dt: float, inp: Inputs, rtol=1e-11, atol=1e-12) -> None:
+        from scipy.integrate import solve_ivp
+
+        sol = solve_ivp(lambda t, x: self.derivative(x, inp), (0.0, dt), self.x, method="DOP853",
+                        rtol=rtol, atol=atol)
+        if not sol.success:
+            raise RuntimeError(f"scipy integrator failed: {sol.message}")
+        self.x = sol.y[:, -1].copy()
+        self.x[3:7] /= np.linalg.norm(self.x[3:7])
+
+    def reactions(self, inp: Inputs) -> np.ndarray:
+        """(K,6) reaction wrench of each arm on the vehicle at O_0 (vehicle axes) at the
+        current state: minus the wrench the vehicle exerts on the arm (eq. 32, Alg. 3)."""
+        self.derivative(self.x, inp)
+        return -np.einsum("kji,kj->ki", self.model.XA, self.data.wA)
+
+
+def simulate(model: Model, x0: np.ndarray, t_end: float, dt: float, controller: Controller | None = None,
+             *, method: str = "rk4", control_dt: float | None = None, record_dt: float | None = None,
+             t0: float = 0.0) -> SimulationResult:
+    """Simulate from t0 to t_end.
+
+    dt: integration step (s; RK4) — for method='scipy' the adaptive integrator runs over
+    each control interval. controller(t, x) -> Inputs is sampled every control_dt
+    (default dt) and held (zero-order hold). Records every record_dt (default control_dt).
+    """
+    if method not in ("rk4", "scipy"):
+        raise ValueError(f"Unknown method {method!r}. Must be one of 'rk4', 'scipy'.")
+    if dt <= 0 or t_end <= t0:
+        raise ValueError(f"need dt > 0 and t_end > t0, got dt={dt}, t0={t0}, t_end={t_end}")
+    control_dt = dt if control_dt is None else control_dt
+    record_dt = control_dt if record_dt is None else record_dt
+    sub = int(round(control_dt / dt))
+    every = int(round(record_dt / control_dt))
+    if abs(sub * dt - control_dt) > 1e-12 or abs(every * control_dt - record_dt) > 1e-12 or sub < 1 or every < 1:
+        raise ValueError("control_dt must be a multiple of dt, and record_dt a multiple of control_dt")
+    n_ctrl = int(round((t_end - t0) / control_dt))
+    sim = CoarseSimulator(model, x0)
+    nq = model.nq
+    zero = Inputs(tau=np.zeros(nq), w_thr=np.zeros(6))
+    ts, xs, rpys, wrs, taus, wts = [], [], [], [], [], []
+    for k in range(n_ctrl + 1):
+        t = t0 + k * control_dt  # time as an integer count of steps
+        inp = controller(t, sim.x.copy()) if controller is not None else zero
+        if k % every == 0:
+            ts.append(t)
+            xs.append(sim.x.copy())
+            rpys.append(spatial.rpy_from_rot(spatial.quat_to_rot(sim.x[3:7])))
+            wrs.append(sim.reactions(inp))
+            taus.append(np.array(inp.tau, float))
+            wts.append(np.array(inp.w_thr, float))
+        if k == n_ctrl:
+            break
+        if method == "rk4":
+            sim.step_rk4(dt, inp, sub)
+        else:
+            sim.step_scipy(control_dt, inp)
+        if not np.all(np.isfinite(sim.x)):
+            raise FloatingPointError(f"coarse simulation diverged at t = {t + control_dt:.6g} s (state not finite)")
+    return SimulationResult(t=np.array(ts), x=np.array(xs), rpy=np.array(rpys), w_arm_on_vehicle=np.array(wrs),
+                            tau=np.array(taus), w_thr=np.array(wts), info={"method": method, "dt": dt,
+                                                                            "control_dt": control_dt})
+
+
+__all__ = ["CoarseSimulator", "Inputs", "SimulationResult", "initial_state", "simulate", "thrust_wrench"]

@@ -1,0 +1,512 @@
+"""Compiled kernels: forward recursion, fluid forces, articulated-body and Newton-Euler passes.
+
+Spatial vectors are [angular; linear] (twists) and [moment; force] (wrenches), body axes
+at the body origin. The articulated-body algorithm (Featherstone, RBDA ch. 7) is split at
+the attachment frames A_k: each arm's backward pass yields its articulated inertia M_a and
+bias wrench b at A_k, the vehicle solves (M_0 + sum X^T M_a X) a_0 = F - sum X^T b, and
+each arm's forward pass then gives its joint accelerations. The same arm passes serve the
+whole-system dynamics and the manipulator units of the intermediate approach.
+
+All functions take plain arrays (see ``model.Model`` / ``model.Data`` for shapes) so they
+compile with numba; without numba they run as ordinary Python.
+"""
+from __future__ import annotations
+
+import numpy as np
+
+from ._jit import njit
+
+# ----------------------------------------------------------------------------- helpers
+
+
+@njit(inline="always")
+def _cross(a0, a1, a2, b0, b1, b2):
+    return a1 * b2 - a2 * b1, a2 * b0 - a0 * b2, a0 * b1 - a1 * b0
+
+
+@njit
+def quat_to_rot(Q, R):
+    w, x, y, z = Q[0], Q[1], Q[2], Q[3]
+    R[0, 0] = 1 - 2 * (y * y + z * z)
+    R[0, 1] = 2 * (x * y - w * z)
+    R[0, 2] = 2 * (x * z + w * y)
+    R[1, 0] = 2 * (x * y + w * z)
+    R[1, 1] = 1 - 2 * (x * x + z * z)
+    R[1, 2] = 2 * (y * z - w * x)
+    R[2, 0] = 2 * (x * z - w * y)
+    R[2, 1] = 2 * (y * z + w * x)
+    R[2, 2] = 1 - 2 * (x * x + y * y)
+
+
+@njit
+def _joint_X(Et, rt, jtype, q, X):
+    """X = XJ(q) Xtree: motion transform parent -> child for one joint (eq. 19, 22)."""
+    E = np.empty((3, 3))
+    r = np.empty(3)
+    if jtype == 0:  # revolute about z: child-from-fixed rotation Rz(q)^T
+        c, s = np.cos(q), np.sin(q)
+        for j in range(3):
+            E[0, j] = c * Et[0, j] + s * Et[1, j]
+            E[1, j] = -s * Et[0, j] + c * Et[1, j]
+            E[2, j] = Et[2, j]
+        r[0], r[1], r[2] = rt[0], rt[1], rt[2]
+    else:  # prismatic along z: origin moves by q along the fixed frame's z
+        for i in range(3):
+            for j in range(3):
+                E[i, j] = Et[i, j]
+        for i in range(3):
+            r[i] = rt[i] + Et[2, i] * q
+    # X = [[E, 0], [-E skew(r), E]]
+    for i in range(3):
+        for j in range(3):
+            X[i, j] = E[i, j]
+            X[i + 3, j + 3] = E[i, j]
+            X[i, j + 3] = 0.0
+        # row i of -E skew(r): -(E[i,:] x r) ... (E skew(r))[i,:] = cross(r, E[i,:]) reversed sign
+        e0, e1, e2 = E[i, 0], E[i, 1], E[i, 2]
+        # (E skew(r))_{ij} = sum_k E_ik skew(r)_kj ; skew(r) rows: [0,-r2,r1],[r2,0,-r0],[-r1,r0,0]
+        X[i + 3, 0] = -(e1 * r[2] - e2 * r[1])
+        X[i + 3, 1] = -(-e0 * r[2] + e2 * r[0])
+        X[i + 3, 2] = -(e0 * r[1] - e1 * r[0])
+
+
+@njit
+def _mv(X, m, out):
+    for i in range(6):
+        s = 0.0
+        for j in range(6):
+            s += X[i, j] * m[j]
+        out[i] = s
+
+
+@njit
+def _mtv_add(X, f, out):
+    """out += X^T f"""
+    for j in range(6):
+        s = 0.0
+        for i in range(6):
+            s += X[i, j] * f[i]
+        out[j] += s
+
+
+@njit
+def _xtix_add(X, Ia, out):
+    """out += X^T Ia X (6x6)."""
+    T = np.empty((6, 6))
+    for i in range(6):
+        for j in range(6):
+            s = 0.0
+            for k in range(6):
+                s += Ia[i, k] * X[k, j]
+            T[i, j] = s
+    for i in range(6):
+        for j in range(6):
+            s = 0.0
+            for k in range(6):
+                s += X[k, i] * T[k, j]
+            out[i, j] += s
+
+
+@njit
+def _bias_force(I, v, fext, out):
+    """out = v x* (I v) - fext (Featherstone's velocity-product force minus external)."""
+    h = np.empty(6)
+    _mv(I, v, h)
+    w0, w1, w2, u0, u1, u2 = v[0], v[1], v[2], v[3], v[4], v[5]
+    a0, a1, a2 = _cross(w0, w1, w2, h[0], h[1], h[2])
+    b0, b1, b2 = _cross(u0, u1, u2, h[3], h[4], h[5])
+    c0, c1, c2 = _cross(w0, w1, w2, h[3], h[4], h[5])
+    out[0] = a0 + b0 - fext[0]
+    out[1] = a1 + b1 - fext[1]
+    out[2] = a2 + b2 - fext[2]
+    out[3] = c0 - fext[3]
+    out[4] = c1 - fext[4]
+    out[5] = c2 - fext[5]
+
+
+@njit
+def fluid_wrench(R, v, mass, m_f, r_g, r_b, d_lin, D_ang, g, v_f, a_f, out):
+    """Gravity, buoyancy, damping and fluid-acceleration wrench at the body origin (eqs. 33-37).
+
+    Added mass is part of the body's wet inertia (the notes' reading of eq. 35); what is
+    left of eq. (35b) is the fluid-acceleration force m_f R^T a_f at the CoG. Damping acts
+    on the CoG velocity relative to the fluid (eq. 36b), n_d = -D omega (eq. 36a).
+    R: (3,3) world-from-body; v: (6,) body twist; v_f, a_f: (3,) world fluid motion.
+    """
+    w0, w1, w2 = v[0], v[1], v[2]
+    zb0, zb1, zb2 = R[2, 0], R[2, 1], R[2, 2]  # world z (down) in body axes = R^T e_z
+    vr = np.empty(3)
+    c0, c1, c2 = _cross(w0, w1, w2, r_g[0], r_g[1], r_g[2])
+    for i in range(3):
+        vfi = R[0, i] * v_f[0] + R[1, i] * v_f[1] + R[2, i] * v_f[2]
+        vr[i] = v[3 + i] + (c0 if i == 0 else (c1 if i == 1 else c2)) - vfi
+    Fg = np.empty(3)
+    for i in range(3):
+        afi = R[0, i] * a_f[0] + R[1, i] * a_f[1] + R[2, i] * a_f[2]
+        zi = zb0 if i == 0 else (zb1 if i == 1 else zb2)
+        Fg[i] = mass * g * zi + m_f * afi - (d_lin[i, 0] * vr[0] + d_lin[i, 1] * vr[1] + d_lin[i, 2] * vr[2])
+    Fb0, Fb1, Fb2 = -m_f * g * zb0, -m_f * g * zb1, -m_f * g * zb2  # eq. (34b)
+    n0, n1, n2 = _cross(r_g[0], r_g[1], r_g[2], Fg[0], Fg[1], Fg[2])
+    m0, m1, m2 = _cross(r_b[0], r_b[1], r_b[2], Fb0, Fb1, Fb2)
+    out[0] = n0 + m0 - (D_ang[0, 0] * w0 + D_ang[0, 1] * w1 + D_ang[0, 2] * w2)
+    out[1] = n1 + m1 - (D_ang[1, 0] * w0 + D_ang[1, 1] * w1 + D_ang[1, 2] * w2)
+    out[2] = n2 + m2 - (D_ang[2, 0] * w0 + D_ang[2, 1] * w1 + D_ang[2, 2] * w2)
+    out[3] = Fg[0] + Fb0
+    out[4] = Fg[1] + Fb1
+    out[5] = Fg[2] + Fb2
+
+
+# ----------------------------------------------------------------------------- arm passes
+
+
+@njit
+def arm_forward_kinematics(lo, hi, jtype, Etree, rtree, mass, m_f, r_g, r_b, d_lin, D_ang, r_ee,
+                           q, qd, RA, pA_w, vA, fee, g, v_f, a_f, with_ext,
+                           Xup, Rw, pw, v, c, fext):
+    """Forward recursion of one arm (eqs. 15, 22, 25) from its attachment frame A.
+
+    q, qd: the arm's joints (L,); RA (3,3) world-from-A; pA_w (3,) A's origin in the
+    world; vA (6,) twist of A in A axes; fee (6,) [n_ee, f_ee] the end effector exerts on
+    the environment, last-link axes, at the end-effector point. Writes bodies lo..hi-1.
+    """
+    for i in range(lo, hi):
+        j = i - lo
+        _joint_X(Etree[i], rtree[i], jtype[i], q[j], Xup[i])
+        if i == lo:
+            vp = vA
+            Rp = RA
+            pp = pA_w
+        else:
+            vp = v[i - 1]
+            Rp = Rw[i - 1]
+            pp = pw[i - 1]
+        _mv(Xup[i], vp, v[i])
+        # world pose: R_i = R_p E^T, p_i = p_p + R_p r  (eq. 15); E = Xup[i][:3,:3]
+        for a in range(3):
+            for b in range(3):
+                Rw[i, a, b] = Rp[a, 0] * Xup[i, b, 0] + Rp[a, 1] * Xup[i, b, 1] + Rp[a, 2] * Xup[i, b, 2]
+        rt = rtree[i]
+        if jtype[i] == 0:
+            r0, r1, r2 = rt[0], rt[1], rt[2]
+        else:
+            Et = Etree[i]
+            r0, r1, r2 = rt[0] + Et[2, 0] * q[j], rt[1] + Et[2, 1] * q[j], rt[2] + Et[2, 2] * q[j]
+        for a in range(3):
+            pw[i, a] = pp[a] + Rp[a, 0] * r0 + Rp[a, 1] * r1 + Rp[a, 2] * r2
+        qdj = qd[j]
+        if jtype[i] == 0:  # S = [z; 0]  (eq. 21a)
+            v[i, 2] += qdj
+            # c = v x (S qd) = [w x z qd; vo x z qd]
+            c[i, 0] = v[i, 1] * qdj
+            c[i, 1] = -v[i, 0] * qdj
+            c[i, 2] = 0.0
+            c[i, 3] = v[i, 4] * qdj
+            c[i, 4] = -v[i, 3] * qdj
+            c[i, 5] = 0.0
+        else:  # S = [0; z]  (eq. 21b)
+            v[i, 5] += qdj
+            c[i, 0] = 0.0
+            c[i, 1] = 0.0
+            c[i, 2] = 0.0
+            c[i, 3] = v[i, 1] * qdj
+            c[i, 4] = -v[i, 0] * qdj
+            c[i, 5] = 0.0
+        if with_ext:
+            fluid_wrench(Rw[i], v[i], mass[i], m_f[i], r_g[i], r_b[i], d_lin[i], D_ang[i], g, v_f, a_f, fext[i])
+        else:
+            for a in range(6):
+                fext[i, a] = 0.0
+    if with_ext:
+        # the environment acts on the last link with -f_ee at r_ee and -n_ee (eq. 30 at l = L)
+        L = hi - 1
+        fx, fy, fz = -fee[3], -fee[4], -fee[5]
+        m0, m1, m2 = _cross(r_ee[0], r_ee[1], r_ee[2], fx, fy, fz)
+        fext[L, 0] += m0 - fee[0]
+        fext[L, 1] += m1 - fee[1]
+        fext[L, 2] += m2 - fee[2]
+        fext[L, 3] += fx
+        fext[L, 4] += fy
+        fext[L, 5] += fz
+
+
+@njit
+def arm_backward(lo, hi, jtype, I, tau, Xup, v, c, fext, IA, pA, U, Dinv, u, Ma, b):
+    """Articulated-body backward pass of one arm; returns M_a (6x6) and b (6,) at A.
+
+    The wrench the base must exert on the arm at A is then  w_A = M_a a_A + b  for any
+    spatial acceleration a_A of A: the arm's reaction on the vehicle is -w_A.
+    """
+    for i in range(lo, hi):
+        for r in range(6):
+            for s in range(6):
+                IA[i, r, s] = I[i, r, s]
+        _bias_force(I[i], v[i], fext[i], pA[i])
+    Ia = np.empty((6, 6))
+    pa = np.empty(6)
+    for i in range(hi - 1, lo - 1, -1):
+        col = 2 if jtype[i] == 0 else 5
+        for r in range(6):
+            U[i, r] = IA[i, r, col]
+        Dinv[i] = 1.0 / U[i, col]
+        u[i] = tau[i - lo] - pA[i, col]
+        for r in range(6):
+            for s in range(6):
+                Ia[r, s] = IA[i, r, s] - U[i, r] * U[i, s] * Dinv[i]
+        for r in range(6):
+            s_ = pA[i, r] + U[i, r] * u[i] * Dinv[i]
+            for s in range(6):
+                s_ += Ia[r, s] * c[i, s]
+            pa[r] = s_
+        if i > lo:
+            _xtix_add(Xup[i], Ia, IA[i - 1])
+            _mtv_add(Xup[i], pa, pA[i - 1])
+        else:
+            for r in range(6):
+                b[r] = 0.0
+                for s in range(6):
+                    Ma[r, s] = 0.0
+            _xtix_add(Xup[i], Ia, Ma)
+            _mtv_add(Xup[i], pa, b)
+
+
+@njit
+def arm_forward(lo, hi, jtype, aA, Xup, c, IA, pA, U, Dinv, u, a, f, qdd):
+    """Articulated-body forward pass of one arm given A's spatial acceleration aA (6,).
+
+    Writes joint accelerations qdd (L,), body accelerations a and the wrench f_i on each
+    link through its joint, f_i = IA_i a_i + pA_i ([n_l, f_l] of eq. 30, link axes).
+    """
+    for i in range(lo, hi):
+        ap = aA if i == lo else a[i - 1]
+        _mv(Xup[i], ap, a[i])
+        for r in range(6):
+            a[i, r] += c[i, r]
+        s_ = 0.0
+        for r in range(6):
+            s_ += U[i, r] * a[i, r]
+        qj = (u[i] - s_) * Dinv[i]
+        qdd[i - lo] = qj
+        a[i, 2 if jtype[i] == 0 else 5] += qj
+        _mv(IA[i], a[i], f[i])
+        for r in range(6):
+            f[i, r] += pA[i, r]
+
+
+@njit
+def arm_rnea(lo, hi, jtype, I, qdd, aA, Xup, v, c, fext, a, f, tau, wA):
+    """Newton-Euler inverse dynamics of one arm (eqs. 23, 26, 29-31) given A's acceleration.
+
+    Writes tau (L,), link wrenches f and the wrench the base exerts on the arm at A, wA.
+    """
+    for i in range(lo, hi):
+        ap = aA if i == lo else a[i - 1]
+        _mv(Xup[i], ap, a[i])
+        for r in range(6):
+            a[i, r] += c[i, r]
+        a[i, 2 if jtype[i] == 0 else 5] += qdd[i - lo]
+        h = np.empty(6)
+        _mv(I[i], a[i], h)
+        _bias_force(I[i], v[i], fext[i], f[i])
+        for r in range(6):
+            f[i, r] += h[r]
+    for r in range(6):
+        wA[r] = 0.0
+    for i in range(hi - 1, lo - 1, -1):
+        tau[i - lo] = f[i, 2 if jtype[i] == 0 else 5]  # eq. (31)
+        if i > lo:
+            _mtv_add(Xup[i], f[i], f[i - 1])  # eq. (30): pass -f_{l+1} back as +f on l
+        else:
+            _mtv_add(Xup[i], f[i], wA)
+
+
+# ----------------------------------------------------------------------------- whole system
+
+
+@njit
+def _vehicle_and_arms_kinematics(arm_lo, arm_hi, jtype, Etree, rtree, mass, m_f, r_g, r_b, d_lin, D_ang,
+                                 r_ee, XA, oTA, p0, Q, nu, q, qd, fee, g, v_f, a_f, with_ext,
+                                 Xup, Rw, pw, v, c, fext, vA):
+    quat_to_rot(Q, Rw[0])
+    for r in range(3):
+        pw[0, r] = p0[r]
+    for r in range(6):
+        v[0, r] = nu[r]
+    if with_ext:
+        fluid_wrench(Rw[0], v[0], mass[0], m_f[0], r_g[0], r_b[0], d_lin[0], D_ang[0], g, v_f, a_f, fext[0])
+    else:
+        for r in range(6):
+            fext[0, r] = 0.0
+    RA = np.empty((3, 3))
+    pAw = np.empty(3)
+    for k in range(arm_lo.shape[0]):
+        lo, hi = arm_lo[k], arm_hi[k]
+        _mv(XA[k], nu, vA[k])
+        for a in range(3):
+            for b_ in range(3):
+                RA[a, b_] = Rw[0, a, 0] * oTA[k, 0, b_] + Rw[0, a, 1] * oTA[k, 1, b_] + Rw[0, a, 2] * oTA[k, 2, b_]
+            pAw[a] = p0[a] + Rw[0, a, 0] * oTA[k, 0, 3] + Rw[0, a, 1] * oTA[k, 1, 3] + Rw[0, a, 2] * oTA[k, 2, 3]
+        arm_forward_kinematics(lo, hi, jtype, Etree, rtree, mass, m_f, r_g, r_b, d_lin, D_ang, r_ee[k],
+                               q[lo - 1:hi - 1], qd[lo - 1:hi - 1], RA, pAw, vA[k], fee[k], g, v_f, a_f, with_ext,
+                               Xup, Rw, pw, v, c, fext)
+
+
+@njit
+def aba(arm_lo, arm_hi, jtype, Etree, rtree, I, mass, m_f, r_g, r_b, d_lin, D_ang, r_ee, XA, oTA, fixed_base,
+        p0, Q, nu, q, qd, tau, w_thr, fee, g, v_f, a_f,
+        Xup, Rw, pw, v, c, fext, IA, pA, U, Dinv, u, a, f, Ma, b, wA, vA, aA, qdd, a0, w0):
+    """Whole-system forward dynamics (articulated-body algorithm, floating vehicle).
+
+    p0 (3,) m, Q (4,) unit quaternion, nu (6,) body twist; q, qd, tau (nq,); w_thr (6,)
+    thruster wrench at O_0, vehicle axes; fee (K,6) end-effector wrenches. Writes the
+    vehicle's spatial acceleration a0 = d(nu)/dt, qdd, and the coupling quantities.
+    """
+    _vehicle_and_arms_kinematics(arm_lo, arm_hi, jtype, Etree, rtree, mass, m_f, r_g, r_b, d_lin, D_ang,
+                                 r_ee, XA, oTA, p0, Q, nu, q, qd, fee, g, v_f, a_f, True,
+                                 Xup, Rw, pw, v, c, fext, vA)
+    for r in range(6):
+        fext[0, r] += w_thr[r]
+    M0 = np.empty((6, 6))
+    for r in range(6):
+        for s in range(6):
+            M0[r, s] = I[0, r, s]
+    _bias_force(I[0], nu, fext[0], pA[0])
+    for k in range(arm_lo.shape[0]):
+        lo, hi = arm_lo[k], arm_hi[k]
+        arm_backward(lo, hi, jtype, I, tau[lo - 1:hi - 1], Xup, v, c, fext, IA, pA, U, Dinv, u, Ma[k], b[k])
+        _xtix_add(XA[k], Ma[k], M0)  # Schur complement: M_0 + sum X^T M_a X
+        _mtv_add(XA[k], b[k], pA[0])
+    for r in range(6):
+        for s in range(6):
+            IA[0, r, s] = M0[r, s]
+    if fixed_base:
+        for r in range(6):
+            a0[r] = 0.0
+    else:
+        rhs = np.empty(6)
+        for r in range(6):
+            rhs[r] = -pA[0, r]
+        sol = np.linalg.solve(M0, rhs)
+        for r in range(6):
+            a0[r] = sol[r]
+    for r in range(6):
+        a[0, r] = a0[r]
+        s_ = pA[0, r]
+        for s in range(6):
+            s_ += M0[r, s] * a0[s]
+        w0[r] = s_  # zero for a free vehicle; the holding wrench for a fixed one
+        f[0, r] = s_
+    for k in range(arm_lo.shape[0]):
+        lo, hi = arm_lo[k], arm_hi[k]
+        _mv(XA[k], a0, aA[k])
+        arm_forward(lo, hi, jtype, aA[k], Xup, c, IA, pA, U, Dinv, u, a, f, qdd[lo - 1:hi - 1])
+        for r in range(6):
+            s_ = b[k, r]
+            for s in range(6):
+                s_ += Ma[k, r, s] * aA[k, s]
+            wA[k, r] = s_
+
+
+@njit
+def rnea(arm_lo, arm_hi, jtype, Etree, rtree, I, mass, m_f, r_g, r_b, d_lin, D_ang, r_ee, XA, oTA,
+         p0, Q, nu, q, qd, a0_in, qdd_in, fee, g, v_f, a_f, with_ext,
+         Xup, Rw, pw, v, c, fext, a, f, wA, vA, aA, tau, w0):
+    """Whole-system Newton-Euler inverse dynamics (eqs. 22-32).
+
+    Given the vehicle's spatial acceleration a0_in and qdd_in, writes the joint forces tau,
+    every joint wrench f, each arm's base wrench wA and the vehicle wrench w0 that must be
+    applied at O_0 (the thrust) for that motion. with_ext=False drops gravity, buoyancy,
+    damping and end-effector loads (used for the mass matrix).
+    """
+    _vehicle_and_arms_kinematics(arm_lo, arm_hi, jtype, Etree, rtree, mass, m_f, r_g, r_b, d_lin, D_ang,
+                                 r_ee, XA, oTA, p0, Q, nu, q, qd, fee, g, v_f, a_f, with_ext,
+                                 Xup, Rw, pw, v, c, fext, vA)
+    for r in range(6):
+        a[0, r] = a0_in[r]
+    h = np.empty(6)
+    _mv(I[0], a0_in, h)
+    _bias_force(I[0], nu, fext[0], w0)  # eq. (32) with the vehicle's own terms
+    for r in range(6):
+        w0[r] += h[r]
+    for k in range(arm_lo.shape[0]):
+        lo, hi = arm_lo[k], arm_hi[k]
+        _mv(XA[k], a0_in, aA[k])
+        arm_rnea(lo, hi, jtype, I, qdd_in[lo - 1:hi - 1], aA[k], Xup, v, c, fext, a, f,
+                 tau[lo - 1:hi - 1], wA[k])
+        _mtv_add(XA[k], wA[k], w0)  # eq. (32): the arms' reactions on the vehicle
+    for r in range(6):
+        f[0, r] = w0[r]
+
+
+# ----------------------------------------------------------------------------- integration
+# State x = [p (3), Q (4), nu (6), q (nq), qd (nq)]; see dynamics.py for the conventions.
+
+
+@njit
+def state_derivative(arm_lo, arm_hi, jtype, Etree, rtree, I, mass, m_f, r_g, r_b, d_lin, D_ang, r_ee, XA, oTA,
+                     fixed_base, x, tau, w_thr, fee, g, v_f, a_f,
+                     Xup, Rw, pw, v, c, fext, IA, pA, U, Dinv, u, a, f, Ma, b, wA, vA, aA, qdd, a0, w0, xdot):
+    nq = tau.shape[0]
+    p0 = x[0:3]
+    Q = x[3:7]
+    nu = x[7:13]
+    q = x[13:13 + nq]
+    qd = x[13 + nq:13 + 2 * nq]
+    aba(arm_lo, arm_hi, jtype, Etree, rtree, I, mass, m_f, r_g, r_b, d_lin, D_ang, r_ee, XA, oTA, fixed_base,
+        p0, Q, nu, q, qd, tau, w_thr, fee, g, v_f, a_f,
+        Xup, Rw, pw, v, c, fext, IA, pA, U, Dinv, u, a, f, Ma, b, wA, vA, aA, qdd, a0, w0)
+    R = Rw[0]
+    for i in range(3):  # p_dot = R_0^n v_0  (eq. 13b, exact)
+        xdot[i] = R[i, 0] * nu[3] + R[i, 1] * nu[4] + R[i, 2] * nu[5]
+    w, x1, y1, z1 = Q[0], Q[1], Q[2], Q[3]
+    o0, o1, o2 = nu[0], nu[1], nu[2]
+    # Q_dot = 1/2 Q (x) (0, omega_body): exact attitude kinematics (replaces eqs. 13a-14a)
+    xdot[3] = 0.5 * (-x1 * o0 - y1 * o1 - z1 * o2)
+    xdot[4] = 0.5 * (w * o0 + y1 * o2 - z1 * o1)
+    xdot[5] = 0.5 * (w * o1 + z1 * o0 - x1 * o2)
+    xdot[6] = 0.5 * (w * o2 + x1 * o1 - y1 * o0)
+    for i in range(6):
+        xdot[7 + i] = a0[i]
+    for i in range(nq):
+        xdot[13 + i] = qd[i]
+        xdot[13 + nq + i] = qdd[i]
+    if fixed_base:
+        for i in range(13):
+            xdot[i] = 0.0
+
+
+@njit
+def rk4_steps(arm_lo, arm_hi, jtype, Etree, rtree, I, mass, m_f, r_g, r_b, d_lin, D_ang, r_ee, XA, oTA,
+              fixed_base, x, dt, n_steps, tau, w_thr, fee, g, v_f, a_f,
+              Xup, Rw, pw, v, c, fext, IA, pA, U, Dinv, u, a, f, Ma, b, wA, vA, aA, qdd, a0, w0):
+    """n_steps classical RK4 steps of size dt with inputs held; x is updated in place and
+    the unit quaternion renormalised after every step."""
+    n = x.shape[0]
+    k1 = np.empty(n)
+    k2 = np.empty(n)
+    k3 = np.empty(n)
+    k4 = np.empty(n)
+    xs = np.empty(n)
+    for _ in range(n_steps):
+        state_derivative(arm_lo, arm_hi, jtype, Etree, rtree, I, mass, m_f, r_g, r_b, d_lin, D_ang, r_ee, XA, oTA,
+                         fixed_base, x, tau, w_thr, fee, g, v_f, a_f,
+                         Xup, Rw, pw, v, c, fext, IA, pA, U, Dinv, u, a, f, Ma, b, wA, vA, aA, qdd, a0, w0, k1)
+        for i in range(n):
+            xs[i] = x[i] + 0.5 * dt * k1[i]
+        state_derivative(arm_lo, arm_hi, jtype, Etree, rtree, I, mass, m_f, r_g, r_b, d_lin, D_ang, r_ee, XA, oTA,
+                         fixed_base, xs, tau, w_thr, fee, g, v_f, a_f,
+                         Xup, Rw, pw, v, c, fext, IA, pA, U, Dinv, u, a, f, Ma, b, wA, vA, aA, qdd, a0, w0, k2)
+        for i in range(n):
+            xs[i] = x[i] + 0.5 * dt * k2[i]
+        state_derivative(arm_lo, arm_hi, jtype, Etree, rtree, I, mass, m_f, r_g, r_b, d_lin, D_ang, r_ee, XA, oTA,
+                         fixed_base, xs, tau, w_thr, fee, g, v_f, a_f,
+                         Xup, Rw, pw, v, c, fext, IA, pA, U, Dinv, u, a, f, Ma, b, wA, vA, aA, qdd, a0, w0, k3)
+        for i in range(n):
+            xs[i] = x[i] + dt * k3[i]
+        state_derivative(arm_lo, arm_hi, jtype, Etree, rtree, I, mass, m_f, r_g, r_b, d_lin, D_ang, r_ee, XA, oTA,
+                         fixed_base, xs, tau, w_thr, fee, g, v_f, a_f,
+                         Xup, Rw, pw, v, c, fext, IA, pA, U, Dinv, u, a, f, Ma, b, wA, vA, aA, qdd, a0, w0, k4)
+        for i in range(n):
+            x[i] += dt / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i])
+        nrm = np.sqrt(x[3] * x[3] + x[4] * x[4] + x[5] * x[5] + x[6] * x[6])
+        for i in range(3, 7):
+            x[i] /= nrm

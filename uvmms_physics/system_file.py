@@ -1,0 +1,367 @@
+"""System description files (YAML) -> validated, typed specification.
+
+The format is documented in ``docs/system-file.md``; ``systems/paper_uvmms.yaml`` is the
+paper's system. Every problem found is reported with the file, the field path and what
+was expected, all at once, as a :class:`SystemFileError`.
+"""
+from __future__ import annotations
+
+import ast
+import math
+import operator
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+FORMAT = "uvmms-system/1"
+
+
+class SystemFileError(ValueError):
+    """A system file is malformed. ``problems`` lists ``(field, message)`` pairs."""
+
+    def __init__(self, source: str, problems: list[tuple[str, str]]):
+        self.source = source
+        self.problems = problems
+        lines = [f"{source}: {fld}: {msg}" if fld else f"{source}: {msg}" for fld, msg in problems]
+        super().__init__("\n".join(lines))
+
+
+@dataclass(frozen=True)
+class Environment:
+    gravity: float  # m/s^2, along +z of the NED world frame
+    fluid_density: float  # kg/m^3
+    fluid_velocity: np.ndarray  # (3,) m/s, world frame
+    fluid_acceleration: np.ndarray  # (3,) m/s^2, world frame
+
+
+@dataclass(frozen=True)
+class BodySpec:
+    """Rigid-body and fluid parameters of the vehicle or of one link, in its own frame."""
+
+    mass: float  # kg
+    inertia: np.ndarray  # (3,3) kg m^2 about the CoG, body axes
+    center_of_gravity: np.ndarray  # (3,) m, r_g/l
+    volume: float  # m^3, displaced volume (buoyancy and added mass m_f = rho V)
+    center_of_buoyancy: np.ndarray  # (3,) m, r_b/l
+    added_inertia: np.ndarray  # (3,3) kg m^2, I_a of eq. (35a)
+    linear_damping: np.ndarray  # (3,3) kg/s, d of eq. (36b)
+    angular_damping: np.ndarray  # (3,3) kg m^2/s, D of eq. (36a)
+
+
+@dataclass(frozen=True)
+class VehicleSpec:
+    body: BodySpec
+    fixed: bool  # held at its initial pose (e.g. a test stand); no vehicle DOF
+    thruster_matrix: np.ndarray  # (6, n_thrusters) T(alpha), eq. (38), SI
+    thruster_min: np.ndarray  # (n_thrusters,) N
+    thruster_max: np.ndarray  # (n_thrusters,) N
+
+
+@dataclass(frozen=True)
+class JointSpec:
+    type: str  # "revolute" or "prismatic"
+    alpha: float  # rad, modified DH (eq. 19)
+    a: float  # m
+    theta: float  # rad, offset added to q for a revolute joint
+    d: float  # m, offset added to q for a prismatic joint
+    link: BodySpec
+    effort_limit: float  # N m or N, |tau| bound used by controllers (inf: none)
+
+
+@dataclass(frozen=True)
+class ArmSpec:
+    name: str
+    attachment_position: np.ndarray  # (3,) m, r_1|k/0 in the vehicle frame (eq. 40)
+    attachment_rpy: np.ndarray  # (3,) rad, attachment frame axes relative to vehicle axes
+    joints: tuple[JointSpec, ...]
+    end_effector: np.ndarray  # (3,) m, r_ee/L in the last link frame
+
+
+@dataclass(frozen=True)
+class SystemSpec:
+    name: str
+    source: str
+    environment: Environment
+    vehicle: VehicleSpec
+    arms: tuple[ArmSpec, ...] = field(default_factory=tuple)
+
+
+# ---------------------------------------------------------------------------------------
+# numbers: plain YAML numbers, or small expressions such as "pi/2" or "-3*pi/4"
+_OPS = {ast.Add: operator.add, ast.Sub: operator.sub, ast.Mult: operator.mul, ast.Div: operator.truediv}
+
+
+def _eval_expr(text: str) -> float:
+    def ev(node):
+        if isinstance(node, ast.Expression):
+            return ev(node.body)
+        if isinstance(node, ast.Constant) and isinstance(node.value, (int, float)) and not isinstance(node.value, bool):
+            return float(node.value)
+        if isinstance(node, ast.Name) and node.id == "pi":
+            return math.pi
+        if isinstance(node, ast.BinOp) and type(node.op) in _OPS:
+            return _OPS[type(node.op)](ev(node.left), ev(node.right))
+        if isinstance(node, ast.UnaryOp) and isinstance(node.op, (ast.USub, ast.UAdd)):
+            v = ev(node.operand)
+            return -v if isinstance(node.op, ast.USub) else v
+        raise ValueError
+    return ev(ast.parse(text.strip(), mode="eval"))
+
+
+def _short(obj: Any, limit: int = 80) -> str:
+    """``repr`` of a (possibly huge) value from the file, cut to ``limit`` characters."""
+    text = repr(obj)
+    return text if len(text) <= limit else text[:limit - 3] + "..."
+
+
+class _Reader:
+    """Collects problems while reading nested mappings; field paths like ``a.b[2].c``."""
+
+    def __init__(self, source: str):
+        self.source = source
+        self.problems: list[tuple[str, str]] = []
+
+    def bad(self, path: str, msg: str) -> None:
+        self.problems.append((path, msg))
+
+    def mapping(self, obj: Any, path: str, required: set[str], optional: set[str]) -> dict | None:
+        if not isinstance(obj, dict):
+            self.bad(path, f"expected a mapping with keys {sorted(required | optional)}, got {type(obj).__name__}")
+            return None
+        for key in obj:
+            if key not in required and key not in optional:
+                self.bad(f"{path}.{key}" if path else str(key),
+                         f"unknown key; expected one of {sorted(required | optional)}")
+        for key in sorted(required):
+            if key not in obj:
+                self.bad(f"{path}.{key}" if path else key, "missing required key")
+        return obj
+
+    def number(self, obj: Any, path: str, *, positive=False, nonneg=False, default=None) -> float:
+        if obj is None and default is not None:
+            return default
+        val: float | None = None
+        if isinstance(obj, bool):
+            val = None
+        elif isinstance(obj, (int, float)):
+            try:
+                val = float(obj)
+            except OverflowError:  # an integer beyond the float range
+                val = math.inf
+        elif isinstance(obj, str):
+            try:
+                val = _eval_expr(obj)
+            except (ValueError, SyntaxError, ZeroDivisionError, OverflowError, RecursionError, MemoryError):
+                val = None
+        if val is None:
+            self.bad(path, f"expected a number (or an expression like 'pi/2'), got {_short(obj)}")
+            return math.nan
+        if not math.isfinite(val):
+            self.bad(path, f"expected a finite number, got {val!r}")
+        elif positive and val <= 0:
+            self.bad(path, f"expected a positive number, got {val!r}")
+        elif nonneg and val < 0:
+            self.bad(path, f"expected a non-negative number, got {val!r}")
+        return val
+
+    def vector(self, obj: Any, path: str, n: int, default=None) -> np.ndarray:
+        if obj is None and default is not None:
+            return np.array(default, dtype=float)
+        if not isinstance(obj, (list, tuple)) or len(obj) != n:
+            shape = f"a list of {len(obj)}" if isinstance(obj, (list, tuple)) else _short(obj)
+            self.bad(path, f"expected a list of {n} numbers, got {shape}")
+            return np.full(n, np.nan)
+        return np.array([self.number(x, f"{path}[{i}]") for i, x in enumerate(obj)])
+
+    def matrix3(self, obj: Any, path: str, *, kind: str, default=None) -> np.ndarray:
+        """3x3 from a nested list, or a list of 3 (diagonal). ``kind`` is
+        'inertia' (symmetric positive definite), 'psd' (symmetric positive semi-definite)
+        or 'damping' (symmetric part positive semi-definite)."""
+        if obj is None and default is not None:
+            return np.array(default, dtype=float)
+        if isinstance(obj, (list, tuple)) and len(obj) == 3 and all(not isinstance(x, (list, tuple)) for x in obj):
+            M = np.diag(self.vector(obj, path, 3))
+        elif isinstance(obj, (list, tuple)) and len(obj) == 3 and all(isinstance(x, (list, tuple)) and len(x) == 3 for x in obj):
+            M = np.array([[self.number(x, f"{path}[{i}][{j}]") for j, x in enumerate(row)] for i, row in enumerate(obj)])
+        else:
+            self.bad(path, f"expected a 3x3 matrix (nested lists) or a list of 3 diagonal values, got {_short(obj)}")
+            return np.full((3, 3), np.nan)
+        if not np.all(np.isfinite(M)):
+            return M
+        if kind in ("inertia", "psd") and not np.allclose(M, M.T, rtol=0, atol=1e-12 * max(1.0, np.abs(M).max())):
+            self.bad(path, "expected a symmetric matrix")
+            return M
+        eig = np.linalg.eigvalsh(0.5 * (M + M.T))
+        tol = 1e-12 * max(1.0, np.abs(M).max())
+        if kind == "inertia":
+            if eig.min() <= 0:
+                self.bad(path, f"expected a positive-definite inertia, eigenvalues {eig.tolist()}")
+            elif eig[0] + eig[1] < eig[2] * (1 - 1e-9):
+                # triangle inequality of principal moments of a physical body
+                self.bad(path, f"principal moments {eig.tolist()} violate the triangle inequality (not a physical body)")
+        elif eig.min() < -tol:
+            what = "positive semi-definite" if kind == "psd" else "dissipative (symmetric part positive semi-definite)"
+            self.bad(path, f"expected a {what} matrix, eigenvalues {eig.tolist()}")
+        return M
+
+
+_BODY_REQUIRED = {"mass", "inertia", "center_of_gravity", "volume"}
+_BODY_OPTIONAL = {"center_of_buoyancy", "added_inertia", "linear_damping", "angular_damping"}
+_ZERO3 = np.zeros((3, 3))
+
+
+def _body(rd: _Reader, obj: Any, path: str) -> BodySpec | None:
+    m = rd.mapping(obj, path, _BODY_REQUIRED, _BODY_OPTIONAL)
+    if m is None:
+        return None
+    com = rd.vector(m.get("center_of_gravity"), f"{path}.center_of_gravity", 3)
+    return BodySpec(
+        mass=rd.number(m.get("mass"), f"{path}.mass", positive=True),
+        inertia=rd.matrix3(m.get("inertia"), f"{path}.inertia", kind="inertia"),
+        center_of_gravity=com,
+        volume=rd.number(m.get("volume"), f"{path}.volume", nonneg=True),
+        center_of_buoyancy=rd.vector(m.get("center_of_buoyancy"), f"{path}.center_of_buoyancy", 3, default=com),
+        added_inertia=rd.matrix3(m.get("added_inertia"), f"{path}.added_inertia", kind="psd", default=_ZERO3),
+        linear_damping=rd.matrix3(m.get("linear_damping"), f"{path}.linear_damping", kind="damping", default=_ZERO3),
+        angular_damping=rd.matrix3(m.get("angular_damping"), f"{path}.angular_damping", kind="damping", default=_ZERO3),
+    )
+
+
+def parse_system(data: Any, source: str = "<system>") -> SystemSpec:
+    """Validate a system description already loaded from YAML (a mapping)."""
+    rd = _Reader(source)
+    top = rd.mapping(data, "", {"format", "vehicle"}, {"name", "description", "environment", "manipulators", "definitions"})
+    if top is None:
+        raise SystemFileError(source, rd.problems)
+    if "format" in top and top["format"] != FORMAT:
+        rd.bad("format", f"expected {FORMAT!r}, got {top['format']!r}")
+
+    env_obj = top.get("environment")
+    env_obj = {} if env_obj is None else env_obj
+    env_m = rd.mapping(env_obj, "environment", set(), {"gravity", "fluid_density", "fluid_velocity", "fluid_acceleration"}) or {}
+    env = Environment(
+        gravity=rd.number(env_m.get("gravity"), "environment.gravity", nonneg=True, default=9.81),
+        fluid_density=rd.number(env_m.get("fluid_density"), "environment.fluid_density", nonneg=True, default=1000.0),
+        fluid_velocity=rd.vector(env_m.get("fluid_velocity"), "environment.fluid_velocity", 3, default=[0, 0, 0]),
+        fluid_acceleration=rd.vector(env_m.get("fluid_acceleration"), "environment.fluid_acceleration", 3, default=[0, 0, 0]),
+    )
+
+    vehicle = None
+    veh = rd.mapping(top.get("vehicle"), "vehicle", {"body"}, {"fixed", "thrusters"})
+    if veh is not None:
+        body = _body(rd, veh.get("body"), "vehicle.body")
+        fixed = veh.get("fixed", False)
+        if not isinstance(fixed, bool):
+            rd.bad("vehicle.fixed", f"expected true or false, got {fixed!r}")
+            fixed = False
+        T = np.zeros((6, 0))
+        tmin = tmax = np.zeros(0)
+        thr = veh.get("thrusters")
+        if thr is not None:
+            tm = rd.mapping(thr, "vehicle.thrusters", {"configuration"}, {"min_force", "max_force"})
+            if tm is not None:
+                rows = tm.get("configuration")
+                if (not isinstance(rows, list) or len(rows) != 6 or not all(isinstance(r, list) for r in rows)
+                        or len({len(r) for r in rows}) != 1 or len(rows[0]) == 0):
+                    got = (f"{len(rows)} rows of lengths {[len(r) if isinstance(r, list) else r for r in rows]}"
+                           if isinstance(rows, list) else repr(rows))
+                    rd.bad("vehicle.thrusters.configuration",
+                           "expected 6 rows (Fx, Fy, Fz, Mx, My, Mz) of equal length, one column per thruster, "
+                           f"got {got}")
+                else:
+                    T = np.array([[rd.number(x, f"vehicle.thrusters.configuration[{i}][{j}]") for j, x in enumerate(r)]
+                                  for i, r in enumerate(rows)])
+                    n = T.shape[1]
+                    def lim(key, sign):
+                        v = tm.get(key)
+                        if v is None:
+                            return np.full(n, sign * math.inf)
+                        if isinstance(v, list):
+                            return rd.vector(v, f"vehicle.thrusters.{key}", n)
+                        return np.full(n, rd.number(v, f"vehicle.thrusters.{key}"))
+                    tmin, tmax = lim("min_force", -1.0), lim("max_force", 1.0)
+                    if np.any(tmin > tmax):
+                        which = [int(i) + 1 for i in np.flatnonzero(tmin > tmax)]
+                        rd.bad("vehicle.thrusters", f"min_force must not exceed max_force (thrusters {which}, counted from 1)")
+        if body is not None:
+            vehicle = VehicleSpec(body=body, fixed=fixed, thruster_matrix=T, thruster_min=tmin, thruster_max=tmax)
+
+    arms: list[ArmSpec] = []
+    mans = top.get("manipulators")
+    mans = [] if mans is None else mans
+    if not isinstance(mans, list):
+        rd.bad("manipulators", f"expected a list of manipulators, got {type(mans).__name__}")
+        mans = []
+    names = set()
+    for k, arm_obj in enumerate(mans):
+        p = f"manipulators[{k}]"
+        am = rd.mapping(arm_obj, p, {"joints", "end_effector"}, {"name", "attachment"})
+        if am is None:
+            continue
+        name = am.get("name", f"arm{k + 1}")
+        if not isinstance(name, str) or not name.isidentifier():
+            rd.bad(f"{p}.name", f"expected an identifier-like name, got {name!r}")
+        elif name in names:
+            rd.bad(f"{p}.name", f"duplicate manipulator name {name!r}")
+        names.add(name)
+        att = am.get("attachment")
+        att = rd.mapping({} if att is None else att, f"{p}.attachment", set(), {"position", "rpy"}) or {}
+        pos = rd.vector(att.get("position"), f"{p}.attachment.position", 3, default=[0, 0, 0])
+        rpy = rd.vector(att.get("rpy"), f"{p}.attachment.rpy", 3, default=[0, 0, 0])
+        jobjs = am.get("joints")
+        joints: list[JointSpec] = []
+        if not isinstance(jobjs, list) or len(jobjs) == 0:
+            rd.bad(f"{p}.joints", "expected a non-empty list of joints (an arm needs at least one link)")
+            jobjs = []
+        for j, jo in enumerate(jobjs):
+            jp = f"{p}.joints[{j}]"
+            jm = rd.mapping(jo, jp, {"type", "link"}, {"dh", "effort_limit"})
+            if jm is None:
+                continue
+            jt = jm.get("type")
+            if jt not in ("revolute", "prismatic"):
+                rd.bad(f"{jp}.type", f"unknown joint type {jt!r}; expected 'revolute' or 'prismatic'")
+            dh = jm.get("dh")
+            dh = rd.mapping({} if dh is None else dh, f"{jp}.dh", set(), {"alpha", "a", "theta", "d"}) or {}
+            link = _body(rd, jm.get("link"), f"{jp}.link")
+            eff = rd.number(jm.get("effort_limit"), f"{jp}.effort_limit", positive=True, default=math.inf)
+            if link is not None:
+                joints.append(JointSpec(
+                    type=jt, link=link, effort_limit=eff,
+                    alpha=rd.number(dh.get("alpha", 0.0), f"{jp}.dh.alpha"),
+                    a=rd.number(dh.get("a", 0.0), f"{jp}.dh.a"),
+                    theta=rd.number(dh.get("theta", 0.0), f"{jp}.dh.theta"),
+                    d=rd.number(dh.get("d", 0.0), f"{jp}.dh.d"),
+                ))
+        ee = rd.vector(am.get("end_effector"), f"{p}.end_effector", 3)
+        arms.append(ArmSpec(name=str(name), attachment_position=pos, attachment_rpy=rpy,
+                            joints=tuple(joints), end_effector=ee))
+
+    name = top.get("name", Path(source).stem)
+    if rd.problems or vehicle is None:
+        raise SystemFileError(source, rd.problems or [("vehicle", "missing")])
+    return SystemSpec(name=str(name), source=source, environment=env, vehicle=vehicle, arms=tuple(arms))
+
+
+def load_system_file(path: str | Path) -> SystemSpec:
+    """Read and validate a system YAML file. Raises :class:`SystemFileError`."""
+    import yaml
+
+    path = Path(path)
+    try:
+        text = path.read_text()
+    except OSError as exc:
+        raise SystemFileError(str(path), [("", f"cannot read file: {exc.strerror}")]) from None
+    except UnicodeDecodeError as exc:
+        raise SystemFileError(str(path), [("", f"expected a UTF-8 text (YAML) file: {exc.reason} at byte {exc.start}")]) from None
+    try:
+        data = yaml.safe_load(text)
+    except yaml.YAMLError as exc:
+        mark = getattr(exc, "problem_mark", None)
+        where = f"line {mark.line + 1}" if mark is not None else ""
+        raise SystemFileError(str(path), [(where, f"not valid YAML: {getattr(exc, 'problem', exc)}")]) from None
+    except ValueError as exc:  # e.g. an integer literal too long to convert
+        raise SystemFileError(str(path), [("", f"not valid YAML: {exc}")]) from None
+    return parse_system(data, str(path))
