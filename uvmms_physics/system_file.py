@@ -124,6 +124,8 @@ class _Reader:
         self.problems: list[tuple[str, str]] = []
 
     def bad(self, path: str, msg: str) -> None:
+        if any(p == path for p, _ in self.problems):
+            return  # one problem per field: a missing key is not also "not a number"
         self.problems.append((path, msg))
 
     def mapping(self, obj: Any, path: str, required: set[str], optional: set[str]) -> dict | None:

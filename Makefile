@@ -1,0 +1,35 @@
+# One command each for a fresh machine (Python 3.11, pip, make, git):
+#   make run    set up, build the FMUs and run the paper's scenarios through them
+#   make test   set up and run the whole test suite
+PYTHON ?= python3
+VENV   ?= .venv
+PY     := $(VENV)/bin/python
+STAMP  := $(VENV)/.installed-stamp
+
+.PHONY: setup test test-fast fmus run bench clean
+
+setup: $(STAMP)
+
+$(STAMP): pyproject.toml
+	$(PYTHON) -m venv $(VENV)
+	$(PY) -m pip install -q --upgrade pip
+	$(PY) -m pip install -q -e ".[test]"
+	touch $(STAMP)
+
+test: $(STAMP)
+	$(PY) -m pytest -q -ra
+
+test-fast: $(STAMP)
+	$(PY) -m pytest -q -m "not slow and not integration"
+
+fmus: $(STAMP)
+	$(PY) -m orchestrator.build_fmus systems/paper_uvmms.yaml build/fmus
+
+run: $(STAMP)
+	$(PY) -m orchestrator.cli run-paper --out results
+
+bench: $(STAMP)
+	$(PY) bench/bench_dynamics.py
+
+clean:
+	rm -rf build results .pytest_cache
