@@ -15,3 +15,12 @@ def paper_model():
     import uvmms_physics as up
 
     return up.load_model(PAPER_SYSTEM)
+
+
+@pytest.fixture(scope="session")
+def paper_fmus(tmp_path_factory):
+    """The paper system's vehicle and manipulator FMUs, built once per test session."""
+    from fmus.build import build_system_fmus
+
+    out = tmp_path_factory.mktemp("paper_fmus")
+    return build_system_fmus(PAPER_SYSTEM, out, n_substeps=5)

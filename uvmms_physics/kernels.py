@@ -442,6 +442,20 @@ def rnea(arm_lo, arm_hi, jtype, Etree, rtree, I, mass, m_f, r_g, r_b, d_lin, D_a
 
 
 @njit
+def pose_rate(R, Q, nu, xdot):
+    """xdot[0:3] = R_0^n v_0 (eq. 13b); xdot[3:7] = 1/2 Q (x) (0, omega_0): exact attitude
+    kinematics with the body angular velocity (replaces the Euler-rate reading of eqs. 13a, 14a)."""
+    for i in range(3):
+        xdot[i] = R[i, 0] * nu[3] + R[i, 1] * nu[4] + R[i, 2] * nu[5]
+    w, x1, y1, z1 = Q[0], Q[1], Q[2], Q[3]
+    o0, o1, o2 = nu[0], nu[1], nu[2]
+    xdot[3] = 0.5 * (-x1 * o0 - y1 * o1 - z1 * o2)
+    xdot[4] = 0.5 * (w * o0 + y1 * o2 - z1 * o1)
+    xdot[5] = 0.5 * (w * o1 + z1 * o0 - x1 * o2)
+    xdot[6] = 0.5 * (w * o2 + x1 * o1 - y1 * o0)
+
+
+@njit
 def state_derivative(arm_lo, arm_hi, jtype, Etree, rtree, I, mass, m_f, r_g, r_b, d_lin, D_ang, r_ee, XA, oTA,
                      fixed_base, x, tau, w_thr, fee, g, v_f, a_f,
                      Xup, Rw, pw, v, c, fext, IA, pA, U, Dinv, u, a, f, Ma, b, wA, vA, aA, qdd, a0, w0, xdot):
@@ -454,16 +468,7 @@ def state_derivative(arm_lo, arm_hi, jtype, Etree, rtree, I, mass, m_f, r_g, r_b
     aba(arm_lo, arm_hi, jtype, Etree, rtree, I, mass, m_f, r_g, r_b, d_lin, D_ang, r_ee, XA, oTA, fixed_base,
         p0, Q, nu, q, qd, tau, w_thr, fee, g, v_f, a_f,
         Xup, Rw, pw, v, c, fext, IA, pA, U, Dinv, u, a, f, Ma, b, wA, vA, aA, qdd, a0, w0)
-    R = Rw[0]
-    for i in range(3):  # p_dot = R_0^n v_0  (eq. 13b, exact)
-        xdot[i] = R[i, 0] * nu[3] + R[i, 1] * nu[4] + R[i, 2] * nu[5]
-    w, x1, y1, z1 = Q[0], Q[1], Q[2], Q[3]
-    o0, o1, o2 = nu[0], nu[1], nu[2]
-    # Q_dot = 1/2 Q (x) (0, omega_body): exact attitude kinematics (replaces eqs. 13a-14a)
-    xdot[3] = 0.5 * (-x1 * o0 - y1 * o1 - z1 * o2)
-    xdot[4] = 0.5 * (w * o0 + y1 * o2 - z1 * o1)
-    xdot[5] = 0.5 * (w * o1 + z1 * o0 - x1 * o2)
-    xdot[6] = 0.5 * (w * o2 + x1 * o1 - y1 * o0)
+    pose_rate(Rw[0], Q, nu, xdot)
     for i in range(6):
         xdot[7 + i] = a0[i]
     for i in range(nq):

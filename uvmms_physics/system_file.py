@@ -367,3 +367,42 @@ def load_system_file(path: str | Path) -> SystemSpec:
     except ValueError as exc:  # e.g. an integer literal too long to convert
         raise SystemFileError(str(path), [("", f"not valid YAML: {exc}")]) from None
     return parse_system(data, str(path))
+
+
+def spec_to_dict(spec: SystemSpec) -> dict:
+    """The validated specification back in the system-file format (plain numbers, SI):
+    ``parse_system(spec_to_dict(s))`` rebuilds the same system. Used to embed a system in
+    FMUs and SSP packages."""
+    def body(b: BodySpec) -> dict:
+        return {"mass": b.mass, "inertia": b.inertia.tolist(), "center_of_gravity": b.center_of_gravity.tolist(),
+                "volume": b.volume, "center_of_buoyancy": b.center_of_buoyancy.tolist(),
+                "added_inertia": b.added_inertia.tolist(), "linear_damping": b.linear_damping.tolist(),
+                "angular_damping": b.angular_damping.tolist()}
+
+    env = spec.environment
+    veh = spec.vehicle
+    out = {
+        "format": FORMAT, "name": spec.name,
+        "environment": {"gravity": env.gravity, "fluid_density": env.fluid_density,
+                        "fluid_velocity": env.fluid_velocity.tolist(),
+                        "fluid_acceleration": env.fluid_acceleration.tolist()},
+        "vehicle": {"fixed": veh.fixed, "body": body(veh.body)},
+        "manipulators": [],
+    }
+    if veh.thruster_matrix.shape[1]:
+        thr = out["vehicle"]["thrusters"] = {"configuration": veh.thruster_matrix.tolist()}
+        if np.all(np.isfinite(veh.thruster_min)):
+            thr["min_force"] = veh.thruster_min.tolist()
+        if np.all(np.isfinite(veh.thruster_max)):
+            thr["max_force"] = veh.thruster_max.tolist()
+    for arm in spec.arms:
+        joints = []
+        for j in arm.joints:
+            jd = {"type": j.type, "dh": {"alpha": j.alpha, "a": j.a, "theta": j.theta, "d": j.d}, "link": body(j.link)}
+            if math.isfinite(j.effort_limit):
+                jd["effort_limit"] = j.effort_limit
+            joints.append(jd)
+        out["manipulators"].append({"name": arm.name, "attachment": {"position": arm.attachment_position.tolist(),
+                                                                     "rpy": arm.attachment_rpy.tolist()},
+                                    "joints": joints, "end_effector": arm.end_effector.tolist()})
+    return out

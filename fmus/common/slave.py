@@ -1,0 +1,193 @@
+"""Base class of every uvmms FMU slave (pythonfmu 0.7.0).
+
+* All Real variables live in one numpy buffer ``self.r``; get_real/set_real move values
+  in bulk through cached index arrays (pythonfmu's default loops per variable).
+* Outputs are computed lazily: setting an input marks them stale; reading an output
+  after that recomputes them first. This is what gives the declared direct feedthrough.
+* ``do_step`` never lets an exception escape (that would be fmi2Fatal and destroy the
+  instance): it logs the reason, naming the unit, the time and the variable, and
+  returns fmi2Discard. Non-finite inputs are rejected the same way.
+* FMU state get/set/serialise copies the buffer and the subclass's own state.
+"""
+from __future__ import annotations
+
+import pickle
+import traceback
+
+import numpy as np
+from pythonfmu import Fmi2Causality, Fmi2Slave, Fmi2Variability, Integer, Real
+from pythonfmu.enums import Fmi2Status
+
+from .variables import Table
+
+
+class UnitError(Exception):
+    """A problem to report to the importer (bad parameter, diverging state...)."""
+
+
+class BulkSlave(Fmi2Slave):
+    author = "uvmms"
+    license = "MIT"
+    version = "0.1.0"
+    DEFAULTS: dict = {}  # set by the generated module: the unit's description (system data)
+
+    @classmethod
+    def table(cls, defaults: dict) -> Table:  # pragma: no cover - abstract
+        raise NotImplementedError
+
+    def __init__(self, **kwargs):
+        super().__init__(**kwargs)
+        self.description = self.__class__.__doc__.strip().splitlines()[0] if self.__class__.__doc__ else None
+        self.tab = tab = self.table(self.DEFAULTS)
+        reals = tab.reals()
+        self.r = np.array([v.start for v in reals], dtype=float)
+        self.ints: dict[str, int] = {}
+        self._vr_to_real = {}
+        self._real_names = [v.name for v in reals]
+        self._input_idx = np.array([i for i, v in enumerate(reals) if v.causality == "input"], dtype=np.intp)
+        self._output_mask = np.array([v.causality == "output" for v in reals], dtype=bool)
+        ri = 0
+        for v in tab.vars:
+            caus = {"parameter": Fmi2Causality.parameter, "input": Fmi2Causality.input,
+                    "output": Fmi2Causality.output}[v.causality]
+            var_kw = dict(causality=caus, description=f"{v.description} [{v.unit}]")
+            if v.causality == "parameter":
+                var_kw["variability"] = Fmi2Variability.fixed
+            if v.type == "Real":
+                i = ri
+                sv = Real(v.name, getter=(lambda i=i: float(self.r[i])),
+                          setter=(lambda x, i=i: self._set_one(i, x)), **var_kw)
+                self.register_variable(sv, nested=False)
+                self._vr_to_real[sv.value_reference] = i
+                ri += 1
+            else:
+                self.ints[v.name] = int(v.start)
+                sv = Integer(v.name, getter=(lambda n=v.name: self.ints[n]),
+                             setter=(lambda x, n=v.name: self.ints.__setitem__(n, int(x))), **var_kw)
+                self.register_variable(sv, nested=False)
+        nvr = max(self.vars) + 1 if self.vars else 0
+        self._vr_map = np.full(nvr, -1, dtype=np.intp)
+        for vr, i in self._vr_to_real.items():
+            self._vr_map[vr] = i
+        self._slots: dict = {}
+        self._stale = True
+        self._ready = False
+        self._time = 0.0
+        self._error: str | None = None
+
+    # -- group views -------------------------------------------------------------------
+    def g(self, group: str) -> np.ndarray:
+        """Writable view of a variable group in the buffer."""
+        return self.r[self.tab.groups[group]]
+
+    # -- bulk access ---------------------------------------------------------------------
+    def _slot(self, vrs):
+        key = tuple(vrs)
+        s = self._slots.get(key)
+        if s is None:
+            idx = self._vr_map[np.asarray(key, dtype=np.intp)]
+            if np.any(idx < 0):
+                raise TypeError(f"{self.instance_name}: value reference is not a Real in {key}")
+            touches_out = bool(np.any(self._output_mask[idx]))
+            contiguous = idx.size > 0 and np.array_equal(idx, np.arange(idx[0], idx[0] + idx.size))
+            s = (slice(int(idx[0]), int(idx[0]) + idx.size) if contiguous else idx, touches_out)
+            self._slots[key] = s
+        return s
+
+    def _set_one(self, i, x):
+        self.r[i] = x
+        self._stale = True
+
+    def set_real(self, vrs, values):
+        sl, _ = self._slot(vrs)
+        self.r[sl] = values
+        self._stale = True
+
+    def get_real(self, vrs):
+        sl, touches_out = self._slot(vrs)
+        if touches_out and self._stale and self._ready:
+            self._refresh()
+        return self.r[sl].tolist()
+
+    def _refresh(self):
+        try:
+            self.compute_outputs()
+            self._stale = False
+        except Exception as exc:  # never raise through the C layer
+            self._report(exc)
+
+    # -- lifecycle -----------------------------------------------------------------------
+    def setup_experiment(self, start_time, stop_time=None, tolerance=None):
+        self._time = float(start_time)
+
+    def exit_initialization_mode(self):
+        try:
+            self.initialize()
+            self._ready = True
+            self._stale = True
+        except Exception as exc:
+            self._report(exc)
+
+    def do_step(self, current_time, step_size):
+        if self._error is not None:
+            self.log(f"{self.instance_name}: cannot step after an error: {self._error}", Fmi2Status.error)
+            return False
+        if not self._ready:
+            self._report(UnitError("doStep called before initialization succeeded"))
+            return False
+        try:
+            bad = self._input_idx[~np.isfinite(self.r[self._input_idx])]
+            if bad.size:
+                names = ", ".join(self._real_names[i] for i in bad[:6])
+                raise UnitError(f"input {names} is not finite (NaN or inf)")
+            self.step(float(current_time), float(step_size))
+            self._time = float(current_time) + float(step_size)
+            self._stale = True
+            return True
+        except Exception as exc:
+            self._report(exc, t=float(current_time))
+            return False
+
+    def _report(self, exc, t=None):
+        t = self._time if t is None else t
+        if isinstance(exc, (UnitError, FloatingPointError, ValueError)):
+            msg = f"{self.instance_name} at t = {t:.6g} s: {exc}"
+        else:
+            msg = f"{self.instance_name} at t = {t:.6g} s: {exc!r}\n{traceback.format_exc()}"
+        self._error = msg
+        self.log(msg, Fmi2Status.error)
+
+    # -- subclass hooks ------------------------------------------------------------------
+    def initialize(self) -> None:
+        """Build the unit from the parameters (exit initialization mode)."""
+
+    def step(self, t: float, dt: float) -> None:
+        raise NotImplementedError
+
+    def compute_outputs(self) -> None:
+        raise NotImplementedError
+
+    def extra_state(self):
+        return None
+
+    def restore_extra_state(self, state) -> None:
+        pass
+
+    # -- FMU state -------------------------------------------------------------------------
+    def _get_fmu_state(self):
+        return {"r": self.r.copy(), "ints": dict(self.ints), "time": self._time, "extra": self.extra_state()}
+
+    def _set_fmu_state(self, state):
+        self.r[:] = state["r"]
+        self.ints.update(state["ints"])
+        self._time = state["time"]
+        self.restore_extra_state(state["extra"])
+        self._stale = True
+
+    @staticmethod
+    def _fmu_state_to_bytes(state) -> bytes:
+        return pickle.dumps(state, protocol=pickle.HIGHEST_PROTOCOL)
+
+    @staticmethod
+    def _fmu_state_from_bytes(data: bytes):
+        return pickle.loads(data)

@@ -1,0 +1,171 @@
+"""Manipulator FMU: one serial arm on a moving base (a thin adapter over
+``uvmms_physics.units.ArmUnit``); one FMU per arm of the system file."""
+from __future__ import annotations
+
+import numpy as np
+
+from uvmms_physics import spatial
+from uvmms_physics.units import ArmUnit
+
+from ..common.params import body_from_params, body_params, parse_with_fmi_names
+from ..common.slave import BulkSlave, UnitError
+from ..common.variables import MA6, SPATIAL_ACC, SYM6, TWIST, WRENCH, Table, per_second
+
+_IU = np.array([int(ij[0]) - 1 for ij in SYM6])
+_JU = np.array([int(ij[1]) - 1 for ij in SYM6])
+_DUMMY_VEHICLE = {"mass": 1.0, "inertia": [1.0, 1.0, 1.0], "center_of_gravity": [0, 0, 0], "volume": 0.0}
+
+
+def manipulator_table(d: dict) -> Table:
+    t = Table()
+    env, arm = d["environment"], d["arm"]
+    joints = arm["joints"]
+    L = len(joints)
+    rev = [j["type"] == "revolute" for j in joints]
+    qu = ["rad" if r else "m" for r in rev]
+    tu = ["N.m" if r else "N" for r in rev]
+    t.add("g", "g", "parameter", "m/s2", "gravitational acceleration along world z (NED, down)", env["gravity"])
+    t.add("rho", "rho", "parameter", "kg/m3", "fluid density", env["fluid_density"])
+    for l, j in enumerate(joints, 1):
+        dh = j.get("dh", {})
+        for key, unit in (("alpha", "rad"), ("a", "m"), ("theta", "rad"), ("d", "m")):
+            t.add(f"{key}_{l}", f"{key}_{l}", "parameter", unit,
+                  f"modified DH {key} of joint {l} (eq. 19; the joint variable adds to theta or d)",
+                  float(dh.get(key, 0.0)))
+        t.add(f"tau_max_{l}", f"tau_max_{l}", "parameter", tu[l - 1],
+              f"effort limit of joint {l} ({j['type']}; inf: none) for controllers", j.get("effort_limit", np.inf))
+        for name, unit, desc, val in body_params(str(l), j["link"]):
+            t.add(name, name, "parameter", unit, f"link {l}: {desc}", val)
+    t.add("r_ee", ["r_ee_1", "r_ee_2", "r_ee_3"], "parameter", "m", "end effector in the last link frame",
+          list(arm["end_effector"]))
+    x0 = d["x0"]
+    t.add("q0", [f"q0_{l}" for l in range(1, L + 1)], "parameter", qu, "initial joint position",
+          list(x0["q"]))
+    t.add("qd0", [f"qd0_{l}" for l in range(1, L + 1)], "parameter", [u + "/s" for u in qu], "initial joint rate",
+          list(x0["qd"]))
+    t.add("n_substeps", "n_substeps", "parameter", "1", "RK4 steps per communication step", d["n_substeps"],
+          type="Integer")
+    # ---- inputs
+    t.add("vA", [f"vA_{i}" for i in range(1, 7)], "input", TWIST,
+          "twist of the attachment frame A in A axes [omega (rad/s); v (m/s)]")
+    t.add("aA", [f"aA_{i}" for i in range(1, 7)], "input", SPATIAL_ACC,
+          "spatial acceleration of A in A axes [rad/s2; m/s2]")
+    t.add("QA", [f"QA_{i}" for i in range(1, 5)], "input", "1", "attitude of A, quaternion (w, x, y, z), A to world",
+          [1, 0, 0, 0])
+    t.add("pA", [f"pA_{i}" for i in range(1, 4)], "input", "m", "origin of A in the world")
+    t.add("tau", [f"tau_{l}" for l in range(1, L + 1)], "input", tu, "joint torque (revolute) or force (prismatic)")
+    t.add("f_ee", [f"f_ee_{i}" for i in range(1, 7)], "input", WRENCH,
+          "wrench the end effector exerts on the environment [n (N.m); f (N)], last-link axes (paper's f_ee, n_ee)")
+    t.add("v_f", ["v_f_1", "v_f_2", "v_f_3"], "input", "m/s", "fluid velocity, world frame", list(env["fluid_velocity"]))
+    t.add("a_f", ["a_f_1", "a_f_2", "a_f_3"], "input", "m/s2", "fluid acceleration, world frame",
+          list(env["fluid_acceleration"]))
+    t.add("vA_rate", [f"vA_{i}_rate" for i in range(1, 7)], "input", per_second(TWIST), "time rate of vA_* over the coming step")
+    t.add("aA_rate", [f"aA_{i}_rate" for i in range(1, 7)], "input", per_second(SPATIAL_ACC), "time rate of aA_* over the coming step")
+    t.add("QA_rate", [f"QA_{i}_rate" for i in range(1, 5)], "input", "1/s", "time rate of QA_* over the coming step")
+    b_deps = tuple(t.group_names("vA", "QA", "tau", "f_ee", "v_f", "a_f"))
+    all_deps = b_deps + tuple(t.names("aA"))
+    # ---- outputs
+    t.add("q", [f"q_{l}" for l in range(1, L + 1)], "output", qu, "joint position", list(x0["q"]),
+          depends_on=())
+    t.add("qd", [f"qd_{l}" for l in range(1, L + 1)], "output", [u + "/s" for u in qu], "joint rate", list(x0["qd"]),
+          depends_on=())
+    t.add("qdd", [f"qdd_{l}" for l in range(1, L + 1)], "output", [u + "/s2" for u in qu], "joint acceleration",
+          depends_on=all_deps)
+    t.add("Ma", [f"Ma_{ij}" for ij in SYM6], "output", MA6,
+          "articulated inertia M_a at A, A axes (upper triangle; kg, kg.m, kg.m2 blocks)", depends_on=())
+    t.add("b", [f"b_{i}" for i in range(1, 7)], "output", WRENCH,
+          "bias wrench at A: the base exerts M_a aA + b on the arm [n (N.m); f (N)]", depends_on=b_deps)
+    t.add("w", [f"w_{i}" for i in range(1, 7)], "output", WRENCH,
+          "reaction wrench of the arm on the vehicle at A, A axes [n (N.m); f (N)] (eq. 32)", depends_on=all_deps)
+    t.add("p_ee", ["p_ee_1", "p_ee_2", "p_ee_3"], "output", "m", "end-effector position, world NED",
+          depends_on=tuple(t.group_names("pA", "QA")))
+    t.add("Q_ee", [f"Q_ee_{i}" for i in range(1, 5)], "output", "1",
+          "end-effector (last link) attitude quaternion (w, x, y, z)", [1, 0, 0, 0], depends_on=tuple(t.names("QA")))
+    for l in range(1, L + 1):
+        t.add(f"F{l}", [f"F_{l}_{i}" for i in range(1, 7)], "output", WRENCH,
+              f"wrench through joint {l} on link {l} [n (N.m); f (N)], link axes (eq. 30)", depends_on=all_deps)
+    return t
+
+
+class ManipulatorSlave(BulkSlave):
+    """UVMMS manipulator (intermediate approach): a serial arm on a moving base; sends its
+    articulated inertia and bias wrench up to the vehicle, and every joint wrench out."""
+
+    @classmethod
+    def table(cls, defaults):
+        return manipulator_table(defaults)
+
+    def initialize(self):
+        d = self.DEFAULTS
+        p = {v.name: float(self.r[i]) for i, v in enumerate(self.tab.reals()) if v.causality == "parameter"}
+        L = len(d["arm"]["joints"])
+        joints, fieldmap = [], {"environment.gravity": "g", "environment.fluid_density": "rho"}
+        for l in range(1, L + 1):
+            body, names = body_from_params(str(l), p)
+            jt = 0 if d["arm"]["joints"][l - 1]["type"] == "revolute" else 1  # structural: fixed at build
+            lim = p[f"tau_max_{l}"]
+            joint = {"type": ("revolute", "prismatic")[jt], "link": body,
+                     "dh": {k: p[f"{k}_{l}"] for k in ("alpha", "a", "theta", "d")}}
+            if np.isfinite(lim):
+                joint["effort_limit"] = lim
+            joints.append(joint)
+            fieldmap.update({f"manipulators[0].joints[{l - 1}].link.{k}": v for k, v in names.items()})
+            fieldmap.update({f"manipulators[0].joints[{l - 1}].dh.{k}": f"{k}_{l}" for k in ("alpha", "a", "theta", "d")})
+            fieldmap[f"manipulators[0].joints[{l - 1}].effort_limit"] = f"tau_max_{l}"
+        fieldmap["manipulators[0].end_effector"] = "r_ee_*"
+        system = {"format": "uvmms-system/1", "name": self.instance_name,
+                  "environment": {"gravity": p["g"], "fluid_density": p["rho"]},
+                  "vehicle": {"body": _DUMMY_VEHICLE},
+                  "manipulators": [{"name": d["arm"].get("name", "arm"), "joints": joints,
+                                    "end_effector": [p[f"r_ee_{i}"] for i in (1, 2, 3)]}]}
+        spec = parse_with_fmi_names(system, fieldmap, f"{self.instance_name} parameters")
+        if self.ints["n_substeps"] < 1:
+            raise UnitError(f"parameter n_substeps: expected >= 1, got {self.ints['n_substeps']}")
+        x0 = np.concatenate([self.g("q0"), self.g("qd0")])
+        self.unit = ArmUnit(spec, 0, x0, n_substeps=self.ints["n_substeps"])
+        self._load_inputs(rates=False)
+        self._write_state_outputs()
+
+    def _load_inputs(self, rates: bool):
+        u = self.unit
+        u.vA[:], u.aA[:], u.QA[:], u.pA[:] = self.g("vA"), self.g("aA"), self.g("QA"), self.g("pA")
+        if not np.linalg.norm(u.QA) > 0.5:
+            raise UnitError(f"input QA_* is not a unit quaternion: {u.QA.tolist()}")
+        u.tau[:], u.f_ee[:] = self.g("tau"), self.g("f_ee")
+        u.v_f[:], u.a_f[:] = self.g("v_f"), self.g("a_f")
+        if rates:
+            u.vA_rate[:], u.aA_rate[:], u.QA_rate[:] = self.g("vA_rate"), self.g("aA_rate"), self.g("QA_rate")
+
+    def _write_state_outputs(self):
+        self.g("q")[:] = self.unit.q
+        self.g("qd")[:] = self.unit.qd
+
+    def step(self, t, dt):
+        self._load_inputs(rates=True)
+        self.unit.step(dt)
+        self._write_state_outputs()
+
+    def compute_outputs(self):
+        self._load_inputs(rates=False)
+        u = self.unit
+        u.evaluate()
+        if not np.all(np.isfinite(u.qdd)):
+            raise UnitError("joint acceleration is not finite (diverging coupling?)")
+        self._write_state_outputs()
+        self.g("qdd")[:] = u.qdd
+        self.g("Ma")[:] = u.Ma[_IU, _JU]
+        self.g("b")[:] = u.b
+        self.g("w")[:] = u.reaction()
+        p_ee, R_ee = u.end_effector()
+        self.g("p_ee")[:] = p_ee
+        self.g("Q_ee")[:] = spatial.rot_to_quat(R_ee)
+        F = u.joint_wrenches()
+        for l in range(u.L):
+            self.g(f"F{l + 1}")[:] = F[l]
+
+    def extra_state(self):
+        return self.unit.get_state()
+
+    def restore_extra_state(self, s):
+        if s is not None:
+            self.unit.set_state(s)

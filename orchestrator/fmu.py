@@ -1,0 +1,163 @@
+"""One FMU instance driven through fmpy, with bulk value transfers.
+
+fmpy's high-level getReal/setReal build ctypes arrays on every call (about 10-15 us);
+here every transfer group gets preallocated value-reference and value arrays, so a
+transfer is one ctypes call. Log messages of the FMU are collected so that a failure
+can be reported with the unit's own words.
+"""
+from __future__ import annotations
+
+import ctypes
+import shutil
+from dataclasses import dataclass, field
+
+import numpy as np
+from fmpy import extract, read_model_description
+from fmpy.fmi1 import calloc, free
+from fmpy.fmi2 import (FMU2Slave, fmi2CallbackAllocateMemoryTYPE, fmi2CallbackFreeMemoryTYPE,
+                       fmi2CallbackFunctions, fmi2CallbackLoggerTYPE)
+
+_STATUS = ["OK", "WARNING", "DISCARD", "ERROR", "FATAL", "PENDING"]
+_DBL_P = ctypes.POINTER(ctypes.c_double)
+_U32_P = ctypes.POINTER(ctypes.c_uint32)
+
+
+class UnitFailure(RuntimeError):
+    """An FMU call failed; carries the unit name, the time and the unit's log."""
+
+    def __init__(self, unit: str, time: float, call: str, messages: list[str]):
+        self.unit, self.time, self.call, self.messages = unit, time, call, messages
+        detail = "; ".join(messages[-3:]) if messages else "no message from the unit"
+        super().__init__(f"unit {unit!r} failed in {call} at t = {time:.6g} s: {detail}")
+
+
+@dataclass
+class Transfer:
+    """A fixed set of Real variables moved in one call."""
+
+    names: list[str]
+    vrs: np.ndarray
+    values: np.ndarray = field(init=False)
+
+    def __post_init__(self):
+        self.vrs = np.ascontiguousarray(self.vrs, dtype=np.uint32)
+        self.values = np.zeros(len(self.vrs))
+        self._vp = self.vrs.ctypes.data_as(_U32_P)
+        self._dp = self.values.ctypes.data_as(_DBL_P)
+
+
+class FmuInstance:
+    def __init__(self, name: str, path: str, *, unzip_dir: str | None = None):
+        self.name = name
+        self.path = str(path)
+        self.md = read_model_description(self.path)
+        self._own_dir = unzip_dir is None
+        self.unzip_dir = unzip_dir or extract(self.path)
+        self.variables = {v.name: v for v in self.md.modelVariables}
+        self.messages: list[str] = []
+        self.time = 0.0
+
+        def _log(env, instance, status, category, message):
+            text = message.decode(errors="replace") if message else ""
+            self.messages.append(f"[{_STATUS[status] if 0 <= status < 6 else status}] {text}")
+
+        cb = fmi2CallbackFunctions()
+        cb.logger = fmi2CallbackLoggerTYPE(_log)
+        cb.allocateMemory = fmi2CallbackAllocateMemoryTYPE(calloc)
+        cb.freeMemory = fmi2CallbackFreeMemoryTYPE(free)
+        self._cb, self._logfn = cb, _log
+        self.fmu = FMU2Slave(guid=self.md.guid, unzipDirectory=self.unzip_dir,
+                             modelIdentifier=self.md.coSimulation.modelIdentifier, instanceName=name)
+        self._call("instantiate", lambda: self.fmu.instantiate(callbacks=cb, loggingOn=True))
+        self._getr = self.fmu.fmi2GetReal
+        self._setr = self.fmu.fmi2SetReal
+        self._comp = self.fmu.component
+        self.can_get_set_state = bool(self.md.coSimulation.canGetAndSetFMUstate)
+
+    # -- helpers ---------------------------------------------------------------------------
+    def vr(self, name: str) -> int:
+        try:
+            return self.variables[name].valueReference
+        except KeyError:
+            raise KeyError(f"unit {self.name!r} has no variable {name!r}") from None
+
+    def transfer(self, names: list[str]) -> Transfer:
+        return Transfer(list(names), np.array([self.vr(n) for n in names], dtype=np.uint32))
+
+    def _call(self, what, fn):
+        try:
+            return fn()
+        except Exception as exc:
+            raise UnitFailure(self.name, self.time, what, self.messages or [str(exc)]) from None
+
+    # -- lifecycle -------------------------------------------------------------------------
+    def set_start_values(self, values: dict) -> None:
+        reals, ints = {}, {}
+        for n, v in values.items():
+            var = self.variables.get(n)
+            if var is None:
+                raise KeyError(f"unit {self.name!r} has no variable {n!r}")
+            (reals if var.type == "Real" else ints)[var.valueReference] = v
+        if reals:
+            self._call("setReal", lambda: self.fmu.setReal(list(reals), [float(x) for x in reals.values()]))
+        if ints:
+            self._call("setInteger", lambda: self.fmu.setInteger(list(ints), [int(x) for x in ints.values()]))
+
+    def setup(self, start_time: float, stop_time: float | None) -> None:
+        self.time = start_time
+        self._call("setupExperiment", lambda: self.fmu.setupExperiment(startTime=start_time, stopTime=stop_time))
+
+    def enter_init(self) -> None:
+        self._call("enterInitializationMode", self.fmu.enterInitializationMode)
+
+    def exit_init(self) -> None:
+        self._call("exitInitializationMode", self.fmu.exitInitializationMode)
+        self._check_errors("exitInitializationMode")
+
+    def _check_errors(self, what):
+        if any(m.startswith("[ERROR]") or m.startswith("[FATAL]") for m in self.messages):
+            raise UnitFailure(self.name, self.time, what, self.messages)
+
+    # -- data transfer -----------------------------------------------------------------------
+    def get(self, t: Transfer) -> np.ndarray:
+        status = self._getr(self._comp, t._vp, len(t.vrs), t._dp)
+        if status != 0:
+            raise UnitFailure(self.name, self.time, "getReal", self.messages)
+        if self.messages and self.messages[-1].startswith("[ERROR]"):
+            raise UnitFailure(self.name, self.time, "getReal", self.messages)
+        return t.values
+
+    def set(self, t: Transfer) -> None:
+        status = self._setr(self._comp, t._vp, len(t.vrs), t._dp)
+        if status != 0:
+            raise UnitFailure(self.name, self.time, "setReal", self.messages)
+
+    def do_step(self, t: float, h: float) -> None:
+        self.time = t
+        try:
+            self.fmu.doStep(currentCommunicationPoint=t, communicationStepSize=h)
+        except Exception:
+            raise UnitFailure(self.name, t, "doStep", self.messages) from None
+
+    def get_state(self):
+        return self._call("getFMUstate", self.fmu.getFMUState)
+
+    def set_state(self, state) -> None:
+        self._call("setFMUstate", lambda: self.fmu.setFMUState(state))
+
+    def free_state(self, state) -> None:
+        self.fmu.freeFMUState(state)
+
+    def close(self) -> None:
+        fmu, self.fmu = self.fmu, None
+        if fmu is not None:
+            try:
+                fmu.terminate()
+            except Exception:
+                pass
+            try:
+                fmu.freeInstance()
+            except Exception:
+                pass
+        if self._own_dir:
+            shutil.rmtree(self.unzip_dir, ignore_errors=True)

@@ -1,0 +1,58 @@
+"""The intermediate approach's units coupled exactly reproduce the monolithic dynamics.
+
+At any state, evaluating the arms (M_a, b), then the vehicle (nu_dot, aA), then the arms
+(qdd) is the articulated-body algorithm split at A_k: identical to the whole-system
+forward dynamics to rounding (bound 1e-10 relative).
+"""
+import numpy as np
+import pytest
+
+import uvmms_physics as up
+from random_systems import random_state, random_system
+from uvmms_physics.units import ArmUnit, VehicleUnit
+
+
+def _rel(a, b):
+    return np.max(np.abs(a - b)) / max(np.max(np.abs(b)), 1e-300)
+
+
+def _exchange(veh, arms):
+    """One Gauss-Seidel sweep through the (acyclic) feedthrough: vehicle motion -> arms
+    (M_a, b) -> vehicle (nu_dot, aA) -> arms (qdd)."""
+    veh.evaluate()
+    vA, _, QA, pA = veh.port_motion()
+    for k, arm in enumerate(arms):
+        arm.vA[:], arm.QA[:], arm.pA[:] = vA[k], QA[k], pA[k]
+        arm.evaluate()
+        veh.Ma[k], veh.b[k] = arm.Ma, arm.b
+    veh.evaluate()
+    _, aA, _, _ = veh.port_motion()
+    for k, arm in enumerate(arms):
+        arm.aA[:] = aA[k]
+        arm.evaluate()
+
+
+@pytest.mark.parametrize("K", [1, 2, 4])
+def test_units_reproduce_whole_system_forward_dynamics(K):
+    rng = np.random.default_rng(40 + K)
+    spec = up.parse_system(random_system(rng, K))
+    model = up.build_model(spec)
+    data = up.create_data(model)
+    for _ in range(10):
+        s = random_state(rng, model)
+        veh = VehicleUnit(spec, np.concatenate([s["p"], s["Q"], s["nu"]]))
+        veh.w_thr[:] = s["w_thr"]
+        arms = []
+        for k in range(K):
+            sl = model.arm_slice(k)
+            arm = ArmUnit(spec, k, np.concatenate([s["q"][sl], s["qd"][sl]]))
+            arm.tau[:] = s["tau"][sl]
+            arm.f_ee[:] = s["f_ee"][k]
+            arms.append(arm)
+        _exchange(veh, arms)
+        a0, qdd = up.forward_dynamics(model, data, s["p"], s["Q"], s["nu"], s["q"], s["qd"], s["tau"], s["w_thr"],
+                                      s["f_ee"])
+        assert _rel(veh.nu_dot, a0) < 1e-10
+        assert _rel(np.concatenate([a.qdd for a in arms]), qdd) < 1e-10
+        for k, arm in enumerate(arms):
+            assert _rel(arm.base_wrench(), data.wA[k]) < 1e-10

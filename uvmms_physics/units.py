@@ -1,0 +1,201 @@
+"""The intermediate approach's units (paper Section 5.2): the vehicle, and one arm each.
+
+Each unit owns its state and integrates it over a communication step with the inputs
+that another unit provides held or linear in time (see ``unit_kernels``). The FMUs in
+``fmus/`` are thin adapters around these classes; the orchestrator couples the FMUs.
+
+Interface quantities (all spatial vectors [angular; linear] / [moment; force]):
+  vehicle -> arm k: vA (6) twist and aA (6) spatial acceleration of the attachment frame
+                    A_k in A_k axes, QA (4) its attitude (world-from-A, w x y z), pA (3)
+                    its origin in the world (m).
+  arm k -> vehicle: M_a (6x6) articulated inertia and b (6) bias wrench at A_k, A_k
+                    axes: the vehicle must exert w_A = M_a aA + b on the arm; the arm's
+                    reaction on the vehicle is w = -w_A (also an output).
+"""
+from __future__ import annotations
+
+import dataclasses
+
+import numpy as np
+
+from . import spatial, unit_kernels
+from .model import Model, build_model, create_data
+from .system_file import SystemSpec
+
+COUPLINGS = {"articulated": unit_kernels.ARTICULATED, "wrench": unit_kernels.WRENCH}
+
+
+def _check_finite(name: str, a: np.ndarray) -> None:
+    if not np.all(np.isfinite(a)):
+        raise FloatingPointError(f"{name} is not finite")
+
+
+class VehicleUnit:
+    """The 6-DOF vehicle with K attachment ports. State x = [p (3), Q (4), nu (6)]."""
+
+    def __init__(self, spec: SystemSpec, x0=None, *, ports=None, coupling: str = "articulated",
+                 n_substeps: int = 1):
+        if coupling not in COUPLINGS:
+            raise ValueError(f"Unknown coupling {coupling!r}. Must be one of {sorted(COUPLINGS)}.")
+        if n_substeps < 1:
+            raise ValueError(f"n_substeps must be >= 1, got {n_substeps}")
+        vm = build_model(dataclasses.replace(spec, arms=()))
+        if ports is None:
+            ports = [(a.attachment_position, a.attachment_rpy) for a in spec.arms]
+        self.K = K = len(ports)
+        self.oTA = np.array([spatial.homogeneous(spatial.rot_from_rpy(*rpy), pos) for pos, rpy in ports]).reshape(K, 4, 4)
+        self.XA = np.array([spatial.motion_transform(T) for T in self.oTA]).reshape(K, 6, 6)
+        self.model = vm
+        self.mode = COUPLINGS[coupling]
+        self.n_substeps = int(n_substeps)
+        self.x = np.zeros(13)
+        self.x[3] = 1.0
+        if x0 is not None:
+            self.x[:] = x0
+        # inputs
+        self.w_thr = np.zeros(6)
+        self.v_f = vm.fluid_velocity.copy()
+        self.a_f = vm.fluid_acceleration.copy()
+        self.Ma = np.zeros((K, 6, 6))
+        self.Ma_rate = np.zeros((K, 6, 6))
+        self.b = np.zeros((K, 6))
+        self.b_rate = np.zeros((K, 6))
+        self.w = np.zeros((K, 6))  # reaction wrenches (wrench coupling only)
+        self.w_rate = np.zeros((K, 6))
+        # workspace / outputs
+        self._R = np.eye(3)
+        self._fext = np.zeros(6)
+        self._M = np.zeros((6, 6))
+        self.nu_dot = np.zeros(6)
+        self._xdot = np.zeros(13)
+
+    def _args(self):
+        m = self.model
+        return (m.I[0], m.mass[0], m.m_f[0], m.r_g[0], m.r_b[0], m.d_lin[0], m.D_ang[0], m.gravity, self.XA,
+                m.fixed_base, self.mode)
+
+    def step(self, H: float) -> None:
+        unit_kernels.vehicle_rk4(*self._args(), self.x, H, self.n_substeps, self.w_thr, self.v_f, self.a_f,
+                                 self.Ma, self.Ma_rate, self.b, self.b_rate, self.w, self.w_rate,
+                                 self._R, self._fext, self._M, self.nu_dot)
+        _check_finite("vehicle state", self.x)
+
+    def evaluate(self) -> None:
+        """Compute nu_dot at the current state and current input values."""
+        unit_kernels.vehicle_derivative(*self._args(), self.x, self.w_thr, self.v_f, self.a_f, self.Ma, self.b,
+                                        self.w, self._R, self._fext, self._M, self.nu_dot, self._xdot)
+
+    # outputs (call evaluate() first for nu_dot / aA)
+    @property
+    def R(self) -> np.ndarray:
+        return spatial.quat_to_rot(self.x[3:7])
+
+    def rpy(self) -> np.ndarray:
+        return spatial.rpy_from_rot(self.R)
+
+    def port_motion(self):
+        """(vA (K,6), aA (K,6), QA (K,4), pA (K,3)) of every attachment frame."""
+        R = self.R
+        nu = self.x[7:13]
+        vA = self.XA @ nu
+        aA = self.XA @ self.nu_dot
+        QA = np.array([spatial.rot_to_quat(R @ T[:3, :3]) for T in self.oTA]).reshape(self.K, 4)
+        pA = (self.x[0:3] + (R @ self.oTA[:, :3, 3].T).T).reshape(self.K, 3)
+        return vA, aA, QA, pA
+
+    def get_state(self) -> np.ndarray:
+        return self.x.copy()
+
+    def set_state(self, x) -> None:
+        self.x[:] = x
+
+
+class ArmUnit:
+    """One manipulator on its moving base (Algorithm 4). State x = [q (L), qd (L)]."""
+
+    def __init__(self, spec: SystemSpec, arm: int | str = 0, x0=None, *, n_substeps: int = 1):
+        if isinstance(arm, str):
+            names = [a.name for a in spec.arms]
+            if arm not in names:
+                raise ValueError(f"Unknown arm {arm!r}. Must be one of {names}.")
+            arm = names.index(arm)
+        if n_substeps < 1:
+            raise ValueError(f"n_substeps must be >= 1, got {n_substeps}")
+        self.spec_arm = spec.arms[arm]
+        m = build_model(dataclasses.replace(spec, arms=(spec.arms[arm],)))
+        self.model: Model = m
+        self.L = L = m.nq
+        self.lo, self.hi = 1, 1 + L
+        self.n_substeps = int(n_substeps)
+        self.data = create_data(m)
+        self.x = np.zeros(2 * L) if x0 is None else np.array(x0, dtype=float)
+        # inputs
+        self.vA = np.zeros(6)
+        self.aA = np.zeros(6)
+        self.QA = np.array([1.0, 0, 0, 0])
+        self.pA = np.zeros(3)
+        self.vA_rate = np.zeros(6)
+        self.aA_rate = np.zeros(6)
+        self.QA_rate = np.zeros(4)
+        self.tau = np.zeros(L)
+        self.f_ee = np.zeros(6)
+        self.v_f = m.fluid_velocity.copy()
+        self.a_f = m.fluid_acceleration.copy()
+        # outputs
+        self.qdd = np.zeros(L)
+        self.Ma = self.data.Ma[0]
+        self.b = self.data.b[0]
+        self._xdot = np.zeros(2 * L)
+
+    def _margs(self):
+        m = self.model
+        return (self.lo, self.hi, m.jtype, m.Etree, m.rtree, m.I, m.mass, m.m_f, m.r_g, m.r_b, m.d_lin, m.D_ang,
+                m.r_ee[0])
+
+    def _dargs(self):
+        d = self.data
+        return (d.Xup, d.Rw, d.pw, d.v, d.c, d.fext, d.IA, d.pA, d.U, d.Dinv, d.u, d.a, d.f, d.Ma[0], d.b[0],
+                self.qdd)
+
+    def step(self, H: float) -> None:
+        unit_kernels.arm_rk4(*self._margs(), self.x, H, self.n_substeps, self.vA, self.vA_rate, self.aA,
+                             self.aA_rate, self.QA, self.QA_rate, self.pA, self.tau, self.f_ee, self.model.gravity,
+                             self.v_f, self.a_f, *self._dargs())
+        _check_finite(f"{self.spec_arm.name} state", self.x)
+
+    def evaluate(self) -> None:
+        """Compute qdd, M_a, b, joint wrenches and poses at the current state and inputs."""
+        unit_kernels.arm_derivative(*self._margs(), self.x, self.vA, self.aA, self.QA, self.pA, self.tau,
+                                    self.f_ee, self.model.gravity, self.v_f, self.a_f, *self._dargs(), self._xdot)
+
+    # outputs (after evaluate())
+    @property
+    def q(self) -> np.ndarray:
+        return self.x[:self.L]
+
+    @property
+    def qd(self) -> np.ndarray:
+        return self.x[self.L:]
+
+    def base_wrench(self) -> np.ndarray:
+        """w_A = M_a aA + b: the wrench the vehicle exerts on the arm at A (A axes)."""
+        return self.Ma @ self.aA + self.b
+
+    def reaction(self) -> np.ndarray:
+        """The arm's reaction wrench on the vehicle at A_k, A_k axes (eq. 32's -f_1, -n_1)."""
+        return -self.base_wrench()
+
+    def joint_wrenches(self) -> np.ndarray:
+        """(L,6) wrench [n_l; f_l] on each link through its joint, link axes (eq. 30)."""
+        return self.data.f[self.lo:self.hi].copy()
+
+    def end_effector(self):
+        """(p_ee (3) world, R_ee (3,3) world-from-last-link) at the current state."""
+        d, m = self.data, self.model
+        return d.pw[self.hi - 1] + d.Rw[self.hi - 1] @ m.r_ee[0], d.Rw[self.hi - 1].copy()
+
+    def get_state(self) -> np.ndarray:
+        return self.x.copy()
+
+    def set_state(self, x) -> None:
+        self.x[:] = x
