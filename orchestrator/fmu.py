@@ -7,7 +7,9 @@ can be reported with the unit's own words.
 """
 from __future__ import annotations
 
+import atexit
 import ctypes
+import os
 import shutil
 from dataclasses import dataclass, field
 
@@ -46,13 +48,35 @@ class Transfer:
         self._dp = self.values.ctypes.data_as(_DBL_P)
 
 
+_EXTRACTED: dict[tuple, str] = {}
+
+
+def _cleanup_extracted():
+    for d in _EXTRACTED.values():
+        shutil.rmtree(d, ignore_errors=True)
+
+
+atexit.register(_cleanup_extracted)
+
+
+def _extract_once(path: str) -> str:
+    """One unzip directory per FMU file and process. The pythonfmu binary must not be
+    unloaded and loaded again in one process (the second load fails inside Python's C
+    API), so libraries stay loaded until exit and instances share them."""
+    st = os.stat(path)
+    key = (os.path.realpath(path), st.st_size, st.st_mtime_ns)
+    d = _EXTRACTED.get(key)
+    if d is None or not os.path.isdir(d):
+        d = _EXTRACTED[key] = extract(path)
+    return d
+
+
 class FmuInstance:
     def __init__(self, name: str, path: str, *, unzip_dir: str | None = None):
         self.name = name
         self.path = str(path)
         self.md = read_model_description(self.path)
-        self._own_dir = unzip_dir is None
-        self.unzip_dir = unzip_dir or extract(self.path)
+        self.unzip_dir = unzip_dir or _extract_once(self.path)
         self.variables = {v.name: v for v in self.md.modelVariables}
         self.messages: list[str] = []
         self.time = 0.0
@@ -156,8 +180,6 @@ class FmuInstance:
             except Exception:
                 pass
             try:
-                fmu.freeInstance()
+                fmu.fmi2FreeInstance(fmu.component)  # not freeInstance(): that unloads the library
             except Exception:
                 pass
-        if self._own_dir:
-            shutil.rmtree(self.unzip_dir, ignore_errors=True)

@@ -148,10 +148,14 @@ def simulate(model: Model, x0: np.ndarray, t_end: float, dt: float, controller: 
             wts.append(np.array(inp.w_thr, float))
         if k == n_ctrl:
             break
-        if method == "rk4":
-            sim.step_rk4(dt, inp, sub)
-        else:
-            sim.step_scipy(control_dt, inp)
+        try:
+            if method == "rk4":
+                sim.step_rk4(dt, inp, sub)
+            else:
+                sim.step_scipy(control_dt, inp)
+        except (np.linalg.LinAlgError, ZeroDivisionError, FloatingPointError) as exc:
+            raise FloatingPointError(f"coarse simulation diverged between t = {t:.6g} s and "
+                                     f"{t + control_dt:.6g} s ({exc})") from None
         if not np.all(np.isfinite(sim.x)):
             raise FloatingPointError(f"coarse simulation diverged at t = {t + control_dt:.6g} s (state not finite)")
     return SimulationResult(t=np.array(ts), x=np.array(xs), rpy=np.array(rpys), w_arm_on_vehicle=np.array(wrs),

@@ -45,6 +45,8 @@ class VehicleUnit:
         self.K = K = len(ports)
         self.oTA = np.array([spatial.homogeneous(spatial.rot_from_rpy(*rpy), pos) for pos, rpy in ports]).reshape(K, 4, 4)
         self.XA = np.array([spatial.motion_transform(T) for T in self.oTA]).reshape(K, 6, 6)
+        self._Q_att = np.array([spatial.rot_to_quat(T[:3, :3]) for T in self.oTA]).reshape(K, 4)
+        self._r_att = self.oTA[:, :3, 3].copy()
         self.model = vm
         self.mode = COUPLINGS[coupling]
         self.n_substeps = int(n_substeps)
@@ -95,12 +97,19 @@ class VehicleUnit:
 
     def port_motion(self):
         """(vA (K,6), aA (K,6), QA (K,4), pA (K,3)) of every attachment frame."""
-        R = self.R
-        nu = self.x[7:13]
-        vA = self.XA @ nu
+        x = self.x
+        R = spatial.quat_to_rot(x[3:7])
+        vA = self.XA @ x[7:13]
         aA = self.XA @ self.nu_dot
-        QA = np.array([spatial.rot_to_quat(R @ T[:3, :3]) for T in self.oTA]).reshape(self.K, 4)
-        pA = (self.x[0:3] + (R @ self.oTA[:, :3, 3].T).T).reshape(self.K, 3)
+        w, v = x[3], x[4:7]  # QA = Q (x) Q_att (Hamilton product), vectorised over ports
+        qa = self._Q_att
+        QA = np.empty((self.K, 4))
+        QA[:, 0] = w * qa[:, 0] - qa[:, 1:] @ v
+        a1, a2, a3 = qa[:, 1], qa[:, 2], qa[:, 3]
+        QA[:, 1] = w * a1 + qa[:, 0] * v[0] + v[1] * a3 - v[2] * a2
+        QA[:, 2] = w * a2 + qa[:, 0] * v[1] + v[2] * a1 - v[0] * a3
+        QA[:, 3] = w * a3 + qa[:, 0] * v[2] + v[0] * a2 - v[1] * a1
+        pA = x[0:3] + self._r_att @ R.T
         return vA, aA, QA, pA
 
     def get_state(self) -> np.ndarray:

@@ -30,6 +30,7 @@ class BulkSlave(Fmi2Slave):
     license = "MIT"
     version = "0.1.0"
     DEFAULTS: dict = {}  # set by the generated module: the unit's description (system data)
+    MONITOR_GROUPS: tuple = ()  # output groups computed only when read (compute_monitors)
 
     @classmethod
     def table(cls, defaults: dict) -> Table:  # pragma: no cover - abstract
@@ -69,8 +70,15 @@ class BulkSlave(Fmi2Slave):
         self._vr_map = np.full(nvr, -1, dtype=np.intp)
         for vr, i in self._vr_to_real.items():
             self._vr_map[vr] = i
+        self.view = {grp: self.r[sl] for grp, sl in tab.groups.items()}  # stable views into the buffer
+        mon = set()
+        for grp in self.MONITOR_GROUPS:
+            mon.update(range(tab.groups[grp].start, tab.groups[grp].stop))
+        self._monitor_mask = np.zeros(len(reals), dtype=bool)
+        self._monitor_mask[list(mon)] = True
         self._slots: dict = {}
         self._stale = True
+        self._monitor_stale = True
         self._ready = False
         self._time = 0.0
         self._error: str | None = None
@@ -78,7 +86,7 @@ class BulkSlave(Fmi2Slave):
     # -- group views -------------------------------------------------------------------
     def g(self, group: str) -> np.ndarray:
         """Writable view of a variable group in the buffer."""
-        return self.r[self.tab.groups[group]]
+        return self.view[group]
 
     # -- bulk access ---------------------------------------------------------------------
     def _slot(self, vrs):
@@ -89,24 +97,28 @@ class BulkSlave(Fmi2Slave):
             if np.any(idx < 0):
                 raise TypeError(f"{self.instance_name}: value reference is not a Real in {key}")
             touches_out = bool(np.any(self._output_mask[idx]))
+            touches_mon = bool(np.any(self._monitor_mask[idx]))
             contiguous = idx.size > 0 and np.array_equal(idx, np.arange(idx[0], idx[0] + idx.size))
-            s = (slice(int(idx[0]), int(idx[0]) + idx.size) if contiguous else idx, touches_out)
+            s = (slice(int(idx[0]), int(idx[0]) + idx.size) if contiguous else idx, touches_out, touches_mon)
             self._slots[key] = s
         return s
 
     def _set_one(self, i, x):
         self.r[i] = x
-        self._stale = True
+        self._stale = self._monitor_stale = True
 
     def set_real(self, vrs, values):
-        sl, _ = self._slot(vrs)
+        sl = self._slot(vrs)[0]
         self.r[sl] = values
-        self._stale = True
+        self._stale = self._monitor_stale = True
 
     def get_real(self, vrs):
-        sl, touches_out = self._slot(vrs)
-        if touches_out and self._stale and self._ready:
-            self._refresh()
+        sl, touches_out, touches_mon = self._slot(vrs)
+        if touches_out and self._ready:
+            if self._stale:
+                self._refresh()
+            if touches_mon and self._monitor_stale:
+                self._refresh_monitors()
         return self.r[sl].tolist()
 
     def _refresh(self):
@@ -114,6 +126,13 @@ class BulkSlave(Fmi2Slave):
             self.compute_outputs()
             self._stale = False
         except Exception as exc:  # never raise through the C layer
+            self._report(exc)
+
+    def _refresh_monitors(self):
+        try:
+            self.compute_monitors()
+            self._monitor_stale = False
+        except Exception as exc:
             self._report(exc)
 
     # -- lifecycle -----------------------------------------------------------------------
@@ -124,7 +143,7 @@ class BulkSlave(Fmi2Slave):
         try:
             self.initialize()
             self._ready = True
-            self._stale = True
+            self._stale = self._monitor_stale = True
         except Exception as exc:
             self._report(exc)
 
@@ -142,7 +161,7 @@ class BulkSlave(Fmi2Slave):
                 raise UnitError(f"input {names} is not finite (NaN or inf)")
             self.step(float(current_time), float(step_size))
             self._time = float(current_time) + float(step_size)
-            self._stale = True
+            self._stale = self._monitor_stale = True
             return True
         except Exception as exc:
             self._report(exc, t=float(current_time))
@@ -167,6 +186,9 @@ class BulkSlave(Fmi2Slave):
     def compute_outputs(self) -> None:
         raise NotImplementedError
 
+    def compute_monitors(self) -> None:
+        """Outputs of MONITOR_GROUPS (after compute_outputs)."""
+
     def extra_state(self):
         return None
 
@@ -182,7 +204,7 @@ class BulkSlave(Fmi2Slave):
         self.ints.update(state["ints"])
         self._time = state["time"]
         self.restore_extra_state(state["extra"])
-        self._stale = True
+        self._stale = self._monitor_stale = True
 
     @staticmethod
     def _fmu_state_to_bytes(state) -> bytes:

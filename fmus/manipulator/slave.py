@@ -95,6 +95,10 @@ class ManipulatorSlave(BulkSlave):
     def table(cls, defaults):
         return manipulator_table(defaults)
 
+    @property
+    def MONITOR_GROUPS(self):
+        return ("p_ee", "Q_ee") + tuple(f"F{l}" for l in range(1, len(self.DEFAULTS["arm"]["joints"]) + 1))
+
     def initialize(self):
         d = self.DEFAULTS
         p = {v.name: float(self.r[i]) for i, v in enumerate(self.tab.reals()) if v.causality == "parameter"}
@@ -129,7 +133,7 @@ class ManipulatorSlave(BulkSlave):
     def _load_inputs(self, rates: bool):
         u = self.unit
         u.vA[:], u.aA[:], u.QA[:], u.pA[:] = self.g("vA"), self.g("aA"), self.g("QA"), self.g("pA")
-        if not np.linalg.norm(u.QA) > 0.5:
+        if not float(u.QA @ u.QA) > 0.25:
             raise UnitError(f"input QA_* is not a unit quaternion: {u.QA.tolist()}")
         u.tau[:], u.f_ee[:] = self.g("tau"), self.g("f_ee")
         u.v_f[:], u.a_f[:] = self.g("v_f"), self.g("a_f")
@@ -156,6 +160,9 @@ class ManipulatorSlave(BulkSlave):
         self.g("Ma")[:] = u.Ma[_IU, _JU]
         self.g("b")[:] = u.b
         self.g("w")[:] = u.reaction()
+
+    def compute_monitors(self):
+        u = self.unit
         p_ee, R_ee = u.end_effector()
         self.g("p_ee")[:] = p_ee
         self.g("Q_ee")[:] = spatial.rot_to_quat(R_ee)

@@ -1,0 +1,318 @@
+"""Master algorithms over FMUs: Jacobi, Gauss-Seidel and the default predictor-corrector.
+
+Lifecycle (libcosim's): setup -> initialize -> step(k) for k = 0..n-1, time t = t0 + k*H
+(an integer count, never accumulated). Observers are called after every step.
+
+Exchange. The declared output dependencies (modelDescription ModelStructure) give every
+output a level: 0 if it depends on no connected input, else 1 + the highest level of the
+outputs feeding its dependencies. A *sweep* at a communication point reads level-0
+outputs, passes them on, reads level-1 outputs, and so on: with the vehicle-arm
+interface of this project (M_a and b up, motion down) the graph is acyclic, so one sweep
+makes every input consistent with every output at that instant. A cycle (an algebraic
+loop, as in the naive wrench exchange) is reported, and that edge is fed from the
+previous step instead.
+
+Algorithms (inputs that come from other units):
+  jacobi             one exchange per step: all inputs from the outputs of the previous
+                     step, all units stepped, outputs read (explicit, first order).
+  gauss-seidel       a dependency-ordered sweep at every communication point, then all
+                     units stepped with the inputs held (first order in the coupling).
+  predictor-corrector (default) the sweep, then: save every unit's state; step with the
+                     coupling inputs extrapolated linearly from the last two points
+                     (predictor); sweep at t+H; restore; step again with the inputs linear
+                     between their values at t and t+H (corrector, repeated
+                     ``corrections`` times); sweep. Second order in the coupling. Inputs
+                     with a companion ``<name>_rate`` input are the interpolated ones;
+                     the others (controller outputs: sampled-data) stay held.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from .fmu import FmuInstance, UnitFailure
+from .system import Connection, SystemStructure
+
+ALGORITHMS = ("jacobi", "gauss-seidel", "predictor-corrector")
+
+
+class SimulationError(RuntimeError):
+    """A run stopped: names the unit and the time; partial results were kept."""
+
+    def __init__(self, message: str, unit: str | None = None, time: float | None = None):
+        super().__init__(message)
+        self.unit, self.time = unit, time
+
+
+@dataclass
+class _Port:
+    """A transfer of one component together with the connection indices it serves."""
+
+    comp: int
+    transfer: object
+    conns: np.ndarray  # connection index per element
+
+
+class Execution:
+    """Runs a SystemStructure. Use as a context manager (FMUs are always freed)."""
+
+    def __init__(self, system: SystemStructure, *, step_size: float, start_time: float = 0.0,
+                 algorithm: str = "predictor-corrector", corrections: int = 1, observers=()):
+        if algorithm not in ALGORITHMS:
+            raise ValueError(f"Unknown algorithm {algorithm!r}. Must be one of {', '.join(ALGORITHMS)}.")
+        if not step_size > 0:
+            raise ValueError(f"step_size must be positive, got {step_size}")
+        problems = system.validate()
+        if problems:
+            raise ValueError(f"system {system.name!r} is not valid:\n  " + "\n  ".join(problems))
+        self.system = system
+        self.H = float(step_size)
+        self.t0 = float(start_time)
+        self.algorithm = algorithm
+        self.corrections = int(corrections)
+        self.observers = list(observers)
+        self.units: list[FmuInstance] = []
+        self.k = 0
+        self.loops: list[str] = []
+
+    # -- context -------------------------------------------------------------------------
+    def __enter__(self):
+        return self
+
+    def __exit__(self, *exc):
+        self.close()
+        return False
+
+    def close(self):
+        for u in self.units:
+            u.close()
+        self.units = []
+        for o in self.observers:
+            close = getattr(o, "close", None)
+            if close:
+                close()
+
+    @property
+    def time(self) -> float:
+        return self.t0 + self.k * self.H
+
+    # -- setup -----------------------------------------------------------------------------
+    def initialize(self, stop_time: float | None = None) -> None:
+        sysm = self.system
+        for c in sysm.components:
+            self.units.append(FmuInstance(c.name, c.fmu))
+        self.index = {c.name: i for i, c in enumerate(sysm.components)}
+        for c, u in zip(sysm.components, self.units):
+            u.set_start_values(c.parameters)
+            u.setup(self.t0, stop_time)
+            u.enter_init()
+        for u in self.units:
+            u.exit_init()
+        self._plan()
+        self.cv = np.zeros(len(sysm.connections))
+        self.sweep()
+        self.cv_prev = None
+        for o in self.observers:
+            o.start(self)
+            o.observe(self)
+
+    def _plan(self):
+        """Levels of all connected outputs, and the transfers of every sweep stage."""
+        cons = self.system.connections
+        feeding = {}  # (comp, input var) -> connection index
+        for i, c in enumerate(cons):
+            feeding[(c.dst, c.dst_var)] = i
+        deps = {}  # (comp, output var) -> list of (comp, input var)
+        for c, u in zip(self.system.components, self.units):
+            for out in u.md.outputs:
+                deps[(c.name, out.variable.name)] = [(c.name, d.name) for d in (out.dependencies or [])]
+        level: dict = {}
+        visiting = set()
+
+        def lev(key):
+            if key in level:
+                return level[key]
+            if key in visiting:  # algebraic loop: cut this edge (fed from the previous step)
+                self.loops.append(f"{key[0]}.{key[1]}")
+                return -1
+            visiting.add(key)
+            best = 0
+            for d in deps.get(key, []):
+                ci = feeding.get(d)
+                if ci is not None:
+                    src = (cons[ci].src, cons[ci].src_var)
+                    best = max(best, lev(src) + 1)
+            visiting.discard(key)
+            level[key] = best
+            return best
+
+        src_level = np.array([lev((c.src, c.src_var)) for c in cons], dtype=int)
+        self.max_level = int(src_level.max()) if len(cons) else 0
+        # Read every output as late as its consumers allow (fewer output evaluations per
+        # sweep): stage = max(level, (lowest level of the outputs that depend on it) - 1).
+        dependents: dict = {}  # (comp, input var) -> levels of that comp's outputs depending on it
+        for (comp, out), ds in deps.items():
+            for d in ds:
+                dependents.setdefault(d, []).append(level.get((comp, out), 0))
+        need = {}
+        for i, c in enumerate(cons):
+            lv = dependents.get((c.dst, c.dst_var))
+            n = min(lv) if lv else self.max_level + 1
+            key = (c.src, c.src_var)
+            need[key] = min(need.get(key, n), n)
+        stage = np.array([max(src_level[i], need[(c.src, c.src_var)] - 1) for i, c in enumerate(cons)], dtype=int)
+        self.n_stages = int(stage.max()) + 1 if len(cons) else 0
+        self.get_stages: list[list[_Port]] = []
+        self.set_stages: list[list[_Port]] = []
+        for L in range(self.n_stages):
+            gets, sets = [], []
+            for ci_comp, u in enumerate(self.units):
+                name = self.system.components[ci_comp].name
+                ids = [i for i, c in enumerate(cons) if c.src == name and stage[i] == L]
+                if ids:
+                    vars_ = sorted({cons[i].src_var for i in ids})
+                    tr = u.transfer(vars_)
+                    pos = {v: j for j, v in enumerate(vars_)}
+                    gets.append(_Port(ci_comp, tr, np.array(ids)))
+                    gets[-1].pos = np.array([pos[cons[i].src_var] for i in ids])
+                ids = [i for i, c in enumerate(cons) if c.dst == name and stage[i] == L]
+                if ids:
+                    sets.append(_Port(ci_comp, u.transfer([cons[i].dst_var for i in ids]), np.array(ids)))
+            self.get_stages.append(gets)
+            self.set_stages.append(sets)
+        # interpolated inputs: those with a companion "<name>_rate" input
+        self.rate_ports: list[_Port] = []
+        for ci_comp, u in enumerate(self.units):
+            name = self.system.components[ci_comp].name
+            ids = [i for i, c in enumerate(cons) if c.dst == name and f"{c.dst_var}_rate" in u.variables]
+            if ids:
+                self.rate_ports.append(_Port(ci_comp, u.transfer([f"{cons[i].dst_var}_rate" for i in ids]),
+                                             np.array(ids)))
+        self.all_sets = [p for st in self.set_stages for p in st]
+        self.all_gets = [p for st in self.get_stages for p in st]
+
+    # -- exchange ----------------------------------------------------------------------------
+    def _get(self, p: _Port):
+        vals = self.units[p.comp].get(p.transfer)
+        self.cv[p.conns] = vals[p.pos]
+
+    def _set(self, p: _Port):
+        p.transfer.values[:] = self.cv[p.conns]
+        self.units[p.comp].set(p.transfer)
+
+    def sweep(self) -> None:
+        """Dependency-ordered exchange at the current communication point."""
+        for L in range(self.n_stages):
+            for p in self.get_stages[L]:
+                self._get(p)
+            for p in self.set_stages[L]:
+                self._set(p)
+
+    def _set_rates(self, rates: np.ndarray) -> None:
+        for p in self.rate_ports:
+            p.transfer.values[:] = rates[p.conns]
+            self.units[p.comp].set(p.transfer)
+
+    def _step_all(self, t: float) -> None:
+        for u in self.units:
+            u.do_step(t, self.H)
+
+    # -- stepping ----------------------------------------------------------------------------
+    def step(self) -> None:
+        t = self.time
+        H = self.H
+        try:
+            if self.algorithm == "jacobi":
+                for p in self.all_sets:
+                    self._set(p)
+                self._step_all(t)
+                for u in self.units:
+                    u.time = t + H
+                for p in self.all_gets:
+                    self._get(p)
+            elif self.algorithm == "gauss-seidel":
+                self._step_all(t)
+                for u in self.units:
+                    u.time = t + H
+                self.sweep()
+            else:
+                cv_t = self.cv.copy()
+                states = [u.get_state() for u in self.units]
+                rates = np.zeros_like(cv_t) if self.cv_prev is None else (cv_t - self.cv_prev) / H
+                self._set_rates(rates)
+                self._step_all(t)
+                for u in self.units:
+                    u.time = t + H
+                self.sweep()
+                for _ in range(self.corrections):
+                    rates = (self.cv - cv_t) / H
+                    for u, s in zip(self.units, states):
+                        u.set_state(s)
+                        u.time = t
+                    self._set_rates(rates)
+                    self._step_all(t)
+                    for u in self.units:
+                        u.time = t + H
+                    self.sweep()
+                for u, s in zip(self.units, states):
+                    u.free_state(s)
+                self.cv_prev = cv_t
+        except UnitFailure as exc:
+            raise SimulationError(str(exc), exc.unit, exc.time) from None
+        self.k += 1
+        if not np.all(np.isfinite(self.cv)):
+            bad = [str(self.system.connections[i]) for i in np.where(~np.isfinite(self.cv))[0][:3]]
+            raise SimulationError(f"coupling diverged at t = {self.time:.6g} s: {', '.join(bad)} not finite",
+                                  bad[0].split(".")[0] if bad else None, self.time)
+        for o in self.observers:
+            o.observe(self)
+
+    def run_until(self, stop_time: float) -> None:
+        n = int(round((stop_time - self.t0) / self.H))
+        if abs(self.t0 + n * self.H - stop_time) > 1e-9 * max(1.0, abs(stop_time)):
+            raise ValueError(f"stop time {stop_time} is not a whole number of steps {self.H} from {self.t0}")
+        while self.k < n:
+            self.step()
+
+
+class SignalRecorder:
+    """Observer: records variables ("component.variable") every ``interval`` seconds."""
+
+    def __init__(self, signals: list[str], interval: float, path=None):
+        self.signals = list(signals)
+        self.interval = interval
+        self.path = path
+        self.recorder = None
+
+    def start(self, ex: Execution) -> None:
+        from .recording import Recorder
+
+        self.every = max(1, int(round(self.interval / ex.H)))
+        if abs(self.every * ex.H - self.interval) > 1e-9 * self.interval:
+            raise ValueError(f"record interval {self.interval} is not a multiple of the step {ex.H}")
+        by_comp: dict[str, list[str]] = {}
+        units = []
+        for s in self.signals:
+            comp, _, var = s.partition(".")
+            if comp not in ex.index:
+                raise ValueError(f"unknown signal {s!r}: no component {comp!r}")
+            u = ex.units[ex.index[comp]]
+            if var not in u.variables:
+                raise ValueError(f"unknown signal {s!r}: {comp!r} has no variable {var!r}")
+            by_comp.setdefault(comp, []).append(var)
+            units.append(u.variables[var].unit or "")
+        self.transfers = [(ex.units[ex.index[c]], ex.units[ex.index[c]].transfer(vs)) for c, vs in by_comp.items()]
+        cols = [f"{c}.{v}" for c, vs in by_comp.items() for v in vs]
+        unit_of = dict(zip(self.signals, units))
+        self.recorder = Recorder(cols, [unit_of[c] for c in cols], self.path)
+
+    def observe(self, ex: Execution) -> None:
+        if ex.k % self.every:
+            return
+        vals = np.concatenate([u.get(tr) for u, tr in self.transfers]) if self.transfers else np.zeros(0)
+        self.recorder.record(ex.time, vals)
+
+    def close(self):
+        if self.recorder:
+            self.recorder.close()

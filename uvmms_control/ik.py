@@ -1,0 +1,189 @@
+"""Inverse kinematics of one arm's end-effector position in its attachment frame A.
+
+Eq. (44) gives arm 1's end-effector reference "relative to the attachment point" in the
+vehicle-aligned axes of that point (z down). Here positions are in the axes of the
+attachment frame A_k (for the paper's arms A_k is parallel to the vehicle frame, so the
+two coincide) with origin at A_k.
+
+The chain is the model's own (``model.Etree``, ``model.rtree``, ``model.jtype`` and
+``model.r_ee``: the modified-DH transforms of eq. 19), so ``forward_position`` agrees with
+``uvmms_physics.forward_kinematics`` (tested to 1e-12 m).
+
+``ArmIK.solve`` runs damped Newton (Levenberg-Marquardt) iterations warm-started from its
+previous solution, which is its only state (``get_state``/``set_state``): following a
+continuous reference from q = 0 in small steps therefore stays on one continuous branch.
+"""
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+__all__ = ["ArmIK", "forward_position", "position_jacobian"]
+
+
+def _chain(model, k: int):
+    """Arm k's chain as plain floats: (parent-from-fixed rotation, fixed origin, type) per
+    joint, and the end-effector offset. Pure-Python arithmetic on 3-vectors is several
+    times faster than numpy's per-call overhead at this size."""
+    lo, hi = int(model.arm_lo[k]), int(model.arm_hi[k])
+    joints = tuple((tuple(map(tuple, np.asarray(model.Etree[i]).T.tolist())), tuple(np.asarray(model.rtree[i]).tolist()),
+                    int(model.jtype[i])) for i in range(lo, hi))
+    return joints, tuple(np.asarray(model.r_ee[k], dtype=float).tolist())
+
+
+def _mm(A, B):
+    return tuple(tuple(A[i][0] * B[0][j] + A[i][1] * B[1][j] + A[i][2] * B[2][j] for j in range(3)) for i in range(3))
+
+
+def _mv(A, v):
+    return (A[0][0] * v[0] + A[0][1] * v[1] + A[0][2] * v[2], A[1][0] * v[0] + A[1][1] * v[1] + A[1][2] * v[2],
+            A[2][0] * v[0] + A[2][1] * v[1] + A[2][2] * v[2])
+
+
+def _fk(joints, r_ee, q):
+    """Joint origins, joint axes (lists of 3-tuples) and the end effector (3-tuple), in A."""
+    R = ((1.0, 0.0, 0.0), (0.0, 1.0, 0.0), (0.0, 0.0, 1.0))
+    p = (0.0, 0.0, 0.0)
+    ps, zs = [], []
+    for (Ef, rf, jt), qi in zip(joints, q):
+        d = _mv(R, rf)
+        p = (p[0] + d[0], p[1] + d[1], p[2] + d[2])
+        R = _mm(R, Ef)
+        z = (R[0][2], R[1][2], R[2][2])
+        if jt == 0:  # revolute: R <- R Rz(q)
+            c, s = math.cos(qi), math.sin(qi)
+            R = tuple((row[0] * c + row[1] * s, -row[0] * s + row[1] * c, row[2]) for row in R)
+        else:  # prismatic: Tz(q)
+            p = (p[0] + z[0] * qi, p[1] + z[1] * qi, p[2] + z[2] * qi)
+        ps.append(p)
+        zs.append(z)
+    d = _mv(R, r_ee)
+    return ps, zs, (p[0] + d[0], p[1] + d[1], p[2] + d[2])
+
+
+def forward_position(model, k: int, q) -> np.ndarray:
+    """(3,) m, end effector of arm k (0-based) in attachment-frame A_k coordinates."""
+    joints, ree = _chain(model, k)
+    return np.array(_fk(joints, ree, np.asarray(q, dtype=float).tolist())[2])
+
+
+def position_jacobian(model, k: int, q) -> np.ndarray:
+    """(3, L) d(end-effector position in A_k)/dq."""
+    joints, ree = _chain(model, k)
+    return _jac(joints, ree, np.asarray(q, dtype=float).tolist())[1]
+
+
+def _jac(joints, ree, q):
+    ps, zs, pe = _fk(joints, ree, q)
+    J = np.empty((3, len(q)))
+    for i, (p, z) in enumerate(zip(ps, zs)):
+        if joints[i][2] == 0:
+            dx, dy, dz = pe[0] - p[0], pe[1] - p[1], pe[2] - p[2]
+            J[0, i] = z[1] * dz - z[2] * dy
+            J[1, i] = z[2] * dx - z[0] * dz
+            J[2, i] = z[0] * dy - z[1] * dx
+        else:
+            J[:, i] = z
+    return np.array(pe), J
+
+
+class ArmIK:
+    """Position IK for arm k with warm start.
+
+    Args:
+        model: ``uvmms_physics.Model``.
+        arm: arm index k (0-based).
+        q0: (L,) initial guess / warm start (default zeros, the paper's initial pose).
+        damping: Levenberg-Marquardt damping lambda (m); lambda^2 is added to J^T J.
+        tol: position tolerance (m) for convergence.
+        max_iter: iterations per ``solve``.
+        max_step: largest joint change per iteration (rad or m), for robustness far from
+            the solution (e.g. the first solve from the stretched, singular q = 0).
+    """
+
+    def __init__(self, model, arm: int, q0=None, damping: float = 1e-4, tol: float = 1e-12, max_iter: int = 100,
+                 max_step: float = 0.2):
+        if not 0 <= arm < model.n_arms:
+            raise ValueError(f"arm index {arm} out of range 0..{model.n_arms - 1}")
+        self._joints, self._ree = _chain(model, arm)
+        self.arm = arm
+        self.n = len(self._joints)
+        self.damping = float(damping)
+        self.tol = float(tol)
+        self.max_iter = int(max_iter)
+        self.max_step = float(max_step)
+        self._q0 = np.zeros(self.n) if q0 is None else np.array(q0, dtype=float)
+        if self._q0.shape != (self.n,):
+            raise ValueError(f"q0: expected shape ({self.n},), got {self._q0.shape}")
+        self._q = self._q0.copy()
+        self.last_residual = math.nan  # m, |p(q) - p_ref| after the last solve
+        self.last_iterations = 0
+
+    # -- state: the warm start --------------------------------------------------------------
+    def get_state(self) -> np.ndarray:
+        """(L,) the last solution (warm start for the next solve)."""
+        return self._q.copy()
+
+    def set_state(self, state) -> None:
+        s = np.array(state, dtype=float).ravel()
+        if s.shape != (self.n,):
+            raise ValueError(f"ArmIK state: expected {self.n} values, got shape {s.shape}")
+        self._q = s
+
+    def reset(self) -> None:
+        self._q = self._q0.copy()
+
+    # -- kinematics -------------------------------------------------------------------------
+    def position(self, q) -> np.ndarray:
+        """(3,) m, end effector in A for joint values q (L,)."""
+        return np.array(_fk(self._joints, self._ree, np.asarray(q, dtype=float).tolist())[2])
+
+    def jacobian(self, q) -> np.ndarray:
+        """(3, L) position Jacobian in A axes."""
+        return _jac(self._joints, self._ree, np.asarray(q, dtype=float).tolist())[1]
+
+    def solve(self, p_ref, q_guess=None) -> np.ndarray:
+        """(L,) joint values placing the end effector at p_ref (3,) m in A.
+
+        Starts from q_guess, or else from the previous solution, and stores the result
+        as the next warm start. Does not raise if the target is out of reach: the
+        closest configuration found is returned and ``last_residual`` tells the miss.
+        """
+        p_ref = np.asarray(p_ref, dtype=float)
+        q = (self._q if q_guess is None else np.array(q_guess, dtype=float)).copy()
+        lam2 = self.damping ** 2
+        eye = np.eye(self.n)
+        err = math.inf
+        it = 0
+        for it in range(1, self.max_iter + 1):
+            pe, J = _jac(self._joints, self._ree, q.tolist())
+            e = p_ref - pe
+            err = float(np.sqrt(e @ e))
+            if err <= self.tol:
+                it -= 1
+                break
+            dq = np.linalg.solve(J.T @ J + lam2 * eye, J.T @ e)
+            big = float(np.abs(dq).max())
+            if big > self.max_step:
+                dq *= self.max_step / big
+            q = q + dq
+        else:
+            err = float(np.linalg.norm(p_ref - self.position(q)))
+        self._q = q
+        self.last_residual = err
+        self.last_iterations = it
+        return q.copy()
+
+    def rates(self, q, p_ref_rate) -> np.ndarray:
+        """(L,) joint rates qd = J(q)^-1 p_ref_rate (pseudo-inverse if J is not square)."""
+        J = self.jacobian(q)
+        v = np.asarray(p_ref_rate, dtype=float)
+        if J.shape[0] == J.shape[1]:
+            return np.linalg.solve(J, v)
+        return np.linalg.pinv(J) @ v
+
+    def solve_with_rate(self, p_ref, p_ref_rate):
+        """``(q_ref, qd_ref)``: the IK solution (warm-started) and J^-1 p_ref_rate there."""
+        q = self.solve(p_ref)
+        return q, self.rates(q, p_ref_rate)
