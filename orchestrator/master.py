@@ -17,16 +17,20 @@ Algorithms (inputs that come from other units):
                      step, all units stepped, outputs read (explicit, first order).
   gauss-seidel       a dependency-ordered sweep at every communication point, then all
                      units stepped with the inputs held (first order in the coupling).
-  predictor-corrector (default) the sweep, then: save every unit's state; step with the
-                     coupling inputs extrapolated linearly from the last two points
-                     (predictor); sweep at t+H; restore; step again with the inputs linear
-                     between their values at t and t+H (corrector, repeated
-                     ``corrections`` times); sweep. Second order in the coupling. Inputs
-                     with a companion ``<name>_rate`` input are the interpolated ones;
-                     the others (controller outputs: sampled-data) stay held.
+  predictor-corrector (default) the sweep at t, then on the coupled units only (those
+                     joined by inputs that have a companion ``<name>_rate`` input: the
+                     vehicle and the arms): save their states; step them with the coupling
+                     inputs extrapolated linearly from the last two points (predictor);
+                     exchange the coupling quantities at t+H; restore; step again with the
+                     inputs linear between t and t+H (corrector, ``corrections`` times).
+                     All other inputs (controller outputs: sampled data) stay at their
+                     value from t throughout, so the coupling values at t+H are left
+                     limits, as in the monolithic run. Then the other units are stepped
+                     once and a full sweep makes t+H consistent. Second order.
 """
 from __future__ import annotations
 
+import gc
 from dataclasses import dataclass
 
 import numpy as np
@@ -88,6 +92,10 @@ class Execution:
         for u in self.units:
             u.close()
         self.units = []
+        # The freed slaves are reference cycles inside the FMUs' Python; collect them now,
+        # while their libraries are loaded (left to interpreter shutdown, about one run in
+        # three ended in "corrupted double-linked list").
+        gc.collect()
         for o in self.observers:
             close = getattr(o, "close", None)
             if close:
@@ -191,6 +199,38 @@ class Execution:
                                              np.array(ids)))
         self.all_sets = [p for st in self.set_stages for p in st]
         self.all_gets = [p for st in self.get_stages for p in st]
+        # The coupled units (sources or destinations of interpolated inputs) and, per stage,
+        # the transfers restricted to the connections among them: the predictor-corrector
+        # iterates on these only, with every other input held (sampled data: controller
+        # outputs keep their value from t over the whole step, as in the monolithic run).
+        coupled_conns = set()
+        for p in self.rate_ports:
+            coupled_conns.update(int(i) for i in p.conns)
+        coupled_units = set()
+        for i in coupled_conns:
+            coupled_units.add(self.index[cons[i].src])
+            coupled_units.add(self.index[cons[i].dst])
+        self.coupled = sorted(coupled_units)
+        self.others = [i for i in range(len(self.units)) if i not in coupled_units]
+        self.coupled_stages = []
+        for L in range(self.n_stages):
+            gets, sets = [], []
+            for p in self.get_stages[L]:
+                keep = [j for j, c in enumerate(p.conns) if int(c) in coupled_conns]
+                if keep:
+                    names = sorted({cons[int(p.conns[j])].src_var for j in keep})
+                    tr = self.units[p.comp].transfer(names)
+                    pos = {v: j for j, v in enumerate(names)}
+                    q = _Port(p.comp, tr, np.array([p.conns[j] for j in keep]))
+                    q.pos = np.array([pos[cons[int(p.conns[j])].src_var] for j in keep])
+                    gets.append(q)
+            for p in self.set_stages[L]:
+                keep = [j for j, c in enumerate(p.conns) if int(c) in coupled_conns]
+                if keep:
+                    ids = [int(p.conns[j]) for j in keep]
+                    sets.append(_Port(p.comp, self.units[p.comp].transfer([cons[i].dst_var for i in ids]),
+                                      np.array(ids)))
+            self.coupled_stages.append((gets, sets))
 
     # -- exchange ----------------------------------------------------------------------------
     def _get(self, p: _Port):
@@ -207,6 +247,14 @@ class Execution:
             for p in self.get_stages[L]:
                 self._get(p)
             for p in self.set_stages[L]:
+                self._set(p)
+
+    def coupled_sweep(self) -> None:
+        """The sweep restricted to the interpolated connections among the coupled units."""
+        for gets, sets in self.coupled_stages:
+            for p in gets:
+                self._get(p)
+            for p in sets:
                 self._set(p)
 
     def _set_rates(self, rates: np.ndarray) -> None:
@@ -237,26 +285,32 @@ class Execution:
                     u.time = t + H
                 self.sweep()
             else:
+                units = self.units
+                coupled = [units[i] for i in self.coupled]
                 cv_t = self.cv.copy()
-                states = [u.get_state() for u in self.units]
+                states = [u.get_state() for u in coupled]
                 rates = np.zeros_like(cv_t) if self.cv_prev is None else (cv_t - self.cv_prev) / H
-                self._set_rates(rates)
-                self._step_all(t)
-                for u in self.units:
+                self._set_rates(rates)  # predictor: extrapolated from the last two points
+                for u in coupled:
+                    u.do_step(t, H)
                     u.time = t + H
-                self.sweep()
+                self.coupled_sweep()  # values at t+H (left limits: held inputs unchanged)
                 for _ in range(self.corrections):
-                    rates = (self.cv - cv_t) / H
-                    for u, s in zip(self.units, states):
+                    rates = (self.cv - cv_t) / H  # corrector: linear between t and t+H
+                    for u, s in zip(coupled, states):
                         u.set_state(s)
                         u.time = t
                     self._set_rates(rates)
-                    self._step_all(t)
-                    for u in self.units:
+                    for u in coupled:
+                        u.do_step(t, H)
                         u.time = t + H
-                    self.sweep()
-                for u, s in zip(self.units, states):
+                    self.coupled_sweep()
+                for u, s in zip(coupled, states):
                     u.free_state(s)
+                for i in self.others:  # sampled-data units: stepped once, with their inputs at t
+                    units[i].do_step(t, H)
+                    units[i].time = t + H
+                self.sweep()  # consistent at t+H; controllers sample the new state
                 self.cv_prev = cv_t
         except UnitFailure as exc:
             raise SimulationError(str(exc), exc.unit, exc.time) from None

@@ -12,6 +12,7 @@
 from __future__ import annotations
 
 import pickle
+import sys
 import traceback
 
 import numpy as np
@@ -19,6 +20,24 @@ from pythonfmu import Fmi2Causality, Fmi2Slave, Fmi2Variability, Integer, Real
 from pythonfmu.enums import Fmi2Status
 
 from .variables import Table
+
+
+_MODULE_DICT_REFS: list = []
+
+
+def _balance_module_dict_ref(cls) -> None:
+    """Compensate a reference-count bug of the pythonfmu 0.7.0 binary.
+
+    On every instantiation its findClass() takes the slave module's namespace with
+    PyModule_GetDict (a borrowed reference) and later Py_DECREFs it. Each instantiation
+    thus takes one reference it never owned; once the count reaches zero the module's
+    namespace is freed while still in use: a crash on a later instantiation, or heap
+    corruption found at exit ("corrupted double-linked list"). One extra reference per
+    instantiation, held for the life of the process, restores the balance (the generated
+    module also holds one of its own, so the count never reaches zero in between)."""
+    mod = sys.modules.get(cls.__module__)
+    if mod is not None:
+        _MODULE_DICT_REFS.append(mod.__dict__)
 
 
 class UnitError(Exception):
@@ -38,6 +57,7 @@ class BulkSlave(Fmi2Slave):
 
     def __init__(self, **kwargs):
         super().__init__(**kwargs)
+        _balance_module_dict_ref(type(self))
         self.description = self.__class__.__doc__.strip().splitlines()[0] if self.__class__.__doc__ else None
         self.tab = tab = self.table(self.DEFAULTS)
         reals = tab.reals()

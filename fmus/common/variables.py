@@ -83,7 +83,7 @@ _BASE = {"kg": {"kg": 1}, "m": {"m": 1}, "s": {"s": 1}, "rad": {"rad": 1}, "N": 
 
 def base_units(unit: str) -> dict[str, int]:
     """SI base-unit exponents of a unit string like 'N.m/s', 'kg.m2', 'rad/s2', '1/s'."""
-    num, _, den = unit.partition("/")
+    num, *dens = unit.split("/")  # "N.m/rad/s": every part after a '/' divides
     exps: dict[str, int] = {}
 
     def acc(part, sign):
@@ -97,6 +97,6 @@ def base_units(unit: str) -> dict[str, int]:
             for b, e in _BASE[sym].items():
                 exps[b] = exps.get(b, 0) + sign * power * e
     acc(num, 1)
-    if den:
+    for den in dens:
         acc(den, -1)
     return {k: v for k, v in exps.items() if v}

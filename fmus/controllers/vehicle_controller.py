@@ -1,0 +1,71 @@
+"""Vehicle controller FMU: the PD of Figure 10 (Table 4) with thruster allocation by the
+pseudo-inverse of T(alpha) and per-thruster saturation (``uvmms_control.VehiclePD``)."""
+from __future__ import annotations
+
+import numpy as np
+
+from uvmms_control.vehicle_pd import VehiclePD
+
+from ..common.slave import BulkSlave, UnitError
+from ..common.variables import TWIST, Table
+
+DOFS = ("x", "y", "z", "roll", "pitch", "yaw")
+POSE_UNITS = ("m", "m", "m", "rad", "rad", "rad")
+RATE_UNITS = ("m/s", "m/s", "m/s", "rad/s", "rad/s", "rad/s")
+MODES = ("full", "world_depth")
+
+
+def vehicle_controller_table(d: dict) -> Table:
+    t = Table()
+    T = np.asarray(d["thruster_matrix"], float)
+    n = T.shape[1]
+    t.add("kp", [f"kp_{x}" for x in DOFS], "parameter", ("N/m",) * 3 + ("N.m/rad",) * 3,
+          "proportional gain (Table 4)", list(d["kp"]))
+    t.add("kd", [f"kd_{x}" for x in DOFS], "parameter", ("N.s/m",) * 3 + ("N.m.s/rad",) * 3,
+          "derivative gain (Table 4)", list(d["kd"]))
+    t.add("mask", [f"control_{x}" for x in DOFS], "parameter", "1", "1: this DOF is controlled, 0: not",
+          [1.0 if m else 0.0 for m in d["dof_mask"]])
+    t.add("mode", "mode", "parameter", "1", "0: full PD; 1: world_depth (world-frame vertical force only, 6.5)",
+          MODES.index(d["mode"]), type="Integer")
+    rows = ["Fx", "Fy", "Fz", "Mx", "My", "Mz"]
+    for i in range(6):
+        t.add(f"T_{i + 1}", [f"T_{i + 1}_{j + 1}" for j in range(n)], "parameter", "m" if i >= 3 else "1",
+              f"thruster configuration matrix T(alpha), row {rows[i]} (eq. 38)", list(T[i]))
+    t.add("u_min", [f"u_min_{j + 1}" for j in range(n)], "parameter", "N", "thruster force lower limit",
+          list(d["thrust_min"]))
+    t.add("u_max", [f"u_max_{j + 1}" for j in range(n)], "parameter", "N", "thruster force upper limit",
+          list(d["thrust_max"]))
+    t.add("p", ["p_1", "p_2", "p_3"], "input", "m", "vehicle position, world NED")
+    t.add("Q", ["Q_1", "Q_2", "Q_3", "Q_4"], "input", "1", "vehicle attitude quaternion (w, x, y, z)", [1, 0, 0, 0])
+    t.add("nu", [f"nu_{i}" for i in range(1, 7)], "input", TWIST, "vehicle body twist [omega; v]")
+    t.add("eta_d", [f"eta_d_{x}" for x in DOFS], "input", POSE_UNITS, "reference pose (world position, ZYX angles)")
+    t.add("eta_d_dot", [f"eta_d_dot_{x}" for x in DOFS], "input", RATE_UNITS, "reference pose rate (analytic)")
+    deps = tuple(t.group_names("p", "Q", "nu", "eta_d", "eta_d_dot"))
+    t.add("u", [f"u_{j + 1}" for j in range(n)], "output", "N", "thruster force command (saturated)",
+          depends_on=deps)
+    return t
+
+
+class VehicleControllerSlave(BulkSlave):
+    """UVMMS vehicle PD controller with thruster allocation and saturation (paper Figure 10)."""
+
+    @classmethod
+    def table(cls, defaults):
+        return vehicle_controller_table(defaults)
+
+    def initialize(self):
+        n = len(self.tab.names("u"))
+        T = np.array([[self.r[self.tab.groups[f"T_{i}"]][j] for j in range(n)] for i in range(1, 7)])
+        mode = self.ints["mode"]
+        if mode not in (0, 1):
+            raise UnitError(f"parameter mode: expected 0 (full) or 1 (world_depth), got {mode}")
+        if np.any(self.g("u_min") > self.g("u_max")):
+            raise UnitError("parameters u_min_* / u_max_*: a lower limit exceeds its upper limit")
+        self.pd = VehiclePD(T, self.g("kp").copy(), self.g("kd").copy(), self.g("u_min").copy(),
+                            self.g("u_max").copy(), dof_mask=self.g("mask") > 0.5, mode=MODES[mode])
+
+    def step(self, t, dt):
+        pass  # no state: a PD sampled at each communication point
+
+    def compute_outputs(self):
+        self.g("u")[:] = self.pd.thrust(self.g("p"), self.g("Q"), self.g("nu"), self.g("eta_d"), self.g("eta_d_dot"))

@@ -1,0 +1,246 @@
+"""A scenario file run through the FMUs: build (cached) the units, wire them, run them.
+
+Units of a scenario: the vehicle and one manipulator per arm (plant, from the system
+file), the references, the vehicle controller (if enabled) and one joint controller per
+controlled arm (from the scenario). The plant FMUs depend on the system file only; the
+initial state and the RK4 substeps are set as parameters.
+"""
+from __future__ import annotations
+
+import math
+import time as _time
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+
+from fmus.build import UnitSpec, build_fmu, plant_units
+from uvmms_physics.system_file import spec_to_dict
+
+from .master import Execution, SignalRecorder
+from .system import Component, Connection, SystemStructure
+from .wiring import plant_connections
+
+ROOT = Path(__file__).resolve().parents[1]
+DEFAULT_CACHE = ROOT / "build" / "fmu-cache"
+BIG = 1e30  # stands for "no limit" in FMI start values (XML doubles cannot be inf)
+DOFS = ("x", "y", "z", "roll", "pitch", "yaw")
+
+
+def _finite(a):
+    return [max(-BIG, min(BIG, float(x))) for x in a]
+
+
+def controller_units(scenario) -> list[UnitSpec]:
+    """References, vehicle controller and joint controllers of a scenario."""
+    m = scenario.model
+    sd = spec_to_dict(m.spec)
+    arms = []
+    units = []
+    x0 = scenario.x0()
+    for a in scenario.arms:
+        if a.mode == "passive":
+            continue
+        sl = m.arm_slice(a.index)
+        types = [j.type for j in m.spec.arms[a.index].joints]
+        entry = {"name": a.name, "index": a.index, "mode": a.mode, "joint_types": types,
+                 "q0": x0[13 + sl.start:13 + sl.stop].tolist(), "ik_options": dict(a.ik_options)}
+        if a.mode == "task":
+            entry["task_reference"] = [r.to_dict() for r in a.task_reference]
+        else:
+            entry["joint_reference"] = [r.to_dict() for r in a.joint_reference]
+        arms.append(entry)
+        units.append(UnitSpec("joint_controller", f"{a.name}_controller", {
+            "joint_types": types, "kp": a.kp.tolist(), "ki": a.ki.tolist(), "kd": a.kd.tolist(),
+            "effort_limit": _finite(a.effort_limit)}))
+    refs = {"vehicle": {d: scenario.vehicle_reference[d].to_dict() for d in DOFS}, "arms": arms}
+    if any(a["mode"] == "task" for a in arms):
+        refs["system"] = sd
+    units.insert(0, UnitSpec("references", "references", refs))
+    vc = scenario.vehicle_controller
+    if vc.enabled:
+        units.insert(1, UnitSpec("vehicle_controller", "vehicle_controller", {
+            "thruster_matrix": m.thruster_matrix.tolist(), "kp": vc.kp.tolist(), "kd": vc.kd.tolist(),
+            "dof_mask": [bool(x) for x in vc.dof_mask], "mode": vc.mode,
+            "thrust_min": _finite(vc.thrust_min), "thrust_max": _finite(vc.thrust_max)}))
+    return units
+
+
+def build_cached(u: UnitSpec, cache_dir: Path) -> Path:
+    path = Path(cache_dir) / u.digest / f"{u.name}.fmu"
+    if not path.exists():
+        build_fmu(u, path.parent)
+    return path
+
+
+@dataclass
+class ScenarioSystem:
+    system: SystemStructure
+    signals: list[str]
+    step_size: float
+    n_substeps: int
+    units: dict = field(default_factory=dict)  # name -> fmu path
+
+
+def scenario_system(scenario, *, step_size: float | None = None, coupling: str = "articulated",
+                    cache_dir: Path | None = None, signals: list[str] | None = None) -> ScenarioSystem:
+    """The SystemStructure of a scenario at a macro step (default: the scenario's step)."""
+    H = float(scenario.step_size if step_size is None else step_size)
+    dt = min(scenario.integration_step, H)
+    n_sub = int(round(H / dt))
+    if abs(n_sub * dt - H) > 1e-9 * H:
+        raise ValueError(f"step size {H} is not a multiple of the integration step {dt}")
+    cache = Path(cache_dir or DEFAULT_CACHE)
+    m = scenario.model
+    plant = plant_units(scenario.system_path)
+    ctrl = controller_units(scenario)
+    paths = {u.name: build_cached(u, cache) for u in plant + ctrl}
+    s = scenario.initial_state
+    arm_names = [a.name for a in m.spec.arms]
+    comps = [Component("vehicle", str(paths["vehicle"]), {
+        **{f"p0_{i + 1}": float(s.position[i]) for i in range(3)},
+        **{f"rpy0_{i + 1}": float(s.rpy[i]) for i in range(3)},
+        **{f"nu0_{i + 1}": float(s.twist[i]) for i in range(6)},
+        "n_substeps": n_sub, "coupling": 0 if coupling == "articulated" else 1})]
+    for k, name in enumerate(arm_names):
+        sl = m.arm_slice(k)
+        q0, qd0 = s.q[sl], s.qd[sl]
+        comps.append(Component(name, str(paths[name]), {
+            **{f"q0_{l + 1}": float(q0[l]) for l in range(len(q0))},
+            **{f"qd0_{l + 1}": float(qd0[l]) for l in range(len(qd0))}, "n_substeps": n_sub}))
+    cons = plant_connections("vehicle", arm_names, coupling=coupling)
+    comps.append(Component("references", str(paths["references"])))
+    if "vehicle_controller" in paths:
+        comps.append(Component("vehicle_controller", str(paths["vehicle_controller"])))
+        n_thr = m.thruster_matrix.shape[1]
+        cons += [Connection("references", f"eta_d_{d}", "vehicle_controller", f"eta_d_{d}") for d in DOFS]
+        cons += [Connection("references", f"eta_d_dot_{d}", "vehicle_controller", f"eta_d_dot_{d}") for d in DOFS]
+        cons += [Connection("vehicle", f"p_{i}", "vehicle_controller", f"p_{i}") for i in (1, 2, 3)]
+        cons += [Connection("vehicle", f"Q_{i}", "vehicle_controller", f"Q_{i}") for i in (1, 2, 3, 4)]
+        cons += [Connection("vehicle", f"nu_{i}", "vehicle_controller", f"nu_{i}") for i in range(1, 7)]
+        cons += [Connection("vehicle_controller", f"u_{j}", "vehicle", f"u_{j}") for j in range(1, n_thr + 1)]
+    for a in scenario.arms:
+        if a.mode == "passive":
+            continue
+        jc = f"{a.name}_controller"
+        comps.append(Component(jc, str(paths[jc])))
+        L = m.arm_slice(a.index).stop - m.arm_slice(a.index).start
+        for l in range(1, L + 1):
+            cons += [Connection("references", f"{a.name}_q_d_{l}", jc, f"q_d_{l}"),
+                     Connection("references", f"{a.name}_qd_d_{l}", jc, f"qd_d_{l}"),
+                     Connection(a.name, f"q_{l}", jc, f"q_{l}"), Connection(a.name, f"qd_{l}", jc, f"qd_{l}"),
+                     Connection(jc, f"tau_{l}", a.name, f"tau_{l}")]
+    system = SystemStructure(scenario.name, comps, cons)
+    if signals is None:
+        signals = default_signals(scenario, "vehicle_controller" in paths)
+    return ScenarioSystem(system, signals, H, n_sub, paths)
+
+
+def default_signals(scenario, with_vehicle_controller: bool) -> list[str]:
+    m = scenario.model
+    sig = [f"vehicle.p_{i}" for i in (1, 2, 3)] + ["vehicle.roll", "vehicle.pitch", "vehicle.yaw"]
+    sig += [f"vehicle.nu_{i}" for i in range(1, 7)]
+    sig += [f"references.eta_d_{d}" for d in DOFS]
+    for k, arm in enumerate(m.spec.arms):
+        L = len(arm.joints)
+        sig += [f"{arm.name}.q_{l}" for l in range(1, L + 1)] + [f"{arm.name}.qd_{l}" for l in range(1, L + 1)]
+        sig += [f"{arm.name}.tau_{l}" for l in range(1, L + 1)]
+        sig += [f"{arm.name}.w_{i}" for i in range(1, 7)] + [f"{arm.name}.p_ee_{i}" for i in (1, 2, 3)]
+        if scenario.arms[k].mode != "passive":
+            sig += [f"references.{arm.name}_q_d_{l}" for l in range(1, L + 1)]
+    if with_vehicle_controller:
+        sig += [f"vehicle.u_{j}" for j in range(1, m.thruster_matrix.shape[1] + 1)]
+    return sig
+
+
+@dataclass
+class CosimResult:
+    columns: list[str]
+    units: list[str]
+    data: np.ndarray  # (N, 1 + n_signals), column 0 is time
+    info: dict
+
+    def column(self, name: str) -> np.ndarray:
+        return self.data[:, self.columns.index(name)]
+
+
+def run_scenario_cosim(scenario, *, algorithm: str = "predictor-corrector", step_size: float | None = None,
+                       corrections: int = 1, coupling: str = "articulated", stop_time: float | None = None,
+                       record_interval: float | None = None, csv_path=None, cache_dir=None,
+                       progress=None) -> CosimResult:
+    """Run a scenario through the FMUs. A failure raises SimulationError after the rows
+    recorded so far were written (csv_path) and kept (``exc.partial``)."""
+    from .master import SimulationError
+
+    ss = scenario_system(scenario, step_size=step_size, coupling=coupling, cache_dir=cache_dir)
+    H = ss.step_size
+    rec_dt = scenario.record.interval if record_interval is None else record_interval
+    if rec_dt < H or abs(round(rec_dt / H) * H - rec_dt) > 1e-9 * rec_dt:
+        rec_dt = H * max(1, round(rec_dt / H))
+    t_end = scenario.stop_time if stop_time is None else stop_time
+    rec = SignalRecorder(ss.signals, rec_dt, csv_path)
+    observers = [rec] + ([progress] if progress is not None else [])
+    wall = _time.perf_counter()
+    info = {"algorithm": algorithm, "step_size": H, "n_substeps": ss.n_substeps, "corrections": corrections,
+            "coupling": coupling, "scenario": scenario.name, "units": {k: str(v) for k, v in ss.units.items()}}
+    ex = Execution(ss.system, step_size=H, start_time=scenario.start_time, algorithm=algorithm,
+                   corrections=corrections, observers=observers)
+    try:
+        with ex:
+            ex.initialize(t_end)
+            info["levels"] = ex.max_level
+            info["loops"] = list(ex.loops)
+            ex.run_until(t_end)
+    except SimulationError as exc:
+        r = rec.recorder
+        exc.partial = CosimResult(r.columns, r.units, r.array(), {**info, "failed": str(exc)}) if r else None
+        raise
+    info["wall_time_s"] = _time.perf_counter() - wall
+    info["rtf"] = (t_end - scenario.start_time) / info["wall_time_s"]
+    r = rec.recorder
+    return CosimResult(r.columns, r.units, r.array(), info)
+
+
+def monolithic_columns(scenario, res) -> dict[str, np.ndarray]:
+    """The monolithic result under the co-simulation's column names (for comparisons)."""
+    m = scenario.model
+    out = {"time": res.t}
+    for i in range(3):
+        out[f"vehicle.p_{i + 1}"] = res.x[:, i]
+    for i, n in enumerate(("roll", "pitch", "yaw")):
+        out[f"vehicle.{n}"] = res.rpy[:, i]
+    for i in range(6):
+        out[f"vehicle.nu_{i + 1}"] = res.x[:, 7 + i]
+    nq = m.nq
+    for k, arm in enumerate(m.spec.arms):
+        sl = m.arm_slice(k)
+        for l in range(sl.stop - sl.start):
+            out[f"{arm.name}.q_{l + 1}"] = res.x[:, 13 + sl.start + l]
+            out[f"{arm.name}.qd_{l + 1}"] = res.x[:, 13 + nq + sl.start + l]
+            out[f"{arm.name}.tau_{l + 1}"] = res.tau[:, sl.start + l]
+    return out
+
+
+def compare(scenario, cosim: CosimResult, mono: dict[str, np.ndarray], t_max: float | None = None) -> dict:
+    """Max |cosim - mono| over time (up to t_max): joints, attitude, position."""
+    t = cosim.column("time")
+    tm = mono["time"]
+    n = min(len(t), len(tm))
+    if not np.allclose(t[:n], tm[:n], rtol=0, atol=1e-9):
+        raise ValueError("co-simulation and monolithic results are not on the same time grid")
+    sel = np.ones(n, bool) if t_max is None else t[:n] <= t_max + 1e-12
+    m = scenario.model
+    joints = [f"{a.name}.q_{l + 1}" for a in m.spec.arms for l in range(len(a.joints))]
+    att = ["vehicle.roll", "vehicle.pitch", "vehicle.yaw"]
+    pos = ["vehicle.p_1", "vehicle.p_2", "vehicle.p_3"]
+
+    def err(names, wrap=False):
+        e = 0.0
+        for c in names:
+            d = cosim.column(c)[:n][sel] - mono[c][:n][sel]
+            if wrap:
+                d = (d + math.pi) % (2 * math.pi) - math.pi
+            e = max(e, float(np.max(np.abs(d))) if d.size else 0.0)
+        return e
+
+    return {"joints_rad": err(joints), "attitude_rad": err(att, wrap=True), "position_m": err(pos)}
