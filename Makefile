@@ -23,13 +23,14 @@ test-fast: $(STAMP)
 	$(PY) -m pytest -q -m "not slow and not integration"
 
 fmus: $(STAMP)
-	$(PY) -m orchestrator.build_fmus systems/paper_uvmms.yaml build/fmus
+	$(PY) -m uvmms build-fmus systems/paper_uvmms.yaml build/fmus
 
 run: $(STAMP)
-	$(PY) -m orchestrator.cli run-paper --out results
+	$(PY) -m uvmms run-paper --out results
 
 bench: $(STAMP)
 	$(PY) bench/bench_dynamics.py
+	$(PY) bench/bench_cosim.py
 
 clean:
 	rm -rf build results .pytest_cache

@@ -244,3 +244,57 @@ def compare(scenario, cosim: CosimResult, mono: dict[str, np.ndarray], t_max: fl
         return e
 
     return {"joints_rad": err(joints), "attitude_rad": err(att, wrap=True), "position_m": err(pos)}
+
+
+def monolithic_record(scenario, res) -> tuple[list[str], list[str], np.ndarray]:
+    """A monolithic (coarse) result as a record with the co-simulation's column names and
+    units: (columns, units, data) with column 0 = time. Reaction wrenches are given at the
+    attachment point A_k in A_k axes, like the manipulator FMUs' w_* outputs."""
+    import uvmms_physics as up
+
+    m = scenario.model
+    cols: dict[str, np.ndarray] = {"time": res.t}
+    units: dict[str, str] = {"time": "s"}
+
+    def put(name, values, unit):
+        cols[name] = np.asarray(values, float)
+        units[name] = unit
+
+    for i in range(3):
+        put(f"vehicle.p_{i + 1}", res.x[:, i], "m")
+    for i, n in enumerate(("roll", "pitch", "yaw")):
+        put(f"vehicle.{n}", res.rpy[:, i], "rad")
+    tw_units = ("rad/s",) * 3 + ("m/s",) * 3
+    for i in range(6):
+        put(f"vehicle.nu_{i + 1}", res.x[:, 7 + i], tw_units[i])
+    refs = res.info.get("references", {})
+    for d, unit in zip(DOFS, ("m", "m", "m", "rad", "rad", "rad")):
+        if f"vehicle.{d}" in refs:
+            put(f"references.eta_d_{d}", refs[f"vehicle.{d}"], unit)
+    data = up.create_data(m)
+    nq = m.nq
+    p_ee = np.array([up.forward_kinematics(m, data, x[0:3], x[3:7], x[7:13], x[13:13 + nq], x[13 + nq:]).p_ee
+                     for x in res.x])
+    for k, arm in enumerate(m.spec.arms):
+        sl = m.arm_slice(k)
+        for l, j in enumerate(arm.joints):
+            u = "rad" if j.type == "revolute" else "m"
+            put(f"{arm.name}.q_{l + 1}", res.x[:, 13 + sl.start + l], u)
+            put(f"{arm.name}.qd_{l + 1}", res.x[:, 13 + nq + sl.start + l], u + "/s")
+            put(f"{arm.name}.tau_{l + 1}", res.tau[:, sl.start + l], "N.m" if u == "rad" else "N")
+        w_A = np.linalg.solve(m.XA[k].T, res.w_arm_on_vehicle[:, k, :].T).T  # at O_0 -> at A_k
+        for i, unit in enumerate(("N.m",) * 3 + ("N",) * 3):
+            put(f"{arm.name}.w_{i + 1}", w_A[:, i], unit)
+        for i in range(3):
+            put(f"{arm.name}.p_ee_{i + 1}", p_ee[:, k, i], "m")
+        if scenario.arms[k].mode != "passive":
+            for l in range(len(arm.joints)):
+                key = f"{arm.name}.q{l + 1}"
+                if key in refs:
+                    put(f"references.{arm.name}_q_d_{l + 1}", refs[key], units[f"{arm.name}.q_{l + 1}"])
+    thrust = res.info.get("thrust")
+    if thrust is not None and scenario.vehicle_controller.enabled:
+        for j in range(thrust.shape[1]):
+            put(f"vehicle.u_{j + 1}", thrust[:, j], "N")
+    names = list(cols)
+    return names, [units[n] for n in names], np.column_stack([cols[n] for n in names])

@@ -77,9 +77,12 @@ class VehicleUnit:
                 m.fixed_base, self.mode)
 
     def step(self, H: float) -> None:
-        unit_kernels.vehicle_rk4(*self._args(), self.x, H, self.n_substeps, self.w_thr, self.v_f, self.a_f,
-                                 self.Ma, self.Ma_rate, self.b, self.b_rate, self.w, self.w_rate,
-                                 self._R, self._fext, self._M, self.nu_dot)
+        try:
+            unit_kernels.vehicle_rk4(*self._args(), self.x, H, self.n_substeps, self.w_thr, self.v_f, self.a_f,
+                                     self.Ma, self.Ma_rate, self.b, self.b_rate, self.w, self.w_rate,
+                                     self._R, self._fext, self._M, self.nu_dot)
+        except np.linalg.LinAlgError:
+            raise FloatingPointError("vehicle state or coupling inputs are not finite (diverged)") from None
         _check_finite("vehicle state", self.x)
 
     def evaluate(self) -> None:

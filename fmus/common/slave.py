@@ -100,7 +100,7 @@ class BulkSlave(Fmi2Slave):
         self._stale = True
         self._monitor_stale = True
         self._ready = False
-        self._time = 0.0
+        self._time = self._t_start = 0.0
         self._error: str | None = None
 
     # -- group views -------------------------------------------------------------------
@@ -157,7 +157,7 @@ class BulkSlave(Fmi2Slave):
 
     # -- lifecycle -----------------------------------------------------------------------
     def setup_experiment(self, start_time, stop_time=None, tolerance=None):
-        self._time = float(start_time)
+        self._time = self._t_start = float(start_time)
 
     def exit_initialization_mode(self):
         try:
@@ -180,12 +180,21 @@ class BulkSlave(Fmi2Slave):
                 names = ", ".join(self._real_names[i] for i in bad[:6])
                 raise UnitError(f"input {names} is not finite (NaN or inf)")
             self.step(float(current_time), float(step_size))
-            self._time = float(current_time) + float(step_size)
+            self._time = self._next_time(float(current_time), float(step_size))
             self._stale = self._monitor_stale = True
             return True
         except Exception as exc:
             self._report(exc, t=float(current_time))
             return False
+
+    def _next_time(self, t: float, h: float) -> float:
+        """t + h, snapped to t_start + n h when that is what it is up to rounding, so that a
+        unit's clock is the master's integer-count clock to the bit (a reference window
+        edge such as start < t then falls on the same side as in the monolithic run)."""
+        t1 = t + h
+        n = round((t1 - self._t_start) / h)
+        tg = self._t_start + n * h
+        return tg if abs(tg - t1) <= 1e-9 * h else t1
 
     def _report(self, exc, t=None):
         t = self._time if t is None else t

@@ -1,0 +1,327 @@
+"""uvmms: the command-line tool.
+
+    uvmms run SCENARIO.yaml [--approach intermediate|coarse] [--algorithm ...] [--step H]
+                            [--stop T] [--out DIR] [--quiet]
+    uvmms run-paper [--out DIR]          the paper's three scenarios through the FMUs
+    uvmms build-fmus SYSTEM.yaml OUT_DIR [--substeps N]
+    uvmms validate FILE.yaml             a system or a scenario file
+    uvmms signals SCENARIO.yaml          what a run records (name, unit, description)
+    uvmms compare A.csv B.csv            largest differences between two result files
+"""
+from __future__ import annotations
+
+import argparse
+import dataclasses
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+
+ROOT = Path(__file__).resolve().parents[1]
+PAPER = ("paper_6_4", "paper_6_5", "paper_6_6")
+
+
+class Progress:
+    """Observer: simulated time, wall time and real-time factor on one terminal line
+    (shown once a run has taken more than a second)."""
+
+    def __init__(self, stop_time: float, stream=sys.stderr, min_wall: float = 1.0):
+        self.stop = stop_time
+        self.stream = stream
+        self.min_wall = min_wall
+        self.shown = False
+
+    def start(self, ex):
+        self.t_start = ex.time
+        self.wall0 = time.perf_counter()
+        self.last = 0.0
+
+    def observe(self, ex):
+        now = time.perf_counter()
+        wall = now - self.wall0
+        if wall < self.min_wall or now - self.last < 0.25:
+            return
+        self.last = now
+        sim = ex.time - self.t_start
+        frac = sim / max(self.stop - self.t_start, 1e-12)
+        bar = "#" * int(30 * frac)
+        self.stream.write(f"\r  [{bar:<30s}] t = {ex.time:7.2f} / {self.stop:g} s   wall {wall:6.1f} s"
+                          f"   RTF {sim / wall:5.2f} ")
+        self.stream.flush()
+        self.shown = True
+
+    def close(self):
+        if self.shown:
+            self.stream.write("\n")
+            self.stream.flush()
+
+
+def _err(msg: str) -> int:
+    print(f"uvmms: {msg}", file=sys.stderr)
+    return 2
+
+
+def _load_scenario(path):
+    from uvmms_control import ScenarioFileError, load_scenario
+    from uvmms_physics import SystemFileError
+
+    try:
+        return load_scenario(path), None
+    except (ScenarioFileError, SystemFileError) as exc:
+        return None, str(exc)
+
+
+def cmd_run(a) -> int:
+    sc, err = _load_scenario(a.scenario)
+    if err:
+        return _err(err)
+    over = {}
+    if a.stop is not None:
+        if a.stop <= sc.start_time:
+            return _err(f"--stop {a.stop}: must be after the scenario's start_time {sc.start_time}")
+        over["stop_time"] = a.stop
+    if a.step is not None:
+        if a.step <= 0:
+            return _err(f"--step {a.step}: must be positive")
+        over["step_size"] = a.step
+    sc = dataclasses.replace(sc, **over)
+    probs = sc.timing_problems(sc.step_size, min(sc.integration_step, sc.step_size),
+                               max(sc.step_size, sc.record.interval))
+    if probs:
+        return _err(f"{a.scenario}: " + "; ".join(f"{f}: {m}" for f, m in probs))
+    return run_one(sc, a.scenario, approach=a.approach, algorithm=a.algorithm, out=Path(a.out), quiet=a.quiet,
+                   corrections=a.corrections)
+
+
+def run_one(sc, scenario_path, *, approach="intermediate", algorithm="predictor-corrector", out=Path("results"),
+            quiet=False, corrections=1) -> int:
+    from orchestrator.master import SimulationError
+    from orchestrator.scenario_run import monolithic_record, run_scenario_cosim
+    from uvmms_control import run_monolithic
+
+    from .results import run_folder, sha256, versions, write_csv, write_metadata
+
+    folder = run_folder(out, sc.name, approach)
+    csv_path = folder / "signals.csv"
+    meta = {"scenario": str(Path(scenario_path).resolve()), "scenario_sha256": sha256(scenario_path),
+            "system": str(sc.system_path), "system_sha256": sha256(sc.system_path), "approach": approach,
+            "start_time": sc.start_time, "stop_time": sc.stop_time, "step_size": sc.step_size,
+            "integration_step": min(sc.integration_step, sc.step_size), "record_interval": sc.record.interval,
+            "versions": versions(), "command": " ".join(sys.argv)}
+    if approach == "intermediate":
+        meta.update(algorithm=algorithm, corrections=corrections)
+    if not quiet:
+        print(f"{sc.name}: {approach} approach" + (f", {algorithm}" if approach == "intermediate" else "")
+              + f", step {sc.step_size * 1e3:g} ms, {sc.start_time:g}..{sc.stop_time:g} s -> {folder}")
+    status, code = "completed", 0
+    t0 = time.perf_counter()
+    columns = units = data = None
+    try:
+        if approach == "intermediate":
+            prog = None if quiet else Progress(sc.stop_time)
+            try:
+                res = run_scenario_cosim(sc, algorithm=algorithm, corrections=corrections, csv_path=csv_path,
+                                         progress=prog)
+                columns, units, data = res.columns, res.units, res.data
+                meta["rtf"] = res.info["rtf"]
+                meta["levels"] = res.info.get("levels")
+                meta["fmus"] = res.info.get("units")
+            except SimulationError as exc:
+                status, code = f"failed: {exc}", 1
+                if getattr(exc, "partial", None) is not None:
+                    columns, units, data = exc.partial.columns, exc.partial.units, exc.partial.data
+        else:
+            try:
+                res = run_monolithic(sc)
+                columns, units, data = monolithic_record(sc, res)
+                write_csv(csv_path, columns, units, data)
+            except FloatingPointError as exc:
+                status, code = f"failed: {exc}", 1
+    except KeyboardInterrupt:
+        status, code = "interrupted", 130
+        from orchestrator.recording import read_csv
+
+        if csv_path.exists():
+            try:
+                columns, units, data = read_csv(csv_path)
+            except Exception:
+                pass
+    wall = time.perf_counter() - t0
+    t_last = float(data[-1, 0]) if data is not None and len(data) else sc.start_time
+    meta.update(status=status, wall_time_s=wall, last_time=t_last,
+                rtf=meta.get("rtf", (t_last - sc.start_time) / wall if wall > 0 else None))
+    if status != "completed":
+        print(f"{sc.name}: {status}; results up to t = {t_last:g} s kept in {folder}", file=sys.stderr)
+    summary_text = ""
+    if data is not None and len(data) > 1:
+        try:
+            from .plots import make_plots
+            from .summary import format_summary, summarize
+
+            meta["plots"] = [p.name for p in make_plots(columns, units, data, sc, folder)]
+            summ = summarize(columns, units, data, sc)
+            summary_text = format_summary(summ, extra={"RTF": meta.get("rtf"), "wall time (s)": wall,
+                                                       "status": status})
+            meta["summary"] = summ
+        except ImportError as exc:  # plots need matplotlib
+            summary_text = f"(no plots or summary: {exc})"
+    write_metadata(folder / "metadata.json", meta)
+    if summary_text:
+        (folder / "summary.txt").write_text(summary_text + "\n")
+        if not quiet:
+            print(summary_text)
+    if not quiet:
+        print(f"results: {folder}")
+    return code
+
+
+def cmd_run_paper(a) -> int:
+    code = 0
+    for name in PAPER:
+        path = ROOT / "scenarios" / f"{name}.yaml"
+        sc, err = _load_scenario(path)
+        if err:
+            return _err(err)
+        code = max(code, run_one(sc, path, out=Path(a.out), quiet=a.quiet))
+    print(f"\nall results under {Path(a.out).resolve()}")
+    return code
+
+
+def cmd_build(a) -> int:
+    from fmus.build import build_system_fmus
+    from uvmms_physics import SystemFileError
+
+    try:
+        for name, path in build_system_fmus(a.system, a.out_dir, n_substeps=a.substeps).items():
+            print(f"{name}: {path}")
+    except SystemFileError as exc:
+        return _err(str(exc))
+    return 0
+
+
+def cmd_validate(a) -> int:
+    import yaml
+
+    path = Path(a.file)
+    if not path.is_file():
+        return _err(f"{path}: no such file")
+    try:
+        head = yaml.safe_load(path.read_text()) or {}
+    except yaml.YAMLError as exc:
+        return _err(f"{path}: not valid YAML: {exc}")
+    fmt = head.get("format") if isinstance(head, dict) else None
+    if fmt == "uvmms-scenario/1":
+        sc, err = _load_scenario(path)
+        if err:
+            print(err, file=sys.stderr)
+            return 1
+        print(f"{path}: valid scenario {sc.name!r} ({sc.stop_time - sc.start_time:g} s, step {sc.step_size:g} s, "
+              f"system {sc.system_path.name})")
+        return 0
+    from uvmms_physics import SystemFileError, load_system_file
+
+    try:
+        spec = load_system_file(path)
+    except SystemFileError as exc:
+        print(str(exc), file=sys.stderr)
+        return 1
+    print(f"{path}: valid system {spec.name!r}: vehicle + {len(spec.arms)} arms "
+          f"({', '.join(f'{x.name}: {len(x.joints)} joints' for x in spec.arms)})")
+    return 0
+
+
+def cmd_signals(a) -> int:
+    sc, err = _load_scenario(a.scenario)
+    if err:
+        return _err(err)
+    from fmpy import read_model_description
+
+    from orchestrator.scenario_run import scenario_system
+
+    ss = scenario_system(sc)
+    mds = {}
+    print(f"{'signal':32s} {'unit':8s} description")
+    for s in ss.signals:
+        comp, _, var = s.partition(".")
+        if comp not in mds:
+            mds[comp] = {v.name: v for v in read_model_description(str(ss.units[comp])).modelVariables}
+        v = mds[comp][var]
+        print(f"{s:32s} {v.unit or '':8s} {v.description or ''}")
+    print(f"every {sc.record.interval:g} s from {sc.start_time:g} to {sc.stop_time:g} s")
+    return 0
+
+
+def cmd_compare(a) -> int:
+    from orchestrator.recording import read_csv
+
+    try:
+        ca, ua, da = read_csv(a.a)
+        cb, ub, db = read_csv(a.b)
+    except (OSError, ValueError, StopIteration) as exc:
+        return _err(f"cannot read results: {exc}")
+    common = [c for c in ca if c in cb and c != "time"]
+    n = min(len(da), len(db))
+    if n == 0 or not np.allclose(da[:n, 0], db[:n, 0], rtol=0, atol=1e-9):
+        return _err("the two files are not on the same time grid")
+    rows = []
+    for c in common:
+        d = np.abs(da[:n, ca.index(c)] - db[:n, cb.index(c)])
+        i = int(np.argmax(d))
+        rows.append((float(d[i]), c, ua[ca.index(c)], float(da[i, 0])))
+    rows.sort(reverse=True)
+    print(f"{'signal':32s} {'max |a-b|':>12s} {'unit':8s} at t (s)")
+    for d, c, u, t in rows[: a.top]:
+        print(f"{c:32s} {d:12.4g} {u:8s} {t:g}")
+    only = sorted(set(ca) ^ set(cb))
+    if only:
+        print(f"in one file only: {', '.join(only[:10])}" + (" ..." if len(only) > 10 else ""))
+    return 0
+
+
+def main(argv=None) -> int:
+    ap = argparse.ArgumentParser(prog="uvmms", description="UVMMS co-simulation toolkit")
+    sub = ap.add_subparsers(dest="cmd", required=True)
+    r = sub.add_parser("run", help="run a scenario and write results, plots and a summary")
+    r.add_argument("scenario")
+    r.add_argument("--approach", choices=["intermediate", "coarse"], default="intermediate",
+                   help="intermediate: through the FMUs (default); coarse: the monolithic reference")
+    r.add_argument("--algorithm", choices=["predictor-corrector", "gauss-seidel", "jacobi"],
+                   default="predictor-corrector")
+    r.add_argument("--corrections", type=int, default=1)
+    r.add_argument("--step", type=float, help="macro (control) step in s (default: the scenario's)")
+    r.add_argument("--stop", type=float, help="stop time in s (default: the scenario's)")
+    r.add_argument("--out", default="results", help="folder for the run folders (default: results)")
+    r.add_argument("--quiet", action="store_true")
+    r.set_defaults(fn=cmd_run)
+    p = sub.add_parser("run-paper", help="the paper's scenarios 6.4, 6.5, 6.6 through the FMUs")
+    p.add_argument("--out", default="results")
+    p.add_argument("--quiet", action="store_true")
+    p.set_defaults(fn=cmd_run_paper)
+    b = sub.add_parser("build-fmus", help="build the vehicle and manipulator FMUs of a system file")
+    b.add_argument("system")
+    b.add_argument("out_dir")
+    b.add_argument("--substeps", type=int, default=1)
+    b.set_defaults(fn=cmd_build)
+    v = sub.add_parser("validate", help="check a system or scenario file")
+    v.add_argument("file")
+    v.set_defaults(fn=cmd_validate)
+    s = sub.add_parser("signals", help="list what a scenario run records")
+    s.add_argument("scenario")
+    s.set_defaults(fn=cmd_signals)
+    c = sub.add_parser("compare", help="compare two result CSV files")
+    c.add_argument("a")
+    c.add_argument("b")
+    c.add_argument("--top", type=int, default=25)
+    c.set_defaults(fn=cmd_compare)
+    args = ap.parse_args(argv)
+    code = args.fn(args)
+    from orchestrator.fmu import exit_process, fmus_were_loaded
+
+    if fmus_were_loaded():
+        exit_process(code)
+    return code
+
+
+if __name__ == "__main__":
+    sys.exit(main())
