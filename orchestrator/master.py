@@ -31,6 +31,8 @@ Algorithms (inputs that come from other units):
 from __future__ import annotations
 
 import gc
+import signal
+import threading
 from dataclasses import dataclass
 
 import numpy as np
@@ -326,8 +328,20 @@ class Execution:
         n = int(round((stop_time - self.t0) / self.H))
         if abs(self.t0 + n * self.H - stop_time) > 1e-9 * max(1.0, abs(stop_time)):
             raise ValueError(f"stop time {stop_time} is not a whole number of steps {self.H} from {self.t0}")
-        while self.k < n:
-            self.step()
+        # Ctrl-C is taken at a step boundary: a KeyboardInterrupt raised inside an FMU's own
+        # Python would escape its doStep as a fatal error and destroy the instance.
+        requested: list = []
+        previous = None
+        if threading.current_thread() is threading.main_thread():
+            previous = signal.signal(signal.SIGINT, lambda *_: requested.append(True))
+        try:
+            while self.k < n:
+                if requested:
+                    raise KeyboardInterrupt(f"interrupted at t = {self.time:.6g} s")
+                self.step()
+        finally:
+            if previous is not None:
+                signal.signal(signal.SIGINT, previous)
 
 
 class SignalRecorder:

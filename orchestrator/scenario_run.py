@@ -137,19 +137,33 @@ def scenario_system(scenario, *, step_size: float | None = None, coupling: str =
 
 
 def default_signals(scenario, with_vehicle_controller: bool) -> list[str]:
+    """The FMU variables recorded for the scenario's ``record.signals`` groups (see
+    docs/scenario-file.md); end-effector positions are always recorded."""
     m = scenario.model
-    sig = [f"vehicle.p_{i}" for i in (1, 2, 3)] + ["vehicle.roll", "vehicle.pitch", "vehicle.yaw"]
-    sig += [f"vehicle.nu_{i}" for i in range(1, 7)]
-    sig += [f"references.eta_d_{d}" for d in DOFS]
+    groups = set(scenario.record.signals)
+    sig = []
+    if "vehicle.position" in groups:
+        sig += [f"vehicle.p_{i}" for i in (1, 2, 3)]
+    if "vehicle.rpy" in groups:
+        sig += ["vehicle.roll", "vehicle.pitch", "vehicle.yaw"]
+    if "vehicle.twist" in groups:
+        sig += [f"vehicle.nu_{i}" for i in range(1, 7)]
+    if "references" in groups:
+        sig += [f"references.eta_d_{d}" for d in DOFS]
     for k, arm in enumerate(m.spec.arms):
-        L = len(arm.joints)
-        sig += [f"{arm.name}.q_{l}" for l in range(1, L + 1)] + [f"{arm.name}.qd_{l}" for l in range(1, L + 1)]
-        sig += [f"{arm.name}.tau_{l}" for l in range(1, L + 1)]
-        sig += [f"{arm.name}.w_{i}" for i in range(1, 7)] + [f"{arm.name}.p_ee_{i}" for i in (1, 2, 3)]
-        if scenario.arms[k].mode != "passive":
-            sig += [f"references.{arm.name}_q_d_{l}" for l in range(1, L + 1)]
-    if with_vehicle_controller:
+        L = range(1, len(arm.joints) + 1)
+        for grp, var in (("arms.q", "q"), ("arms.qd", "qd"), ("arms.tau", "tau")):
+            if grp in groups:
+                sig += [f"{arm.name}.{var}_{l}" for l in L]
+        if "reactions" in groups:
+            sig += [f"{arm.name}.w_{i}" for i in range(1, 7)]
+        sig += [f"{arm.name}.p_ee_{i}" for i in (1, 2, 3)]
+        if "references" in groups and scenario.arms[k].mode != "passive":
+            sig += [f"references.{arm.name}_q_d_{l}" for l in L]
+    if with_vehicle_controller and "thrust" in groups:
         sig += [f"vehicle.u_{j}" for j in range(1, m.thruster_matrix.shape[1] + 1)]
+    if "thrust_wrench" in groups:
+        sig += [f"vehicle.w_thr_{i}" for i in range(1, 7)]
     return sig
 
 
@@ -296,5 +310,8 @@ def monolithic_record(scenario, res) -> tuple[list[str], list[str], np.ndarray]:
     if thrust is not None and scenario.vehicle_controller.enabled:
         for j in range(thrust.shape[1]):
             put(f"vehicle.u_{j + 1}", thrust[:, j], "N")
-    names = list(cols)
+    for i, unit in enumerate(("N.m",) * 3 + ("N",) * 3):
+        put(f"vehicle.w_thr_{i + 1}", res.w_thr[:, i], unit)
+    wanted = default_signals(scenario, scenario.vehicle_controller.enabled)
+    names = ["time"] + [n for n in wanted if n in cols]
     return names, [units[n] for n in names], np.column_stack([cols[n] for n in names])

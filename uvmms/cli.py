@@ -138,6 +138,11 @@ def run_one(sc, scenario_path, *, approach="intermediate", algorithm="predictor-
                 write_csv(csv_path, columns, units, data)
             except FloatingPointError as exc:
                 status, code = f"failed: {exc}", 1
+                part = getattr(exc, "partial", None) or getattr(exc.__cause__, "partial", None)
+                if part is not None and len(part.t):
+                    part.info.setdefault("references", {})
+                    columns, units, data = monolithic_record(sc, part)
+                    write_csv(csv_path, columns, units, data)
     except KeyboardInterrupt:
         status, code = "interrupted", 130
         from orchestrator.recording import read_csv

@@ -154,13 +154,21 @@ def simulate(model: Model, x0: np.ndarray, t_end: float, dt: float, controller: 
             else:
                 sim.step_scipy(control_dt, inp)
         except (np.linalg.LinAlgError, ZeroDivisionError, FloatingPointError) as exc:
-            raise FloatingPointError(f"coarse simulation diverged between t = {t:.6g} s and "
-                                     f"{t + control_dt:.6g} s ({exc})") from None
+            err = FloatingPointError(f"coarse simulation diverged between t = {t:.6g} s and "
+                                     f"{t + control_dt:.6g} s ({exc})")
+            err.partial = _result(ts, xs, rpys, wrs, taus, wts, method, dt, control_dt)
+            raise err from None
         if not np.all(np.isfinite(sim.x)):
-            raise FloatingPointError(f"coarse simulation diverged at t = {t + control_dt:.6g} s (state not finite)")
+            err = FloatingPointError(f"coarse simulation diverged at t = {t + control_dt:.6g} s (state not finite)")
+            err.partial = _result(ts, xs, rpys, wrs, taus, wts, method, dt, control_dt)
+            raise err
+    return _result(ts, xs, rpys, wrs, taus, wts, method, dt, control_dt)
+
+
+def _result(ts, xs, rpys, wrs, taus, wts, method, dt, control_dt) -> SimulationResult:
     return SimulationResult(t=np.array(ts), x=np.array(xs), rpy=np.array(rpys), w_arm_on_vehicle=np.array(wrs),
-                            tau=np.array(taus), w_thr=np.array(wts), info={"method": method, "dt": dt,
-                                                                            "control_dt": control_dt})
+                            tau=np.array(taus), w_thr=np.array(wts),
+                            info={"method": method, "dt": dt, "control_dt": control_dt})
 
 
 __all__ = ["CoarseSimulator", "Inputs", "SimulationResult", "initial_state", "simulate", "thrust_wrench"]

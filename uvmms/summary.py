@@ -1,0 +1,435 @@
+"""Run metrics of a scenario record, and a compact terminal table of them.
+
+A *record* is ``(columns, units, data)``: ``data`` is ``(N, len(columns))`` and column 0
+is ``time`` (s); the column names are those of the co-simulation and of
+``orchestrator.scenario_run.monolithic_record`` (``vehicle.p_1..3``, ``vehicle.roll``,
+``armK.q_L``, ``armK.w_1..6``, ``references.eta_d_x``, ``references.armK_q_d_L``,
+``vehicle.u_J`` ...).
+
+    s = summarize(columns, units, data, scenario)            # plain dict (see below)
+    print(format_summary(s))                                  # fixed-width table
+    s = summarize(..., extra={"RTF": 3.2, "wall time [s]": 12.0})
+
+Everything is derived from the scenario (which DOF/joints are controlled, the references'
+window edges) and from the record, never from the scenario's name:
+
+``vehicle_tracking``   per *controlled* vehicle DOF: RMS and max |reference - actual|
+                       (angles wrapped to (-pi, pi]), over ``tracking_window`` (default: all).
+``joint_tracking``     per controlled joint (modes 'joint' and 'task'): RMS and max error,
+                       against the recorded reference (for a task arm: the IK's output).
+``induced_motion``     for the DOF the vehicle does *not* control: peak |value| and peak
+                       change from the window's first sample, in every time window where
+                       some joint reference is non-constant (a task-space arm moves during
+                       the whole run), plus the quiet interval before the first such window
+                       as a baseline. Windows come from the references' breakpoints.
+``passive_excursion``  passive arms only: peak |q - q(t0)| before and after the first
+                       window in which a controlled vehicle reference is non-constant.
+``reactions``          per arm: peak norm of the reaction force and moment on the vehicle.
+``thrust``             peak |u| over all thrusters (when recorded), else None.
+``depth_hold``         max and RMS |z - z_ref| over the whole record when z is controlled.
+``extra``              whatever the caller passed (RTF, wall time ...), printed as is.
+
+Angles are in rad, with ``*_deg`` companions. Keys are always present; a section that does
+not apply is ``None`` (or empty). Works on partial records (windows beyond the record's
+end are dropped, empty selections are skipped).
+"""
+from __future__ import annotations
+
+import math
+from typing import Any, Iterable
+
+import numpy as np
+
+__all__ = ["Record", "summarize", "format_summary", "active_windows", "arm_motion_windows", "vehicle_motion_start",
+           "wrap", "VEHICLE_DOFS", "ANGLE_DOFS"]
+
+VEHICLE_DOFS = ("x", "y", "z", "roll", "pitch", "yaw")
+ANGLE_DOFS = ("roll", "pitch", "yaw")
+_VEHICLE_COLUMN = {"x": "vehicle.p_1", "y": "vehicle.p_2", "z": "vehicle.p_3",
+                   "roll": "vehicle.roll", "pitch": "vehicle.pitch", "yaw": "vehicle.yaw"}
+_PROBES = 64  # samples per segment used to decide whether a reference is constant on it
+
+
+def wrap(a) -> np.ndarray:
+    """Angles wrapped to (-pi, pi] (rad), elementwise."""
+    w = np.mod(np.asarray(a, float) + math.pi, 2.0 * math.pi)
+    w = np.where(w <= 0.0, w + 2.0 * math.pi, w)
+    return w - math.pi
+
+
+class Record:
+    """Column access to a record ``(columns, units, data)``."""
+
+    def __init__(self, columns: Iterable[str], units: Iterable[str], data):
+        self.columns = [str(c) for c in columns]
+        self.units = [str(u) for u in units]
+        d = np.asarray(data, dtype=float)
+        self.data = d.reshape(1, -1) if d.ndim == 1 else d
+        if self.data.shape[1] != len(self.columns):
+            raise ValueError(f"record has {len(self.columns)} columns but data is {self.data.shape}")
+        if not self.columns or self.columns[0] != "time":
+            raise ValueError("column 0 of a record must be 'time'")
+        self._index = {c: i for i, c in enumerate(self.columns)}
+        self.t = self.data[:, 0]
+
+    def has(self, name: str) -> bool:
+        return name in self._index
+
+    def __getitem__(self, name: str) -> np.ndarray:
+        return self.data[:, self._index[name]]
+
+    def unit(self, name: str) -> str:
+        return self.units[self._index[name]]
+
+    @property
+    def t0(self) -> float:
+        return float(self.t[0]) if len(self.t) else 0.0
+
+    @property
+    def t1(self) -> float:
+        return float(self.t[-1]) if len(self.t) else 0.0
+
+    def mask(self, a: float, b: float) -> np.ndarray:
+        return (self.t >= a - 1e-12) & (self.t <= b + 1e-12)
+
+    def vehicle(self, dof: str) -> np.ndarray:
+        return self[_VEHICLE_COLUMN[dof]]
+
+    def vehicle_reference(self, dof: str, scenario) -> np.ndarray:
+        """Recorded vehicle reference, or the scenario's reference evaluated at the samples."""
+        name = f"references.eta_d_{dof}"
+        if self.has(name):
+            return self[name]
+        ref = scenario.vehicle_reference[dof]
+        return np.array([ref.value(float(t)) for t in self.t])
+
+    def joint_reference(self, arm_spec, l: int) -> np.ndarray | None:
+        """Recorded reference of joint l (0-based) of an arm, or the scenario's joint
+        reference evaluated at the samples; None when there is none (passive arm, or a
+        task arm whose IK output was not recorded)."""
+        name = f"references.{arm_spec.name}_q_d_{l + 1}"
+        if self.has(name):
+            return self[name]
+        if arm_spec.mode == "joint" and arm_spec.joint_reference is not None:
+            ref = arm_spec.joint_reference[l]
+            return np.array([ref.value(float(t)) for t in self.t])
+        return None
+
+
+# ------------------------------------------------------------------------ time windows
+def active_windows(ref, t0: float, t1: float) -> list[tuple[float, float]]:
+    """Intervals of [t0, t1] on which reference ``ref`` is non-constant: the run is cut at
+    the reference's breakpoints and each piece is probed (value spread or nonzero rate).
+    Adjacent active pieces are merged."""
+    if not t1 > t0:
+        return []
+    edges = sorted({t0, t1, *(float(b) for b in ref.breakpoints() if t0 < b < t1)})
+    out: list[tuple[float, float]] = []
+    for a, b in zip(edges[:-1], edges[1:]):
+        ts = np.linspace(a, b, _PROBES + 2)[1:-1]
+        vals = np.array([ref.value(float(t)) for t in ts])
+        rates = np.array([ref.rate(float(t)) for t in ts])
+        if np.ptp(vals) > 0.0 or np.any(rates != 0.0):
+            if out and abs(out[-1][1] - a) <= 1e-12:
+                out[-1] = (out[-1][0], b)
+            else:
+                out.append((a, b))
+    return out
+
+
+def _arm_label(arm_names: list[str], moving: list[tuple[str, str]]) -> str:
+    """'q2 (all arms)', 'q1 (arm1, arm3)', 'arm1 task' ... from (arm, joint) pairs."""
+    by_joint: dict[str, list[str]] = {}
+    for arm, j in moving:
+        by_joint.setdefault(j, []).append(arm)
+    parts = []
+    for j, arms in by_joint.items():
+        who = "all arms" if len(arms) == len(arm_names) and len(arm_names) > 1 else ", ".join(arms)
+        parts.append(f"{j} ({who})" if j != "task" else f"task ({who})")
+    return "; ".join(parts)
+
+
+def arm_motion_windows(scenario, t0: float, t1: float) -> list[dict]:
+    """Elementary windows of [t0, t1] in which some arm is commanded to move, each
+    ``{"start", "end", "moving": [(arm, "q2"), ...], "label"}``: a joint arm moves while
+    one of its joint references is non-constant, a task arm during the whole run."""
+    spans: list[tuple[float, float, tuple[str, str]]] = []
+    for a in scenario.arms:
+        if a.mode == "task":
+            spans.append((t0, t1, (a.name, "task")))
+        elif a.mode == "joint" and a.joint_reference is not None:
+            for l, r in enumerate(a.joint_reference):
+                spans += [(s, e, (a.name, f"q{l + 1}")) for s, e in active_windows(r, t0, t1)]
+    if not spans:
+        return []
+    edges = sorted({x for s, e, _ in spans for x in (s, e)})
+    out: list[dict] = []
+    for a, b in zip(edges[:-1], edges[1:]):
+        mid = 0.5 * (a + b)
+        moving = sorted({who for s, e, who in spans if s <= mid <= e})
+        if not moving:
+            continue
+        if out and out[-1]["moving"] == moving and abs(out[-1]["end"] - a) <= 1e-12:
+            out[-1]["end"] = b
+        else:
+            out.append({"start": a, "end": b, "moving": moving})
+    names = [a.name for a in scenario.arms]
+    for w in out:
+        w["label"] = _arm_label(names, w["moving"])
+    return out
+
+
+def _controlled_dofs(scenario) -> list[str]:
+    vc = scenario.vehicle_controller
+    if not vc.enabled:
+        return []
+    return [d for d, on in zip(VEHICLE_DOFS, np.asarray(vc.dof_mask, bool)) if on]
+
+
+def vehicle_motion_start(scenario, t0: float, t1: float) -> float | None:
+    """First time in [t0, t1] at which a controlled vehicle DOF's reference is non-constant
+    (None if none is)."""
+    starts = [w[0] for d in _controlled_dofs(scenario) for w in active_windows(scenario.vehicle_reference[d], t0, t1)]
+    return min(starts) if starts else None
+
+
+# ------------------------------------------------------------------------ statistics
+def _stats(err: np.ndarray, angle: bool) -> dict:
+    e = np.abs(err)
+    out = {"rms": float(np.sqrt(np.mean(err ** 2))), "max": float(e.max())}
+    if angle:
+        out["rms_deg"] = math.degrees(out["rms"])
+        out["max_deg"] = math.degrees(out["max"])
+    return out
+
+
+def _is_angle_unit(unit: str) -> bool:
+    return unit.strip().lower() in ("rad", "radian", "radians")
+
+
+def summarize(columns, units, data, scenario, extra: dict | None = None,
+              tracking_window: tuple[float, float] | None = None) -> dict:
+    """Metrics of one scenario record (see the module docstring for the keys).
+
+    ``tracking_window=(a, b)`` restricts the tracking statistics (vehicle and joints) to
+    a <= t <= b, e.g. to leave out the start-up transient; default: the whole record.
+    """
+    rec = Record(columns, units, data)
+    t0, t1 = rec.t0, rec.t1
+    tw = (t0, t1) if tracking_window is None else (max(t0, float(tracking_window[0])), min(t1, float(tracking_window[1])))
+    sel = rec.mask(*tw)
+    ctrl = _controlled_dofs(scenario)
+    s: dict[str, Any] = {
+        "scenario": scenario.name,
+        "time": {"start": t0, "stop": t1, "samples": int(len(rec.t)),
+                 "scenario_stop": float(scenario.stop_time)},
+        "tracking_window": [float(tw[0]), float(tw[1])],
+        "controlled_dofs": list(ctrl),
+        "vehicle_tracking": {},
+        "joint_tracking": {},
+        "induced_motion": [],
+        "passive_excursion": None,
+        "reactions": {},
+        "thrust": None,
+        "depth_hold": None,
+        "extra": dict(extra or {}),
+    }
+
+    # -- vehicle tracking (controlled DOF) ---------------------------------------------
+    if sel.any():
+        for d in ctrl:
+            ang = d in ANGLE_DOFS
+            err = rec.vehicle_reference(d, scenario) - rec.vehicle(d)
+            if ang:
+                err = wrap(err)
+            s["vehicle_tracking"][d] = {"unit": "rad" if ang else "m", **_stats(err[sel], ang)}
+
+    # -- joint tracking (controlled joints) --------------------------------------------
+    for a in scenario.arms:
+        if a.mode == "passive":
+            continue
+        l = 0
+        while rec.has(f"{a.name}.q_{l + 1}"):
+            ref = rec.joint_reference(a, l)
+            if ref is not None and sel.any():
+                name = f"{a.name}.q_{l + 1}"
+                unit = rec.unit(name)
+                s["joint_tracking"][f"{a.name}.q{l + 1}"] = {"unit": unit, "mode": a.mode,
+                                                            **_stats((ref - rec[name])[sel], _is_angle_unit(unit))}
+            l += 1
+
+    # -- motion induced on the DOF the vehicle does not control ------------------------
+    free = [d for d in VEHICLE_DOFS if d not in ctrl]
+    windows = arm_motion_windows(scenario, t0, t1)
+    if free and windows:
+        rows = []
+        if windows[0]["start"] > t0:
+            rows.append({"start": t0, "end": windows[0]["start"], "moving": [], "label": "before arms move"})
+        rows += windows
+        for w in rows:
+            m = rec.mask(w["start"], w["end"])
+            if not m.any():
+                continue
+            entry = {"start": float(w["start"]), "end": float(min(w["end"], t1)), "label": w["label"],
+                     "moving": [f"{arm}.{j}" for arm, j in w["moving"]], "dofs": {}}
+            for d in free:
+                v = rec.vehicle(d)[m]
+                ang = d in ANGLE_DOFS
+                dv = wrap(v - v[0]) if ang else v - v[0]
+                vv = wrap(v) if ang else v
+                row = {"unit": "rad" if ang else "m", "peak": float(np.abs(vv).max()),
+                       "change": float(np.abs(dv).max()), "range": float(np.ptp(vv))}
+                if ang:
+                    row.update(peak_deg=math.degrees(row["peak"]), change_deg=math.degrees(row["change"]),
+                               range_deg=math.degrees(row["range"]))
+                entry["dofs"][d] = row
+            s["induced_motion"].append(entry)
+
+    # -- passive joints while the vehicle moves ----------------------------------------
+    passive = [a for a in scenario.arms if a.mode == "passive"]
+    if passive:
+        tm = vehicle_motion_start(scenario, t0, t1)
+        before = rec.t <= tm + 1e-12 if tm is not None else np.ones(len(rec.t), bool)
+        after = rec.t >= tm - 1e-12 if tm is not None else np.zeros(len(rec.t), bool)
+        joints = {}
+        for a in passive:
+            l = 0
+            while rec.has(f"{a.name}.q_{l + 1}"):
+                name = f"{a.name}.q_{l + 1}"
+                q = rec[name]
+                dq = np.abs(q - q[0])
+                unit = rec.unit(name)
+                row = {"unit": unit, "before": float(dq[before].max()) if before.any() else None,
+                       "after": float(dq[after].max()) if after.any() else None}
+                if _is_angle_unit(unit):
+                    row.update({f"{k}_deg": (None if row[k] is None else math.degrees(row[k]))
+                                for k in ("before", "after")})
+                joints[f"{a.name}.q{l + 1}"] = row
+                l += 1
+        s["passive_excursion"] = {"t_vehicle_moves": tm, "joints": joints}
+
+    # -- reaction wrenches --------------------------------------------------------------
+    for a in scenario.arms:
+        if not all(rec.has(f"{a.name}.w_{i}") for i in range(1, 7)):
+            continue
+        n = np.linalg.norm(np.column_stack([rec[f"{a.name}.w_{i}"] for i in (1, 2, 3)]), axis=1)
+        f = np.linalg.norm(np.column_stack([rec[f"{a.name}.w_{i}"] for i in (4, 5, 6)]), axis=1)
+        i_f, i_n = int(np.argmax(f)), int(np.argmax(n))
+        s["reactions"][a.name] = {"force_peak": float(f[i_f]), "force_peak_time": float(rec.t[i_f]),
+                                  "force_min": float(f.min()),
+                                  "moment_peak": float(n[i_n]), "moment_peak_time": float(rec.t[i_n]),
+                                  "moment_min": float(n.min()),
+                                  "force_unit": rec.unit(f"{a.name}.w_4"), "moment_unit": rec.unit(f"{a.name}.w_1")}
+
+    # -- thrusters ----------------------------------------------------------------------
+    thr = []
+    j = 1
+    while rec.has(f"vehicle.u_{j}"):
+        thr.append(rec[f"vehicle.u_{j}"])
+        j += 1
+    if thr:
+        u = np.abs(np.column_stack(thr))
+        i, k = np.unravel_index(int(np.argmax(u)), u.shape)
+        s["thrust"] = {"peak": float(u[i, k]), "thruster": int(k + 1), "time": float(rec.t[i]),
+                       "unit": rec.unit("vehicle.u_1"), "n_thrusters": len(thr)}
+
+    # -- depth hold -----------------------------------------------------------------------
+    if "z" in ctrl:
+        ez = rec.vehicle("z") - rec.vehicle_reference("z", scenario)
+        i = int(np.argmax(np.abs(ez)))
+        s["depth_hold"] = {"max_error": float(abs(ez[i])), "time": float(rec.t[i]),
+                           "rms": float(np.sqrt(np.mean(ez ** 2))), "unit": "m"}
+    return s
+
+
+# ------------------------------------------------------------------------ formatting
+def _num(x, width: int = 10) -> str:
+    if x is None or (isinstance(x, float) and not math.isfinite(x)):
+        return f"{'-':>{width}}"
+    ax = abs(x)
+    if ax != 0 and (ax < 1e-3 or ax >= 1e5):
+        return f"{x:>{width}.2e}"
+    return f"{x:>{width}.4g}"
+
+
+def _angle_pair(row: dict, key: str) -> tuple[float | None, str]:
+    """(value in display units, unit) for a stats row: degrees for angles."""
+    if f"{key}_deg" in row:
+        return row[f"{key}_deg"], "deg"
+    return row[key], row.get("unit", "")
+
+
+def format_summary(summary: dict) -> str:
+    """A compact fixed-width table of :func:`summarize`'s result (angles in degrees)."""
+    s = summary
+    L: list[str] = []
+    tm = s["time"]
+    part = "" if tm["stop"] >= tm["scenario_stop"] - 1e-9 else f"  (partial: scenario ends at {tm['scenario_stop']:g} s)"
+    L.append(f"Scenario {s['scenario']}: t = {tm['start']:g} .. {tm['stop']:g} s, {tm['samples']} samples{part}")
+    rule = "-" * 72
+
+    if s["vehicle_tracking"]:
+        tw = s["tracking_window"]
+        L += [rule, f"Vehicle tracking, controlled DOF (t = {tw[0]:g} .. {tw[1]:g} s)",
+              f"  {'DOF':<12}{'unit':<6}{'RMS err':>10}{'max err':>10}"]
+        for d, row in s["vehicle_tracking"].items():
+            r, u = _angle_pair(row, "rms")
+            m, _ = _angle_pair(row, "max")
+            L.append(f"  {d:<12}{u:<6}{_num(r)}{_num(m)}")
+
+    if s["joint_tracking"]:
+        L += [rule, "Joint tracking, controlled joints",
+              f"  {'joint':<12}{'unit':<6}{'RMS err':>10}{'max err':>10}  mode"]
+        for name, row in s["joint_tracking"].items():
+            r, u = _angle_pair(row, "rms")
+            m, _ = _angle_pair(row, "max")
+            L.append(f"  {name:<12}{u:<6}{_num(r)}{_num(m)}  {row.get('mode', '')}")
+
+    if s["induced_motion"]:
+        dofs = list(s["induced_motion"][0]["dofs"])
+
+        def show(row, key):  # angles in deg, translations in mm
+            return row[f"{key}_deg"] if f"{key}_deg" in row else row[key] * 1e3
+
+        heads = "".join(f"{d + (' [deg]' if d in ANGLE_DOFS else ' [mm]'):>11}" for d in dofs)
+        L += [rule, "Motion of the uncontrolled DOF while arms move: peak |value|, peak |change| from window start",
+              f"  {'window [s]':<12}{'moving':<18}{'':<5}{heads}"]
+        for w in s["induced_motion"]:
+            lab = w["label"] if len(w["label"]) <= 17 else w["label"][:16] + "~"
+            win = f"{w['start']:g}-{w['end']:g}"
+            L.append(f"  {win:<12}{lab:<18}{'|v|':<5}" + "".join(_num(show(w["dofs"][d], "peak"), 11) for d in dofs))
+            L.append(f"  {'':<30}{'|dv|':<5}" + "".join(_num(show(w["dofs"][d], "change"), 11) for d in dofs))
+
+    pe = s["passive_excursion"]
+    if pe:
+        tmv = pe["t_vehicle_moves"]
+        when = f"vehicle reference starts moving at t = {tmv:g} s" if tmv is not None else "vehicle reference constant"
+        L += [rule, f"Passive joints: peak |q - q(t0)| ({when})",
+              f"  {'joint':<12}{'unit':<6}{'before':>10}{'after':>10}"]
+        for name, row in pe["joints"].items():
+            b, u = _angle_pair(row, "before")
+            a, _ = _angle_pair(row, "after")
+            L.append(f"  {name:<12}{u:<6}{_num(b)}{_num(a)}")
+
+    if s["reactions"]:
+        L += [rule, "Reaction wrench of each arm on the vehicle (norms)",
+              f"  {'arm':<12}{'peak |f| [N]':>14}{'at t [s]':>10}{'peak |n| [N m]':>16}{'at t [s]':>10}"]
+        for arm, row in s["reactions"].items():
+            L.append(f"  {arm:<12}{_num(row['force_peak'], 14)}{_num(row['force_peak_time'])}"
+                     f"{_num(row['moment_peak'], 16)}{_num(row['moment_peak_time'])}")
+
+    if s["thrust"] or s["depth_hold"]:
+        L.append(rule)
+    if s["thrust"]:
+        th = s["thrust"]
+        L.append(f"  peak thrust  {th['peak']:.4g} {th['unit']} (thruster {th['thruster']} of {th['n_thrusters']}, "
+                 f"t = {th['time']:g} s)")
+    if s["depth_hold"]:
+        dh = s["depth_hold"]
+        L.append(f"  depth hold   max |z - z_ref| = {dh['max_error'] * 1e3:.3g} mm (t = {dh['time']:g} s), "
+                 f"RMS {dh['rms'] * 1e3:.3g} mm")
+    if s["extra"]:
+        L.append(rule)
+        for k, v in s["extra"].items():
+            L.append(f"  {str(k):<24}{_num(v).strip() if isinstance(v, (int, float)) and not isinstance(v, bool) else v}")
+    return "\n".join(L)
