@@ -4,9 +4,7 @@ the scenario's macro step) against the monolithic reference (coarse approach, RK
 
 Bound (issue): 1e-3 rad on every joint and attitude angle and 1e-3 m on vehicle position,
 over the whole duration; for 6.4, whose passive arms are chaotic once the vehicle moves,
-over the horizon where the reference itself is converged (measured here: the monolithic
-runs at 1 ms and 0.5 ms agree to 1e-4 rad up to that horizon and then part by more than
-the bound)."""
+over the horizon where the reference itself is reproducible (see that test)."""
 import dataclasses
 
 import numpy as np
@@ -43,22 +41,43 @@ def test_scenario_cosim_matches_monolithic(name):
     assert err["position_m"] < BOUND_M
 
 
+def _first_exceed(t, dev, level):
+    over = np.nonzero(dev > level)[0]
+    return float(t[over[0]]) if over.size else float(t[-1])
+
+
 def test_scenario_6_4_matches_over_converged_horizon():
-    sc = _scenario("paper_6_4", stop=24.0)
+    """6.4 is chaotic once the vehicle sways (2.5 s). Two measurements of how far the
+    reference itself is reproducible, each to a tenth of the bound (1e-4 rad):
+    integration (1 ms vs 0.5 ms RK4) and initial conditions (every joint angle moved by
+    1e-9 rad, far below any coupling error). The joints are held to the bound up to the
+    earlier of the two; the vehicle pose, which stays reproducible, up to the
+    integration horizon."""
+    sc = _scenario("paper_6_4", stop=18.0)
     ref = monolithic_columns(sc, _mono(sc))
     fine = monolithic_columns(sc, _mono(sc, integration_step=sc.integration_step / 2))
+    q0 = sc.initial_state.q + 1e-9
+    sc_p = dataclasses.replace(sc, initial_state=dataclasses.replace(sc.initial_state, q=q0))
+    pert = monolithic_columns(sc_p, _mono(sc_p))
     joints = [k for k in ref if ".q_" in k]
-    spread = np.max(np.abs(np.array([ref[k] - fine[k] for k in joints])), axis=0)
     t = ref["time"]
-    converged = t[spread <= 0.1 * BOUND_RAD]
-    horizon = float(converged[np.argmax(np.diff(np.r_[converged, np.inf]) > 1.5 * (t[1] - t[0]))])
-    print(f"6.4: reference converged (1 ms vs 0.5 ms within 1e-4 rad) up to t = {horizon:.2f} s; "
-          f"spread {spread[-1]:.3g} rad at {t[-1]:.0f} s")
-    assert horizon > 12.0  # the vehicle starts moving at 2.5 s: a real stretch of swinging arms
-    assert spread[-1] > BOUND_RAD  # ...and after it the reference itself is not converged
-    co = run_scenario_cosim(dataclasses.replace(sc, stop_time=round(horizon / sc.step_size) * sc.step_size))
-    err = compare(sc, co, ref, t_max=horizon)
-    print("6.4", err)
-    assert err["joints_rad"] < BOUND_RAD
-    assert err["attitude_rad"] < BOUND_RAD
-    assert err["position_m"] < BOUND_M
+
+    def dev(other, names):
+        return np.max(np.abs(np.array([other[k] - ref[k] for k in names])), axis=0)
+
+    t_int = _first_exceed(t, dev(fine, joints), 0.1 * BOUND_RAD)
+    t_ic = _first_exceed(t, dev(pert, joints), 0.1 * BOUND_RAD)
+    t_ic_bound = _first_exceed(t, dev(pert, joints), BOUND_RAD)
+    print(f"6.4 reference: 1 ms vs 0.5 ms within 1e-4 rad up to {t_int:.2f} s; a 1e-9 rad change of the "
+          f"initial joints leaves 1e-4 rad at {t_ic:.2f} s and 1e-3 rad at {t_ic_bound:.2f} s")
+    assert 8.0 < t_ic < t_int  # chaotic: the initial-condition horizon is the binding one
+    assert t_ic_bound < 18.0  # ...and within the run the reference itself leaves the bound
+    co = run_scenario_cosim(sc)
+    horizon_j, horizon_v = t_ic, t_int
+    err_j = compare(sc, co, ref, t_max=horizon_j)
+    err_v = compare(sc, co, ref, t_max=horizon_v)
+    print(f"6.4 through the FMUs: joints {err_j['joints_rad']:.2e} rad up to {horizon_j:.2f} s; attitude "
+          f"{err_v['attitude_rad']:.2e} rad, position {err_v['position_m']:.2e} m up to {horizon_v:.2f} s")
+    assert err_j["joints_rad"] < BOUND_RAD
+    assert err_v["attitude_rad"] < BOUND_RAD
+    assert err_v["position_m"] < BOUND_M

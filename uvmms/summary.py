@@ -8,7 +8,7 @@ is ``time`` (s); the column names are those of the co-simulation and of
 
     s = summarize(columns, units, data, scenario)            # plain dict (see below)
     print(format_summary(s))                                  # fixed-width table
-    s = summarize(..., extra={"RTF": 3.2, "wall time [s]": 12.0})
+    s = summarize(..., extra={"RTF": 3.2, "wall time [s]": 12.0})   # or format_summary(s, extra=...)
 
 Everything is derived from the scenario (which DOF/joints are controlled, the references'
 window edges) and from the record, never from the scenario's name:
@@ -28,6 +28,9 @@ window edges) and from the record, never from the scenario's name:
 ``thrust``             peak |u| over all thrusters (when recorded), else None.
 ``depth_hold``         max and RMS |z - z_ref| over the whole record when z is controlled.
 ``extra``              whatever the caller passed (RTF, wall time ...), printed as is.
+
+Signal groups a record does not have (a scenario's ``record.signals`` may leave some out)
+are skipped, not an error.
 
 Angles are in rad, with ``*_deg`` companions. Keys are always present; a section that does
 not apply is ``None`` (or empty). Works on partial records (windows beyond the record's
@@ -94,6 +97,9 @@ class Record:
 
     def vehicle(self, dof: str) -> np.ndarray:
         return self[_VEHICLE_COLUMN[dof]]
+
+    def has_vehicle(self, dof: str) -> bool:
+        return self.has(_VEHICLE_COLUMN[dof])
 
     def vehicle_reference(self, dof: str, scenario) -> np.ndarray:
         """Recorded vehicle reference, or the scenario's reference evaluated at the samples."""
@@ -237,7 +243,7 @@ def summarize(columns, units, data, scenario, extra: dict | None = None,
 
     # -- vehicle tracking (controlled DOF) ---------------------------------------------
     if sel.any():
-        for d in ctrl:
+        for d in (d for d in ctrl if rec.has_vehicle(d)):
             ang = d in ANGLE_DOFS
             err = rec.vehicle_reference(d, scenario) - rec.vehicle(d)
             if ang:
@@ -259,7 +265,7 @@ def summarize(columns, units, data, scenario, extra: dict | None = None,
             l += 1
 
     # -- motion induced on the DOF the vehicle does not control ------------------------
-    free = [d for d in VEHICLE_DOFS if d not in ctrl]
+    free = [d for d in VEHICLE_DOFS if d not in ctrl and rec.has_vehicle(d)]
     windows = arm_motion_windows(scenario, t0, t1)
     if free and windows:
         rows = []
@@ -334,7 +340,7 @@ def summarize(columns, units, data, scenario, extra: dict | None = None,
                        "unit": rec.unit("vehicle.u_1"), "n_thrusters": len(thr)}
 
     # -- depth hold -----------------------------------------------------------------------
-    if "z" in ctrl:
+    if "z" in ctrl and rec.has_vehicle("z"):
         ez = rec.vehicle("z") - rec.vehicle_reference("z", scenario)
         i = int(np.argmax(np.abs(ez)))
         s["depth_hold"] = {"max_error": float(abs(ez[i])), "time": float(rec.t[i]),
@@ -359,9 +365,12 @@ def _angle_pair(row: dict, key: str) -> tuple[float | None, str]:
     return row[key], row.get("unit", "")
 
 
-def format_summary(summary: dict) -> str:
-    """A compact fixed-width table of :func:`summarize`'s result (angles in degrees)."""
+def format_summary(summary: dict, extra: dict | None = None) -> str:
+    """A compact fixed-width table of :func:`summarize`'s result (angles in degrees).
+    ``extra`` (e.g. ``{"RTF": 3.1, "wall time (s)": 8.2}``) is printed after the summary's
+    own ``extra`` entries."""
     s = summary
+    extras = {**(s.get("extra") or {}), **(extra or {})}
     L: list[str] = []
     tm = s["time"]
     part = "" if tm["stop"] >= tm["scenario_stop"] - 1e-9 else f"  (partial: scenario ends at {tm['scenario_stop']:g} s)"
@@ -428,8 +437,9 @@ def format_summary(summary: dict) -> str:
         dh = s["depth_hold"]
         L.append(f"  depth hold   max |z - z_ref| = {dh['max_error'] * 1e3:.3g} mm (t = {dh['time']:g} s), "
                  f"RMS {dh['rms'] * 1e3:.3g} mm")
-    if s["extra"]:
+    if extras:
         L.append(rule)
-        for k, v in s["extra"].items():
-            L.append(f"  {str(k):<24}{_num(v).strip() if isinstance(v, (int, float)) and not isinstance(v, bool) else v}")
+        for k, v in extras.items():
+            shown = _num(v).strip() if v is None or (isinstance(v, (int, float)) and not isinstance(v, bool)) else v
+            L.append(f"  {str(k):<24}{shown}")
     return "\n".join(L)
