@@ -590,21 +590,10 @@ def _initial_state(rd, obj, model) -> InitialStateSpec:
 
 def load_scenario(path: str | Path) -> Scenario:
     """Read and validate a scenario YAML file. Raises :class:`ScenarioFileError`."""
-    import yaml
+    from uvmms_physics.system_file import read_yaml_file
 
     path = Path(path)
-    try:
-        text = path.read_text()
-    except OSError as exc:
-        raise ScenarioFileError(str(path), [("", f"cannot read file: {exc.strerror}")]) from None
-    except UnicodeDecodeError as exc:
-        raise ScenarioFileError(str(path), [("", f"expected a UTF-8 text (YAML) file: {exc.reason}")]) from None
-    try:
-        data = yaml.safe_load(text)
-    except yaml.YAMLError as exc:
-        mark = getattr(exc, "problem_mark", None)
-        where = f"line {mark.line + 1}" if mark is not None else ""
-        raise ScenarioFileError(str(path), [(where, f"not valid YAML: {getattr(exc, 'problem', exc)}")]) from None
+    data = read_yaml_file(path, ScenarioFileError)
     return parse_scenario(data, str(path), base_dir=path.resolve().parent)
 
 

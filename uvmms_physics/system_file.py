@@ -347,26 +347,31 @@ def parse_system(data: Any, source: str = "<system>") -> SystemSpec:
     return SystemSpec(name=str(name), source=source, environment=env, vehicle=vehicle, arms=tuple(arms))
 
 
-def load_system_file(path: str | Path) -> SystemSpec:
-    """Read and validate a system YAML file. Raises :class:`SystemFileError`."""
+def read_yaml_file(path: str | Path, error: type) -> Any:
+    """The YAML content of a file, or ``error(str(path), [(field, message)])`` raised
+    with a line number where YAML gives one (shared by system and scenario files)."""
     import yaml
 
     path = Path(path)
     try:
         text = path.read_text()
     except OSError as exc:
-        raise SystemFileError(str(path), [("", f"cannot read file: {exc.strerror}")]) from None
+        raise error(str(path), [("", f"cannot read file: {exc.strerror}")]) from None
     except UnicodeDecodeError as exc:
-        raise SystemFileError(str(path), [("", f"expected a UTF-8 text (YAML) file: {exc.reason} at byte {exc.start}")]) from None
+        raise error(str(path), [("", f"expected a UTF-8 text (YAML) file: {exc.reason} at byte {exc.start}")]) from None
     try:
-        data = yaml.safe_load(text)
+        return yaml.safe_load(text)
     except yaml.YAMLError as exc:
         mark = getattr(exc, "problem_mark", None)
         where = f"line {mark.line + 1}" if mark is not None else ""
-        raise SystemFileError(str(path), [(where, f"not valid YAML: {getattr(exc, 'problem', exc)}")]) from None
+        raise error(str(path), [(where, f"not valid YAML: {getattr(exc, 'problem', exc)}")]) from None
     except ValueError as exc:  # e.g. an integer literal too long to convert
-        raise SystemFileError(str(path), [("", f"not valid YAML: {exc}")]) from None
-    return parse_system(data, str(path))
+        raise error(str(path), [("", f"not valid YAML: {exc}")]) from None
+
+
+def load_system_file(path: str | Path) -> SystemSpec:
+    """Read and validate a system YAML file. Raises :class:`SystemFileError`."""
+    return parse_system(read_yaml_file(path, SystemFileError), str(path))
 
 
 def spec_to_dict(spec: SystemSpec) -> dict:
