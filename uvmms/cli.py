@@ -119,7 +119,7 @@ def run_one(sc, scenario_path, *, approach="intermediate", algorithm="predictor-
     columns = units = data = None
     try:
         if approach == "intermediate":
-            prog = None if quiet else Progress(sc.stop_time)
+            prog = None if quiet or not sys.stderr.isatty() else Progress(sc.stop_time)
             try:
                 res = run_scenario_cosim(sc, algorithm=algorithm, corrections=corrections, csv_path=csv_path,
                                          progress=prog)
