@@ -62,6 +62,18 @@ def test_direct_feedthrough_is_declared(scenario_fmus):
     assert deps["q_1"] == set()
 
 
+VENV_ALL = textwrap.dedent("""
+    import sys
+    import numpy as np
+    from fmpy import simulate_fmu
+    for fmu in sys.argv[1:]:
+        res = simulate_fmu(fmu, start_time=0.0, stop_time=0.02, step_size=0.01, output_interval=0.01)
+        assert len(res) == 3, fmu
+        for name in res.dtype.names:
+            assert np.all(np.isfinite(res[name])), (fmu, name)
+        print("ran", fmu)
+""")
+
 VENV_SCRIPT = textwrap.dedent("""
     import json, sys
     import numpy as np
@@ -79,7 +91,7 @@ VENV_SCRIPT = textwrap.dedent("""
 """)
 
 
-def test_fmu_runs_in_fresh_venv_with_only_numpy_and_fmpy(tmp_path, paper_fmus):
+def test_fmu_runs_in_fresh_venv_with_only_numpy_and_fmpy(tmp_path, paper_fmus, scenario_fmus):
     venv = tmp_path / "venv"
     subprocess.run([sys.executable, "-m", "venv", str(venv)], check=True)
     py = venv / "bin" / "python"
@@ -96,6 +108,18 @@ def test_fmu_runs_in_fresh_venv_with_only_numpy_and_fmpy(tmp_path, paper_fmus):
                        env=env, timeout=600)
     assert r.returncode == 0, r.stdout[-2000:] + r.stderr[-2000:]
     got = json.loads((run_dir / "out.json").read_text())
+    # every other kind of unit runs there too (vehicle, references with IK, controllers)
+    others = []
+    (run_dir / "all").mkdir()
+    for name, path in scenario_fmus.items():
+        target = run_dir / "all" / f"{name}.fmu"
+        target.write_bytes(path.read_bytes())
+        others.append(str(target))
+    (run_dir / "run_all.py").write_text(VENV_ALL)
+    r = subprocess.run([str(py), "run_all.py", *others], cwd=run_dir, capture_output=True, text=True, env=env,
+                       timeout=900)
+    assert r.returncode == 0, r.stdout[-2000:] + r.stderr[-2000:]
+    assert r.stdout.count("ran ") == len(others)
     # the same unit in this process (compiled kernels): identical to rounding
     ref = ArmUnit(up.load_system_file(PAPER_SYSTEM), "arm2", np.array([0, 0.3, 0, 0, 0, 0.5]), n_substeps=2)
     for k in range(10):
