@@ -25,6 +25,7 @@ from typing import Any
 import numpy as np
 
 import uvmms_physics as up
+from uvmms_physics.system_file import FieldReader
 from uvmms_physics import coarse
 
 from .ik import ArmIK
@@ -211,62 +212,9 @@ def _grid_problems(t0, t1, h, dt, rec, breakpoints) -> list[tuple[str, str]]:
 
 
 # ------------------------------------------------------------------------------ reader
-class _Reader:
-    def __init__(self, source: str):
-        self.source = source
-        self.problems: list[tuple[str, str]] = []
-
-    def bad(self, path: str, msg: str) -> None:
-        if not any(p == path for p, _ in self.problems):
-            self.problems.append((path, msg))
-
-    def mapping(self, obj, path, required=(), optional=()) -> dict | None:
-        allowed = set(required) | set(optional)
-        if not isinstance(obj, dict):
-            self.bad(path, f"expected a mapping with keys {sorted(allowed)}, got {type(obj).__name__}")
-            return None
-        for key in obj:
-            if key not in allowed:
-                self.bad(f"{path}.{key}" if path else str(key), f"unknown key; expected one of {sorted(allowed)}")
-        for key in sorted(required):
-            if key not in obj:
-                self.bad(f"{path}.{key}" if path else key, "missing required key")
-        return obj
-
-    def number(self, obj, path, *, positive=False, nonneg=False, default=None) -> float:
-        from uvmms_physics.system_file import _eval_expr  # same number grammar as system files
-
-        if obj is None and default is not None:
-            return float(default)
-        val = None
-        if isinstance(obj, bool):
-            val = None
-        elif isinstance(obj, (int, float)):
-            val = float(obj)
-        elif isinstance(obj, str):
-            try:
-                val = _eval_expr(obj)
-            except (ValueError, SyntaxError, ZeroDivisionError, OverflowError, RecursionError, MemoryError):
-                val = None
-        if val is None:
-            self.bad(path, f"expected a number (or an expression like 'pi/2'), got {obj!r}")
-            return math.nan
-        if not math.isfinite(val):
-            self.bad(path, f"expected a finite number, got {val!r}")
-        elif positive and val <= 0:
-            self.bad(path, f"expected a positive number, got {val!r}")
-        elif nonneg and val < 0:
-            self.bad(path, f"expected a non-negative number, got {val!r}")
-        return val
-
-    def vector(self, obj, path, n, default=None, **kw) -> np.ndarray:
-        if obj is None and default is not None:
-            return np.array(default, dtype=float)
-        if not isinstance(obj, (list, tuple)) or len(obj) != n:
-            got = f"a list of {len(obj)}" if isinstance(obj, (list, tuple)) else repr(obj)
-            self.bad(path, f"expected a list of {n} numbers, got {got}")
-            return np.full(n, np.nan)
-        return np.array([self.number(x, f"{path}[{i}]", **kw) for i, x in enumerate(obj)])
+class _Reader(FieldReader):
+    """The system files' reader (numbers, expressions, vectors, mappings) plus booleans
+    and reference signals."""
 
     def boolean(self, obj, path, default: bool) -> bool:
         if obj is None:

@@ -116,8 +116,9 @@ def _short(obj: Any, limit: int = 80) -> str:
     return text if len(text) <= limit else text[:limit - 3] + "..."
 
 
-class _Reader:
-    """Collects problems while reading nested mappings; field paths like ``a.b[2].c``."""
+class FieldReader:
+    """Collects problems while reading nested mappings; field paths like ``a.b[2].c``.
+    Shared by the system-file and scenario-file readers."""
 
     def __init__(self, source: str):
         self.source = source
@@ -128,7 +129,8 @@ class _Reader:
             return  # one problem per field: a missing key is not also "not a number"
         self.problems.append((path, msg))
 
-    def mapping(self, obj: Any, path: str, required: set[str], optional: set[str]) -> dict | None:
+    def mapping(self, obj: Any, path: str, required=(), optional=()) -> dict | None:
+        required, optional = set(required), set(optional)
         if not isinstance(obj, dict):
             self.bad(path, f"expected a mapping with keys {sorted(required | optional)}, got {type(obj).__name__}")
             return None
@@ -168,14 +170,14 @@ class _Reader:
             self.bad(path, f"expected a non-negative number, got {val!r}")
         return val
 
-    def vector(self, obj: Any, path: str, n: int, default=None) -> np.ndarray:
+    def vector(self, obj: Any, path: str, n: int, default=None, **number_kw) -> np.ndarray:
         if obj is None and default is not None:
             return np.array(default, dtype=float)
         if not isinstance(obj, (list, tuple)) or len(obj) != n:
             shape = f"a list of {len(obj)}" if isinstance(obj, (list, tuple)) else _short(obj)
             self.bad(path, f"expected a list of {n} numbers, got {shape}")
             return np.full(n, np.nan)
-        return np.array([self.number(x, f"{path}[{i}]") for i, x in enumerate(obj)])
+        return np.array([self.number(x, f"{path}[{i}]", **number_kw) for i, x in enumerate(obj)])
 
     def matrix3(self, obj: Any, path: str, *, kind: str, default=None) -> np.ndarray:
         """3x3 from a nested list, or a list of 3 (diagonal). ``kind`` is
@@ -214,7 +216,7 @@ _BODY_OPTIONAL = {"center_of_buoyancy", "added_inertia", "linear_damping", "angu
 _ZERO3 = np.zeros((3, 3))
 
 
-def _body(rd: _Reader, obj: Any, path: str) -> BodySpec | None:
+def _body(rd: FieldReader, obj: Any, path: str) -> BodySpec | None:
     m = rd.mapping(obj, path, _BODY_REQUIRED, _BODY_OPTIONAL)
     if m is None:
         return None
@@ -233,7 +235,7 @@ def _body(rd: _Reader, obj: Any, path: str) -> BodySpec | None:
 
 def parse_system(data: Any, source: str = "<system>") -> SystemSpec:
     """Validate a system description already loaded from YAML (a mapping)."""
-    rd = _Reader(source)
+    rd = FieldReader(source)
     top = rd.mapping(data, "", {"format", "vehicle"}, {"name", "description", "environment", "manipulators", "definitions"})
     if top is None:
         raise SystemFileError(source, rd.problems)
