@@ -126,17 +126,3 @@ def spatial_inertia(mass: float, com: np.ndarray, I_com: np.ndarray) -> np.ndarr
     M[3:, :3] = mass * C.T
     M[3:, 3:] = mass * np.eye(3)
     return M
-
-
-def crm(v: np.ndarray) -> np.ndarray:
-    """Spatial cross product for motion vectors, ``crm(v) @ m == v x m``."""
-    X = np.zeros((6, 6))
-    X[:3, :3] = skew(v[:3])
-    X[3:, 3:] = skew(v[:3])
-    X[3:, :3] = skew(v[3:])
-    return X
-
-
-def crf(v: np.ndarray) -> np.ndarray:
-    """Spatial cross product for force vectors, ``crf(v) = -crm(v).T``."""
-    return -crm(v).T
