@@ -81,8 +81,8 @@ class Constant:
 
 
 @dataclass(frozen=True)
-class Sine:
-    """r(t) = offset + amplitude sin(2 pi t / period + phase) for start < t <= end, else offset."""
+class _Harmonic:
+    """offset + amplitude f(2 pi t / period + phase) for start < t <= end, else offset."""
 
     amplitude: float
     period: float
@@ -90,54 +90,54 @@ class Sine:
     offset: float = 0.0
     start: float = -math.inf
     end: float = math.inf
+    KIND = ""
+
+    @staticmethod
+    def _f(x: float) -> float:
+        raise NotImplementedError
+
+    @staticmethod
+    def _df(x: float) -> float:
+        raise NotImplementedError
 
     def value(self, t: float) -> float:
         if not _in_window(t, self.start, self.end):
             return self.offset
-        return self.offset + self.amplitude * math.sin(_TWO_PI * t / self.period + self.phase)
+        return self.offset + self.amplitude * self._f(_TWO_PI * t / self.period + self.phase)
 
     def rate(self, t: float) -> float:
         if not _in_window(t, self.start, self.end):
             return 0.0
         w = _TWO_PI / self.period
-        return self.amplitude * w * math.cos(w * t + self.phase)
+        return self.amplitude * w * self._df(w * t + self.phase)
 
     def breakpoints(self) -> tuple[float, ...]:
         return _edges(self.start, self.end)
 
     def to_dict(self) -> dict:
-        return _window_dict({"type": "sine", "amplitude": self.amplitude, "period": self.period,
+        return _window_dict({"type": self.KIND, "amplitude": self.amplitude, "period": self.period,
                              "phase": self.phase, "offset": self.offset}, self.start, self.end)
 
 
 @dataclass(frozen=True)
-class Cosine:
+class Sine(_Harmonic):
+    """r(t) = offset + amplitude sin(2 pi t / period + phase) for start < t <= end, else offset."""
+
+    KIND = "sine"
+    _f = staticmethod(math.sin)
+    _df = staticmethod(math.cos)
+
+
+@dataclass(frozen=True)
+class Cosine(_Harmonic):
     """r(t) = offset + amplitude cos(2 pi t / period + phase) for start < t <= end, else offset."""
 
-    amplitude: float
-    period: float
-    phase: float = 0.0
-    offset: float = 0.0
-    start: float = -math.inf
-    end: float = math.inf
+    KIND = "cosine"
+    _f = staticmethod(math.cos)
 
-    def value(self, t: float) -> float:
-        if not _in_window(t, self.start, self.end):
-            return self.offset
-        return self.offset + self.amplitude * math.cos(_TWO_PI * t / self.period + self.phase)
-
-    def rate(self, t: float) -> float:
-        if not _in_window(t, self.start, self.end):
-            return 0.0
-        w = _TWO_PI / self.period
-        return -self.amplitude * w * math.sin(w * t + self.phase)
-
-    def breakpoints(self) -> tuple[float, ...]:
-        return _edges(self.start, self.end)
-
-    def to_dict(self) -> dict:
-        return _window_dict({"type": "cosine", "amplitude": self.amplitude, "period": self.period,
-                             "phase": self.phase, "offset": self.offset}, self.start, self.end)
+    @staticmethod
+    def _df(x: float) -> float:
+        return -math.sin(x)
 
 
 @dataclass(frozen=True)
