@@ -160,18 +160,20 @@ class VehicleSlave(BulkSlave):
             u.b_rate[:] = r[self._b_rate_idx]
             u.w_rate[:] = r[self._w_rate_idx]
 
-    def _write_state_outputs(self):
+    def _write_state_outputs(self, with_acceleration: bool = False):
         u = self.unit
         x = u.x
         self.g("p")[:] = x[0:3]
         self.g("Q")[:] = x[3:7]
         self.g("rpy")[:] = u.rpy()
         self.g("nu")[:] = x[7:13]
-        vA, _, QA, pA = u.port_motion()
+        vA, aA, QA, pA = u.port_motion()
         for k in range(u.K):
             self.g(f"vA{k + 1}")[:] = vA[k]
             self.g(f"QA{k + 1}")[:] = QA[k]
             self.g(f"pA{k + 1}")[:] = pA[k]
+            if with_acceleration:
+                self.g(f"aA{k + 1}")[:] = aA[k]
 
     def step(self, t, dt):
         self._load_inputs(rates=True)
@@ -184,12 +186,9 @@ class VehicleSlave(BulkSlave):
         u.evaluate()
         if not np.all(np.isfinite(u.nu_dot)):
             raise UnitError("vehicle acceleration is not finite (diverging coupling?)")
-        self._write_state_outputs()
+        self._write_state_outputs(with_acceleration=True)  # aA from the nu_dot just computed
         self.g("nu_dot")[:] = u.nu_dot
         self.g("w_thr")[:] = u.w_thr
-        aA = u.XA @ u.nu_dot
-        for k in range(u.K):
-            self.g(f"aA{k + 1}")[:] = aA[k]
 
     def extra_state(self):
         return self.unit.get_state()
