@@ -10,9 +10,12 @@ from __future__ import annotations
 import _ctypes
 import atexit
 import ctypes
+import hashlib
 import os
 import shutil
+import tempfile
 from dataclasses import dataclass, field
+from pathlib import Path
 
 import numpy as np
 from fmpy import extract, read_model_description
@@ -81,8 +84,6 @@ def _cleanup_extracted():
         except Exception:
             pass
     _LIBRARIES.clear()
-    for d in _EXTRACTED.values():
-        shutil.rmtree(d, ignore_errors=True)
 
 
 _REGISTERED = []
@@ -123,15 +124,43 @@ def _register_cleanup():
         _REGISTERED.append(True)
 
 
+UNPACK_ROOT = Path(os.environ.get("UVMMS_FMU_UNPACK_DIR")
+                   or Path(os.environ.get("XDG_CACHE_HOME") or Path.home() / ".cache") / "uvmms" / "fmu")
+
+
 def _extract_once(path: str) -> str:
-    """One unzip directory per FMU file and process. The pythonfmu binary must not be
-    unloaded and loaded again in one process (the second load fails inside Python's C
-    API), so libraries stay loaded until exit and instances share them."""
+    """One unzip directory per FMU content, kept across processes (UNPACK_ROOT/<sha1>).
+
+    Kept because numba caches the compiled kernels next to the sources it compiled: in a
+    fresh directory every run of a process compiled them again (measured: 40 s before the
+    first step of a scenario). The pythonfmu binary must not be unloaded and loaded again
+    in one process (the second load fails inside Python's C API), so libraries stay
+    loaded until exit and instances share them."""
     st = os.stat(path)
     key = (os.path.realpath(path), st.st_size, st.st_mtime_ns)
     d = _EXTRACTED.get(key)
     if d is None or not os.path.isdir(d):
-        d = _EXTRACTED[key] = extract(path)
+        h = hashlib.sha1()
+        with open(path, "rb") as fh:
+            for chunk in iter(lambda: fh.read(1 << 20), b""):
+                h.update(chunk)
+        target = UNPACK_ROOT / h.hexdigest()[:20]
+        if not (target / ".complete").exists():
+            UNPACK_ROOT.mkdir(parents=True, exist_ok=True)
+            tmp = tempfile.mkdtemp(prefix="unpack-", dir=UNPACK_ROOT)
+            extract(path, tmp)
+            Path(tmp, ".complete").write_text(os.path.basename(path))
+            try:
+                os.rename(tmp, target)
+            except OSError:  # another process was first, or an incomplete one is in the way
+                if not (target / ".complete").exists():
+                    shutil.rmtree(target, ignore_errors=True)
+                    try:
+                        os.rename(tmp, target)
+                    except OSError:
+                        pass
+                shutil.rmtree(tmp, ignore_errors=True)
+        d = _EXTRACTED[key] = str(target)
     return d
 
 

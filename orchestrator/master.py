@@ -117,10 +117,11 @@ class Execution:
             u.set_start_values(c.parameters)
             u.setup(self.t0, stop_time)
             u.enter_init()
-        for u in self.units:
-            u.exit_init()
         self._plan()
         self.cv = np.zeros(len(sysm.connections))
+        self.sweep()  # initial values propagated in initialization mode (as libcosim does)
+        for u in self.units:
+            u.exit_init()
         self.sweep()
         self.cv_prev = None
         for o in self.observers:

@@ -8,7 +8,6 @@ initial state and the RK4 substeps are set as parameters.
 from __future__ import annotations
 
 import math
-import time as _time
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -17,8 +16,8 @@ import numpy as np
 from fmus.build import UnitSpec, build_fmu, plant_units
 from uvmms_physics.system_file import spec_to_dict
 
-from .master import Execution, SignalRecorder
-from .system import Component, Connection, SystemStructure
+from .run import CosimResult, record_every, run_system
+from .system import Component, Connection, ConnectorMismatch, SystemStructure, replacement_problems
 from .wiring import plant_connections
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -83,8 +82,14 @@ class ScenarioSystem:
 
 
 def scenario_system(scenario, *, step_size: float | None = None, coupling: str = "articulated",
-                    cache_dir: Path | None = None, signals: list[str] | None = None) -> ScenarioSystem:
-    """The SystemStructure of a scenario at a macro step (default: the scenario's step)."""
+                    cache_dir: Path | None = None, signals: list[str] | None = None,
+                    units: dict | None = None) -> ScenarioSystem:
+    """The SystemStructure of a scenario at a macro step (default: the scenario's step).
+
+    ``units`` (and the scenario file's ``units``): a user's FMU in place of any controller
+    unit. Its connectors are checked before anything runs; a mismatch raises
+    ConnectorMismatch naming each connector. Recorded signals of a replaced unit that its
+    FMU does not have are left out."""
     H = float(scenario.step_size if step_size is None else step_size)
     dt = min(scenario.integration_step, H)
     n_sub = int(round(H / dt))
@@ -94,7 +99,16 @@ def scenario_system(scenario, *, step_size: float | None = None, coupling: str =
     m = scenario.model
     plant = plant_units(scenario.system_path)
     ctrl = controller_units(scenario)
-    paths = {u.name: build_cached(u, cache) for u in plant + ctrl}
+    replace = {**scenario.unit_fmus, **{k: Path(v) for k, v in (units or {}).items()}}
+    known = [u.name for u in ctrl]
+    bad = [k for k in replace if k not in known]
+    if bad:
+        raise ValueError(f"cannot replace {', '.join(map(repr, bad))}: the replaceable units of scenario "
+                         f"{scenario.name!r} are {', '.join(known)}")
+    for k, v in replace.items():
+        if not Path(v).is_file():
+            raise ValueError(f"unit {k!r}: FMU file {v} does not exist")
+    paths = {u.name: Path(replace[u.name]) if u.name in replace else build_cached(u, cache) for u in plant + ctrl}
     s = scenario.initial_state
     arm_names = [a.name for a in m.spec.arms]
     comps = [Component("vehicle", str(paths["vehicle"]), {
@@ -131,8 +145,16 @@ def scenario_system(scenario, *, step_size: float | None = None, coupling: str =
                      Connection(a.name, f"q_{l}", jc, f"q_{l}"), Connection(a.name, f"qd_{l}", jc, f"qd_{l}"),
                      Connection(jc, f"tau_{l}", a.name, f"tau_{l}")]
     system = SystemStructure(scenario.name, comps, cons)
+    problems = [p for name in replace for p in replacement_problems(system, name)]
+    if problems:
+        raise ConnectorMismatch(problems)
     if signals is None:
         signals = default_signals(scenario, "vehicle_controller" in paths)
+        if replace:
+            from fmpy import read_model_description
+
+            have = {k: {v.name for v in read_model_description(str(p)).modelVariables} for k, p in replace.items()}
+            signals = [s for s in signals if s.split(".")[0] not in have or s.split(".", 1)[1] in have[s.split(".")[0]]]
     return ScenarioSystem(system, signals, H, n_sub, paths)
 
 
@@ -167,52 +189,37 @@ def default_signals(scenario, with_vehicle_controller: bool) -> list[str]:
     return sig
 
 
-@dataclass
-class CosimResult:
-    columns: list[str]
-    units: list[str]
-    data: np.ndarray  # (N, 1 + n_signals), column 0 is time
-    info: dict
-
-    def column(self, name: str) -> np.ndarray:
-        return self.data[:, self.columns.index(name)]
-
-
 def run_scenario_cosim(scenario, *, algorithm: str = "predictor-corrector", step_size: float | None = None,
                        corrections: int = 1, coupling: str = "articulated", stop_time: float | None = None,
                        record_interval: float | None = None, csv_path=None, cache_dir=None,
-                       progress=None) -> CosimResult:
+                       progress=None, units: dict | None = None) -> CosimResult:
     """Run a scenario through the FMUs. A failure raises SimulationError after the rows
-    recorded so far were written (csv_path) and kept (``exc.partial``)."""
-    from .master import SimulationError
-
-    ss = scenario_system(scenario, step_size=step_size, coupling=coupling, cache_dir=cache_dir)
-    H = ss.step_size
+    recorded so far were written (csv_path) and kept (``exc.partial``). ``units``: a user's
+    FMU for any controller unit (name -> path), besides the scenario file's own."""
+    ss = scenario_system(scenario, step_size=step_size, coupling=coupling, cache_dir=cache_dir, units=units)
     rec_dt = scenario.record.interval if record_interval is None else record_interval
-    if rec_dt < H or abs(round(rec_dt / H) * H - rec_dt) > 1e-9 * rec_dt:
-        rec_dt = H * max(1, round(rec_dt / H))
     t_end = scenario.stop_time if stop_time is None else stop_time
-    rec = SignalRecorder(ss.signals, rec_dt, csv_path)
-    observers = [rec] + ([progress] if progress is not None else [])
-    wall = _time.perf_counter()
-    info = {"algorithm": algorithm, "step_size": H, "n_substeps": ss.n_substeps, "corrections": corrections,
-            "coupling": coupling, "scenario": scenario.name, "units": {k: str(v) for k, v in ss.units.items()}}
-    ex = Execution(ss.system, step_size=H, start_time=scenario.start_time, algorithm=algorithm,
-                   corrections=corrections, observers=observers)
-    try:
-        with ex:
-            ex.initialize(t_end)
-            info["levels"] = ex.max_level
-            info["loops"] = list(ex.loops)
-            ex.run_until(t_end)
-    except SimulationError as exc:
-        r = rec.recorder
-        exc.partial = CosimResult(r.columns, r.units, r.array(), {**info, "failed": str(exc)}) if r else None
-        raise
-    info["wall_time_s"] = _time.perf_counter() - wall
-    info["rtf"] = (t_end - scenario.start_time) / info["wall_time_s"]
-    r = rec.recorder
-    return CosimResult(r.columns, r.units, r.array(), info)
+    info = {"n_substeps": ss.n_substeps, "coupling": coupling, "scenario": scenario.name,
+            "units": {k: str(v) for k, v in ss.units.items()}}
+    return run_system(ss.system, step_size=ss.step_size, stop_time=t_end, start_time=scenario.start_time,
+                      signals=ss.signals, algorithm=algorithm, corrections=corrections, record_interval=rec_dt,
+                      csv_path=csv_path, progress=progress, info=info)
+
+
+def export_scenario_ssp(scenario, path, *, step_size: float | None = None, algorithm: str = "predictor-corrector",
+                        corrections: int = 1, coupling: str = "articulated", cache_dir=None,
+                        units: dict | None = None, osp_config: bool = True) -> Path:
+    """Write a scenario's whole system (FMUs, parameters, connections, experiment) as an
+    SSP 1.0 package; the recorded signals and run settings go in the uvmms annotation."""
+    from .ssp import write_ssp
+
+    ss = scenario_system(scenario, step_size=step_size, coupling=coupling, cache_dir=cache_dir, units=units)
+    return write_ssp(ss.system, path, step_size=ss.step_size, start_time=scenario.start_time,
+                     stop_time=scenario.stop_time, signals=ss.signals,
+                     record_interval=record_every(scenario.record.interval, ss.step_size), algorithm=algorithm,
+                     corrections=corrections, osp_config=osp_config, parameter_set="initial",
+                     description=scenario.description.strip().splitlines()[0] if scenario.description.strip()
+                     else None)
 
 
 def monolithic_columns(scenario, res) -> dict[str, np.ndarray]:

@@ -39,7 +39,8 @@ class SystemStructure:
 
     def validate(self) -> list[str]:
         """Every problem, one line each: unknown components or variables, wrong causality,
-        unit mismatch, an input fed twice, unknown parameters."""
+        unit mismatch, an input fed twice, unknown parameters, pythonfmu FMUs that cannot
+        share one process."""
         from fmpy import read_model_description
 
         problems: list[str] = []
@@ -59,6 +60,7 @@ class SystemStructure:
                     problems.append(f"component {c.name!r}: parameter {p!r} does not exist")
                 elif v.causality not in ("parameter", "input"):
                     problems.append(f"component {c.name!r}: {p!r} has causality {v.causality}, not parameter")
+        problems += _pythonfmu_problems([c for c in self.components if c.name in mds])
         fed: dict[tuple[str, str], Connection] = {}
         for i, con in enumerate(self.connections, 1):
             where = f"connection {i} ({con})"
@@ -82,10 +84,93 @@ class SystemStructure:
             if sv is not None and dv is not None:
                 if sv.type != dv.type:
                     problems.append(f"{where}: type {sv.type} -> {dv.type}")
-                elif (sv.unit or "") != (dv.unit or ""):
+                elif sv.unit and dv.unit and sv.unit != dv.unit:
+                    # a variable without a unit (pythonfmu cannot declare one) is taken as
+                    # unspecified and matches; two declared units must be the same
                     problems.append(f"{where}: unit {sv.unit!r} -> {dv.unit!r}")
             key = (con.dst, con.dst_var)
             if key in fed:
                 problems.append(f"{where}: input {con.dst}.{con.dst_var} is already fed by {fed[key]}")
             fed[key] = con
         return problems
+
+
+def _pythonfmu_problems(components: list[Component]) -> list[str]:
+    """pythonfmu FMUs in one process: two different FMUs whose slave scripts have the same
+    module name silently share one class (the first one loaded), and FMUs built with
+    different pythonfmu versions cannot be loaded together."""
+    import zipfile
+    from fmpy import read_model_description
+
+    problems: list[str] = []
+    modules: dict[str, tuple[str, str]] = {}  # module -> (component, guid)
+    versions: dict[str, list[str]] = {}
+    for c in components:
+        md = read_model_description(c.fmu)
+        tool = md.generationTool or ""
+        if not tool.startswith("PythonFMU"):
+            continue
+        versions.setdefault(tool.split()[-1], []).append(c.name)
+        try:
+            with zipfile.ZipFile(c.fmu) as z:
+                module = z.read("resources/slavemodule.txt").decode().strip()
+        except (KeyError, zipfile.BadZipFile):
+            continue
+        seen = modules.get(module)
+        if seen is not None and seen[1] != md.guid:
+            problems.append(f"components {seen[0]!r} and {c.name!r} are different pythonfmu FMUs with the same "
+                            f"slave module name {module!r}: in one process both would run {seen[0]!r}'s class; "
+                            "rename one script")
+        modules.setdefault(module, (c.name, md.guid))
+    if len(versions) > 1:
+        detail = "; ".join(f"PythonFMU {v}: {', '.join(n)}" for v, n in sorted(versions.items()))
+        problems.append(f"FMUs built with different pythonfmu versions cannot share one process ({detail})")
+    return problems
+
+
+class ConnectorMismatch(ValueError):
+    """A user's FMU put in place of one of ours lacks connectors the system uses."""
+
+    def __init__(self, problems: list[str]):
+        self.problems = list(problems)
+        super().__init__("replacement units do not fit:\n  " + "\n  ".join(self.problems))
+
+
+def replacement_problems(system: SystemStructure, name: str) -> list[str]:
+    """The connectors that component ``name``'s FMU (a user's, put in place of ours) must
+    have: every variable the system's connections use, with the causality they need and
+    the type and unit of the variable at the other end (a variable without a unit is
+    unspecified and matches any). One line per problem, naming the connector."""
+    from fmpy import read_model_description
+
+    def variables(fmu):
+        return {v.name: v for v in read_model_description(fmu).modelVariables}
+
+    comp = system.component(name)
+    try:
+        new = variables(comp.fmu)
+    except Exception as exc:
+        return [f"unit {name!r}: {comp.fmu} is not a readable FMU ({exc})"]
+    peers: dict[str, dict] = {}
+    problems = []
+    where = f"unit {name!r} ({Path(comp.fmu).name})"
+    for con in system.connections:
+        for cname, var, caus, pc, pv in ((con.dst, con.dst_var, "input", con.src, con.src_var),
+                                         (con.src, con.src_var, "output", con.dst, con.dst_var)):
+            if cname != name:
+                continue
+            if pc not in peers:
+                peers[pc] = variables(system.component(pc).fmu)
+            peer = peers[pc].get(pv)
+            unit = (peer.unit or "") if peer is not None else ""
+            desc = f"connector {var!r} ({caus}{', ' + unit if unit else ''}; connected to {pc}.{pv})"
+            v = new.get(var)
+            if v is None:
+                problems.append(f"{where}: {desc} is missing")
+            elif v.causality != caus:
+                problems.append(f"{where}: {desc} has causality {v.causality}, expected {caus}")
+            elif peer is not None and v.type != peer.type:
+                problems.append(f"{where}: {desc} has type {v.type}, expected {peer.type}")
+            elif unit and v.unit and v.unit != unit:
+                problems.append(f"{where}: {desc} has unit {v.unit!r}, expected {unit!r}")
+    return problems

@@ -7,6 +7,13 @@
     uvmms validate FILE.yaml             a system or a scenario file
     uvmms signals SCENARIO.yaml          what a run records (name, unit, description)
     uvmms compare A.csv B.csv            largest differences between two result files
+    uvmms export-ssp SCENARIO.yaml OUT.ssp [--step H] [--unit NAME=FMU ...] [--no-osp]
+    uvmms run-ssp FILE.ssp [--engine uvmms|libcosim] [--config ssp|osp] [--algorithm ...]
+                           [--step H] [--stop T] [--parameter-set NAME] [--out DIR]
+    uvmms fmu-docs SCENARIO.yaml OUT_DIR  variable tables of every FMU (from modelDescription)
+
+``--unit NAME=FMU`` (run, export-ssp): a user's FMU in place of one of our controller units
+(references, vehicle_controller, <arm>_controller); its connectors are checked first.
 """
 from __future__ import annotations
 
@@ -90,20 +97,32 @@ def cmd_run(a) -> int:
                                max(sc.step_size, sc.record.interval))
     if probs:
         return _err(f"{a.scenario}: " + "; ".join(f"{f}: {m}" for f, m in probs))
+    try:
+        units = _unit_args(a.unit)
+    except ValueError as exc:
+        return _err(str(exc))
     return run_one(sc, a.scenario, approach=a.approach, algorithm=a.algorithm, out=Path(a.out), quiet=a.quiet,
-                   corrections=a.corrections)
+                   corrections=a.corrections, units=units)
+
+
+def _unit_args(items) -> dict:
+    out = {}
+    for it in items or []:
+        name, sep, path = it.partition("=")
+        if not sep or not name or not path:
+            raise ValueError(f"--unit {it!r}: expected NAME=PATH.fmu")
+        out[name] = Path(path)
+    return out
 
 
 def run_one(sc, scenario_path, *, approach="intermediate", algorithm="predictor-corrector", out=Path("results"),
-            quiet=False, corrections=1) -> int:
+            quiet=False, corrections=1, units=None) -> int:
     from orchestrator.master import SimulationError
     from orchestrator.scenario_run import monolithic_record, run_scenario_cosim
     from uvmms_control import run_monolithic
 
     from .results import run_folder, sha256, versions, write_csv, write_metadata
 
-    folder = run_folder(out, sc.name, approach)
-    csv_path = folder / "signals.csv"
     meta = {"scenario": str(Path(scenario_path).resolve()), "scenario_sha256": sha256(scenario_path),
             "system": str(sc.system_path), "system_sha256": sha256(sc.system_path), "approach": approach,
             "start_time": sc.start_time, "stop_time": sc.stop_time, "step_size": sc.step_size,
@@ -111,6 +130,19 @@ def run_one(sc, scenario_path, *, approach="intermediate", algorithm="predictor-
             "versions": versions(), "command": " ".join(sys.argv)}
     if approach == "intermediate":
         meta.update(algorithm=algorithm, corrections=corrections)
+        if units or sc.unit_fmus:
+            meta["replaced_units"] = {k: str(v) for k, v in {**sc.unit_fmus, **(units or {})}.items()}
+    if approach == "intermediate":
+        from orchestrator.system import ConnectorMismatch
+
+        try:  # build the units and check a user's replacements before a run folder is made
+            from orchestrator.scenario_run import scenario_system
+
+            scenario_system(sc, units=units)
+        except (ConnectorMismatch, ValueError) as exc:
+            return _err(f"{scenario_path}: {exc}")
+    folder = run_folder(out, sc.name, approach)
+    csv_path = folder / "signals.csv"
     if not quiet:
         print(f"{sc.name}: {approach} approach" + (f", {algorithm}" if approach == "intermediate" else "")
               + f", step {sc.step_size * 1e3:g} ms, {sc.start_time:g}..{sc.stop_time:g} s -> {folder}")
@@ -122,7 +154,7 @@ def run_one(sc, scenario_path, *, approach="intermediate", algorithm="predictor-
             prog = None if quiet or not sys.stderr.isatty() else Progress(sc.stop_time)
             try:
                 res = run_scenario_cosim(sc, algorithm=algorithm, corrections=corrections, csv_path=csv_path,
-                                         progress=prog)
+                                         progress=prog, units=units)
                 columns, units, data = res.columns, res.units, res.data
                 meta["rtf"] = res.info["rtf"]
                 meta["levels"] = res.info.get("levels")
@@ -284,6 +316,90 @@ def cmd_compare(a) -> int:
     return 0
 
 
+def cmd_export_ssp(a) -> int:
+    sc, err = _load_scenario(a.scenario)
+    if err:
+        return _err(err)
+    from orchestrator.scenario_run import export_scenario_ssp
+    from orchestrator.system import ConnectorMismatch
+
+    try:
+        units = _unit_args(a.unit)
+        if a.step is not None:
+            sc = dataclasses.replace(sc, step_size=a.step)
+        path = export_scenario_ssp(sc, a.out, algorithm=a.algorithm, units=units, osp_config=not a.no_osp)
+    except (ConnectorMismatch, ValueError) as exc:
+        return _err(str(exc))
+    print(f"{sc.name}: SSP package {path} ({path.stat().st_size / 1e6:.1f} MB; step {sc.step_size:g} s, "
+          f"{sc.start_time:g}..{sc.stop_time:g} s)")
+    return 0
+
+
+def cmd_run_ssp(a) -> int:
+    from orchestrator.master import SimulationError
+    from orchestrator.ssp import SspError, read_ssp
+
+    from .results import run_folder, sha256, versions, write_metadata
+
+    try:
+        system, exp = read_ssp(a.ssp, parameter_set=a.parameter_set)
+    except SspError as exc:
+        return _err(str(exc))
+    folder = run_folder(Path(a.out), system.name, f"ssp-{a.engine}")
+    csv_path = folder / "signals.csv"
+    meta = {"ssp": str(Path(a.ssp).resolve()), "ssp_sha256": sha256(a.ssp), "engine": a.engine,
+            "versions": versions(), "command": " ".join(sys.argv)}
+    if not a.quiet:
+        print(f"{system.name}: {a.ssp} in {a.engine} -> {folder}")
+    t0 = time.perf_counter()
+    status, code, res = "completed", 0, None
+    try:
+        if a.engine == "libcosim":
+            from orchestrator.libcosim_engine import run_ssp_libcosim
+
+            if a.step is not None or a.algorithm is not None:
+                return _err("--step and --algorithm apply to --engine uvmms; libcosim runs the package's "
+                            "fixed-step algorithm at its osp:FixedStepAlgorithm step")
+            res = run_ssp_libcosim(a.ssp, config=a.config, stop_time=a.stop, csv_path=csv_path,
+                                   parameter_set=a.parameter_set)
+        else:
+            from orchestrator.run import run_ssp
+
+            prog = None if a.quiet or not sys.stderr.isatty() else Progress(a.stop or exp.stop_time or 0.0)
+            res = run_ssp(a.ssp, algorithm=a.algorithm, step_size=a.step, stop_time=a.stop, csv_path=csv_path,
+                          parameter_set=a.parameter_set, progress=prog)
+    except SimulationError as exc:
+        status, code = f"failed: {exc}", 1
+        res = getattr(exc, "partial", None)
+    except (SspError, ValueError) as exc:
+        return _err(str(exc))
+    except KeyboardInterrupt:
+        status, code = "interrupted", 130
+    wall = time.perf_counter() - t0
+    t_last = float(res.data[-1, 0]) if res is not None and len(res.data) else exp.start_time
+    meta.update(status=status, wall_time_s=wall, last_time=t_last, **({"info": res.info} if res else {}))
+    write_metadata(folder / "metadata.json", meta)
+    if status != "completed":
+        print(f"{system.name}: {status}; results up to t = {t_last:g} s kept in {folder}", file=sys.stderr)
+    elif not a.quiet:
+        print(f"{system.name}: {t_last - exp.start_time:g} s simulated in {wall:.1f} s; results: {folder}")
+    return code
+
+
+def cmd_fmu_docs(a) -> int:
+    sc, err = _load_scenario(a.scenario)
+    if err:
+        return _err(err)
+    from orchestrator.scenario_run import scenario_system
+
+    from .fmu_docs import write_fmu_docs
+
+    ss = scenario_system(sc)
+    for p in write_fmu_docs(ss.units, Path(a.out_dir)):
+        print(p)
+    return 0
+
+
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(prog="uvmms", description="UVMMS co-simulation toolkit")
     sub = ap.add_subparsers(dest="cmd", required=True)
@@ -298,6 +414,8 @@ def main(argv=None) -> int:
     r.add_argument("--stop", type=float, help="stop time in s (default: the scenario's)")
     r.add_argument("--out", default="results", help="folder for the run folders (default: results)")
     r.add_argument("--quiet", action="store_true")
+    r.add_argument("--unit", action="append", metavar="NAME=FMU",
+                   help="a user's FMU in place of one of our controller units (repeatable)")
     r.set_defaults(fn=cmd_run)
     p = sub.add_parser("run-paper", help="the paper's scenarios 6.4, 6.5, 6.6 through the FMUs")
     p.add_argument("--out", default="results")
@@ -319,11 +437,37 @@ def main(argv=None) -> int:
     c.add_argument("b")
     c.add_argument("--top", type=int, default=25)
     c.set_defaults(fn=cmd_compare)
+    e = sub.add_parser("export-ssp", help="write a scenario's system as an SSP 1.0 package (.ssp)")
+    e.add_argument("scenario")
+    e.add_argument("out", help="the .ssp file to write")
+    e.add_argument("--step", type=float, help="macro step in s (default: the scenario's)")
+    e.add_argument("--algorithm", choices=["predictor-corrector", "gauss-seidel", "jacobi"],
+                   default="predictor-corrector", help="what our orchestrator runs it with by default")
+    e.add_argument("--unit", action="append", metavar="NAME=FMU", help="a user's FMU in place of one of ours")
+    e.add_argument("--no-osp", action="store_true", help="leave out OspSystemStructure.xml")
+    e.set_defaults(fn=cmd_export_ssp)
+    rs = sub.add_parser("run-ssp", help="run an SSP package with our orchestrator or in libcosim")
+    rs.add_argument("ssp")
+    rs.add_argument("--engine", choices=["uvmms", "libcosim"], default="uvmms")
+    rs.add_argument("--config", choices=["ssp", "osp"], default="ssp",
+                    help="libcosim: load SystemStructure.ssd (default) or OspSystemStructure.xml")
+    rs.add_argument("--algorithm", choices=["predictor-corrector", "gauss-seidel", "jacobi"],
+                    help="uvmms engine (default: the package's, else predictor-corrector)")
+    rs.add_argument("--step", type=float)
+    rs.add_argument("--stop", type=float)
+    rs.add_argument("--parameter-set", help="the parameter set to apply where a component binds several")
+    rs.add_argument("--out", default="results")
+    rs.add_argument("--quiet", action="store_true")
+    rs.set_defaults(fn=cmd_run_ssp)
+    fd = sub.add_parser("fmu-docs", help="write the variable tables of a scenario's FMUs (Markdown)")
+    fd.add_argument("scenario")
+    fd.add_argument("out_dir")
+    fd.set_defaults(fn=cmd_fmu_docs)
     args = ap.parse_args(argv)
     code = args.fn(args)
     from orchestrator.fmu import exit_process, fmus_were_loaded
 
-    if fmus_were_loaded():
+    if fmus_were_loaded() or getattr(args, "engine", None) == "libcosim":
         exit_process(code)
     return code
 

@@ -151,6 +151,13 @@ class Scenario:
     vehicle_reference: dict  # dof name -> Reference (Constant(0) where not given)
     arms: tuple[ArmControlSpec, ...]  # one per arm of the model, in model order
     record: RecordSpec
+    unit_fmus: dict = field(default_factory=dict)  # controller unit name -> a user's FMU (co-simulation)
+
+    def controller_unit_names(self) -> list[str]:
+        """The units a co-simulation of this scenario builds from it (a user's FMU may take
+        the place of any of them, see ``units`` in docs/scenario-file.md)."""
+        names = ["references"] + (["vehicle_controller"] if self.vehicle_controller.enabled else [])
+        return names + [f"{a.name}_controller" for a in self.arms if a.mode != "passive"]
 
     def vehicle_reference_at(self, t: float) -> tuple[np.ndarray, np.ndarray]:
         """(eta_ref (6,), eta_ref_rate (6,)) at t: x y z (m, world) roll pitch yaw (rad)."""
@@ -235,7 +242,7 @@ class _Reader(FieldReader):
 
 _TOP_REQUIRED = {"format", "system", "stop_time"}
 _TOP_OPTIONAL = {"name", "description", "start_time", "step_size", "integration_step", "initial_state",
-                 "vehicle_controller", "vehicle_reference", "arms", "record", "definitions"}
+                 "vehicle_controller", "vehicle_reference", "arms", "record", "definitions", "units"}
 
 
 def parse_scenario(data: Any, source: str = "<scenario>", base_dir: str | Path | None = None) -> Scenario:
@@ -307,12 +314,31 @@ def parse_scenario(data: Any, source: str = "<scenario>", base_dir: str | Path |
     arms = _arms(rd, top.get("arms"), model)
     init = _initial_state(rd, top.get("initial_state"), model)
 
+    base = Path(base_dir) if base_dir is not None else Path(source).resolve().parent
+    replaceable = ["references"] + (["vehicle_controller"] if vc.enabled else []) + \
+        [f"{a.name}_controller" for a in arms if a.mode != "passive"]
+    unit_fmus = {}
+    uo = top.get("units")
+    if uo is not None:
+        um = rd.mapping(uo, "units", (), tuple(replaceable))
+        for k, v in (um or {}).items():
+            if k not in replaceable:
+                continue
+            if not isinstance(v, str) or not v.endswith(".fmu"):
+                rd.bad(f"units.{k}", f"expected the path of an FMU file (.fmu), got {v!r}")
+                continue
+            fp = (base / v).resolve() if not Path(v).is_absolute() else Path(v)
+            if not fp.is_file():
+                rd.bad(f"units.{k}", f"FMU file {v!r} does not exist (looked for {fp})")
+                continue
+            unit_fmus[k] = fp
+
     if rd.problems:
         raise ScenarioFileError(source, rd.problems)
     sc = Scenario(name=str(name), description=str(description), source=source, system_path=sys_path, model=model,
                   start_time=t0, stop_time=t1, step_size=h, integration_step=dt, initial_state=init,
                   vehicle_controller=vc, vehicle_reference=vref, arms=arms,
-                  record=RecordSpec(interval=interval, signals=signals))
+                  record=RecordSpec(interval=interval, signals=signals), unit_fmus=unit_fmus)
     grid = sc.timing_problems()
     if grid:
         raise ScenarioFileError(source, grid)

@@ -4,6 +4,11 @@
   in bulk through cached index arrays (pythonfmu's default loops per variable).
 * Outputs are computed lazily: setting an input marks them stale; reading an output
   after that recomputes them first. This is what gives the declared direct feedthrough.
+* Outputs are valid in initialization mode as well (the FMI 2.0 InitialUnknowns): the
+  first output read there builds the unit from the parameters set so far, and exit
+  initialization mode rebuilds it only if a parameter changed since. A master that
+  propagates initial values in initialization mode (libcosim) and one that does so after
+  it (ours) therefore see the same values.
 * ``do_step`` never lets an exception escape (that would be fmi2Fatal and destroy the
   instance): it logs the reason, naming the unit, the time and the variable, and
   returns fmi2Discard. Non-finite inputs are rejected the same way.
@@ -67,6 +72,7 @@ class BulkSlave(Fmi2Slave):
         self._real_names = [v.name for v in reals]
         self._input_idx = np.array([i for i, v in enumerate(reals) if v.causality == "input"], dtype=np.intp)
         self._output_mask = np.array([v.causality == "output" for v in reals], dtype=bool)
+        self._param_mask = np.array([v.causality == "parameter" for v in reals], dtype=bool)
         ri = 0
         for v in tab.vars:
             caus = {"parameter": Fmi2Causality.parameter, "input": Fmi2Causality.input,
@@ -84,7 +90,7 @@ class BulkSlave(Fmi2Slave):
             else:
                 self.ints[v.name] = int(v.start)
                 sv = Integer(v.name, getter=(lambda n=v.name: self.ints[n]),
-                             setter=(lambda x, n=v.name: self.ints.__setitem__(n, int(x))), **var_kw)
+                             setter=(lambda x, n=v.name: self._set_int(n, x)), **var_kw)
                 self.register_variable(sv, nested=False)
         nvr = max(self.vars) + 1 if self.vars else 0
         self._vr_map = np.full(nvr, -1, dtype=np.intp)
@@ -100,7 +106,10 @@ class BulkSlave(Fmi2Slave):
         self._stale = True
         self._monitor_stale = True
         self._ready = False
+        self._init_mode = False
+        self._params_changed = False  # a parameter was set after the unit was built
         self._time = self._t_start = 0.0
+        self._h0: float | None = None  # the first communication step size (the master's grid)
         self._error: str | None = None
 
     # -- group views -------------------------------------------------------------------
@@ -118,22 +127,36 @@ class BulkSlave(Fmi2Slave):
                 raise TypeError(f"{self.instance_name}: value reference is not a Real in {key}")
             touches_out = bool(np.any(self._output_mask[idx]))
             touches_mon = bool(np.any(self._monitor_mask[idx]))
+            touches_par = bool(np.any(self._param_mask[idx]))
             contiguous = idx.size > 0 and np.array_equal(idx, np.arange(idx[0], idx[0] + idx.size))
-            s = (slice(int(idx[0]), int(idx[0]) + idx.size) if contiguous else idx, touches_out, touches_mon)
+            s = (slice(int(idx[0]), int(idx[0]) + idx.size) if contiguous else idx, touches_out, touches_mon,
+                 touches_par)
             self._slots[key] = s
         return s
 
     def _set_one(self, i, x):
         self.r[i] = x
         self._stale = self._monitor_stale = True
+        if self._param_mask[i] and self._ready:
+            self._params_changed = True
+
+    def _set_int(self, name, x):
+        self.ints[name] = int(x)
+        self._stale = self._monitor_stale = True
+        if self._ready:
+            self._params_changed = True
 
     def set_real(self, vrs, values):
-        sl = self._slot(vrs)[0]
+        sl, _, _, touches_par = self._slot(vrs)
         self.r[sl] = values
         self._stale = self._monitor_stale = True
+        if touches_par and self._ready:
+            self._params_changed = True
 
     def get_real(self, vrs):
-        sl, touches_out, touches_mon = self._slot(vrs)
+        sl, touches_out, touches_mon, _ = self._slot(vrs)
+        if touches_out and self._init_mode and (not self._ready or self._params_changed) and self._error is None:
+            self._build()
         if touches_out and self._ready:
             if self._stale:
                 self._refresh()
@@ -159,10 +182,20 @@ class BulkSlave(Fmi2Slave):
     def setup_experiment(self, start_time, stop_time=None, tolerance=None):
         self._time = self._t_start = float(start_time)
 
+    def enter_initialization_mode(self):
+        self._init_mode = True
+
     def exit_initialization_mode(self):
+        self._init_mode = False
+        if (not self._ready or self._params_changed) and self._error is None:
+            self._build()
+
+    def _build(self):
         try:
+            self._ready = False
             self.initialize()
             self._ready = True
+            self._params_changed = False
             self._stale = self._monitor_stale = True
         except Exception as exc:
             self._report(exc)
@@ -179,22 +212,31 @@ class BulkSlave(Fmi2Slave):
             if bad.size:
                 names = ", ".join(self._real_names[i] for i in bad[:6])
                 raise UnitError(f"input {names} is not finite (NaN or inf)")
-            self.step(float(current_time), float(step_size))
-            self._time = self._next_time(float(current_time), float(step_size))
+            t, h = self._on_grid(float(current_time), float(step_size))
+            self.step(t, h)
+            self._time = self._on_grid(t + h, h)[0]
             self._stale = self._monitor_stale = True
             return True
         except Exception as exc:
             self._report(exc, t=float(current_time))
             return False
 
-    def _next_time(self, t: float, h: float) -> float:
-        """t + h, snapped to t_start + n h when that is what it is up to rounding, so that a
-        unit's clock is the master's integer-count clock to the bit (a reference window
-        edge such as start < t then falls on the same side as in the monolithic run)."""
-        t1 = t + h
-        n = round((t1 - self._t_start) / h)
-        tg = self._t_start + n * h
-        return tg if abs(tg - t1) <= 1e-9 * h else t1
+    def _on_grid(self, t: float, h: float) -> tuple[float, float]:
+        """(t, h) put on the master's grid t_start + n h0 (h0: the first step size) where
+        they are on it up to rounding. Masters keep time as an integer count (ours: steps;
+        libcosim: nanoseconds) and hand over its image in doubles: libcosim's h is the
+        difference of two converted time points, off by an ulp of t (3.5e-15 s at 20 s),
+        and n h would carry that error times n (7e-12 s at 20 s: enough to put a
+        reference window edge such as start < t on the other side than in the monolithic
+        run). A step size that differs from h0 by more than 1e-9 h0 is taken as it is."""
+        h0 = self._h0
+        if h0 is None:
+            h0 = self._h0 = h
+        if h != h0 and abs(h - h0) <= 1e-9 * h0:
+            h = h0
+        n = round((t - self._t_start) / h0)
+        tg = self._t_start + n * h0
+        return (tg if abs(tg - t) <= 1e-9 * h0 else t), h
 
     def _report(self, exc, t=None):
         t = self._time if t is None else t

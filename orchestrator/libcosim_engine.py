@@ -1,0 +1,118 @@
+"""Running an SSP package in the Open Simulation Platform's libcosim (PyPI ``libcosimpy``),
+its fixed-step algorithm, as an integrator would: the check that our FMUs are
+first-class citizens of another engine.
+
+* libcosim steps its slaves on a thread pool; pythonfmu FMUs share one Python interpreter,
+  so the global interpreter lock serialises them and the threads only add hand-overs
+  (measured about 10 times slower per step). The process is pinned to one core first.
+* libcosim reads the parameter set of each component by name, or the first one when no
+  name is given; ``read_ssp`` refuses a package where that choice would be silent.
+* The fixed-step algorithm: every slave is stepped from t with the inputs of t, then
+  all outputs are read and passed on (a Jacobi exchange, what our ``jacobi`` does).
+* Results are read after every recorded step with a last-value observer; the t0 row is
+  not available before libcosim's first step and is left out.
+* A pythonfmu 0.7.0 process may corrupt its heap at interpreter shutdown; command-line
+  callers end with ``orchestrator.fmu.exit_process``.
+"""
+from __future__ import annotations
+
+import os
+import time as _time
+from pathlib import Path
+
+import numpy as np
+
+from .master import SimulationError
+from .recording import Recorder
+from .run import CosimResult, record_every
+from .ssp import _ssd_path, read_ssp
+
+
+def pin_to_one_core() -> int | None:
+    """Pin this process (and the threads it creates later) to one CPU; returns it."""
+    try:
+        cpu = min(os.sched_getaffinity(0))
+        os.sched_setaffinity(0, {cpu})
+        return cpu
+    except (AttributeError, OSError):  # not Linux
+        return None
+
+
+def run_ssp_libcosim(path, *, config: str = "ssp", signals: list[str] | None = None,
+                     stop_time: float | None = None, record_interval: float | None = None,
+                     csv_path=None, pin: bool = True, parameter_set: str | None = None) -> CosimResult:
+    """Run an SSP package (``.ssp``/folder) in libcosim to its stop time.
+
+    config: "ssp" loads SystemStructure.ssd, "osp" the package's OspSystemStructure.xml.
+    The package is first read and checked by ``read_ssp`` (the same checks as for our own
+    runs), so a bad package is reported by name before libcosim starts."""
+    from libcosimpy.CosimEnums import CosimVariableType
+    from libcosimpy.CosimExecution import CosimExecution
+    from libcosimpy.CosimLogging import CosimLogLevel, log_output_level
+    from libcosimpy.CosimObserver import CosimObserver
+    from libcosimpy._internal import get_last_error_message
+    from fmpy import read_model_description
+
+    path = Path(path)
+    system, exp = read_ssp(path, parameter_set=parameter_set)
+    if exp.step_size is None:
+        raise ValueError(f"{path}: no osp:FixedStepAlgorithm baseStepSize; libcosim needs a step size")
+    t_end = exp.stop_time if stop_time is None else stop_time
+    if t_end is None:
+        raise ValueError(f"{path}: no stopTime in ssd:DefaultExperiment; give one")
+    H = exp.step_size
+    every = int(round(record_every(H if (record_interval or exp.record_interval) is None
+                                   else (record_interval or exp.record_interval), H) / H))
+    n_steps = int(round((t_end - exp.start_time) / H))
+    signals = list(signals or exp.signals or sorted({f"{c.src}.{c.src_var}" for c in system.connections}))
+    cpu = pin_to_one_core() if pin else None
+    log_output_level(CosimLogLevel.WARNING)
+    _, folder = _ssd_path(path, "SystemStructure.ssd")
+    if config == "osp":
+        ex = CosimExecution.from_osp_config_file(str(folder / "OspSystemStructure.xml"))
+    elif config == "ssp":
+        ex = CosimExecution.from_ssp_file(str(folder))
+    else:
+        raise ValueError(f"config must be 'ssp' or 'osp', got {config!r}")
+    obs = CosimObserver.create_last_value()
+    ex.add_observer(obs)
+    # signals grouped per slave (one observer call each): slave index -> [(signal, vr)]
+    unit_of = {f"{c.name}.{v.name}": (v.unit or "") for c in system.components
+               for v in read_model_description(c.fmu).modelVariables}
+    by_slave: dict[int, list[tuple[str, int]]] = {}
+    for s in signals:
+        comp, _, var = s.partition(".")
+        idx = ex.slave_index_from_instance_name(comp)
+        if idx is None:
+            raise ValueError(f"unknown signal {s!r}: libcosim has no slave {comp!r}")
+        sv = {v.name.decode(): v for v in ex.slave_variables(idx)}.get(var)
+        if sv is None or sv.type != CosimVariableType.REAL.value:
+            raise ValueError(f"unknown signal {s!r}: slave {comp!r} has no Real variable {var!r}")
+        by_slave.setdefault(idx, []).append((s, sv.reference))
+    rec_cols = [s for group in by_slave.values() for s, _ in group]
+    refs = {idx: [vr for _, vr in group] for idx, group in by_slave.items()}
+    units = [unit_of.get(c, "") for c in rec_cols]
+    rec = Recorder(rec_cols, units, csv_path)
+    info = {"engine": "libcosim", "config": config, "algorithm": "fixed-step (libcosim)", "step_size": H,
+            "pinned_cpu": cpu, "ssp": str(path)}
+    wall = _time.perf_counter()
+    k = 0
+    try:
+        while k < n_steps:
+            n = min(every, n_steps - k)
+            if not ex.step(n):
+                t = ex.status().current_time * 1e-9
+                raise SimulationError(f"libcosim stopped at t = {t:.6g} s: {get_last_error_message()}", None, t)
+            k += n
+            t = ex.status().current_time * 1e-9
+            vals = [obs.last_real_values(idx, vrs) for idx, vrs in refs.items()]
+            rec.record(t, np.concatenate([np.asarray(v, float) for v in vals]))
+    except SimulationError as exc:
+        rec.close()
+        exc.partial = CosimResult(rec.columns, rec.units, rec.array(), {**info, "failed": str(exc)})
+        raise
+    rec.close()
+    info["wall_time_s"] = _time.perf_counter() - wall
+    info["rtf"] = (t_end - exp.start_time) / info["wall_time_s"]
+    ex.stop()
+    return CosimResult(rec.columns, rec.units, rec.array(), info)

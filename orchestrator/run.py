@@ -1,0 +1,83 @@
+"""Running a SystemStructure with our master: the one loop behind a scenario run and an
+SSP run (recording, partial results on failure, wall time)."""
+from __future__ import annotations
+
+import time as _time
+from dataclasses import dataclass
+
+import numpy as np
+
+from .master import Execution, SignalRecorder, SimulationError
+from .system import SystemStructure
+
+
+@dataclass
+class CosimResult:
+    columns: list[str]
+    units: list[str]
+    data: np.ndarray  # (N, 1 + n_signals), column 0 is time
+    info: dict
+
+    def column(self, name: str) -> np.ndarray:
+        return self.data[:, self.columns.index(name)]
+
+
+def record_every(interval: float, H: float) -> float:
+    """The record interval, made a whole multiple of the step H (at least H)."""
+    if interval < H or abs(round(interval / H) * H - interval) > 1e-9 * interval:
+        return H * max(1, round(interval / H))
+    return interval
+
+
+def run_system(system: SystemStructure, *, step_size: float, stop_time: float, start_time: float = 0.0,
+               signals: list[str], algorithm: str = "predictor-corrector", corrections: int = 1,
+               record_interval: float | None = None, csv_path=None, progress=None,
+               info: dict | None = None) -> CosimResult:
+    """Run ``system`` from start_time to stop_time at step_size, recording ``signals``
+    ("component.variable"). A failure raises SimulationError after the rows recorded so
+    far were written (csv_path) and kept (``exc.partial``)."""
+    H = float(step_size)
+    rec = SignalRecorder(signals, record_every(H if record_interval is None else record_interval, H), csv_path)
+    observers = [rec] + ([progress] if progress is not None else [])
+    info = {"algorithm": algorithm, "step_size": H, "corrections": corrections, **(info or {})}
+    wall = _time.perf_counter()
+    ex = Execution(system, step_size=H, start_time=start_time, algorithm=algorithm, corrections=corrections,
+                   observers=observers)
+    try:
+        with ex:
+            ex.initialize(stop_time)
+            info["levels"] = ex.max_level
+            info["loops"] = list(ex.loops)
+            ex.run_until(stop_time)
+    except SimulationError as exc:
+        r = rec.recorder
+        exc.partial = CosimResult(r.columns, r.units, r.array(), {**info, "failed": str(exc)}) if r else None
+        raise
+    info["wall_time_s"] = _time.perf_counter() - wall
+    info["rtf"] = (stop_time - start_time) / info["wall_time_s"]
+    r = rec.recorder
+    return CosimResult(r.columns, r.units, r.array(), info)
+
+
+def run_ssp(path, *, algorithm: str | None = None, step_size: float | None = None, stop_time: float | None = None,
+            corrections: int | None = None, signals: list[str] | None = None, record_interval: float | None = None,
+            parameter_set: str | None = None, csv_path=None, progress=None) -> CosimResult:
+    """Run an SSP package with our master. Settings not given come from the package (the
+    DefaultExperiment, the OSP step annotation, the uvmms run annotation); signals default
+    to the package's recorded signals, else every connected output."""
+    from .ssp import read_ssp
+
+    system, exp = read_ssp(path, parameter_set=parameter_set)
+    H = step_size or exp.step_size
+    if H is None:
+        raise ValueError(f"{path}: no step size in the package (osp:FixedStepAlgorithm baseStepSize); give one")
+    t_end = stop_time if stop_time is not None else exp.stop_time
+    if t_end is None:
+        raise ValueError(f"{path}: no stopTime in ssd:DefaultExperiment; give one")
+    if signals is None:
+        signals = exp.signals or sorted({f"{c.src}.{c.src_var}" for c in system.connections})
+    return run_system(system, step_size=H, stop_time=t_end, start_time=exp.start_time, signals=signals,
+                      algorithm=algorithm or exp.algorithm or "predictor-corrector",
+                      corrections=corrections or exp.corrections or 1,
+                      record_interval=record_interval or exp.record_interval, csv_path=csv_path,
+                      progress=progress, info={"ssp": str(path), "system": system.name})
