@@ -112,8 +112,14 @@ def _slave_class(kind: str):
     return getattr(importlib.import_module(mod), cls)
 
 
+# Written when the caller gives none: the paper's 1 ms step, at which every unit and every
+# closed loop of the paper's scenarios is stable (docs/scenario-file.md, Choosing step_size).
+DEFAULT_EXPERIMENT = {"startTime": 0.0, "stepSize": 1e-3}
+
+
 def build_fmu(u: UnitSpec, out_dir: str | Path, *, default_experiment: dict | None = None) -> Path:
     """Build one FMU into out_dir; returns its path (``<name>.fmu``)."""
+    default_experiment = default_experiment or DEFAULT_EXPERIMENT
     if pythonfmu.__version__ != PYTHONFMU_VERSION:
         raise RuntimeError(f"pythonfmu {PYTHONFMU_VERSION} is required (found {pythonfmu.__version__}); FMUs built "
                            "with different pythonfmu versions cannot share one process")

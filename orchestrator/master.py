@@ -38,7 +38,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from .fmu import FmuInstance, UnitFailure
-from .system import Connection, SystemStructure
+from .system import SystemStructure
 
 ALGORITHMS = ("jacobi", "gauss-seidel", "predictor-corrector")
 
@@ -136,8 +136,16 @@ class Execution:
             feeding[(c.dst, c.dst_var)] = i
         deps = {}  # (comp, output var) -> list of (comp, input var)
         for c, u in zip(self.system.components, self.units):
+            # FMI 2.0: an output whose dependencies are not given (no attribute, or not
+            # listed in ModelStructure at all, as pythonfmu writes it) may depend on every input
+            inputs = [(c.name, v.name) for v in u.md.modelVariables if v.causality == "input"]
+            declared = {}
             for out in u.md.outputs:
-                deps[(c.name, out.variable.name)] = [(c.name, d.name) for d in (out.dependencies or [])]
+                declared[out.variable.name] = (inputs if out.dependencies is None
+                                               else [(c.name, d.name) for d in out.dependencies])
+            for v in u.md.modelVariables:
+                if v.causality == "output":
+                    deps[(c.name, v.name)] = declared.get(v.name, inputs)
         level: dict = {}
         visiting = set()
 

@@ -9,16 +9,18 @@ Written (``write_ssp``):
                         exponents of every unit used); a ssd:DefaultExperiment with the
                         OSP fixed-step annotation (what libcosim reads for its step); and a
                         ``org.uvmms`` annotation with the run settings and the recorded
-                        signals (other tools ignore it).
+                        signals (other tools ignore it), and OMSimulator's fixed-step
+                        master annotation on the system.
   resources/*.fmu, resources/*.ssv
   OspSystemStructure.xml  the same system in the Open Simulation Platform's own format
                         (optional; libcosim reads either).
 
-Read (``read_ssp``): the subset above, from files we did not write as well. Everything
-else is refused with the place it was found, never ignored: nested systems, system-level
-connectors, signal dictionaries, parameter mappings, connection transformations,
-non-FMU components, Enumeration/Binary connectors, several ParameterBindings whose set
-must be chosen by name. Declared connectors are checked against each FMU's
+Read (``read_ssp``): the subset above, from files we did not write as well. Tool
+annotations other than the OSP step and ours are ignored (SSP makes them optional for
+every tool). Everything else is refused with the place it was found, never ignored:
+nested systems, system-level connectors, signal dictionaries, parameter mappings,
+connection transformations, non-FMU components, Enumeration/Binary connectors, several
+ParameterBindings whose set must be chosen by name. Declared connectors are checked against each FMU's
 modelDescription (existence, kind, type, unit) and connections by SystemStructure.validate.
 
 libcosim parses the XML without namespace resolution, so the element prefixes here are
@@ -41,8 +43,9 @@ SSC = "http://ssp-standard.org/SSP1/SystemStructureCommon"
 SSV = "http://ssp-standard.org/SSP1/SystemStructureParameterValues"
 OSP = "http://opensimulationplatform.com/SSP/OSPAnnotations"
 UVMMS = "https://github.com/uvmms/uvmms/ssp-annotations"
+OMS = "https://raw.githubusercontent.com/OpenModelica/OMSimulator/master/schema/oms.xsd"
 OSP_CONFIG = "http://opensimulationplatform.com/MSMI/OSPSystemStructure"
-for _p, _u in (("ssd", SSD), ("ssc", SSC), ("ssv", SSV), ("osp", OSP), ("uvmms", UVMMS)):
+for _p, _u in (("ssd", SSD), ("ssc", SSC), ("ssv", SSV), ("osp", OSP), ("oms", OMS), ("uvmms", UVMMS)):
     ET.register_namespace(_p, _u)
 
 FMU_TYPE = "application/x-fmu-sharedlibrary"
@@ -174,6 +177,11 @@ def write_ssp(system: SystemStructure, path, *, step_size: float, start_time: fl
     for con in system.connections:
         ET.SubElement(conns, _q(SSD, "Connection"), {"startElement": con.src, "startConnector": con.src_var,
                                                      "endElement": con.dst, "endConnector": con.dst_var})
+    # OMSimulator's fixed-step master for this (weakly coupled) system, as it writes it
+    oms = ET.SubElement(ET.SubElement(ET.SubElement(sysel, _q(SSD, "Annotations")), _q(SSC, "Annotation"),
+                                      {"type": "org.openmodelica"}), _q(OMS, "Annotations"))
+    ET.SubElement(ET.SubElement(oms, _q(OMS, "SimulationInformation")), _q(OMS, "FixedStepMaster"),
+                  {"description": "oms-ma", "stepSize": repr(float(step_size))})
     if used_units:
         ue = ET.SubElement(root, _q(SSD, "Units"))
         for name in sorted(used_units):
@@ -420,7 +428,9 @@ def read_ssp(path, *, parameter_set: str | None = None, ssd_name: str = "SystemS
                 sets.append(_read_parameter_set(ps, f"{pwhere} (inline)", problems))
         if parameter_set is not None:
             chosen = [s for s in sets if s[0] == parameter_set]
-            if sets and not chosen:
+            if not chosen and len(sets) == 1:
+                chosen = sets  # a component's only parameter set applies whatever its name
+            elif sets and not chosen:
                 problems.append(f"{where}: no parameter set named {parameter_set!r} "
                                 f"(has {', '.join(repr(s[0]) for s in sets)})")
         else:

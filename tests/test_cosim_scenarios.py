@@ -30,10 +30,13 @@ def _mono(sc, integration_step=None):
 
 
 @pytest.mark.parametrize("name", ["paper_6_5", "paper_6_6"])
-def test_scenario_cosim_matches_monolithic(name):
+def test_scenario_cosim_matches_monolithic(name, request):
     sc = _scenario(name)
-    co = run_scenario_cosim(sc)
-    err = compare(sc, co, monolithic_columns(sc, _mono(sc)))
+    if name == "paper_6_5":  # shared with the SSP tests
+        co, mono = request.getfixturevalue("paper_6_5_cosim"), request.getfixturevalue("paper_6_5_mono")
+    else:
+        co, mono = run_scenario_cosim(sc), monolithic_columns(sc, _mono(sc))
+    err = compare(sc, co, mono)
     print(name, err, f"RTF {co.info['rtf']:.2f}")
     assert co.column("time")[-1] == pytest.approx(sc.stop_time)
     assert err["joints_rad"] < BOUND_RAD

@@ -47,6 +47,13 @@ def test_all_fmus_validate_and_describe_every_variable(scenario_fmus):
         for u in root.find("ModelStructure/Outputs"):
             assert "dependencies" in u.attrib, (name, u.get("index"))
         assert root.find("CoSimulation").get("canGetAndSetFMUstate") == "true"
+        assert root.find("DefaultExperiment") is not None, name
+        initial = {int(u.get("index")) for u in root.find("ModelStructure/InitialUnknowns")}
+        assert outputs <= initial, name  # every output is computable in initialization mode
+        assert root.get("generationTool") == "PythonFMU 0.7.0", name  # one pinned version
+    modules = {name: zipfile.ZipFile(path).read("resources/slavemodule.txt").decode().strip()
+               for name, path in scenario_fmus.items()}
+    assert len(set(modules.values())) == len(modules), modules  # one module name per FMU type
 
 
 def test_direct_feedthrough_is_declared(scenario_fmus):

@@ -63,7 +63,8 @@ class BulkSlave(Fmi2Slave):
     def __init__(self, **kwargs):
         super().__init__(**kwargs)
         _balance_module_dict_ref(type(self))
-        self.description = self.__class__.__doc__.strip().splitlines()[0] if self.__class__.__doc__ else None
+        doc = self.__class__.__doc__
+        self.description = " ".join(doc.strip().split("\n\n")[0].split()) if doc else None  # first paragraph
         self.tab = tab = self.table(self.DEFAULTS)
         reals = tab.reals()
         self.r = np.array([v.start for v in reals], dtype=float)

@@ -2,8 +2,6 @@
 sampled data with a forward-Euler integrator (``uvmms_control.JointPID``)."""
 from __future__ import annotations
 
-import numpy as np
-
 from uvmms_control.joint_pid import JointPID
 
 from ..common.slave import BulkSlave
