@@ -31,6 +31,7 @@ run: $(STAMP)
 bench: $(STAMP)
 	$(PY) bench/bench_dynamics.py
 	$(PY) bench/bench_cosim.py
+	$(PY) bench/bench_engines.py
 
 clean:
 	rm -rf build results .pytest_cache
