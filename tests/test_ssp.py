@@ -275,3 +275,67 @@ def test_unknown_parameter_and_missing_fmu_are_named(unpacked):
     msg = _problems(unpacked)
     assert "element 'arm1': parameter 'q0_9' is not a variable of resources/arm1.fmu" in msg
     assert "element 'vehicle_controller': source resources/vehicle_controller.fmu does not exist" in msg
+
+
+FOREIGN_SSD = """<?xml version="1.0" encoding="UTF-8"?>
+<ssd:SystemStructureDescription xmlns:ssd="http://ssp-standard.org/SSP1/SystemStructureDescription"
+    xmlns:ssc="http://ssp-standard.org/SSP1/SystemStructureCommon"
+    xmlns:ssv="http://ssp-standard.org/SSP1/SystemStructureParameterValues" version="1.0" name="bench_arm">
+  <ssd:System name="arm_on_a_bench">
+    <ssd:Elements>
+      <ssd:Component name="arm" source="arm.fmu">
+        <ssd:ParameterBindings>
+          <ssd:ParameterBinding>
+            <ssd:ParameterValues>
+              <ssv:ParameterSet version="1.0" name="start">
+                <ssv:Parameters>
+                  <ssv:Parameter name="q0_2"><ssv:Real value="0.3" /></ssv:Parameter>
+                  <ssv:Parameter name="n_substeps"><ssv:Integer value="10" /></ssv:Parameter>
+                </ssv:Parameters>
+              </ssv:ParameterSet>
+            </ssd:ParameterValues>
+          </ssd:ParameterBinding>
+        </ssd:ParameterBindings>
+      </ssd:Component>
+      <ssd:Component name="pd" source="pd.fmu" />
+    </ssd:Elements>
+    <ssd:Connections>
+{connections}
+    </ssd:Connections>
+  </ssd:System>
+  <ssd:DefaultExperiment startTime="0" />
+</ssd:SystemStructureDescription>
+"""
+
+
+def test_a_package_we_did_not_write(paper_fmus, tmp_path):
+    """Hand-written as another tool would: no OSP or uvmms annotations, an inline parameter
+    set, no connectors declared, FMUs next to the .ssd: one arm on a fixed base (its base
+    motion inputs left at 0) under a user's PD holding q = 0 (its references unconnected)."""
+    from tests.user_fmus import build_user_pd
+
+    shutil.copy(paper_fmus["arm1"], tmp_path / "arm.fmu")
+    # q1's gains are Table 5's: about the vertical axis the arm's inertia is 1.5e-4 kg m^2,
+    # and a sampled derivative gain is stable only for K_D H / J < 2
+    shutil.copy(build_user_pd(tmp_path / "build", "user_pd_for_foreign_ssp", kp=[5e-3, 0.5, 0.5],
+                              kd=[3e-3, 0.05, 0.05]), tmp_path / "pd.fmu")
+    cons = []
+    for l in (1, 2, 3):
+        cons += [("arm", f"q_{l}", "pd", f"q_{l}"), ("arm", f"qd_{l}", "pd", f"qd_{l}"),
+                 ("pd", f"tau_{l}", "arm", f"tau_{l}")]
+    xml = "\n".join(f'      <ssd:Connection startElement="{a}" startConnector="{b}" endElement="{c}" '
+                    f'endConnector="{d}" />' for a, b, c, d in cons)
+    ssd = tmp_path / "bench.ssd"
+    ssd.write_text(FOREIGN_SSD.format(connections=xml))
+    system, exp = read_ssp(ssd)
+    assert system.component("arm").parameters == {"q0_2": 0.3, "n_substeps": 10}
+    assert exp.step_size is None and exp.stop_time is None and exp.signals == []
+    with pytest.raises(ValueError, match="no step size in the package"):
+        run_ssp(ssd)
+    with pytest.raises(ValueError, match="no stopTime in ssd:DefaultExperiment"):
+        run_ssp(ssd, step_size=0.01)
+    res = run_ssp(ssd, step_size=0.01, stop_time=5.0, algorithm="gauss-seidel")
+    assert "arm.q_2" in res.columns and "pd.tau_2" in res.columns  # default: every connected output
+    t, q2 = res.column("time"), res.column("arm.q_2")
+    assert q2[0] == pytest.approx(0.3)
+    assert np.max(np.abs(q2[t >= 4.0])) < 0.1 * 0.3  # the PD brought it back (damped oscillation)
