@@ -125,15 +125,10 @@ def test_read_back_is_the_scenario_system(ssp_65, scenario):
 
 @pytest.mark.slow
 def test_orchestrator_runs_the_ssp_as_the_scenario(ssp_65, paper_6_5_cosim):
-    """The package's own settings (predictor-corrector at 10 ms) over the first 25.5 s:
-    the reference window edges at 10, 20 and 25 s and both joint motions' starts (the
-    runs are causal: the scenario run's first 25.5 s are those of this run)."""
-    res = run_ssp(ssp_65, stop_time=25.5)
-    assert res.column("time")[-1] == pytest.approx(25.5)
+    res = run_ssp(ssp_65)  # the package's own settings: predictor-corrector at 10 ms, to 55 s
+    assert res.column("time")[-1] == pytest.approx(55.0)
     assert res.columns == paper_6_5_cosim.columns
-    n = len(res.column("time"))
-    ref = type(paper_6_5_cosim)(paper_6_5_cosim.columns, paper_6_5_cosim.units, paper_6_5_cosim.data[:n], {})
-    d, where = _max_diff(res, ref)
+    d, where = _max_diff(res, paper_6_5_cosim)
     print(f"SSP run vs scenario run: max |diff| = {d:.3g} ({where})")
     assert d <= 1e-12
 

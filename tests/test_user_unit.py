@@ -116,3 +116,33 @@ def test_scenario_file_names_a_user_unit(user_fmus, tmp_path):
     assert "units.arm9_controller: unknown key" in msg
     assert "units.arm1_controller: FMU file 'missing.fmu' does not exist" in msg
     assert "units.references: expected the path of an FMU file (.fmu), got 'notes.txt'" in msg
+
+
+def test_fmus_that_cannot_share_a_process_are_refused(user_fmus, tmp_path):
+    """Two different pythonfmu FMUs with one slave module name would run one class; FMUs
+    of two pythonfmu versions cannot be loaded together: both refused, by name."""
+    import re
+    import zipfile
+
+    from orchestrator.system import Component, SystemStructure
+
+    twin = build_user_pd(tmp_path / "twin", "user_joint_pd", kp=[1.0, 1.0, 1.0])  # module name of "good"
+    s = SystemStructure("twins", [Component("a", str(user_fmus["good"])), Component("b", str(twin))], [])
+    msg = "\n".join(s.validate())
+    assert "components 'a' and 'b' are different pythonfmu FMUs with the same slave module name " \
+           "'user_joint_pd'" in msg
+    # the same FMU twice is one class, rightly
+    assert SystemStructure("same", [Component("a", str(user_fmus["good"])),
+                                    Component("b", str(user_fmus["good"]))], []).validate() == []
+    old = tmp_path / "old.fmu"
+    with zipfile.ZipFile(user_fmus["unit"]) as z:
+        items = {n: z.read(n) for n in z.namelist()}
+    items["modelDescription.xml"] = re.sub(rb'generationTool="PythonFMU [^"]*"', b'generationTool="PythonFMU 0.6.2"',
+                                           items["modelDescription.xml"])
+    with zipfile.ZipFile(old, "w") as z:
+        for n, data in items.items():
+            z.writestr(n, data)
+    msg = "\n".join(SystemStructure("mixed", [Component("a", str(user_fmus["good"])),
+                                              Component("b", str(old))], []).validate())
+    assert "FMUs built with different pythonfmu versions cannot share one process " \
+           "(PythonFMU 0.6.2: b; PythonFMU 0.7.0: a)" in msg
