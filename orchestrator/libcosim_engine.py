@@ -61,8 +61,7 @@ def run_ssp_libcosim(path, *, config: str = "ssp", signals: list[str] | None = N
     if t_end is None:
         raise ValueError(f"{path}: no stopTime in ssd:DefaultExperiment; give one")
     H = exp.step_size
-    every = int(round(record_every(H if (record_interval or exp.record_interval) is None
-                                   else (record_interval or exp.record_interval), H) / H))
+    every = int(round(record_every(record_interval or exp.record_interval or H, H) / H))
     n_steps = int(round((t_end - exp.start_time) / H))
     signals = list(signals or exp.signals or sorted({f"{c.src}.{c.src_var}" for c in system.connections}))
     cpu = pin_to_one_core() if pin else None
@@ -102,7 +101,7 @@ def run_ssp_libcosim(path, *, config: str = "ssp", signals: list[str] | None = N
             n = min(every, n_steps - k)
             if not ex.step(n):
                 t = ex.status().current_time * 1e-9
-                raise SimulationError(f"libcosim stopped at t = {t:.6g} s: {get_last_error_message()}", None, t)
+                raise SimulationError(f"libcosim stopped at t = {t:.6g} s: {get_last_error_message().strip()}", None, t)
             k += n
             t = ex.status().current_time * 1e-9
             vals = [obs.last_real_values(idx, vrs) for idx, vrs in refs.items()]

@@ -334,3 +334,15 @@ def test_a_package_we_did_not_write(paper_fmus, tmp_path):
     t, q2 = res.column("time"), res.column("arm.q_2")
     assert q2[0] == pytest.approx(0.3)
     assert np.max(np.abs(q2[t >= 4.0])) < 0.1 * 0.3  # the PD brought it back (damped oscillation)
+
+
+def test_cli_validates_a_package(ssp_65, unpacked):
+    ok = subprocess.run([sys.executable, "-m", "uvmms", "validate", str(ssp_65)], capture_output=True, text=True,
+                        cwd=ROOT, timeout=300)
+    assert ok.returncode == 0, ok.stderr
+    assert "valid SSP system 'paper_6_5': 11 FMUs, 277 connections, step 0.01 s, 0..55 s" in ok.stdout
+    _connector(unpacked, "arm2", "tau_1", kind="output")
+    bad = subprocess.run([sys.executable, "-m", "uvmms", "validate", str(unpacked / "SystemStructure.ssd")],
+                         capture_output=True, text=True, cwd=ROOT, timeout=300)
+    assert bad.returncode == 1
+    assert "component 'arm2': connector 'tau_1': kind output in the SSD, causality input in the FMU" in bad.stderr

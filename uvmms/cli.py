@@ -4,7 +4,7 @@
                             [--stop T] [--out DIR] [--quiet]
     uvmms run-paper [--out DIR]          the paper's three scenarios through the FMUs
     uvmms build-fmus SYSTEM.yaml OUT_DIR [--substeps N]
-    uvmms validate FILE.yaml             a system or a scenario file
+    uvmms validate FILE                  a system or scenario file (.yaml), or an SSP (.ssp/.ssd)
     uvmms signals SCENARIO.yaml          what a run records (name, unit, description)
     uvmms compare A.csv B.csv            largest differences between two result files
     uvmms export-ssp SCENARIO.yaml OUT.ssp [--step H] [--unit NAME=FMU ...] [--no-osp]
@@ -241,6 +241,19 @@ def cmd_validate(a) -> int:
     import yaml
 
     path = Path(a.file)
+    if path.suffix.lower() in (".ssp", ".ssd") or path.is_dir():
+        from orchestrator.ssp import SspError, read_ssp
+
+        try:
+            system, exp = read_ssp(path, parameter_set=a.parameter_set)
+        except SspError as exc:
+            print(str(exc), file=sys.stderr)
+            return 1
+        print(f"{path}: valid SSP system {system.name!r}: {len(system.components)} FMUs, "
+              f"{len(system.connections)} connections"
+              + (f", step {exp.step_size:g} s" if exp.step_size else "")
+              + (f", {exp.start_time:g}..{exp.stop_time:g} s" if exp.stop_time is not None else ""))
+        return 0
     if not path.is_file():
         return _err(f"{path}: no such file")
     try:
@@ -347,7 +360,9 @@ def cmd_run_ssp(a) -> int:
         return _err(str(exc))
     folder = run_folder(Path(a.out), system.name, f"ssp-{a.engine}")
     csv_path = folder / "signals.csv"
-    meta = {"ssp": str(Path(a.ssp).resolve()), "ssp_sha256": sha256(a.ssp), "engine": a.engine,
+    pkg = Path(a.ssp)
+    meta = {"ssp": str(pkg.resolve()), "ssp_sha256": sha256(pkg if pkg.is_file() else pkg / "SystemStructure.ssd"),
+            "engine": a.engine,
             "versions": versions(), "command": " ".join(sys.argv)}
     if not a.quiet:
         print(f"{system.name}: {a.ssp} in {a.engine} -> {folder}")
@@ -426,8 +441,9 @@ def main(argv=None) -> int:
     b.add_argument("out_dir")
     b.add_argument("--substeps", type=int, default=1)
     b.set_defaults(fn=cmd_build)
-    v = sub.add_parser("validate", help="check a system or scenario file")
+    v = sub.add_parser("validate", help="check a system or scenario file, or an SSP package")
     v.add_argument("file")
+    v.add_argument("--parameter-set", help="SSP: the parameter set to apply where a component binds several")
     v.set_defaults(fn=cmd_validate)
     s = sub.add_parser("signals", help="list what a scenario run records")
     s.add_argument("scenario")
