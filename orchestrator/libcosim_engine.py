@@ -101,7 +101,8 @@ def run_ssp_libcosim(path, *, config: str = "ssp", signals: list[str] | None = N
             n = min(every, n_steps - k)
             if not ex.step(n):
                 t = ex.status().current_time * 1e-9
-                raise SimulationError(f"libcosim stopped at t = {t:.6g} s: {get_last_error_message().strip()}", None, t)
+                msg = get_last_error_message().strip()
+                raise SimulationError(f"libcosim stopped at t = {t:.6g} s: {msg}", None, t)
             k += n
             t = ex.status().current_time * 1e-9
             vals = [obs.last_real_values(idx, vrs) for idx, vrs in refs.items()]
