@@ -10,18 +10,16 @@ from __future__ import annotations
 import _ctypes
 import atexit
 import ctypes
-import hashlib
 import os
-import shutil
-import tempfile
 from dataclasses import dataclass, field
 from pathlib import Path
 
 import numpy as np
-from fmpy import extract, read_model_description
 from fmpy.fmi1 import calloc, free
 from fmpy.fmi2 import (FMU2Slave, fmi2CallbackAllocateMemoryTYPE, fmi2CallbackFreeMemoryTYPE,
                        fmi2CallbackFunctions, fmi2CallbackLoggerTYPE)
+
+from .fmu_files import CACHE_ROOT, model_description, unpack_once
 
 _STATUS = ["OK", "WARNING", "DISCARD", "ERROR", "FATAL", "PENDING"]
 _DBL_P = ctypes.POINTER(ctypes.c_double)
@@ -124,8 +122,7 @@ def _register_cleanup():
         _REGISTERED.append(True)
 
 
-UNPACK_ROOT = Path(os.environ.get("UVMMS_FMU_UNPACK_DIR")
-                   or Path(os.environ.get("XDG_CACHE_HOME") or Path.home() / ".cache") / "uvmms" / "fmu")
+UNPACK_ROOT = Path(os.environ.get("UVMMS_FMU_UNPACK_DIR") or CACHE_ROOT / "fmu")
 
 
 def _extract_once(path: str) -> str:
@@ -140,27 +137,7 @@ def _extract_once(path: str) -> str:
     key = (os.path.realpath(path), st.st_size, st.st_mtime_ns)
     d = _EXTRACTED.get(key)
     if d is None or not os.path.isdir(d):
-        h = hashlib.sha1()
-        with open(path, "rb") as fh:
-            for chunk in iter(lambda: fh.read(1 << 20), b""):
-                h.update(chunk)
-        target = UNPACK_ROOT / h.hexdigest()[:20]
-        if not (target / ".complete").exists():
-            UNPACK_ROOT.mkdir(parents=True, exist_ok=True)
-            tmp = tempfile.mkdtemp(prefix="unpack-", dir=UNPACK_ROOT)
-            extract(path, tmp)
-            Path(tmp, ".complete").write_text(os.path.basename(path))
-            try:
-                os.rename(tmp, target)
-            except OSError:  # another process was first, or an incomplete one is in the way
-                if not (target / ".complete").exists():
-                    shutil.rmtree(target, ignore_errors=True)
-                    try:
-                        os.rename(tmp, target)
-                    except OSError:
-                        pass
-                shutil.rmtree(tmp, ignore_errors=True)
-        d = _EXTRACTED[key] = str(target)
+        d = _EXTRACTED[key] = str(unpack_once(path, UNPACK_ROOT))
     return d
 
 
@@ -168,7 +145,7 @@ class FmuInstance:
     def __init__(self, name: str, path: str, *, unzip_dir: str | None = None):
         self.name = name
         self.path = str(path)
-        self.md = read_model_description(self.path)
+        self.md = model_description(self.path)
         self.unzip_dir = unzip_dir or _extract_once(self.path)
         self.variables = {v.name: v for v in self.md.modelVariables}
         self.messages: list[str] = []

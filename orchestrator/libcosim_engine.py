@@ -25,7 +25,8 @@ import numpy as np
 from .master import SimulationError
 from .recording import Recorder
 from .run import CosimResult, record_every
-from .ssp import _ssd_path, read_ssp
+from .fmu_files import variables
+from .ssp import locate, read_ssp
 
 
 def pin_to_one_core() -> int | None:
@@ -51,22 +52,17 @@ def run_ssp_libcosim(path, *, config: str = "ssp", signals: list[str] | None = N
     from libcosimpy.CosimLogging import CosimLogLevel, log_output_level
     from libcosimpy.CosimObserver import CosimObserver
     from libcosimpy._internal import get_last_error_message
-    from fmpy import read_model_description
 
     path = Path(path)
     system, exp = read_ssp(path, parameter_set=parameter_set)
-    if exp.step_size is None:
-        raise ValueError(f"{path}: no osp:FixedStepAlgorithm baseStepSize; libcosim needs a step size")
-    t_end = exp.stop_time if stop_time is None else stop_time
-    if t_end is None:
-        raise ValueError(f"{path}: no stopTime in ssd:DefaultExperiment; give one")
-    H = exp.step_size
-    every = int(round(record_every(record_interval or exp.record_interval or H, H) / H))
+    # libcosim runs the package's own step (its osp:FixedStepAlgorithm)
+    H, t_end, signals, rec_dt = exp.settings(path, system, stop_time=stop_time, signals=signals,
+                                             record_interval=record_interval)
+    every = int(round(record_every(rec_dt, H) / H))
     n_steps = int(round((t_end - exp.start_time) / H))
-    signals = list(signals or exp.signals or sorted({f"{c.src}.{c.src_var}" for c in system.connections}))
     cpu = pin_to_one_core() if pin else None
     log_output_level(CosimLogLevel.WARNING)
-    _, folder = _ssd_path(path, "SystemStructure.ssd")
+    _, folder = locate(path)
     if config == "osp":
         ex = CosimExecution.from_osp_config_file(str(folder / "OspSystemStructure.xml"))
     elif config == "ssp":
@@ -76,8 +72,7 @@ def run_ssp_libcosim(path, *, config: str = "ssp", signals: list[str] | None = N
     obs = CosimObserver.create_last_value()
     ex.add_observer(obs)
     # signals grouped per slave (one observer call each): slave index -> [(signal, vr)]
-    unit_of = {f"{c.name}.{v.name}": (v.unit or "") for c in system.components
-               for v in read_model_description(c.fmu).modelVariables}
+    unit_of = {f"{c.name}.{n}": (v.unit or "") for c in system.components for n, v in variables(c.fmu).items()}
     by_slave: dict[int, list[tuple[str, int]]] = {}
     for s in signals:
         comp, _, var = s.partition(".")

@@ -68,16 +68,9 @@ def run_ssp(path, *, algorithm: str | None = None, step_size: float | None = Non
     from .ssp import read_ssp
 
     system, exp = read_ssp(path, parameter_set=parameter_set)
-    H = step_size or exp.step_size
-    if H is None:
-        raise ValueError(f"{path}: no step size in the package (osp:FixedStepAlgorithm baseStepSize); give one")
-    t_end = stop_time if stop_time is not None else exp.stop_time
-    if t_end is None:
-        raise ValueError(f"{path}: no stopTime in ssd:DefaultExperiment; give one")
-    if signals is None:
-        signals = exp.signals or sorted({f"{c.src}.{c.src_var}" for c in system.connections})
+    H, t_end, signals, rec = exp.settings(path, system, step_size=step_size, stop_time=stop_time, signals=signals,
+                                          record_interval=record_interval)
     return run_system(system, step_size=H, stop_time=t_end, start_time=exp.start_time, signals=signals,
                       algorithm=algorithm or exp.algorithm or "predictor-corrector",
-                      corrections=corrections or exp.corrections or 1,
-                      record_interval=record_interval or exp.record_interval, csv_path=csv_path,
+                      corrections=corrections or exp.corrections or 1, record_interval=rec, csv_path=csv_path,
                       progress=progress, info={"ssp": str(path), "system": system.name})

@@ -16,6 +16,7 @@ import numpy as np
 from fmus.build import UnitSpec, build_fmu, plant_units
 from uvmms_physics.system_file import spec_to_dict
 
+from .fmu_files import variables
 from .run import CosimResult, record_every, run_system
 from .system import Component, Connection, ConnectorMismatch, SystemStructure, replacement_problems
 from .wiring import plant_connections
@@ -151,9 +152,7 @@ def scenario_system(scenario, *, step_size: float | None = None, coupling: str =
     if signals is None:
         signals = default_signals(scenario, "vehicle_controller" in paths)
         if replace:
-            from fmpy import read_model_description
-
-            have = {k: {v.name for v in read_model_description(str(p)).modelVariables} for k, p in replace.items()}
+            have = {k: variables(p) for k, p in replace.items()}
             signals = [s for s in signals if s.split(".")[0] not in have or s.split(".", 1)[1] in have[s.split(".")[0]]]
     return ScenarioSystem(system, signals, H, n_sub, paths)
 

@@ -29,13 +29,12 @@ exactly ``ssd``, ``ssc``, ``ssv`` and ``osp``.
 from __future__ import annotations
 
 import hashlib
-import shutil
-import tempfile
 import xml.etree.ElementTree as ET
 import zipfile
 from dataclasses import dataclass, field
 from pathlib import Path
 
+from .fmu_files import CACHE_ROOT, model_description, unpack_once, variables
 from .system import Component, Connection, SystemStructure
 
 SSD = "http://ssp-standard.org/SSP1/SystemStructureDescription"
@@ -70,7 +69,19 @@ class SspExperiment:
     corrections: int | None = None
     record_interval: float | None = None
     signals: list[str] = field(default_factory=list)
-    scenario: str | None = None
+
+    def settings(self, path, system: SystemStructure, *, step_size=None, stop_time=None, signals=None,
+                 record_interval=None) -> tuple[float, float, list[str], float]:
+        """(step, stop time, signals, record interval) of a run: what is given, else the
+        package's; signals default to the recorded ones, else every connected output."""
+        H = step_size or self.step_size
+        if H is None:
+            raise ValueError(f"{path}: no step size in the package (osp:FixedStepAlgorithm baseStepSize); give one")
+        t_end = stop_time if stop_time is not None else self.stop_time
+        if t_end is None:
+            raise ValueError(f"{path}: no stopTime in ssd:DefaultExperiment; give one")
+        sig = list(signals or self.signals or sorted({f"{c.src}.{c.src_var}" for c in system.connections}))
+        return H, t_end, sig, record_interval or self.record_interval or H
 
 
 def _q(ns, tag):
@@ -83,14 +94,6 @@ def _fmt(x) -> str:
 
 # ---------------------------------------------------------------------------------------
 # writing
-def _model_variables(fmu_path: str):
-    from fmpy import read_model_description
-
-    md = read_model_description(fmu_path)
-    units = {u.name: u for u in md.unitDefinitions}
-    return md, units
-
-
 def _base_unit_attrs(unit_def) -> dict:
     bu = unit_def.baseUnit if unit_def is not None else None
     attrs = {}
@@ -146,7 +149,8 @@ def write_ssp(system: SystemStructure, path, *, step_size: float, start_time: fl
     sources: dict[str, str] = {}  # content hash -> resource (identical FMUs are stored once)
     sources_of: dict[str, str] = {}  # component -> resource
     for c in system.components:
-        md, unit_defs = _model_variables(c.fmu)
+        md = model_description(c.fmu)
+        unit_defs = {u.name: u for u in md.unitDefinitions}
         data = Path(c.fmu).read_bytes()
         src = sources.setdefault(hashlib.sha1(data).hexdigest(), f"resources/{c.name}.fmu")
         files[src] = data
@@ -221,8 +225,6 @@ def osp_system_structure(system: SystemStructure, *, step_size: float, start_tim
                          sources: dict[str, str] | None = None) -> bytes:
     """The system as an OSP ``OspSystemStructure.xml`` (FMUs in resources/; ``sources``:
     component -> resource path, default resources/<component>.fmu)."""
-    from fmpy import read_model_description
-
     def e(parent, tag, attrs=None, text=None):
         el = ET.SubElement(parent, f"{{{OSP_CONFIG}}}{tag}", attrs or {})
         if text is not None:
@@ -236,7 +238,7 @@ def osp_system_structure(system: SystemStructure, *, step_size: float, start_tim
     e(root, "Algorithm", text="fixedStep")
     sims = e(root, "Simulators")
     for c in system.components:
-        types = {v.name: v.type for v in read_model_description(c.fmu).modelVariables}
+        types = {n: v.type for n, v in variables(c.fmu).items()}
         src = (sources or {}).get(c.name, f"resources/{c.name}.fmu")
         s = e(sims, "Simulator", {"name": c.name, "source": src, "stepSize": repr(float(step_size))})
         if c.parameters:
@@ -257,32 +259,17 @@ def osp_system_structure(system: SystemStructure, *, step_size: float, start_tim
 
 # ---------------------------------------------------------------------------------------
 # reading
-_EXTRACT_ROOT = Path(tempfile.gettempdir()) / "uvmms-ssp"
-
-
-def _ssd_path(path: Path, ssd_name: str) -> tuple[Path, Path]:
-    """(ssd file, folder its relative sources resolve against); a .ssp is unpacked once
-    into a folder keyed by its content hash."""
+def locate(path, ssd_name: str = "SystemStructure.ssd") -> tuple[Path, Path]:
+    """(ssd file, folder its relative sources resolve against) of an SSP folder, an .ssd
+    file or a .ssp package (unpacked once per content, fmu_files.unpack_once)."""
+    path = Path(path)
     if path.is_dir():
         return path / ssd_name, path
     if path.suffix.lower() == ".ssd":
         return path, path.parent
     if not zipfile.is_zipfile(path):
         raise SspError(path, ["not an SSP package (.ssp zip), an .ssd file or an SSP folder"])
-    digest = hashlib.sha1(path.read_bytes()).hexdigest()[:16]
-    folder = _EXTRACT_ROOT / digest
-    if not (folder / ".complete").exists():
-        _EXTRACT_ROOT.mkdir(parents=True, exist_ok=True)
-        tmp = Path(tempfile.mkdtemp(prefix="unpack-", dir=_EXTRACT_ROOT))
-        with zipfile.ZipFile(path) as z:
-            z.extractall(tmp)
-        (tmp / ".complete").write_text("")
-        if folder.exists():
-            shutil.rmtree(folder, ignore_errors=True)
-        try:
-            tmp.rename(folder)
-        except OSError:  # another process unpacked it first
-            shutil.rmtree(tmp, ignore_errors=True)
+    folder = unpack_once(path, CACHE_ROOT / "ssp")
     return folder / ssd_name, folder
 
 
@@ -337,12 +324,10 @@ def read_ssp(path, *, parameter_set: str | None = None, ssd_name: str = "SystemS
     ``parameter_set``: the name of the parameter set to apply where a component binds
     several; with one binding per component the name may be left out. Raises SspError
     listing every unsupported feature and every connector that does not match its FMU."""
-    from fmpy import read_model_description
-
     path = Path(path)
     if not path.exists():
         raise SspError(path, ["file does not exist"])
-    ssd_file, base = _ssd_path(path, ssd_name)
+    ssd_file, base = locate(path, ssd_name)
     problems: list[str] = []
     root = _parse_xml(ssd_file, "SystemStructure", problems)
     if root is None:
@@ -390,7 +375,7 @@ def read_ssp(path, *, parameter_set: str | None = None, ssd_name: str = "SystemS
             problems.append(f"{where}: source {src} does not exist")
             continue
         try:
-            md = read_model_description(str(fmu))
+            md = model_description(fmu)
         except Exception as exc:  # fmpy's own message names what is wrong
             problems.append(f"{where}: {src} is not a readable FMU ({exc})")
             continue

@@ -6,6 +6,8 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 from pathlib import Path
 
+from .fmu_files import model_description, variables
+
 
 @dataclass
 class Component:
@@ -41,8 +43,6 @@ class SystemStructure:
         """Every problem, one line each: unknown components or variables, wrong causality,
         unit mismatch, an input fed twice, unknown parameters, pythonfmu FMUs that cannot
         share one process."""
-        from fmpy import read_model_description
-
         problems: list[str] = []
         mds = {}
         names = [c.name for c in self.components]
@@ -52,8 +52,7 @@ class SystemStructure:
             if not Path(c.fmu).is_file():
                 problems.append(f"component {c.name!r}: FMU file {c.fmu} does not exist")
                 continue
-            md = read_model_description(c.fmu)
-            mds[c.name] = {v.name: v for v in md.modelVariables}
+            mds[c.name] = variables(c.fmu)
             for p in c.parameters:
                 v = mds[c.name].get(p)
                 if v is None:
@@ -100,13 +99,12 @@ def _pythonfmu_problems(components: list[Component]) -> list[str]:
     module name silently share one class (the first one loaded), and FMUs built with
     different pythonfmu versions cannot be loaded together."""
     import zipfile
-    from fmpy import read_model_description
 
     problems: list[str] = []
     modules: dict[str, tuple[str, str]] = {}  # module -> (component, guid)
     versions: dict[str, list[str]] = {}
     for c in components:
-        md = read_model_description(c.fmu)
+        md = model_description(c.fmu)
         tool = md.generationTool or ""
         if not tool.startswith("PythonFMU"):
             continue
@@ -141,11 +139,6 @@ def replacement_problems(system: SystemStructure, name: str) -> list[str]:
     have: every variable the system's connections use, with the causality they need and
     the type and unit of the variable at the other end (a variable without a unit is
     unspecified and matches any). One line per problem, naming the connector."""
-    from fmpy import read_model_description
-
-    def variables(fmu):
-        return {v.name: v for v in read_model_description(fmu).modelVariables}
-
     comp = system.component(name)
     try:
         new = variables(comp.fmu)
