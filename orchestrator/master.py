@@ -37,10 +37,9 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from . import ALGORITHMS
 from .fmu import FmuInstance, UnitFailure
 from .system import SystemStructure
-
-ALGORITHMS = ("jacobi", "gauss-seidel", "predictor-corrector")
 
 
 class SimulationError(RuntimeError):

@@ -191,11 +191,14 @@ def default_signals(scenario, with_vehicle_controller: bool) -> list[str]:
 def run_scenario_cosim(scenario, *, algorithm: str = "predictor-corrector", step_size: float | None = None,
                        corrections: int = 1, coupling: str = "articulated", stop_time: float | None = None,
                        record_interval: float | None = None, csv_path=None, cache_dir=None,
-                       progress=None, units: dict | None = None) -> CosimResult:
+                       progress=None, units: dict | None = None,
+                       system: ScenarioSystem | None = None) -> CosimResult:
     """Run a scenario through the FMUs. A failure raises SimulationError after the rows
     recorded so far were written (csv_path) and kept (``exc.partial``). ``units``: a user's
-    FMU for any controller unit (name -> path), besides the scenario file's own."""
-    ss = scenario_system(scenario, step_size=step_size, coupling=coupling, cache_dir=cache_dir, units=units)
+    FMU for any controller unit (name -> path), besides the scenario file's own.
+    ``system``: the scenario_system already built for these settings (else built here)."""
+    ss = system or scenario_system(scenario, step_size=step_size, coupling=coupling, cache_dir=cache_dir,
+                                   units=units)
     rec_dt = scenario.record.interval if record_interval is None else record_interval
     t_end = scenario.stop_time if stop_time is None else stop_time
     info = {"n_substeps": ss.n_substeps, "coupling": coupling, "scenario": scenario.name,

@@ -22,6 +22,7 @@ sys.path.insert(0, str(ROOT))
 
 from orchestrator.fmu import exit_process  # noqa: E402
 from orchestrator.master import SimulationError  # noqa: E402
+from orchestrator import ALGORITHMS  # noqa: E402
 from orchestrator.scenario_run import compare, monolithic_columns, run_scenario_cosim  # noqa: E402
 from uvmms_control import load_scenario, run_monolithic  # noqa: E402
 
@@ -29,7 +30,6 @@ from uvmms_control import load_scenario, run_monolithic  # noqa: E402
 # vehicle's sway with the arms still reproducible (the chaos horizon is ~13-18 s)
 HORIZONS = {"paper_6_5": 30.0, "paper_6_6": 10.0, "paper_6_4": 12.0}
 STEPS = (0.001, 0.002, 0.005, 0.01)
-ALGORITHMS = ("jacobi", "gauss-seidel", "predictor-corrector")
 
 
 def run(quick: bool):

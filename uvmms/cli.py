@@ -25,6 +25,8 @@ from pathlib import Path
 
 import numpy as np
 
+from orchestrator import ALGORITHMS
+
 ROOT = Path(__file__).resolve().parents[1]
 PAPER = ("paper_6_4", "paper_6_5", "paper_6_6")
 
@@ -128,17 +130,16 @@ def run_one(sc, scenario_path, *, approach="intermediate", algorithm="predictor-
             "start_time": sc.start_time, "stop_time": sc.stop_time, "step_size": sc.step_size,
             "integration_step": min(sc.integration_step, sc.step_size), "record_interval": sc.record.interval,
             "versions": versions(), "command": " ".join(sys.argv)}
+    ss = None
     if approach == "intermediate":
+        from orchestrator.scenario_run import scenario_system
+        from orchestrator.system import ConnectorMismatch
+
         meta.update(algorithm=algorithm, corrections=corrections)
         if units or sc.unit_fmus:
             meta["replaced_units"] = {k: str(v) for k, v in {**sc.unit_fmus, **(units or {})}.items()}
-    if approach == "intermediate":
-        from orchestrator.system import ConnectorMismatch
-
         try:  # build the units and check a user's replacements before a run folder is made
-            from orchestrator.scenario_run import scenario_system
-
-            scenario_system(sc, units=units)
+            ss = scenario_system(sc, units=units)
         except (ConnectorMismatch, ValueError) as exc:
             return _err(f"{scenario_path}: {exc}")
     folder = run_folder(out, sc.name, approach)
@@ -154,7 +155,7 @@ def run_one(sc, scenario_path, *, approach="intermediate", algorithm="predictor-
             prog = None if quiet or not sys.stderr.isatty() else Progress(sc.stop_time)
             try:
                 res = run_scenario_cosim(sc, algorithm=algorithm, corrections=corrections, csv_path=csv_path,
-                                         progress=prog, units=units)
+                                         progress=prog, system=ss)
                 columns, units, data = res.columns, res.units, res.data
                 meta["rtf"] = res.info["rtf"]
                 meta["levels"] = res.info.get("levels")
@@ -415,6 +416,11 @@ def cmd_fmu_docs(a) -> int:
     return 0
 
 
+def _unit_option(parser) -> None:
+    parser.add_argument("--unit", action="append", metavar="NAME=FMU",
+                        help="a user's FMU in place of one of our controller units (repeatable)")
+
+
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(prog="uvmms", description="UVMMS co-simulation toolkit")
     sub = ap.add_subparsers(dest="cmd", required=True)
@@ -422,15 +428,13 @@ def main(argv=None) -> int:
     r.add_argument("scenario")
     r.add_argument("--approach", choices=["intermediate", "coarse"], default="intermediate",
                    help="intermediate: through the FMUs (default); coarse: the monolithic reference")
-    r.add_argument("--algorithm", choices=["predictor-corrector", "gauss-seidel", "jacobi"],
-                   default="predictor-corrector")
+    r.add_argument("--algorithm", choices=ALGORITHMS, default="predictor-corrector")
     r.add_argument("--corrections", type=int, default=1)
     r.add_argument("--step", type=float, help="macro (control) step in s (default: the scenario's)")
     r.add_argument("--stop", type=float, help="stop time in s (default: the scenario's)")
     r.add_argument("--out", default="results", help="folder for the run folders (default: results)")
     r.add_argument("--quiet", action="store_true")
-    r.add_argument("--unit", action="append", metavar="NAME=FMU",
-                   help="a user's FMU in place of one of our controller units (repeatable)")
+    _unit_option(r)
     r.set_defaults(fn=cmd_run)
     p = sub.add_parser("run-paper", help="the paper's scenarios 6.4, 6.5, 6.6 through the FMUs")
     p.add_argument("--out", default="results")
@@ -457,9 +461,9 @@ def main(argv=None) -> int:
     e.add_argument("scenario")
     e.add_argument("out", help="the .ssp file to write")
     e.add_argument("--step", type=float, help="macro step in s (default: the scenario's)")
-    e.add_argument("--algorithm", choices=["predictor-corrector", "gauss-seidel", "jacobi"],
-                   default="predictor-corrector", help="what our orchestrator runs it with by default")
-    e.add_argument("--unit", action="append", metavar="NAME=FMU", help="a user's FMU in place of one of ours")
+    e.add_argument("--algorithm", choices=ALGORITHMS, default="predictor-corrector",
+                   help="what our orchestrator runs it with by default")
+    _unit_option(e)
     e.add_argument("--no-osp", action="store_true", help="leave out OspSystemStructure.xml")
     e.set_defaults(fn=cmd_export_ssp)
     rs = sub.add_parser("run-ssp", help="run an SSP package with our orchestrator or in libcosim")
@@ -467,7 +471,7 @@ def main(argv=None) -> int:
     rs.add_argument("--engine", choices=["uvmms", "libcosim"], default="uvmms")
     rs.add_argument("--config", choices=["ssp", "osp"], default="ssp",
                     help="libcosim: load SystemStructure.ssd (default) or OspSystemStructure.xml")
-    rs.add_argument("--algorithm", choices=["predictor-corrector", "gauss-seidel", "jacobi"],
+    rs.add_argument("--algorithm", choices=ALGORITHMS,
                     help="uvmms engine (default: the package's, else predictor-corrector)")
     rs.add_argument("--step", type=float)
     rs.add_argument("--stop", type=float)

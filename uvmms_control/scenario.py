@@ -153,12 +153,6 @@ class Scenario:
     record: RecordSpec
     unit_fmus: dict = field(default_factory=dict)  # controller unit name -> a user's FMU (co-simulation)
 
-    def controller_unit_names(self) -> list[str]:
-        """The units a co-simulation of this scenario builds from it (a user's FMU may take
-        the place of any of them, see ``units`` in docs/scenario-file.md)."""
-        names = ["references"] + (["vehicle_controller"] if self.vehicle_controller.enabled else [])
-        return names + [f"{a.name}_controller" for a in self.arms if a.mode != "passive"]
-
     def vehicle_reference_at(self, t: float) -> tuple[np.ndarray, np.ndarray]:
         """(eta_ref (6,), eta_ref_rate (6,)) at t: x y z (m, world) roll pitch yaw (rad)."""
         refs = [self.vehicle_reference[d] for d in VEHICLE_DOFS]
