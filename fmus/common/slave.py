@@ -285,3 +285,35 @@ class BulkSlave(Fmi2Slave):
     @staticmethod
     def _fmu_state_from_bytes(data: bytes):
         return pickle.loads(data)
+
+
+class PlantSlave(BulkSlave):
+    """Base of the vehicle and manipulator adapters: a unit of ``uvmms_physics.units``
+    (``self.unit``, built by initialize) fed from the inputs by ``_load_inputs``, stepped,
+    and evaluated when an output is read. A step writes no outputs: the evaluation that
+    the next output read triggers would overwrite them before anyone could read them."""
+
+    ACCELERATION = ("", "")  # (unit attribute that must be finite after evaluate, its name)
+
+    def _load_inputs(self, rates: bool) -> None:  # pragma: no cover - abstract
+        raise NotImplementedError
+
+    def step(self, t, dt):
+        self._load_inputs(rates=True)
+        self.unit.step(dt)
+
+    def _evaluate(self):
+        """The unit evaluated at the current inputs (the start of compute_outputs)."""
+        self._load_inputs(rates=False)
+        self.unit.evaluate()
+        attr, what = self.ACCELERATION
+        if not np.all(np.isfinite(getattr(self.unit, attr))):
+            raise UnitError(f"{what} is not finite (diverging coupling?)")
+        return self.unit
+
+    def extra_state(self):
+        return self.unit.get_state()
+
+    def restore_extra_state(self, s):
+        if s is not None:
+            self.unit.set_state(s)

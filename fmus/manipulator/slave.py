@@ -8,7 +8,7 @@ from uvmms_physics import spatial
 from uvmms_physics.units import ArmUnit
 
 from ..common.params import body_from_params, body_params, parse_with_fmi_names
-from ..common.slave import BulkSlave, UnitError
+from ..common.slave import PlantSlave, UnitError
 from ..common.variables import MA6, SPATIAL_ACC, SYM6, TWIST, WRENCH, Table, per_second
 
 _IU = np.array([int(ij[0]) - 1 for ij in SYM6])
@@ -87,9 +87,11 @@ def manipulator_table(d: dict) -> Table:
     return t
 
 
-class ManipulatorSlave(BulkSlave):
+class ManipulatorSlave(PlantSlave):
     """UVMMS manipulator (intermediate approach): a serial arm on a moving base; sends its
     articulated inertia and bias wrench up to the vehicle, and every joint wrench out."""
+
+    ACCELERATION = ("qdd", "joint acceleration")
 
     @classmethod
     def table(cls, defaults):
@@ -127,8 +129,7 @@ class ManipulatorSlave(BulkSlave):
             raise UnitError(f"parameter n_substeps: expected >= 1, got {self.ints['n_substeps']}")
         x0 = np.concatenate([self.g("q0"), self.g("qd0")])
         self.unit = ArmUnit(spec, 0, x0, n_substeps=self.ints["n_substeps"])
-        self._load_inputs(rates=False)
-        self._write_state_outputs()
+        self._load_inputs(rates=False)  # a bad input is reported now
 
     def _load_inputs(self, rates: bool):
         u = self.unit
@@ -140,22 +141,10 @@ class ManipulatorSlave(BulkSlave):
         if rates:
             u.vA_rate[:], u.aA_rate[:], u.QA_rate[:] = self.g("vA_rate"), self.g("aA_rate"), self.g("QA_rate")
 
-    def _write_state_outputs(self):
-        self.g("q")[:] = self.unit.q
-        self.g("qd")[:] = self.unit.qd
-
-    def step(self, t, dt):
-        self._load_inputs(rates=True)
-        self.unit.step(dt)
-        self._write_state_outputs()
-
     def compute_outputs(self):
-        self._load_inputs(rates=False)
-        u = self.unit
-        u.evaluate()
-        if not np.all(np.isfinite(u.qdd)):
-            raise UnitError("joint acceleration is not finite (diverging coupling?)")
-        self._write_state_outputs()
+        u = self._evaluate()
+        self.g("q")[:] = u.q
+        self.g("qd")[:] = u.qd
         self.g("qdd")[:] = u.qdd
         self.g("Ma")[:] = u.Ma[_IU, _JU]
         self.g("b")[:] = u.b
@@ -169,10 +158,3 @@ class ManipulatorSlave(BulkSlave):
         F = u.joint_wrenches()
         for l in range(u.L):
             self.g(f"F{l + 1}")[:] = F[l]
-
-    def extra_state(self):
-        return self.unit.get_state()
-
-    def restore_extra_state(self, s):
-        if s is not None:
-            self.unit.set_state(s)

@@ -8,7 +8,7 @@ from uvmms_physics import spatial
 from uvmms_physics.units import VehicleUnit
 
 from ..common.params import body_from_params, body_params, parse_with_fmi_names
-from ..common.slave import BulkSlave, UnitError
+from ..common.slave import PlantSlave, UnitError
 from ..common.variables import MA6, SPATIAL_ACC, SYM6, TWIST, WRENCH, Table, per_second
 
 _SYM6_IDX = [(int(ij[0]) - 1, int(ij[1]) - 1) for ij in SYM6]
@@ -92,9 +92,11 @@ def vehicle_table(d: dict) -> Table:
     return t
 
 
-class VehicleSlave(BulkSlave):
+class VehicleSlave(PlantSlave):
     """UVMMS vehicle (intermediate approach): 6-DOF rigid body with added mass, hydrostatics
     and damping, coupled to K arms through their articulated inertia and bias wrench."""
+
+    ACCELERATION = ("nu_dot", "vehicle acceleration")
 
     @classmethod
     def table(cls, defaults):
@@ -144,7 +146,6 @@ class VehicleSlave(BulkSlave):
         self._w_idx = np.array([np.arange(self.tab.groups[f"w{k}"].start, self.tab.groups[f"w{k}"].stop)
                                 for k in range(1, K + 1)], dtype=np.intp).reshape(K, 6)
         self._w_rate_idx = self._w_idx + (self.tab.groups["w1_rate"].start - self.tab.groups["w1"].start if K else 0)
-        self._write_state_outputs()
 
     def _load_inputs(self, rates: bool):
         u, r = self.unit, self.r
@@ -160,8 +161,8 @@ class VehicleSlave(BulkSlave):
             u.b_rate[:] = r[self._b_rate_idx]
             u.w_rate[:] = r[self._w_rate_idx]
 
-    def _write_state_outputs(self, with_acceleration: bool = False):
-        u = self.unit
+    def compute_outputs(self):
+        u = self._evaluate()
         x = u.x
         self.g("p")[:] = x[0:3]
         self.g("Q")[:] = x[3:7]
@@ -172,27 +173,6 @@ class VehicleSlave(BulkSlave):
             self.g(f"vA{k + 1}")[:] = vA[k]
             self.g(f"QA{k + 1}")[:] = QA[k]
             self.g(f"pA{k + 1}")[:] = pA[k]
-            if with_acceleration:
-                self.g(f"aA{k + 1}")[:] = aA[k]
-
-    def step(self, t, dt):
-        self._load_inputs(rates=True)
-        self.unit.step(dt)
-        self._write_state_outputs()
-
-    def compute_outputs(self):
-        self._load_inputs(rates=False)
-        u = self.unit
-        u.evaluate()
-        if not np.all(np.isfinite(u.nu_dot)):
-            raise UnitError("vehicle acceleration is not finite (diverging coupling?)")
-        self._write_state_outputs(with_acceleration=True)  # aA from the nu_dot just computed
+            self.g(f"aA{k + 1}")[:] = aA[k]  # from the nu_dot just computed
         self.g("nu_dot")[:] = u.nu_dot
         self.g("w_thr")[:] = u.w_thr
-
-    def extra_state(self):
-        return self.unit.get_state()
-
-    def restore_extra_state(self, s):
-        if s is not None:
-            self.unit.set_state(s)
