@@ -64,6 +64,11 @@ def vehicle_derivative(I0, mass0, m_f0, r_g0, r_b0, d0, D0, g, XA, fixed, mode, 
         xdot[7 + r] = sol[r]
 
 
+# RK4 stage times within a substep, in units of h: the inputs are interpolated to these,
+# and stage k+1 is evaluated at x + node[k+1] h k_k
+_RK4_NODE = np.array([0.0, 0.5, 0.5, 1.0])
+
+
 @njit
 def _interp(v0, rate, s, out):
     for i in range(v0.shape[0]):
@@ -78,41 +83,26 @@ def vehicle_rk4(I0, mass0, m_f0, r_g0, r_b0, d0, D0, g, XA, fixed, mode, x, H, n
     Ma = np.empty((K, 6, 6))
     bb = np.empty((K, 6))
     ww = np.empty((K, 6))
-    k1 = np.empty(13)
-    k2 = np.empty(13)
-    k3 = np.empty(13)
-    k4 = np.empty(13)
+    kk = np.empty((4, 13))  # the four RK4 slopes
     xs = np.empty(13)
     h = H / n_sub
     for j in range(n_sub):
         for stage in range(4):
-            s = j * h + (0.0 if stage == 0 else (h if stage == 3 else 0.5 * h))
+            s = j * h + _RK4_NODE[stage] * h
             for k in range(K):
                 for r in range(6):
                     bb[k, r] = b0[k, r] + b_rate[k, r] * s
                     ww[k, r] = w0[k, r] + w_rate[k, r] * s
                     for c in range(6):
                         Ma[k, r, c] = Ma0[k, r, c] + Ma_rate[k, r, c] * s
-            if stage == 0:
-                vehicle_derivative(I0, mass0, m_f0, r_g0, r_b0, d0, D0, g, XA, fixed, mode, x, w_thr, v_f, a_f,
-                                   Ma, bb, ww, R, fext0, M, nu_dot, k1)
+            xin = x if stage == 0 else xs
+            vehicle_derivative(I0, mass0, m_f0, r_g0, r_b0, d0, D0, g, XA, fixed, mode, xin, w_thr, v_f, a_f,
+                               Ma, bb, ww, R, fext0, M, nu_dot, kk[stage])
+            if stage < 3:
                 for i in range(13):
-                    xs[i] = x[i] + 0.5 * h * k1[i]
-            elif stage == 1:
-                vehicle_derivative(I0, mass0, m_f0, r_g0, r_b0, d0, D0, g, XA, fixed, mode, xs, w_thr, v_f, a_f,
-                                   Ma, bb, ww, R, fext0, M, nu_dot, k2)
-                for i in range(13):
-                    xs[i] = x[i] + 0.5 * h * k2[i]
-            elif stage == 2:
-                vehicle_derivative(I0, mass0, m_f0, r_g0, r_b0, d0, D0, g, XA, fixed, mode, xs, w_thr, v_f, a_f,
-                                   Ma, bb, ww, R, fext0, M, nu_dot, k3)
-                for i in range(13):
-                    xs[i] = x[i] + h * k3[i]
-            else:
-                vehicle_derivative(I0, mass0, m_f0, r_g0, r_b0, d0, D0, g, XA, fixed, mode, xs, w_thr, v_f, a_f,
-                                   Ma, bb, ww, R, fext0, M, nu_dot, k4)
+                    xs[i] = x[i] + _RK4_NODE[stage + 1] * h * kk[stage, i]
         for i in range(13):
-            x[i] += h / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i])
+            x[i] += h / 6.0 * (kk[0, i] + 2.0 * kk[1, i] + 2.0 * kk[2, i] + kk[3, i])
         nrm = np.sqrt(x[3] * x[3] + x[4] * x[4] + x[5] * x[5] + x[6] * x[6])
         for i in range(3, 7):
             x[i] /= nrm
@@ -150,39 +140,21 @@ def arm_rk4(lo, hi, jtype, Etree, rtree, I, mass, m_f, r_g, r_b, d_lin, D_ang, r
     vA = np.empty(6)
     aA = np.empty(6)
     QA = np.empty(4)
-    k1 = np.empty(n)
-    k2 = np.empty(n)
-    k3 = np.empty(n)
-    k4 = np.empty(n)
+    kk = np.empty((4, n))  # the four RK4 slopes
     xs = np.empty(n)
     h = H / n_sub
     for j in range(n_sub):
         for stage in range(4):
-            s = j * h + (0.0 if stage == 0 else (h if stage == 3 else 0.5 * h))
+            s = j * h + _RK4_NODE[stage] * h
             _interp(vA0, vA_rate, s, vA)
             _interp(aA0, aA_rate, s, aA)
             _interp(QA0, QA_rate, s, QA)
-            if stage == 0:
-                arm_derivative(lo, hi, jtype, Etree, rtree, I, mass, m_f, r_g, r_b, d_lin, D_ang, r_ee, x, vA, aA,
-                               QA, pAw, tau, fee, g, v_f, a_f, Xup, Rw, pw, v, c, fext, IA, pA, U, Dinv, u, a, f,
-                               Ma, b, qdd, k1)
+            xin = x if stage == 0 else xs
+            arm_derivative(lo, hi, jtype, Etree, rtree, I, mass, m_f, r_g, r_b, d_lin, D_ang, r_ee, xin, vA, aA,
+                           QA, pAw, tau, fee, g, v_f, a_f, Xup, Rw, pw, v, c, fext, IA, pA, U, Dinv, u, a, f,
+                           Ma, b, qdd, kk[stage])
+            if stage < 3:
                 for i in range(n):
-                    xs[i] = x[i] + 0.5 * h * k1[i]
-            elif stage == 1:
-                arm_derivative(lo, hi, jtype, Etree, rtree, I, mass, m_f, r_g, r_b, d_lin, D_ang, r_ee, xs, vA, aA,
-                               QA, pAw, tau, fee, g, v_f, a_f, Xup, Rw, pw, v, c, fext, IA, pA, U, Dinv, u, a, f,
-                               Ma, b, qdd, k2)
-                for i in range(n):
-                    xs[i] = x[i] + 0.5 * h * k2[i]
-            elif stage == 2:
-                arm_derivative(lo, hi, jtype, Etree, rtree, I, mass, m_f, r_g, r_b, d_lin, D_ang, r_ee, xs, vA, aA,
-                               QA, pAw, tau, fee, g, v_f, a_f, Xup, Rw, pw, v, c, fext, IA, pA, U, Dinv, u, a, f,
-                               Ma, b, qdd, k3)
-                for i in range(n):
-                    xs[i] = x[i] + h * k3[i]
-            else:
-                arm_derivative(lo, hi, jtype, Etree, rtree, I, mass, m_f, r_g, r_b, d_lin, D_ang, r_ee, xs, vA, aA,
-                               QA, pAw, tau, fee, g, v_f, a_f, Xup, Rw, pw, v, c, fext, IA, pA, U, Dinv, u, a, f,
-                               Ma, b, qdd, k4)
+                    xs[i] = x[i] + _RK4_NODE[stage + 1] * h * kk[stage, i]
         for i in range(n):
-            x[i] += h / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i])
+            x[i] += h / 6.0 * (kk[0, i] + 2.0 * kk[1, i] + 2.0 * kk[2, i] + kk[3, i])
