@@ -365,6 +365,16 @@ def _angle_pair(row: dict, key: str) -> tuple[float | None, str]:
     return row[key], row.get("unit", "")
 
 
+def _pair_rows(rows: dict, first: str, second: str, tail=lambda row: "") -> list[str]:
+    """One table line per row: name, unit, two values (angles in deg, see _angle_pair)."""
+    out = []
+    for name, row in rows.items():
+        x, unit = _angle_pair(row, first)
+        y, _ = _angle_pair(row, second)
+        out.append(f"  {name:<12}{unit:<6}{_num(x)}{_num(y)}{tail(row)}")
+    return out
+
+
 def format_summary(summary: dict, extra: dict | None = None) -> str:
     """A compact fixed-width table of :func:`summarize`'s result (angles in degrees).
     ``extra`` (e.g. ``{"RTF": 3.1, "wall time (s)": 8.2}``) is printed after the summary's
@@ -381,18 +391,12 @@ def format_summary(summary: dict, extra: dict | None = None) -> str:
         tw = s["tracking_window"]
         L += [rule, f"Vehicle tracking, controlled DOF (t = {tw[0]:g} .. {tw[1]:g} s)",
               f"  {'DOF':<12}{'unit':<6}{'RMS err':>10}{'max err':>10}"]
-        for d, row in s["vehicle_tracking"].items():
-            r, u = _angle_pair(row, "rms")
-            m, _ = _angle_pair(row, "max")
-            L.append(f"  {d:<12}{u:<6}{_num(r)}{_num(m)}")
+        L += _pair_rows(s["vehicle_tracking"], "rms", "max")
 
     if s["joint_tracking"]:
         L += [rule, "Joint tracking, controlled joints",
               f"  {'joint':<12}{'unit':<6}{'RMS err':>10}{'max err':>10}  mode"]
-        for name, row in s["joint_tracking"].items():
-            r, u = _angle_pair(row, "rms")
-            m, _ = _angle_pair(row, "max")
-            L.append(f"  {name:<12}{u:<6}{_num(r)}{_num(m)}  {row.get('mode', '')}")
+        L += _pair_rows(s["joint_tracking"], "rms", "max", tail=lambda row: f"  {row.get('mode', '')}")
 
     if s["induced_motion"]:
         dofs = list(s["induced_motion"][0]["dofs"])
@@ -415,10 +419,7 @@ def format_summary(summary: dict, extra: dict | None = None) -> str:
         when = f"vehicle reference starts moving at t = {tmv:g} s" if tmv is not None else "vehicle reference constant"
         L += [rule, f"Passive joints: peak |q - q(t0)| ({when})",
               f"  {'joint':<12}{'unit':<6}{'before':>10}{'after':>10}"]
-        for name, row in pe["joints"].items():
-            b, u = _angle_pair(row, "before")
-            a, _ = _angle_pair(row, "after")
-            L.append(f"  {name:<12}{u:<6}{_num(b)}{_num(a)}")
+        L += _pair_rows(pe["joints"], "before", "after")
 
     if s["reactions"]:
         L += [rule, "Reaction wrench of each arm on the vehicle (norms)",
