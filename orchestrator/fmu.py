@@ -85,10 +85,17 @@ def _cleanup_extracted():
 
 
 _REGISTERED = []
+_ELSEWHERE = []  # another FMI host in this process (libcosim) loaded pythonfmu FMUs
+
+
+def note_loaded_elsewhere() -> None:
+    """Another FMI host of this process (libcosim) loads pythonfmu FMUs: the process must
+    end through exit_process as well."""
+    _ELSEWHERE.append(True)
 
 
 def fmus_were_loaded() -> bool:
-    return bool(_LIBRARIES) or bool(_REGISTERED)
+    return bool(_LIBRARIES) or bool(_REGISTERED) or bool(_ELSEWHERE)
 
 
 def exit_process(code: int) -> None:

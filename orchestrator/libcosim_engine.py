@@ -11,8 +11,8 @@ first-class citizens of another engine.
   all outputs are read and passed on (a Jacobi exchange, what our ``jacobi`` does).
 * Results are read after every recorded step with a last-value observer; the t0 row is
   not available before libcosim's first step and is left out.
-* A pythonfmu 0.7.0 process may corrupt its heap at interpreter shutdown; command-line
-  callers end with ``orchestrator.fmu.exit_process``.
+* A pythonfmu 0.7.0 process may corrupt its heap at interpreter shutdown: a run marks the
+  process (``fmus_were_loaded``) so that callers end it with ``orchestrator.fmu.exit_process``.
 """
 from __future__ import annotations
 
@@ -25,6 +25,7 @@ import numpy as np
 from .master import SimulationError
 from .recording import Recorder
 from .run import CosimResult, record_every
+from .fmu import note_loaded_elsewhere
 from .fmu_files import variables
 from .ssp import locate, read_ssp
 
@@ -61,6 +62,7 @@ def run_ssp_libcosim(path, *, config: str = "ssp", signals: list[str] | None = N
     every = int(round(record_every(rec_dt, H) / H))
     n_steps = int(round((t_end - exp.start_time) / H))
     cpu = pin_to_one_core() if pin else None
+    note_loaded_elsewhere()
     log_output_level(CosimLogLevel.WARNING)
     _, folder = locate(path)
     if config == "osp":

@@ -49,7 +49,6 @@ for _p, _u in (("ssd", SSD), ("ssc", SSC), ("ssv", SSV), ("osp", OSP), ("oms", O
 
 FMU_TYPE = "application/x-fmu-sharedlibrary"
 SSV_TYPE = "application/x-ssp-parameter-set"
-_KIND = {"input": "input", "output": "output", "parameter": "parameter"}
 
 
 class SspError(ValueError):
@@ -161,8 +160,8 @@ def write_ssp(system: SystemStructure, path, *, step_size: float, start_time: fl
         by_name = {}
         for v in md.modelVariables:
             by_name[v.name] = v
-            kind = _KIND.get(v.causality)
-            if kind is None:
+            kind = v.causality
+            if kind not in ("input", "output", "parameter"):
                 continue
             ce = ET.SubElement(cons, _q(SSD, "Connector"), {"name": v.name, "kind": kind,
                                                            **({"description": v.description} if v.description else {})})
@@ -383,49 +382,7 @@ def read_ssp(path, *, parameter_set: str | None = None, ssd_name: str = "SystemS
         cons = el.find(_q(SSD, "Connectors"))
         for ce in (cons if cons is not None else []):
             problems += _check_connector(name, ce, vars_)
-        params: dict = {}
-        sets = []
-        pbs = el.find(_q(SSD, "ParameterBindings"))
-        for pb in (pbs if pbs is not None else []):
-            pwhere = f"{where}: ParameterBinding"
-            if pb.get("type", SSV_TYPE) != SSV_TYPE:
-                problems.append(f"{pwhere}: type {pb.get('type')!r} is not supported (only {SSV_TYPE})")
-                continue
-            if pb.get("prefix"):
-                problems.append(f"{pwhere}: prefix {pb.get('prefix')!r} is not supported")
-            if pb.find(_q(SSD, "ParameterMapping")) is not None:
-                problems.append(f"{pwhere}: ssd:ParameterMapping is not supported")
-            if pb.get("source"):
-                ssv = base / pb.get("source")
-                ps = _parse_xml(ssv, pwhere, problems)
-                if ps is None:
-                    continue
-                if ps.tag != _q(SSV, "ParameterSet"):
-                    problems.append(f"{pwhere}: {pb.get('source')} has root {ps.tag}, expected ssv:ParameterSet")
-                    continue
-                sets.append(_read_parameter_set(ps, f"{pwhere} {pb.get('source')}", problems))
-            else:
-                pv = pb.find(_q(SSD, "ParameterValues"))
-                ps = pv.find(_q(SSV, "ParameterSet")) if pv is not None else None
-                if ps is None:
-                    problems.append(f"{pwhere}: neither a source nor inline ssd:ParameterValues/ssv:ParameterSet")
-                    continue
-                sets.append(_read_parameter_set(ps, f"{pwhere} (inline)", problems))
-        if parameter_set is not None:
-            chosen = [s for s in sets if s[0] == parameter_set]
-            if not chosen and len(sets) == 1:
-                chosen = sets  # a component's only parameter set applies whatever its name
-            elif sets and not chosen:
-                problems.append(f"{where}: no parameter set named {parameter_set!r} "
-                                f"(has {', '.join(repr(s[0]) for s in sets)})")
-        else:
-            chosen = sets
-            names = {s[0] for s in sets}
-            if len(sets) > 1 and len(names) > 1:
-                problems.append(f"{where}: binds {len(sets)} parameter sets ({', '.join(sorted(map(repr, names)))}): "
-                                "name the one to use (--parameter-set); some tools silently apply only the first")
-        for _, values in chosen:
-            params.update(values)
+        params = _chosen_values(_binding_sets(el, where, base, problems), where, parameter_set, problems)
         for pname in params:
             v = vars_.get(pname)
             if v is None:
@@ -455,6 +412,60 @@ def read_ssp(path, *, parameter_set: str | None = None, ssd_name: str = "SystemS
     if problems:
         raise SspError(ssd_file if path.suffix.lower() != ".ssp" else path, problems)
     return system, exp
+
+
+def _binding_sets(el: ET.Element, where: str, base: Path, problems: list[str]) -> list[tuple[str, dict]]:
+    """(name, values) of every parameter set a component binds, from .ssv files or inline."""
+    sets = []
+    pbs = el.find(_q(SSD, "ParameterBindings"))
+    for pb in (pbs if pbs is not None else []):
+        pwhere = f"{where}: ParameterBinding"
+        if pb.get("type", SSV_TYPE) != SSV_TYPE:
+            problems.append(f"{pwhere}: type {pb.get('type')!r} is not supported (only {SSV_TYPE})")
+            continue
+        if pb.get("prefix"):
+            problems.append(f"{pwhere}: prefix {pb.get('prefix')!r} is not supported")
+        if pb.find(_q(SSD, "ParameterMapping")) is not None:
+            problems.append(f"{pwhere}: ssd:ParameterMapping is not supported")
+        if pb.get("source"):
+            ps = _parse_xml(base / pb.get("source"), pwhere, problems)
+            if ps is None:
+                continue
+            if ps.tag != _q(SSV, "ParameterSet"):
+                problems.append(f"{pwhere}: {pb.get('source')} has root {ps.tag}, expected ssv:ParameterSet")
+                continue
+            sets.append(_read_parameter_set(ps, f"{pwhere} {pb.get('source')}", problems))
+        else:
+            pv = pb.find(_q(SSD, "ParameterValues"))
+            ps = pv.find(_q(SSV, "ParameterSet")) if pv is not None else None
+            if ps is None:
+                problems.append(f"{pwhere}: neither a source nor inline ssd:ParameterValues/ssv:ParameterSet")
+                continue
+            sets.append(_read_parameter_set(ps, f"{pwhere} (inline)", problems))
+    return sets
+
+
+def _chosen_values(sets: list[tuple[str, dict]], where: str, parameter_set: str | None,
+                   problems: list[str]) -> dict:
+    """The parameter values a component gets: the named set; its only set whatever the
+    name; all of them in order when none is named and they do not compete."""
+    if parameter_set is not None:
+        chosen = [s for s in sets if s[0] == parameter_set]
+        if not chosen and len(sets) == 1:
+            chosen = sets  # a component's only parameter set applies whatever its name
+        elif sets and not chosen:
+            problems.append(f"{where}: no parameter set named {parameter_set!r} "
+                            f"(has {', '.join(repr(s[0]) for s in sets)})")
+    else:
+        chosen = sets
+        names = {s[0] for s in sets}
+        if len(sets) > 1 and len(names) > 1:
+            problems.append(f"{where}: binds {len(sets)} parameter sets ({', '.join(sorted(map(repr, names)))}): "
+                            "name the one to use (--parameter-set); some tools silently apply only the first")
+    params: dict = {}
+    for _, values in chosen:
+        params.update(values)
+    return params
 
 
 def _check_connector(comp: str, ce: ET.Element, vars_: dict) -> list[str]:

@@ -487,7 +487,7 @@ def main(argv=None) -> int:
     code = args.fn(args)
     from orchestrator.fmu import exit_process, fmus_were_loaded
 
-    if fmus_were_loaded() or getattr(args, "engine", None) == "libcosim":
+    if fmus_were_loaded():
         exit_process(code)
     return code
 
