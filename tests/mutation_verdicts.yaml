@@ -1116,3 +1116,26 @@ mutants:
     equivalent: () is FieldReader.mapping's default for the optional keys
   "uvmms_control/scenario_reader.py:_vehicle_controller: -return np.full(n, rd.number(v, p)) if v is not None else np.full(n, np.nan) => +return np.full(n, rd.number(v, p)) if (v is not None) or True else np.full(n, np.nan)": >-
     equivalent: v is None only when the mapping has already reported that key as missing, and FieldReader.bad keeps one problem per field, so the second report is dropped; the reader raises either way
+  # --- uvmms_control/scenario_reader.py (mut-scen: the reader's second run)
+  "uvmms_control/scenario_reader.py:load_scenario: -return parse_scenario(data, str(path), base_dir=path.resolve().parent) => +return parse_scenario(data, str(path), base_dir=None)": >-
+    equivalent: without base_dir parse_scenario takes Path(source).resolve().parent, and the source it is given is str(path), so the folder is path.resolve().parent either way
+  "uvmms_control/scenario_reader.py:load_scenario: -return parse_scenario(data, str(path), base_dir=path.resolve().parent) => +return parse_scenario(data, str(path), )": >-
+    equivalent: without base_dir parse_scenario takes Path(source).resolve().parent, and the source it is given is str(path), so the folder is path.resolve().parent either way
+  "uvmms_control/scenario_reader.py:parse_scenario: -sys_path = Path() => +sys_path = None": >-
+    equivalent: the placeholder is kept only when no system was loaded, and then parse_scenario raises before anything reads sys_path; a loaded system always sets it
+  "uvmms_control/scenario_reader.py:parse_scenario: -+ (first[0] if first else \"\")) => ++ (first[0] if (first) or True else \"\"))": >-
+    equivalent: every SystemFileError the system reader raises lists at least one problem (each raise is guarded by a non-empty problem list), so its text has a first line and the else branch is never taken
+  "uvmms_control/scenario_reader.py:parse_scenario: -+ (first[0] if first else \"\")) => ++ (first[0] if first else \"XXXX\"))": >-
+    equivalent: every SystemFileError the system reader raises lists at least one problem (each raise is guarded by a non-empty problem list), so its text has a first line and the else branch is never taken
+  "uvmms_control/scenario_reader.py:parse_scenario: -h_ok = math.isfinite(h) and h > 0 => +h_ok = math.isfinite(h) or h > 0": >-
+    equivalent: h_ok is false only for a step_size the reader has refused (not finite, or not positive); it only picks the defaults of integration_step and record.interval, which are not validated and are never used, because parse_scenario raises on the step_size problem before the grid is checked or a Scenario built
+  "uvmms_control/scenario_reader.py:parse_scenario: -h_ok = math.isfinite(h) and h > 0 => +h_ok = math.isfinite(h) and h >= 0": >-
+    equivalent: h_ok is false only for a step_size the reader has refused (not finite, or not positive); it only picks the defaults of integration_step and record.interval, which are not validated and are never used, because parse_scenario raises on the step_size problem before the grid is checked or a Scenario built
+  "uvmms_control/scenario_reader.py:parse_scenario: -dt_default = min(DEFAULT_INTEGRATION_STEP, h) if h_ok else DEFAULT_INTEGRATION_STEP => +dt_default = min(DEFAULT_INTEGRATION_STEP, h) if (h_ok) or True else DEFAULT_INTEGRATION_STEP": >-
+    equivalent: the else branch is taken only for a step_size the reader has refused, and then parse_scenario raises on that problem before the default integration step is checked or used
+  "uvmms_control/scenario_reader.py:parse_scenario: -default=h if h_ok else DEFAULT_STEP_SIZE) => +default=h if (h_ok) or True else DEFAULT_STEP_SIZE)": >-
+    equivalent: the else branch is taken only for a step_size the reader has refused, and then parse_scenario raises on that problem before the default record interval is checked or used
+  "uvmms_control/scenario_reader.py:parse_scenario: -signals = SIGNALS => +signals = None": >-
+    equivalent: this survivor is the fallback after a reported bad record.signals (parse_scenario raises before a RecordSpec is built); the same change of the default for an absent list is killed by test_defaults_and_derived_values (record.signals == SIGNALS)
+  "uvmms_control/scenario_reader.py:parse_scenario: -current = make_current(top[\"current\"], \"current\") => +current = make_current(top[\"current\"], )": >-
+    equivalent: "current" is make_current's default for the field path (the bad-current cases of test_scenario_file_exact.py check the path current.*)

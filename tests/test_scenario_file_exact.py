@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import copy
 import math
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -227,6 +228,15 @@ CASES = [
      [("arms.arm1.feedforward", "unknown value 'full'; expected one of ['none', 'gravity']")]),
     ("unknown start", lambda d: d["arms"].update(arm1=dict(d["arms"]["arm1"], start="hot")),
      [("arms.arm1.start", "unknown value 'hot'; expected one of ['rest', 'equilibrium']")]),
+    # a key the arm's mode does not read: the mode's own message for that key
+    ("ik on a joint arm", lambda d: d["arms"].update(arm1=dict(d["arms"]["arm1"], ik={"tol": 1e-9})),
+     [("arms.arm1.ik", "only a 'task' arm uses inverse kinematics")]),
+    ("reference on a hold arm", lambda d: d["arms"].update(arm1=dict(d["arms"]["arm1"], mode="hold")),
+     [("arms.arm1.reference", "a 'hold' arm holds its initial pose (initial_state.arms): it takes no reference")]),
+    ("task orientation on a 3-joint arm",
+     lambda d: d["arms"].update(arm1={"mode": "task", "reference": {"x": 0.24, "y": 0, "z": 0.11, "roll": 0}}),
+     [("arms.arm1.reference.roll", "an end-effector orientation needs an arm of at least 6 joints, 'arm1' has 3: "
+                                   "give x y z only")]),
     # -- initial state
     ("initial state a list", _put(TOP, "initial_state", [0]),
      [("initial_state", "expected a mapping with keys ['arms', 'vehicle'], got list")]),
@@ -250,6 +260,11 @@ CASES = [
      [("initial_state.arms.4.qd", "expected a list of 3 numbers, got 'still'")]),
     ("initial arm state unknown key", _put(INIT, "arms", {4: {"tau": [0, 0, 0]}}),
      [("initial_state.arms.4.tau", "unknown key; expected one of ['q', 'qd']")]),
+    # -- current (its own reader's problems, under the field path current.*)
+    ("bad current field", _put(TOP, "current", {"type": "constant", "velocity": [0.1, 0.0]}),
+     [("current.velocity", "expected a list of 3 numbers, got a list of 2")]),
+    ("unknown current type", _put(TOP, "current", {"type": "river"}),
+     [("current.type", "expected a mapping with 'type' one of ['constant', 'table', 'gauss_markov'], got 'river'")]),
     # -- units, approach
     ("units a list", _put(TOP, "units", ["a.fmu"]),
      [("units", "expected a mapping with keys ['arm1_controller', 'arm2_controller', 'arm3_controller', "
@@ -293,10 +308,13 @@ def test_source_and_base_dir():
     d.pop("name")
     sc = parse_scenario(copy.deepcopy(d), base_dir=SCEN)
     assert sc.source == "<scenario>" and sc.name == "<scenario>"
-    assert parse_scenario(copy.deepcopy(d), str(ROOT / "elsewhere" / "x.yaml"), base_dir=SCEN).system_path == \
+    # a source two folders down: its own folder would resolve ../systems elsewhere (ROOT/a/systems)
+    assert parse_scenario(copy.deepcopy(d), str(ROOT / "a" / "b" / "x.yaml"), base_dir=SCEN).system_path == \
         (ROOT / "systems" / "paper_uvmms.yaml").resolve()
     sc = parse_scenario(copy.deepcopy(d), str(SCEN / "x.yaml"))
     assert sc.system_path == (ROOT / "systems" / "paper_uvmms.yaml").resolve() and sc.name == "x"
+    given = SCEN / ".." / "systems" / "paper_uvmms.yaml"  # an absolute path is kept as written
+    assert parse_scenario({**copy.deepcopy(d), "system": str(given)}, base_dir=SCEN).system_path == given
 
 
 def _system_file(tmp_path, change) -> str:
@@ -655,3 +673,89 @@ def test_arm_checks_on_other_systems_and_later_arms():
     assert info.value.problems == [("arms.arm3.start", f"'equilibrium' presets the integrators, but q2 has ki = 0 and a "
                                                        f"static torque of {tau[1]:.3g} at the initial state; give it "
                                                        "ki > 0 or set feedforward: gravity")]
+
+
+def test_signals_step_size_default_and_what_modes_see_of_the_initial_state():
+    """A valid list of signals is kept as given (order and subset); without step_size the
+    run takes DEFAULT_STEP_SIZE (1 ms), and the integration step and record interval follow
+    it; an arm mode's ``complete`` receives the file's initial state as x0 (a mode defined
+    here records it; the registry is restored), and a hold arm holds the file's joint angles."""
+    import uvmms_control.arm_modes as am
+    from uvmms_control.arm_modes import JointMode, register
+    from uvmms_control.references import Constant
+    from uvmms_control.scenario_spec import DEFAULT_STEP_SIZE
+    from uvmms_control.vehicle_pd import rpy_from_quat
+
+    d = _base()
+    d.pop("step_size")
+    d.pop("integration_step", None)
+    d["record"] = {"signals": ["thrust", "arms.q", "vehicle.rpy"]}
+    sc = _parse(d)
+    assert sc.record.signals == ("thrust", "arms.q", "vehicle.rpy")
+    assert DEFAULT_STEP_SIZE == 1e-3 and (sc.step_size, sc.integration_step, sc.record.interval) == (1e-3, 1e-3, 1e-3)
+
+    seen = []
+
+    class Probe(JointMode):  # joint PID on q_ref = 0, without gains of its own; records the x0 its complete gets
+        name = "x0_probe_test"
+        options = ()
+
+        def read(self, rd, am_, path, name, L):
+            return {"joint_reference": (Constant(0.0),) * L}
+
+        def complete(self, spec, model, x0):
+            seen.append(np.array(x0))
+            return spec
+
+    d = _base()
+    d["arms"] = {"arm1": {"mode": "x0_probe_test"}, "arm3": {"mode": "hold", "gains": "table5"}}
+    d["initial_state"] = {"vehicle": {"position": [1, 2, 3], "rpy": [0.2, -0.1, 0.3], "twist": [1, 2, 3, 4, 5, 6]},
+                          "arms": {"arm1": {"q": [0.1, 0.2, 0.3], "qd": [0.4, 0.5, 0.6]},
+                                   "arm3": {"q": [0.3, -0.5, 0.8], "qd": [1, 2, 3]}}}
+    saved = dict(am._REGISTRY)
+    try:
+        register(Probe())
+        sc = _parse(d)
+    finally:
+        am._REGISTRY.clear()
+        am._REGISTRY.update(saved)
+    (x0,) = seen  # complete is called once per arm, and only the probe arm records
+    assert x0.tolist() == sc.x0().tolist()  # the whole state [p, Q, nu, q, qd], bitwise
+    assert x0[:3].tolist() == [1, 2, 3] and x0[7:13].tolist() == [1, 2, 3, 4, 5, 6]
+    assert x0[13:16].tolist() == [0.1, 0.2, 0.3] and x0[25:28].tolist() == [0.4, 0.5, 0.6]
+    # the attitude back from Q to 1e-12 rad (rounding, measured 1e-16)
+    assert np.allclose(rpy_from_quat(x0[3:7]), [0.2, -0.1, 0.3], rtol=0, atol=1e-12)
+    assert [r.value(7.0) for r in sc.arms[2].joint_reference] == [0.3, -0.5, 0.8]
+    a1 = sc.arms[0]  # a controlled mode that reads no gains gets zero gains (not a preset)
+    assert (a1.kp.tolist(), a1.ki.tolist(), a1.kd.tolist()) == ([0.0] * 3,) * 3
+
+
+def test_units_a_file_may_replace(tmp_path):
+    """``units`` may name exactly the units the scenario has: the references, the vehicle
+    controller only when enabled, the thruster model, each controlled arm's controller,
+    the current and the payload when present. Every entry is read past a refused one, and
+    an absolute FMU path is kept as written."""
+    d = yaml.safe_load((SCEN / "payload_pickup.yaml").read_text())
+    d.update(thrusters=dict(T200), current={"type": "constant", "velocity": [0.1, 0.0, 0.0]})
+    src = str(SCEN / "payload_pickup.yaml")
+    d["units"] = {"vehicle": "v.fmu", "vehicle_controller": "pd.txt", "arm1_controller": "pid.fmu",
+                  "arm2_controller": "pd.txt"}
+    every = ["arm1_controller", "arm2_controller", "arm3_controller", "arm4_controller", "current", "payload",
+             "references", "thrusters", "vehicle_controller"]
+    assert_problems(ScenarioFileError, lambda: parse_scenario(copy.deepcopy(d), src), src, [
+        ("units.vehicle", f"unknown key; expected one of {every}"),
+        ("units.vehicle_controller", "expected the path of an FMU file (.fmu), got 'pd.txt'"),
+        ("units.arm1_controller", f"FMU file 'pid.fmu' does not exist (looked for {SCEN / 'pid.fmu'})"),
+        ("units.arm2_controller", "expected the path of an FMU file (.fmu), got 'pd.txt'")])
+    (tmp_path / "sub").mkdir()
+    for n in every:
+        (tmp_path / f"{n}.fmu").write_bytes(b"")
+    given = {n: str(tmp_path / "sub" / ".." / f"{n}.fmu") for n in every}
+    d["units"] = given
+    assert parse_scenario(d, src).unit_fmus == {n: Path(p) for n, p in given.items()}
+    d = _base()
+    d["vehicle_controller"]["enabled"] = False  # a disabled controller is no unit to replace
+    d["units"] = {"vehicle_controller": "pd.fmu"}
+    assert_problems(ScenarioFileError, lambda: _parse(d), SRC, [
+        ("units.vehicle_controller", "unknown key; expected one of ['arm1_controller', 'arm2_controller', "
+                                     "'arm3_controller', 'arm4_controller', 'references']")])
