@@ -1139,3 +1139,5 @@ mutants:
     equivalent: this survivor is the fallback after a reported bad record.signals (parse_scenario raises before a RecordSpec is built); the same change of the default for an absent list is killed by test_defaults_and_derived_values (record.signals == SIGNALS)
   "uvmms_control/scenario_reader.py:parse_scenario: -current = make_current(top[\"current\"], \"current\") => +current = make_current(top[\"current\"], )": >-
     equivalent: "current" is make_current's default for the field path (the bad-current cases of test_scenario_file_exact.py check the path current.*)
+  "uvmms_control/scenario_reader.py:parse_scenario: -payload = parse_payload(top[\"payload\"], model, \"payload\") => +payload = parse_payload(top[\"payload\"], model, )": >-
+    equivalent: "payload" is parse_payload's default for the field path (the bad-payload case of test_scenario_file_exact.py checks the path payload.*)

@@ -265,6 +265,12 @@ CASES = [
      [("current.velocity", "expected a list of 3 numbers, got a list of 2")]),
     ("unknown current type", _put(TOP, "current", {"type": "river"}),
      [("current.type", "expected a mapping with 'type' one of ['constant', 'table', 'gauss_markov'], got 'river'")]),
+    # -- payload (its own reader's problems, under the field path payload.*)
+    ("bad payload", _put(TOP, "payload", {"arm": "arm9", "pickup_time": 1.0}),
+     [("payload.arm", f"expected one of the system's arms {ARMS}, got 'arm9'"),
+      ("payload.body", "expected a mapping with keys ['added_inertia', 'angular_damping', 'center_of_buoyancy', "
+                       "'center_of_gravity', 'hydrodynamics', 'inertia', 'linear_damping', 'mass', 'shape', 'volume'], "
+                       "got NoneType")]),
     # -- units, approach
     ("units a list", _put(TOP, "units", ["a.fmu"]),
      [("units", "expected a mapping with keys ['arm1_controller', 'arm2_controller', 'arm3_controller', "
