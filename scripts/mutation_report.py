@@ -149,7 +149,9 @@ def _kept(old_section: str, modules: set[str]) -> tuple[list[dict], list[str], l
 def report(rows: list[dict], rules, mutants, tallies: dict[str, dict[str, int]] | None = None,
            old_section: str = "") -> tuple[str, list[dict]]:
     tallies = tallies or {}
-    modules = set(tallies) | {s["module"] for s in rows}
+    # a module this run did not mutate (no results in mutants/, e.g. only_mutate narrowed
+    # for the run, then restored) keeps its rows from the docs
+    modules = {m for m, c in tallies.items() if c} | {s["module"] for s in rows}
     kept_rows, kept_totals, kept_unrun = _kept(old_section, modules)
     missing, body = [], []
     for s in sorted(kept_rows + rows, key=lambda r: (r["module"], r["function"])):

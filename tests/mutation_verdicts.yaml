@@ -1141,3 +1141,22 @@ mutants:
     equivalent: "current" is make_current's default for the field path (the bad-current cases of test_scenario_file_exact.py check the path current.*)
   "uvmms_control/scenario_reader.py:parse_scenario: -payload = parse_payload(top[\"payload\"], model, \"payload\") => +payload = parse_payload(top[\"payload\"], model, )": >-
     equivalent: "payload" is parse_payload's default for the field path (the bad-payload case of test_scenario_file_exact.py checks the path payload.*)
+  # --- orchestrator/master.py (mut-scen: the master's third run, after the speed changes)
+  "orchestrator/master.py:Execution._plan: -stage = np.array([max(src_level[i], need[(c.src, c.src_var)] - 1) for i, c in enumerate(cons)], dtype=int) => +stage = np.array([max(src_level[i], need[(c.src, c.src_var)] - 1) for i, c in enumerate(cons)], dtype=None)": >-
+    equivalent: every element is a Python int (max of ints), from which numpy infers an integer array; the stages are only compared with ints
+  "orchestrator/master.py:Execution._plan: -stage = np.array([max(src_level[i], need[(c.src, c.src_var)] - 1) for i, c in enumerate(cons)], dtype=int) => +stage = np.array([max(src_level[i], need[(c.src, c.src_var)] - 1) for i, c in enumerate(cons)], )": >-
+    equivalent: every element is a Python int (max of ints), from which numpy infers an integer array; the stages are only compared with ints
+  "orchestrator/master.py:Execution._step_notes: -whole = abs(self.H / h - round(self.H / h)) < 1e-9 and round(self.H / h) >= 1 => +whole = abs(self.H / h - round(self.H / h)) <= 1e-9 and round(self.H / h) >= 1": >-
+    equivalent: < and <= differ only for a ratio H/h exactly 1e-9 from an integer to the last bit, which no pair of step sizes a unit declares and a run uses lands on (test_step_notes_say_once_what_the_run_adapted checks whole and not-whole ratios)
+  "orchestrator/master.py:Execution._plan: -sets += self._ports(ci_comp, [i for i, c in enumerate(cons) if c.dst == name and stage[i] == L], \"set\") => +sets += self._ports(ci_comp, [i for i, c in enumerate(cons) if c.dst == name and stage[i] == L], None)": >-
+    equivalent: _ports tests only side == "get"; every other value builds the set transfers
+  "orchestrator/master.py:Execution._plan: -for q in self._ports(p.comp, [int(c) for c in p.conns if int(c) in coupled_conns], \"set\")] => +for q in self._ports(p.comp, [int(c) for c in p.conns if int(c) in coupled_conns], None)]": >-
+    equivalent: _ports tests only side == "get"; every other value builds the set transfers
+  "orchestrator/master.py:Execution._plan: -sets += self._ports(ci_comp, [i for i, c in enumerate(cons) if c.dst == name and stage[i] == L], \"set\") => +sets += self._ports(ci_comp, [i for i, c in enumerate(cons) if c.dst == name and stage[i] == L], \"XXsetXX\")": >-
+    equivalent: _ports tests only side == "get"; every other value builds the set transfers
+  "orchestrator/master.py:Execution._plan: -for q in self._ports(p.comp, [int(c) for c in p.conns if int(c) in coupled_conns], \"set\")] => +for q in self._ports(p.comp, [int(c) for c in p.conns if int(c) in coupled_conns], \"XXsetXX\")]": >-
+    equivalent: _ports tests only side == "get"; every other value builds the set transfers
+  "orchestrator/master.py:Execution._plan: -sets += self._ports(ci_comp, [i for i, c in enumerate(cons) if c.dst == name and stage[i] == L], \"set\") => +sets += self._ports(ci_comp, [i for i, c in enumerate(cons) if c.dst == name and stage[i] == L], \"SET\")": >-
+    equivalent: _ports tests only side == "get"; every other value builds the set transfers
+  "orchestrator/master.py:Execution._plan: -for q in self._ports(p.comp, [int(c) for c in p.conns if int(c) in coupled_conns], \"set\")] => +for q in self._ports(p.comp, [int(c) for c in p.conns if int(c) in coupled_conns], \"SET\")]": >-
+    equivalent: _ports tests only side == "get"; every other value builds the set transfers

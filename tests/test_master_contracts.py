@@ -283,7 +283,8 @@ def test_step_notes_say_once_what_the_run_adapted():
 
     units = [unit("a", 0.01), unit("b", 0.01, variable=False), unit("c", 0.03), unit("d", None, with_de=False),
              unit("e", 0.02 * (1 + 1e-13)), unit("f", None), unit("g", 2e8, variable=False), unit("h", "0.01"),
-             unit("i", 0.02 + 1e-12)]  # 5e-11 relative off the run's step: a different step
+             unit("i", 0.02 + 1e-12),  # 5e-11 relative off the run's step: a different step
+             unit("j", 0.01, variable=False)]  # a second unit that needs a constant step: both named
     ex = Execution.__new__(Execution)
     ex.units, ex.index, ex.H = units, {u.name: i for i, u in enumerate(units)}, 0.02
     for algorithm, held in (("predictor-corrector", ["a", "c"]), ("gauss-seidel", ["a"]), ("predictor-corrector", [])):
@@ -293,8 +294,8 @@ def test_step_notes_say_once_what_the_run_adapted():
             "predictor-corrector: 'a', 'c' cannot save and restore its state (canGetAndSetFMUstate false): held, i.e. "
             "stepped once per step with its coupling inputs from the start of the step, no state calls (first order "
             "in that coupling)"]
-        want += ["DefaultExperiment stepSize 0.01 s of 'a', 'b', 'h'; this run steps at 0.02 s, a whole multiple of it "
-                 "(a constant step, as 'b' requires: canHandleVariableCommunicationStepSize false)",
+        want += ["DefaultExperiment stepSize 0.01 s of 'a', 'b', 'h', 'j'; this run steps at 0.02 s, a whole multiple of "
+                 "it (a constant step, as 'b', 'j' requires: canHandleVariableCommunicationStepSize false)",
                  "DefaultExperiment stepSize 0.02 s of 'i'; this run steps at 0.02 s, a whole multiple of it",
                  "DefaultExperiment stepSize 0.03 s of 'c'; this run steps at 0.02 s, not a whole multiple of it",
                  "DefaultExperiment stepSize 2e+08 s of 'g'; this run steps at 0.02 s, not a whole multiple of it "
@@ -473,3 +474,122 @@ def test_an_output_missing_from_model_structure_depends_on_every_input():
     ex.units, ex.index, ex.loops = [unit], {"c0": 0}, []
     ex._plan()
     assert ex.loops == ["c0.y0"]
+
+
+# ------------------------------------------------------------------------ the exchange plan
+class _PlanUnit:
+    """A unit for the plan alone: Real inputs and outputs with declared dependencies,
+    whether it can save its state and interpolate its inputs; every get and set is logged
+    with the transfer's kind (values or input derivatives), names and values."""
+
+    def __init__(self, name, inputs, outputs, log, can_state=True, interpolate=False, strings=()):
+        self.name, self.log, self.can_get_set_state = name, log, can_state
+        kind = lambda n: "String" if n in strings else "Real"  # noqa: E731
+        var = [SimpleNamespace(name=n, causality="input", type=kind(n)) for n in inputs]
+        var += [SimpleNamespace(name=n, causality="output", type=kind(n)) for n in outputs]
+        self.variables = {v.name: v for v in var}
+        self.md = SimpleNamespace(modelVariables=var, defaultExperiment=None,
+                                  coSimulation=SimpleNamespace(canInterpolateInputs=interpolate),
+                                  outputs=[SimpleNamespace(variable=self.variables[n],
+                                                           dependencies=[self.variables[d] for d in deps])
+                                           for n, deps in outputs.items()])
+
+    def type_of(self, name):
+        return self.variables[name].type
+
+    def transfer(self, names):
+        if self.type_of(names[0]) == "String":
+            return SimpleNamespace(kind="values", names=list(names), values=np.full(len(names), "", dtype=object))
+        return SimpleNamespace(kind="values", names=list(names), values=np.zeros(len(names)))
+
+    def derivative_transfer(self, names):
+        return SimpleNamespace(kind="derivatives", names=list(names), values=np.zeros(len(names)))
+
+    def get(self, t):  # Real outputs read 0.0, String outputs "<unit>.<name>"
+        self.log.append((self.name, "get", tuple(t.names)))
+        if t.values.dtype == object:
+            t.values[:] = [f"{self.name}.{n}" for n in t.names]
+        return t.values
+
+    def set(self, t):
+        self.log.append((self.name, "set", t.kind, tuple(t.names), tuple(t.values.tolist())))
+
+
+def _planned(units, connections):
+    ex = Execution.__new__(Execution)  # the plan only: no FMU is loaded
+    ex.system = SystemStructure("plan", [Component(u.name, "") for u in units],
+                                [Connection(*c) for c in connections])
+    ex.units, ex.index, ex.loops = units, {u.name: i for i, u in enumerate(units)}, []
+    ex._plan()
+    return ex
+
+
+def test_each_output_is_read_as_late_as_its_consumers_allow():
+    """An output that depends on no input and feeds only inputs no output depends on (C.y)
+    is read at the last stage, in one transfer with its unit's other output (C.z): one
+    evaluation of C per sweep, not two. A system without connections has no stages."""
+    log = []
+    a = _PlanUnit("A", ["in1", "in2"], {"a0": []}, log)
+    b = _PlanUnit("B", ["u"], {"b0": ["u"]}, log)
+    c = _PlanUnit("C", ["w"], {"y": [], "z": ["w"]}, log)
+    ex = _planned([a, b, c], [("A", "a0", "B", "u"), ("B", "b0", "C", "w"), ("C", "y", "A", "in1"),
+                              ("C", "z", "A", "in2")])
+    assert (ex.max_level, ex.n_stages, ex.loops) == (2, 3, [])
+    ex.sweep()
+    assert log == [("A", "get", ("a0",)), ("B", "set", "values", ("u",), (0.0,)),
+                   ("B", "get", ("b0",)), ("C", "set", "values", ("w",), (0.0,)),
+                   ("C", "get", ("y", "z")), ("A", "set", "values", ("in1", "in2"), (0.0, 0.0))]
+    alone = _planned([_PlanUnit("A", [], {"a0": []}, log)], [])
+    assert (alone.max_level, alone.n_stages, alone.get_stages, alone.set_stages) == (0, 0, [], [])
+
+
+def test_the_predictor_corrector_couples_what_it_can_roll_back():
+    """The coupled units are the sources and destinations of interpolated connections
+    (through a companion "<name>_rate" input, or input derivatives for a unit that can
+    interpolate its inputs), less the units that cannot save their state: those are held,
+    and so are their connections. The rate transfers go to the coupled destinations only,
+    each with the slopes of its own connections; the coupled sweep moves only coupled
+    connections."""
+    log = []
+    units = [_PlanUnit("P", ["f", "f_rate", "k"], {"x": []}, log),
+             _PlanUnit("Q", ["g"], {"yq": []}, log, interpolate=True),  # input derivatives
+             _PlanUnit("H", ["h", "h_rate"], {"yh": []}, log, can_state=False),  # held
+             _PlanUnit("R", ["r", "r_rate"], {"yr": []}, log),  # only a destination of the coupling
+             _PlanUnit("K", [], {"kout": []}, log)]  # sampled data: no rate input
+    ex = _planned(units, [("Q", "yq", "P", "f"), ("P", "x", "Q", "g"), ("P", "x", "H", "h"), ("P", "x", "R", "r"),
+                          ("K", "kout", "P", "k")])
+    assert ex.held == ["H"] and ex.coupled == [0, 1, 3] and ex.others == [2, 4]
+    assert [(p.comp, p.transfer.kind, p.transfer.names, p.conns.tolist()) for p in ex.rate_ports] == [
+        (0, "values", ["f_rate"], [0]), (1, "derivatives", ["g"], [1]), (3, "values", ["r_rate"], [3])]
+    ex.set_rates(np.array([10.0, 20.0, 30.0, 40.0, 50.0]))
+    assert log == [("P", "set", "values", ("f_rate",), (10.0,)), ("Q", "set", "derivatives", ("g",), (20.0,)),
+                   ("R", "set", "values", ("r_rate",), (40.0,))]
+    log.clear()
+    ex.coupled_sweep()
+    assert sorted(e[:3] if e[1] == "get" else e[:4] for e in log) == [
+        ("P", "get", ("x",)), ("P", "set", "values", ("f",)), ("Q", "get", ("yq",)), ("Q", "set", "values", ("g",)),
+        ("R", "set", "values", ("r",))]
+
+
+def test_consecutive_connections_are_copied_by_slice():
+    """A run of consecutive increasing indices becomes the equivalent slice (the exchange's
+    fast path); anything else stays an index array."""
+    from orchestrator.master import _as_slice
+
+    assert _as_slice(np.array([3, 4, 5])) == slice(3, 6) and _as_slice(np.array([0])) == slice(0, 1)
+    for idx in ([3, 5], [5, 4], [0, 0], []):
+        got = _as_slice(np.array(idx, dtype=int))
+        assert isinstance(got, np.ndarray) and got.tolist() == idx
+
+
+def test_string_connections_travel_in_their_own_vector():
+    """A String connection is read and written in a transfer of its own (one per variable
+    type and unit) through the object vector cs, whole strings; numbers go through cv."""
+    log = []
+    s_unit = _PlanUnit("S", [], {"label": [], "x": []}, log, strings=("label",))
+    t_unit = _PlanUnit("T", ["label_in", "u"], {"y": []}, log, strings=("label_in",))
+    ex = _planned([s_unit, t_unit], [("S", "label", "T", "label_in"), ("S", "x", "T", "u")])
+    ex.sweep()
+    assert ex.cs[0] == "S.label" and ex.cv[1] == 0.0
+    assert sorted(log) == [("S", "get", ("label",)), ("S", "get", ("x",)),
+                           ("T", "set", "values", ("label_in",), ("S.label",)), ("T", "set", "values", ("u",), (0.0,))]
