@@ -33,6 +33,30 @@ def test_a_signal_inside_the_block_is_noted_and_raised_when_it_ends():
         assert received == []
 
 
+def test_a_handler_installed_outside_python_is_restored_as_the_default(monkeypatch):
+    """signal.signal returns None as the previous handler when Python did not install it
+    (a host's, set before the interpreter started), and refuses None as a handler: the
+    block then puts back SIG_DFL. That state cannot be made from Python, so signal.signal
+    is wrapped to report None as the previous handler; every call still reaches the real
+    one, and the real handlers are put back afterwards."""
+    real, before = signal.signal, {s: signal.getsignal(s) for s in (signal.SIGINT, signal.SIGTERM)}
+    calls = []
+
+    def from_a_host(sig, handler):
+        calls.append((sig, handler))
+        real(sig, handler)
+        return None
+
+    monkeypatch.setattr(signal, "signal", from_a_host)
+    try:
+        with deferred_signals():
+            pass
+    finally:
+        for sig, handler in before.items():
+            real(sig, handler)
+    assert calls[2:] == [(signal.SIGINT, signal.SIG_DFL), (signal.SIGTERM, signal.SIG_DFL)]
+
+
 def test_a_signal_the_block_acted_on_is_not_raised_again():
     """The block raised Interrupted itself (at a step boundary): the exit does not add a
     second one, and the list is cleared for the next block."""
