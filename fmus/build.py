@@ -27,6 +27,7 @@ from dataclasses import dataclass
 from pathlib import Path
 
 import pythonfmu
+from pythonfmu.fmi2slave import FMI2_MODEL_OPTIONS
 
 from .export_binary import PLATFORM as EXPORT_PLATFORM
 from .export_binary import export_binary, library_key, registry_binary, source_sha256
@@ -169,6 +170,30 @@ def _slave_class(kind: str):
     return getattr(importlib.import_module(mod), cls)
 
 
+def slave_type(u: UnitSpec):
+    """The class a built FMU of ``u`` instantiates, made in this process: the adapter of
+    ``u.kind`` with the unit's data as ``DEFAULTS`` (what the generated module defines)."""
+    base = _slave_class(u.kind)
+    return type(u.class_name, (base,), {"DEFAULTS": u.defaults, "__doc__": base.__doc__,
+                                        "__module__": base.__module__})
+
+
+# the FMI capabilities the build declares (pythonfmu's --handle-state --serialize-state)
+MODEL_OPTIONS = {"canGetAndSetFMUstate": True, "canSerializeFMUstate": True}
+
+
+def model_description(u: UnitSpec, default_experiment: dict | None = None) -> bytes:
+    """The modelDescription.xml that build_fmu writes for ``u``, made in this process without
+    building: pythonfmu's builder instantiates the slave as ``dummyInstance`` and takes its
+    ``to_xml`` with the build's options; then the same completion as the build's. (The
+    mutation run reaches the adapters' variable tables this way; it cannot reach a build.)"""
+    from xml.etree.ElementTree import tostring
+
+    cls = slave_type(u)
+    xml = tostring(cls(instance_name="dummyInstance").to_xml(MODEL_OPTIONS), "UTF-8")
+    return complete_model_description(xml, cls.table(u.defaults), default_experiment or DEFAULT_EXPERIMENT)
+
+
 # Written when the caller gives none: the paper's 1 ms step, at which every unit and every
 # closed loop of the paper's scenarios is stable (docs/scenario-file.md, Choosing step_size).
 DEFAULT_EXPERIMENT = {"startTime": 0.0, "stepSize": 1e-3}
@@ -194,8 +219,8 @@ def build_fmu(u: UnitSpec, out_dir: str | Path, *, default_experiment: dict | No
         # modelDescription, so it runs the original code (the instrumentation would look for
         # mutmut's configuration in the build's temporary folder and fail).
         env.pop("MUTANT_UNDER_TEST", None)
-        cmd = [sys.executable, "-m", "pythonfmu", "build", "-f", str(script), *pkgs, "-d", tmp,
-               "--handle-state", "--serialize-state"]
+        flags = [f"--{o.cli}" for o in FMI2_MODEL_OPTIONS if MODEL_OPTIONS.get(o.name)]  # MODEL_OPTIONS
+        cmd = [sys.executable, "-m", "pythonfmu", "build", "-f", str(script), *pkgs, "-d", tmp, *flags]
         res = subprocess.run(cmd, cwd=tmp, env=env, capture_output=True, text=True)
         if res.returncode != 0:
             raise RuntimeError(f"pythonfmu build of {u.kind} {u.name!r} failed:\n{res.stdout}\n{res.stderr}")

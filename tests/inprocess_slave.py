@@ -12,7 +12,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from fmus.build import UnitSpec, _slave_class
+from fmus.build import UnitSpec, slave_type
 
 
 class InProcessSlave:
@@ -20,10 +20,7 @@ class InProcessSlave:
     ``unit_spec.defaults``, and the FMI calls by variable name."""
 
     def __init__(self, u: UnitSpec, instance_name: str | None = None):
-        base = _slave_class(u.kind)
-        cls = type(u.class_name, (base,), {"DEFAULTS": u.defaults, "__doc__": base.__doc__,
-                                                          "__module__": base.__module__})
-        self.slave = cls(instance_name=instance_name or u.name)
+        self.slave = slave_type(u)(instance_name=instance_name or u.name)
         self.vr = {v.name: vr for vr, v in self.slave.vars.items()}
 
     def set_start_values(self, values: dict) -> None:

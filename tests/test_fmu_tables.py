@@ -1,0 +1,67 @@
+"""The plant adapters' variable tables are the user-facing variable reference, row by row.
+
+docs/fmus/*.md is what users read to wire an FMU: every variable's name, causality (the
+section), type, unit, start value and description. tests/test_docs_fmus.py checks that the
+committed pages are what ``uvmms fmu-docs`` writes from built FMUs; a build runs in a
+subprocess, which the mutation run cannot reach. Here the modelDescription.xml that the
+build writes is made in this process (``fmus.build.model_description``: the slave
+instantiated as pythonfmu's builder does, its ``to_xml``, the build's completion with units
+and output dependencies) and turned into pages by the same ``uvmms.fmu_docs`` code, so a
+changed name, unit, description or start value in fmus/vehicle or fmus/manipulator fails
+here, naming the page and the row. The units are checked from each variable's meaning,
+not from this copy, in test_fmu_adapters.py and test_fmu_units_semantic.py.
+
+Exact comparison (text): the pages are generated text, there is nothing to round.
+"""
+import pytest
+from fmpy import read_model_description
+
+from fmus.build import model_description, plant_units, refined_units
+from tests.conftest import ROOT
+from uvmms.fmu_docs import write_fmu_docs
+
+PAPER = ROOT / "systems" / "paper_uvmms.yaml"
+BLUEROV2 = ROOT / "systems" / "bluerov2_heavy.yaml"
+
+# (system file, approach, committed folder, pages of the plant adapters in it): the builds
+# of tests/test_docs_fmus.py (paper 6.5; BlueROV2 station keeping; refined payload pickup)
+BUILDS = {
+    "paper_6_5": (PAPER, "intermediate", "", ("vehicle.md", "manipulator.md")),
+    "bluerov2": (BLUEROV2, "intermediate", "bluerov2", ("vehicle.md", "manipulator.md")),
+    "refined": (PAPER, "refined", "refined", ("link.md",)),
+}
+
+
+def _descriptions(units, folder):
+    paths = {}
+    for u in units:
+        paths[u.name] = folder / f"{u.name}.xml"
+        paths[u.name].write_bytes(model_description(u))
+    return paths
+
+
+@pytest.mark.parametrize("build", list(BUILDS))
+def test_adapter_tables_are_the_committed_variable_reference(build, tmp_path):
+    system, approach, sub, pages = BUILDS[build]
+    plant = plant_units(system)
+    units = refined_units(system) if approach == "refined" else plant
+    paths = _descriptions(units, tmp_path)
+    written = {p.name: p for p in write_fmu_docs(paths, tmp_path / "pages", arm_names=[u.name for u in plant[1:]])}
+    for page in pages:
+        committed = (ROOT / "docs" / "fmus" / sub / page).read_text().splitlines()
+        got = written[page].read_text().splitlines()
+        for i, (want, have) in enumerate(zip(committed, got), 1):
+            assert have == want, f"docs/fmus/{sub + '/' if sub else ''}{page} line {i}: adapter gives {have!r}"
+        assert len(got) == len(committed), f"{page}: {len(got)} lines from the adapter, {len(committed)} committed"
+
+
+def test_parameters_are_fixed_and_the_signals_continuous(tmp_path):
+    """Variability (not in the pages): a plant unit is built from its parameters when it
+    leaves initialization, so they are ``fixed``; inputs and outputs are continuous-time
+    Real signals (Integer parameters only)."""
+    (u_vehicle, u_arm, *_), = [plant_units(PAPER)]
+    for name, path in _descriptions([u_vehicle, u_arm], tmp_path).items():
+        for v in read_model_description(str(path)).modelVariables:
+            want = "fixed" if v.causality == "parameter" else "continuous"
+            assert v.variability == want, (name, v.name, v.causality, v.variability)
+            assert v.type == "Real" or v.causality == "parameter", (name, v.name, v.type)
