@@ -263,8 +263,8 @@ def test_bad_values_are_logged_errors_naming_unit_variable_and_time(units):
         s = InProcessSlave(us[unit], unit)
         s.set_start_values(values)
         s.initialize()
-        assert len(s.errors()) == 1 and s.errors()[0].startswith(f"{unit} at t = 0 s: ") \
-            and expected in s.errors()[0], (values, s.errors())
+        assert len(s.errors()) == 1 and s.errors()[0].startswith(f"{unit} at t = 0 s: {expected}") \
+            and "\n" not in s.errors()[0], (values, s.errors())
         assert not s.do_step(0.0, H)
 
 
@@ -346,3 +346,302 @@ def test_the_adapters_tables_give_each_variable_the_unit_its_meaning_says(units)
             if v.causality in ("input", "output") and expected_unit(v.name, joints) != (v.unit or "1"):
                 bad.append(f"{name}.{v.name}: {v.unit!r}, expected {expected_unit(v.name, joints)!r}")
     assert not bad, bad
+
+
+HOOKS = ("compute_outputs", "compute_outputs_partial", "compute_state_outputs", "compute_monitors", "initialize")
+
+
+def _counted(s):
+    """The adapter's compute hooks, each wrapped to count its calls (the real methods run)."""
+    calls = dict.fromkeys(HOOKS, 0)
+    for name in HOOKS:
+        real = getattr(s.slave, name)
+
+        def wrapped(real=real, name=name):
+            calls[name] += 1
+            return real()
+        setattr(s.slave, name, wrapped)
+    return calls
+
+
+def _delta(calls, before):
+    return {k: v - before[k] for k, v in calls.items() if v != before[k]}
+
+
+def test_outputs_are_evaluated_once_per_change_and_only_what_is_read(units):
+    """The lazy evaluation fmus/common/slave.py promises, counted on the manipulator
+    adapter: an output read after an input change evaluates once, a second read not at
+    all; joint positions and rates (outputs of the state alone) need no evaluation after
+    an input change and only compute_state_outputs after a step or a state restore; a
+    change of aA alone is the partial evaluation; the monitors (end effector, joint
+    wrenches) are computed only when read, once per change. Each read's values are those
+    of a fresh adapter given the same history (the counts save work, never change values)."""
+    _, us = units
+    s = InProcessSlave(us["arm1"])
+    calls = _counted(s)
+    s.initialize()
+    assert calls["initialize"] == 1
+    q, qdd, mon = ["q_1", "qd_2"], ["qdd_1", "b_3", "w_6"], ["p_ee_1", "F_2_4"]
+    steps = [
+        ("first read", None, qdd, {"compute_outputs": 1}),
+        ("read again", None, qdd + q, {}),
+        ("tau changed, state read", ("tau", [0.2, -0.1, 0.05]), q, {}),
+        ("parameters read", None, ["g", "q0_1"], {}),
+        ("then an acceleration read", None, qdd, {"compute_outputs": 1}),
+        ("aA alone", ("aA", [0.1, 0.2, -0.3, 0.5, 0.0, 1.0]), qdd, {"compute_outputs_partial": 1}),
+        ("read again", None, qdd, {}),
+        ("monitors", None, mon, {"compute_monitors": 1}),
+        ("monitors again", None, mon, {}),
+        ("tau changed, monitors read", ("tau", [0.1, 0.0, 0.0]), mon, {"compute_outputs": 1, "compute_monitors": 1}),
+        ("step", "step", q, {"compute_state_outputs": 1}),
+        ("state read again", None, q, {}),
+        ("acceleration after the step", None, qdd, {"compute_outputs": 1}),
+        ("restored state", "restore", q, {"compute_state_outputs": 1}),
+        ("acceleration after the restore", None, qdd, {"compute_outputs": 1}),
+        ("partial after a step", "step", [], {}),
+        ("aA alone after a step", ("aA", [0.0, 0.1, 0.0, 0.0, 0.2, 0.0]), qdd, {"compute_outputs": 1}),
+    ]
+    saved = None
+    t = 0.0
+    for what, action, reads, want in steps:
+        before = dict(calls)
+        if action == "step":
+            saved = s.slave._get_fmu_state()
+            assert s.do_step(t, H)
+            t += H
+        elif action == "restore":
+            assert s.slave._set_fmu_state(saved)
+        elif action is not None:
+            s.set([f"{action[0]}_{i}" for i in range(1, len(action[1]) + 1)], action[1])
+        got = s.get(reads) if reads else None
+        assert _delta(calls, before) == want, (what, _delta(calls, before))
+        if reads:
+            fresh = InProcessSlave(us["arm1"])
+            fresh.initialize()
+            fresh.slave._set_fmu_state(s.slave._get_fmu_state())
+            fresh.set(ARM_INPUTS, s.get(ARM_INPUTS))
+            assert np.array_equal(got, fresh.get(reads)), what
+
+
+ARM_INPUTS = ([f"vA_{i}" for i in range(1, 7)] + [f"aA_{i}" for i in range(1, 7)] + [f"QA_{i}" for i in range(1, 5)]
+              + [f"pA_{i}" for i in range(1, 4)] + ["tau_1", "tau_2", "tau_3"] + [f"f_ee_{i}" for i in range(1, 7)]
+              + ["v_f_1", "v_f_2", "v_f_3", "a_f_1", "a_f_2", "a_f_3"])
+
+
+def test_vehicle_state_outputs_after_a_step_need_no_evaluation(units):
+    """The vehicle adapter (every input group partial, STATE_OUTPUTS): after a step the
+    pose and twist outputs come from compute_state_outputs alone, an input change then
+    costs one evaluation at the next read of an acceleration, none at a read of the pose."""
+    _, us = units
+    s = InProcessSlave(us["vehicle"])
+    calls = _counted(s)
+    s.initialize()
+    pose, acc = ["p_1", "Q_1", "roll", "nu_4", "pA_2_3"], ["nu_dot_3", "aA_1_2", "w_thr_4"]
+    s.get(acc)
+    before = dict(calls)
+    s.set(["u_1", "u_2"], [3.0, -2.0])
+    s.get(pose)
+    assert _delta(calls, before) == {}
+    s.get(acc)
+    assert _delta(calls, before) == {"compute_outputs_partial": 1, "compute_outputs": 1}  # (the vehicle's partial is the full)
+    before = dict(calls)
+    assert s.do_step(0.0, H)
+    s.get(pose)
+    s.get(pose)
+    assert _delta(calls, before) == {"compute_state_outputs": 1}
+    s.set(["u_3"], [1.0])
+    s.get(pose)
+    assert _delta(calls, before) == {"compute_state_outputs": 1}
+    s.get(acc)
+    assert _delta(calls, before) == {"compute_state_outputs": 1, "compute_outputs": 1}
+
+
+def test_an_integer_parameter_set_in_initialization_mode_rebuilds_the_unit(units):
+    """fmi2SetInteger of a parameter after an output read in initialization mode (the
+    coupling: articulated -> wrench) rebuilds the unit before the next read: the vehicle's
+    acceleration is then the wrench coupling's (the arms' reaction w counts, their M_a
+    does not), the library's VehicleUnit in that coupling; exit initialization mode does not
+    build it again, and nothing is built before initialization mode. Bound 1e-14 relative
+    (the same kernels; measured 0)."""
+    spec, us = units
+    s = InProcessSlave(us["vehicle"])
+    calls = _counted(s)
+    s.slave.setup_experiment(0.0, None, None)
+    s.get(["nu_dot_1"])  # before initialization mode: the start values, nothing built
+    assert calls["initialize"] == 0
+    s.slave.enter_initialization_mode()
+    M = 2.0 * np.eye(6)
+    w = np.array([0.1, -0.2, 0.3, 5.0, -4.0, 3.0])
+    s.set([f"Ma_1_{ij}" for ij in SYM6] + [f"w_1_{i}" for i in range(1, 7)], list(M[np.triu_indices(6)]) + list(w))
+    acc = [f"nu_dot_{i}" for i in range(1, 7)]
+    articulated = s.get(acc)
+    vr = s.vr["coupling"]
+    s.slave.set_integer([vr], [1])
+    wrench = s.get(acc)
+    s.slave.exit_initialization_mode()
+    assert calls["initialize"] == 2
+    ref = VehicleUnit(spec, coupling="wrench", n_substeps=2)
+    ref.Ma[0], ref.w[0] = M, w
+    ref.evaluate()
+    assert np.max(np.abs(wrench - ref.nu_dot)) <= 1e-14 * max(1.0, np.max(np.abs(ref.nu_dot)))
+    assert np.max(np.abs(wrench - articulated)) > 1e-3
+    assert s.get(acc) == pytest.approx(list(wrench), abs=0, rel=0)
+
+
+def test_steps_are_put_on_the_grid_of_their_start_time(units):
+    """The master's grid is t_start + n h0 (t_start from fmi2SetupExperiment): a time a
+    rounding off it is taken as on it; the time after a step is the next grid point,
+    exactly, and the step size an ulp off h0 is h0 (bit-identical states)."""
+    _, us = units
+    t0 = 7.3
+    runs = []
+    for dt in (0.0, 4e-16):
+        s = InProcessSlave(us["arm1"])
+        s.initialize(start_time=t0)
+        s.set(["tau_1", "tau_2"], [0.5, -0.3])
+        assert s.do_step(t0, H)
+        assert s.slave._time == t0 + 1 * H
+        assert s.do_step(t0 + H + dt, H * (1 + dt))
+        assert s.slave._time == t0 + 2 * H, s.slave._time
+        runs.append(s.get(["q_1", "q_2", "qd_1", "qd_2"]))
+    assert np.array_equal(runs[0], runs[1])
+
+
+def test_failures_are_one_line_errors_and_a_failed_evaluation_is_tried_again(units):
+    """An output read whose evaluation fails (a base attitude that is not a quaternion)
+    logs one error line naming the unit, the time and the input, and is not taken as
+    done: the next read tries again (and says so again); a good input then gives the
+    outputs. Inputs that are not finite are named, up to six of them. An exception of a
+    kind the adapter does not expect is logged with its type and the traceback. A value
+    reference that is not a Real is refused naming the unit (the binary makes it an
+    fmi2Error)."""
+    _, us = units
+    s = InProcessSlave(us["arm1"], "arm1")
+    s.initialize()
+    s.set(["QA_1", "QA_4"], [0.1, 0.2])
+    s.get(["qdd_1"])
+    s.get(["qdd_1"])
+    assert s.errors() == ["arm1 at t = 0 s: input QA_* is not a unit quaternion: [0.1, 0.0, 0.0, 0.2]"] * 2
+    s.set(["QA_1", "QA_4"], [1.0, 0.0])
+    ref = InProcessSlave(us["arm1"])
+    ref.initialize()
+    assert np.array_equal(s.get(["qdd_1", "b_2"]), ref.get(["qdd_1", "b_2"]))
+
+    s = InProcessSlave(us["arm1"], "arm1")
+    s.initialize()
+    names = ["tau_1", "tau_3", "f_ee_1", "f_ee_2", "f_ee_3", "f_ee_4", "f_ee_5", "f_ee_6"]
+    s.set(names, [np.nan, np.inf, np.nan, np.nan, -np.inf, np.nan, np.nan, np.nan])
+    assert not s.do_step(0.0, H)
+    assert s.errors() == ["arm1 at t = 0 s: input tau_1, tau_3, f_ee_1, f_ee_2, f_ee_3, f_ee_4 is not finite (NaN or inf)"]
+
+    s = InProcessSlave(us["arm1"], "arm1")
+    s.initialize()
+    try:
+        raise RuntimeError("boom")
+    except RuntimeError as exc:
+        s.slave._report(exc)
+    (msg,) = s.errors()
+    assert msg.startswith("arm1 at t = 0 s: RuntimeError('boom')\nTraceback (most recent call last):") and \
+        msg.rstrip().endswith("RuntimeError: boom"), msg
+    vr_int = s.vr["n_substeps"]
+    with pytest.raises(TypeError, match=rf"^arm1: value reference is not a Real in \({s.vr['tau_1']}, {vr_int}\)$"):
+        s.slave.get_real([s.vr["tau_1"], vr_int])
+
+
+def test_a_state_of_another_unit_is_refused_and_a_restored_state_keeps_its_time(units):
+    """fmi2SetFMUstate with the state of another kind of unit (the vehicle's given to an
+    arm) changes nothing and logs why, naming the unit; a restored state brings its time
+    back; a state read back from bytes serialises to the same bytes; what is not a
+    buffer at all is refused as well."""
+    _, us = units
+    veh = InProcessSlave(us["vehicle"])
+    veh.initialize()
+    arm = InProcessSlave(us["arm1"], "arm1")
+    arm.initialize()
+    arm.set(["tau_1"], [0.3])
+    assert arm.do_step(0.0, H)
+    saved = arm.slave._get_fmu_state()
+    blob = arm.slave._fmu_state_to_bytes(saved)
+    assert arm.slave._fmu_state_to_bytes(arm.slave._fmu_state_from_bytes(blob)) == blob
+    before = arm.get(["q_1", "qd_1", "qdd_1"])
+    assert not arm.slave._set_fmu_state(veh.slave._get_fmu_state())
+    (msg,) = arm.errors()
+    assert msg.startswith("arm1 at t = 0.01 s: ") and "\n" not in msg, msg
+    assert np.array_equal(arm.get(["q_1", "qd_1", "qdd_1"]), before)
+    arm2 = InProcessSlave(us["arm1"], "arm1")
+    arm2.initialize()
+    assert arm2.do_step(0.0, H) and arm2.do_step(H, H)
+    assert arm2.slave._set_fmu_state(saved) and arm2.slave._time == H
+    rejected = arm2.slave._fmu_state_from_bytes("not bytes")
+    assert rejected.rejected.startswith("fmi2DeSerializeFMUstate: ") and len(rejected.rejected) > 26
+
+
+def test_variable_step_sizes_keep_the_first_steps_grid(units):
+    """After a step of another size (the master may vary it), times are still put on the
+    grid t_start + n h0 of the first step size: a step of 0.02 from a time an ulp after
+    0.01 ends on 0.03 exactly, the next from an ulp after 0.03 on 0.04; a time 1e-9 s off the grid (1e-7 of the step, more
+    than the 1e-9 of it taken as rounding) is taken as it is."""
+    _, us = units
+    s = InProcessSlave(us["arm1"])
+    s.initialize()
+    assert s.do_step(0.0, 0.01) and s.do_step(np.nextafter(0.01, 1.0), 0.02)
+    assert s.slave._time == 0.03
+    assert s.do_step(np.nextafter(0.03, 1.0), 0.01)
+    assert s.slave._time == 0.04
+    assert s.do_step(0.04 + 1e-9, 0.01)
+    assert s.slave._time == 0.05 + 1e-9
+
+
+@pytest.mark.parametrize("kind", ["link", "carrier"])
+def test_the_ports_of_an_arm_adapter_are_the_units(units, kind):
+    """The port frames of the manipulator adapter (a link unit of the refined approach,
+    arm1_link1, its port at its own frame; and an arm carrying a tool at a port on its last
+    link, off its frame and turned): the child's M_a and b (upper triangle, with rates
+    over the step) go into the unit, the port's twist, acceleration, attitude and origin
+    come out, equal to the library's ArmUnit with the same port, over 6 steps. Bound as
+    above (1e-14 relative; measured 0)."""
+    from fmus.build import UnitSpec, refined_units
+    from uvmms_physics.units import ArmUnit, link_spec
+
+    spec, us = units
+    if kind == "link":
+        u = next(x for x in refined_units(PAPER_SYSTEM, n_substeps=2) if x.name == "arm1_link1")
+        sub = link_spec(spec, 0, 0)
+        ref = ArmUnit(sub, 0, np.zeros(2), n_substeps=2, ports=[(1, np.zeros(3), np.zeros(3))])
+        tau = ["tau_1"]
+    else:
+        pos, rpy = [0.05, -0.02, 0.1], [0.1, -0.2, 0.3]
+        d = dict(us["arm1"].defaults, ports=[{"link": 3, "position": pos, "rpy": rpy}])
+        u = UnitSpec("manipulator", "arm1", d)
+        sub = spec
+        ref = ArmUnit(spec, 0, np.zeros(6), n_substeps=2, ports=[(3, np.array(pos), np.array(rpy))])
+        tau = ["tau_1", "tau_2", "tau_3"]
+    s = InProcessSlave(u)
+    s.initialize()
+    rng = np.random.default_rng(8)
+    A = rng.normal(size=(6, 6)) * 0.3
+    outs = ["q_1", "qd_1", "qdd_1", "b_1", "b_6", "w_2"] + [f"{g}_1_{i}" for g, n in (("vC", 6), ("aC", 6), ("QC", 4), ("pC", 3))
+                                                        for i in range(1, n + 1)]
+    for n in range(6):
+        Ma = A @ A.T + np.eye(6) * (1 + 0.1 * n)
+        b = rng.normal(size=6)
+        Ma_r, b_r = np.eye(6) * 0.5, rng.normal(size=6)
+        vA, aA, pA = rng.normal(size=6) * 0.3, rng.normal(size=6), rng.normal(size=3)
+        QA = spatial.quat_from_rpy(*rng.normal(size=3))
+        t = rng.normal(size=len(tau))
+        names = ([f"MaC_1_{ij}" for ij in SYM6] + [f"bC_1_{i}" for i in range(1, 7)]
+                 + [f"MaC_1_{ij}_rate" for ij in SYM6] + [f"bC_1_{i}_rate" for i in range(1, 7)]
+                 + [f"vA_{i}" for i in range(1, 7)] + [f"aA_{i}" for i in range(1, 7)]
+                 + [f"QA_{i}" for i in range(1, 5)] + [f"pA_{i}" for i in range(1, 4)] + tau)
+        s.set(names, np.concatenate([Ma[np.triu_indices(6)], b, Ma_r[np.triu_indices(6)], b_r, vA, aA, QA, pA, t]))
+        ref.Ma_c[0], ref.b_c[0], ref.vA[:], ref.aA[:], ref.QA[:], ref.pA[:], ref.tau[:] = Ma, b, vA, aA, QA, pA, t
+        ref.evaluate()
+        vC, aC, QC, pC = ref.port_motion()
+        want = np.concatenate([ref.x[:1], ref.x[ref.L:ref.L + 1], ref.qdd[:1], ref.b[[0, 5]], ref.reaction()[1:2],
+                               vC[0], aC[0], QC[0], pC[0]])
+        got = s.get(outs)
+        assert np.max(np.abs(got - want)) <= 1e-14 * max(1.0, np.max(np.abs(want))), (kind, n, got - want)
+        assert s.do_step(n * H, H)
+        ref.Ma_c_rate[0], ref.b_c_rate[0] = Ma_r, b_r
+        ref.step(H)
+    assert np.max(np.abs(ref.x)) > 1e-3

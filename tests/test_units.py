@@ -11,7 +11,8 @@ import pytest
 
 import uvmms_physics as up
 from random_systems import random_model, random_state
-from uvmms_physics.units import ArmUnit, VehicleUnit
+from uvmms_physics import spatial
+from uvmms_physics.units import ArmUnit, LinkUnit, VehicleUnit
 
 
 def _rel(a, b):
@@ -150,3 +151,162 @@ def test_vehicle_outputs_into_a_buffer_equal_the_unit_methods():
     for call in (u.evaluate, lambda: u.evaluate_outputs(out, pos)):
         with pytest.raises(np.linalg.LinAlgError):
             call()
+
+
+@pytest.mark.parametrize("coupling", ["articulated", "wrench"])
+def test_vehicle_step_is_rk4_of_its_derivative_with_inputs_linear_in_time(coupling):
+    """VehicleUnit.step(H) (one substep) is the classical RK4 step (quaternion renormalised
+    after it) of the derivative evaluate() gives, with every coupling input and the fluid
+    velocity linear over the step (value + rate s; s the time into the step, RK4 nodes 0,
+    H/2, H/2, H), in the coupling the unit was built with. The reference is written here in
+    numpy from evaluate() at the four stage points, the same operations in the same order:
+    measured 0; bound 1e-14 relative (rounding only: a wrong node, rate or coupling moves
+    the state by more than 1e-4 here)."""
+    from tests.conftest import PAPER_SYSTEM
+
+    spec = up.load_system_file(PAPER_SYSTEM)
+    rng = np.random.default_rng(11)
+    Q = rng.normal(size=4)
+    x0 = np.concatenate([rng.normal(size=3), Q / np.linalg.norm(Q), rng.normal(size=6) * 0.3])
+    u = VehicleUnit(spec, x0, coupling=coupling, n_substeps=1)
+    K, H = u.K, 0.05
+    A = rng.normal(size=(K, 6, 6))
+    Ma0 = np.einsum("kij,klj->kil", A, A) + 2.0 * np.eye(6)
+    A = rng.normal(size=(K, 6, 6)) * 0.1
+    Ma_rate = A + A.transpose(0, 2, 1)
+    b0, b_rate, w0, w_rate = (rng.normal(size=(K, 6)) for _ in range(4))
+    v_f0, a_f = rng.normal(size=3) * 0.2, rng.normal(size=3) * 0.1
+    u.w_thr[:] = rng.normal(size=6)
+
+    def slope(x, s):
+        u.x[:] = x
+        u.Ma[:], u.b[:], u.w[:] = Ma0 + Ma_rate * s, b0 + b_rate * s, w0 + w_rate * s
+        u.v_f[:] = v_f0 + a_f * s
+        u.a_f[:] = a_f
+        u.evaluate()
+        return u._xdot.copy()
+
+    k1 = slope(x0, 0.0)
+    k2 = slope(x0 + H / 2 * k1, H / 2)
+    k3 = slope(x0 + H / 2 * k2, H / 2)
+    k4 = slope(x0 + H * k3, H)
+    want = x0 + H / 6 * (k1 + 2 * k2 + 2 * k3 + k4)
+    want[3:7] /= np.linalg.norm(want[3:7])
+    u.x[:], u.Ma[:], u.b[:], u.w[:], u.v_f[:] = x0, Ma0, b0, w0, v_f0
+    u.Ma_rate[:], u.b_rate[:], u.w_rate[:] = Ma_rate, b_rate, w_rate
+    u.step(H)
+    assert _rel(u.x, want) < 1e-14, _rel(u.x, want)
+    assert np.max(np.abs(u.x - x0)) > 1e-3  # the step moved the state: the comparison means something
+
+
+def test_units_defaults_rest_at_identity_one_substep_first_arm_first_link():
+    """The documented defaults: a vehicle without x0 is at rest at the origin with the
+    identity attitude; every unit takes one RK4 step per communication step unless told
+    (the result equals n_substeps=1 exactly and differs from 2); a link unit without arm
+    and link is the first link of the first arm."""
+    from tests.conftest import PAPER_SYSTEM
+
+    spec = up.load_system_file(PAPER_SYSTEM)
+    veh = VehicleUnit(spec)
+    assert np.array_equal(veh.x, np.r_[0, 0, 0, 1, 0, 0, 0, np.zeros(6)])
+    assert np.array_equal(veh.R, np.eye(3))
+    H = 0.1
+    x0 = np.r_[0.1, 0, 0.2, spatial.quat_from_rpy(0.3, -0.2, 0.5), 0.2, -0.1, 0.3, 0.4, 0.1, -0.2]
+    runs = {}
+    for n in (None, 1, 2):
+        v = VehicleUnit(spec, x0) if n is None else VehicleUnit(spec, x0, n_substeps=n)
+        v.w_thr[:] = [1.0, -2.0, 3.0, 0.5, 0.2, -0.1]
+        v.step(H)
+        runs[n] = v.x.copy()
+    assert np.array_equal(runs[None], runs[1]) and not np.array_equal(runs[1], runs[2])
+    xa = np.r_[0.3, -0.4, 0.2, 0.5, -0.3, 0.1]
+    runs = {}
+    for n in (None, 1, 2):
+        a = ArmUnit(spec, 0, xa) if n is None else ArmUnit(spec, 0, xa, n_substeps=n)
+        a.tau[:] = [0.1, -0.2, 0.3]
+        a.step(H)
+        runs[n] = a.x.copy()
+    assert np.array_equal(runs[None], runs[1]) and not np.array_equal(runs[1], runs[2])
+    link = LinkUnit(spec)
+    first = LinkUnit(spec, 0, 0)
+    assert link.spec_arm.name == first.spec_arm.name == f"{spec.arms[0].name}_link1"
+    runs = {}
+    for n in (None, 1, 2):
+        lu = LinkUnit(spec, 0, 1, [0.3, -0.2]) if n is None else LinkUnit(spec, 0, 1, [0.3, -0.2], n_substeps=n)
+        lu.tau[:] = [0.2]
+        lu.step(H)
+        runs[n] = lu.x.copy()
+    assert np.array_equal(runs[None], runs[1]) and not np.array_equal(runs[1], runs[2])
+
+
+def test_arm_end_effector_is_the_whole_systems():
+    """ArmUnit.end_effector() at the pose of its base (vA, QA, pA from the vehicle) equals
+    the end-effector frame of the whole-system forward kinematics
+    (payload.end_effector_frame, eqs. 15, 18): the same frames through two codes, measured
+    4.4e-16 m and 6.9e-16 in the rotation's entries over 20 arm poses; bound 5e-15 both."""
+    from tests.conftest import PAPER_SYSTEM
+    from uvmms_physics.payload import end_effector_frame
+
+    spec = up.load_system_file(PAPER_SYSTEM)
+    model = up.build_model(spec)
+    rng = np.random.default_rng(21)
+    for _ in range(5):
+        Q = rng.normal(size=4)
+        x = np.concatenate([rng.normal(size=3), Q / np.linalg.norm(Q), rng.normal(size=6),
+                            rng.normal(size=model.nq), rng.normal(size=model.nq)])
+        veh = VehicleUnit(spec, x[:13])
+        vA, _, QA, pA = veh.port_motion()
+        for k in range(model.n_arms):
+            sl = model.arm_slice(k)
+            arm = ArmUnit(spec, k, np.r_[x[13:][sl], x[13 + model.nq:][sl]])
+            arm.vA[:], arm.QA[:], arm.pA[:] = vA[k], QA[k], pA[k]
+            arm.evaluate()
+            p_ee, R_ee = arm.end_effector()
+            want = end_effector_frame(model, x, k)
+            assert np.max(np.abs(p_ee - want[:3])) < 5e-15
+            assert np.max(np.abs(R_ee - spatial.quat_to_rot(want[3:7]))) < 5e-15
+
+
+def test_a_vehicle_state_that_stops_being_finite_is_reported():
+    """A state that is not finite after a step is an error saying so (the adapter logs it
+    with the unit's name and the time), not carried on."""
+    from tests.conftest import PAPER_SYSTEM
+
+    veh = VehicleUnit(up.load_system_file(PAPER_SYSTEM))
+    veh.x[0] = np.inf  # the position: the derivative stays finite, the state does not
+    with pytest.raises(FloatingPointError, match=r"^vehicle state is not finite$"):
+        veh.step(0.01)
+
+
+def test_a_port_off_the_last_link_frame_moves_with_the_end_effector():
+    """A port frame C on the last link at the end-effector point, turned by rpy: its
+    origin, attitude and twist (ArmUnit.port_motion) are those of the whole-system
+    end-effector frame (payload.end_effector_frame: forward kinematics, eqs. 15, 18, 22-24)
+    composed with the turn: p_C = p_ee, R_C = R_ee R(rpy), v_C = diag(R^T, R^T) v_ee. Two
+    codes for one frame: measured 4.4e-16 (origin, twist) and 1.4e-15 (rotation entries);
+    bound 5e-15."""
+    from tests.conftest import PAPER_SYSTEM
+    from uvmms_physics.payload import end_effector_frame
+
+    spec = up.load_system_file(PAPER_SYSTEM)
+    model = up.build_model(spec)
+    rng = np.random.default_rng(23)
+    rpy = np.array([0.3, -0.5, 1.1])
+    Rt = spatial.rot_from_rpy(*rpy)
+    for _ in range(4):
+        Q = rng.normal(size=4)
+        x = np.concatenate([rng.normal(size=3), Q / np.linalg.norm(Q), rng.normal(size=6),
+                            rng.normal(size=model.nq), rng.normal(size=model.nq)])
+        veh = VehicleUnit(spec, x[:13])
+        vA, _, QA, pA = veh.port_motion()
+        for k in range(model.n_arms):
+            sl = model.arm_slice(k)
+            arm = ArmUnit(spec, k, np.r_[x[13:][sl], x[13 + model.nq:][sl]],
+                          ports=[(len(spec.arms[k].joints), spec.arms[k].end_effector, rpy)])
+            arm.vA[:], arm.QA[:], arm.pA[:] = vA[k], QA[k], pA[k]
+            arm.evaluate()
+            vC, _, QC, pC = arm.port_motion()
+            ee = end_effector_frame(model, x, k)
+            assert np.max(np.abs(pC[0] - ee[:3])) < 5e-15
+            assert np.max(np.abs(spatial.quat_to_rot(QC[0]) - spatial.quat_to_rot(ee[3:7]) @ Rt)) < 5e-15
+            assert np.max(np.abs(vC[0] - np.r_[Rt.T @ ee[7:10], Rt.T @ ee[10:13]])) < 5e-15

@@ -313,4 +313,3 @@ class LinkUnit(ArmUnit):
         if ports is None:
             ports = [] if link == L - 1 else [(1, np.zeros(3), np.zeros(3))]
         super().__init__(link_spec(spec, arm, link), 0, x0, n_substeps=n_substeps, ports=ports)
-        self.link = link

@@ -402,23 +402,12 @@ class PlantSlave(BulkSlave):
     and evaluated when an output is read. A step writes no outputs: the evaluation that
     the next output read triggers would overwrite them before anyone could read them."""
 
-    ACCELERATION = ("", "")  # (unit attribute that must be finite after evaluate, its name)
-
     def _load_inputs(self, rates: bool) -> None:  # pragma: no cover - abstract
         raise NotImplementedError
 
     def step(self, t, dt):
         self._load_inputs(rates=True)
         self.unit.step(dt)
-
-    def _evaluate(self):
-        """The unit evaluated at the current inputs (the start of compute_outputs)."""
-        self._load_inputs(rates=False)
-        self.unit.evaluate()
-        attr, what = self.ACCELERATION
-        if not np.all(np.isfinite(getattr(self.unit, attr))):
-            raise UnitError(f"{what} is not finite (diverging coupling?)")
-        return self.unit
 
     def extra_state(self):
         return self.unit.get_state()

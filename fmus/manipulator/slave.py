@@ -182,7 +182,6 @@ class ManipulatorSlave(PlantSlave):
     """UVMMS manipulator (intermediate approach): a serial arm on a moving base; sends its
     articulated inertia and bias wrench up to the vehicle, and every joint wrench out."""
 
-    ACCELERATION = ("qdd", "joint acceleration")
     STATE_OUTPUTS = True  # q, qd
     PARTIAL_GROUPS = ("aA", "vA_rate", "aA_rate", "QA_rate")  # M_a and b do not depend on aA; rates on nothing
 

@@ -63,8 +63,6 @@ class PayloadSlave(PlantSlave):
     """UVMMS payload or tool: a rigid body with its hydrodynamics, carried at an arm's port
     (sends its (M_a, b) up) until released, then a free 6-DOF body (recorded pose, twist)."""
 
-    ACCELERATION = ("b", "payload bias wrench")
-
     @classmethod
     def table(cls, defaults):
         return payload_table(defaults)
@@ -99,7 +97,11 @@ class PayloadSlave(PlantSlave):
         self.unit.step(dt)
 
     def compute_outputs(self):
-        u = self._evaluate()
+        u = self.unit
+        self._load_inputs(rates=False)
+        u.evaluate()
+        if not np.all(np.isfinite(u.b)):
+            raise UnitError("payload bias wrench is not finite (diverging coupling?)")
         self.g("Ma")[:] = u.Ma[_IU, _JU]
         self.g("b")[:] = u.b
         self.g("p")[:], self.g("Q")[:], self.g("nu")[:] = u.x[0:3], u.x[3:7], u.x[7:13]

@@ -96,7 +96,6 @@ class VehicleSlave(PlantSlave):
     """UVMMS vehicle (intermediate approach): 6-DOF rigid body with added mass, hydrostatics
     and damping, coupled to K arms through their articulated inertia and bias wrench."""
 
-    ACCELERATION = ("nu_dot", "vehicle acceleration")
     STATE_OUTPUTS = True  # p, Q, rpy, nu and every port's vA, QA, pA
 
     @classmethod
