@@ -645,3 +645,53 @@ def test_the_ports_of_an_arm_adapter_are_the_units(units, kind):
         ref.Ma_c_rate[0], ref.b_c_rate[0] = Ma_r, b_r
         ref.step(H)
     assert np.max(np.abs(ref.x)) > 1e-3
+
+
+def test_vehicle_adapter_settings_ports_and_bad_parameters(units):
+    """The vehicle adapter's own parameters: attachment frames moved and turned
+    (r_A1_*, rpy_A1_*) give the ports' motion of a VehicleUnit with those ports; one RK4
+    substep (n_substeps = 1) is a valid setting; fixed = 1 holds the vehicle at its start
+    pose whatever the thrusters do; a bad g, rho or thruster entry is refused naming the
+    FMI parameter and the system-file field; coupling inputs that overflow make the
+    acceleration an error naming it, not numbers. Bound 1e-14 relative (measured 0)."""
+    spec, us = units
+    pos, rpy = [0.3, -0.1, 0.05], [0.2, -0.3, 0.4]
+    s = InProcessSlave(us["vehicle"])
+    s.set_start_values({"r_A1_1": pos[0], "r_A1_2": pos[1], "r_A1_3": pos[2], "rpy_A1_1": rpy[0],
+                        "rpy_A1_2": rpy[1], "rpy_A1_3": rpy[2], "nu0_1": 0.2, "nu0_5": -0.3, "n_substeps": 1})
+    s.initialize()
+    ports = [(pos, rpy)] + [(a.attachment_position, a.attachment_rpy) for a in spec.arms[1:]]
+    ref = VehicleUnit(spec, np.r_[0, 0, 0, 1, 0, 0, 0, 0.2, 0, 0, 0, -0.3, 0], ports=ports, n_substeps=1)
+    u = np.linspace(-3, 4, 8)
+    s.set([f"u_{j}" for j in range(1, 9)], u)
+    wt = spec.vehicle.thruster_matrix @ u
+    ref.w_thr[:] = np.concatenate([wt[3:], wt[:3]])
+    for n in range(3):
+        ref.evaluate()
+        vA, aA, QA, pA = ref.port_motion()
+        want = np.concatenate([vA[0], aA[0], QA[0], pA[0]])
+        names = [f"{g}_1_{i}" for g, m in (("vA", 6), ("aA", 6), ("QA", 4), ("pA", 3)) for i in range(1, m + 1)]
+        _close(s.get(names), want, ("port 1", n))
+        assert s.do_step(n * H, H)
+        ref.step(H)
+    s = InProcessSlave(us["vehicle"])
+    s.set_start_values({"fixed": 1, "p0_1": 0.5, "rpy0_3": 0.7})
+    s.initialize()
+    s.set([f"u_{j}" for j in range(1, 9)], u)
+    for n in range(3):
+        assert s.do_step(n * H, H)
+    assert np.array_equal(s.get(["p_1", "p_2", "p_3", "yaw"] + [f"nu_{i}" for i in range(1, 7)]),
+                          [0.5, 0, 0, 0.7] + [0.0] * 6)
+    for values, expected in (({"g": np.nan}, "parameter g (environment.gravity): expected a finite number"),
+                             ({"rho": -1.0}, "parameter rho (environment.fluid_density): expected a non-negative"),
+                             ({"T_2_3": np.inf}, "parameter T_* (vehicle.thrusters.configuration[1][2]): expected "
+                                                 "a finite number")):
+        s = InProcessSlave(us["vehicle"], "vehicle")
+        s.set_start_values(values)
+        s.initialize()
+        assert len(s.errors()) == 1 and s.errors()[0].startswith(f"vehicle at t = 0 s: {expected}"), s.errors()
+    s = InProcessSlave(us["vehicle"], "vehicle")
+    s.initialize()
+    s.set([f"b_{k}_4" for k in range(1, 5)], [1e308] * 4)  # finite, their sum is not
+    s.get(["nu_dot_1"])
+    assert s.errors() == ["vehicle at t = 0 s: vehicle acceleration is not finite (diverging coupling?)"]

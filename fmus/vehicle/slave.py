@@ -115,7 +115,8 @@ class VehicleSlave(PlantSlave):
         if n_thr:
             system["vehicle"]["thrusters"] = {"configuration": T}
         fieldmap = {f"vehicle.body.{k}": v for k, v in names.items()}
-        fieldmap.update({"environment.gravity": "g", "environment.fluid_density": "rho"})
+        fieldmap.update({"environment.gravity": "g", "environment.fluid_density": "rho",
+                         "vehicle.thrusters.configuration": "T_*"})
         spec = parse_with_fmi_names(system, fieldmap, f"{self.instance_name} parameters")
         ports = [([p[f"r_A{k}_{i}"] for i in (1, 2, 3)], [p[f"rpy_A{k}_{i}"] for i in (1, 2, 3)]) for k in range(1, K + 1)]
         if self.ints["coupling"] not in (0, 1):
@@ -146,7 +147,6 @@ class VehicleSlave(PlantSlave):
         self._w_idx = np.array([np.arange(self.tab.groups[f"w{k}"].start, self.tab.groups[f"w{k}"].stop)
                                 for k in range(1, K + 1)], dtype=np.intp).reshape(K, 6)
         self._w_rate_idx = self._w_idx + (self.tab.groups["w1_rate"].start - self.tab.groups["w1"].start if K else 0)
-        self._out_idx = [self._port_idx(n) for n in ("vA", "aA", "QA", "pA")]  # per-port outputs, (K, n) each
         grp = self.tab.groups
         self._in_lo = tuple(grp[g].start for g in ("u", "v_f", "a_f"))
         # output offsets as unit_kernels.vehicle_io takes them: p, Q, nu, rpy, nu_dot, w_thr, then per port
@@ -167,16 +167,14 @@ class VehicleSlave(PlantSlave):
     def PARTIAL_GROUPS(self):  # no input moves p, Q, rpy, nu, vA, QA, pA: those follow the state alone
         return tuple(g for g, sl in self.tab.groups.items() if self.tab.reals()[sl.start].causality == "input")
 
-    def _port_idx(self, name: str) -> np.ndarray:
-        """Indices into the buffer of output group ``name``<k> for every port k, (K, n)."""
-        K = self.unit.K
-        return np.array([np.arange(self.tab.groups[f"{name}{k}"].start, self.tab.groups[f"{name}{k}"].stop)
-                         for k in range(1, K + 1)], dtype=np.intp).reshape(K, -1)
-
     def compute_outputs(self):
         """Every output from the state and the inputs, in one compiled call (into the buffer)."""
         self._load_inputs(rates=False)
-        if not self.unit.evaluate_outputs(self.r, self._out_pos):
+        try:
+            finite = self.unit.evaluate_outputs(self.r, self._out_pos)
+        except np.linalg.LinAlgError:  # the compiled solve refuses a non-finite or singular system
+            finite = False
+        if not finite:
             raise UnitError("vehicle acceleration is not finite (diverging coupling?)")
 
     def compute_state_outputs(self):
