@@ -695,3 +695,53 @@ def test_vehicle_adapter_settings_ports_and_bad_parameters(units):
     s.set([f"b_{k}_4" for k in range(1, 5)], [1e308] * 4)  # finite, their sum is not
     s.get(["nu_dot_1"])
     assert s.errors() == ["vehicle at t = 0 s: vehicle acceleration is not finite (diverging coupling?)"]
+
+
+def test_manipulator_adapter_joint_hardware_is_the_system_files(units):
+    """Stops, friction, armature and effort limits set as the manipulator adapter's
+    parameters (q_lo_l, q_up_l, k_stop_l, c_stop_l, b_visc_l, tau_c_l, v_s_l, armature_l,
+    tau_max_l) make the unit of a system file with those joint keys: the arm, driven into
+    its stops, equals ArmUnit built from that file, over 8 steps (bound 1e-14 relative,
+    measured 0); each stop alone (lower only, upper only) as well. A bad value is refused
+    naming the FMI parameter and the system-file field."""
+    from uvmms_physics.system_file import parse_system, spec_to_dict
+
+    spec, us = units
+    hw = [{"limits": {"lower": -0.05, "upper": 0.002, "stiffness": 2.0, "damping": 0.03}},
+          {"limits": {"upper": -1e-4, "stiffness": 1.5}, "friction": {"viscous": 0.3}, "armature": 0.02},
+          {"limits": {"lower": 1e-4, "stiffness": 0.8, "damping": 0.01},
+           "friction": {"coulomb": 0.05, "smoothing_velocity": 0.1, "viscous": 0.01}, "armature": 0.005}]
+    params = {"q_lo_1": -0.05, "q_up_1": 0.002, "k_stop_1": 2.0, "c_stop_1": 0.03,
+              "q_up_2": -1e-4, "k_stop_2": 1.5, "b_visc_2": 0.3, "armature_2": 0.02,
+              "q_lo_3": 1e-4, "k_stop_3": 0.8, "c_stop_3": 0.01, "tau_c_3": 0.05, "v_s_3": 0.1, "b_visc_3": 0.01,
+              "armature_3": 0.005, "tau_max_2": 0.7}
+    d = spec_to_dict(spec)
+    for j, extra in zip(d["manipulators"][0]["joints"], hw):
+        j.update(extra)
+    d["manipulators"][0]["joints"][1]["effort_limit"] = 0.7
+    ref_spec = parse_system(d, "hardware")
+    ref = ArmUnit(ref_spec, 0, np.zeros(6), n_substeps=2)
+    s = InProcessSlave(us["arm1"])
+    s.set_start_values(params)
+    s.initialize()
+    tau = [0.004, -0.003, 0.002]  # joint 1 runs into its upper stop; 2 and 3 start in contact
+    s.set(["tau_1", "tau_2", "tau_3"], tau)
+    ref.tau[:] = tau
+    for n in range(8):
+        ref.evaluate()
+        _close(s.get(ARM_OUT), _arm_want(ref)[0], ("hardware", n))
+        assert s.do_step(n * H, H)
+        ref.step(H)
+    assert [j.effort_limit for j in s.slave.unit.spec_arm.joints] == [j.effort_limit for j in ref.spec_arm.joints]
+    for values, expected in (
+            ({"q_lo_1": 0.2, "q_up_1": 0.1, "k_stop_1": 10.0},
+             "parameter q_lo_1 / q_up_1 (manipulators[0].joints[0].limits): expected lower < upper"),
+            ({"q_up_2": 0.1, "k_stop_2": -1.0}, "parameter k_stop_2 (manipulators[0].joints[1].limits.stiffness)"),
+            ({"tau_c_3": 0.1}, "parameter v_s_3 (manipulators[0].joints[2].friction.smoothing_velocity): missing"),
+            ({"armature_1": -0.1}, "parameter armature_1 (manipulators[0].joints[0].armature)"),
+            ({"tau_max_2": -1.0}, "parameter tau_max_2 (manipulators[0].joints[1].effort_limit)"),
+            ({"r_ee_2": np.nan}, "parameter r_ee_* (manipulators[0].end_effector")):
+        s = InProcessSlave(us["arm1"], "arm1")
+        s.set_start_values(values)
+        s.initialize()
+        assert len(s.errors()) == 1 and s.errors()[0].startswith(f"arm1 at t = 0 s: {expected}"), s.errors()
