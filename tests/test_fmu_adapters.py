@@ -745,3 +745,22 @@ def test_manipulator_adapter_joint_hardware_is_the_system_files(units):
         s.set_start_values(values)
         s.initialize()
         assert len(s.errors()) == 1 and s.errors()[0].startswith(f"arm1 at t = 0 s: {expected}"), s.errors()
+
+
+def test_the_payload_adapter_is_released_at_the_masters_time(units):
+    """do_step hands the master's time to the unit's step: a carried payload with
+    release_time 0.025 s, stepped by 0.01 s, is still carried after the steps from 0, 0.01
+    and 0.02 s and free after the step from 0.03 s (the release is decided at a step's
+    start)."""
+    from fmus.build import UnitSpec
+
+    env = units[1]["vehicle"].defaults["environment"]
+    body = {"mass": 0.5, "inertia": [[5e-4, 0, 0], [0, 5e-4, 0], [0, 0, 5e-4]], "center_of_gravity": [0, 0, 0],
+            "shape": {"type": "sphere", "radius": 0.05, "drag_coefficient": 0.0}}
+    s = InProcessSlave(UnitSpec("payload", "payload", {"environment": env, "body": body, "release_time": 0.025}))
+    s.initialize()
+    carried = []
+    for n in range(4):
+        assert s.do_step(n * H, H)
+        carried.append(s.get(["carried"])[0])
+    assert carried == [1.0, 1.0, 1.0, 0.0] and s.errors() == []
