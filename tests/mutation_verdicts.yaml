@@ -15,6 +15,61 @@ rules:
     verdict: >-
       detected: the loop counter never advances, so the loop never ends and mutmut's timeout
       stops the run (a hang, which no run or test can miss); not a silent wrong result
+  # --- mut-adapt (the units and the plant FMU adapters): rules
+  - change: '^-(self\._\w+(?: = self\._\w+)*) = False => \+\1 = None$'
+    modules: "fmus/common/slave.py"
+    verdict: >-
+      equivalent: the adapter's evaluation and build flags (_ready, _stale, _partial_stale,
+      _state_fresh, _monitor_stale, _params_changed, _init_mode) are only truth-tested (if, and,
+      or, not), where None and False are the same
+  - change: '_STATE_LAYOUT'
+    modules: "fmus/common/slave.py"
+    verdict: >-
+      equivalent: _STATE_LAYOUT caches a pure function of the class (its variable table from
+      DEFAULTS); a cache that misses computes the same layout again
+  - change: '^-s = self\._slots\.get\(key\) => '
+    modules: "fmus/common/slave.py"
+    verdict: >-
+      equivalent: _slots caches a pure function of the value references (their buffer slice and
+      what they touch); a cache that misses computes the same slot again
+  - change: '^-idx = self\._vr_map\[np\.asarray\(key, dtype=np\.intp\)\] => '
+    modules: "fmus/common/slave.py"
+    verdict: >-
+      equivalent: the key is a tuple of Python ints (value references); np.asarray makes them the
+      platform integer, which is intp, with or without the dtype
+  - change: '<= 1e-9 \* h0.* => .*< 1e-9 \* h0'
+    modules: "fmus/common/slave.py"
+    verdict: >-
+      equivalent: the grid's rounding tolerance is a slack (1e-9 of the step); < and <= differ
+      only for a time or step size exactly 1e-9 h0 off, which no master's rounding (an ulp, 1e-16
+      of it) produces and no deliberate change (1e-7 of it and more) comes near
+  - change: '^-self\.(_R|_fext|_xdot) = np\.(zeros|eye)\(.*\) => \+self\.\1 = np\.(zeros|eye)\('
+    modules: "uvmms_physics/units.py"
+    verdict: >-
+      equivalent: a workspace larger than needed; the compiled kernels write and read it element
+      by element within its first 3 x 3, 6, 13 or 2L entries, and nothing reads the rest
+  - change: 'rot_to_quat\(T\[:3, :3\]\).* => .*rot_to_quat\(T\[:(4, :3|3, :4)\]\)'
+    modules: "uvmms_physics/units.py"
+    verdict: >-
+      equivalent: rot_to_quat reads only R[i, j] with i, j < 3 (np.trace of the 4 x 3 or 3 x 4
+      block sums the same three diagonal entries); the fourth row or column of the homogeneous
+      transform is never read
+  - change: '\[7:13\] => .*\[7:14\]'
+    modules: "*"
+    verdict: >-
+      equivalent: the vehicle state has 13 entries; a slice end past it is clipped to 13
+  - change: 'dtype=float\).* => \+.*(dtype=None\)|, \))|np\.asarray\(T, float\).* => .*np\.asarray\(T, None\)|\["configuration"\], float\).* => .*\["configuration"\], (None|)\)'
+    modules: "fmus/*"
+    verdict: >-
+      equivalent: the values are Python floats already (the FMI parameters in the Real buffer), so
+      the array is float with or without the dtype
+  - change: '^-t\.add\((?P<g>[^,]+), (?P<rest>.*"parameter".*) => \+t\.add\((None|"XX[^"]*XX"|"[A-Z0-9_]+"|f"[A-Za-z_]+\{[a-z] [-+] \d\}"), (?P=rest)$'
+    modules: "fmus/*/slave.py"
+    verdict: >-
+      equivalent: the group name of a parameter group that no code looks up: the adapter reads
+      those parameters by their variables' names (p["g"], p["T_1_1"], ...), and only variable
+      names reach the modelDescription; a group that is looked up (p0, rpy0, nu0, q0, qd0, the
+      port frames) fails with its new name and is killed
 mutants:
   # --- uvmms/summary.py (mut-files)
   "uvmms/summary.py:Record.__init__: -self.data = d.reshape(1, -1) if d.ndim == 1 else d => +self.data = d.reshape(1, -2) if d.ndim == 1 else d": >-

@@ -65,3 +65,35 @@ def test_parameters_are_fixed_and_the_signals_continuous(tmp_path):
             want = "fixed" if v.causality == "parameter" else "continuous"
             assert v.variability == want, (name, v.name, v.causality, v.variability)
             assert v.type == "Real" or v.causality == "parameter", (name, v.name, v.type)
+
+
+def test_start_values_are_the_units_initial_state_and_a_vehicle_may_have_no_thrusters(tmp_path):
+    """The initial-state parameters (p0_*, rpy0_*, nu0_*, q0_*, qd0_*) start at the state
+    the unit was described with (plant_units' x0), as the modelDescription declares them;
+    a vehicle without thrusters has no thruster inputs and no configuration entries, and
+    builds and steps."""
+    import yaml
+
+    from tests.inprocess_slave import InProcessSlave
+    from uvmms_physics.system_file import load_system_file, spec_to_dict
+
+    x0 = {"p": [0.1, -0.2, 0.3], "rpy": [0.01, 0.02, -0.03], "nu": [0.1, 0.2, 0.3, 0.4, 0.5, 0.6],
+          "arms": {"arm2": {"q": [0.1, 0.2, 0.3], "qd": [-0.1, 0.05, 0.2]}}}
+    us = {u.name: u for u in plant_units(PAPER, x0=x0)}
+    paths = _descriptions([us["vehicle"], us["arm2"]], tmp_path)
+    start = {n: {v.name: v.start for v in read_model_description(str(p)).modelVariables} for n, p in paths.items()}
+    want_v = {**{f"p0_{i + 1}": x for i, x in enumerate(x0["p"])}, **{f"rpy0_{i + 1}": x for i, x in enumerate(x0["rpy"])},
+              **{f"nu0_{i + 1}": x for i, x in enumerate(x0["nu"])}}
+    want_a = {**{f"q0_{i + 1}": x for i, x in enumerate(x0["arms"]["arm2"]["q"])},
+              **{f"qd0_{i + 1}": x for i, x in enumerate(x0["arms"]["arm2"]["qd"])}}
+    assert {k: float(start["vehicle"][k]) for k in want_v} == want_v
+    assert {k: float(start["arm2"][k]) for k in want_a} == want_a
+    d = spec_to_dict(load_system_file(PAPER))
+    del d["vehicle"]["thrusters"]
+    (tmp_path / "bare.yaml").write_text(yaml.safe_dump(d))
+    u = plant_units(tmp_path / "bare.yaml")[0]
+    s = InProcessSlave(u)
+    names = list(s.vr)
+    assert not [n for n in names if n.startswith(("u_", "T_"))], names
+    s.initialize()
+    assert s.do_step(0.0, 0.01) and s.errors() == []
