@@ -70,6 +70,18 @@ rules:
       those parameters by their variables' names (p["g"], p["T_1_1"], ...), and only variable
       names reach the modelDescription; a group that is looked up (p0, rpy0, nu0, q0, qd0, the
       port frames) fails with its new name and is killed
+  - change: 'type="Integer"\) => \+type=(None|"XXIntegerXX"|"integer"|"INTEGER")\)'
+    modules: "fmus/*/slave.py"
+    verdict: >-
+      equivalent: the tables, the adapter and the build tell Real from everything else
+      (v.type == "Real"); any other type string makes the same Integer variable (an int start,
+      a pythonfmu Integer, no unit attribute, the same page)
+  - change: '^-(.*)(\[1, 0, 0, 0\]|list\(x0\["(p|q|qd)"\]\)), depends_on=(\(\)|tuple\(t\.names\("QA"\)\))\) => \+\1(\[\d, \d, \d, \d\], )?depends_on=(\(\)|tuple\(t\.names\("QA"\)\))\)$'
+    modules: "fmus/*/slave.py"
+    verdict: >-
+      equivalent: the start value of an output (initial = calculated): the build removes it from
+      the modelDescription, and the adapter writes every output before the first read it answers
+      (initialization mode builds the unit first; FMI 2.0 allows no read before it)
 mutants:
   # --- uvmms/summary.py (mut-files)
   "uvmms/summary.py:Record.__init__: -self.data = d.reshape(1, -1) if d.ndim == 1 else d => +self.data = d.reshape(1, -2) if d.ndim == 1 else d": >-

@@ -58,20 +58,24 @@ def test_adapter_tables_are_the_committed_variable_reference(build, tmp_path):
 def test_parameters_are_fixed_and_the_signals_continuous(tmp_path):
     """Variability (not in the pages): a plant unit is built from its parameters when it
     leaves initialization, so they are ``fixed``; inputs and outputs are continuous-time
-    Real signals (Integer parameters only)."""
+    Real signals (Integer parameters only); every description ends with the unit."""
     (u_vehicle, u_arm, *_), = [plant_units(PAPER)]
     for name, path in _descriptions([u_vehicle, u_arm], tmp_path).items():
         for v in read_model_description(str(path)).modelVariables:
             want = "fixed" if v.causality == "parameter" else "continuous"
             assert v.variability == want, (name, v.name, v.causality, v.variability)
             assert v.type == "Real" or v.causality == "parameter", (name, v.name, v.type)
+            # the description carries the SI unit in brackets (the pages strip it): an Integer's
+            # (a count or a flag) is "1", which the modelDescription has no other place for
+            assert v.description.endswith(f" [{v.unit if v.type == 'Real' else '1'}]"), (name, v.name, v.description)
 
 
 def test_start_values_are_the_units_initial_state_and_a_vehicle_may_have_no_thrusters(tmp_path):
     """The initial-state parameters (p0_*, rpy0_*, nu0_*, q0_*, qd0_*) start at the state
     the unit was described with (plant_units' x0), as the modelDescription declares them;
-    a vehicle without thrusters has no thruster inputs and no configuration entries, and
-    builds and steps."""
+    so do the fluid's velocity and acceleration inputs (the system file's) and the fixed
+    flag; a vehicle without thrusters has no thruster inputs and no configuration entries,
+    and builds and steps."""
     import yaml
 
     from tests.inprocess_slave import InProcessSlave
@@ -90,10 +94,18 @@ def test_start_values_are_the_units_initial_state_and_a_vehicle_may_have_no_thru
     assert {k: float(start["arm2"][k]) for k in want_a} == want_a
     d = spec_to_dict(load_system_file(PAPER))
     del d["vehicle"]["thrusters"]
+    d["vehicle"]["fixed"] = True
+    d["environment"]["fluid_velocity"], d["environment"]["fluid_acceleration"] = [0.2, -0.1, 0.05], [0.01, 0.0, -0.02]
     (tmp_path / "bare.yaml").write_text(yaml.safe_dump(d))
-    u = plant_units(tmp_path / "bare.yaml")[0]
-    s = InProcessSlave(u)
+    bare = plant_units(tmp_path / "bare.yaml")
+    for u in bare[:2]:  # the fluid's start values, in the vehicle and in an arm
+        s = InProcessSlave(u)
+        got = [s.slave.tab.vars[[v.name for v in s.slave.tab.vars].index(n)].start
+               for n in ("v_f_1", "v_f_2", "v_f_3", "a_f_1", "a_f_2", "a_f_3")]
+        assert got == [0.2, -0.1, 0.05, 0.01, 0.0, -0.02], (u.name, got)
+    s = InProcessSlave(bare[0])
     names = list(s.vr)
     assert not [n for n in names if n.startswith(("u_", "T_"))], names
+    assert s.slave.ints["fixed"] == 1
     s.initialize()
     assert s.do_step(0.0, 0.01) and s.errors() == []
