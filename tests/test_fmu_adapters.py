@@ -764,3 +764,21 @@ def test_the_payload_adapter_is_released_at_the_masters_time(units):
         assert s.do_step(n * H, H)
         carried.append(s.get(["carried"])[0])
     assert carried == [1.0, 1.0, 1.0, 0.0] and s.errors() == []
+
+
+def test_the_first_and_last_inputs_are_checked_and_the_description_is_the_first_paragraph(units):
+    """The non-finite-input check covers the first and the last input of the buffer
+    (vehicle: u_1 and w_4_6_rate; manipulator: vA_1 and QA_4_rate); the FMU's description
+    is the first paragraph of the adapter's docstring, its lines joined."""
+    from fmus.build import slave_type
+
+    _, us = units
+    for unit, names in (("vehicle", ("u_1", "w_4_6_rate")), ("arm1", ("vA_1", "QA_4_rate"))):
+        for name in names:
+            s = InProcessSlave(us[unit], unit)
+            s.initialize()
+            s.set([name], [np.nan])
+            assert not s.do_step(0.0, H)
+            assert s.errors() == [f"{unit} at t = 0 s: input {name} is not finite (NaN or inf)"], s.errors()
+    two = type("Two", (slave_type(us["vehicle"]),), {"__doc__": "The first\n    paragraph.\n\n    The second."})
+    assert two(instance_name="v").description == "The first paragraph."
