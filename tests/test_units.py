@@ -202,8 +202,10 @@ def test_vehicle_step_is_rk4_of_its_derivative_with_inputs_linear_in_time(coupli
 def test_units_defaults_rest_at_identity_one_substep_first_arm_first_link():
     """The documented defaults: a vehicle without x0 is at rest at the origin with the
     identity attitude; every unit takes one RK4 step per communication step unless told
-    (the result equals n_substeps=1 exactly and differs from 2); a link unit without arm
-    and link is the first link of the first arm."""
+    (the result equals n_substeps=1 exactly and differs from 2); an arm unit without an
+    arm is the first, at rest, on a base at the identity attitude, and takes an integer start
+    state as floats; a link unit without arm and link is the first link of the first arm,
+    and only the last link of an arm keeps its end effector and has no port below it."""
     from tests.conftest import PAPER_SYSTEM
 
     spec = up.load_system_file(PAPER_SYSTEM)
@@ -227,6 +229,22 @@ def test_units_defaults_rest_at_identity_one_substep_first_arm_first_link():
         a.step(H)
         runs[n] = a.x.copy()
     assert np.array_equal(runs[None], runs[1]) and not np.array_equal(runs[1], runs[2])
+    arm = ArmUnit(spec)  # the first arm, at rest, its base at the identity attitude
+    assert arm.spec_arm.name == spec.arms[0].name and np.array_equal(arm.x, np.zeros(2 * arm.L))
+    assert np.array_equal(arm.QA, [1.0, 0.0, 0.0, 0.0])
+    whole = ArmUnit(spec, 0, [0, 1, 0, 0, 0, 0])  # an integer start state is taken as floats
+    whole.tau[:] = [0.1, -0.2, 0.3]
+    whole.step(H)
+    floats = ArmUnit(spec, 0, [0.0, 1.0, 0.0, 0.0, 0.0, 0.0])
+    floats.tau[:] = [0.1, -0.2, 0.3]
+    floats.step(H)
+    assert whole.x.dtype == float and np.array_equal(whole.x, floats.x)
+    L = len(spec.arms[0].joints)  # only the last link keeps the end effector and has no port
+    for k in range(L):
+        lu = LinkUnit(spec, 0, k)
+        last = k == L - 1
+        assert np.array_equal(lu.model.r_ee[0], spec.arms[0].end_effector if last else np.zeros(3)), k
+        assert lu.P == (0 if last else 1), k
     link = LinkUnit(spec)
     first = LinkUnit(spec, 0, 0)
     assert link.spec_arm.name == first.spec_arm.name == f"{spec.arms[0].name}_link1"
