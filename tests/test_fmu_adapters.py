@@ -263,6 +263,7 @@ def test_bad_values_are_logged_errors_naming_unit_variable_and_time(units):
         s = InProcessSlave(us[unit], unit)
         s.set_start_values(values)
         s.initialize()
+        s.get(["p_1" if unit == "vehicle" else "q_1"])  # a failed build is not taken as ready: no evaluation
         assert len(s.errors()) == 1 and s.errors()[0].startswith(f"{unit} at t = 0 s: {expected}") \
             and "\n" not in s.errors()[0], (values, s.errors())
         assert not s.do_step(0.0, H)
@@ -495,13 +496,15 @@ def test_steps_are_put_on_the_grid_of_their_start_time(units):
     _, us = units
     t0 = 7.3
     runs = []
-    for dt in (0.0, 4e-16):
+    for off in (False, True):
         s = InProcessSlave(us["arm1"])
         s.initialize(start_time=t0)
         s.set(["tau_1", "tau_2"], [0.5, -0.3])
         assert s.do_step(t0, H)
         assert s.slave._time == t0 + 1 * H
-        assert s.do_step(t0 + H + dt, H * (1 + dt))
+        t1, h1 = (np.nextafter(t0 + H, 10.0), H * (1 + 4e-16)) if off else (t0 + H, H)  # an ulp off, both
+        assert h1 != H or not off
+        assert s.do_step(t1, h1)
         assert s.slave._time == t0 + 2 * H, s.slave._time
         runs.append(s.get(["q_1", "q_2", "qd_1", "qd_2"]))
     assert np.array_equal(runs[0], runs[1])
