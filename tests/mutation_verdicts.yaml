@@ -54,11 +54,11 @@ rules:
       equivalent: rot_to_quat reads only R[i, j] with i, j < 3 (np.trace of the 4 x 3 or 3 x 4
       block sums the same three diagonal entries); the fourth row or column of the homogeneous
       transform is never read
-  - change: '\[7:13\] => .*\[7:14\]'
+  - change: '\[7:13\].* => .*\[7:14\]'
     modules: "*"
     verdict: >-
       equivalent: the vehicle state has 13 entries; a slice end past it is clipped to 13
-  - change: 'dtype=float\).* => \+.*(dtype=None\)|, \))|np\.asarray\(T, float\).* => .*np\.asarray\(T, None\)|\["configuration"\], float\).* => .*\["configuration"\], (None|)\)'
+  - change: 'dtype=float\).* => \+.*(dtype=None\)|, \))|np\.asarray\(T, float\).* => .*np\.asarray\(T, (None|)\)|\["configuration"\], float\).* => .*\["configuration"\], (None|)\)'
     modules: "fmus/*"
     verdict: >-
       equivalent: the values are Python floats already (the FMI parameters in the Real buffer), so
@@ -82,6 +82,19 @@ rules:
       equivalent: the start value of an output (initial = calculated): the build removes it from
       the modelDescription, and the adapter writes every output before the first read it answers
       (initialization mode builds the unit first; FMI 2.0 allows no read before it)
+  - change: 'dtype=(bool|np\.intp)\).* => \+.*(dtype=None\)|, \)|\], \))'
+    modules: "fmus/common/slave.py"
+    verdict: >-
+      equivalent: the arrays are made from Python bools or ints (never an empty list: every unit
+      has inputs, outputs and parameters), which numpy makes bool or intp arrays without the
+      dtype; the masks are used only in np.any, np.all and truth tests
+  - change: '^-(.*)dtype=(np\.intp|np\.int64)\)(.*) => \+\1(dtype=None\)|\)|, \))\3$'
+    modules: "fmus/*/slave.py"
+    verdict: >-
+      equivalent: the adapters' index arrays are made from integer arrays (np.arange, index
+      matrices) or Python ints, which numpy keeps integer (intp) without the dtype; the one float
+      scratch this makes (a 6 x 6 index matrix) goes into an np.array(..., dtype=np.intp) that
+      converts it
 mutants:
   # --- uvmms/summary.py (mut-files)
   "uvmms/summary.py:Record.__init__: -self.data = d.reshape(1, -1) if d.ndim == 1 else d => +self.data = d.reshape(1, -2) if d.ndim == 1 else d": >-

@@ -107,5 +107,10 @@ def test_start_values_are_the_units_initial_state_and_a_vehicle_may_have_no_thru
     names = list(s.vr)
     assert not [n for n in names if n.startswith(("u_", "T_"))], names
     assert s.slave.ints["fixed"] == 1
+    d["manipulators"] = []  # a vehicle without arms (no ports): builds and steps too
+    (tmp_path / "alone.yaml").write_text(yaml.safe_dump(d))
+    s = InProcessSlave(plant_units(tmp_path / "alone.yaml")[0])
+    s.initialize()
+    assert s.do_step(0.0, 0.01) and s.errors() == [] and not [n for n in s.vr if n.startswith(("Ma_", "vA_"))]
     s.initialize()
     assert s.do_step(0.0, 0.01) and s.errors() == []
