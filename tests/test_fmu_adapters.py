@@ -525,6 +525,9 @@ def test_failures_are_one_line_errors_and_a_failed_evaluation_is_tried_again(uni
     s.get(["qdd_1"])
     s.get(["qdd_1"])
     assert s.errors() == ["arm1 at t = 0 s: input QA_* is not a unit quaternion: [0.1, 0.0, 0.0, 0.2]"] * 2
+    s.set(["QA_1", "QA_4"], [0.5, 0.0])  # |QA|^2 = 0.25 exactly: still refused
+    s.get(["qdd_1"])
+    assert s.errors()[-1] == "arm1 at t = 0 s: input QA_* is not a unit quaternion: [0.5, 0.0, 0.0, 0.0]"
     s.set(["QA_1", "QA_4"], [1.0, 0.0])
     ref = InProcessSlave(us["arm1"])
     ref.initialize()
@@ -536,6 +539,20 @@ def test_failures_are_one_line_errors_and_a_failed_evaluation_is_tried_again(uni
     s.set(names, [np.nan, np.inf, np.nan, np.nan, -np.inf, np.nan, np.nan, np.nan])
     assert not s.do_step(0.0, H)
     assert s.errors() == ["arm1 at t = 0 s: input tau_1, tau_3, f_ee_1, f_ee_2, f_ee_3, f_ee_4 is not finite (NaN or inf)"]
+
+    for name in ("tau_2", "aA_2"):  # read before a step: the full and the partial evaluation
+        s = InProcessSlave(us["arm1"], "arm1")
+        s.initialize()
+        s.get(["qdd_1"])
+        s.set([name], [np.nan])
+        s.get(["qdd_1"])
+        assert s.errors() == ["arm1 at t = 0 s: joint acceleration is not finite (diverging coupling?)"], name
+    s = InProcessSlave(us["arm1"], "arm1")
+    s.initialize()
+    s.set(["tau_1", "tau_3"], [1e308, 1e308])
+    with np.errstate(all="ignore"):
+        assert not s.do_step(0.0, H)
+    assert s.errors() == ["arm1 at t = 0 s: arm1 state is not finite"]  # the unit's name reaches its message
 
     s = InProcessSlave(us["arm1"], "arm1")
     s.initialize()
@@ -717,11 +734,12 @@ def test_manipulator_adapter_joint_hardware_is_the_system_files(units):
     params = {"q_lo_1": -0.05, "q_up_1": 0.002, "k_stop_1": 2.0, "c_stop_1": 0.03,
               "q_up_2": -1e-4, "k_stop_2": 1.5, "b_visc_2": 0.3, "armature_2": 0.02,
               "q_lo_3": 1e-4, "k_stop_3": 0.8, "c_stop_3": 0.01, "tau_c_3": 0.05, "v_s_3": 0.1, "b_visc_3": 0.01,
-              "armature_3": 0.005, "tau_max_2": 0.7}
+              "armature_3": 0.005, "tau_max_2": 0.7, "tau_max_3": 1e30}  # 1e30: no effort limit
     d = spec_to_dict(spec)
     for j, extra in zip(d["manipulators"][0]["joints"], hw):
         j.update(extra)
     d["manipulators"][0]["joints"][1]["effort_limit"] = 0.7
+    d["manipulators"][0]["joints"][2].pop("effort_limit", None)
     ref_spec = parse_system(d, "hardware")
     ref = ArmUnit(ref_spec, 0, np.zeros(6), n_substeps=2)
     s = InProcessSlave(us["arm1"])
@@ -743,7 +761,11 @@ def test_manipulator_adapter_joint_hardware_is_the_system_files(units):
             ({"tau_c_3": 0.1}, "parameter v_s_3 (manipulators[0].joints[2].friction.smoothing_velocity): missing"),
             ({"armature_1": -0.1}, "parameter armature_1 (manipulators[0].joints[0].armature)"),
             ({"tau_max_2": -1.0}, "parameter tau_max_2 (manipulators[0].joints[1].effort_limit)"),
-            ({"r_ee_2": np.nan}, "parameter r_ee_* (manipulators[0].end_effector")):
+            ({"r_ee_2": np.nan}, "parameter r_ee_* (manipulators[0].end_effector"),
+            ({"g": np.nan}, "parameter g (environment.gravity): expected a finite number"),
+            ({"rho": -1.0}, "parameter rho (environment.fluid_density): expected a non-negative"),
+            ({"alpha_2": np.nan}, "parameter alpha_2 (manipulators[0].joints[1].dh.alpha)"),
+            ({"d_1": np.inf}, "parameter d_1 (manipulators[0].joints[0].dh.d)")):
         s = InProcessSlave(us["arm1"], "arm1")
         s.set_start_values(values)
         s.initialize()

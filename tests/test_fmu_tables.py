@@ -114,3 +114,53 @@ def test_start_values_are_the_units_initial_state_and_a_vehicle_may_have_no_thru
     assert s.do_step(0.0, 0.01) and s.errors() == [] and not [n for n in s.vr if n.startswith(("Ma_", "vA_"))]
     s.initialize()
     assert s.do_step(0.0, 0.01) and s.errors() == []
+
+
+def test_a_prismatic_joint_and_joint_hardware_from_the_system_file(tmp_path):
+    """An arm whose third joint is prismatic and whose joints have stops, friction and an
+    armature in the system file: the manipulator adapter's parameters start at the file's
+    values, in the prismatic joint's units (m, N, N/m, N.s/m, m/s, kg; every input and
+    output by its meaning, tests/test_fmu_units_semantic.py's rules), and the adapter
+    steps like the library's ArmUnit of that file (bound 1e-14 relative; measured 0)."""
+    import numpy as np
+    import yaml
+
+    from tests.inprocess_slave import InProcessSlave
+    from tests.test_fmu_units_semantic import expected_unit
+    from uvmms_physics.system_file import load_system_file, parse_system, spec_to_dict
+    from uvmms_physics.units import ArmUnit
+
+    d = spec_to_dict(load_system_file(PAPER))
+    joints = d["manipulators"][0]["joints"]
+    joints[2]["type"] = "prismatic"
+    joints[0].update(limits={"lower": -0.5, "upper": 0.4, "stiffness": 3.0, "damping": 0.1},
+                     friction={"viscous": 0.02, "coulomb": 0.01, "smoothing_velocity": 0.05}, armature=0.003)
+    joints[2].update(limits={"upper": 0.01, "stiffness": 50.0}, armature=0.2)
+    (tmp_path / "hw.yaml").write_text(yaml.safe_dump(d))
+    u = next(x for x in plant_units(tmp_path / "hw.yaml", n_substeps=2) if x.name == "arm1")
+    s = InProcessSlave(u)
+    tab = {v.name: v for v in s.slave.tab.vars}
+    want = {"q_lo_1": -0.5, "q_up_1": 0.4, "k_stop_1": 3.0, "c_stop_1": 0.1, "b_visc_1": 0.02, "tau_c_1": 0.01,
+            "v_s_1": 0.05, "armature_1": 0.003, "q_lo_3": -1e30, "q_up_3": 0.01, "k_stop_3": 50.0, "c_stop_3": 0.0,
+            "b_visc_3": 0.0, "armature_3": 0.2, "armature_2": 0.0}
+    assert {k: tab[k].start for k in want} == want
+    units = {"q_up_3": "m", "k_stop_3": "N/m", "c_stop_3": "N.s/m", "b_visc_3": "N.s/m", "tau_c_3": "N", "v_s_3": "m/s",
+             "armature_3": "kg", "tau_max_3": "N", "q0_3": "m", "qd0_3": "m/s", "k_stop_1": "N.m/rad", "armature_1": "kg.m2"}
+    assert {k: tab[k].unit for k in units} == units
+    types = [j["type"] for j in joints]
+    bad = [(v.name, v.unit) for v in tab.values() if v.causality in ("input", "output") and
+           expected_unit(v.name, types) != (v.unit or "1")]
+    assert not bad, bad
+    ref = ArmUnit(parse_system(d, "hw"), 0, np.zeros(6), n_substeps=2)
+    s.initialize()
+    tau = [0.003, -0.002, 0.05]
+    s.set(["tau_1", "tau_2", "tau_3"], tau)
+    ref.tau[:] = tau
+    for n in range(6):
+        ref.evaluate()
+        want_out = np.concatenate([ref.q, ref.qd, ref.qdd, ref.b])
+        got = s.get([f"{g}_{i}" for g in ("q", "qd", "qdd") for i in (1, 2, 3)] + [f"b_{i}" for i in range(1, 7)])
+        assert np.max(np.abs(got - want_out)) <= 1e-14 * max(1.0, np.max(np.abs(want_out))), n
+        assert s.do_step(n * 0.01, 0.01)
+        ref.step(0.01)
+    assert abs(ref.x[2]) > 1e-4  # the prismatic joint moved
