@@ -92,6 +92,10 @@ def test_start_values_are_the_units_initial_state_and_a_vehicle_may_have_no_thru
               **{f"qd0_{i + 1}": x for i, x in enumerate(x0["arms"]["arm2"]["qd"])}}
     assert {k: float(start["vehicle"][k]) for k in want_v} == want_v
     assert {k: float(start["arm2"][k]) for k in want_a} == want_a
+    for name in ("vehicle", "arm2"):  # plant_units' default: one RK4 substep, a valid setting
+        s = InProcessSlave(us[name])
+        s.initialize()
+        assert s.slave.ints["n_substeps"] == 1 and s.errors() == [] and s.do_step(0.0, 0.01), name
     d = spec_to_dict(load_system_file(PAPER))
     del d["vehicle"]["thrusters"]
     d["vehicle"]["fixed"] = True
