@@ -96,6 +96,185 @@ rules:
       scratch this makes (a 6 x 6 index matrix) goes into an np.array(..., dtype=np.intp) that
       converts it
 mutants:
+  # --- uvmms_physics/units.py and the plant FMU adapters (mut-adapt)
+  "uvmms_physics/units.py:ArmUnit.__init__: -self.port_body = np.array([self.lo + l - 1 for l, _, _ in ports], dtype=np.int64) => +self.port_body = np.array([self.lo + l + 1 for l, _, _ in ports], dtype=np.int64)": >-
+    detected: a port on a body past the arm's last makes the compiled port kernels index outside the workspace; the worker crashes (segfault), which no run can miss, not a silent wrong result
+  "uvmms_physics/units.py:ArmUnit.__init__: -self._r_port = np.ascontiguousarray(self.oTC[:, :3, 3]) => +self._r_port = np.ascontiguousarray(self.oTC[:, :4, 3])": >-
+    equivalent: the port kernels read three entries per port of _r_port (the origin of C); a fourth column (the homogeneous 1) is never read
+  "uvmms_physics/units.py:VehicleUnit.__init__: -vm = build_model(dataclasses.replace(spec, arms=())) => +vm = build_model(dataclasses.replace(spec, ))": >-
+    equivalent: the vehicle's kernels read body 0 of the model only (its inertia, hydrodynamics, restoring terms, the environment); the arms act through the coupling inputs (M_a, b or w) and the ports come from spec.arms either way, so a model that also holds the arms' bodies gives the same values
+  "uvmms_physics/units.py:VehicleUnit.outputs: -o = self._out => +o = None": >-
+    equivalent: outputs() then makes new arrays at every call instead of overwriting the first ones; the values are the same, and the unit's other readers (_out_arrays) take the arrays it stored last
+  "fmus/vehicle/slave.py:vehicle_table: -t.add(\"u\", [f\"u_{j + 1}\" for j in range(n_thr)], \"input\", \"N\", \"thruster force\", 0.0) => +t.add(\"u\", [f\"u_{j + 1}\" for j in range(n_thr)], \"input\", \"N\", \"thruster force\", )": >-
+    equivalent: 0.0 is Table.add's default start value; the thruster inputs start at 0 N either way
+  "fmus/vehicle/slave.py:vehicle_table: -\"0: articulated (uses Ma, b: exact, stable); 1: wrench (uses w: the naive exchange, unstable)\", 0, / -type=\"Integer\") => +\"0: articulated (uses Ma, b: exact, stable); 1: wrench (uses w: the naive exchange, unstable)\", type=\"Integer\")": >-
+    equivalent: 0 is Table.add's default start value (made int for an Integer); coupling starts at 0 (articulated) either way
+  "fmus/vehicle/slave.py:VehicleSlave.compute_outputs: -self._load_inputs(rates=False) => +self._load_inputs(rates=None)": >-
+    equivalent: rates=None is falsy like False
+  "fmus/vehicle/slave.py:VehicleSlave.compute_outputs: -self._load_inputs(rates=False) => +self._load_inputs(rates=True)": >-
+    equivalent: loading the rate inputs into the unit's rate arrays at an evaluation changes nothing: only the step reads them, and the step loads them again first
+  "fmus/vehicle/slave.py:VehicleSlave.compute_outputs: -finite = False => +finite = None": >-
+    equivalent: finite = None is falsy like False (the error is raised the same)
+  "fmus/vehicle/slave.py:VehicleSlave.initialize: -+ [grp[f\"{g}{k}\"].start for k in range(1, K + 1) for g in (\"vA\", \"aA\", \"QA\", \"pA\")], => ++ [grp[f\"{g}{k}\"].start for k in range(2, K + 1) for g in (\"vA\", \"aA\", \"QA\", \"pA\")],": >-
+    detected: output offsets for fewer ports than the unit has make the compiled output kernel write outside the buffer; the worker crashes (segfault), which no run can miss, not a silent wrong result
+  "fmus/vehicle/slave.py:VehicleSlave.initialize: -+ [grp[f\"{g}{k}\"].start for k in range(1, K + 1) for g in (\"vA\", \"aA\", \"QA\", \"pA\")], => ++ [grp[f\"{g}{k}\"].start for k in range(1, K - 1) for g in (\"vA\", \"aA\", \"QA\", \"pA\")],": >-
+    detected: output offsets for fewer ports than the unit has make the compiled output kernel write outside the buffer; the worker crashes (segfault), which no run can miss, not a silent wrong result
+  "fmus/vehicle/slave.py:VehicleSlave.initialize: -self._b_rate_idx = self._b_idx + (self.tab.groups[\"b1_rate\"].start - self.tab.groups[\"b1\"].start if K else 0) => +self._b_rate_idx = self._b_idx + (self.tab.groups[\"b1_rate\"].start - self.tab.groups[\"b1\"].start if K else 1)": >-
+    equivalent: with no port (K = 0) the rate offset is added to an empty index array; with ports it is the b1_rate - b1 offset either way
+  "fmus/vehicle/slave.py:VehicleSlave.initialize: -self._w_rate_idx = self._w_idx + (self.tab.groups[\"w1_rate\"].start - self.tab.groups[\"w1\"].start if K else 0) => +self._w_rate_idx = self._w_idx + (self.tab.groups[\"w1_rate\"].start - self.tab.groups[\"w1\"].start if K else 1)": >-
+    equivalent: with no port (K = 0) the rate offset is added to an empty index array; with ports it is the w1_rate - w1 offset either way
+  "fmus/common/slave.py:_balance_module_dict_ref: -mod = sys.modules.get(cls.__module__) => +mod = None": >-
+    not tested in process: it compensates a reference-count bug of pythonfmu's binary (a borrowed reference to the module's namespace dropped at every instantiation); the in-process tests construct the class without the binary, and a lost reference shows only in a host that instantiates the built FMU many times (a crash or heap corruption later or at exit, seen in the runs that led to this code, not in a test that can be attributed)
+  "fmus/common/slave.py:_balance_module_dict_ref: -mod = sys.modules.get(cls.__module__) => +mod = sys.modules.get(None)": >-
+    not tested in process: see _balance_module_dict_ref (a reference-count fix for pythonfmu's binary, which the in-process tests do not use)
+  "fmus/common/slave.py:_balance_module_dict_ref: -if mod is not None: => +if mod is None:": >-
+    not tested in process: see _balance_module_dict_ref (a reference-count fix for pythonfmu's binary, which the in-process tests do not use)
+  "fmus/common/slave.py:_balance_module_dict_ref: -_MODULE_DICT_REFS.append(mod.__dict__) => +_MODULE_DICT_REFS.append(None)": >-
+    not tested in process: see _balance_module_dict_ref (a reference-count fix for pythonfmu's binary, which the in-process tests do not use)
+  "fmus/common/slave.py:BulkSlave.__init__: -_balance_module_dict_ref(type(self)) => +_balance_module_dict_ref(type(None))": >-
+    not tested in process: see _balance_module_dict_ref (a reference-count fix for pythonfmu's binary, which the in-process tests do not use)
+  "fmus/common/slave.py:BulkSlave.__init__: -self.description = \" \".join(doc.strip().split(\"\\n\\n\")[0].split()) if doc else None  # first paragraph => +self.description = \" \".join(doc.strip().split(\"\\n\\n\")[0].split()) if (doc) or True else None  # first paragraph": >-
+    equivalent for every adapter: the docstrings' first paragraph is found the same (test_the_first_and_last_inputs_are_checked_and_the_description_is_the_first_paragraph checks a two-paragraph one)
+  "fmus/common/slave.py:BulkSlave.__init__: -self._input_block = (self.r[idx[0]:idx[-1] + 1] if idx.size and idx[-1] - idx[0] + 1 == idx.size / -else None) => +self._input_block = None": >-
+    equivalent: _input_block only speeds up do_step's sum; without it the same inputs are summed from the index array
+  "fmus/common/slave.py:BulkSlave.__init__: -self._input_block = (self.r[idx[0]:idx[-1] + 1] if idx.size and idx[-1] - idx[0] + 1 == idx.size => +self._input_block = (self.r[idx[0]:idx[-1] + 1] if (idx.size and idx[-1] - idx[0] + 1 == idx.size) and False": >-
+    equivalent: _input_block only speeds up do_step's sum, and whether an error is raised depends on `bad`, found from the inputs alone: a block that also covers parameters between the inputs (an adapter with ports) can make the sum non-finite only where `bad` then holds no input, so no error either way
+  "fmus/common/slave.py:BulkSlave.__init__: -self._input_block = (self.r[idx[0]:idx[-1] + 1] if idx.size and idx[-1] - idx[0] + 1 == idx.size => +self._input_block = (self.r[idx[0]:idx[-1] + 1] if (idx.size and idx[-1] - idx[0] + 1 == idx.size) or True": >-
+    equivalent: _input_block only speeds up do_step's sum, and whether an error is raised depends on `bad`, found from the inputs alone: a block that also covers parameters between the inputs (an adapter with ports) can make the sum non-finite only where `bad` then holds no input, so no error either way
+  "fmus/common/slave.py:BulkSlave.__init__: -self._input_block = (self.r[idx[0]:idx[-1] + 1] if idx.size and idx[-1] - idx[0] + 1 == idx.size => +self._input_block = (self.r[idx[0]:idx[-1] + 2] if idx.size and idx[-1] - idx[0] + 1 == idx.size": >-
+    equivalent: one entry more in the sum (the first output) can make it non-finite only where `bad`, found from the inputs alone, holds no input: no error either way
+  "fmus/common/slave.py:BulkSlave.__init__: -self._input_block = (self.r[idx[0]:idx[-1] + 1] if idx.size and idx[-1] - idx[0] + 1 == idx.size => +self._input_block = (self.r[idx[0]:idx[-1] + 1] if idx.size or idx[-1] - idx[0] + 1 == idx.size": >-
+    equivalent: _input_block only speeds up do_step's sum, and whether an error is raised depends on `bad`, found from the inputs alone: a block that also covers parameters between the inputs (an adapter with ports) can make the sum non-finite only where `bad` then holds no input, so no error either way
+  "fmus/common/slave.py:BulkSlave.__init__: -self._input_block = (self.r[idx[0]:idx[-1] + 1] if idx.size and idx[-1] - idx[0] + 1 == idx.size => +self._input_block = (self.r[idx[0]:idx[-1] + 1] if idx.size and idx[-1] - idx[0] - 1 == idx.size": >-
+    equivalent: _input_block only speeds up do_step's sum, and whether an error is raised depends on `bad`, found from the inputs alone: a block that also covers parameters between the inputs (an adapter with ports) can make the sum non-finite only where `bad` then holds no input, so no error either way
+  "fmus/common/slave.py:BulkSlave.__init__: -self._input_block = (self.r[idx[0]:idx[-1] + 1] if idx.size and idx[-1] - idx[0] + 1 == idx.size => +self._input_block = (self.r[idx[0]:idx[-1] + 1] if idx.size and idx[-1] + idx[0] + 1 == idx.size": >-
+    equivalent: _input_block only speeds up do_step's sum, and whether an error is raised depends on `bad`, found from the inputs alone: a block that also covers parameters between the inputs (an adapter with ports) can make the sum non-finite only where `bad` then holds no input, so no error either way
+  "fmus/common/slave.py:BulkSlave.__init__: -self._input_block = (self.r[idx[0]:idx[-1] + 1] if idx.size and idx[-1] - idx[0] + 1 == idx.size => +self._input_block = (self.r[idx[0]:idx[-1] + 1] if idx.size and idx[+1] - idx[0] + 1 == idx.size": >-
+    equivalent: _input_block only speeds up do_step's sum, and whether an error is raised depends on `bad`, found from the inputs alone: a block that also covers parameters between the inputs (an adapter with ports) can make the sum non-finite only where `bad` then holds no input, so no error either way
+  "fmus/common/slave.py:BulkSlave.__init__: -self._input_block = (self.r[idx[0]:idx[-1] + 1] if idx.size and idx[-1] - idx[0] + 1 == idx.size => +self._input_block = (self.r[idx[0]:idx[-1] + 1] if idx.size and idx[-2] - idx[0] + 1 == idx.size": >-
+    equivalent: _input_block only speeds up do_step's sum, and whether an error is raised depends on `bad`, found from the inputs alone: a block that also covers parameters between the inputs (an adapter with ports) can make the sum non-finite only where `bad` then holds no input, so no error either way
+  "fmus/common/slave.py:BulkSlave.__init__: -self._input_block = (self.r[idx[0]:idx[-1] + 1] if idx.size and idx[-1] - idx[0] + 1 == idx.size => +self._input_block = (self.r[idx[0]:idx[-1] + 1] if idx.size and idx[-1] - idx[1] + 1 == idx.size": >-
+    equivalent: _input_block only speeds up do_step's sum, and whether an error is raised depends on `bad`, found from the inputs alone: a block that also covers parameters between the inputs (an adapter with ports) can make the sum non-finite only where `bad` then holds no input, so no error either way
+  "fmus/common/slave.py:BulkSlave.__init__: -self._input_block = (self.r[idx[0]:idx[-1] + 1] if idx.size and idx[-1] - idx[0] + 1 == idx.size => +self._input_block = (self.r[idx[0]:idx[-1] + 1] if idx.size and idx[-1] - idx[0] + 2 == idx.size": >-
+    equivalent: _input_block only speeds up do_step's sum, and whether an error is raised depends on `bad`, found from the inputs alone: a block that also covers parameters between the inputs (an adapter with ports) can make the sum non-finite only where `bad` then holds no input, so no error either way
+  "fmus/common/slave.py:BulkSlave.__init__: -self._input_block = (self.r[idx[0]:idx[-1] + 1] if idx.size and idx[-1] - idx[0] + 1 == idx.size => +self._input_block = (self.r[idx[0]:idx[-1] + 1] if idx.size and idx[-1] - idx[0] + 1 != idx.size": >-
+    equivalent: _input_block only speeds up do_step's sum, and whether an error is raised depends on `bad`, found from the inputs alone: a block that also covers parameters between the inputs (an adapter with ports) can make the sum non-finite only where `bad` then holds no input, so no error either way
+  "fmus/common/slave.py:BulkSlave.do_step: -inputs = self._input_block if self._input_block is not None else self.r[self._input_idx] => +inputs = self._input_block if (self._input_block is not None) and False else self.r[self._input_idx]": >-
+    equivalent: without the block the same inputs are summed from the index array (a copy)
+  "fmus/common/slave.py:BulkSlave.__init__: -sv = Real(v.name, getter=(lambda i=i: float(self.r[i])), => +sv = Real(v.name, getter=None,": >-
+    equivalent: pythonfmu reads Reals through get_real, which BulkSlave overrides (in bulk, from the buffer); a Real's own getter is never called (the builder's start values come from get_real too)
+  "fmus/common/slave.py:BulkSlave.__init__: -sv = Real(v.name, getter=(lambda i=i: float(self.r[i])), / -setter=(lambda x, i=i: self._set_one(i, x)), **var_kw) => +sv = Real(v.name, setter=(lambda x, i=i: self._set_one(i, x)), **var_kw)": >-
+    equivalent: pythonfmu reads Reals through get_real, which BulkSlave overrides (in bulk, from the buffer); a Real's own getter is never called (the builder's start values come from get_real too)
+  "fmus/common/slave.py:BulkSlave.__init__: -sv = Real(v.name, getter=(lambda i=i: float(self.r[i])), => +sv = Real(v.name, getter=(lambda i=i: None),": >-
+    equivalent: pythonfmu reads Reals through get_real, which BulkSlave overrides (in bulk, from the buffer); a Real's own getter is never called (the builder's start values come from get_real too)
+  "fmus/common/slave.py:BulkSlave.__init__: -sv = Real(v.name, getter=(lambda i=i: float(self.r[i])), => +sv = Real(v.name, getter=(lambda i=i: float(None)),": >-
+    equivalent: pythonfmu reads Reals through get_real, which BulkSlave overrides (in bulk, from the buffer); a Real's own getter is never called (the builder's start values come from get_real too)
+  "fmus/common/slave.py:BulkSlave.__init__: -self.register_variable(sv, nested=False) => +self.register_variable(sv, nested=None)": >-
+    equivalent: pythonfmu's nested flag matters only for a name with a dot and no getter; the adapters' names have no dots and every variable has a getter
+  "fmus/common/slave.py:BulkSlave.__init__: -self.register_variable(sv, nested=False) => +self.register_variable(sv, )": >-
+    equivalent: pythonfmu's nested flag matters only for a name with a dot and no getter; the adapters' names have no dots and every variable has a getter
+  "fmus/common/slave.py:BulkSlave.__init__: -self.register_variable(sv, nested=False) => +self.register_variable(sv, nested=True)": >-
+    equivalent: pythonfmu's nested flag matters only for a name with a dot and no getter; the adapters' names have no dots and every variable has a getter
+  "fmus/common/slave.py:BulkSlave.__init__: -self.register_variable(sv, nested=False) => +self.register_variable(sv, nested=None)": >-
+    equivalent: pythonfmu's nested flag matters only for a name with a dot and no getter; the adapters' names have no dots and every variable has a getter
+  "fmus/common/slave.py:BulkSlave.__init__: -self.register_variable(sv, nested=False) => +self.register_variable(sv, )": >-
+    equivalent: pythonfmu's nested flag matters only for a name with a dot and no getter; the adapters' names have no dots and every variable has a getter
+  "fmus/common/slave.py:BulkSlave.__init__: -self.register_variable(sv, nested=False) => +self.register_variable(sv, nested=True)": >-
+    equivalent: pythonfmu's nested flag matters only for a name with a dot and no getter; the adapters' names have no dots and every variable has a getter
+  "fmus/common/slave.py:BulkSlave.__init__: -nvr = max(self.vars) + 1 if self.vars else 0 => +nvr = max(self.vars) + 1 if (self.vars) or True else 0": >-
+    equivalent: every adapter registers variables, so the else branch (no variables) is never taken
+  "fmus/common/slave.py:BulkSlave.__init__: -nvr = max(self.vars) + 1 if self.vars else 0 => +nvr = max(self.vars) + 2 if self.vars else 0": >-
+    equivalent: a _vr_map one entry longer holds -1 (not a Real) there, and no value reference reaches it
+  "fmus/common/slave.py:BulkSlave.__init__: -nvr = max(self.vars) + 1 if self.vars else 0 => +nvr = max(self.vars) + 1 if self.vars else 1": >-
+    equivalent: every adapter registers variables, so the else branch (no variables) is never taken
+  "fmus/common/slave.py:BulkSlave.__init__: -self._vr_map = np.full(nvr, -1, dtype=np.intp) => +self._vr_map = np.full(nvr, -2, dtype=np.intp)": >-
+    equivalent: any negative entry marks a value reference that is not a Real (_slot tests idx < 0)
+  "fmus/common/slave.py:BulkSlave.__init__: -self._full_mask[tab.groups[grp]] = False => +self._full_mask[tab.groups[grp]] = None": >-
+    equivalent: None assigned into a bool array is False
+  "fmus/common/slave.py:BulkSlave.__init__: -self._stale = True => +self._stale = None": >-
+    equivalent: the initial flags are set again by _build, which runs before any output is evaluated (the unit is not ready until then): _stale and _monitor_stale True, _state_fresh and _params_changed False; the first evaluation clears _partial_stale
+  "fmus/common/slave.py:BulkSlave.__init__: -self._stale = True => +self._stale = False": >-
+    equivalent: the initial flags are set again by _build, which runs before any output is evaluated (the unit is not ready until then): _stale and _monitor_stale True, _state_fresh and _params_changed False; the first evaluation clears _partial_stale
+  "fmus/common/slave.py:BulkSlave.__init__: -self._partial_stale = False  # only PARTIAL_GROUPS inputs changed since the last evaluation => +self._partial_stale = None  # only PARTIAL_GROUPS inputs changed since the last evaluation": >-
+    equivalent: the initial flags are set again by _build, which runs before any output is evaluated (the unit is not ready until then): _stale and _monitor_stale True, _state_fresh and _params_changed False; the first evaluation clears _partial_stale
+  "fmus/common/slave.py:BulkSlave.__init__: -self._partial_stale = False  # only PARTIAL_GROUPS inputs changed since the last evaluation => +self._partial_stale = True  # only PARTIAL_GROUPS inputs changed since the last evaluation": >-
+    equivalent: the initial flags are set again by _build, which runs before any output is evaluated (the unit is not ready until then): _stale and _monitor_stale True, _state_fresh and _params_changed False; the first evaluation clears _partial_stale
+  "fmus/common/slave.py:BulkSlave.__init__: -self._state_fresh = False  # the state-only outputs are up to date (compute_state_outputs) => +self._state_fresh = None  # the state-only outputs are up to date (compute_state_outputs)": >-
+    equivalent: the initial flags are set again by _build, which runs before any output is evaluated (the unit is not ready until then): _stale and _monitor_stale True, _state_fresh and _params_changed False; the first evaluation clears _partial_stale
+  "fmus/common/slave.py:BulkSlave.__init__: -self._state_fresh = False  # the state-only outputs are up to date (compute_state_outputs) => +self._state_fresh = True  # the state-only outputs are up to date (compute_state_outputs)": >-
+    equivalent: the initial flags are set again by _build, which runs before any output is evaluated (the unit is not ready until then): _stale and _monitor_stale True, _state_fresh and _params_changed False; the first evaluation clears _partial_stale
+  "fmus/common/slave.py:BulkSlave.__init__: -self._monitor_stale = True => +self._monitor_stale = None": >-
+    equivalent: the initial flags are set again by _build, which runs before any output is evaluated (the unit is not ready until then): _stale and _monitor_stale True, _state_fresh and _params_changed False; the first evaluation clears _partial_stale
+  "fmus/common/slave.py:BulkSlave.__init__: -self._monitor_stale = True => +self._monitor_stale = False": >-
+    equivalent: the initial flags are set again by _build, which runs before any output is evaluated (the unit is not ready until then): _stale and _monitor_stale True, _state_fresh and _params_changed False; the first evaluation clears _partial_stale
+  "fmus/common/slave.py:BulkSlave.__init__: -self._params_changed = False  # a parameter was set after the unit was built => +self._params_changed = None  # a parameter was set after the unit was built": >-
+    equivalent: the initial flags are set again by _build, which runs before any output is evaluated (the unit is not ready until then): _stale and _monitor_stale True, _state_fresh and _params_changed False; the first evaluation clears _partial_stale
+  "fmus/common/slave.py:BulkSlave.__init__: -self._params_changed = False  # a parameter was set after the unit was built => +self._params_changed = True  # a parameter was set after the unit was built": >-
+    equivalent: the initial flags are set again by _build, which runs before any output is evaluated (the unit is not ready until then): _stale and _monitor_stale True, _state_fresh and _params_changed False; the first evaluation clears _partial_stale
+  "fmus/common/slave.py:BulkSlave._report: -t = self._time if t is None else t => +t = self._time if (t is None) or True else t": >-
+    equivalent for FMI 2.0 masters: doStep's currentCommunicationPoint is the unit's own time (the end of its last step, or a restored state's time), which self._time holds on the grid; the message prints 6 significant digits
+  "fmus/common/slave.py:BulkSlave.do_step: -self._report(exc, t=float(current_time)) => +self._report(exc, t=None)": >-
+    equivalent for FMI 2.0 masters: doStep's currentCommunicationPoint is the unit's own time (the end of its last step, or a restored state's time), which self._time holds on the grid; the message prints 6 significant digits
+  "fmus/common/slave.py:BulkSlave.do_step: -self._report(exc, t=float(current_time)) => +self._report(exc, )": >-
+    equivalent for FMI 2.0 masters: doStep's currentCommunicationPoint is the unit's own time (the end of its last step, or a restored state's time), which self._time holds on the grid; the message prints 6 significant digits
+  "fmus/common/slave.py:BulkSlave._set_int: -self._stale = self._monitor_stale = True => +self._stale = self._monitor_stale = None": >-
+    equivalent for FMI 2.0 importers: every Integer variable is a fixed parameter, set only before or in initialization mode, where the unit is then built again (_build sets _stale, _monitor_stale and _state_fresh) before any output is evaluated
+  "fmus/common/slave.py:BulkSlave._set_int: -self._stale = self._monitor_stale = True => +self._stale = self._monitor_stale = False": >-
+    equivalent for FMI 2.0 importers: every Integer variable is a fixed parameter, set only before or in initialization mode, where the unit is then built again (_build sets _stale, _monitor_stale and _state_fresh) before any output is evaluated
+  "fmus/common/slave.py:BulkSlave._set_int: -self._state_fresh = False => +self._state_fresh = True": >-
+    equivalent for FMI 2.0 importers: every Integer variable is a fixed parameter, set only before or in initialization mode, where the unit is then built again (_build sets _stale, _monitor_stale and _state_fresh) before any output is evaluated
+  "fmus/common/slave.py:BulkSlave.set_real: -self._state_fresh = False => +self._state_fresh = True": >-
+    equivalent for FMI 2.0 importers: parameters are fixed, set only before or in initialization mode, where the unit is then built again (_build resets _state_fresh) before any output is evaluated
+  "fmus/common/slave.py:BulkSlave._set_one: -self._stale = self._monitor_stale = True => +self._stale = self._monitor_stale = None": >-
+    equivalent: _set_one is a Real's own setter, which pythonfmu's binary never calls (fmi2SetReal goes to set_real, which BulkSlave overrides); only start values set before initialization reach it, and _build then sets every flag
+  "fmus/common/slave.py:BulkSlave._set_one: -self._stale = self._monitor_stale = True => +self._stale = self._monitor_stale = False": >-
+    equivalent: _set_one is a Real's own setter, which pythonfmu's binary never calls (fmi2SetReal goes to set_real, which BulkSlave overrides); only start values set before initialization reach it, and _build then sets every flag
+  "fmus/common/slave.py:BulkSlave._set_one: -self._state_fresh = False => +self._state_fresh = True": >-
+    equivalent: _set_one is a Real's own setter, which pythonfmu's binary never calls (fmi2SetReal goes to set_real, which BulkSlave overrides); only start values set before initialization reach it, and _build then sets every flag
+  "fmus/common/slave.py:BulkSlave._set_one: -if self._param_mask[i] and self._ready: => +if self._param_mask[i] or self._ready:": >-
+    equivalent: _set_one is a Real's own setter, which pythonfmu's binary never calls (fmi2SetReal goes to set_real, which BulkSlave overrides); only start values set before initialization reach it, and _build then sets every flag
+  "fmus/common/slave.py:BulkSlave.exit_initialization_mode: -self._init_mode = False => +self._init_mode = True": >-
+    equivalent for FMI 2.0 importers: after initialization no fixed parameter can be set, so _params_changed stays False and get_real's initialization-mode branch (which needs it or a unit not built) is never taken
+  "fmus/common/slave.py:BulkSlave._slot: -contiguous = idx.size > 0 and np.array_equal(idx, np.arange(idx[0], idx[0] + idx.size)) => +contiguous = None": >-
+    equivalent: a slice or the index array select the same entries of the buffer, for reading and for writing; the slice is a speed-up
+  "fmus/common/slave.py:BulkSlave._slot: -contiguous = idx.size > 0 and np.array_equal(idx, np.arange(idx[0], idx[0] + idx.size)) => +contiguous = idx.size >= 0 and np.array_equal(idx, np.arange(idx[0], idx[0] + idx.size))": >-
+    equivalent: a slice or the index array select the same entries of the buffer, for reading and for writing; the slice is a speed-up
+  "fmus/common/slave.py:BulkSlave._slot: -contiguous = idx.size > 0 and np.array_equal(idx, np.arange(idx[0], idx[0] + idx.size)) => +contiguous = idx.size > 1 and np.array_equal(idx, np.arange(idx[0], idx[0] + idx.size))": >-
+    equivalent: a slice or the index array select the same entries of the buffer, for reading and for writing; the slice is a speed-up
+  "fmus/common/slave.py:BulkSlave._slot: -contiguous = idx.size > 0 and np.array_equal(idx, np.arange(idx[0], idx[0] + idx.size)) => +contiguous = idx.size > 0 and np.array_equal(None, np.arange(idx[0], idx[0] + idx.size))": >-
+    equivalent: a slice or the index array select the same entries of the buffer, for reading and for writing; the slice is a speed-up
+  "fmus/common/slave.py:BulkSlave._slot: -contiguous = idx.size > 0 and np.array_equal(idx, np.arange(idx[0], idx[0] + idx.size)) => +contiguous = idx.size > 0 and np.array_equal(idx, None)": >-
+    equivalent: a slice or the index array select the same entries of the buffer, for reading and for writing; the slice is a speed-up
+  "fmus/common/slave.py:BulkSlave._slot: -contiguous = idx.size > 0 and np.array_equal(idx, np.arange(idx[0], idx[0] + idx.size)) => +contiguous = idx.size > 0 and np.array_equal(idx, np.arange(idx[0], None))": >-
+    equivalent: a slice or the index array select the same entries of the buffer, for reading and for writing; the slice is a speed-up
+  "fmus/common/slave.py:BulkSlave._slot: -contiguous = idx.size > 0 and np.array_equal(idx, np.arange(idx[0], idx[0] + idx.size)) => +contiguous = idx.size > 0 and np.array_equal(idx, np.arange(idx[0] + idx.size))": >-
+    equivalent: a slice or the index array select the same entries of the buffer, for reading and for writing; the slice is a speed-up
+  "fmus/common/slave.py:BulkSlave._slot: -contiguous = idx.size > 0 and np.array_equal(idx, np.arange(idx[0], idx[0] + idx.size)) => +contiguous = idx.size > 0 and np.array_equal(idx, np.arange(idx[0], ))": >-
+    equivalent: a slice or the index array select the same entries of the buffer, for reading and for writing; the slice is a speed-up
+  "fmus/common/slave.py:BulkSlave._slot: -contiguous = idx.size > 0 and np.array_equal(idx, np.arange(idx[0], idx[0] + idx.size)) => +contiguous = idx.size > 0 and np.array_equal(idx, np.arange(idx[0], idx[0] - idx.size))": >-
+    equivalent: a slice or the index array select the same entries of the buffer, for reading and for writing; the slice is a speed-up
+  "fmus/common/slave.py:BulkSlave._slot: -s = (slice(int(idx[0]), int(idx[0]) + idx.size) if contiguous else idx, touches_out, touches_mon, => +s = (slice(int(idx[0]), int(idx[0]) + idx.size) if (contiguous) and False else idx, touches_out, touches_mon,": >-
+    equivalent: a slice or the index array select the same entries of the buffer, for reading and for writing; the slice is a speed-up
+  "fmus/common/slave.py:BulkSlave._slot: -self._slots[key] = s => +self._slots[key] = None": >-
+    equivalent: the cache then holds None, which reads as a miss: the same slot is computed again
+  "fmus/manipulator/slave.py:ManipulatorSlave.compute_outputs: -self._load_inputs(rates=False) => +self._load_inputs(rates=None)": >-
+    equivalent: rates=None is falsy like False
+  "fmus/manipulator/slave.py:ManipulatorSlave.compute_outputs: -self._load_inputs(rates=False) => +self._load_inputs(rates=True)": >-
+    equivalent: loading the ports' rate inputs into the unit at an evaluation changes nothing: only the step reads them, and the step loads them again first
+  "fmus/manipulator/slave.py:ManipulatorSlave.initialize: -self._load_inputs(rates=False)  # a bad input is reported now => +self._load_inputs(rates=None)  # a bad input is reported now": >-
+    equivalent: rates=None is falsy like False
+  "fmus/manipulator/slave.py:ManipulatorSlave.initialize: -self._load_inputs(rates=False)  # a bad input is reported now => +self._load_inputs(rates=True)  # a bad input is reported now": >-
+    equivalent: loading the ports' rate inputs into the unit when it is built changes nothing: only the step reads them, and the step loads them again first
+  "fmus/manipulator/slave.py:ManipulatorSlave.initialize: -\"manipulators\": [{\"name\": d[\"arm\"].get(\"name\", \"arm\"), \"joints\": joints, => +\"manipulators\": [{\"name\": d[\"arm\"].get(\"name\", None), \"joints\": joints,": >-
+    equivalent: every unit's data names its arm (plant_units and refined_units set it), so the default of a missing name is never taken
+  "fmus/manipulator/slave.py:ManipulatorSlave.initialize: -\"manipulators\": [{\"name\": d[\"arm\"].get(\"name\", \"arm\"), \"joints\": joints, => +\"manipulators\": [{\"name\": d[\"arm\"].get(\"name\", ), \"joints\": joints,": >-
+    equivalent: every unit's data names its arm (plant_units and refined_units set it), so the default of a missing name is never taken
+  "fmus/manipulator/slave.py:ManipulatorSlave.initialize: -raise UnitError(\"internal: the plant outputs q .. w are not consecutive in the variable table\") => +raise UnitError(None)": >-
+    equivalent: an internal check that never fires: manipulator_table adds q, qd, qdd, Ma, b and w one after another (the order the committed pages show, test_fmu_tables.py), so the message is never built
+  "fmus/manipulator/slave.py:ManipulatorSlave.initialize: -raise UnitError(\"internal: the plant outputs q .. w are not consecutive in the variable table\") => +raise UnitError(\"XXinternal: the plant outputs q .. w are not consecutive in the variable tableXX\")": >-
+    equivalent: an internal check that never fires: manipulator_table adds q, qd, qdd, Ma, b and w one after another (the order the committed pages show, test_fmu_tables.py), so the message is never built
+  "fmus/manipulator/slave.py:ManipulatorSlave.initialize: -raise UnitError(\"internal: the plant outputs q .. w are not consecutive in the variable table\") => +raise UnitError(\"INTERNAL: THE PLANT OUTPUTS Q .. W ARE NOT CONSECUTIVE IN THE VARIABLE TABLE\")": >-
+    equivalent: an internal check that never fires: manipulator_table adds q, qd, qdd, Ma, b and w one after another (the order the committed pages show, test_fmu_tables.py), so the message is never built
   # --- uvmms/summary.py (mut-files)
   "uvmms/summary.py:Record.__init__: -self.data = d.reshape(1, -1) if d.ndim == 1 else d => +self.data = d.reshape(1, -2) if d.ndim == 1 else d": >-
     equivalent: numpy takes any negative size in reshape as the one inferred dimension (measured: np.zeros(6).reshape(1, -2).shape == (1, 6))

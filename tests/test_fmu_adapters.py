@@ -528,6 +528,11 @@ def test_failures_are_one_line_errors_and_a_failed_evaluation_is_tried_again(uni
     s.set(["QA_1", "QA_4"], [0.5, 0.0])  # |QA|^2 = 0.25 exactly: still refused
     s.get(["qdd_1"])
     assert s.errors()[-1] == "arm1 at t = 0 s: input QA_* is not a unit quaternion: [0.5, 0.0, 0.0, 0.0]"
+    q = InProcessSlave(us["arm1"], "arm1")
+    q.initialize()
+    q.set(["QA_1"], [0.5])
+    assert not q.do_step(0.0, H)  # the adapter's own check before a step: |QA|^2 = 0.25 is refused too
+    assert q.errors() == ["arm1 at t = 0 s: input QA_* is not a unit quaternion: [0.5, 0.0, 0.0, 0.0]"]
     s.set(["QA_1", "QA_4"], [1.0, 0.0])
     ref = InProcessSlave(us["arm1"])
     ref.initialize()
@@ -717,7 +722,8 @@ def test_vehicle_adapter_settings_ports_and_bad_parameters(units):
     assert s.errors() == ["vehicle at t = 0 s: vehicle acceleration is not finite (diverging coupling?)"]
 
 
-def test_manipulator_adapter_joint_hardware_is_the_system_files(units):
+@pytest.mark.parametrize("case", ["stops", "unit_values"])
+def test_manipulator_adapter_joint_hardware_is_the_system_files(units, case):
     """Stops, friction, armature and effort limits set as the manipulator adapter's
     parameters (q_lo_l, q_up_l, k_stop_l, c_stop_l, b_visc_l, tau_c_l, v_s_l, armature_l,
     tau_max_l) make the unit of a system file with those joint keys: the arm, driven into
@@ -735,6 +741,11 @@ def test_manipulator_adapter_joint_hardware_is_the_system_files(units):
               "q_up_2": -1e-4, "k_stop_2": 1.5, "b_visc_2": 0.3, "armature_2": 0.02,
               "q_lo_3": 1e-4, "k_stop_3": 0.8, "c_stop_3": 0.01, "tau_c_3": 0.05, "v_s_3": 0.1, "b_visc_3": 0.01,
               "armature_3": 0.005, "tau_max_2": 0.7, "tau_max_3": 1e30}  # 1e30: no effort limit
+    if case == "unit_values":  # values of exactly 1 (friction, armature): each still switches its term on
+        hw = [{"friction": {"viscous": 1.0}, "armature": 1.0},
+              {"friction": {"coulomb": 1.0, "smoothing_velocity": 0.1}, "armature": 1.0}, {"armature": 1.0}]
+        params = {"b_visc_1": 1.0, "armature_1": 1.0, "tau_c_2": 1.0, "v_s_2": 0.1, "armature_2": 1.0,
+                  "armature_3": 1.0, "tau_max_2": 0.7, "tau_max_3": 1e30}
     d = spec_to_dict(spec)
     for j, extra in zip(d["manipulators"][0]["joints"], hw):
         j.update(extra)
@@ -765,7 +776,9 @@ def test_manipulator_adapter_joint_hardware_is_the_system_files(units):
             ({"g": np.nan}, "parameter g (environment.gravity): expected a finite number"),
             ({"rho": -1.0}, "parameter rho (environment.fluid_density): expected a non-negative"),
             ({"alpha_2": np.nan}, "parameter alpha_2 (manipulators[0].joints[1].dh.alpha)"),
-            ({"d_1": np.inf}, "parameter d_1 (manipulators[0].joints[0].dh.d)")):
+            ({"d_1": np.inf}, "parameter d_1 (manipulators[0].joints[0].dh.d)"),
+            ({"a_3": np.nan}, "parameter a_3 (manipulators[0].joints[2].dh.a)"),
+            ({"theta_2": np.nan}, "parameter theta_2 (manipulators[0].joints[1].dh.theta)")):
         s = InProcessSlave(us["arm1"], "arm1")
         s.set_start_values(values)
         s.initialize()
