@@ -97,6 +97,46 @@ rules:
       converts it
 mutants:
   # --- uvmms_physics/units.py and the plant FMU adapters (mut-adapt)
+  "fmus/vehicle/slave.py:vehicle_table: -T = np.asarray(veh[\"thrusters\"][\"configuration\"], float) if veh.get(\"thrusters\") else np.zeros((6, 0)) => +T = np.asarray(veh[\"thrusters\"][\"configuration\"], float) if veh.get(\"thrusters\") else np.zeros((7, 0))": >-
+    equivalent: without thrusters only the number of columns of T is read (n_thr = 0, six empty rows); a seventh empty row is never read
+  "fmus/manipulator/slave.py:manipulator_table: -dh = j.get(\"dh\", {}) => +dh = j.get(\"dh\", None)": >-
+    equivalent: the unit data come from spec_to_dict, which writes dh with all four keys for every joint, so the default of a missing dh is never taken
+  "fmus/manipulator/slave.py:manipulator_table: -dh = j.get(\"dh\", {}) => +dh = j.get(\"dh\", )": >-
+    equivalent: the unit data come from spec_to_dict, which writes dh with all four keys for every joint, so the default of a missing dh is never taken
+  "fmus/manipulator/slave.py:manipulator_table: -float(dh.get(key, 0.0))) => +float(dh.get(key, None)))": >-
+    equivalent: the unit data come from spec_to_dict, which writes dh with all four keys for every joint, so the default of a missing key is never taken
+  "fmus/manipulator/slave.py:manipulator_table: -float(dh.get(key, 0.0))) => +float(dh.get(key, )))": >-
+    equivalent: the unit data come from spec_to_dict, which writes dh with all four keys for every joint, so the default of a missing key is never taken
+  "fmus/manipulator/slave.py:manipulator_table: -float(dh.get(key, 0.0))) => +float(dh.get(key, 1.0)))": >-
+    equivalent: the unit data come from spec_to_dict, which writes dh with all four keys for every joint, so the default of a missing key is never taken
+  "fmus/manipulator/slave.py:manipulator_table: -t.add(\"q\", [f\"q_{l}\" for l in range(1, L + 1)], \"output\", qu, \"joint position\", list(x0[\"q\"]), / -depends_on=()) => +t.add(\"q\", [f\"q_{l}\" for l in range(1, L + 1)], \"output\", qu, \"joint position\", depends_on=())": >-
+    equivalent: the start value of an output (initial = calculated): the build removes it from the modelDescription, and the adapter writes every output before the first read it answers (initialization mode builds the unit first; FMI 2.0 allows no read before it)
+  "fmus/manipulator/slave.py:manipulator_table: -t.add(\"qd\", [f\"qd_{l}\" for l in range(1, L + 1)], \"output\", [u + \"/s\" for u in qu], \"joint rate\", list(x0[\"qd\"]), / -depends_on=()) => +t.add(\"qd\", [f\"qd_{l}\" for l in range(1, L + 1)], \"output\", [u + \"/s\" for u in qu], \"joint rate\", depends_on=())": >-
+    equivalent: the start value of an output (initial = calculated): the build removes it from the modelDescription, and the adapter writes every output before the first read it answers (initialization mode builds the unit first; FMI 2.0 allows no read before it)
+  "fmus/manipulator/slave.py:port_outputs: -f\"attitude of C{p}, quaternion (w, x, y, z), C{p} to world\", [1, 0, 0, 0], / -depends_on=tuple(t.names(\"QA\"))) => +f\"attitude of C{p}, quaternion (w, x, y, z), C{p} to world\", depends_on=tuple(t.names(\"QA\")))": >-
+    equivalent: the start value of an output (initial = calculated): the build removes it from the modelDescription, and the adapter writes every output before the first read it answers (initialization mode builds the unit first; FMI 2.0 allows no read before it)
+  "fmus/manipulator/slave.py:port_outputs: -f\"attitude of C{p}, quaternion (w, x, y, z), C{p} to world\", [1, 0, 0, 0], => +f\"attitude of C{p}, quaternion (w, x, y, z), C{p} to world\", [2, 0, 0, 0],": >-
+    equivalent: the start value of an output (initial = calculated): the build removes it from the modelDescription, and the adapter writes every output before the first read it answers (initialization mode builds the unit first; FMI 2.0 allows no read before it)
+  "fmus/manipulator/slave.py:port_outputs: -f\"attitude of C{p}, quaternion (w, x, y, z), C{p} to world\", [1, 0, 0, 0], => +f\"attitude of C{p}, quaternion (w, x, y, z), C{p} to world\", [1, 1, 0, 0],": >-
+    equivalent: the start value of an output (initial = calculated): the build removes it from the modelDescription, and the adapter writes every output before the first read it answers (initialization mode builds the unit first; FMI 2.0 allows no read before it)
+  "fmus/manipulator/slave.py:port_outputs: -f\"attitude of C{p}, quaternion (w, x, y, z), C{p} to world\", [1, 0, 0, 0], => +f\"attitude of C{p}, quaternion (w, x, y, z), C{p} to world\", [1, 0, 1, 0],": >-
+    equivalent: the start value of an output (initial = calculated): the build removes it from the modelDescription, and the adapter writes every output before the first read it answers (initialization mode builds the unit first; FMI 2.0 allows no read before it)
+  "fmus/manipulator/slave.py:port_outputs: -f\"attitude of C{p}, quaternion (w, x, y, z), C{p} to world\", [1, 0, 0, 0], => +f\"attitude of C{p}, quaternion (w, x, y, z), C{p} to world\", [1, 0, 0, 1],": >-
+    equivalent: the start value of an output (initial = calculated): the build removes it from the modelDescription, and the adapter writes every output before the first read it answers (initialization mode builds the unit first; FMI 2.0 allows no read before it)
+  "fmus/manipulator/slave.py:ManipulatorSlave.initialize: -\"manipulators\": [{\"name\": d[\"arm\"].get(\"name\", \"arm\"), \"joints\": joints, => +\"manipulators\": [{\"name\": d[\"arm\"].get(\"name\", \"XXarmXX\"), \"joints\": joints,": >-
+    equivalent: every unit's data names its arm (plant_units and refined_units set it), so the default of a missing name is never taken
+  "fmus/manipulator/slave.py:ManipulatorSlave.initialize: -\"manipulators\": [{\"name\": d[\"arm\"].get(\"name\", \"arm\"), \"joints\": joints, => +\"manipulators\": [{\"name\": d[\"arm\"].get(\"name\", \"ARM\"), \"joints\": joints,": >-
+    equivalent: every unit's data names its arm (plant_units and refined_units set it), so the default of a missing name is never taken
+  "fmus/manipulator/slave.py:ManipulatorSlave.initialize: -if hi - lo != 3 * L + len(SYM6) + 12 or [grp[g].start for g in (\"qd\", \"qdd\", \"Ma\", \"b\", \"w\")] != \\ => +if hi - lo != 3 * L + len(SYM6) + 12 and [grp[g].start for g in (\"qd\", \"qdd\", \"Ma\", \"b\", \"w\")] != \\": >-
+    equivalent: an internal check that never fires: manipulator_table adds q, qd, qdd, Ma, b and w one after another (the order the committed pages show, test_fmu_tables.py); with 'and' it fires in fewer cases still
+  "fmus/vehicle/slave.py:VehicleSlave.initialize: -ports = [([p[f\"r_A{k}_{i}\"] for i in (1, 2, 3)], [p[f\"rpy_A{k}_{i}\"] for i in (1, 2, 3)]) for k in range(1, K + 1)] => +ports = None": >-
+    killed by test_fmu_adapters.py::test_vehicle_adapter_is_the_vehicle_unit (switched on by hand with MUTANT_UNDER_TEST in the mutants copy: the test fails, then the process crashes at exit, which mutmut reports as suspicious)
+  "fmus/vehicle/slave.py:VehicleSlave.initialize: -ports = [([p[f\"r_A{k}_{i}\"] for i in (1, 2, 3)], [p[f\"rpy_A{k}_{i}\"] for i in (1, 2, 3)]) for k in range(1, K + 1)] => +ports = [([p[f\"r_A{k}_{i}\"] for i in (1, 2, 3)], [p[f\"rpy_A{k}_{i}\"] for i in (1, 2, 3)]) for k in range(1, K - 1)]": >-
+    killed by test_fmu_adapters.py::test_vehicle_adapter_is_the_vehicle_unit (switched on by hand with MUTANT_UNDER_TEST in the mutants copy: the test fails, then the process crashes at exit, which mutmut reports as suspicious)
+  "fmus/vehicle/slave.py:VehicleSlave.initialize: -self.unit = VehicleUnit(spec, x0, ports=ports, coupling=(\"articulated\", \"wrench\")[self.ints[\"coupling\"]], => +self.unit = VehicleUnit(spec, x0, ports=None, coupling=(\"articulated\", \"wrench\")[self.ints[\"coupling\"]],": >-
+    killed by test_fmu_adapters.py::test_vehicle_adapter_is_the_vehicle_unit (switched on by hand with MUTANT_UNDER_TEST in the mutants copy: the test fails, then the process crashes at exit, which mutmut reports as suspicious)
+  "fmus/vehicle/slave.py:VehicleSlave.initialize: -self.unit = VehicleUnit(spec, x0, ports=ports, coupling=(\"articulated\", \"wrench\")[self.ints[\"coupling\"]], => +self.unit = VehicleUnit(spec, x0, coupling=(\"articulated\", \"wrench\")[self.ints[\"coupling\"]],": >-
+    killed by test_fmu_adapters.py::test_vehicle_adapter_is_the_vehicle_unit (switched on by hand with MUTANT_UNDER_TEST in the mutants copy: the test fails, then the process crashes at exit, which mutmut reports as suspicious)
   "uvmms_physics/units.py:ArmUnit.__init__: -self.port_body = np.array([self.lo + l - 1 for l, _, _ in ports], dtype=np.int64) => +self.port_body = np.array([self.lo + l + 1 for l, _, _ in ports], dtype=np.int64)": >-
     detected: a port on a body past the arm's last makes the compiled port kernels index outside the workspace; the worker crashes (segfault), which no run can miss, not a silent wrong result
   "uvmms_physics/units.py:ArmUnit.__init__: -self._r_port = np.ascontiguousarray(self.oTC[:, :3, 3]) => +self._r_port = np.ascontiguousarray(self.oTC[:, :4, 3])": >-
