@@ -728,8 +728,10 @@ def test_manipulator_adapter_joint_hardware_is_the_system_files(units, case):
     parameters (q_lo_l, q_up_l, k_stop_l, c_stop_l, b_visc_l, tau_c_l, v_s_l, armature_l,
     tau_max_l) make the unit of a system file with those joint keys: the arm, driven into
     its stops, equals ArmUnit built from that file, over 8 steps (bound 1e-14 relative,
-    measured 0); each stop alone (lower only, upper only) as well. A bad value is refused
-    naming the FMI parameter and the system-file field."""
+    measured 0); each stop alone (lower only, upper only) as well, and (case unit_values)
+    friction and armature of exactly 1, which must switch their terms on like any other
+    non-zero value. A bad value is refused naming the FMI parameter and the system-file
+    field."""
     from uvmms_physics.system_file import parse_system, spec_to_dict
 
     spec, us = units
