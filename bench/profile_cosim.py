@@ -15,7 +15,7 @@ the FMUs and numba's cache):
    (the first step's calls are in the sums: about 0.1 % here). The timer itself adds
    about 0.5 us per call.
 2. *cProfile* (unless ``--no-cprofile``): the shares of the profiled time by area
-   (``bench_cosim.area``), and the 25 functions with the most own time. Profiling slows
+   (``bench_cosim.area``), and the ``--top`` functions with the most own time. Profiling slows
    Python code several times more than compiled code, so read its shares as an order.
 
 Microseconds are per macro step (``us/step``) and per call (``us/call``).
@@ -84,6 +84,7 @@ def main(argv=None) -> int:
     ap.add_argument("--scenario", default="paper_6_4")
     ap.add_argument("--seconds", type=float, default=2.0)
     ap.add_argument("--no-cprofile", action="store_true")
+    ap.add_argument("--top", type=int, default=25, help="functions listed by own time")
     ap.add_argument("--floor", action="store_true", help="the trivial-FMU floor of the same topology (bench_speed)")
     a = ap.parse_args(argv)
     from uvmms_control import load_scenario
@@ -129,8 +130,8 @@ def main(argv=None) -> int:
     for k, v in st.stats.items():
         shares[area(k)] += v[2] / total
     print("\ncProfile shares of the profiled time: " + ", ".join(f"{k} {v:.0%}" for k, v in shares.items()))
-    print("\nthe 25 functions with the most own time (tottime s, calls, file:line function):")
-    rows = sorted(st.stats.items(), key=lambda kv: -kv[1][2])[:25]
+    print(f"\nthe {a.top} functions with the most own time (tottime s, calls, file:line function):")
+    rows = sorted(st.stats.items(), key=lambda kv: -kv[1][2])[:a.top]
     for (f, line, fn), v in rows:
         f = re.sub(r".*/(fmus|uvmms_\w+|orchestrator|fmpy|numba|numpy)/", r"\1/", f)
         print(f"  {v[2]:7.3f} {v[1]:8d}  {f}:{line} {fn}")

@@ -184,9 +184,11 @@ def vehicle_io(x, nu_dot, w_thr, XA, Q_att, r_att, R, rpy, vA, aA, QA, pA, out, 
 
 @njit
 def vehicle_evaluate_io_t(mt, XA, mode, x, w_thr, v_f, a_f, Ma, b, w_react, R, fext0, M, nu_dot, xdot,
-                          Q_att, r_att, rpy, vA, aA, QA, pA, out, pos):
-    """``vehicle_derivative`` and ``vehicle_io`` in one call from Python."""
+                          Q_att, r_att, rpy, vA, aA, QA, pA, out, pos, memo):
+    """``vehicle_derivative`` and ``vehicle_io`` in one call from Python; the slope kept in ``memo``."""
     vehicle_derivative(KModel(*mt), XA, mode, x, w_thr, v_f, a_f, Ma, b, w_react, R, fext0, M, nu_dot, xdot)
+    key = np.empty(memo.shape[0])
+    _memo_put(memo, key, _vehicle_key(key, x, w_thr, v_f, a_f, Ma, b, w_react), xdot)
     return vehicle_io(x, nu_dot, w_thr, XA, Q_att, r_att, R, rpy, vA, aA, QA, pA, out, pos)
 
 
@@ -196,12 +198,99 @@ def _interp(v0, rate, s, out):
         out[i] = v0[i] + rate[i] * s
 
 
+# ----------------------------------------------------------------------------- slope memo
+# A unit's RK4 step starts with the slope at its state and the inputs at the step's start
+# (s = 0). The predictor-corrector steps every coupled unit twice from the same state with
+# the same input values (only the rates differ: nothing at s = 0), and the evaluation of a
+# sweep is often at that very state and those inputs: ``memo`` keeps the last such slope
+# with the bits of everything it was computed from (the key), and stage 0 of the first
+# substep takes it when the key matches bit for bit (so the result is the same to the
+# last bit; -0.0 and 0.0 count as different, a NaN never matches). memo = [valid (1.0),
+# key (n_key), slope (n_x)]; ``arm_memo_size`` / ``vehicle_memo_size`` give its length.
+
+
+@njit(inline="always")
+def _key_put(key, o, a):
+    """key[o:o + a.size] = a (flattened, a C-contiguous); returns o + a.size."""
+    f = a.reshape(-1)
+    for i in range(f.shape[0]):
+        key[o + i] = f[i]
+    return o + f.shape[0]
+
+
+@njit(inline="always")
+def _same_bits(a, b):
+    return a == b and (a != 0.0 or np.copysign(1.0, a) == np.copysign(1.0, b))
+
+
+@njit(inline="always")
+def _memo_get(memo, key, n_key, slope):
+    """True, and slope = the memo's, if the memo is valid for the bits of key[:n_key]."""
+    if memo[0] != 1.0:
+        return False
+    for i in range(n_key):
+        if not _same_bits(memo[1 + i], key[i]):
+            return False
+    for i in range(slope.shape[0]):
+        slope[i] = memo[1 + n_key + i]
+    return True
+
+
+@njit(inline="always")
+def _memo_put(memo, key, n_key, slope):
+    for i in range(n_key):
+        memo[1 + i] = key[i]
+    for i in range(slope.shape[0]):
+        memo[1 + n_key + i] = slope[i]
+    memo[0] = 1.0
+
+
+def arm_memo_size(L: int, P: int) -> int:
+    """Length of an arm unit's slope memo (L joints, P ports): the key of ``_arm_key`` and the slope (2L)."""
+    return 1 + (2 * L + 6 + 6 + 4 + 3 + L + 6 + 3 + 3 + 42 * P) + 2 * L
+
+
+def vehicle_memo_size(K: int) -> int:
+    """Length of the vehicle unit's slope memo (K ports): the key of ``_vehicle_key`` and the slope (13)."""
+    return 1 + (13 + 6 + 3 + 3 + 48 * K) + 13
+
+
+@njit(inline="always")
+def _arm_key(key, x, vA, aA, QA, pAw, tau, fee, v_f, a_f, pMa, pb):
+    """Everything ``arm_derivative`` reads besides the model (and the ports' fixed frames) into key; its length."""
+    o = _key_put(key, 0, x)
+    o = _key_put(key, o, vA)
+    o = _key_put(key, o, aA)
+    o = _key_put(key, o, QA)
+    o = _key_put(key, o, pAw)
+    o = _key_put(key, o, tau)
+    o = _key_put(key, o, fee)
+    o = _key_put(key, o, v_f)
+    o = _key_put(key, o, a_f)
+    o = _key_put(key, o, pMa)
+    return _key_put(key, o, pb)
+
+
+@njit(inline="always")
+def _vehicle_key(key, x, w_thr, v_f, a_f, Ma, b, w_react):
+    """Everything ``vehicle_derivative`` reads besides the model, XA and the mode into key; its length."""
+    o = _key_put(key, 0, x)
+    o = _key_put(key, o, w_thr)
+    o = _key_put(key, o, v_f)
+    o = _key_put(key, o, a_f)
+    o = _key_put(key, o, Ma)
+    o = _key_put(key, o, b)
+    return _key_put(key, o, w_react)
+
+
 @njit
 def vehicle_rk4_t(mt, XA, mode, x, H, n_sub, w_thr, v_f, a_f, Ma0, Ma_rate, b0, b_rate, w0, w_rate,
-                  R, fext0, M, nu_dot):
-    """Advance the vehicle state x (13) in place over H with n_sub RK4 steps."""
+                  R, fext0, M, nu_dot, memo):
+    """Advance the vehicle state x (13) in place over H with n_sub RK4 steps; the first
+    slope from ``memo`` when it holds it (see above), else computed and kept there."""
     m = KModel(*mt)
     K = XA.shape[0]
+    key = np.empty(memo.shape[0])
     Ma = np.empty((K, 6, 6))
     bb = np.empty((K, 6))
     ww = np.empty((K, 6))
@@ -220,7 +309,13 @@ def vehicle_rk4_t(mt, XA, mode, x, H, n_sub, w_thr, v_f, a_f, Ma0, Ma_rate, b0, 
                         Ma[k, r, c] = Ma0[k, r, c] + Ma_rate[k, r, c] * s
             fluid_at(v_f, a_f, s, vfs)
             xin = x if stage == 0 else xs
-            vehicle_derivative(m, XA, mode, xin, w_thr, vfs, a_f, Ma, bb, ww, R, fext0, M, nu_dot, kk[stage])
+            if j == 0 and stage == 0:
+                n_key = _vehicle_key(key, x, w_thr, vfs, a_f, Ma, bb, ww)
+                if not _memo_get(memo, key, n_key, kk[0]):
+                    vehicle_derivative(m, XA, mode, x, w_thr, vfs, a_f, Ma, bb, ww, R, fext0, M, nu_dot, kk[0])
+                    _memo_put(memo, key, n_key, kk[0])
+            else:
+                vehicle_derivative(m, XA, mode, xin, w_thr, vfs, a_f, Ma, bb, ww, R, fext0, M, nu_dot, kk[stage])
             if stage < 3:
                 for i in range(13):
                     xs[i] = x[i] + RK4_NODE[stage + 1] * h * kk[stage, i]
@@ -288,10 +383,12 @@ def arm_forward_t(mt, dt, aA):
 
 @njit
 def arm_rk4_t(mt, dt, x, H, n_sub, vA0, vA_rate, aA0, aA_rate, QA0, QA_rate, pAw, tau, fee, v_f, a_f,
-              pbody, pX, pMa0, pMa_rate, pb0, pb_rate):
+              pbody, pX, pMa0, pMa_rate, pb0, pb_rate, memo):
     """Advance the arm state x (2L) in place over H with n_sub RK4 steps; the ports'
-    (M_a, b) are linear in time like the base motion."""
+    (M_a, b) are linear in time like the base motion. The first slope comes from ``memo``
+    when it holds it (see above), else it is computed and kept there."""
     m, d = KModel(*mt), KData(*dt)
+    key = np.empty(memo.shape[0])
     n = x.shape[0]
     P = pbody.shape[0]
     vA = np.empty(6)
@@ -315,7 +412,13 @@ def arm_rk4_t(mt, dt, x, H, n_sub, vA0, vA_rate, aA0, aA_rate, QA0, QA_rate, pAw
                     _interp(pMa0[p, r], pMa_rate[p, r], s, pMa[p, r])
             fluid_at(v_f, a_f, s, vfs)
             xin = x if stage == 0 else xs
-            arm_derivative(m, d, xin, vA, aA, QA, pAw, tau, fee, vfs, a_f, pbody, pX, pMa, pb, kk[stage])
+            if j == 0 and stage == 0:
+                n_key = _arm_key(key, x, vA, aA, QA, pAw, tau, fee, vfs, a_f, pMa, pb)
+                if not _memo_get(memo, key, n_key, kk[0]):
+                    arm_derivative(m, d, x, vA, aA, QA, pAw, tau, fee, vfs, a_f, pbody, pX, pMa, pb, kk[0])
+                    _memo_put(memo, key, n_key, kk[0])
+            else:
+                arm_derivative(m, d, xin, vA, aA, QA, pAw, tau, fee, vfs, a_f, pbody, pX, pMa, pb, kk[stage])
             if stage < 3:
                 for i in range(n):
                     xs[i] = x[i] + RK4_NODE[stage + 1] * h * kk[stage, i]
@@ -363,22 +466,38 @@ ARM_OK, ARM_BAD_QA, ARM_NOT_FINITE = 0, 1, 2  # arm_evaluate_io_t's status
 
 
 @njit
-def arm_evaluate_io_t(mt, dt, x, vA, aA, QA, pAw, tau, fee, v_f, a_f, pbody, pX, pMa, pb, xdot, iu, ju, out):
-    """``arm_derivative`` and ``arm_io`` in one call from Python; ARM_BAD_QA (nothing
-    evaluated) if QA is not near a unit quaternion (|QA|^2 <= 0.25), ARM_NOT_FINITE if qdd is not finite."""
+def arm_evaluate_io_t(mt, dt, x, vA, aA, QA, pAw, tau, fee, v_f, a_f, pbody, pX, pMa, pb, xdot, iu, ju, out, memo):
+    """``arm_derivative`` and ``arm_io`` in one call from Python, the slope kept in
+    ``memo``; ARM_BAD_QA (nothing evaluated) if QA is not near a unit quaternion
+    (|QA|^2 <= 0.25), ARM_NOT_FINITE if qdd is not finite."""
     if not QA[0] * QA[0] + QA[1] * QA[1] + QA[2] * QA[2] + QA[3] * QA[3] > 0.25:
         return ARM_BAD_QA
     d = KData(*dt)
     arm_derivative(KModel(*mt), d, x, vA, aA, QA, pAw, tau, fee, v_f, a_f, pbody, pX, pMa, pb, xdot)
+    key = np.empty(memo.shape[0])
+    _memo_put(memo, key, _arm_key(key, x, vA, aA, QA, pAw, tau, fee, v_f, a_f, pMa, pb), xdot)
     return ARM_OK if arm_io(d, x, aA, iu, ju, out) else ARM_NOT_FINITE
 
 
 @njit
-def arm_forward_io_t(mt, dt, x, aA, iu, ju, out):
+def arm_forward_io_t(mt, dt, x, aA, iu, ju, out, memo):
     """``arm_forward_t`` and ``arm_io`` in one call (only aA changed since the last
-    evaluation); False if qdd is not finite."""
+    evaluation); False if qdd is not finite. The memo (that evaluation's, if its key has
+    this state) takes the new aA into its key and the new qdd into its slope: the forward
+    pass gives the bits of a whole evaluation; any other memo is dropped."""
     d = KData(*dt)
     arm_forward(KModel(*mt), d, 0, aA)
+    n = x.shape[0]
+    for i in range(n):
+        if not _same_bits(memo[1 + i], x[i]):
+            memo[0] = 0.0
+    if memo[0] == 1.0:
+        o = 1 + n + 6  # key: x, vA, then aA
+        for i in range(6):
+            memo[o + i] = aA[i]
+        slope = memo.shape[0] - n
+        for i in range(n // 2):
+            memo[slope + n // 2 + i] = d.qdd[i]
     return arm_io(d, x, aA, iu, ju, out)
 
 

@@ -72,13 +72,15 @@ class VehicleUnit:
         self.nu_dot = np.zeros(6)
         self._xdot = np.zeros(13)
         self._out = None  # output arrays of outputs()
+        self._memo = np.zeros(unit_kernels.vehicle_memo_size(K))  # the first RK4 slope (unit_kernels)
 
     def step(self, H: float) -> None:
         """Advance over H; the fluid velocity is v_f + a_f s, s the time since the step's start."""
         try:
             finite = unit_kernels.vehicle_rk4_t(self.model.kernel, self.XA, self.mode, self.x, H, self.n_substeps,
                                        self.w_thr, self.v_f, self.a_f, self.Ma, self.Ma_rate, self.b, self.b_rate,
-                                       self.w, self.w_rate, self._R, self._fext, self._M, self.nu_dot)
+                                       self.w, self.w_rate, self._R, self._fext, self._M, self.nu_dot,
+                                       self._memo)
         except np.linalg.LinAlgError:
             raise FloatingPointError("vehicle state or coupling inputs are not finite (diverged)") from None
         if not finite:
@@ -122,7 +124,8 @@ class VehicleUnit:
         o = self._out_arrays()
         return unit_kernels.vehicle_evaluate_io_t(self.model.kernel, self.XA, self.mode, self.x, self.w_thr, self.v_f,
                                                   self.a_f, self.Ma, self.b, self.w, self._R, self._fext, self._M,
-                                                  self.nu_dot, self._xdot, self._Q_att, self._r_att, *o, out, pos)
+                                                  self.nu_dot, self._xdot, self._Q_att, self._r_att, *o, out, pos,
+                                                  self._memo)
 
     def state_outputs(self, out: np.ndarray, pos: np.ndarray) -> None:
         """``out`` as ``evaluate_outputs`` writes it, without the evaluation: the outputs
@@ -211,13 +214,14 @@ class ArmUnit:
         self._r_port = np.ascontiguousarray(self.oTC[:, :3, 3])
         self.Ma_c, self.Ma_c_rate = np.zeros((P, 6, 6)), np.zeros((P, 6, 6))
         self.b_c, self.b_c_rate = np.zeros((P, 6)), np.zeros((P, 6))
+        self._memo = np.zeros(unit_kernels.arm_memo_size(L, P))  # the first RK4 slope (unit_kernels)
 
     def step(self, H: float) -> None:
         """Advance over H; the fluid velocity is v_f + a_f s, s the time since the step's start."""
         if not unit_kernels.arm_rk4_t(self.model.kernel, self.data.kernel, self.x, H, self.n_substeps, self.vA,
                                       self.vA_rate, self.aA, self.aA_rate, self.QA, self.QA_rate, self.pA, self.tau,
                                       self.f_ee, self.v_f, self.a_f, self.port_body, self.XC, self.Ma_c,
-                                      self.Ma_c_rate, self.b_c, self.b_c_rate):
+                                      self.Ma_c_rate, self.b_c, self.b_c_rate, self._memo):
             raise FloatingPointError(f"{self.spec_arm.name} state is not finite")
 
     def evaluate(self) -> None:
@@ -238,11 +242,12 @@ class ArmUnit:
         or ``ARM_NOT_FINITE`` (qdd)."""
         return unit_kernels.arm_evaluate_io_t(self.model.kernel, self.data.kernel, self.x, self.vA, self.aA, self.QA,
                                               self.pA, self.tau, self.f_ee, self.v_f, self.a_f, self.port_body,
-                                              self.XC, self.Ma_c, self.b_c, self._xdot, iu, ju, out)
+                                              self.XC, self.Ma_c, self.b_c, self._xdot, iu, ju, out, self._memo)
 
     def forward_outputs(self, out: np.ndarray, iu: np.ndarray, ju: np.ndarray) -> bool:
         """``evaluate_forward()`` and ``out`` as ``evaluate_outputs`` writes it; False if qdd is not finite."""
-        return unit_kernels.arm_forward_io_t(self.model.kernel, self.data.kernel, self.x, self.aA, iu, ju, out)
+        return unit_kernels.arm_forward_io_t(self.model.kernel, self.data.kernel, self.x, self.aA, iu, ju, out,
+                                             self._memo)
 
     # outputs (after evaluate())
     @property

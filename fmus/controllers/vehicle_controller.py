@@ -82,6 +82,8 @@ class VehicleControllerSlave(BulkSlave):
         pass  # no state: a PD sampled at each communication point
 
     def compute_outputs(self):
-        out = self.pd.evaluate(self.g("p"), self.g("Q"), self.g("nu"), self.g("eta_d"), self.g("eta_d_dot"))
-        self.g("u")[:] = out.thrust
-        self.g("alloc_residual")[:] = out.alloc_residual
+        # the two outputs alone (the same arithmetic as evaluate()'s, without its other diagnostics)
+        u, residual = self.pd.thrust_and_residual(self.g("p"), self.g("Q"), self.g("nu"), self.g("eta_d"),
+                                                  self.g("eta_d_dot"))
+        self.g("u")[:] = u
+        self.g("alloc_residual")[:] = residual
