@@ -12,6 +12,18 @@ arrays: 4.4 us per call as a NamedTuple, 1.8 us as a plain tuple). The kernels c
 from Python (the ``*_t`` ones) rebuild the NamedTuple with ``KModel(*mt)`` inside
 compiled code, which costs nothing.
 
+The units' kernels (``unit_kernels``) take model and workspace *packed* instead:
+``Model.packed`` = (float64 buffer, int64 buffer, table of offsets and shapes) holding
+every field of ``KModel``, ``Data.packed`` = (float64 buffer, table) every array of
+``KData``; ``unpack_model`` / ``unpack_data`` rebuild the named tuples inside compiled
+code as arrays over the buffers' memory (``numba.carray``: no copy, and no reference
+count to take and drop at every field access). numba types and unboxes every array of a
+tuple argument on every call: measured on one 3-link arm of the paper (RK4 step of 2
+substeps, 8 evaluations), 32 us with the tuples, 24 us with the workspace packed; the
+arrays without reference counts also make each evaluation about a quarter cheaper. The
+arrays of ``Model`` and ``Data`` are numpy views of the same buffers, so Python and the
+kernels see one memory.
+
 In a kernel, read a field into a local before a loop (``Xup = d.Xup``), not inside it:
 each ``d.Xup`` takes and drops a reference to the array, and inside the loops of the
 articulated-body passes that cost +30 % on the paper system's forward dynamics.
@@ -23,6 +35,8 @@ from __future__ import annotations
 from typing import NamedTuple
 
 import numpy as np
+
+from ._jit import HAVE_NUMBA, njit
 
 # ----------------------------------------------------------------------------- state layout
 X_P = 0  # p (3): vehicle origin in the world, m
@@ -103,3 +117,145 @@ class KData(NamedTuple):
     tau_p: np.ndarray
     a0: np.ndarray
     w0: np.ndarray
+
+
+# ----------------------------------------------------------------------------- packed model and workspace
+# The kind of every KModel field, in field order: f1/f2/f3 a float64 array of that rank, i1
+# an int64 vector, f a float, b a flag (``unpack_model`` rebuilds them in this order;
+# ``pack_model`` refuses a model whose fields do not match it).
+KMODEL_KINDS = ("i1", "i1", "i1", "f3", "f2", "f3", "f3", "f2", "f3", "f3", "f1", "f1", "f2", "f2", "f3", "f3",
+                "i1", "f3", "f3", "f3", "f2", "f2", "f", "b", "b", "b", "b")
+
+
+def _kind_of(v) -> str:
+    if isinstance(v, (bool, np.bool_)):
+        return "b"
+    if isinstance(v, (float, np.floating)):
+        return "f"
+    a = np.asarray(v)
+    return {np.dtype(np.int64): "i", np.dtype(np.float64): "f"}.get(a.dtype, "?") + str(a.ndim)
+
+
+def pack_model(km: KModel) -> tuple[tuple[np.ndarray, np.ndarray, np.ndarray], KModel]:
+    """((floats, ints, table), views): the fields of ``km`` copied into one float64 and one
+    int64 buffer (flags as 0/1), the table (n_fields, 4) of each one's offset (into the
+    buffer of its type) and shape, and ``km`` again with numpy views of the buffers."""
+    kinds = tuple(_kind_of(v) for v in km)
+    if kinds != KMODEL_KINDS:
+        raise TypeError(f"KModel fields of kinds {kinds}, expected {KMODEL_KINDS}")
+    table = np.ones((len(km), 4), dtype=np.int64)
+    fb = np.zeros(max(1, sum(int(np.size(v)) for v, k in zip(km, kinds) if k[0] == "f")))
+    ib = np.zeros(max(1, sum(int(np.size(v)) for v, k in zip(km, kinds) if k[0] in "ib")), dtype=np.int64)
+    of = oi = 0
+    fields = []
+    for j, (v, k) in enumerate(zip(km, kinds)):
+        a = np.asarray(v)
+        buf, o = (fb, of) if k[0] == "f" else (ib, oi)
+        table[j, 0] = o
+        table[j, 1:1 + a.ndim] = a.shape
+        buf[o:o + a.size] = a.ravel()
+        if k in ("f", "b"):
+            fields.append(v)
+        else:
+            fields.append(buf[o:o + a.size].reshape(a.shape))
+        if k[0] == "f":
+            of += a.size
+        else:
+            oi += a.size
+    return (fb, ib, table), KModel(*fields)
+
+
+def pack_data(kd: KData) -> tuple[tuple[np.ndarray, np.ndarray], KData]:
+    """((buffer, table), views): every array of ``kd`` copied into one float64 buffer, the
+    table (n_fields, 4) of each one's offset and shape (unused dimensions 1), and ``kd``
+    again as numpy views of the buffer (the arrays ``Data`` holds)."""
+    arrays = [np.ascontiguousarray(a, dtype=float) for a in kd]
+    table = np.ones((len(arrays), 4), dtype=np.int64)
+    buf = np.zeros(max(1, sum(a.size for a in arrays)))
+    o = 0
+    views = []
+    for j, a in enumerate(arrays):
+        if a.ndim > 3:
+            raise ValueError(f"KData.{KData._fields[j]}: {a.ndim} dimensions, at most 3 are packed")
+        table[j, 0] = o
+        table[j, 1:1 + a.ndim] = a.shape
+        v = buf[o:o + a.size].reshape(a.shape)
+        v[...] = a
+        views.append(v)
+        o += a.size
+    return (buf, table), KData(*views)
+
+
+if HAVE_NUMBA:  # pragma: no branch
+    from numba import carray, types
+    from numba.extending import intrinsic
+
+    @intrinsic
+    def _address(typingctx, addr):
+        """The integer ``addr`` as a void pointer (for ``carray``)."""
+        def codegen(context, builder, sig, args):
+            return builder.inttoptr(args[0], context.get_value_type(types.voidptr))
+        return types.voidptr(addr), codegen
+
+    @njit(inline="always")
+    def _field1(p, table, j):
+        return carray(_address(p + 8 * table[j, 0]), table[j, 1], dtype=np.float64)
+
+    @njit(inline="always")
+    def _field2(p, table, j):
+        return carray(_address(p + 8 * table[j, 0]), (table[j, 1], table[j, 2]), dtype=np.float64)
+
+    @njit(inline="always")
+    def _field3(p, table, j):
+        return carray(_address(p + 8 * table[j, 0]), (table[j, 1], table[j, 2], table[j, 3]), dtype=np.float64)
+
+    @njit(inline="always")
+    def _ifield1(p, table, j):
+        return carray(_address(p + 8 * table[j, 0]), table[j, 1], dtype=np.int64)
+
+    @njit(inline="always")
+    def _base(buf):
+        return buf.ctypes.data
+else:  # plain Python: numpy views of the buffer
+    def _field1(buf, table, j):
+        return buf[table[j, 0]:table[j, 0] + table[j, 1]]
+
+    def _field2(buf, table, j):
+        return buf[table[j, 0]:table[j, 0] + table[j, 1] * table[j, 2]].reshape(table[j, 1], table[j, 2])
+
+    def _field3(buf, table, j):
+        n = table[j, 1] * table[j, 2] * table[j, 3]
+        return buf[table[j, 0]:table[j, 0] + n].reshape(table[j, 1], table[j, 2], table[j, 3])
+
+    _ifield1 = _field1
+
+    def _base(buf):
+        return buf
+
+
+@njit
+def unpack_model(mp) -> KModel:
+    """The ``KModel`` over the packed model ``mp`` = (floats, ints, table) (``Model.packed``),
+    fields in the order of KMODEL_KINDS (tests/test_layout.py checks it against ``pack_model``)."""
+    fb, ib, t = mp
+    pf, pi = _base(fb), _base(ib)
+    return KModel(_ifield1(pi, t, 0), _ifield1(pi, t, 1), _ifield1(pi, t, 2), _field3(pf, t, 3), _field2(pf, t, 4),
+                  _field3(pf, t, 5), _field3(pf, t, 6), _field2(pf, t, 7), _field3(pf, t, 8), _field3(pf, t, 9),
+                  _field1(pf, t, 10), _field1(pf, t, 11), _field2(pf, t, 12), _field2(pf, t, 13), _field3(pf, t, 14),
+                  _field3(pf, t, 15), _ifield1(pi, t, 16), _field3(pf, t, 17), _field3(pf, t, 18), _field3(pf, t, 19),
+                  _field2(pf, t, 20), _field2(pf, t, 21), fb[t[22, 0]], ib[t[23, 0]] != 0, ib[t[24, 0]] != 0,
+                  ib[t[25, 0]] != 0, ib[t[26, 0]] != 0)
+
+
+@njit
+def unpack_data(dp) -> KData:
+    """The ``KData`` over the packed workspace ``dp`` = (buffer, table) (``Data.packed``).
+    The fields' ranks are KData's, in its order: ``pack_data``'s table gives the rest
+    (tests/test_layout.py checks the two against each other)."""
+    buf, t = dp
+    p = _base(buf)
+    return KData(_field3(p, t, 0), _field3(p, t, 1), _field2(p, t, 2), _field2(p, t, 3), _field2(p, t, 4),
+                 _field2(p, t, 5), _field3(p, t, 6), _field2(p, t, 7), _field2(p, t, 8), _field1(p, t, 9),
+                 _field1(p, t, 10), _field2(p, t, 11), _field2(p, t, 12), _field3(p, t, 13), _field2(p, t, 14),
+                 _field2(p, t, 15), _field2(p, t, 16), _field2(p, t, 17), _field1(p, t, 18), _field1(p, t, 19),
+                 _field1(p, t, 20), _field1(p, t, 21), _field1(p, t, 22))

@@ -17,7 +17,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from . import hydro, spatial
-from .layout import HYDRO_FOSSEN, HYDRO_PAPER, JH_ARM, KData, KModel
+from .layout import HYDRO_FOSSEN, HYDRO_PAPER, JH_ARM, KData, KModel, pack_data, pack_model
 from .system_file import BodySpec, SystemSpec
 
 REVOLUTE, PRISMATIC = 0, 1
@@ -90,6 +90,7 @@ class Model:
     joint_hw: np.ndarray  # (nq,8) stops, friction, armature of each joint (columns layout.JH_*)
     km: KModel  # the kernels' view of the arrays above
     arm_names: tuple[str, ...] = field(default=())
+    packed: tuple = ()  # km packed (``layout.pack_model``; its arrays, and the ones above, are views of it)
 
     @property
     def kernel(self) -> tuple:
@@ -165,6 +166,7 @@ def build_model(spec: SystemSpec) -> Model:
         any_armature=any(j.armature != 0.0 for j in joints),
     )
     km = KModel(*(np.ascontiguousarray(a) if isinstance(a, np.ndarray) else a for a in km))
+    packed, km = pack_model(km)
     return Model(
         spec=spec, nb=len(bodies), nq=len(bodies) - 1, n_arms=K, fixed_base=veh.fixed,
         parent=np.array(parent, dtype=np.int64), arm_of=np.array(arm_of, dtype=np.int64),
@@ -172,7 +174,7 @@ def build_model(spec: SystemSpec) -> Model:
         fluid_acceleration=spec.environment.fluid_acceleration.copy(),
         thruster_matrix=veh.thruster_matrix, thruster_min=veh.thruster_min, thruster_max=veh.thruster_max,
         effort_limit=np.array(effort, dtype=float), arm_names=tuple(a.name for a in spec.arms),
-        km=km, **{f: getattr(km, f) for f in KModel._fields if f not in _KERNEL_FLAGS},
+        km=km, packed=packed, **{f: getattr(km, f) for f in KModel._fields if f not in _KERNEL_FLAGS},
     )
 
 
@@ -204,6 +206,7 @@ class Data:
     a0: np.ndarray  # (6,) vehicle spatial acceleration d(nu)/dt
     w0: np.ndarray  # (6,) vehicle wrench at O_0 (inverse dynamics: the thrust needed)
     kernel: tuple = ()  # the same arrays as a plain-tuple ``layout.KData`` (do not rebind the fields)
+    packed: tuple = ()  # (buffer, table) of which the fields are views (``layout.pack_data``, the unit kernels')
 
 
 def create_data(model: Model) -> Data:
@@ -215,4 +218,5 @@ def create_data(model: Model) -> Data:
         f=np.zeros((nb, 6)), Ma=np.zeros((K, 6, 6)), b=np.zeros((K, 6)), wA=np.zeros((K, 6)), vA=np.zeros((K, 6)),
         aA=np.zeros((K, 6)), qdd=np.zeros(nq), tau=np.zeros(nq), tau_p=np.zeros(nq), a0=np.zeros(6), w0=np.zeros(6),
     )
-    return Data(**kd._asdict(), kernel=tuple(kd))
+    packed, kd = pack_data(kd)
+    return Data(**kd._asdict(), kernel=tuple(kd), packed=packed)

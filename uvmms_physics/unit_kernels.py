@@ -12,7 +12,7 @@ spatial acceleration aA (A axes) and attitude QA (quaternion, world-from-A).
 Inputs that come from another unit are linear in time over a step: value at the step's
 start plus rate * s (rate 0: zero-order hold); so is the fluid velocity, v_f + a_f s.
 Each step runs n_sub classical RK4 steps. The model and workspace are ``layout.KModel`` /
-``KData`` (plain tuples from Python, as in ``kernels``): the vehicle unit's model has the
+``KData``, packed from Python (``Model.packed``, ``Data.packed``; see ``layout``): the vehicle unit's model has the
 vehicle only (body 0) and takes its ports' transforms XA separately; an arm unit's model
 has its one arm (k = 0).
 """
@@ -25,7 +25,7 @@ from .kernels import (RK4_NODE, _bias_force, _mv, _mtv_add, _xtix_add, arm_backw
                       arm_forward, arm_forward_kinematics, fluid_at, fluid_wrench, joint_passive_forces, pose_rate,
                       quat_to_rot)
 from .hydro import fossen_wrench
-from .layout import HYDRO_FOSSEN, X_NU, X_Q, KData, KModel
+from .layout import HYDRO_FOSSEN, X_NU, X_Q, unpack_data, unpack_model
 
 ARTICULATED, WRENCH = 0, 1
 
@@ -50,7 +50,7 @@ def body_bias(m, R, nu, w_ext, v_f, a_f, fext0, bias):
 @njit
 def body_bias_t(mt, R, nu, w_ext, v_f, a_f, fext0, bias):
     """``body_bias`` from Python."""
-    body_bias(KModel(*mt), R, nu, w_ext, v_f, a_f, fext0, bias)
+    body_bias(unpack_model(mt), R, nu, w_ext, v_f, a_f, fext0, bias)
 
 
 @njit
@@ -95,7 +95,7 @@ def vehicle_derivative(m, XA, mode, x, w_thr, v_f, a_f, Ma, b, w_react, R, fext0
 @njit
 def vehicle_derivative_t(mt, XA, mode, x, w_thr, v_f, a_f, Ma, b, w_react, R, fext0, M, nu_dot, xdot):
     """``vehicle_derivative`` from Python."""
-    vehicle_derivative(KModel(*mt), XA, mode, x, w_thr, v_f, a_f, Ma, b, w_react, R, fext0, M, nu_dot, xdot)
+    vehicle_derivative(unpack_model(mt), XA, mode, x, w_thr, v_f, a_f, Ma, b, w_react, R, fext0, M, nu_dot, xdot)
 
 
 @njit
@@ -186,7 +186,7 @@ def vehicle_io(x, nu_dot, w_thr, XA, Q_att, r_att, R, rpy, vA, aA, QA, pA, out, 
 def vehicle_evaluate_io_t(mt, XA, mode, x, w_thr, v_f, a_f, Ma, b, w_react, R, fext0, M, nu_dot, xdot,
                           Q_att, r_att, rpy, vA, aA, QA, pA, out, pos, memo):
     """``vehicle_derivative`` and ``vehicle_io`` in one call from Python; the slope kept in ``memo``."""
-    vehicle_derivative(KModel(*mt), XA, mode, x, w_thr, v_f, a_f, Ma, b, w_react, R, fext0, M, nu_dot, xdot)
+    vehicle_derivative(unpack_model(mt), XA, mode, x, w_thr, v_f, a_f, Ma, b, w_react, R, fext0, M, nu_dot, xdot)
     key = np.empty(memo.shape[0])
     _memo_put(memo, key, _vehicle_key(key, x, w_thr, v_f, a_f, Ma, b, w_react), xdot)
     return vehicle_io(x, nu_dot, w_thr, XA, Q_att, r_att, R, rpy, vA, aA, QA, pA, out, pos)
@@ -288,7 +288,7 @@ def vehicle_rk4_t(mt, XA, mode, x, H, n_sub, w_thr, v_f, a_f, Ma0, Ma_rate, b0, 
                   R, fext0, M, nu_dot, memo):
     """Advance the vehicle state x (13) in place over H with n_sub RK4 steps; the first
     slope from ``memo`` when it holds it (see above), else computed and kept there."""
-    m = KModel(*mt)
+    m = unpack_model(mt)
     K = XA.shape[0]
     key = np.empty(memo.shape[0])
     Ma = np.empty((K, 6, 6))
@@ -371,14 +371,14 @@ def arm_derivative(m, d, x, vA, aA, QA, pAw, tau, fee, v_f, a_f, pbody, pX, pMa,
 @njit
 def arm_derivative_t(mt, dt, x, vA, aA, QA, pAw, tau, fee, v_f, a_f, pbody, pX, pMa, pb, xdot):
     """``arm_derivative`` from Python."""
-    arm_derivative(KModel(*mt), KData(*dt), x, vA, aA, QA, pAw, tau, fee, v_f, a_f, pbody, pX, pMa, pb, xdot)
+    arm_derivative(unpack_model(mt), unpack_data(dt), x, vA, aA, QA, pAw, tau, fee, v_f, a_f, pbody, pX, pMa, pb, xdot)
 
 
 @njit
 def arm_forward_t(mt, dt, aA):
     """The forward pass alone (qdd, body accelerations, joint wrenches d.f) at a new aA,
     on the workspace of the last ``arm_derivative`` (same state and other inputs)."""
-    arm_forward(KModel(*mt), KData(*dt), 0, aA)
+    arm_forward(unpack_model(mt), unpack_data(dt), 0, aA)
 
 
 @njit
@@ -387,7 +387,7 @@ def arm_rk4_t(mt, dt, x, H, n_sub, vA0, vA_rate, aA0, aA_rate, QA0, QA_rate, pAw
     """Advance the arm state x (2L) in place over H with n_sub RK4 steps; the ports'
     (M_a, b) are linear in time like the base motion. The first slope comes from ``memo``
     when it holds it (see above), else it is computed and kept there."""
-    m, d = KModel(*mt), KData(*dt)
+    m, d = unpack_model(mt), unpack_data(dt)
     key = np.empty(memo.shape[0])
     n = x.shape[0]
     P = pbody.shape[0]
@@ -472,8 +472,8 @@ def arm_evaluate_io_t(mt, dt, x, vA, aA, QA, pAw, tau, fee, v_f, a_f, pbody, pX,
     (|QA|^2 <= 0.25), ARM_NOT_FINITE if qdd is not finite."""
     if not QA[0] * QA[0] + QA[1] * QA[1] + QA[2] * QA[2] + QA[3] * QA[3] > 0.25:
         return ARM_BAD_QA
-    d = KData(*dt)
-    arm_derivative(KModel(*mt), d, x, vA, aA, QA, pAw, tau, fee, v_f, a_f, pbody, pX, pMa, pb, xdot)
+    d = unpack_data(dt)
+    arm_derivative(unpack_model(mt), d, x, vA, aA, QA, pAw, tau, fee, v_f, a_f, pbody, pX, pMa, pb, xdot)
     key = np.empty(memo.shape[0])
     _memo_put(memo, key, _arm_key(key, x, vA, aA, QA, pAw, tau, fee, v_f, a_f, pMa, pb), xdot)
     return ARM_OK if arm_io(d, x, aA, iu, ju, out) else ARM_NOT_FINITE
@@ -485,8 +485,8 @@ def arm_forward_io_t(mt, dt, x, aA, iu, ju, out, memo):
     evaluation); False if qdd is not finite. The memo (that evaluation's, if its key has
     this state) takes the new aA into its key and the new qdd into its slope: the forward
     pass gives the bits of a whole evaluation; any other memo is dropped."""
-    d = KData(*dt)
-    arm_forward(KModel(*mt), d, 0, aA)
+    d = unpack_data(dt)
+    arm_forward(unpack_model(mt), d, 0, aA)
     n = x.shape[0]
     for i in range(n):
         if not _same_bits(memo[1 + i], x[i]):
