@@ -48,7 +48,7 @@ def test_model_arrays_are_views_of_the_packed_buffers(paper_model):
 
 
 def test_workspace_written_by_a_kernel_is_seen_by_python(paper_model):
-    """Data's arrays are views of Data.packed: a write through the compiled KData (here a
+    """Data's arrays are views of Data.kernel's buffer: a write through the compiled KData (here a
     kernel's arm pass) shows in data.qdd, and unpack_data gives back every field."""
     from uvmms_physics.units import ArmUnit
 
@@ -57,7 +57,7 @@ def test_workspace_written_by_a_kernel_is_seen_by_python(paper_model):
     u.data.qdd[:] = np.nan
     u.evaluate()
     assert np.all(np.isfinite(u.data.qdd)) and np.array_equal(u.qdd, u._xdot[3:])
-    assert _fields_equal(unpack_data(u.data.packed), KData(*u.data.kernel)) == []
+    assert _fields_equal(unpack_data(u.data.kernel), KData(*(getattr(u.data, f) for f in KData._fields))) == []
 
 
 def test_pack_refuses_a_tuple_of_other_kinds(paper_model):
@@ -68,5 +68,5 @@ def test_pack_refuses_a_tuple_of_other_kinds(paper_model):
         pack_model(bad)
     d = create_data(paper_model)
     with pytest.raises(ValueError, match="at most 3"):
-        pack_data(KData(*d.kernel)._replace(Xup=np.zeros((1, 1, 1, 1))))
+        pack_data(KData(*(getattr(d, f) for f in KData._fields))._replace(Xup=np.zeros((1, 1, 1, 1))))
     assert len(KModel._fields) == len(paper_model.packed[2])

@@ -10,8 +10,8 @@ whole-system dynamics and the manipulator units of the intermediate approach.
 Every kernel takes the model ``m`` (``layout.KModel``) and the workspace ``d``
 (``layout.KData``) by name. Joint arrays (q, qd, tau, d.qdd, d.tau) are always full
 length nq, joint j belonging to body j + 1. Python calls the ``*_t`` variants, which take
-``Model.kernel`` / ``Data.kernel`` (plain tuples, see ``layout``) and rebuild the named
-tuples. Without numba everything runs as ordinary Python.
+``Model.kernel`` / ``Data.kernel`` (the packed buffers, see ``layout``) and rebuild the
+named tuples over them. Without numba everything runs as ordinary Python.
 
 A body's fluid model is chosen per body by ``m.hydro[i]``: the paper's (``fluid_wrench``,
 wet inertia) or Fossen's (``hydro.fossen_wrench``, I_RB + M_A; the velocity product uses
@@ -25,7 +25,7 @@ import numpy as np
 from ._jit import njit
 from .hydro import fossen_wrench
 from .layout import (HYDRO_FOSSEN, JH_ARM, JH_B, JH_C, JH_K, JH_LO, JH_TC, JH_UP, JH_VS, X_JOINTS, X_NU, X_P, X_Q,
-                     KData, KModel)
+                     unpack_data, unpack_model)
 
 # ----------------------------------------------------------------------------- helpers
 
@@ -466,7 +466,7 @@ def arm_rnea(m, d, k, qdd, aA):
 def arm_on_base_t(mt, dt, k, q, qd, tau, RA, pA_w, vA, fee, v_f, a_f, aA, with_aA):
     """Arm k on a moving base (Algorithm 4), from Python: forward kinematics and the
     backward pass (d.Ma[k], d.b[k]); with_aA also the forward pass for aA."""
-    m, d = KModel(*mt), KData(*dt)
+    m, d = unpack_model(mt), unpack_data(dt)
     arm_forward_kinematics(m, d, k, q, qd, RA, pA_w, vA, fee, v_f, a_f, True)
     if m.joint_passive:
         joint_passive_forces(m.joint_hw, m.arm_lo[k], m.arm_hi[k], q, qd, True, d.tau_p)
@@ -478,7 +478,7 @@ def arm_on_base_t(mt, dt, k, q, qd, tau, RA, pA_w, vA, fee, v_f, a_f, aA, with_a
 @njit
 def arm_rnea_t(mt, dt, k, qdd, aA):
     """``arm_rnea`` from Python (after a kinematics pass of arm k)."""
-    arm_rnea(KModel(*mt), KData(*dt), k, qdd, aA)
+    arm_rnea(unpack_model(mt), unpack_data(dt), k, qdd, aA)
 
 
 # ----------------------------------------------------------------------------- whole system
@@ -572,7 +572,7 @@ def aba(m, d, p0, Q, nu, q, qd, tau, w_thr, fee, v_f, a_f):
 @njit
 def aba_t(mt, dt, p0, Q, nu, q, qd, tau, w_thr, fee, v_f, a_f):
     """``aba`` from Python."""
-    aba(KModel(*mt), KData(*dt), p0, Q, nu, q, qd, tau, w_thr, fee, v_f, a_f)
+    aba(unpack_model(mt), unpack_data(dt), p0, Q, nu, q, qd, tau, w_thr, fee, v_f, a_f)
 
 
 @njit
@@ -605,7 +605,7 @@ def rnea(m, d, p0, Q, nu, q, qd, a0_in, qdd_in, fee, v_f, a_f, with_ext):
 @njit
 def rnea_t(mt, dt, p0, Q, nu, q, qd, a0_in, qdd_in, fee, v_f, a_f, with_ext):
     """``rnea`` from Python."""
-    rnea(KModel(*mt), KData(*dt), p0, Q, nu, q, qd, a0_in, qdd_in, fee, v_f, a_f, with_ext)
+    rnea(unpack_model(mt), unpack_data(dt), p0, Q, nu, q, qd, a0_in, qdd_in, fee, v_f, a_f, with_ext)
 
 
 # ----------------------------------------------------------------------------- integration
@@ -648,7 +648,7 @@ def state_derivative(m, d, x, tau, w_thr, fee, v_f, a_f, xdot):
 @njit
 def state_derivative_t(mt, dt, x, tau, w_thr, fee, v_f, a_f, xdot):
     """``state_derivative`` from Python."""
-    state_derivative(KModel(*mt), KData(*dt), x, tau, w_thr, fee, v_f, a_f, xdot)
+    state_derivative(unpack_model(mt), unpack_data(dt), x, tau, w_thr, fee, v_f, a_f, xdot)
 
 
 # RK4 stage times within a step, in units of the step h: inputs that vary within a step
@@ -690,4 +690,4 @@ def rk4_steps(m, d, x, dt, n_steps, tau, w_thr, fee, v_f, a_f):
 @njit
 def rk4_steps_t(mt, dt_, x, dt, n_steps, tau, w_thr, fee, v_f, a_f):
     """``rk4_steps`` from Python."""
-    rk4_steps(KModel(*mt), KData(*dt_), x, dt, n_steps, tau, w_thr, fee, v_f, a_f)
+    rk4_steps(unpack_model(mt), unpack_data(dt_), x, dt, n_steps, tau, w_thr, fee, v_f, a_f)

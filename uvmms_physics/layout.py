@@ -5,22 +5,16 @@
 data: kernels read ``m.I[i]`` and write ``d.qdd[j]`` by name, so no argument order is
 kept by hand anywhere. numba compiles NamedTuples as structs of array views (no copies).
 
-Calls from Python pass them as plain tuples (``Model.kernel`` and ``Data.kernel`` hold
-``tuple(...)`` of the named tuple): numba types a plain tuple of arrays in its C
-dispatcher, but sends a NamedTuple through a Python-level typeof (measured with 22
-arrays: 4.4 us per call as a NamedTuple, 1.8 us as a plain tuple). The kernels called
-from Python (the ``*_t`` ones) rebuild the NamedTuple with ``KModel(*mt)`` inside
-compiled code, which costs nothing.
-
-The units' kernels (``unit_kernels``) take model and workspace *packed* instead:
-``Model.packed`` = (float64 buffer, int64 buffer, table of offsets and shapes) holding
-every field of ``KModel``, ``Data.packed`` = (float64 buffer, table) every array of
-``KData``; ``unpack_model`` / ``unpack_data`` rebuild the named tuples inside compiled
-code as arrays over the buffers' memory (``numba.carray``: no copy, and no reference
-count to take and drop at every field access). numba types and unboxes every array of a
-tuple argument on every call: measured on one 3-link arm of the paper (RK4 step of 2
-substeps, 8 evaluations), 32 us with the tuples, 24 us with the workspace packed; the
-arrays without reference counts also make each evaluation about a quarter cheaper. The
+Calls from Python pass them *packed*: ``Model.kernel`` (= ``Model.packed``) is
+(float64 buffer, int64 buffer, table of offsets and shapes) holding every field of
+``KModel``, ``Data.kernel`` is (float64 buffer, table) holding every
+array of ``KData``; the kernels called from Python (the ``*_t`` ones) rebuild the named
+tuples with ``unpack_model`` / ``unpack_data`` inside compiled code, as arrays over the
+buffers' memory (``numba.carray``: no copy, and no reference count to take and drop at
+every field access). numba types and unboxes every array of a tuple argument on every
+call: measured on one 3-link arm of the paper (RK4 step of 2 substeps, 8 evaluations),
+32 us with the 27 + 23 arrays as plain tuples, 18 us packed; the arrays without
+reference counts also make each evaluation about a quarter cheaper (the same bits). The
 arrays of ``Model`` and ``Data`` are numpy views of the same buffers, so Python and the
 kernels see one memory.
 
@@ -249,7 +243,7 @@ def unpack_model(mp) -> KModel:
 
 @njit
 def unpack_data(dp) -> KData:
-    """The ``KData`` over the packed workspace ``dp`` = (buffer, table) (``Data.packed``).
+    """The ``KData`` over the packed workspace ``dp`` = (buffer, table) (``Data.kernel``).
     The fields' ranks are KData's, in its order: ``pack_data``'s table gives the rest
     (tests/test_layout.py checks the two against each other)."""
     buf, t = dp

@@ -7,8 +7,8 @@ frame A_k fixed on the vehicle; link 1's joint transform is relative to A_k.
 
 Each body has the paper's fluid model (``hydrodynamics`` None: wet inertia with rho V at
 the CoG and I_a, damping at the CoG) or Fossen's (a ``FossenHydro``: I_RB + M_A, see
-``hydro``). ``Model.kernel`` and ``Data.kernel`` are what the compiled kernels receive
-(``layout.KModel`` / ``KData`` as plain tuples of the same arrays).
+``hydro``). ``Model.kernel`` and ``Data.kernel`` are what the compiled kernels receive:
+``layout.KModel`` / ``KData`` packed into buffers of which the arrays here are views.
 """
 from __future__ import annotations
 
@@ -94,11 +94,8 @@ class Model:
 
     @property
     def kernel(self) -> tuple:
-        """``km`` as the plain tuple the ``*_t`` kernels take (see ``layout``)."""
-        return self._kernel
-
-    def __post_init__(self):
-        object.__setattr__(self, "_kernel", tuple(self.km))
+        """``km`` as the ``*_t`` kernels take it: ``packed`` (see ``layout``)."""
+        return self.packed
 
     def arm_slice(self, k: int) -> slice:
         """Slice of arm k's joints in ``q``."""
@@ -205,8 +202,7 @@ class Data:
     tau_p: np.ndarray  # (nq,) passive joint forces: stop + friction (kernels.joint_passive_forces)
     a0: np.ndarray  # (6,) vehicle spatial acceleration d(nu)/dt
     w0: np.ndarray  # (6,) vehicle wrench at O_0 (inverse dynamics: the thrust needed)
-    kernel: tuple = ()  # the same arrays as a plain-tuple ``layout.KData`` (do not rebind the fields)
-    packed: tuple = ()  # (buffer, table) of which the fields are views (``layout.pack_data``, the unit kernels')
+    kernel: tuple = ()  # ``layout.KData`` packed (``layout.pack_data``): (buffer, table); the fields are views of it
 
 
 def create_data(model: Model) -> Data:
@@ -219,4 +215,4 @@ def create_data(model: Model) -> Data:
         aA=np.zeros((K, 6)), qdd=np.zeros(nq), tau=np.zeros(nq), tau_p=np.zeros(nq), a0=np.zeros(6), w0=np.zeros(6),
     )
     packed, kd = pack_data(kd)
-    return Data(**kd._asdict(), kernel=tuple(kd), packed=packed)
+    return Data(**kd._asdict(), kernel=packed)

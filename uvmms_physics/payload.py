@@ -90,7 +90,7 @@ class PayloadUnit:
             self._follow_port()
             self.Ma[:] = self.I
             spatial_R = spatial.quat_to_rot(self.x[3:7])
-            unit_kernels.body_bias_t(self.model.packed, spatial_R, self.x[7:13], np.zeros(6), self.v_f, self.a_f,
+            unit_kernels.body_bias_t(self.model.kernel, spatial_R, self.x[7:13], np.zeros(6), self.v_f, self.a_f,
                                      self._fext, self.b)
         else:
             self.Ma[:] = 0.0

@@ -12,7 +12,7 @@ spatial acceleration aA (A axes) and attitude QA (quaternion, world-from-A).
 Inputs that come from another unit are linear in time over a step: value at the step's
 start plus rate * s (rate 0: zero-order hold); so is the fluid velocity, v_f + a_f s.
 Each step runs n_sub classical RK4 steps. The model and workspace are ``layout.KModel`` /
-``KData``, packed from Python (``Model.packed``, ``Data.packed``; see ``layout``): the vehicle unit's model has the
+``KData``, packed from Python (``Model.kernel``, ``Data.kernel``; see ``layout``): the vehicle unit's model has the
 vehicle only (body 0) and takes its ports' transforms XA separately; an arm unit's model
 has its one arm (k = 0).
 """

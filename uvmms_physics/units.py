@@ -77,7 +77,7 @@ class VehicleUnit:
     def step(self, H: float) -> None:
         """Advance over H; the fluid velocity is v_f + a_f s, s the time since the step's start."""
         try:
-            finite = unit_kernels.vehicle_rk4_t(self.model.packed, self.XA, self.mode, self.x, H, self.n_substeps,
+            finite = unit_kernels.vehicle_rk4_t(self.model.kernel, self.XA, self.mode, self.x, H, self.n_substeps,
                                        self.w_thr, self.v_f, self.a_f, self.Ma, self.Ma_rate, self.b, self.b_rate,
                                        self.w, self.w_rate, self._R, self._fext, self._M, self.nu_dot,
                                        self._memo)
@@ -88,7 +88,7 @@ class VehicleUnit:
 
     def evaluate(self) -> None:
         """Compute nu_dot at the current state and current input values."""
-        unit_kernels.vehicle_derivative_t(self.model.packed, self.XA, self.mode, self.x, self.w_thr, self.v_f,
+        unit_kernels.vehicle_derivative_t(self.model.kernel, self.XA, self.mode, self.x, self.w_thr, self.v_f,
                                           self.a_f, self.Ma, self.b, self.w, self._R, self._fext, self._M,
                                           self.nu_dot, self._xdot)
 
@@ -122,7 +122,7 @@ class VehicleUnit:
         rpy, nu_dot, w_thr and every port's vA, aA, QA, pA into ``out`` at the offsets
         ``pos`` (``unit_kernels.vehicle_io``). False if nu_dot is not finite."""
         o = self._out_arrays()
-        return unit_kernels.vehicle_evaluate_io_t(self.model.packed, self.XA, self.mode, self.x, self.w_thr, self.v_f,
+        return unit_kernels.vehicle_evaluate_io_t(self.model.kernel, self.XA, self.mode, self.x, self.w_thr, self.v_f,
                                                   self.a_f, self.Ma, self.b, self.w, self._R, self._fext, self._M,
                                                   self.nu_dot, self._xdot, self._Q_att, self._r_att, *o, out, pos,
                                                   self._memo)
@@ -218,7 +218,7 @@ class ArmUnit:
 
     def step(self, H: float) -> None:
         """Advance over H; the fluid velocity is v_f + a_f s, s the time since the step's start."""
-        if not unit_kernels.arm_rk4_t(self.model.packed, self.data.packed, self.x, H, self.n_substeps, self.vA,
+        if not unit_kernels.arm_rk4_t(self.model.kernel, self.data.kernel, self.x, H, self.n_substeps, self.vA,
                                       self.vA_rate, self.aA, self.aA_rate, self.QA, self.QA_rate, self.pA, self.tau,
                                       self.f_ee, self.v_f, self.a_f, self.port_body, self.XC, self.Ma_c,
                                       self.Ma_c_rate, self.b_c, self.b_c_rate, self._memo):
@@ -226,27 +226,27 @@ class ArmUnit:
 
     def evaluate(self) -> None:
         """Compute qdd, M_a, b, joint wrenches and poses at the current state and inputs."""
-        unit_kernels.arm_derivative_t(self.model.packed, self.data.packed, self.x, self.vA, self.aA, self.QA,
+        unit_kernels.arm_derivative_t(self.model.kernel, self.data.kernel, self.x, self.vA, self.aA, self.QA,
                                       self.pA, self.tau, self.f_ee, self.v_f, self.a_f, self.port_body, self.XC,
                                       self.Ma_c, self.b_c, self._xdot)
 
     def evaluate_forward(self) -> None:
         """After evaluate() at this state, with only aA changed since: qdd and the joint
         wrenches at the new aA (M_a and b do not depend on aA), equal to evaluate()'s."""
-        unit_kernels.arm_forward_t(self.model.packed, self.data.packed, self.aA)
+        unit_kernels.arm_forward_t(self.model.kernel, self.data.kernel, self.aA)
 
     def evaluate_outputs(self, out: np.ndarray, iu: np.ndarray, ju: np.ndarray) -> int:
         """``evaluate()`` and the plant outputs in one compiled call: out = [q, qd, qdd,
         M_a[iu, ju] (its upper triangle), b, w = reaction()] (``unit_kernels.arm_io``).
         Returns ``unit_kernels.ARM_OK``, ``ARM_BAD_QA`` (|QA|^2 <= 0.25: nothing evaluated)
         or ``ARM_NOT_FINITE`` (qdd)."""
-        return unit_kernels.arm_evaluate_io_t(self.model.packed, self.data.packed, self.x, self.vA, self.aA, self.QA,
+        return unit_kernels.arm_evaluate_io_t(self.model.kernel, self.data.kernel, self.x, self.vA, self.aA, self.QA,
                                               self.pA, self.tau, self.f_ee, self.v_f, self.a_f, self.port_body,
                                               self.XC, self.Ma_c, self.b_c, self._xdot, iu, ju, out, self._memo)
 
     def forward_outputs(self, out: np.ndarray, iu: np.ndarray, ju: np.ndarray) -> bool:
         """``evaluate_forward()`` and ``out`` as ``evaluate_outputs`` writes it; False if qdd is not finite."""
-        return unit_kernels.arm_forward_io_t(self.model.packed, self.data.packed, self.x, self.aA, iu, ju, out,
+        return unit_kernels.arm_forward_io_t(self.model.kernel, self.data.kernel, self.x, self.aA, iu, ju, out,
                                              self._memo)
 
     # outputs (after evaluate())
