@@ -15,6 +15,7 @@ try:  # pragma: no cover - exercised by both environments
     import numba as _numba
 
     HAVE_NUMBA = True
+    literal_unroll = _numba.literal_unroll  # a loop over a tuple of arrays of different ranks
 
     def njit(func=None, **kwargs):
         opts = {"cache": True, "nogil": True, "fastmath": False, "error_model": "numpy"}
@@ -25,6 +26,9 @@ try:  # pragma: no cover - exercised by both environments
 
 except ImportError:  # pragma: no cover
     HAVE_NUMBA = False
+
+    def literal_unroll(container):
+        return container
 
     def njit(func=None, **kwargs):
         if func is None:

@@ -20,7 +20,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from ._jit import njit
+from ._jit import literal_unroll, njit
 from .kernels import (RK4_NODE, _bias_force, _mv, _mtv_add, _xtix_add, arm_backward_init, arm_backward_pass,
                       arm_forward, arm_forward_kinematics, fluid_at, fluid_wrench, joint_passive_forces, pose_rate,
                       quat_to_rot)
@@ -209,13 +209,17 @@ def _interp(v0, rate, s, out):
 # key (n_key), slope (n_x)]; ``arm_memo_size`` / ``vehicle_memo_size`` give its length.
 
 
-@njit(inline="always")
-def _key_put(key, o, a):
-    """key[o:o + a.size] = a (flattened, a C-contiguous); returns o + a.size."""
-    f = a.reshape(-1)
-    for i in range(f.shape[0]):
-        key[o + i] = f[i]
-    return o + f.shape[0]
+@njit  # not inline="always": numba's untyped inlining cannot take literal_unroll
+def _key_put(key, arrays):
+    """key[:n] = the arrays of the tuple ``arrays``, flattened one after the other (each
+    C-contiguous); returns n."""
+    o = 0
+    for a in literal_unroll(arrays):
+        f = a.reshape(-1)
+        for i in range(f.shape[0]):
+            key[o + i] = f[i]
+        o += f.shape[0]
+    return o
 
 
 @njit(inline="always")
@@ -257,30 +261,15 @@ def vehicle_memo_size(K: int) -> int:
 
 @njit(inline="always")
 def _arm_key(key, x, vA, aA, QA, pAw, tau, fee, v_f, a_f, pMa, pb):
-    """Everything ``arm_derivative`` reads besides the model (and the ports' fixed frames) into key; its length."""
-    o = _key_put(key, 0, x)
-    o = _key_put(key, o, vA)
-    o = _key_put(key, o, aA)
-    o = _key_put(key, o, QA)
-    o = _key_put(key, o, pAw)
-    o = _key_put(key, o, tau)
-    o = _key_put(key, o, fee)
-    o = _key_put(key, o, v_f)
-    o = _key_put(key, o, a_f)
-    o = _key_put(key, o, pMa)
-    return _key_put(key, o, pb)
+    """Everything ``arm_derivative`` reads besides the model (and the ports' fixed frames)
+    into key, x first, then vA and aA (``arm_forward_io_t`` relies on it); its length."""
+    return _key_put(key, (x, vA, aA, QA, pAw, tau, fee, v_f, a_f, pMa, pb))
 
 
 @njit(inline="always")
 def _vehicle_key(key, x, w_thr, v_f, a_f, Ma, b, w_react):
     """Everything ``vehicle_derivative`` reads besides the model, XA and the mode into key; its length."""
-    o = _key_put(key, 0, x)
-    o = _key_put(key, o, w_thr)
-    o = _key_put(key, o, v_f)
-    o = _key_put(key, o, a_f)
-    o = _key_put(key, o, Ma)
-    o = _key_put(key, o, b)
-    return _key_put(key, o, w_react)
+    return _key_put(key, (x, w_thr, v_f, a_f, Ma, b, w_react))
 
 
 @njit
