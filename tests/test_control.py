@@ -484,3 +484,25 @@ def test_passive_arms_get_exactly_zero_torque():
     assert np.all(res.tau == 0.0)
     assert res.info["references"]["vehicle.y"][res.t <= 2.5] == pytest.approx(0.0)
     assert "arm1.q1" not in res.info["references"]
+
+
+@pytest.mark.parametrize("mode, mask", [("full", None), ("world_depth", None), ("full", [1, 1, 0, 1, 0, 1])])
+def test_compiled_vehicle_pd_gives_the_bits_of_the_numpy_law(paper_model, mode, mask):
+    """thrust_and_residual (compiled: control_kernels.vehicle_pd_pinv) against evaluate()
+    (numpy: _law and the allocator) on 2000 random poses, twists and references, with
+    thrusters saturating at +-40 N: equal bit for bit, thrust and residual (the FMU and
+    the monolithic reference call the compiled one), and the saturation flags it leaves."""
+    pd = VehiclePD(paper_model.thruster_matrix, thrust_min=-40, thrust_max=40, mode=mode, dof_mask=mask)
+    rng = np.random.default_rng(7)
+    clipped = 0
+    for _ in range(2000):
+        Q = rng.normal(size=4)
+        args = (rng.normal(size=3) * 3, Q / np.linalg.norm(Q), rng.normal(size=6), rng.normal(size=6) * 3,
+                rng.normal(size=6))
+        u, res = pd.thrust_and_residual(*args)
+        sat = pd.allocator.saturated(u)
+        ref = pd.evaluate(*args)
+        assert np.array_equal(u, ref.thrust) and np.array_equal(res, ref.alloc_residual)
+        assert np.array_equal(sat, ref.saturated)
+        clipped += bool(sat.any())
+    assert clipped > 100  # the clipping branch is exercised

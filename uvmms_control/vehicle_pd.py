@@ -36,10 +36,15 @@ from dataclasses import dataclass
 import numpy as np
 
 from .allocation import ALLOCATIONS, make_allocation
+from .control_kernels import vehicle_pd_pinv
 from .references import angle_error
 
 __all__ = ["VehiclePD", "VehiclePDOutput", "euler_rate_matrix", "rpy_from_quat", "rot_from_quat",
            "TABLE4_KP", "TABLE4_KD", "MODES", "ALLOCATIONS"]
+
+def _f(a) -> np.ndarray:
+    return np.ascontiguousarray(a, dtype=float)
+
 
 TABLE4_KP = np.array([300.0, 500.0, 300.0, 300.0, 300.0, 300.0])  # x y z roll pitch yaw (Table 4, SI)
 TABLE4_KD = np.full(6, 100.0)
@@ -171,9 +176,9 @@ class VehiclePD:
                                saturated=saturated, alloc_residual=tw - w_b)
 
     def _law(self, p, Q, nu, eta_ref, eta_ref_rate):
-        """(e, e_dot, w^n, [f_b; n_b]) of the module doc. numpy, not compiled: its 3x3
-        products go through BLAS, whose last bits a compiled loop does not reproduce, and
-        scenario 6.4's free-swinging arms amplify a last-bit change to centimetres."""
+        """(e, e_dot, w^n, [f_b; n_b]) of the module doc, in numpy (``evaluate``'s; the
+        compiled ``control_kernels.vehicle_pd_pinv`` does the same operations: scenario
+        6.4's free-swinging arms amplify a last-bit change to centimetres)."""
         R = rot_from_quat(np.asarray(Q, dtype=float))
         rpy = np.array([math.atan2(R[2, 1], R[2, 2]), -math.asin(min(1.0, max(-1.0, R[2, 0]))),
                         math.atan2(R[1, 0], R[0, 0])])
@@ -193,7 +198,16 @@ class VehiclePD:
 
     def thrust_and_residual(self, p, Q, nu, eta_ref, eta_ref_rate) -> tuple[np.ndarray, np.ndarray]:
         """(thrust (n,) N, alloc_residual (6,)) as in :meth:`evaluate`, without the other
-        diagnostics (the monolithic controller's per-sample path)."""
+        diagnostics (the per-sample path of the monolithic controller and the controller
+        FMU); with the pseudo-inverse allocation one compiled call of the same arithmetic
+        (``control_kernels.vehicle_pd_pinv``)."""
+        if self.allocation == "pseudo-inverse":
+            a = self.allocator
+            z, u, res = np.empty(self.n_thrusters), np.empty(self.n_thrusters), np.empty(6)
+            vehicle_pd_pinv(_f(Q), _f(p), _f(nu), _f(eta_ref), _f(eta_ref_rate), self.kp, self.kd, self._m,
+                            a.T_pinv, a.u_min, a.u_max, a.T, z, u, res)
+            a._z = z  # as allocate() leaves it (saturated())
+            return u, res
         w_b = self._law(p, Q, nu, eta_ref, eta_ref_rate)[3]
         u = self.allocator.allocate(w_b)
         return u, self.T @ u - w_b
