@@ -70,3 +70,26 @@ def test_pack_refuses_a_tuple_of_other_kinds(paper_model):
     with pytest.raises(ValueError, match="at most 3"):
         pack_data(KData(*(getattr(d, f) for f in KData._fields))._replace(Xup=np.zeros((1, 1, 1, 1))))
     assert len(KModel._fields) == len(paper_model.packed[2])
+
+
+def test_arm_unit_reads_the_arrays_bound_to_it(paper_model):
+    """An input rebound to a view of another buffer (as the FMU adapter binds its own) is
+    what the kernels read through the unit's address table: an evaluation after writing
+    the buffer equals one of a unit given the same value directly; a view the kernels
+    could not read in place, or another shape, is refused with the input's name."""
+    from uvmms_physics.units import ArmUnit
+
+    iu, ju = np.zeros(21, dtype=np.int64), np.arange(21) % 6
+    bound, plain = ArmUnit(paper_model.spec, 0), ArmUnit(paper_model.spec, 0)
+    buf = np.zeros(20)
+    bound.tau = buf[4:7]
+    bound.evaluate_outputs(np.zeros(42), iu, ju)  # the table is built with the view
+    buf[4:7] = plain.tau[:] = [0.3, -0.2, 0.1]
+    out_b, out_p = np.zeros(42), np.zeros(42)
+    bound.evaluate_outputs(out_b, iu, ju)
+    plain.evaluate_outputs(out_p, iu, ju)
+    assert np.array_equal(out_b, out_p) and np.any(out_b[6:9] != 0.0)  # qdd moved by the torque
+    with pytest.raises(ValueError, match="tau: a view the kernels read in place must be C-contiguous"):
+        bound.tau = buf[0:6:2]
+    with pytest.raises(ValueError, match=r"vA: expected shape \(6,\)"):
+        bound.vA = np.zeros(5)

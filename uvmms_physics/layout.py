@@ -253,3 +253,53 @@ def unpack_data(dp) -> KData:
                  _field1(p, t, 10), _field2(p, t, 11), _field2(p, t, 12), _field3(p, t, 13), _field2(p, t, 14),
                  _field2(p, t, 15), _field2(p, t, 16), _field2(p, t, 17), _field1(p, t, 18), _field1(p, t, 19),
                  _field1(p, t, 20), _field1(p, t, 21), _field1(p, t, 22))
+
+
+# ----------------------------------------------------------------------------- address tables
+# A unit's own arrays (state, inputs that may be views of an FMU's buffer, port inputs,
+# memo) reach its kernels as one int64 table of (data address, shape) rows, one per
+# array, and become arrays over that memory inside compiled code (``table_field*``): one
+# argument instead of some twenty, each of which numba's dispatcher would type and unbox
+# (measured: an arm unit's evaluation 4.9 -> 3.0 us). The table is only valid while the
+# arrays it points at are alive and not rebound: the unit keeps them and rebuilds it when
+# one is set (``units.ArmUnit``).
+
+
+def address_table(arrays) -> np.ndarray:
+    """(n, 4) int64: each C-contiguous float64 array's data address and shape (unused dims 1)."""
+    t = np.ones((len(arrays), 4), dtype=np.int64)
+    for j, a in enumerate(arrays):
+        if not (isinstance(a, np.ndarray) and a.dtype == np.float64 and a.flags.c_contiguous and a.ndim <= 3):
+            raise ValueError(f"address_table: array {j} is not a C-contiguous float64 array of at most 3 dimensions")
+        t[j, 0] = a.ctypes.data
+        t[j, 1:1 + a.ndim] = a.shape
+    return t
+
+
+if HAVE_NUMBA:  # pragma: no branch
+    @njit(inline="always")
+    def table_field1(t, j):
+        return carray(_address(t[j, 0]), t[j, 1], dtype=np.float64)
+
+    @njit(inline="always")
+    def table_field2(t, j):
+        return carray(_address(t[j, 0]), (t[j, 1], t[j, 2]), dtype=np.float64)
+
+    @njit(inline="always")
+    def table_field3(t, j):
+        return carray(_address(t[j, 0]), (t[j, 1], t[j, 2], t[j, 3]), dtype=np.float64)
+else:  # plain Python: numpy arrays over the same memory
+    import ctypes
+
+    def _over(t, j, shape):
+        n = int(np.prod(shape))
+        return np.ctypeslib.as_array((ctypes.c_double * n).from_address(int(t[j, 0]))).reshape(shape)
+
+    def table_field1(t, j):
+        return _over(t, j, (int(t[j, 1]),))
+
+    def table_field2(t, j):
+        return _over(t, j, (int(t[j, 1]), int(t[j, 2])))
+
+    def table_field3(t, j):
+        return _over(t, j, (int(t[j, 1]), int(t[j, 2]), int(t[j, 3])))

@@ -25,7 +25,8 @@ from .kernels import (RK4_NODE, _bias_force, _mv, _mtv_add, _xtix_add, arm_backw
                       arm_forward, arm_forward_kinematics, fluid_at, fluid_wrench, joint_passive_forces, pose_rate,
                       quat_to_rot)
 from .hydro import fossen_wrench
-from .layout import HYDRO_FOSSEN, X_NU, X_Q, unpack_data, unpack_model
+from .layout import (HYDRO_FOSSEN, X_NU, X_Q, table_field1, table_field2, table_field3, unpack_data,
+                     unpack_model)
 
 ARTICULATED, WRENCH = 0, 1
 
@@ -376,7 +377,30 @@ def arm_rk4_t(mt, dt, x, H, n_sub, vA0, vA_rate, aA0, aA_rate, QA0, QA_rate, pAw
     """Advance the arm state x (2L) in place over H with n_sub RK4 steps; the ports'
     (M_a, b) are linear in time like the base motion. The first slope comes from ``memo``
     when it holds it (see above), else it is computed and kept there."""
-    m, d = unpack_model(mt), unpack_data(dt)
+    return _arm_rk4(unpack_model(mt), unpack_data(dt), x, H, n_sub, vA0, vA_rate, aA0, aA_rate, QA0, QA_rate, pAw,
+                    tau, fee, v_f, a_f, pbody, pX, pMa0, pMa_rate, pb0, pb_rate, memo)
+
+
+# The arrays of an arm unit's address table (``layout.address_table``), in this order.
+ARM_IO = ("x", "vA", "vA_rate", "aA", "aA_rate", "QA", "QA_rate", "pA", "tau", "f_ee", "v_f", "a_f", "XC", "Ma_c",
+          "Ma_c_rate", "b_c", "b_c_rate", "memo", "xdot")
+
+
+@njit
+def arm_rk4_b(mt, dt, io, pbody, H, n_sub):
+    """``arm_rk4_t`` with the unit's arrays given by their address table ``io`` (ARM_IO)."""
+    t = io
+    return _arm_rk4(unpack_model(mt), unpack_data(dt), table_field1(t, 0), H, n_sub, table_field1(t, 1),
+                    table_field1(t, 2), table_field1(t, 3), table_field1(t, 4), table_field1(t, 5),
+                    table_field1(t, 6), table_field1(t, 7), table_field1(t, 8), table_field1(t, 9),
+                    table_field1(t, 10), table_field1(t, 11), pbody, table_field3(t, 12), table_field3(t, 13),
+                    table_field3(t, 14), table_field2(t, 15), table_field2(t, 16), table_field1(t, 17))
+
+
+@njit
+def _arm_rk4(m, d, x, H, n_sub, vA0, vA_rate, aA0, aA_rate, QA0, QA_rate, pAw, tau, fee, v_f, a_f,
+             pbody, pX, pMa0, pMa_rate, pb0, pb_rate, memo):
+    """``arm_rk4_t`` on the model and workspace (named tuples)."""
     key = np.empty(memo.shape[0])
     n = x.shape[0]
     P = pbody.shape[0]
@@ -459,10 +483,27 @@ def arm_evaluate_io_t(mt, dt, x, vA, aA, QA, pAw, tau, fee, v_f, a_f, pbody, pX,
     """``arm_derivative`` and ``arm_io`` in one call from Python, the slope kept in
     ``memo``; ARM_BAD_QA (nothing evaluated) if QA is not near a unit quaternion
     (|QA|^2 <= 0.25), ARM_NOT_FINITE if qdd is not finite."""
+    return _arm_evaluate_io(unpack_model(mt), unpack_data(dt), x, vA, aA, QA, pAw, tau, fee, v_f, a_f, pbody, pX,
+                            pMa, pb, xdot, iu, ju, out, memo)
+
+
+@njit
+def arm_evaluate_io_b(mt, dt, io, pbody, iu, ju, out):
+    """``arm_evaluate_io_t`` with the unit's arrays given by their address table ``io`` (ARM_IO)."""
+    t = io
+    return _arm_evaluate_io(unpack_model(mt), unpack_data(dt), table_field1(t, 0), table_field1(t, 1),
+                            table_field1(t, 3), table_field1(t, 5), table_field1(t, 7), table_field1(t, 8),
+                            table_field1(t, 9), table_field1(t, 10), table_field1(t, 11), pbody, table_field3(t, 12),
+                            table_field3(t, 13), table_field2(t, 15), table_field1(t, 18), iu, ju, out,
+                            table_field1(t, 17))
+
+
+@njit
+def _arm_evaluate_io(m, d, x, vA, aA, QA, pAw, tau, fee, v_f, a_f, pbody, pX, pMa, pb, xdot, iu, ju, out, memo):
+    """``arm_evaluate_io_t`` on the model and workspace (named tuples)."""
     if not QA[0] * QA[0] + QA[1] * QA[1] + QA[2] * QA[2] + QA[3] * QA[3] > 0.25:
         return ARM_BAD_QA
-    d = unpack_data(dt)
-    arm_derivative(unpack_model(mt), d, x, vA, aA, QA, pAw, tau, fee, v_f, a_f, pbody, pX, pMa, pb, xdot)
+    arm_derivative(m, d, x, vA, aA, QA, pAw, tau, fee, v_f, a_f, pbody, pX, pMa, pb, xdot)
     key = np.empty(memo.shape[0])
     _memo_put(memo, key, _arm_key(key, x, vA, aA, QA, pAw, tau, fee, v_f, a_f, pMa, pb), xdot)
     return ARM_OK if arm_io(d, x, aA, iu, ju, out) else ARM_NOT_FINITE

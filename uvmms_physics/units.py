@@ -25,6 +25,7 @@ import dataclasses
 import numpy as np
 
 from . import spatial, unit_kernels
+from .layout import address_table
 from .model import Model, build_model, create_data
 from .system_file import SystemSpec
 
@@ -162,6 +163,26 @@ class VehicleUnit:
 class ArmUnit:
     """One manipulator on its moving base (Algorithm 4). State x = [q (L), qd (L)]."""
 
+    # the attributes its kernels' address table points at (``layout.address_table``)
+    _TABLE = tuple("_" + f if f in ("memo", "xdot") else f for f in unit_kernels.ARM_IO)
+
+    def __setattr__(self, name, value):
+        """Setting an array of the address table (the FMU adapter binds views of its
+        buffer) keeps that array itself, which must then be C-contiguous float64 of the
+        same shape (anything else, a list say, is copied into a new array), and makes the
+        next kernel call rebuild the table."""
+        if name in ArmUnit._TABLE:
+            if isinstance(value, np.ndarray) and value.dtype == np.float64:
+                if not value.flags.c_contiguous:
+                    raise ValueError(f"{name}: a view the kernels read in place must be C-contiguous")
+            else:
+                value = np.array(value, dtype=float)
+            old = self.__dict__.get(name)
+            if old is not None and value.shape != old.shape:
+                raise ValueError(f"{name}: expected shape {old.shape}, got {value.shape}")
+            self.__dict__["_io"] = None
+        object.__setattr__(self, name, value)
+
     def __init__(self, spec: SystemSpec, arm: int | str = 0, x0=None, *, n_substeps: int = 1, ports=()):
         """ports: [(l, position (3) m, rpy (3) rad)]: a port frame C fixed on link l
         (1-based), its origin and axes in link l's frame."""
@@ -216,12 +237,17 @@ class ArmUnit:
         self.b_c, self.b_c_rate = np.zeros((P, 6)), np.zeros((P, 6))
         self._memo = np.zeros(unit_kernels.arm_memo_size(L, P))  # the first RK4 slope (unit_kernels)
 
+    def _table(self) -> np.ndarray:
+        """The address table of this unit's arrays (unit_kernels.ARM_IO), rebuilt after one was set."""
+        t = self._io
+        if t is None:
+            t = self._io = address_table([getattr(self, f) for f in ArmUnit._TABLE])
+        return t
+
     def step(self, H: float) -> None:
         """Advance over H; the fluid velocity is v_f + a_f s, s the time since the step's start."""
-        if not unit_kernels.arm_rk4_t(self.model.kernel, self.data.kernel, self.x, H, self.n_substeps, self.vA,
-                                      self.vA_rate, self.aA, self.aA_rate, self.QA, self.QA_rate, self.pA, self.tau,
-                                      self.f_ee, self.v_f, self.a_f, self.port_body, self.XC, self.Ma_c,
-                                      self.Ma_c_rate, self.b_c, self.b_c_rate, self._memo):
+        if not unit_kernels.arm_rk4_b(self.model.kernel, self.data.kernel, self._table(), self.port_body, H,
+                                      self.n_substeps):
             raise FloatingPointError(f"{self.spec_arm.name} state is not finite")
 
     def evaluate(self) -> None:
@@ -240,9 +266,8 @@ class ArmUnit:
         M_a[iu, ju] (its upper triangle), b, w = reaction()] (``unit_kernels.arm_io``).
         Returns ``unit_kernels.ARM_OK``, ``ARM_BAD_QA`` (|QA|^2 <= 0.25: nothing evaluated)
         or ``ARM_NOT_FINITE`` (qdd)."""
-        return unit_kernels.arm_evaluate_io_t(self.model.kernel, self.data.kernel, self.x, self.vA, self.aA, self.QA,
-                                              self.pA, self.tau, self.f_ee, self.v_f, self.a_f, self.port_body,
-                                              self.XC, self.Ma_c, self.b_c, self._xdot, iu, ju, out, self._memo)
+        return unit_kernels.arm_evaluate_io_b(self.model.kernel, self.data.kernel, self._table(), self.port_body, iu,
+                                              ju, out)
 
     def forward_outputs(self, out: np.ndarray, iu: np.ndarray, ju: np.ndarray) -> bool:
         """``evaluate_forward()`` and ``out`` as ``evaluate_outputs`` writes it; False if qdd is not finite."""
