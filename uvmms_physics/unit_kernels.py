@@ -187,7 +187,43 @@ def vehicle_io(x, nu_dot, w_thr, XA, Q_att, r_att, R, rpy, vA, aA, QA, pA, out, 
 def vehicle_evaluate_io_t(mt, XA, mode, x, w_thr, v_f, a_f, Ma, b, w_react, R, fext0, M, nu_dot, xdot,
                           Q_att, r_att, rpy, vA, aA, QA, pA, out, pos, memo):
     """``vehicle_derivative`` and ``vehicle_io`` in one call from Python; the slope kept in ``memo``."""
-    vehicle_derivative(unpack_model(mt), XA, mode, x, w_thr, v_f, a_f, Ma, b, w_react, R, fext0, M, nu_dot, xdot)
+    return _vehicle_evaluate_io(unpack_model(mt), XA, mode, x, w_thr, v_f, a_f, Ma, b, w_react, R, fext0, M, nu_dot,
+                                xdot, Q_att, r_att, rpy, vA, aA, QA, pA, out, pos, memo)
+
+
+# The arrays of the vehicle unit's address table (``layout.address_table``), in this order.
+VEHICLE_IO = ("XA", "x", "w_thr", "v_f", "a_f", "Ma", "Ma_rate", "b", "b_rate", "w", "w_rate", "R", "fext", "M",
+              "nu_dot", "memo", "xdot", "Q_att", "r_att", "rpy", "vA", "aA", "QA", "pA")
+
+
+@njit
+def vehicle_evaluate_io_b(mt, io, mode, out, pos):
+    """``vehicle_evaluate_io_t`` with the unit's arrays given by their address table ``io`` (VEHICLE_IO)."""
+    t = io
+    return _vehicle_evaluate_io(unpack_model(mt), table_field3(t, 0), mode, table_field1(t, 1), table_field1(t, 2),
+                                table_field1(t, 3), table_field1(t, 4), table_field3(t, 5), table_field2(t, 7),
+                                table_field2(t, 9), table_field2(t, 11), table_field1(t, 12), table_field2(t, 13),
+                                table_field1(t, 14), table_field1(t, 16), table_field2(t, 17), table_field2(t, 18),
+                                table_field1(t, 19), table_field2(t, 20), table_field2(t, 21), table_field2(t, 22),
+                                table_field2(t, 23), out, pos, table_field1(t, 15))
+
+
+@njit
+def vehicle_rk4_b(mt, io, mode, H, n_sub):
+    """``vehicle_rk4_t`` with the unit's arrays given by their address table ``io`` (VEHICLE_IO)."""
+    t = io
+    return _vehicle_rk4(unpack_model(mt), table_field3(t, 0), mode, table_field1(t, 1), H, n_sub, table_field1(t, 2),
+                        table_field1(t, 3), table_field1(t, 4), table_field3(t, 5), table_field3(t, 6),
+                        table_field2(t, 7), table_field2(t, 8), table_field2(t, 9), table_field2(t, 10),
+                        table_field2(t, 11), table_field1(t, 12), table_field2(t, 13), table_field1(t, 14),
+                        table_field1(t, 15))
+
+
+@njit
+def _vehicle_evaluate_io(m, XA, mode, x, w_thr, v_f, a_f, Ma, b, w_react, R, fext0, M, nu_dot, xdot,
+                         Q_att, r_att, rpy, vA, aA, QA, pA, out, pos, memo):
+    """``vehicle_evaluate_io_t`` on the model (named tuple)."""
+    vehicle_derivative(m, XA, mode, x, w_thr, v_f, a_f, Ma, b, w_react, R, fext0, M, nu_dot, xdot)
     key = np.empty(memo.shape[0])
     _memo_put(memo, key, _vehicle_key(key, x, w_thr, v_f, a_f, Ma, b, w_react), xdot)
     return vehicle_io(x, nu_dot, w_thr, XA, Q_att, r_att, R, rpy, vA, aA, QA, pA, out, pos)
@@ -278,7 +314,14 @@ def vehicle_rk4_t(mt, XA, mode, x, H, n_sub, w_thr, v_f, a_f, Ma0, Ma_rate, b0, 
                   R, fext0, M, nu_dot, memo):
     """Advance the vehicle state x (13) in place over H with n_sub RK4 steps; the first
     slope from ``memo`` when it holds it (see above), else computed and kept there."""
-    m = unpack_model(mt)
+    return _vehicle_rk4(unpack_model(mt), XA, mode, x, H, n_sub, w_thr, v_f, a_f, Ma0, Ma_rate, b0, b_rate, w0, w_rate,
+                        R, fext0, M, nu_dot, memo)
+
+
+@njit
+def _vehicle_rk4(m, XA, mode, x, H, n_sub, w_thr, v_f, a_f, Ma0, Ma_rate, b0, b_rate, w0, w_rate,
+                 R, fext0, M, nu_dot, memo):
+    """``vehicle_rk4_t`` on the model (named tuple)."""
     K = XA.shape[0]
     key = np.empty(memo.shape[0])
     Ma = np.empty((K, 6, 6))

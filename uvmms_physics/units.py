@@ -32,8 +32,42 @@ from .system_file import SystemSpec
 COUPLINGS = {"articulated": unit_kernels.ARTICULATED, "wrench": unit_kernels.WRENCH}
 
 
-class VehicleUnit:
+class _Tabled:
+    """A unit whose kernels take its arrays as one address table (``layout.address_table``):
+    the attributes named in ``_TABLE``, in the order of its kernels' table."""
+
+    _TABLE: tuple = ()
+
+    def __setattr__(self, name, value):
+        """Setting an array of the address table (the FMU adapter binds views of its
+        buffer) keeps that array itself, which must then be C-contiguous float64 of the
+        same shape (anything else, a list say, is copied into a new array), and makes the
+        next kernel call rebuild the table."""
+        if name in type(self)._TABLE:
+            if isinstance(value, np.ndarray) and value.dtype == np.float64:
+                if not value.flags.c_contiguous:
+                    raise ValueError(f"{name}: a view the kernels read in place must be C-contiguous")
+            else:
+                value = np.array(value, dtype=float)
+            old = self.__dict__.get(name)
+            if old is not None and value.shape != old.shape:
+                raise ValueError(f"{name}: expected shape {old.shape}, got {value.shape}")
+            self.__dict__["_io"] = None
+        object.__setattr__(self, name, value)
+
+    def _table(self) -> np.ndarray:
+        """The address table of this unit's arrays, rebuilt after one of them was set."""
+        t = self._io
+        if t is None:
+            t = self._io = address_table([getattr(self, f) for f in type(self)._TABLE])
+        return t
+
+
+class VehicleUnit(_Tabled):
     """The 6-DOF vehicle with K attachment ports. State x = [p (3), Q (4), nu (6)]."""
+
+    _TABLE = tuple(f if f in ("XA", "x", "w_thr", "v_f", "a_f", "Ma", "Ma_rate", "b", "b_rate", "w", "w_rate",
+                              "nu_dot") else "_" + f for f in unit_kernels.VEHICLE_IO)
 
     def __init__(self, spec: SystemSpec, x0=None, *, ports=None, coupling: str = "articulated",
                  n_substeps: int = 1):
@@ -72,16 +106,16 @@ class VehicleUnit:
         self._M = np.zeros((6, 6))
         self.nu_dot = np.zeros(6)
         self._xdot = np.zeros(13)
-        self._out = None  # output arrays of outputs()
         self._memo = np.zeros(unit_kernels.vehicle_memo_size(K))  # the first RK4 slope (unit_kernels)
+        # the output arrays of outputs()
+        self._rpy, self._vA, self._aA, self._QA, self._pA = (np.empty(3), np.empty((K, 6)), np.empty((K, 6)),
+                                                             np.empty((K, 4)), np.empty((K, 3)))
+        self._out = (self._rpy, self._vA, self._aA, self._QA, self._pA)
 
     def step(self, H: float) -> None:
         """Advance over H; the fluid velocity is v_f + a_f s, s the time since the step's start."""
         try:
-            finite = unit_kernels.vehicle_rk4_t(self.model.kernel, self.XA, self.mode, self.x, H, self.n_substeps,
-                                       self.w_thr, self.v_f, self.a_f, self.Ma, self.Ma_rate, self.b, self.b_rate,
-                                       self.w, self.w_rate, self._R, self._fext, self._M, self.nu_dot,
-                                       self._memo)
+            finite = unit_kernels.vehicle_rk4_b(self.model.kernel, self._table(), self.mode, H, self.n_substeps)
         except np.linalg.LinAlgError:
             raise FloatingPointError("vehicle state or coupling inputs are not finite (diverged)") from None
         if not finite:
@@ -122,11 +156,7 @@ class VehicleUnit:
         """``evaluate()`` and ``outputs()`` in one compiled call, also writing p, Q, nu,
         rpy, nu_dot, w_thr and every port's vA, aA, QA, pA into ``out`` at the offsets
         ``pos`` (``unit_kernels.vehicle_io``). False if nu_dot is not finite."""
-        o = self._out_arrays()
-        return unit_kernels.vehicle_evaluate_io_t(self.model.kernel, self.XA, self.mode, self.x, self.w_thr, self.v_f,
-                                                  self.a_f, self.Ma, self.b, self.w, self._R, self._fext, self._M,
-                                                  self.nu_dot, self._xdot, self._Q_att, self._r_att, *o, out, pos,
-                                                  self._memo)
+        return unit_kernels.vehicle_evaluate_io_b(self.model.kernel, self._table(), self.mode, out, pos)
 
     def state_outputs(self, out: np.ndarray, pos: np.ndarray) -> None:
         """``out`` as ``evaluate_outputs`` writes it, without the evaluation: the outputs
@@ -160,28 +190,10 @@ class VehicleUnit:
         self.x[:] = x
 
 
-class ArmUnit:
+class ArmUnit(_Tabled):
     """One manipulator on its moving base (Algorithm 4). State x = [q (L), qd (L)]."""
 
-    # the attributes its kernels' address table points at (``layout.address_table``)
     _TABLE = tuple("_" + f if f in ("memo", "xdot") else f for f in unit_kernels.ARM_IO)
-
-    def __setattr__(self, name, value):
-        """Setting an array of the address table (the FMU adapter binds views of its
-        buffer) keeps that array itself, which must then be C-contiguous float64 of the
-        same shape (anything else, a list say, is copied into a new array), and makes the
-        next kernel call rebuild the table."""
-        if name in ArmUnit._TABLE:
-            if isinstance(value, np.ndarray) and value.dtype == np.float64:
-                if not value.flags.c_contiguous:
-                    raise ValueError(f"{name}: a view the kernels read in place must be C-contiguous")
-            else:
-                value = np.array(value, dtype=float)
-            old = self.__dict__.get(name)
-            if old is not None and value.shape != old.shape:
-                raise ValueError(f"{name}: expected shape {old.shape}, got {value.shape}")
-            self.__dict__["_io"] = None
-        object.__setattr__(self, name, value)
 
     def __init__(self, spec: SystemSpec, arm: int | str = 0, x0=None, *, n_substeps: int = 1, ports=()):
         """ports: [(l, position (3) m, rpy (3) rad)]: a port frame C fixed on link l
@@ -236,13 +248,6 @@ class ArmUnit:
         self.Ma_c, self.Ma_c_rate = np.zeros((P, 6, 6)), np.zeros((P, 6, 6))
         self.b_c, self.b_c_rate = np.zeros((P, 6)), np.zeros((P, 6))
         self._memo = np.zeros(unit_kernels.arm_memo_size(L, P))  # the first RK4 slope (unit_kernels)
-
-    def _table(self) -> np.ndarray:
-        """The address table of this unit's arrays (unit_kernels.ARM_IO), rebuilt after one was set."""
-        t = self._io
-        if t is None:
-            t = self._io = address_table([getattr(self, f) for f in ArmUnit._TABLE])
-        return t
 
     def step(self, H: float) -> None:
         """Advance over H; the fluid velocity is v_f + a_f s, s the time since the step's start."""
