@@ -96,6 +96,45 @@ rules:
       scratch this makes (a 6 x 6 index matrix) goes into an np.array(..., dtype=np.intp) that
       converts it
 mutants:
+  # post-speed re-run of units.py and vehicle_pd.py (lead): new survivors
+  "uvmms_control/vehicle_pd.py:VehiclePD.thrust_and_residual: -if self.allocation == \"pseudo-inverse\": => +if self.allocation == \"XXpseudo-inverseXX\":": >-
+    equivalent: the mutant sends the pseudo-inverse allocation down the general path (the numpy law and allocate()), which gives the same bits as the compiled vehicle_pd_pinv (test_control.py compares the two bit for bit) and leaves the allocator's _z the same; only slower
+  "uvmms_control/vehicle_pd.py:VehiclePD.thrust_and_residual: -if self.allocation == \"pseudo-inverse\": => +if self.allocation == \"PSEUDO-INVERSE\":": >-
+    equivalent: the mutant sends the pseudo-inverse allocation down the general path (the numpy law and allocate()), which gives the same bits as the compiled vehicle_pd_pinv (test_control.py compares the two bit for bit) and leaves the allocator's _z the same; only slower
+  "uvmms_physics/units.py:ArmUnit.__init__: -self.x = np.zeros(2 * L) if x0 is None else np.array(x0, dtype=float) => +self.x = np.zeros(2 * L) if x0 is None else np.array(x0, dtype=None)": >-
+    equivalent: x is an array of the units' address table, and _Tabled.__setattr__ converts any value that is not a float64 array to one (np.array(value, dtype=float)), so the state is float with or without the dtype
+  "uvmms_physics/units.py:ArmUnit.__init__: -self.x = np.zeros(2 * L) if x0 is None else np.array(x0, dtype=float) => +self.x = np.zeros(2 * L) if x0 is None else np.array(x0, )": >-
+    equivalent: x is an array of the units' address table, and _Tabled.__setattr__ converts any value that is not a float64 array to one (np.array(value, dtype=float)), so the state is float with or without the dtype
+  "uvmms_physics/units.py:ArmUnit.__init__: -self._memo = np.zeros(unit_kernels.arm_memo_size(L, P))  # the first RK4 slope (unit_kernels) => +self._memo = None  # the first RK4 slope (unit_kernels)": >-
+    detected: a workspace of the wrong size (or None, made a 0-d array by _Tabled.__setattr__) in the address table makes the compiled kernel read outside it; switched on by hand with MUTANT_UNDER_TEST, the test process crashes (segfault) in test_units.py, which no run can miss, not a silent wrong result
+  "uvmms_physics/units.py:VehicleUnit.__init__: -self.w_thr = np.zeros(6) => +self.w_thr = np.zeros(7)": >-
+    killed by test_units.py::test_units_reproduce_whole_system_forward_dynamics when switched on by hand with MUTANT_UNDER_TEST (mutmut marked it suspicious)
+  "uvmms_physics/units.py:VehicleUnit.__init__: -self.Ma = np.zeros((K, 6, 6)) => +self.Ma = None": >-
+    killed by test_units.py::test_units_reproduce_whole_system_forward_dynamics when switched on by hand with MUTANT_UNDER_TEST (mutmut marked it suspicious)
+  "uvmms_physics/units.py:VehicleUnit.__init__: -self.Ma = np.zeros((K, 6, 6)) => +self.Ma = np.zeros((K, 7, 6))": >-
+    killed by test_units.py::test_units_reproduce_whole_system_forward_dynamics when switched on by hand with MUTANT_UNDER_TEST (mutmut marked it suspicious)
+  "uvmms_physics/units.py:VehicleUnit.__init__: -self.Ma = np.zeros((K, 6, 6)) => +self.Ma = np.zeros((K, 6, 7))": >-
+    killed by test_units.py::test_units_reproduce_whole_system_forward_dynamics when switched on by hand with MUTANT_UNDER_TEST (mutmut marked it suspicious)
+  "uvmms_physics/units.py:VehicleUnit.__init__: -self.Ma_rate = np.zeros((K, 6, 6)) => +self.Ma_rate = None": >-
+    killed by test_units.py::test_vehicle_step_is_rk4_of_its_derivative_with_inputs_linear_in_time when switched on by hand with MUTANT_UNDER_TEST (mutmut's worker segfaulted on it)
+  "uvmms_physics/units.py:VehicleUnit.__init__: -self.b = np.zeros((K, 6)) => +self.b = None": >-
+    killed by test_units.py::test_units_reproduce_whole_system_forward_dynamics when switched on by hand with MUTANT_UNDER_TEST (mutmut marked it suspicious)
+  "uvmms_physics/units.py:VehicleUnit.__init__: -self.b = np.zeros((K, 6)) => +self.b = np.zeros((K, 7))": >-
+    killed by test_units.py::test_units_reproduce_whole_system_forward_dynamics when switched on by hand with MUTANT_UNDER_TEST (mutmut marked it suspicious)
+  "uvmms_physics/units.py:VehicleUnit.__init__: -self.w = np.zeros((K, 6))  # reaction wrenches (wrench coupling only) => +self.w = None  # reaction wrenches (wrench coupling only)": >-
+    killed by test_units.py::test_units_reproduce_whole_system_forward_dynamics when switched on by hand with MUTANT_UNDER_TEST (mutmut marked it suspicious)
+  "uvmms_physics/units.py:VehicleUnit.__init__: -self.w = np.zeros((K, 6))  # reaction wrenches (wrench coupling only) => +self.w = np.zeros((K, 7))  # reaction wrenches (wrench coupling only)": >-
+    detected: a workspace of the wrong size (or None, made a 0-d array by _Tabled.__setattr__) in the address table makes the compiled kernel read outside it; switched on by hand with MUTANT_UNDER_TEST, the test process crashes (segfault) in test_units.py, which no run can miss, not a silent wrong result
+  "uvmms_physics/units.py:VehicleUnit.__init__: -self._fext = np.zeros(6) => +self._fext = None": >-
+    killed by test_units.py::test_units_reproduce_whole_system_forward_dynamics when switched on by hand with MUTANT_UNDER_TEST (mutmut marked it suspicious)
+  "uvmms_physics/units.py:VehicleUnit.__init__: -self._xdot = np.zeros(13) => +self._xdot = None": >-
+    killed by test_units.py::test_units_reproduce_whole_system_forward_dynamics when switched on by hand with MUTANT_UNDER_TEST (mutmut marked it suspicious)
+  "uvmms_physics/units.py:VehicleUnit.__init__: -self._memo = np.zeros(unit_kernels.vehicle_memo_size(K))  # the first RK4 slope (unit_kernels) => +self._memo = None  # the first RK4 slope (unit_kernels)": >-
+    detected: a workspace of the wrong size (or None, made a 0-d array by _Tabled.__setattr__) in the address table makes the compiled kernel read outside it; switched on by hand with MUTANT_UNDER_TEST, the test process crashes (segfault) in test_units.py, which no run can miss, not a silent wrong result
+  "uvmms_physics/units.py:VehicleUnit.__init__: -self._out = (self._rpy, self._vA, self._aA, self._QA, self._pA) => +self._out = None": >-
+    equivalent: outputs() then makes its own output arrays at its first call (the path kept for that), and state_outputs writes the same values into the FMU's buffer from them; the kernels' table keeps its own workspace arrays
+  "uvmms_physics/units.py:_Tabled._table: -t = self._io => +t = None": >-
+    equivalent: the address table is then rebuilt at every kernel call, from the same arrays: the same addresses, the same results (only slower)
   # --- uvmms_physics/units.py and the plant FMU adapters (mut-adapt)
   "fmus/vehicle/slave.py:vehicle_table: -T = np.asarray(veh[\"thrusters\"][\"configuration\"], float) if veh.get(\"thrusters\") else np.zeros((6, 0)) => +T = np.asarray(veh[\"thrusters\"][\"configuration\"], float) if veh.get(\"thrusters\") else np.zeros((7, 0))": >-
     equivalent: without thrusters only the number of columns of T is read (n_thr = 0, six empty rows); a seventh empty row is never read
