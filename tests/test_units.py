@@ -265,24 +265,35 @@ def test_arm_end_effector_is_the_whole_systems():
     from tests.conftest import PAPER_SYSTEM
     from uvmms_physics.payload import end_effector_frame
 
+    model = up.build_model(up.load_system_file(PAPER_SYSTEM))
+    for x, k, arm in _arms_on_random_vehicle_states(seed=21, n=5):
+        p_ee, R_ee = arm.end_effector()
+        want = end_effector_frame(model, x, k)
+        assert np.max(np.abs(p_ee - want[:3])) < 5e-15
+        assert np.max(np.abs(R_ee - spatial.quat_to_rot(want[3:7]))) < 5e-15
+
+
+def _arms_on_random_vehicle_states(seed: int, n: int, port_rpy=None):
+    """(x, k, arm) for n random whole-system states x of the paper system and each arm k:
+    an ArmUnit at x's joints, its base moved as the VehicleUnit at x moves port k (vA, QA,
+    pA), evaluated; with port_rpy, a port frame on its last link at the end effector."""
+    from tests.conftest import PAPER_SYSTEM
+
     spec = up.load_system_file(PAPER_SYSTEM)
     model = up.build_model(spec)
-    rng = np.random.default_rng(21)
-    for _ in range(5):
+    rng = np.random.default_rng(seed)
+    for _ in range(n):
         Q = rng.normal(size=4)
         x = np.concatenate([rng.normal(size=3), Q / np.linalg.norm(Q), rng.normal(size=6),
                             rng.normal(size=model.nq), rng.normal(size=model.nq)])
-        veh = VehicleUnit(spec, x[:13])
-        vA, _, QA, pA = veh.port_motion()
+        vA, _, QA, pA = VehicleUnit(spec, x[:13]).port_motion()
         for k in range(model.n_arms):
             sl = model.arm_slice(k)
-            arm = ArmUnit(spec, k, np.r_[x[13:][sl], x[13 + model.nq:][sl]])
+            ports = () if port_rpy is None else [(len(spec.arms[k].joints), spec.arms[k].end_effector, port_rpy)]
+            arm = ArmUnit(spec, k, np.r_[x[13:][sl], x[13 + model.nq:][sl]], ports=ports)
             arm.vA[:], arm.QA[:], arm.pA[:] = vA[k], QA[k], pA[k]
             arm.evaluate()
-            p_ee, R_ee = arm.end_effector()
-            want = end_effector_frame(model, x, k)
-            assert np.max(np.abs(p_ee - want[:3])) < 5e-15
-            assert np.max(np.abs(R_ee - spatial.quat_to_rot(want[3:7]))) < 5e-15
+            yield x, k, arm
 
 
 def test_a_vehicle_state_that_stops_being_finite_is_reported():
@@ -306,25 +317,12 @@ def test_a_port_off_the_last_link_frame_moves_with_the_end_effector():
     from tests.conftest import PAPER_SYSTEM
     from uvmms_physics.payload import end_effector_frame
 
-    spec = up.load_system_file(PAPER_SYSTEM)
-    model = up.build_model(spec)
-    rng = np.random.default_rng(23)
+    model = up.build_model(up.load_system_file(PAPER_SYSTEM))
     rpy = np.array([0.3, -0.5, 1.1])
     Rt = spatial.rot_from_rpy(*rpy)
-    for _ in range(4):
-        Q = rng.normal(size=4)
-        x = np.concatenate([rng.normal(size=3), Q / np.linalg.norm(Q), rng.normal(size=6),
-                            rng.normal(size=model.nq), rng.normal(size=model.nq)])
-        veh = VehicleUnit(spec, x[:13])
-        vA, _, QA, pA = veh.port_motion()
-        for k in range(model.n_arms):
-            sl = model.arm_slice(k)
-            arm = ArmUnit(spec, k, np.r_[x[13:][sl], x[13 + model.nq:][sl]],
-                          ports=[(len(spec.arms[k].joints), spec.arms[k].end_effector, rpy)])
-            arm.vA[:], arm.QA[:], arm.pA[:] = vA[k], QA[k], pA[k]
-            arm.evaluate()
-            vC, _, QC, pC = arm.port_motion()
-            ee = end_effector_frame(model, x, k)
-            assert np.max(np.abs(pC[0] - ee[:3])) < 5e-15
-            assert np.max(np.abs(spatial.quat_to_rot(QC[0]) - spatial.quat_to_rot(ee[3:7]) @ Rt)) < 5e-15
-            assert np.max(np.abs(vC[0] - np.r_[Rt.T @ ee[7:10], Rt.T @ ee[10:13]])) < 5e-15
+    for x, k, arm in _arms_on_random_vehicle_states(seed=23, n=4, port_rpy=rpy):
+        vC, _, QC, pC = arm.port_motion()
+        ee = end_effector_frame(model, x, k)
+        assert np.max(np.abs(pC[0] - ee[:3])) < 5e-15
+        assert np.max(np.abs(spatial.quat_to_rot(QC[0]) - spatial.quat_to_rot(ee[3:7]) @ Rt)) < 5e-15
+        assert np.max(np.abs(vC[0] - np.r_[Rt.T @ ee[7:10], Rt.T @ ee[10:13]])) < 5e-15
