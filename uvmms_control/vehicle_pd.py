@@ -42,7 +42,9 @@ from .references import angle_error
 __all__ = ["VehiclePD", "VehiclePDOutput", "euler_rate_matrix", "rpy_from_quat", "rot_from_quat",
            "TABLE4_KP", "TABLE4_KD", "MODES", "ALLOCATIONS"]
 
+
 def _f(a) -> np.ndarray:
+    """``a`` as the C-contiguous float64 array the compiled law takes."""
     return np.ascontiguousarray(a, dtype=float)
 
 

@@ -183,14 +183,6 @@ def vehicle_io(x, nu_dot, w_thr, XA, Q_att, r_att, R, rpy, vA, aA, QA, pA, out, 
     return _all_finite(nu_dot)
 
 
-@njit
-def vehicle_evaluate_io_t(mt, XA, mode, x, w_thr, v_f, a_f, Ma, b, w_react, R, fext0, M, nu_dot, xdot,
-                          Q_att, r_att, rpy, vA, aA, QA, pA, out, pos, memo):
-    """``vehicle_derivative`` and ``vehicle_io`` in one call from Python; the slope kept in ``memo``."""
-    return _vehicle_evaluate_io(unpack_model(mt), XA, mode, x, w_thr, v_f, a_f, Ma, b, w_react, R, fext0, M, nu_dot,
-                                xdot, Q_att, r_att, rpy, vA, aA, QA, pA, out, pos, memo)
-
-
 # The arrays of the vehicle unit's address table (``layout.address_table``), in this order.
 VEHICLE_IO = ("XA", "x", "w_thr", "v_f", "a_f", "Ma", "Ma_rate", "b", "b_rate", "w", "w_rate", "R", "fext", "M",
               "nu_dot", "memo", "xdot", "Q_att", "r_att", "rpy", "vA", "aA", "QA", "pA")
@@ -198,7 +190,8 @@ VEHICLE_IO = ("XA", "x", "w_thr", "v_f", "a_f", "Ma", "Ma_rate", "b", "b_rate", 
 
 @njit
 def vehicle_evaluate_io_b(mt, io, mode, out, pos):
-    """``vehicle_evaluate_io_t`` with the unit's arrays given by their address table ``io`` (VEHICLE_IO)."""
+    """``vehicle_derivative`` and ``vehicle_io`` in one call from Python, the unit's arrays given by their
+    address table ``io`` (VEHICLE_IO); the slope kept in ``memo``."""
     t = io
     return _vehicle_evaluate_io(unpack_model(mt), table_field3(t, 0), mode, table_field1(t, 1), table_field1(t, 2),
                                 table_field1(t, 3), table_field1(t, 4), table_field3(t, 5), table_field2(t, 7),
@@ -210,7 +203,9 @@ def vehicle_evaluate_io_b(mt, io, mode, out, pos):
 
 @njit
 def vehicle_rk4_b(mt, io, mode, H, n_sub):
-    """``vehicle_rk4_t`` with the unit's arrays given by their address table ``io`` (VEHICLE_IO)."""
+    """Advance the vehicle state x (13) in place over H with n_sub RK4 steps, the unit's arrays
+    given by their address table ``io`` (VEHICLE_IO); the first slope from ``memo`` when it
+    holds it (see the slope memo below), else computed and kept there."""
     t = io
     return _vehicle_rk4(unpack_model(mt), table_field3(t, 0), mode, table_field1(t, 1), H, n_sub, table_field1(t, 2),
                         table_field1(t, 3), table_field1(t, 4), table_field3(t, 5), table_field3(t, 6),
@@ -222,7 +217,7 @@ def vehicle_rk4_b(mt, io, mode, H, n_sub):
 @njit
 def _vehicle_evaluate_io(m, XA, mode, x, w_thr, v_f, a_f, Ma, b, w_react, R, fext0, M, nu_dot, xdot,
                          Q_att, r_att, rpy, vA, aA, QA, pA, out, pos, memo):
-    """``vehicle_evaluate_io_t`` on the model (named tuple)."""
+    """``vehicle_evaluate_io_b`` on the model (named tuple) and the unit's arrays."""
     vehicle_derivative(m, XA, mode, x, w_thr, v_f, a_f, Ma, b, w_react, R, fext0, M, nu_dot, xdot)
     key = np.empty(memo.shape[0])
     _memo_put(memo, key, _vehicle_key(key, x, w_thr, v_f, a_f, Ma, b, w_react), xdot)
@@ -310,18 +305,9 @@ def _vehicle_key(key, x, w_thr, v_f, a_f, Ma, b, w_react):
 
 
 @njit
-def vehicle_rk4_t(mt, XA, mode, x, H, n_sub, w_thr, v_f, a_f, Ma0, Ma_rate, b0, b_rate, w0, w_rate,
-                  R, fext0, M, nu_dot, memo):
-    """Advance the vehicle state x (13) in place over H with n_sub RK4 steps; the first
-    slope from ``memo`` when it holds it (see above), else computed and kept there."""
-    return _vehicle_rk4(unpack_model(mt), XA, mode, x, H, n_sub, w_thr, v_f, a_f, Ma0, Ma_rate, b0, b_rate, w0, w_rate,
-                        R, fext0, M, nu_dot, memo)
-
-
-@njit
 def _vehicle_rk4(m, XA, mode, x, H, n_sub, w_thr, v_f, a_f, Ma0, Ma_rate, b0, b_rate, w0, w_rate,
                  R, fext0, M, nu_dot, memo):
-    """``vehicle_rk4_t`` on the model (named tuple)."""
+    """``vehicle_rk4_b`` on the model (named tuple) and the unit's arrays."""
     K = XA.shape[0]
     key = np.empty(memo.shape[0])
     Ma = np.empty((K, 6, 6))
@@ -414,16 +400,6 @@ def arm_forward_t(mt, dt, aA):
     arm_forward(unpack_model(mt), unpack_data(dt), 0, aA)
 
 
-@njit
-def arm_rk4_t(mt, dt, x, H, n_sub, vA0, vA_rate, aA0, aA_rate, QA0, QA_rate, pAw, tau, fee, v_f, a_f,
-              pbody, pX, pMa0, pMa_rate, pb0, pb_rate, memo):
-    """Advance the arm state x (2L) in place over H with n_sub RK4 steps; the ports'
-    (M_a, b) are linear in time like the base motion. The first slope comes from ``memo``
-    when it holds it (see above), else it is computed and kept there."""
-    return _arm_rk4(unpack_model(mt), unpack_data(dt), x, H, n_sub, vA0, vA_rate, aA0, aA_rate, QA0, QA_rate, pAw,
-                    tau, fee, v_f, a_f, pbody, pX, pMa0, pMa_rate, pb0, pb_rate, memo)
-
-
 # The arrays of an arm unit's address table (``layout.address_table``), in this order.
 ARM_IO = ("x", "vA", "vA_rate", "aA", "aA_rate", "QA", "QA_rate", "pA", "tau", "f_ee", "v_f", "a_f", "XC", "Ma_c",
           "Ma_c_rate", "b_c", "b_c_rate", "memo", "xdot")
@@ -431,7 +407,10 @@ ARM_IO = ("x", "vA", "vA_rate", "aA", "aA_rate", "QA", "QA_rate", "pA", "tau", "
 
 @njit
 def arm_rk4_b(mt, dt, io, pbody, H, n_sub):
-    """``arm_rk4_t`` with the unit's arrays given by their address table ``io`` (ARM_IO)."""
+    """Advance the arm state x (2L) in place over H with n_sub RK4 steps, the unit's arrays given
+    by their address table ``io`` (ARM_IO); the ports' (M_a, b) are linear in time like the
+    base motion. The first slope comes from ``memo`` when it holds it (see the slope memo),
+    else it is computed and kept there."""
     t = io
     return _arm_rk4(unpack_model(mt), unpack_data(dt), table_field1(t, 0), H, n_sub, table_field1(t, 1),
                     table_field1(t, 2), table_field1(t, 3), table_field1(t, 4), table_field1(t, 5),
@@ -443,7 +422,7 @@ def arm_rk4_b(mt, dt, io, pbody, H, n_sub):
 @njit
 def _arm_rk4(m, d, x, H, n_sub, vA0, vA_rate, aA0, aA_rate, QA0, QA_rate, pAw, tau, fee, v_f, a_f,
              pbody, pX, pMa0, pMa_rate, pb0, pb_rate, memo):
-    """``arm_rk4_t`` on the model and workspace (named tuples)."""
+    """``arm_rk4_b`` on the model and workspace (named tuples) and the unit's arrays."""
     key = np.empty(memo.shape[0])
     n = x.shape[0]
     P = pbody.shape[0]
@@ -518,21 +497,14 @@ def arm_io(d, x, aA, iu, ju, out):
     return _all_finite(d.qdd)
 
 
-ARM_OK, ARM_BAD_QA, ARM_NOT_FINITE = 0, 1, 2  # arm_evaluate_io_t's status
-
-
-@njit
-def arm_evaluate_io_t(mt, dt, x, vA, aA, QA, pAw, tau, fee, v_f, a_f, pbody, pX, pMa, pb, xdot, iu, ju, out, memo):
-    """``arm_derivative`` and ``arm_io`` in one call from Python, the slope kept in
-    ``memo``; ARM_BAD_QA (nothing evaluated) if QA is not near a unit quaternion
-    (|QA|^2 <= 0.25), ARM_NOT_FINITE if qdd is not finite."""
-    return _arm_evaluate_io(unpack_model(mt), unpack_data(dt), x, vA, aA, QA, pAw, tau, fee, v_f, a_f, pbody, pX,
-                            pMa, pb, xdot, iu, ju, out, memo)
+ARM_OK, ARM_BAD_QA, ARM_NOT_FINITE = 0, 1, 2  # arm_evaluate_io_b's status
 
 
 @njit
 def arm_evaluate_io_b(mt, dt, io, pbody, iu, ju, out):
-    """``arm_evaluate_io_t`` with the unit's arrays given by their address table ``io`` (ARM_IO)."""
+    """``arm_derivative`` and ``arm_io`` in one call from Python, the unit's arrays given by their
+    address table ``io`` (ARM_IO), the slope kept in ``memo``; ARM_BAD_QA (nothing evaluated)
+    if QA is not near a unit quaternion (|QA|^2 <= 0.25), ARM_NOT_FINITE if qdd is not finite."""
     t = io
     return _arm_evaluate_io(unpack_model(mt), unpack_data(dt), table_field1(t, 0), table_field1(t, 1),
                             table_field1(t, 3), table_field1(t, 5), table_field1(t, 7), table_field1(t, 8),
@@ -543,7 +515,7 @@ def arm_evaluate_io_b(mt, dt, io, pbody, iu, ju, out):
 
 @njit
 def _arm_evaluate_io(m, d, x, vA, aA, QA, pAw, tau, fee, v_f, a_f, pbody, pX, pMa, pb, xdot, iu, ju, out, memo):
-    """``arm_evaluate_io_t`` on the model and workspace (named tuples)."""
+    """``arm_evaluate_io_b`` on the model and workspace (named tuples) and the unit's arrays."""
     if not QA[0] * QA[0] + QA[1] * QA[1] + QA[2] * QA[2] + QA[3] * QA[3] > 0.25:
         return ARM_BAD_QA
     arm_derivative(m, d, x, vA, aA, QA, pAw, tau, fee, v_f, a_f, pbody, pX, pMa, pb, xdot)

@@ -162,24 +162,14 @@ class VehicleUnit(_Tabled):
         """``out`` as ``evaluate_outputs`` writes it, without the evaluation: the outputs
         of the state (p, Q, nu, rpy, vA, QA, pA) are current; nu_dot, aA and w_thr are
         those of the last evaluation."""
-        o = self._out_arrays()
-        unit_kernels.vehicle_io(self.x, self.nu_dot, self.w_thr, self.XA, self._Q_att, self._r_att, self._R, *o, out,
-                                pos)
-
-    def _out_arrays(self):
-        """The arrays ``outputs()`` writes into (made by its first call)."""
-        if self._out is None:
-            self.outputs()
-        return self._out
+        unit_kernels.vehicle_io(self.x, self.nu_dot, self.w_thr, self.XA, self._Q_att, self._r_att, self._R,
+                                *self._out, out, pos)
 
     def outputs(self):
         """(rpy (3), vA (K,6), aA (K,6), QA (K,4), pA (K,3)) as ``rpy()`` and
         ``port_motion()`` give them, from one compiled call into arrays this unit owns
         (overwritten by the next call; call evaluate() first for aA)."""
         o = self._out
-        if o is None:
-            K = self.K
-            o = self._out = (np.empty(3), np.empty((K, 6)), np.empty((K, 6)), np.empty((K, 4)), np.empty((K, 3)))
         unit_kernels.vehicle_outputs(self.x, self.nu_dot, self.XA, self._Q_att, self._r_att, self._R, *o)
         return o
 
