@@ -97,6 +97,10 @@ rules:
       converts it
 mutants:
   # post-speed re-run of units.py and vehicle_pd.py (lead): new survivors
+  "uvmms_physics/units.py:VehicleUnit.__init__: -self.b_rate = np.zeros((K, 6)) => +self.b_rate = None": >-
+    killed by test_units.py::test_vehicle_step_is_rk4_of_its_derivative_with_inputs_linear_in_time when switched on by hand with MUTANT_UNDER_TEST (mutmut marked it suspicious)
+  "uvmms_physics/units.py:VehicleUnit.__init__: -self.w_rate = np.zeros((K, 6)) => +self.w_rate = None": >-
+    killed by test_units.py::test_vehicle_step_is_rk4_of_its_derivative_with_inputs_linear_in_time when switched on by hand with MUTANT_UNDER_TEST (mutmut marked it suspicious)
   "uvmms_control/vehicle_pd.py:VehiclePD.thrust_and_residual: -if self.allocation == \"pseudo-inverse\": => +if self.allocation == \"XXpseudo-inverseXX\":": >-
     equivalent: the mutant sends the pseudo-inverse allocation down the general path (the numpy law and allocate()), which gives the same bits as the compiled vehicle_pd_pinv (test_control.py compares the two bit for bit) and leaves the allocator's _z the same; only slower
   "uvmms_control/vehicle_pd.py:VehiclePD.thrust_and_residual: -if self.allocation == \"pseudo-inverse\": => +if self.allocation == \"PSEUDO-INVERSE\":": >-
