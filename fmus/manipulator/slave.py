@@ -182,7 +182,8 @@ class ManipulatorSlave(PlantSlave):
     """UVMMS manipulator (intermediate approach): a serial arm on a moving base; sends its
     articulated inertia and bias wrench up to the vehicle, and every joint wrench out."""
 
-    STATE_OUTPUTS = True  # q, qd
+    STATE_OUTPUTS = True
+    STATE_GROUPS = ("q", "qd")  # (M_a of an arm without ports depends on no input either, but needs the evaluation)
     PARTIAL_GROUPS = ("aA", "vA_rate", "aA_rate", "QA_rate")  # M_a and b do not depend on aA; rates on nothing
 
     @classmethod

@@ -96,7 +96,12 @@ class VehicleSlave(PlantSlave):
     """UVMMS vehicle (intermediate approach): 6-DOF rigid body with added mass, hydrostatics
     and damping, coupled to K arms through their articulated inertia and bias wrench."""
 
-    STATE_OUTPUTS = True  # p, Q, rpy, nu and every port's vA, QA, pA
+    STATE_OUTPUTS = True
+
+    @property
+    def STATE_GROUPS(self):  # p, Q, rpy, nu and every port's vA, QA, pA (unit_kernels.vehicle_io)
+        K = len(self.DEFAULTS["ports"])
+        return ("p", "Q", "rpy", "nu") + tuple(f"{g}{k}" for k in range(1, K + 1) for g in ("vA", "QA", "pA"))
 
     @classmethod
     def table(cls, defaults):
