@@ -40,26 +40,41 @@ class _Tabled:
 
     def __setattr__(self, name, value):
         """Setting an array of the address table (the FMU adapter binds views of its
-        buffer) keeps that array itself, which must then be C-contiguous float64 of the
-        same shape (anything else, a list say, is copied into a new array), and makes the
-        next kernel call rebuild the table."""
+        buffer) keeps that array itself, which must then be a C-contiguous float64 array
+        of the shape the unit made it with; a list or tuple is copied into a new array of
+        that shape. Anything else raises ValueError naming the array (another shape; an
+        array of another type or layout, which the kernels could only read as a copy,
+        silently apart from the caller's array). The next kernel call rebuilds the table."""
         if name in type(self)._TABLE:
-            if isinstance(value, np.ndarray) and value.dtype == np.float64:
-                if not value.flags.c_contiguous:
-                    raise ValueError(f"{name}: a view the kernels read in place must be C-contiguous")
+            old = self.__dict__.get(name)
+            if isinstance(value, np.ndarray):
+                if value.dtype != np.float64 or not value.flags.c_contiguous:
+                    got = f"{'' if value.flags.c_contiguous else 'non-contiguous '}{value.dtype}"
+                    raise ValueError(f"{type(self).__name__}.{name}: a view the kernels read in place must be "
+                                     f"C-contiguous float64, got a {got} array")
             else:
                 value = np.array(value, dtype=float)
-            old = self.__dict__.get(name)
             if old is not None and value.shape != old.shape:
-                raise ValueError(f"{name}: expected shape {old.shape}, got {value.shape}")
+                raise ValueError(f"{type(self).__name__}.{name}: expected shape {old.shape}, got {value.shape}")
             self.__dict__["_io"] = None
         object.__setattr__(self, name, value)
 
     def _table(self) -> np.ndarray:
-        """The address table of this unit's arrays, rebuilt after one of them was set."""
+        """The address table of this unit's arrays, rebuilt after one of them was set (and
+        then checked against the shapes of the first table); the table holds references
+        to the arrays it points at, so none can be freed while the kernels may read it."""
         t = self._io
         if t is None:
-            t = self._io = address_table([getattr(self, f) for f in type(self)._TABLE])
+            arrays = tuple(getattr(self, f) for f in type(self)._TABLE)
+            shapes = tuple(a.shape for a in arrays)
+            first = self.__dict__.setdefault("_io_shapes", shapes)
+            if shapes != first:
+                bad = next(f for f, a, b in zip(type(self)._TABLE, shapes, first) if a != b)
+                raise ValueError(f"{type(self).__name__}.{bad}: expected shape {first[type(self)._TABLE.index(bad)]}, "
+                                 f"got {shapes[type(self)._TABLE.index(bad)]}")
+            t = address_table(arrays)
+            self.__dict__["_io_arrays"] = arrays
+            self.__dict__["_io"] = t
         return t
 
 
