@@ -20,6 +20,8 @@ from __future__ import annotations
 
 import numpy as np
 
+from uvmms_physics.layout import sl_q
+
 from . import signal_names as sn
 from .feedforward import GravityFeedforward, equilibrium_integral
 from .joint_pid import JointPID
@@ -176,7 +178,7 @@ class JointMode(ArmMode):
         sl = model.arm_slice(spec.index)
         entry = {"name": spec.name, "index": spec.index, "mode": self.references_kind,
                  "joint_types": [j.type for j in model.spec.arms[spec.index].joints],
-                 "q0": x0[13 + sl.start:13 + sl.stop].tolist(), "ik_options": dict(spec.ik_options)}
+                 "q0": x0[sl_q(0, sl.start, sl.stop)].tolist(), "ik_options": dict(spec.ik_options)}
         if self.task_space:
             entry["task_reference"] = [r.to_dict() for r in spec.task_reference]
         else:

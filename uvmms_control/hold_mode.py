@@ -12,6 +12,8 @@ from __future__ import annotations
 
 from dataclasses import replace
 
+from uvmms_physics.layout import sl_q
+
 from .arm_modes import JointMode, register
 from .references import Constant
 
@@ -30,7 +32,7 @@ class HoldMode(JointMode):
 
     def complete(self, spec, model, x0):
         sl = model.arm_slice(spec.index)
-        return replace(spec, joint_reference=tuple(Constant(float(q)) for q in x0[13 + sl.start:13 + sl.stop]))
+        return replace(spec, joint_reference=tuple(Constant(float(q)) for q in x0[sl_q(0, sl.start, sl.stop)]))
 
 
 register(HoldMode())

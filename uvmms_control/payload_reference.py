@@ -20,6 +20,7 @@ import numpy as np
 
 import uvmms_physics as up
 from uvmms_physics import coarse
+from uvmms_physics.layout import SL_NU
 from uvmms_physics.payload import PayloadUnit, end_effector_frame, merged_last_link
 
 from .scenario import SampledController
@@ -105,7 +106,7 @@ def run_monolithic_payload(sc, step_size: float | None = None, with_impulse: boo
     if not p.carried_at_start:
         fb, before = free_path(p.free_start(sc.model, sc.x0()), sc.start_time, t1)
         if t1 < sc.stop_time:  # picked up: the end effector's twist at once
-            impulse = fb.I @ (end_effector_frame(sc.model, at[t1], p.arm)[7:13] - before[-1, 7:13])
+            impulse = fb.I @ (end_effector_frame(sc.model, at[t1], p.arm)[SL_NU] - before[-1, SL_NU])
     if t2 < sc.stop_time:  # released: a free body from the end-effector frame at t2
         after = free_path(end_effector_frame(sc.model, at[t2], p.arm), t2, sc.stop_time)[1]
     states = []

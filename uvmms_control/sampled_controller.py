@@ -6,6 +6,7 @@ import numpy as np
 
 import uvmms_physics as up
 from uvmms_physics import coarse
+from uvmms_physics.layout import SL_NU, SL_P, SL_Q, sl_q, sl_qd
 from uvmms_physics.thrusters import ThrusterBank
 
 from .scenario_spec import Scenario
@@ -48,7 +49,7 @@ class SampledController:
         self.n_thr = m.thruster_matrix.shape[1]
         x0 = sc.x0()
         self.pids = [a.build_pid(m, x0) for a in sc.arms]
-        self.tasks = [a.build_task(m, q0=x0[13 + m.arm_slice(a.index).start:13 + m.arm_slice(a.index).stop])
+        self.tasks = [a.build_task(m, q0=x0[sl_q(m.nq, m.arm_slice(a.index).start, m.arm_slice(a.index).stop)])
                       for a in sc.arms]
         self.feedforwards = [a.build_feedforward(m) for a in sc.arms]
         self._slices = [m.arm_slice(a.index) for a in sc.arms]
@@ -108,8 +109,8 @@ class SampledController:
         m = self.model
         nq = m.nq
         x = np.ascontiguousarray(x, dtype=float)
-        p, Q, nu = x[0:3], x[3:7], x[7:13]
-        q, qd = x[13:13 + nq], x[13 + nq:13 + 2 * nq]
+        p, Q, nu = x[SL_P], x[SL_Q], x[SL_NU]
+        q, qd = x[sl_q(nq)], x[sl_qd(nq)]
         rec: dict = {"t": t}
         eta_ref, eta_rate = self.vehicle_reference(t)
         rec["eta_ref"], rec["eta_ref_rate"] = eta_ref, eta_rate

@@ -12,6 +12,7 @@ import numpy as np
 
 from uvmms_physics import coarse
 from uvmms_physics.current import CurrentSampler
+from uvmms_physics.layout import SL_Q, sl_q
 
 from . import signal_names as sn
 from .arm_modes import TASK_AXES, ArmMode, arm_mode
@@ -100,7 +101,7 @@ class ArmControlSpec:
     def static_torque(self, model, x0) -> np.ndarray:
         """(L,) the static joint torques at the initial state x0 (vehicle attitude, q)."""
         sl = model.arm_slice(self.index)
-        return GravityFeedforward(model, self.index).torque(x0[3:7], x0[13 + sl.start:13 + sl.stop])
+        return GravityFeedforward(model, self.index).torque(x0[SL_Q], x0[sl_q(0, sl.start, sl.stop)])
 
     def initial_integral(self, model, x0) -> np.ndarray | None:
         """I_0 of the PID: None (zero) unless ``start: equilibrium``."""

@@ -37,6 +37,20 @@ X_P = 0  # p (3): vehicle origin in the world, m
 X_Q = 3  # Q (4): unit quaternion (w, x, y, z), vehicle to world
 X_NU = 7  # nu (6): vehicle body twist [omega; v]
 X_JOINTS = 13  # q (nq) then qd (nq)
+X_VEHICLE = X_JOINTS  # size of the vehicle's (and a free body's) state [p, Q, nu]
+SL_P = slice(X_P, X_Q)  # x[SL_P]: p
+SL_Q = slice(X_Q, X_NU)  # x[SL_Q]: Q
+SL_NU = slice(X_NU, X_JOINTS)  # x[SL_NU]: nu
+
+
+def sl_q(nq: int, start: int = 0, stop: int | None = None) -> slice:
+    """x[sl_q(nq)]: the joint positions q (the joints start..stop of them, if given)."""
+    return slice(X_JOINTS + start, X_JOINTS + (nq if stop is None else stop))
+
+
+def sl_qd(nq: int) -> slice:
+    """x[sl_qd(nq)]: the joint rates qd."""
+    return slice(X_JOINTS + nq, X_JOINTS + 2 * nq)
 
 # hydrodynamics of a body
 HYDRO_PAPER, HYDRO_FOSSEN = 0, 1

@@ -28,6 +28,7 @@ import numpy as np
 
 from . import spatial, unit_kernels
 from .hydro import fossen_at_origin, to_spatial_order
+from .layout import SL_NU, SL_P, SL_Q, X_VEHICLE, sl_q, sl_qd
 from .system_file import BodySpec, FossenHydro, SystemSpec, VehicleSpec, parse_system
 from .units import VehicleUnit
 
@@ -82,15 +83,15 @@ class PayloadUnit:
 
     def _follow_port(self) -> None:
         x = self.free_body.x
-        x[0:3], x[3:7], x[7:13] = self.pA, self.QA / np.linalg.norm(self.QA), self.vA
+        x[SL_P], x[SL_Q], x[SL_NU] = self.pA, self.QA / np.linalg.norm(self.QA), self.vA
 
     def evaluate(self) -> None:
         """Ma, b at the current inputs (carried), or the free body's nu_dot (free)."""
         if self.mode == CARRIED:
             self._follow_port()
             self.Ma[:] = self.I
-            spatial_R = spatial.quat_to_rot(self.x[3:7])
-            unit_kernels.body_bias_t(self.model.kernel, spatial_R, self.x[7:13], np.zeros(6), self.v_f, self.a_f,
+            spatial_R = spatial.quat_to_rot(self.x[SL_Q])
+            unit_kernels.body_bias_t(self.model.kernel, spatial_R, self.x[SL_NU], np.zeros(6), self.v_f, self.a_f,
                                      self._fext, self.b)
         else:
             self.Ma[:] = 0.0
@@ -108,7 +109,7 @@ class PayloadUnit:
             self.mode, self.t_released = FREE, self.t
         elif (self.mode == FREE and self.t_released < self.attach_time - eps <= self.t
               and self.t < self.release_time - eps):
-            self.impulse[:] = self.I @ (self.vA - self.x[7:13])  # inelastic: momentum change of the payload
+            self.impulse[:] = self.I @ (self.vA - self.x[SL_NU])  # inelastic: momentum change of the payload
             self.mode = CARRIED
         if self.mode == FREE:
             fb = self.free_body
@@ -122,9 +123,10 @@ class PayloadUnit:
         return np.r_[self.x, self.mode, self.t, self.t_released, self.impulse]
 
     def set_state(self, s) -> None:
-        self.x[:] = s[:13]
-        self.mode, self.t = int(s[13]), float(s[14])
-        self.t_released, self.impulse[:] = float(s[15]), s[16:22]
+        n = X_VEHICLE  # [x (13), mode, t, t_released, impulse (6)], as get_state gives it
+        self.x[:] = s[:n]
+        self.mode, self.t = int(s[n]), float(s[n + 1])
+        self.t_released, self.impulse[:] = float(s[n + 2]), s[n + 3:n + 9]
 
 
 def merged_last_link(spec: SystemSpec, arm: int, body: BodySpec, port) -> SystemSpec:
@@ -186,7 +188,7 @@ def end_effector_frame(model, x, arm: int) -> np.ndarray:
 
     d = create_data(model)
     nq = model.nq
-    forward_kinematics(model, d, x[0:3], x[3:7], x[7:13], x[13:13 + nq], x[13 + nq:])
+    forward_kinematics(model, d, x[SL_P], x[SL_Q], x[SL_NU], x[sl_q(nq)], x[sl_qd(nq)])
     i = int(model.arm_hi[arm]) - 1
     r = model.r_ee[arm]
     X = spatial.motion_transform(spatial.homogeneous(np.eye(3), r))
@@ -230,14 +232,14 @@ class PayloadSpec:
         """(13,) [p, Q, nu] of the payload free from the start (before its pick-up), at the
         whole-system initial state x0."""
         x = end_effector_frame(model, x0, self.arm)  # what is not given: there, at rest
-        x[7:13] = 0.0
+        x[SL_NU] = 0.0
         s = self.initial_state or {}
         if "position" in s:
-            x[0:3] = s["position"]
+            x[SL_P] = s["position"]
         if "rpy" in s:
-            x[3:7] = spatial.quat_from_rpy(*s["rpy"])
+            x[SL_Q] = spatial.quat_from_rpy(*s["rpy"])
         if "twist" in s:
-            x[7:13] = s["twist"]
+            x[SL_NU] = s["twist"]
         return x
 
 

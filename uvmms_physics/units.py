@@ -25,7 +25,7 @@ import dataclasses
 import numpy as np
 
 from . import spatial, unit_kernels
-from .layout import address_table
+from .layout import SL_NU, SL_P, SL_Q, X_VEHICLE, address_table
 from .model import Model, build_model, create_data
 from .system_file import SystemSpec
 
@@ -101,8 +101,8 @@ class VehicleUnit(_Tabled):
         self.model = vm
         self.mode = COUPLINGS[coupling]
         self.n_substeps = int(n_substeps)
-        self.x = np.zeros(13)
-        self.x[3] = 1.0
+        self.x = np.zeros(X_VEHICLE)
+        self.x[SL_Q.start] = 1.0
         if x0 is not None:
             self.x[:] = x0
         # inputs
@@ -145,7 +145,7 @@ class VehicleUnit(_Tabled):
     # outputs (call evaluate() first for nu_dot / aA)
     @property
     def R(self) -> np.ndarray:
-        return spatial.quat_to_rot(self.x[3:7])
+        return spatial.quat_to_rot(self.x[SL_Q])
 
     def rpy(self) -> np.ndarray:
         return spatial.rpy_from_rot(self.R)
@@ -153,8 +153,8 @@ class VehicleUnit(_Tabled):
     def port_motion(self):
         """(vA (K,6), aA (K,6), QA (K,4), pA (K,3)) of every attachment frame."""
         x = self.x
-        R = spatial.quat_to_rot(x[3:7])
-        vA = self.XA @ x[7:13]
+        R = spatial.quat_to_rot(x[SL_Q])
+        vA = self.XA @ x[SL_NU]
         aA = self.XA @ self.nu_dot
         w, v = x[3], x[4:7]  # QA = Q (x) Q_att (Hamilton product), vectorised over ports
         qa = self._Q_att
@@ -164,7 +164,7 @@ class VehicleUnit(_Tabled):
         QA[:, 1] = w * a1 + qa[:, 0] * v[0] + v[1] * a3 - v[2] * a2
         QA[:, 2] = w * a2 + qa[:, 0] * v[1] + v[2] * a1 - v[0] * a3
         QA[:, 3] = w * a3 + qa[:, 0] * v[2] + v[0] * a2 - v[1] * a1
-        pA = x[0:3] + self._r_att @ R.T
+        pA = x[SL_P] + self._r_att @ R.T
         return vA, aA, QA, pA
 
     def evaluate_outputs(self, out: np.ndarray, pos: np.ndarray) -> bool:

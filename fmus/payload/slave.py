@@ -6,6 +6,7 @@ import math
 
 import numpy as np
 
+from uvmms_physics.layout import SL_NU, SL_P, SL_Q
 from uvmms_physics.payload import CARRIED, PayloadUnit, payload_body
 from uvmms_physics.spatial import quat_from_rpy
 from uvmms_physics.system_file import parse_system
@@ -104,6 +105,6 @@ class PayloadSlave(PlantSlave):
             raise UnitError("payload bias wrench is not finite (diverging coupling?)")
         self.g("Ma")[:] = u.Ma[_IU, _JU]
         self.g("b")[:] = u.b
-        self.g("p")[:], self.g("Q")[:], self.g("nu")[:] = u.x[0:3], u.x[3:7], u.x[7:13]
+        self.g("p")[:], self.g("Q")[:], self.g("nu")[:] = u.x[SL_P], u.x[SL_Q], u.x[SL_NU]
         self.g("carried")[:] = float(u.mode == CARRIED)
         self.g("impulse")[:] = u.impulse

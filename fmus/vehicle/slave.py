@@ -5,6 +5,7 @@ from __future__ import annotations
 import numpy as np
 
 from uvmms_physics import spatial, unit_kernels
+from uvmms_physics.layout import SL_NU, SL_P, SL_Q, X_VEHICLE
 from uvmms_physics.units import VehicleUnit
 
 from ..common.params import body_from_params, body_params, parse_with_fmi_names
@@ -128,10 +129,10 @@ class VehicleSlave(PlantSlave):
             raise UnitError(f"parameter coupling: expected 0 (articulated) or 1 (wrench), got {self.ints['coupling']}")
         if self.ints["n_substeps"] < 1:
             raise UnitError(f"parameter n_substeps: expected >= 1, got {self.ints['n_substeps']}")
-        x0 = np.zeros(13)
-        x0[0:3] = self.g("p0")
-        x0[3:7] = spatial.quat_from_rpy(*self.g("rpy0"))
-        x0[7:13] = self.g("nu0")
+        x0 = np.zeros(X_VEHICLE)
+        x0[SL_P] = self.g("p0")
+        x0[SL_Q] = spatial.quat_from_rpy(*self.g("rpy0"))
+        x0[SL_NU] = self.g("nu0")
         self.unit = VehicleUnit(spec, x0, ports=ports, coupling=("articulated", "wrench")[self.ints["coupling"]],
                                 n_substeps=self.ints["n_substeps"])
         self.T = np.asarray(T, float).reshape(6, n_thr)
