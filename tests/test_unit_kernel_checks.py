@@ -6,7 +6,9 @@ write through a row that does not fit: a wrongly sized array bound to a unit, an
 another type or layout (which could only be read as a copy, silently apart from the
 caller's), a table of another unit, an output array too short. Each raises ValueError
 naming what is wrong, before anything is read or written; an array rebound correctly is
-the one the kernels then read."""
+the one the kernels then read. The hot kernels themselves do not check on every call (it
+would cost 2-5 % of an evaluation): every table a unit builds passes the compiled check
+(``unit_kernels.check_arm_table`` / ``check_vehicle_table``) first."""
 import numpy as np
 import pytest
 
@@ -94,54 +96,70 @@ def _table_with(u, field, arr):
 
 @pytest.mark.parametrize("field,shape", [("tau", (4,)), ("x", (5,)), ("Ma_c", (1, 6, 6)), ("_memo", (3,)),
                                          ("QA", (3,))])
-def test_an_arm_kernel_given_a_wrongly_sized_row_raises(spec, field, shape):
+def test_an_arm_table_with_a_wrongly_sized_row_raises(spec, field, shape):
     u = _arm(spec)
     x0 = u.x.copy()
     t, keep = _table_with(u, field, np.zeros(shape))
     with pytest.raises(ValueError, match="arm unit kernel: an array of the address table has the wrong shape"):
-        unit_kernels.arm_rk4_b(u.model.kernel, u.data.kernel, t, u.port_body, 0.01, 1)
+        unit_kernels.check_arm_table_py(u.model.kernel, t, u.port_body)
+    # the kernels (hot: unchecked per call) only get tables the unit built and checked: an
+    # array swapped in behind the unit's back is refused before a step or an evaluation
+    x = u.x
+    u.__dict__[field] = np.zeros(shape)
+    u.__dict__["_io"] = None
     with pytest.raises(ValueError, match="arm unit kernel: an array of the address table has the wrong shape"):
-        unit_kernels.arm_evaluate_io_b(u.model.kernel, u.data.kernel, t, u.port_body, IU, JU, np.zeros(42))
-    assert np.array_equal(u.x, x0)  # nothing stepped
+        u.step(0.01)
+    with pytest.raises(ValueError, match="arm unit kernel: an array of the address table has the wrong shape"):
+        u.evaluate_outputs(np.zeros(42), IU, JU)
+    assert np.array_equal(x, x0)  # nothing stepped
 
 
-def test_an_arm_kernel_given_another_units_table_raises(spec):
+def test_an_arm_table_of_another_unit_raises(spec):
     """The table of a one-link unit with a port, given with the three-link arm's model (and
-    the other way round): refused, whichever way."""
+    the other way round): refused by the check every table a unit builds passes."""
     arm, link = _arm(spec), LinkUnit(spec, 0, 0)
     with pytest.raises(ValueError, match="arm unit kernel"):
-        unit_kernels.arm_rk4_b(arm.model.kernel, arm.data.kernel, link._table(), arm.port_body, 0.01, 1)
+        unit_kernels.check_arm_table_py(arm.model.kernel, link._table(), arm.port_body)
     with pytest.raises(ValueError, match="arm unit kernel"):
-        unit_kernels.arm_rk4_b(link.model.kernel, link.data.kernel, arm._table(), link.port_body, 0.01, 1)
+        unit_kernels.check_arm_table_py(link.model.kernel, arm._table(), link.port_body)
     with pytest.raises(ValueError, match="arm unit kernel"):  # a port on a body the arm does not have
-        unit_kernels.arm_rk4_b(link.model.kernel, link.data.kernel, link._table(), np.array([5]), 0.01, 1)
+        unit_kernels.check_arm_table_py(link.model.kernel, link._table(), np.array([5]))
+    unit_kernels.check_arm_table_py(link.model.kernel, link._table(), link.port_body)  # its own: fine
 
 
 @pytest.mark.parametrize("field,shape", [("Ma", (3, 6, 6)), ("x", (12,)), ("w_thr", (3,)), ("_memo", (10,)),
                                          ("_pA", (4, 4))])
-def test_a_vehicle_kernel_given_a_wrongly_sized_row_raises(spec, field, shape):
+def test_a_vehicle_table_with_a_wrongly_sized_row_raises(spec, field, shape):
     u = VehicleUnit(spec)
     x0 = u.x.copy()
     t, keep = _table_with(u, field, np.zeros(shape))
     with pytest.raises(ValueError, match="vehicle unit kernel: an array of the address table has the wrong shape"):
-        unit_kernels.vehicle_rk4_b(u.model.kernel, t, u.mode, 0.01, 1)
-    pos = np.arange(6 + 4 * u.K, dtype=np.int64) * 0
-    with pytest.raises(ValueError, match="vehicle unit kernel"):
-        unit_kernels.vehicle_evaluate_io_b(u.model.kernel, t, u.mode, np.zeros(200), pos)
-    assert np.array_equal(u.x, x0)
+        unit_kernels.check_vehicle_table(t)
+    x = u.x
+    u.__dict__[field] = np.zeros(shape)
+    u.__dict__["_io"] = None
+    with pytest.raises(ValueError, match="vehicle unit kernel: an array of the address table has the wrong shape"):
+        u.step(0.01)
+    with pytest.raises(ValueError, match="vehicle unit kernel: an array of the address table has the wrong shape"):
+        u.evaluate_outputs(np.zeros(200), POS)
+    assert np.array_equal(x, x0)
 
 
-def test_output_arrays_too_short_raise(spec):
+POS = np.array([0, 3, 7, 13, 16, 22] + [28 + 19 * k + o for k in range(4) for o in (0, 6, 12, 16)], dtype=np.int64)
+
+
+def test_output_arrays_that_do_not_fit_raise(spec):
     arm = _arm(spec)
-    with pytest.raises(ValueError, match="arm_io: expected"):
+    with pytest.raises(ValueError, match="ArmUnit outputs: expected a float64 array of 42"):
         arm.evaluate_outputs(np.zeros(41), IU, JU)
-    with pytest.raises(ValueError, match="arm_io: expected"):
+    with pytest.raises(ValueError, match="ArmUnit outputs: iu must be 21"):
         arm.evaluate_outputs(np.zeros(42), IU[:20], JU[:20])
+    with pytest.raises(ValueError, match="ArmUnit outputs: ju must be 21"):
+        arm.forward_outputs(np.zeros(42), IU, JU + 1)
     v = VehicleUnit(spec)
-    pos = np.array([0, 3, 7, 13, 16, 22] + [28 + 19 * k + o for k in range(4) for o in (0, 6, 12, 16)], dtype=np.int64)
     out = np.zeros(28 + 19 * 4)
-    assert v.evaluate_outputs(out, pos)  # the right size: fine
-    with pytest.raises(ValueError, match="vehicle_io: an output offset does not fit"):
-        v.evaluate_outputs(out[:-1], pos)
-    with pytest.raises(ValueError, match="vehicle_io: expected 6 \\+ 4 K output offsets"):
-        v.evaluate_outputs(out, pos[:-1])
+    assert v.evaluate_outputs(out, POS)  # the right size: fine
+    with pytest.raises(ValueError, match="VehicleUnit outputs: an output offset does not fit"):
+        v.evaluate_outputs(out[:-1], POS)
+    with pytest.raises(ValueError, match="VehicleUnit outputs: expected 22 int64 output offsets"):
+        v.state_outputs(out, POS[:-1])

@@ -158,14 +158,8 @@ def vehicle_inputs(r, T, u_lo, vf_lo, af_lo, ma_idx, b_idx, w_idx, w_thr, v_f, a
 def vehicle_io(x, nu_dot, w_thr, XA, Q_att, r_att, R, rpy, vA, aA, QA, pA, out, pos):
     """``vehicle_outputs`` and then, into the FMU buffer ``out``: p, Q, nu (from x), rpy,
     nu_dot, w_thr at offsets pos[0..5] and each port's vA, aA, QA, pA at pos[6 + 4k + 0..3].
-    False if nu_dot is not finite. Offsets that do not fit ``out`` raise ValueError (nothing written)."""
-    K = XA.shape[0]
-    if pos.shape[0] != 6 + 4 * K:
-        raise ValueError("vehicle_io: expected 6 + 4 K output offsets")
-    for j in range(pos.shape[0]):
-        w = (3, 4, 6, 3, 6, 6)[j] if j < 6 else (6, 6, 4, 3)[(j - 6) % 4]
-        if not 0 <= pos[j] <= out.shape[0] - w:
-            raise ValueError("vehicle_io: an output offset does not fit the output array")
+    False if nu_dot is not finite. That ``pos`` fits ``out`` is the caller's to check
+    (``units.VehicleUnit`` does)."""
     vehicle_outputs(x, nu_dot, XA, Q_att, r_att, R, rpy, vA, aA, QA, pA)
     for i in range(3):
         out[pos[0] + i] = x[i]
@@ -224,9 +218,8 @@ def check_vehicle_table(t):
 @njit
 def vehicle_evaluate_io_b(mt, io, mode, out, pos):
     """``vehicle_derivative`` and ``vehicle_io`` in one call from Python, the unit's arrays given by their
-    address table ``io`` (VEHICLE_IO, checked: ``check_vehicle_table``); the slope kept in ``memo``."""
+    address table ``io`` (VEHICLE_IO; ``units.VehicleUnit`` checks the table it builds); the slope kept in ``memo``."""
     t = io
-    check_vehicle_table(t)
     return _vehicle_evaluate_io(unpack_model(mt), table_field3(t, 0), mode, table_field1(t, 1), table_field1(t, 2),
                                 table_field1(t, 3), table_field1(t, 4), table_field3(t, 5), table_field2(t, 7),
                                 table_field2(t, 9), table_field2(t, 11), table_field1(t, 12), table_field2(t, 13),
@@ -239,10 +232,9 @@ def vehicle_evaluate_io_b(mt, io, mode, out, pos):
 def vehicle_rk4_b(mt, io, mode, H, n_sub):
     """Advance the vehicle state x (13) in place over H with n_sub RK4 steps, the unit's arrays
     given by their address table ``io`` (VEHICLE_IO); the first slope from ``memo`` when it
-    holds it (see the slope memo below), else computed and kept there. The table is checked
-    (``check_vehicle_table``)."""
+    holds it (see the slope memo below), else computed and kept there. The table must have
+    passed ``check_vehicle_table`` (the unit checks every table it builds)."""
     t = io
-    check_vehicle_table(t)
     return _vehicle_rk4(unpack_model(mt), table_field3(t, 0), mode, table_field1(t, 1), H, n_sub, table_field1(t, 2),
                         table_field1(t, 3), table_field1(t, 4), table_field3(t, 5), table_field3(t, 6),
                         table_field2(t, 7), table_field2(t, 8), table_field2(t, 9), table_field2(t, 10),
@@ -445,24 +437,38 @@ ARM_IO = ("x", "vA", "vA_rate", "aA", "aA_rate", "QA", "QA_rate", "pA", "tau", "
 def check_arm_table(m, t, pbody):
     """Raise ValueError unless the address table ``t`` has the rows of ARM_IO with the
     shapes of one arm unit of model ``m`` (L joints) with P = len(pbody) ports: a wrongly
-    sized array, or a table of another unit, is refused before anything is read through it."""
+    sized array, or a table of another unit, is refused before anything is read through
+    it (one sum of the mismatches, one branch: a few ns a call)."""
     if t.shape[0] != 19 or t.shape[1] != 4:
         raise ValueError("arm unit kernel: the address table must have the 19 rows of ARM_IO")
     L = m.jtype.shape[0] - 1
     P = pbody.shape[0]
-    ok = (_dims_are(t, 0, 2 * L, 1, 1) and _dims_are(t, 1, 6, 1, 1) and _dims_are(t, 2, 6, 1, 1)
-          and _dims_are(t, 3, 6, 1, 1) and _dims_are(t, 4, 6, 1, 1) and _dims_are(t, 5, 4, 1, 1)
-          and _dims_are(t, 6, 4, 1, 1) and _dims_are(t, 7, 3, 1, 1) and _dims_are(t, 8, L, 1, 1)
-          and _dims_are(t, 9, 6, 1, 1) and _dims_are(t, 10, 3, 1, 1) and _dims_are(t, 11, 3, 1, 1)
-          and _dims_are(t, 12, P, 6, 6) and _dims_are(t, 13, P, 6, 6) and _dims_are(t, 14, P, 6, 6)
-          and _dims_are(t, 15, P, 6, 1) and _dims_are(t, 16, P, 6, 1)
-          and _dims_are(t, 17, 1 + (2 * L + 6 + 6 + 4 + 3 + L + 6 + 3 + 3 + 42 * P) + 2 * L, 1, 1)
-          and _dims_are(t, 18, 2 * L, 1, 1))
-    if not ok:
-        raise ValueError("arm unit kernel: an array of the address table has the wrong shape (ARM_IO)")
+    bad = 0
+    for j in (0, 18):  # x, xdot
+        bad += (t[j, 1] != 2 * L) + (t[j, 2] != 1) + (t[j, 3] != 1)
+    for j in (1, 2, 3, 4, 9):  # vA, vA_rate, aA, aA_rate, f_ee
+        bad += (t[j, 1] != 6) + (t[j, 2] != 1) + (t[j, 3] != 1)
+    for j in (5, 6):  # QA, QA_rate
+        bad += (t[j, 1] != 4) + (t[j, 2] != 1) + (t[j, 3] != 1)
+    for j in (7, 10, 11):  # pA, v_f, a_f
+        bad += (t[j, 1] != 3) + (t[j, 2] != 1) + (t[j, 3] != 1)
+    bad += (t[8, 1] != L) + (t[8, 2] != 1) + (t[8, 3] != 1)  # tau
+    for j in (12, 13, 14):  # XC, Ma_c, Ma_c_rate
+        bad += (t[j, 1] != P) + (t[j, 2] != 6) + (t[j, 3] != 6)
+    for j in (15, 16):  # b_c, b_c_rate
+        bad += (t[j, 1] != P) + (t[j, 2] != 6) + (t[j, 3] != 1)
+    bad += (t[17, 1] != 1 + (2 * L + 6 + 6 + 4 + 3 + L + 6 + 3 + 3 + 42 * P) + 2 * L) + (t[17, 2] != 1) + (t[17, 3] != 1)
     for k in range(P):
-        if not 1 <= pbody[k] <= L:
-            raise ValueError("arm unit kernel: a port's body is not a link of this arm")
+        bad += (pbody[k] < 1) + (pbody[k] > L)
+    if bad:
+        raise ValueError("arm unit kernel: an array of the address table has the wrong shape (ARM_IO), "
+                         "or a port is not on a link of this arm")
+
+
+@njit
+def check_arm_table_py(mt, t, pbody):
+    """``check_arm_table`` from Python (the packed model ``mt``)."""
+    check_arm_table(unpack_model(mt), t, pbody)
 
 
 @njit
@@ -470,11 +476,10 @@ def arm_rk4_b(mt, dt, io, pbody, H, n_sub):
     """Advance the arm state x (2L) in place over H with n_sub RK4 steps, the unit's arrays given
     by their address table ``io`` (ARM_IO); the ports' (M_a, b) are linear in time like the
     base motion. The first slope comes from ``memo`` when it holds it (see the slope memo),
-    else it is computed and kept there. The table is checked (``check_arm_table``)."""
+    else it is computed and kept there. The table must have passed ``check_arm_table`` (the
+    unit checks every table it builds: once per build, not on every call of a hot kernel)."""
     t = io
-    m = unpack_model(mt)
-    check_arm_table(m, t, pbody)
-    return _arm_rk4(m, unpack_data(dt), table_field1(t, 0), H, n_sub, table_field1(t, 1),
+    return _arm_rk4(unpack_model(mt), unpack_data(dt), table_field1(t, 0), H, n_sub, table_field1(t, 1),
                     table_field1(t, 2), table_field1(t, 3), table_field1(t, 4), table_field1(t, 5),
                     table_field1(t, 6), table_field1(t, 7), table_field1(t, 8), table_field1(t, 9),
                     table_field1(t, 10), table_field1(t, 11), pbody, table_field3(t, 12), table_field3(t, 13),
@@ -538,14 +543,10 @@ def arm_io(d, x, aA, iu, ju, out):
     """The arm unit's plant outputs after an evaluation, into one array:
     out = [q (L), qd (L), qdd (L), M_a at A upper triangle (21: M_a[iu[n], ju[n]]), b (6),
     w (6)], w = -(M_a aA + b) the reaction on the vehicle (eq. 32). False if qdd is not finite.
-    A wrongly sized ``out``, ``iu``, ``ju`` or ``aA`` raises ValueError (nothing written)."""
+    The sizes of ``out``, ``iu`` and ``ju`` are the caller's to check (``units.ArmUnit``
+    does: ``check_arm_outputs``)."""
     n = x.shape[0]
     L = n // 2
-    if iu.shape[0] != 21 or ju.shape[0] != 21 or aA.shape[0] != 6 or out.shape[0] != n + L + 33:
-        raise ValueError("arm_io: expected iu, ju of 21, aA of 6 and out of 3 L + 33 (q, qd, qdd, M_a, b, w)")
-    for k in range(21):
-        if not (0 <= iu[k] < 6 and 0 <= ju[k] < 6):
-            raise ValueError("arm_io: iu, ju must index a 6x6 matrix")
     for i in range(n):
         out[i] = x[i]
     o = n
@@ -573,10 +574,9 @@ def arm_evaluate_io_b(mt, dt, io, pbody, iu, ju, out):
     """``arm_derivative`` and ``arm_io`` in one call from Python, the unit's arrays given by their
     address table ``io`` (ARM_IO), the slope kept in ``memo``; ARM_BAD_QA (nothing evaluated)
     if QA is not near a unit quaternion (|QA|^2 <= 0.25), ARM_NOT_FINITE if qdd is not finite.
-    The table is checked (``check_arm_table``)."""
+    The table must have passed ``check_arm_table`` (the unit checks every table it builds)."""
     t = io
     m = unpack_model(mt)
-    check_arm_table(m, t, pbody)
     return _arm_evaluate_io(m, unpack_data(dt), table_field1(t, 0), table_field1(t, 1),
                             table_field1(t, 3), table_field1(t, 5), table_field1(t, 7), table_field1(t, 8),
                             table_field1(t, 9), table_field1(t, 10), table_field1(t, 11), pbody, table_field3(t, 12),

@@ -73,9 +73,13 @@ class _Tabled:
                 raise ValueError(f"{type(self).__name__}.{bad}: expected shape {first[type(self)._TABLE.index(bad)]}, "
                                  f"got {shapes[type(self)._TABLE.index(bad)]}")
             t = address_table(arrays)
+            self._check_table(t)
             self.__dict__["_io_arrays"] = arrays
             self.__dict__["_io"] = t
         return t
+
+    def _check_table(self, t) -> None:  # pragma: no cover - per unit
+        """The kernels' own check of a table this unit built (ValueError if a row does not fit)."""
 
 
 class VehicleUnit(_Tabled):
@@ -171,12 +175,51 @@ class VehicleUnit(_Tabled):
         """``evaluate()`` and ``outputs()`` in one compiled call, also writing p, Q, nu,
         rpy, nu_dot, w_thr and every port's vA, aA, QA, pA into ``out`` at the offsets
         ``pos`` (``unit_kernels.vehicle_io``). False if nu_dot is not finite."""
+        if out is not self._out_checked or pos is not self._pos_checked:
+            self._check_outputs(out, pos)
         return unit_kernels.vehicle_evaluate_io_b(self.model.kernel, self._table(), self.mode, out, pos)
+
+    def bind_outputs(self, out: np.ndarray, pos: np.ndarray) -> None:
+        """Check ``out`` and ``pos`` once (as ``evaluate_outputs`` does) and keep them for
+        ``evaluate_bound`` / ``state_bound`` (the FMU adapter's buffer and offsets)."""
+        self._check_outputs(out, pos)
+        self._bound = (out, pos)
+
+    def evaluate_bound(self) -> bool:
+        """``evaluate_outputs`` into the arrays of ``bind_outputs``."""
+        out, pos = self._bound
+        return unit_kernels.vehicle_evaluate_io_b(self.model.kernel, self._table(), self.mode, out, pos)
+
+    def state_bound(self) -> None:
+        """``state_outputs`` into the arrays of ``bind_outputs``."""
+        out, pos = self._bound
+        unit_kernels.vehicle_io(self.x, self.nu_dot, self.w_thr, self.XA, self._Q_att, self._r_att, self._R,
+                                *self._out, out, pos)
+
+    _out_checked = _pos_checked = None  # the arrays last checked (the adapter passes the same ones)
+
+    def _check_outputs(self, out, pos) -> None:
+        """``pos``: the 6 + 4 K offsets ``unit_kernels.vehicle_io`` writes at, each with
+        its values inside ``out`` (ValueError otherwise, nothing written)."""
+        pos = np.asarray(pos)
+        width = [3, 4, 6, 3, 6, 6] + [6, 6, 4, 3] * self.K
+        if not (isinstance(out, np.ndarray) and out.dtype == np.float64 and out.ndim == 1):
+            raise ValueError("VehicleUnit outputs: expected a float64 vector")
+        if pos.shape != (len(width),) or pos.dtype != np.int64:
+            raise ValueError(f"VehicleUnit outputs: expected {len(width)} int64 output offsets (6 + 4 K)")
+        if np.any(pos < 0) or np.any(pos + np.array(width) > out.shape[0]):
+            raise ValueError(f"VehicleUnit outputs: an output offset does not fit the output array of {out.shape[0]}")
+        self._out_checked, self._pos_checked = out, pos
+
+    def _check_table(self, t) -> None:
+        unit_kernels.check_vehicle_table(t)
 
     def state_outputs(self, out: np.ndarray, pos: np.ndarray) -> None:
         """``out`` as ``evaluate_outputs`` writes it, without the evaluation: the outputs
         of the state (p, Q, nu, rpy, vA, QA, pA) are current; nu_dot, aA and w_thr are
         those of the last evaluation."""
+        if out is not self._out_checked or pos is not self._pos_checked:
+            self._check_outputs(out, pos)
         unit_kernels.vehicle_io(self.x, self.nu_dot, self.w_thr, self.XA, self._Q_att, self._r_att, self._R,
                                 *self._out, out, pos)
 
@@ -276,13 +319,53 @@ class ArmUnit(_Tabled):
         M_a[iu, ju] (its upper triangle), b, w = reaction()] (``unit_kernels.arm_io``).
         Returns ``unit_kernels.ARM_OK``, ``ARM_BAD_QA`` (|QA|^2 <= 0.25: nothing evaluated)
         or ``ARM_NOT_FINITE`` (qdd)."""
+        if out is not self._out_checked or iu is not self._iu_checked or ju is not self._ju_checked:
+            self._check_outputs(out, iu, ju)
         return unit_kernels.arm_evaluate_io_b(self.model.kernel, self.data.kernel, self._table(), self.port_body, iu,
                                               ju, out)
 
-    def forward_outputs(self, out: np.ndarray, iu: np.ndarray, ju: np.ndarray) -> bool:
-        """``evaluate_forward()`` and ``out`` as ``evaluate_outputs`` writes it; False if qdd is not finite."""
+    def bind_outputs(self, out: np.ndarray, iu: np.ndarray, ju: np.ndarray) -> None:
+        """Check ``out``, ``iu``, ``ju`` once (as ``evaluate_outputs`` does) and keep them for
+        ``evaluate_bound`` / ``forward_bound`` (the FMU adapter's outputs: a view of its buffer)."""
+        self._check_outputs(out, iu, ju)
+        self._bound = (out, iu, ju)
+
+    def evaluate_bound(self) -> int:
+        """``evaluate_outputs`` into the arrays of ``bind_outputs``."""
+        out, iu, ju = self._bound
+        return unit_kernels.arm_evaluate_io_b(self.model.kernel, self.data.kernel, self._table(), self.port_body, iu,
+                                              ju, out)
+
+    def forward_bound(self) -> bool:
+        """``forward_outputs`` into the arrays of ``bind_outputs``."""
+        out, iu, ju = self._bound
         return unit_kernels.arm_forward_io_t(self.model.kernel, self.data.kernel, self.x, self.aA, iu, ju, out,
                                              self._memo)
+
+    def forward_outputs(self, out: np.ndarray, iu: np.ndarray, ju: np.ndarray) -> bool:
+        """``evaluate_forward()`` and ``out`` as ``evaluate_outputs`` writes it; False if qdd is not finite."""
+        if out is not self._out_checked or iu is not self._iu_checked or ju is not self._ju_checked:
+            self._check_outputs(out, iu, ju)
+        return unit_kernels.arm_forward_io_t(self.model.kernel, self.data.kernel, self.x, self.aA, iu, ju, out,
+                                             self._memo)
+
+    _out_checked = _iu_checked = _ju_checked = None  # the arrays last checked (the adapter passes the same ones)
+
+    def _check_table(self, t) -> None:
+        unit_kernels.check_arm_table_py(self.model.kernel, t, self.port_body)
+
+    def _check_outputs(self, out, iu, ju) -> None:
+        """``out`` must hold what ``unit_kernels.arm_io`` writes: 3 L + 33 float64 values;
+        iu, ju 21 indices into a 6x6 matrix (ValueError otherwise, nothing written)."""
+        n = 3 * self.L + 33
+        if not (isinstance(out, np.ndarray) and out.dtype == np.float64 and out.shape == (n,)):
+            raise ValueError(f"ArmUnit outputs: expected a float64 array of {n} (q, qd, qdd, M_a, b, w), "
+                             f"got {getattr(out, 'dtype', type(out).__name__)} {np.shape(out)}")
+        for name, a in (("iu", iu), ("ju", ju)):
+            a = np.asarray(a)
+            if a.shape != (21,) or a.dtype != np.int64 or a.min() < 0 or a.max() > 5:
+                raise ValueError(f"ArmUnit outputs: {name} must be 21 int64 indices into a 6x6 matrix")
+        self._out_checked, self._iu_checked, self._ju_checked = out, iu, ju
 
     # outputs (after evaluate())
     @property

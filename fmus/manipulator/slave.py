@@ -247,6 +247,7 @@ class ManipulatorSlave(PlantSlave):
                 [lo + L, lo + 2 * L, lo + 3 * L, lo + 3 * L + len(SYM6), lo + 3 * L + len(SYM6) + 6]:
             raise UnitError("internal: the plant outputs q .. w are not consecutive in the variable table")
         self._io = self.r[lo:hi]  # a view: the compiled evaluation writes the outputs in place
+        u.bind_outputs(self._io, _IU, _JU)
         self._load_inputs(rates=False)  # a bad input is reported now
 
     def _sym_idx(self, group: str) -> np.ndarray:
@@ -271,7 +272,7 @@ class ManipulatorSlave(PlantSlave):
         u = self.unit
         if u.P:
             self._load_inputs(rates=False)
-        status = u.evaluate_outputs(self._io, _IU, _JU)  # q, qd, qdd, Ma, b, w written in place
+        status = u.evaluate_bound()  # q, qd, qdd, Ma, b, w written in place (self._io)
         if status == ARM_BAD_QA:
             raise UnitError(f"input QA_* is not a unit quaternion: {u.QA.tolist()}")
         if status != ARM_OK:
@@ -293,7 +294,7 @@ class ManipulatorSlave(PlantSlave):
         if u.P:  # the ports' motion outputs depend on aA too: the whole evaluation
             self.compute_outputs()
             return
-        if not u.forward_outputs(self._io, _IU, _JU):
+        if not u.forward_bound():
             raise UnitError("joint acceleration is not finite (diverging coupling?)")
 
     def compute_monitors(self):

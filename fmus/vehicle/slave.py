@@ -159,6 +159,7 @@ class VehicleSlave(PlantSlave):
         self._out_pos = np.array([grp[g].start for g in ("p", "Q", "nu", "rpy", "nu_dot", "w_thr")]
                                  + [grp[f"{g}{k}"].start for k in range(1, K + 1) for g in ("vA", "aA", "QA", "pA")],
                                  dtype=np.int64)
+        self.unit.bind_outputs(self.r, self._out_pos)
 
     def _load_inputs(self, rates: bool):
         u, r = self.unit, self.r
@@ -177,7 +178,7 @@ class VehicleSlave(PlantSlave):
         """Every output from the state and the inputs, in one compiled call (into the buffer)."""
         self._load_inputs(rates=False)
         try:
-            finite = self.unit.evaluate_outputs(self.r, self._out_pos)
+            finite = self.unit.evaluate_bound()
         except np.linalg.LinAlgError:  # the compiled solve refuses a non-finite or singular system
             finite = False
         if not finite:
@@ -187,7 +188,7 @@ class VehicleSlave(PlantSlave):
         """The outputs of the state alone (p, Q, rpy, nu, vA, QA, pA) in one compiled call,
         without an evaluation (nu_dot, aA and w_thr are written too, from the last
         evaluation: they stay stale and are evaluated when read)."""
-        self.unit.state_outputs(self.r, self._out_pos)
+        self.unit.state_bound()
 
     def compute_outputs_partial(self):
         """After an input change alone: nu_dot, aA and w_thr change (the state-only outputs
