@@ -1,33 +1,60 @@
-"""The master's algorithms behind one interface (as libcosim's algorithm classes).
+"""The master's algorithms behind one interface (as libcosim's algorithm classes), and
+the registry: the one list of the algorithms there are.
 
-An algorithm is a class with ``initialize()`` (called once, after the initial sweep made
-every input consistent) and ``step(t, H)`` (advance every unit from t to t+H and leave
-the connection vector ``ex.cv`` holding the outputs the next step starts from). It works
-on an ``Execution``'s plan: the precomputed transfers (index arrays into ``ex.cv``) of the
-dependency-ordered sweep (``ex.sweep``), of the sweep restricted to the coupled units
-(``ex.coupled_sweep``) and of the rate inputs (``ex.set_rates``). ``ALGORITHM_CLASSES``
-maps the names of ``orchestrator.ALGORITHMS`` to the classes; ``register`` adds one.
-What each one does is in ``orchestrator.master``'s docstring.
+An algorithm is a class with ``name`` (what ``Execution(algorithm=...)`` and the command
+line call it), ``uses_state`` (it saves and restores the coupled units' state),
+``initialize()`` (called once, after the initial sweep made every input consistent) and
+``step(t, H)`` (advance every unit from t to t+H and leave the connection vector
+``plan.cv`` holding the outputs the next step starts from). It is made with the
+Execution and sees, as ``self.plan``, ``self.units`` and ``self.options``:
+
+* the public exchange plan (``orchestrator.plan.ExchangePlan``): ``sweep()``,
+  ``coupled_sweep()``, ``set_inputs()``, ``get_outputs()``, ``set_rates(r)``, the
+  connection vector ``cv`` and the unit indices ``coupled`` and ``others``;
+* the units (``orchestrator.unit.Unit``): ``do_step``, ``get_state``/``set_state``/``free_state``;
+* the run's options (``corrections``, and whatever a caller passes to the Execution).
+
+``register`` (a class decorator) adds an algorithm to ``ALGORITHM_CLASSES``; from then on
+it is run by name, from any package. What each one here does is in
+``orchestrator.master``'s docstring.
 """
 from __future__ import annotations
 
 import numpy as np
 
-ALGORITHM_CLASSES: dict[str, type] = {}
+ALGORITHM_CLASSES: dict[str, type] = {}  # name -> class, in the order registered (the default last)
 
 
 def register(cls):
-    """Class decorator: make ``cls`` available under ``cls.name``."""
+    """Class decorator: make ``cls`` available under ``cls.name`` (replacing one of that name)."""
+    if not isinstance(getattr(cls, "name", None), str) or not cls.name:
+        raise TypeError(f"{cls.__name__}: an algorithm needs a name (a non-empty string class attribute)")
     ALGORITHM_CLASSES[cls.name] = cls
     return cls
 
 
+def unregister(name: str) -> None:
+    """Remove the algorithm ``name`` from the registry (KeyError naming it if there is none)."""
+    try:
+        del ALGORITHM_CLASSES[name]
+    except KeyError:
+        raise KeyError(f"no algorithm {name!r} is registered") from None
+
+
+def names() -> tuple[str, ...]:
+    """The names of the registered algorithms, in the order registered."""
+    return tuple(ALGORITHM_CLASSES)
+
+
 class Algorithm:
     name = ""
-    uses_state = False  # saves and restores the coupled units' FMU state
+    uses_state = False  # saves and restores the coupled units' state
 
     def __init__(self, ex):
         self.ex = ex
+        self.plan = ex.plan
+        self.units = ex.units
+        self.options = {"corrections": ex.corrections, **getattr(ex, "options", {})}
 
     def initialize(self) -> None:
         pass
@@ -35,7 +62,9 @@ class Algorithm:
     def step(self, t: float, H: float) -> None:  # pragma: no cover - abstract
         raise NotImplementedError
 
-    def _advance(self, units, t: float, H: float) -> None:
+    @staticmethod
+    def advance(units, t: float, H: float) -> None:
+        """Step each of ``units`` from t to t+H and set its time to t+H."""
         for u in units:
             u.do_step(t, H)
             u.time = t + H
@@ -48,12 +77,9 @@ class Jacobi(Algorithm):
     name = "jacobi"
 
     def step(self, t, H):
-        ex = self.ex
-        for p in ex.all_sets:
-            ex._set(p)
-        self._advance(ex.units, t, H)
-        for p in ex.all_gets:
-            ex._get(p)
+        self.plan.set_inputs()
+        self.advance(self.units, t, H)
+        self.plan.get_outputs()
 
 
 @register
@@ -63,8 +89,8 @@ class GaussSeidel(Algorithm):
     name = "gauss-seidel"
 
     def step(self, t, H):
-        self._advance(self.ex.units, t, H)
-        self.ex.sweep()
+        self.advance(self.units, t, H)
+        self.plan.sweep()
 
 
 @register
@@ -79,40 +105,41 @@ class PredictorCorrector(Algorithm):
     uses_state = True
 
     def initialize(self):
-        ex = self.ex
-        self.coupled = [ex.units[i] for i in ex.coupled]
-        self.others = [ex.units[i] for i in ex.others]
+        plan = self.plan
+        self.coupled = [self.units[i] for i in plan.coupled]
+        self.others = [self.units[i] for i in plan.others]
+        self.corrections = int(self.options["corrections"])
         self.cv_prev = None
-        self.cv_t = np.empty_like(ex.cv)
-        self.rates = np.zeros_like(ex.cv)
+        self.cv_t = np.empty_like(plan.cv)
+        self.rates = np.zeros_like(plan.cv)
 
     def step(self, t, H):
-        ex, coupled = self.ex, self.coupled
+        plan, coupled, corrections = self.plan, self.coupled, self.corrections
         cv_t, rates = self.cv_t, self.rates
-        cv_t[:] = ex.cv
-        states = [u.get_state() for u in coupled] if ex.corrections else []  # predictor only: no roll-back
+        cv_t[:] = plan.cv
+        states = [u.get_state() for u in coupled] if corrections else []  # predictor only: no roll-back
         if self.cv_prev is None:  # predictor: extrapolated from the last two points
             rates[:] = 0.0
             self.cv_prev = np.empty_like(cv_t)
         else:
             np.subtract(cv_t, self.cv_prev, out=rates)
             rates /= H
-        ex.set_rates(rates)
-        self._advance(coupled, t, H)
-        for _ in range(ex.corrections):
-            ex.coupled_sweep()  # values at t+H (left limits: held inputs unchanged)
-            np.subtract(ex.cv, cv_t, out=rates)  # corrector: linear between t and t+H
+        plan.set_rates(rates)
+        self.advance(coupled, t, H)
+        for _ in range(corrections):
+            plan.coupled_sweep()  # values at t+H (left limits: held inputs unchanged)
+            np.subtract(plan.cv, cv_t, out=rates)  # corrector: linear between t and t+H
             rates /= H
             for u, s in zip(coupled, states):
                 u.set_state(s)
                 u.time = t
-            ex.set_rates(rates)
-            self._advance(coupled, t, H)
+            plan.set_rates(rates)
+            self.advance(coupled, t, H)
         # No coupled sweep after the last advance: its values at t+H would feed no further
         # corrector, and the full sweep below sets every input and reads every output
         # again (outputs are evaluated from the state and the inputs set before the read).
         for u, s in zip(coupled, states):
             u.free_state(s)
-        self._advance(self.others, t, H)  # sampled-data units: stepped once, with their inputs at t
-        ex.sweep()  # consistent at t+H; controllers sample the new state
+        self.advance(self.others, t, H)  # sampled-data units: stepped once, with their inputs at t
+        plan.sweep()  # consistent at t+H; controllers sample the new state
         self.cv_prev[:] = cv_t

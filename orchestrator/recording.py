@@ -1,11 +1,15 @@
-"""Observers: record chosen signals at a chosen interval, written row by row as the run
-goes (a failed or interrupted run keeps everything up to that moment)."""
+"""Recording: an observer (``SignalRecorder``) that records chosen signals at a chosen
+interval, written row by row as the run goes (a failed or interrupted run keeps
+everything up to that moment), and the CSV files it writes."""
 from __future__ import annotations
 
 import csv
 from pathlib import Path
 
 import numpy as np
+
+from .observer import Observer
+from .unit import transfers as unit_transfers
 
 
 def by_component(signals: list[str]) -> dict[str, list[str]]:
@@ -24,10 +28,53 @@ def transfers_of(ex, by_comp: dict[str, list[str]]) -> tuple[list, list[str]]:
     transfers, order = [], []
     for c, vs in by_comp.items():
         u = ex.units[ex.index[c]]
-        for tr in u.transfers(vs):
+        for tr in unit_transfers(u, vs):
             transfers.append((u, tr))
             order += [f"{c}.{v}" for v in tr.names]
     return transfers, order
+
+
+class SignalRecorder(Observer):
+    """Observer: records variables ("component.variable", any type) every ``interval``
+    seconds: one transfer per unit and type, columns in the order of ``signals`` grouped
+    by component."""
+
+    def __init__(self, signals: list[str], interval: float, path=None, rename: dict | None = None):
+        self.rename = rename or {}  # signal -> column name (default: the signal)
+        self.signals = list(signals)
+        self.interval = interval
+        self.path = path
+        self.recorder = None
+
+    def start(self, ex) -> None:
+        self.every = max(1, int(round(self.interval / ex.H)))
+        if abs(self.every * ex.H - self.interval) > 1e-9 * self.interval:
+            raise ValueError(f"record interval {self.interval} is not a multiple of the step {ex.H}")
+        for s in self.signals:
+            comp, _, var = s.partition(".")
+            if comp not in ex.index:
+                raise ValueError(f"unknown signal {s!r}: no component {comp!r}")
+            if var not in ex.units[ex.index[comp]].variables:
+                raise ValueError(f"unknown signal {s!r}: {comp!r} has no variable {var!r}")
+        by_comp = by_component(self.signals)
+        cols = [f"{c}.{v}" for c, vs in by_comp.items() for v in vs]
+        self.transfers, order = transfers_of(ex, by_comp)
+        first = {col: j for j, col in reversed(list(enumerate(order)))}
+        perm = [first[col] for col in cols]
+        self.perm = None if perm == list(range(len(order))) else np.array(perm, dtype=int)
+        var_of = [ex.units[ex.index[c]].variables[v] for c, vs in by_comp.items() for v in vs]
+        self.recorder = Recorder([self.rename.get(c, c) for c in cols],
+                                 [v.unit or "" for v in var_of], self.path, types=[v.type for v in var_of])
+
+    def observe(self, ex) -> None:
+        if ex.k % self.every:
+            return
+        vals = np.concatenate([u.get(tr) for u, tr in self.transfers]) if self.transfers else np.zeros(0)
+        self.recorder.record(ex.time, vals if self.perm is None else vals[self.perm])
+
+    def close(self):
+        if self.recorder:
+            self.recorder.close()
 
 
 class Recorder:

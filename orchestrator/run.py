@@ -8,9 +8,9 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .fmu_files import model_description
-from .master import Execution, SignalRecorder, SimulationError, deferred_signals
-from .system import SystemStructure
+from .master import Execution, SimulationError, deferred_signals
+from .recording import SignalRecorder
+from .system import SystemStructure, component_variables
 
 
 @dataclass
@@ -29,7 +29,7 @@ def match_signals(system: SystemStructure, patterns: list[str]) -> list[str]:
     (``arm1.q_*``, ``*.tau_?``, ``counter.*``), in component order and then the order of
     each modelDescription, each once. A pattern that matches nothing raises ValueError
     naming it."""
-    names = [f"{c.name}.{v.name}" for c in system.components for v in model_description(c.fmu).modelVariables]
+    names = [f"{c.name}.{n}" for c in system.components for n in component_variables(c)]
     chosen: dict[str, None] = {}
     for pat in patterns:
         hits = [n for n in names if fnmatch.fnmatchcase(n, pat)]

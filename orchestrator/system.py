@@ -1,8 +1,9 @@
-"""System structure: components (FMUs with parameter values) and connections between
-their variables, validated before anything runs. Written to and read from SSP 1.0
-System Structure Description files (``ssp.py``)."""
+"""System structure: components (FMUs or in-process units, with parameter values) and
+connections between their variables, validated before anything runs. Written to and
+read from SSP 1.0 System Structure Description files (``ssp.py``; FMUs only)."""
 from __future__ import annotations
 
+from collections.abc import Mapping
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -12,9 +13,25 @@ from .values import TYPES, start_value_problem
 
 @dataclass
 class Component:
+    """A unit of the system: an FMU file (``fmu``), or an in-process unit (``unit``: a
+    factory, ``unit(name)`` -> a Unit (``orchestrator.unit``), with the variables its units
+    have as ``unit.variables``, so that the system is checked before anything is made;
+    an ``orchestrator.inprocess.PythonUnit`` subclass is one)."""
+
     name: str
-    fmu: str  # path to the .fmu
+    fmu: str = ""  # path to the .fmu
     parameters: dict = field(default_factory=dict)  # variable name -> start value
+    unit: object = None  # an in-process unit's factory (then no fmu)
+
+    def __post_init__(self):
+        if self.unit is not None and self.fmu:
+            raise ValueError(f"component {self.name!r}: give an FMU file or an in-process unit, not both")
+
+
+def component_variables(c: Component) -> dict:
+    """name -> variable (type, causality, unit) of component ``c``: its FMU's, or its
+    in-process unit's declared ones."""
+    return dict(c.unit.variables) if c.unit is not None else variables(c.fmu)
 
 
 @dataclass(frozen=True)
@@ -53,16 +70,24 @@ class SystemStructure:
         for c in self.components:
             if names.count(c.name) > 1:
                 problems.append(f"component {c.name!r} is defined {names.count(c.name)} times")
-            if not Path(c.fmu).is_file():
+            if c.unit is not None:
+                declared = getattr(c.unit, "variables", None)
+                if not isinstance(declared, Mapping):
+                    problems.append(f"component {c.name!r}: in-process unit {c.unit!r} declares no variables "
+                                    "(expected a mapping name -> Variable as its 'variables')")
+                    continue
+                mds[c.name] = dict(declared)
+            elif not Path(c.fmu).is_file():
                 problems.append(f"component {c.name!r}: FMU file {c.fmu} does not exist")
                 continue
-            kind = _fmu_kind_problem(c)
-            if kind:
-                problems.append(kind)
-                continue
-            if model_description(c.fmu).coSimulation.canBeInstantiatedOnlyOncePerProcess:
-                once.setdefault(str(Path(c.fmu).resolve()), []).append(c.name)
-            mds[c.name] = variables(c.fmu)
+            else:
+                kind = _fmu_kind_problem(c)
+                if kind:
+                    problems.append(kind)
+                    continue
+                if model_description(c.fmu).coSimulation.canBeInstantiatedOnlyOncePerProcess:
+                    once.setdefault(str(Path(c.fmu).resolve()), []).append(c.name)
+                mds[c.name] = variables(c.fmu)
             for p, value in c.parameters.items():
                 v = mds[c.name].get(p)
                 if v is None:
@@ -75,7 +100,7 @@ class SystemStructure:
             if len(comps) > 1:
                 problems.append(f"components {', '.join(map(repr, comps))} are instances of {Path(fmu).name}, which "
                                 "can be instantiated only once per process (canBeInstantiatedOnlyOncePerProcess)")
-        problems += _pythonfmu_problems([c for c in self.components if c.name in mds])
+        problems += _pythonfmu_problems([c for c in self.components if c.name in mds and c.unit is None])
         fed: dict[tuple[str, str], Connection] = {}
         for i, con in enumerate(self.connections, 1):
             where = f"connection {i} ({con})"
@@ -176,7 +201,7 @@ def replacement_problems(system: SystemStructure, name: str) -> list[str]:
     unspecified and matches any). One line per problem, naming the connector."""
     comp = system.component(name)
     try:
-        new = variables(comp.fmu)
+        new = component_variables(comp)
     except Exception as exc:
         return [f"unit {name!r}: {comp.fmu} is not a readable FMU ({exc})"]
     peers: dict[str, dict] = {}
@@ -188,7 +213,7 @@ def replacement_problems(system: SystemStructure, name: str) -> list[str]:
             if cname != name:
                 continue
             if pc not in peers:
-                peers[pc] = variables(system.component(pc).fmu)
+                peers[pc] = component_variables(system.component(pc))
             peer = peers[pc].get(pv)
             unit = (peer.unit or "") if peer is not None else ""
             desc = f"connector {var!r} ({caus}{', ' + unit if unit else ''}; connected to {pc}.{pv})"

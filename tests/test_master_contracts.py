@@ -242,14 +242,15 @@ def test_predictor_corrector_calls_in_order(corrections):
 
     log = []
     plant, ctrl = _LoggingUnit("plant", log), _LoggingUnit("ctrl", log)
-    ex = SimpleNamespace(units=[plant, ctrl], coupled=[0], others=[1], corrections=corrections, cv=np.array([1.0, 2.0]))
-    ex.set_rates = lambda r: log.append(("rates", r.tolist()))
+    plan = SimpleNamespace(coupled=[0], others=[1], cv=np.array([1.0, 2.0]))
+    ex = SimpleNamespace(units=[plant, ctrl], corrections=corrections, plan=plan)
+    plan.set_rates = lambda r: log.append(("rates", r.tolist()))
 
     def coupled_sweep():  # the coupled values at t+H move by +0.5 on every pass
-        ex.cv[0] += 0.5
-        log.append(("coupled_sweep", ex.cv.tolist()))
-    ex.coupled_sweep = coupled_sweep
-    ex.sweep = lambda: log.append(("sweep",))
+        plan.cv[0] += 0.5
+        log.append(("coupled_sweep", plan.cv.tolist()))
+    plan.coupled_sweep = coupled_sweep
+    plan.sweep = lambda: log.append(("sweep",))
     algo = ALGORITHM_CLASSES["predictor-corrector"](ex)
     algo.initialize()
     algo.step(0.0, 0.5)
@@ -264,7 +265,7 @@ def test_predictor_corrector_calls_in_order(corrections):
     assert log == want
     assert plant.time == ctrl.time == 0.5
     log.clear()
-    cv_t = ex.cv.tolist()
+    cv_t = plan.cv.tolist()
     algo.step(0.5, 0.5)  # the predictor now extrapolates: slope of cv from the last step's start
     assert log[(1 if corrections else 0)] == ("rates", [(cv_t[0] - 1.0) / 0.5, 0.0])
     assert plant.time == ctrl.time == 1.0
@@ -272,20 +273,21 @@ def test_predictor_corrector_calls_in_order(corrections):
 
 def test_jacobi_and_gauss_seidel_call_in_order():
     """Jacobi: every input set from the previous step's outputs, all units stepped, every
-    output read. Gauss-Seidel: all units stepped with the inputs held, then the sweep."""
+    output read (the plan's set_inputs and get_outputs, checked on a real plan in
+    test_the_exchanges_of_jacobi_move_every_connection_once). Gauss-Seidel: all units
+    stepped with the inputs held, then the sweep."""
     from types import SimpleNamespace
 
     from orchestrator.algorithms import ALGORITHM_CLASSES
 
     log = []
     units = [_LoggingUnit("a", log), _LoggingUnit("b", log)]
-    ex = SimpleNamespace(units=units, all_sets=["s1", "s2"], all_gets=["g1"])
-    ex._set = lambda p: log.append(("set", p))
-    ex._get = lambda p: log.append(("get", p))
-    ex.sweep = lambda: log.append(("sweep",))
+    plan = SimpleNamespace(set_inputs=lambda: log.append(("set_inputs",)),
+                           get_outputs=lambda: log.append(("get_outputs",)), sweep=lambda: log.append(("sweep",)))
+    ex = SimpleNamespace(units=units, plan=plan, corrections=1)
     ALGORITHM_CLASSES["jacobi"](ex).step(1.0, 0.25)
-    assert log == [("set", "s1"), ("set", "s2"), ("a", "do_step", 1.0, 0.25, 0.0), ("b", "do_step", 1.0, 0.25, 0.0),
-                   ("get", "g1")]
+    assert log == [("set_inputs",), ("a", "do_step", 1.0, 0.25, 0.0), ("b", "do_step", 1.0, 0.25, 0.0),
+                   ("get_outputs",)]
     assert units[0].time == units[1].time == 1.25
     log.clear()
     ALGORITHM_CLASSES["gauss-seidel"](ex).step(2.0, 0.5)
@@ -300,10 +302,13 @@ def test_step_notes_say_once_what_the_run_adapted():
     is a whole multiple of it and naming the units that require a constant step."""
     from types import SimpleNamespace
 
-    def unit(name, step, variable=True, with_de=True):
+    from orchestrator.fmi2 import describe
+
+    def unit(name, step, variable=True, with_de=True):  # the capabilities as an FMU's modelDescription gives them
         de = SimpleNamespace(stepSize=step) if with_de else None
-        return SimpleNamespace(name=name, md=SimpleNamespace(
-            defaultExperiment=de, coSimulation=SimpleNamespace(canHandleVariableCommunicationStepSize=variable)))
+        md = SimpleNamespace(modelVariables=[], outputs=[], defaultExperiment=de, coSimulation=SimpleNamespace(
+            canHandleVariableCommunicationStepSize=variable, canGetAndSetFMUstate=True, canInterpolateInputs=False))
+        return SimpleNamespace(name=name, capabilities=describe(md)[2])
 
     units = [unit("a", 0.01), unit("b", 0.01, variable=False), unit("c", 0.03), unit("d", None, with_de=False),
              unit("e", 0.02 * (1 + 1e-13)), unit("f", None), unit("g", 2e8, variable=False), unit("h", "0.01"),
@@ -342,7 +347,6 @@ def test_initialize_passes_start_values_and_stop_time_and_names_a_failing_unit(m
 
         def __init__(self, name, fmu):
             super().__init__(name, 1, {"y0": (1.0 if name == "a" else 2.0, [("u0", 1.0)])}, [])
-            self.md.coSimulation.canHandleVariableCommunicationStepSize = True
 
         def set_start_values(self, params):
             calls.append((self.name, "start", dict(params)))
@@ -361,14 +365,14 @@ def test_initialize_passes_start_values_and_stop_time_and_names_a_failing_unit(m
         def close(self):
             pass
 
-    monkeypatch.setattr(master, "FmuInstance", Unit)
+    monkeypatch.setattr(master, "open_fmu", Unit)
     obs = _Observer()
     obs.start = lambda ex: calls.append(("observer", "start", ex.time))
     ex = Execution.__new__(Execution)
     ex.system = SystemStructure("s", [Component("a", "a.fmu", {"k": 2}), Component("b", "b.fmu")],
                                 [Connection("a", "y0", "b", "u0")])
     ex.H, ex.t0, ex.k, ex.algorithm, ex.corrections = 0.1, 0.5, 0, "gauss-seidel", 1
-    ex.units, ex.observers, ex.loops, ex.notes, ex.held = [], [obs], [], [], []
+    ex.units, ex.observers, ex.loops, ex.notes, ex.held, ex.options = [], [obs], [], [], [], {}
     ex.initialize(3.0)
     assert calls == [("a", "start", {"k": 2}), ("a", "setup", 0.5, 3.0), ("a", "enter_init"),
                      ("b", "start", {}), ("b", "setup", 0.5, 3.0), ("b", "enter_init"),
@@ -491,12 +495,16 @@ def test_an_output_missing_from_model_structure_depends_on_every_input():
     back to its own unit's input, it makes a loop."""
     from tests.test_properties import _TrivialUnit
 
+    from orchestrator.fmi2 import describe
+    from orchestrator.plan import ExchangePlan
+
     unit = _TrivialUnit("c0", 1, {"y0": (1.0, [])}, [])
-    unit.md.outputs = []  # lists no output (declared independent, it would make no loop)
-    ex = Execution.__new__(Execution)
-    ex.system = SystemStructure("s", [Component("c0", "")], [Connection("c0", "y0", "c0", "u0")])
-    ex.units, ex.index, ex.loops = [unit], {"c0": 0}, []
-    ex._plan()
+    md = SimpleNamespace(modelVariables=list(unit.variables.values()), outputs=[], defaultExperiment=None,
+                         coSimulation=SimpleNamespace(canGetAndSetFMUstate=True, canInterpolateInputs=False,
+                                                      canHandleVariableCommunicationStepSize=True))
+    unit.variables, unit.dependencies, unit.capabilities = describe(md)  # lists no output (declared
+    assert unit.dependencies == {"y0": None}  # independent, it would make no loop)
+    ex = ExchangePlan([unit], [Connection("c0", "y0", "c0", "u0")])
     assert ex.loops == ["c0.y0"]
 
 
@@ -507,16 +515,14 @@ class _PlanUnit:
     with the transfer's kind (values or input derivatives), names and values."""
 
     def __init__(self, name, inputs, outputs, log, can_state=True, interpolate=False, strings=()):
-        self.name, self.log, self.can_get_set_state = name, log, can_state
+        from orchestrator.unit import Capabilities, Variable
+
+        self.name, self.log = name, log
+        self.capabilities = Capabilities(can_get_set_state=can_state, can_interpolate_inputs=interpolate)
         kind = lambda n: "String" if n in strings else "Real"  # noqa: E731
-        var = [SimpleNamespace(name=n, causality="input", type=kind(n)) for n in inputs]
-        var += [SimpleNamespace(name=n, causality="output", type=kind(n)) for n in outputs]
+        var = [Variable(n, kind(n), "input") for n in inputs] + [Variable(n, kind(n), "output") for n in outputs]
         self.variables = {v.name: v for v in var}
-        self.md = SimpleNamespace(modelVariables=var, defaultExperiment=None,
-                                  coSimulation=SimpleNamespace(canInterpolateInputs=interpolate),
-                                  outputs=[SimpleNamespace(variable=self.variables[n],
-                                                           dependencies=[self.variables[d] for d in deps])
-                                           for n, deps in outputs.items()])
+        self.dependencies = {n: list(deps) for n, deps in outputs.items()}
 
     def type_of(self, name):
         return self.variables[name].type
@@ -540,12 +546,9 @@ class _PlanUnit:
 
 
 def _planned(units, connections):
-    ex = Execution.__new__(Execution)  # the plan only: no FMU is loaded
-    ex.system = SystemStructure("plan", [Component(u.name, "") for u in units],
-                                [Connection(*c) for c in connections])
-    ex.units, ex.index, ex.loops = units, {u.name: i for i, u in enumerate(units)}, []
-    ex._plan()
-    return ex
+    from orchestrator.plan import ExchangePlan
+
+    return ExchangePlan(units, [Connection(*c) for c in connections])  # the plan only: no FMU is loaded
 
 
 def test_each_output_is_read_as_late_as_its_consumers_allow():
@@ -598,7 +601,7 @@ def test_the_predictor_corrector_couples_what_it_can_roll_back():
 def test_consecutive_connections_are_copied_by_slice():
     """A run of consecutive increasing indices becomes the equivalent slice (the exchange's
     fast path); anything else stays an index array."""
-    from orchestrator.master import _as_slice
+    from orchestrator.plan import _as_slice
 
     assert _as_slice(np.array([3, 4, 5])) == slice(3, 6) and _as_slice(np.array([0])) == slice(0, 1)
     for idx in ([3, 5], [5, 4], [0, 0], []):

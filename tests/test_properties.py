@@ -26,8 +26,9 @@ from hypothesis import strategies as st
 
 from fmus.common import fmu_state
 from orchestrator.fmu import Transfer
-from orchestrator.master import Execution
-from orchestrator.system import Component, Connection, SystemStructure
+from orchestrator.plan import ExchangePlan
+from orchestrator.system import Connection
+from orchestrator.unit import Capabilities
 from random_systems import random_fossen, random_system
 from uvmms_physics import SystemFileError
 from uvmms_physics.hydro_block import block_to_dict
@@ -331,10 +332,8 @@ class _TrivialUnit:
         var += [SimpleNamespace(name=n, causality="output", type="Real", valueReference=n_in + i)
                 for i, n in enumerate(outputs)]
         self.variables = {v.name: v for v in var}
-        declared = [SimpleNamespace(variable=self.variables[n], dependencies=None if deps is None else
-                                    [self.variables[i] for i, _ in deps]) for n, (_, deps) in outputs.items()]
-        self.md = SimpleNamespace(modelVariables=var, outputs=declared, defaultExperiment=None,
-                                  coSimulation=SimpleNamespace(canInterpolateInputs=False))
+        self.dependencies = {n: None if deps is None else [i for i, _ in deps] for n, (_, deps) in outputs.items()}
+        self.capabilities = Capabilities(can_get_set_state=True)
 
     def type_of(self, name):
         return self.variables[name].type
@@ -392,11 +391,7 @@ def _planned(shape, feed, outputs):
     log: list = []
     units = [_TrivialUnit(f"c{u}", n_in, outputs[u], log) for u, (n_in, _) in enumerate(shape)]
     cons = [Connection(f"c{su}", sv, f"c{du}", dv) for (du, dv), (su, sv) in sorted(feed.items())]
-    ex = Execution.__new__(Execution)  # the plan and the sweep only: no FMU is loaded
-    ex.system = SystemStructure("random", [Component(u.name, "") for u in units], cons)
-    ex.units, ex.index, ex.loops = units, {u.name: i for i, u in enumerate(units)}, []
-    ex._plan()
-    return ex, units, log
+    return ExchangePlan(units, cons), units, log  # the plan and the sweep only: no FMU is loaded
 
 
 @settings(PROPERTIES, max_examples=120)
