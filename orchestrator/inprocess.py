@@ -10,9 +10,9 @@ not listed depends on none), and implements
   call, so an output is current whenever it is read);
 * ``do_step(self, t, h)``: advance the state from t to t + h with the inputs held.
 
-Values are in ``self.v`` (name -> value), starting at each variable's ``start``. The
-unit's state is ``self.v`` and ``self.state`` (any picklable object the subclass keeps
-there), deep-copied by ``get_state``. ``initialize(self)`` runs as initialization mode is
+Values are ``self["name"]`` (``self.values``: name -> value), starting at each
+variable's ``start``. The unit's state is ``self.values`` and ``self.state`` (any object
+the subclass keeps there), deep-copied by ``get_state``. ``initialize(self)`` runs as initialization mode is
 left. A component uses the class as its unit: ``Component("gain", unit=Gain)``.
 """
 from __future__ import annotations
@@ -44,9 +44,15 @@ class PythonUnit:
 
     def __init__(self, name: str):
         self.name, self.time = name, 0.0
-        self.v = {v.name: (v.start if v.start is not None else _ZERO[v.type]) for v in self.VARIABLES}
+        self.values = {v.name: (v.start if v.start is not None else _ZERO[v.type]) for v in self.VARIABLES}
         self.state = None
         self._stale = True
+
+    def __getitem__(self, name: str):
+        return self.values[name]
+
+    def __setitem__(self, name: str, value) -> None:
+        self.values[name] = value
 
     # -- for subclasses --------------------------------------------------------------------
     def calculate(self) -> None:
@@ -73,12 +79,12 @@ class PythonUnit:
         if self._stale:
             self._call("calculate", self.calculate)
             self._stale = False
-        v = self.v
+        v = self.values
         t.values[:] = [v[n] for n in t.names]
         return t.values
 
     def set(self, t: Transfer) -> None:
-        self.v.update(zip(t.names, t.values.tolist()))
+        self.values.update(zip(t.names, t.values.tolist()))
         self._stale = True
 
     def set_start_values(self, values: dict) -> None:
@@ -89,7 +95,7 @@ class PythonUnit:
             problem = start_value_problem(var.type, x)
             if problem:
                 raise ValueError(f"unit {self.name!r}: start value of {n!r}: {problem}")
-            self.v[n] = x
+            self.values[n] = x
         self._stale = True
 
     def setup(self, start_time: float, stop_time: float | None) -> None:
@@ -111,11 +117,11 @@ class PythonUnit:
             raise UnitFailure(self.name, self.time, what, [], reason=f"{type(exc).__name__}: {exc}") from None
 
     def get_state(self):
-        return copy.deepcopy((self.v, self.state))
+        return copy.deepcopy((self.values, self.state))
 
     def set_state(self, state) -> None:
         v, s = copy.deepcopy(state)
-        self.v, self.state, self._stale = v, s, True
+        self.values, self.state, self._stale = v, s, True
 
     def free_state(self, state) -> None:
         pass

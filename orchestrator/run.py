@@ -52,7 +52,7 @@ def run_system(system: SystemStructure, *, step_size: float, stop_time: float, s
                signals: list[str], algorithm: str = "predictor-corrector", corrections: int = 1,
                record_interval: float | None = None, csv_path=None, progress=None,
                info: dict | None = None, notes=None, peaks: dict | None = None,
-               rename: dict | None = None) -> CosimResult:
+               rename: dict | None = None, observers=()) -> CosimResult:
     """Run ``system`` from start_time to stop_time at step_size, recording ``signals``
     ("component.variable", any type). ``peaks``: {signal: (lo, hi) bounds or None} whose
     peak |value| over every step is kept in ``info["control_peaks"]`` (PeakObserver).
@@ -62,14 +62,16 @@ def run_system(system: SystemStructure, *, step_size: float, stop_time: float, s
     SimulationError after the rows recorded so far were written (csv_path) and kept
     (``exc.partial``). ``notes``: called
     once with each thing the run adapted (held units, DefaultExperiment steps); they are
-    in ``info["notes"]`` as well. ``rename``: signal -> column name of the record."""
+    in ``info["notes"]`` as well. ``rename``: signal -> column name of the record.
+    ``observers``: more observers (``orchestrator.observer``), called after the recorder."""
     H = float(step_size)
     rec = SignalRecorder(signals, record_every(H if record_interval is None else record_interval, H), csv_path,
                          rename)
     from .peaks import PeakObserver
 
     peak_obs = PeakObserver(peaks) if peaks else None
-    observers = [rec] + ([peak_obs] if peak_obs else []) + ([progress] if progress is not None else [])
+    observers = ([rec] + ([peak_obs] if peak_obs else []) + ([progress] if progress is not None else [])
+                 + list(observers))
     info = {"algorithm": algorithm, "step_size": H, "corrections": corrections, **(info or {})}
     wall = _time.perf_counter()
     # SIGINT, SIGTERM: raised as the block ends, or at a step boundary
