@@ -265,3 +265,45 @@ def test_orchestrator_imports_and_runs_with_the_application_packages_blocked():
     env = {**os.environ, "PYTHONPATH": f"{ROOT}{os.pathsep}{os.environ.get('PYTHONPATH', '')}"}
     r = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, cwd=ROOT, env=env, timeout=120)
     assert r.returncode == 0 and r.stdout.strip() == "ok []", r.stderr[-2000:]
+
+
+# ---------------------------------------------------------------- FMU <-> in-process
+@pytest.fixture(scope="module")
+def paper_6_5_short():
+    """6.5's system (first 0.3 s: 30 steps of 10 ms) and its FMU run, recorded every step."""
+    from uvmms_control import load_scenario
+    from uvmms_cosim.scenario_run import scenario_system
+
+    sc = dataclasses.replace(load_scenario(ROOT / "scenarios" / "paper_6_5.yaml"), stop_time=0.3)
+    ss = scenario_system(sc)
+    return sc, ss, _run(sc, ss, ss.system)
+
+
+def _run(sc, ss, system):
+    return run_system(system, step_size=ss.step_size, stop_time=sc.stop_time, start_time=sc.start_time,
+                      signals=ss.signals, record_interval=ss.step_size)
+
+
+@pytest.mark.integration
+@pytest.mark.parametrize("name", ["arm2", "vehicle", "arm2_controller"])
+def test_an_fmu_and_its_in_process_unit_are_interchangeable(paper_6_5_short, name):
+    """One unit of 6.5 (an arm and the vehicle: coupled, saved and restored by the
+    predictor-corrector; a joint controller: sampled data) replaced by the same adapter
+    class run in this process through the Unit protocol (tests/inprocess_slave.py): every
+    recorded signal (116: the vehicle's pose and twist, joints, torques, reactions, end
+    effectors, references) equal bit for bit over 30 steps, with the in-process unit doing
+    the work (its own step count)."""
+    from fmus.build import plant_units
+    from tests.inprocess_slave import SlaveFactory
+    from uvmms_cosim.scenario_run import controller_units
+
+    sc, ss, fmu_run = paper_6_5_short
+    spec = {u.name: u for u in plant_units(sc.system_path) + controller_units(sc)}[name]
+    factory = SlaveFactory(spec, ss.units[name])
+    comps = [dataclasses.replace(c, fmu="", unit=factory) if c.name == name else c for c in ss.system.components]
+    swapped = _run(sc, ss, dataclasses.replace(ss.system, components=comps))
+    assert len(factory.made) == 1 and factory.made[0].slave._time == pytest.approx(sc.stop_time)
+    assert swapped.columns == fmu_run.columns and len(fmu_run.columns) == 1 + 116
+    assert fmu_run.data.shape == (31, 117) and np.array_equal(swapped.data, fmu_run.data)
+    moving = [c for j, c in enumerate(fmu_run.columns) if np.ptp(fmu_run.data[:, j]) > 0]
+    assert len(moving) > 60  # the run moves: joints, torques, the vehicle
