@@ -26,7 +26,7 @@ from uvmms_control import load_scenario, run_monolithic  # noqa: E402
 
 KERNELS = ("unit_kernels.py", "kernels.py")
 AREAS = ("physics kernels", "plant units' Python (adapters, units)", "controller units' Python",
-         "FMI calls (orchestrator/fmu.py, fmpy, ctypes)", "master algorithm and exchange", "peak observer",
+         "FMI calls (orchestrator/fmi2.py, fmpy, ctypes)", "master algorithm and exchange", "peak observer",
          "recorder", "other (numpy internals, builtins, setup)")
 
 
@@ -40,7 +40,7 @@ def area(key) -> str:
         return AREAS[2]
     if "/fmus/" in f or "/uvmms_physics/" in f:
         return AREAS[1]
-    if "/orchestrator/fmu.py" in f or "fmpy" in f or fn.startswith("<built-in method _ctypes"):
+    if f.endswith(("/orchestrator/fmu.py", "/orchestrator/fmi2.py")) or "fmpy" in f or fn.startswith("<built-in method _ctypes"):
         return AREAS[3]
     if "/orchestrator/peaks.py" in f:
         return AREAS[5]
