@@ -1,23 +1,18 @@
-"""Master algorithms over FMUs: Jacobi, Gauss-Seidel and the default predictor-corrector.
+"""The master: runs a system of units with an algorithm (Jacobi, Gauss-Seidel, the default
+predictor-corrector, or one a user registered) and its observers.
 
 Lifecycle (libcosim's): setup -> initialize -> step(k) for k = 0..n-1, time t = t0 + k*H
 (an integer count, never accumulated). Observers are called after every step.
 
-Exchange. The declared output dependencies (modelDescription ModelStructure) give every
-output a level: 0 if it depends on no connected input, else 1 + the highest level of the
-outputs feeding its dependencies. A *sweep* at a communication point reads level-0
-outputs, passes them on, reads level-1 outputs, and so on: with an interface whose
-outputs are all direct-feedthrough-free one way (e.g. inertia and bias up, motion down)
-the graph is acyclic, so one sweep makes every input consistent with every output at
-that instant. Each output is read as late as its consumers allow, at one stage (its level
-counts every output of its consumer, read by a connection or not), so an output that does
-not depend on an input set in between is read together with the others of its unit after
-that input is set: one evaluation per unit and sweep. A cycle (an algebraic
-loop, as in the naive wrench exchange) is reported, and that edge is fed from the
-previous step instead.
+Units are anything that implements ``orchestrator.unit.Unit`` (FMUs through fmpy,
+in-process Python units); the exchange between them is an ``orchestrator.plan.ExchangePlan``
+made once from their declared dependencies: a dependency-ordered *sweep* makes every
+input consistent at a communication point in one pass (an algebraic loop is reported and
+its edge fed from the previous step). Observers: ``orchestrator.observer``.
 
-Algorithms (classes behind one interface, registered in ``orchestrator.algorithms``;
-inputs that come from other units):
+Algorithms (classes behind one interface, registered in ``orchestrator.algorithms``, which
+is the only list of them: one registered from any package runs by name; inputs that come
+from other units):
   jacobi             one exchange per step: all inputs from the outputs of the previous
                      step, all units stepped, outputs read (explicit, first order).
   gauss-seidel       a dependency-ordered sweep at every communication point, then all
