@@ -51,7 +51,7 @@ class PeakObserver:
         # (after every step it holds the outputs at the new time, read by the sweep);
         # only the others cost an FMI get.
         carried = {f"{c.src}.{c.src_var}": i for i, c in enumerate(ex.system.connections)
-                   if ex.units[ex.index[c.src]].type_of(c.src_var) != "String"}
+                   if ex.units[ex.index[c.src]].variables[c.src_var].type != "String"}
         mine = [j for j, s in enumerate(order) if s in carried]
         self.from_cv = np.array(mine, dtype=np.intp)
         self.cv_idx = np.array([carried[order[j]] for j in mine], dtype=np.intp)

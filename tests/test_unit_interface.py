@@ -280,8 +280,10 @@ def paper_6_5_short():
 
 
 def _run(sc, ss, system):
+    from uvmms_cosim.scenario_run import control_peak_signals
+
     return run_system(system, step_size=ss.step_size, stop_time=sc.stop_time, start_time=sc.start_time,
-                      signals=ss.signals, record_interval=ss.step_size)
+                      signals=ss.signals, record_interval=ss.step_size, peaks=control_peak_signals(sc))
 
 
 @pytest.mark.integration
@@ -291,8 +293,8 @@ def test_an_fmu_and_its_in_process_unit_are_interchangeable(paper_6_5_short, nam
     predictor-corrector; a joint controller: sampled data) replaced by the same adapter
     class run in this process through the Unit protocol (tests/inprocess_slave.py): every
     recorded signal (116: the vehicle's pose and twist, joints, torques, reactions, end
-    effectors, references) equal bit for bit over 30 steps, with the in-process unit doing
-    the work (its own step count)."""
+    effectors, references) and the control peaks equal bit for bit over 30 steps, with
+    the in-process unit doing the work (its own step count)."""
     from fmus.build import plant_units
     from tests.inprocess_slave import SlaveFactory
     from uvmms_cosim.scenario_run import controller_units
@@ -305,5 +307,7 @@ def test_an_fmu_and_its_in_process_unit_are_interchangeable(paper_6_5_short, nam
     assert len(factory.made) == 1 and factory.made[0].slave._time == pytest.approx(sc.stop_time)
     assert swapped.columns == fmu_run.columns and len(fmu_run.columns) == 1 + 116
     assert fmu_run.data.shape == (31, 117) and np.array_equal(swapped.data, fmu_run.data)
+    peaks = fmu_run.info["control_peaks"]  # the peak observer reads the in-process unit alike
+    assert len(peaks) >= 16 and swapped.info["control_peaks"] == peaks
     moving = [c for j, c in enumerate(fmu_run.columns) if np.ptp(fmu_run.data[:, j]) > 0]
     assert len(moving) > 60  # the run moves: joints, torques, the vehicle
