@@ -21,8 +21,8 @@ import copy
 
 import numpy as np
 
-from .unit import Capabilities, Transfer, UnitFailure, Variable
-from .values import start_value_problem
+from .unit import CAUSALITIES, Capabilities, Transfer, UnitFailure, Variable
+from .values import TYPES, start_value_problem
 
 
 class PythonUnit:
@@ -32,6 +32,11 @@ class PythonUnit:
 
     def __init_subclass__(cls, **kw):
         super().__init_subclass__(**kw)
+        for v in cls.VARIABLES:
+            if v.type not in TYPES or v.causality not in CAUSALITIES:
+                raise TypeError(f"{cls.__name__}.VARIABLES: {v.name!r} has type {v.type!r} and causality "
+                                f"{v.causality!r}; expected a type of {', '.join(TYPES)} and a causality of "
+                                f"{', '.join(CAUSALITIES)}")
         cls.variables = {v.name: v for v in cls.VARIABLES}
         outputs = [v.name for v in cls.VARIABLES if v.causality == "output"]
         bad = [f"{o} -> {i}" for o, ins in cls.DEPENDENCIES.items() for i in ins

@@ -99,6 +99,8 @@ def test_a_failing_python_unit_stops_the_run_naming_it_and_the_time_and_keeps_th
 def test_a_python_units_declarations_are_checked():
     with pytest.raises(TypeError, match=r"^Bad.DEPENDENCIES: y -> nope: expected an output and its inputs$"):
         type("Bad", (PythonUnit,), {"VARIABLES": [Variable("y", causality="output")], "DEPENDENCIES": {"y": ["nope"]}})
+    with pytest.raises(TypeError, match=r"^Bad.VARIABLES: 'y' has type 'Float' and causality 'output'; expected a type"):
+        type("Bad", (PythonUnit,), {"VARIABLES": [Variable("y", "Float", causality="output")]})
     bad = SystemStructure("s", [Component("int", unit=Integrator, parameters={"x0": "one", "q": 1.0})], [])
     assert bad.validate() == ["component 'int': parameter 'x0' (Real): expected a number (Real), got 'one'",
                               "component 'int': parameter 'q' does not exist"]
