@@ -15,7 +15,7 @@ from typing import Any
 
 import numpy as np
 
-from . import hydro_block, shapes  # readers of a body's hydrodynamics block and shape
+from . import hydro_block, shapes, thruster_layout  # readers of a body's hydrodynamics block and shape; thrusters by position
 
 FORMAT = "uvmms-system/1"
 
@@ -427,7 +427,9 @@ def parse_system(data: Any, source: str = "<system>") -> SystemSpec:
         T = np.zeros((6, 0))
         tmin = tmax = np.zeros(0)
         thr = veh.get("thrusters")
-        if thr is not None:
+        if isinstance(thr, list):  # per thruster: position and direction (thruster_layout.py)
+            T, tmin, tmax = thruster_layout.read_thruster_list(rd, thr, "vehicle.thrusters")
+        elif thr is not None:
             tm = rd.mapping(thr, "vehicle.thrusters", {"configuration"}, {"min_force", "max_force"})
             if tm is not None:
                 rows = tm.get("configuration")
