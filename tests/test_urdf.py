@@ -323,3 +323,82 @@ def test_xacro_is_expanded_and_a_missing_argument_named(tmp_path):
 def test_not_a_file(tmp_path):
     with pytest.raises(UrdfError, match="no such file"):
         arm_from_urdf(tmp_path / "none.urdf", "base", "tip")
+
+
+# --- the system file's urdf key and the two commands ------------------------------------
+def _system_yaml(urdf_name, extra=""):
+    return f"""format: uvmms-system/1
+vehicle:
+  body: {{mass: 12.0, inertia: [0.3, 0.4, 0.5], center_of_gravity: [0, 0, 0.02], volume: 0.0118}}
+manipulators:
+  - name: gen
+    attachment: {{position: [0.1, 0.0, 0.2], rpy: [0, 0.3, 0]}}
+    urdf: {{file: {urdf_name}, base_link: base, tip_link: tip{extra}}}
+"""
+
+
+def test_system_file_arm_from_urdf(tmp_path):
+    (tmp_path / "arm.urdf").write_text(GOOD)
+    sysf = tmp_path / "sys.yaml"
+    sysf.write_text(_system_yaml("arm.urdf"))
+    spec = up.parse_system(__import__("yaml").safe_load(sysf.read_text()), str(sysf))
+    mount = spatial.homogeneous(spatial.rot_from_rpy(0, 0.3, 0), np.array([0.1, 0.0, 0.2]))
+    want = arm_from_urdf(tmp_path / "arm.urdf", "base", "tip", mount=mount).block
+    arm = spec.arms[0]
+    assert arm.name == "gen" and len(arm.joints) == len(want["joints"])
+    assert np.array_equal(arm.attachment_position, want["attachment"]["position"])
+    assert [j.type for j in arm.joints] == [j["type"] for j in want["joints"]]
+    assert arm.joints[0].link.mass == want["joints"][0]["link"]["mass"]
+
+
+@pytest.mark.parametrize("extra,field,msg", [
+    (", args: 3", "manipulators[0].urdf.args", "mapping of xacro arguments"),
+    (", stop_stiffness: -1", "manipulators[0].urdf.stop_stiffness", "positive"),
+    (", colour: red", "manipulators[0].urdf.colour", "unknown key"),
+])
+def test_system_file_urdf_key_errors(tmp_path, extra, field, msg):
+    (tmp_path / "arm.urdf").write_text(GOOD)
+    sysf = tmp_path / "sys.yaml"
+    sysf.write_text(_system_yaml("arm.urdf", extra))
+    with pytest.raises(up.SystemFileError) as e:
+        up.parse_system(__import__("yaml").safe_load(sysf.read_text()), str(sysf))
+    assert f"{sysf}: {field}: " in str(e.value) and msg in str(e.value)
+
+
+def test_system_file_urdf_missing_file_and_link(tmp_path):
+    sysf = tmp_path / "sys.yaml"
+    sysf.write_text(_system_yaml("none.urdf"))
+    with pytest.raises(up.SystemFileError, match=r"manipulators\[0\]\.urdf: .*none\.urdf: no such file"):
+        up.parse_system(__import__("yaml").safe_load(sysf.read_text()), str(sysf))
+    (tmp_path / "arm.urdf").write_text(GOOD)
+    sysf.write_text(_system_yaml("arm.urdf").replace("tip_link: tip", "tip_link: hand"))
+    with pytest.raises(up.SystemFileError, match=r"manipulators\[0\]\.urdf: .*link 'hand'.*no such link"):
+        up.parse_system(__import__("yaml").safe_load(sysf.read_text()), str(sysf))
+
+
+def test_import_and_export_commands(tmp_path):
+    import subprocess
+    import sys as _sys
+    (tmp_path / "arm.urdf").write_text(GOOD)
+    r = subprocess.run([_sys.executable, "-m", "uvmms", "import-urdf", str(tmp_path / "arm.urdf"), "--base-link", "base",
+                        "--tip-link", "tip", "--name", "gen", "--position", "0.1", "0", "0.2", "--rpy", "0", "0.3", "0",
+                        "--out", str(tmp_path / "arm.yaml")], capture_output=True, text=True, timeout=120)
+    assert r.returncode == 0, r.stderr
+    block = (tmp_path / "arm.yaml").read_text()
+    assert "<joint name='j1' type='revolute'>" in block  # numbers name their URDF element
+    sysf = tmp_path / "sys.yaml"
+    sysf.write_text(_system_yaml("arm.urdf").split("manipulators:")[0] + block)
+    spec = up.load_system_file(sysf)
+    sysf2 = tmp_path / "sys2.yaml"
+    sysf2.write_text(_system_yaml("arm.urdf"))
+    spec2 = up.load_system_file(sysf2)
+    from uvmms_physics.system_file import spec_to_dict
+    a, b = spec_to_dict(spec)["manipulators"][0], spec_to_dict(spec2)["manipulators"][0]
+    assert _max_diff(a, b) == 0.0  # the written block is the key's arm, digit for digit
+    r = subprocess.run([_sys.executable, "-m", "uvmms", "export-urdf", str(sysf), "--out", str(tmp_path / "s.urdf")],
+                       capture_output=True, text=True, timeout=120)
+    assert r.returncode == 0, r.stderr
+    assert pin.buildModelFromUrdf(str(tmp_path / "s.urdf"), pin.JointModelFreeFlyer()).nv == 6 + spec.arms[0].joints.__len__()
+    r = subprocess.run([_sys.executable, "-m", "uvmms", "import-urdf", str(tmp_path / "none.urdf"), "--base-link", "b",
+                        "--tip-link", "t"], capture_output=True, text=True, timeout=120)
+    assert r.returncode == 2 and "none.urdf: no such file" in r.stderr and "Traceback" not in r.stderr

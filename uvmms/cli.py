@@ -860,6 +860,14 @@ def main(argv=None) -> int:
     an.add_argument("--frame", type=SECONDS, help="also a PNG of the recorded row nearest this time (s)")
     an.add_argument("--system", help="the system file (default: the one metadata.json names)")
     an.set_defaults(fn=cmd_animate)
+    from .urdf_commands import add_export_arguments, add_import_arguments, run_export, run_import
+
+    iu = sub.add_parser("import-urdf", help="an arm from a URDF or xacro file, as a system-file block (docs/urdf.md)")
+    add_import_arguments(iu)
+    iu.set_defaults(fn=_command(run_import))
+    eu = sub.add_parser("export-urdf", help="a system file as URDF, for RViz and Foxglove (docs/urdf.md)")
+    add_export_arguments(eu)
+    eu.set_defaults(fn=_command(run_export))
     st = sub.add_parser("study", help="run a parameter sweep or Monte Carlo study on Dask (docs/studies.md)")
     from uvmms_study.command import add_arguments, run as run_study
 

@@ -467,6 +467,11 @@ def parse_system(data: Any, source: str = "<system>") -> SystemSpec:
     names = set()
     for k, arm_obj in enumerate(mans):
         p = f"manipulators[{k}]"
+        if isinstance(arm_obj, dict) and "urdf" in arm_obj:  # an arm read from URDF (docs/urdf.md)
+            from .urdf.system_key import expand_urdf_arm
+            arm_obj = expand_urdf_arm(rd, arm_obj, p, source, env.fluid_density)
+            if arm_obj is None:
+                continue
         am = rd.mapping(arm_obj, p, {"joints", "end_effector"}, {"name", "attachment"})
         if am is None:
             continue

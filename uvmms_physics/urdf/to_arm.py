@@ -214,7 +214,7 @@ def convert_chain(chain: Chain, source: str, mount=None, stop_stiffness=None, fl
             else:
                 src.append(("limits", f"<joint name='{cj.name}'> <limit lower={float(lim.lower):g} "
                                       f"upper={float(lim.upper):g}> not made stops (no stop stiffness given)"))
-        if lim is not None and lim.velocity is not None:
+        if lim is not None and lim.velocity is not None and float(lim.velocity) < NO_LIMIT:
             src.append(("velocity", f"<limit velocity={float(lim.velocity):g}> (not modelled)"))
         dyn = cj.dynamics
         fr = {}
