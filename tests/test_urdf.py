@@ -49,14 +49,17 @@ def _rel(a, b):
     return float(np.max(np.abs(a - b)) / max(np.max(np.abs(b)), 1e-300))
 
 
-def compare_with_pinocchio(path, mount, n_states, rng):
-    """Worst relative differences (M_a, b, qdd) over random states."""
-    imp = arm_from_urdf(path, "base", "tip", mount=mount)
+def compare_with_pinocchio(path, mount, n_states, rng, base="base", tip="tip", lock=(), pin_path=None):
+    """Worst relative differences (M_a, b, qdd) over random states; ``lock``: joints off the
+    chain that the import locks at 0 (locked in Pinocchio's model too)."""
+    imp = arm_from_urdf(path, base, tip, mount=mount)
     block = {**imp.block, "joints": [{k: v for k, v in j.items() if k != "friction"} for j in imp.block["joints"]]}
     spec = _system(block, rng)  # without the joint friction (Pinocchio's ABA has none; it is tested on its own)
     model = up.build_model(spec)
     data = up.create_data(model)
-    pm = pin.buildModelFromUrdf(str(path), pin.JointModelFreeFlyer())
+    pm = pin.buildModelFromUrdf(str(pin_path or path), pin.JointModelFreeFlyer())
+    if lock:
+        pm = pin.buildReducedModel(pm, [pm.getJointId(j) for j in lock], pin.neutral(pm))
     pm.gravity = pin.Motion(np.array([0.0, 0.0, spec.environment.gravity]), np.zeros(3))  # NED: +z down
     pd = pm.createData()
     nq = model.nq
@@ -108,6 +111,23 @@ def test_generated_urdf_arms_equal_pinocchio(tmp_path, seed, n, kw):
         assert not any("not modified DH" in s for s in imp.notes)  # taken as written
     else:
         assert any("not modified DH" in s for s in imp.notes)
+
+
+def test_alpha5_class_arm_equals_pinocchio(tmp_path):
+    """The Alpha 5-class arm of systems/arms (xacro, the vendor's kinematics, jaw fingers off
+    the chain locked): 200 random states, 1e-10."""
+    from uvmms_physics.urdf.read import expand_xacro
+    src = "systems/arms/alpha5_class.urdf.xacro"
+    expanded = tmp_path / "alpha.urdf"
+    expanded.write_text(expand_xacro(__import__("pathlib").Path(src)))
+    rng = np.random.default_rng(21)
+    mount = spatial.homogeneous(spatial.rot_from_rpy(0, np.pi / 2, 0), np.array([0.2, 0.0, 0.1]))
+    worst, imp = compare_with_pinocchio(src, mount, 200, rng, base="alpha_base_link", tip="alpha_jaw_tip",
+                                        lock=("alpha_finger_130_joint", "alpha_finger_139_joint"), pin_path=expanded)
+    assert worst.max() < REL, worst
+    assert len(imp.block["joints"]) == 4
+    assert sum(j["link"]["mass"] for j in imp.block["joints"]) == pytest.approx(0.194 + 0.429 + 0.115 + 0.293 + 0.04,
+                                                                              rel=1e-14)
 
 
 def test_fixed_joint_masses_are_merged_exactly(tmp_path):
@@ -402,3 +422,31 @@ def test_import_and_export_commands(tmp_path):
     r = subprocess.run([_sys.executable, "-m", "uvmms", "import-urdf", str(tmp_path / "none.urdf"), "--base-link", "b",
                         "--tip-link", "t"], capture_output=True, text=True, timeout=120)
     assert r.returncode == 2 and "none.urdf: no such file" in r.stderr and "Traceback" not in r.stderr
+
+
+def test_bluerov2_with_urdf_arm_system_file():
+    """systems/bluerov2_heavy_urdf_arm.yaml: the published thruster positions give [vB]'s T
+    to its four printed digits (5e-5), the URDF arm is the importer's."""
+    spec = up.load_system_file("systems/bluerov2_heavy_urdf_arm.yaml")
+    ref = up.load_system_file("systems/bluerov2_heavy.yaml")
+    np.testing.assert_allclose(spec.vehicle.thruster_matrix, ref.vehicle.thruster_matrix, rtol=0, atol=5e-5)
+    assert spec.vehicle.body == ref.vehicle.body or np.array_equal(spec.vehicle.body.inertia, ref.vehicle.body.inertia)
+    assert [a.name for a in spec.arms] == ["alpha"] and len(spec.arms[0].joints) == 4
+
+
+@pytest.mark.integration
+def test_bluerov2_urdf_arm_scenario_fmus_match_monolithic():
+    """scenarios/bluerov2_urdf_arm.yaml over its first 4 s (q1 moves from 2 s), through the
+    FMUs against the monolithic run: within the project's 1e-3 rad / 1e-3 m; measured over
+    12 s: joints 5.5e-6 rad, position 3.0e-7 m (uvmms compare of the two runs)."""
+    import dataclasses
+    from pathlib import Path
+
+    from uvmms_control import load_scenario, run_monolithic
+    from uvmms_cosim.scenario_run import compare, monolithic_columns, run_scenario_cosim
+    sc = load_scenario(Path("scenarios/bluerov2_urdf_arm.yaml"))
+    sc = dataclasses.replace(sc, stop_time=4.0)
+    res = run_monolithic(sc)
+    err = compare(sc, run_scenario_cosim(sc), monolithic_columns(sc, res))
+    assert err["joints_rad"] < 1e-3 and err["attitude_rad"] < 1e-3 and err["position_m"] < 1e-3, err
+    assert np.ptp(res.x[:, 13]) > 0.1  # the arm did move (q1)

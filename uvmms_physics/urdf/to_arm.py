@@ -27,7 +27,11 @@ from .. import spatial
 from .chain import Chain, serial_chain
 from .read import NO_LIMIT, UrdfError, load_robot, raw_extras
 
-EPS = 1e-10  # m, rad: below this two axes intersect / are parallel
+EPS = 1e-10  # m: below this two axes intersect
+# rad: axes closer than this to parallel are taken as parallel. URDFs round their angles
+# (3.14159 for pi leaves two "parallel" axes 2.7e-6 rad apart, whose exact common normal
+# then lies kilometres away); the import says so, with the bound on the position error.
+PARALLEL_TOL = 1e-5
 DEFAULT_SMOOTHING_VELOCITY = 0.01  # rad/s or m/s: v_s for URDF <dynamics friction> (URDF has none)
 
 
@@ -64,9 +68,10 @@ def _any_perp(z, hint):
 
 
 def _common_normal(p1, z1, p2, z2, o1_hint):
-    """(foot on line 1, foot on line 2, unit x from 1 to 2 or None) of two lines."""
+    """(foot on line 1, foot on line 2, unit x from 1 to 2 or None) of two lines; axes
+    within PARALLEL_TOL of parallel are taken as parallel (the normal through the hint)."""
     c = np.cross(z1, z2)
-    if np.linalg.norm(c) > EPS:
+    if np.linalg.norm(c) > PARALLEL_TOL:
         d = p2 - p1
         # minimise |p1 + t1 z1 - p2 - t2 z2|
         A = np.array([[z1 @ z1, -(z1 @ z2)], [z1 @ z2, -(z2 @ z2)]])
@@ -78,8 +83,8 @@ def _common_normal(p1, z1, p2, z2, o1_hint):
     # parallel: the normal through the hint point on line 1
     f1 = p1 + ((o1_hint - p1) @ z1) * z1
     f2 = p2 + ((f1 - p2) @ z2) * z2
-    dist = np.linalg.norm(f2 - f1)
-    return f1, f2, ((f2 - f1) / dist if dist > EPS else None)
+    w = _perp(f2 - f1, z1) if np.linalg.norm(f2 - f1) > EPS else None
+    return f1, f2, w
 
 
 def _frame(o, x, z):
@@ -166,6 +171,7 @@ def convert_chain(chain: Chain, source: str, mount=None, stop_stiffness=None, fl
     fast = (all(np.allclose(cj.axis, [0, 0, 1], rtol=0, atol=1e-15) for cj in J)
             and all(np.array_equal(cj.T_fixed, np.eye(4)) for cj in J[1:])
             and all(_dh_form(cj.T_origin) is not None for cj in J))
+    snap_tol = 0.0  # m, the position error bound of axes made parallel (none: exact)
     if fast:  # already modified DH in its own frames (e.g. written by export-urdf)
         F = Tj
         dh = [_dh_form(cj.T_origin) for cj in J]
@@ -190,6 +196,17 @@ def convert_chain(chain: Chain, source: str, mount=None, stop_stiffness=None, fl
         F = [_frame(o[l], x[l], z[l]) for l in range(n)]
         A = F[0]
         dh = [(0.0, 0.0, 0.0, 0.0)] + [_dh_of(F[l - 1], F[l]) for l in range(1, n)]
+        # the frames the model will use: rebuilt from the DH numbers (equal to F unless
+        # nearly parallel axes were made parallel)
+        for l in range(1, n):
+            F[l] = F[l - 1] @ spatial.dh_modified(*dh[l])
+        snapped = [float(np.arcsin(min(1.0, np.linalg.norm(np.cross(z[l], z[l + 1])))))
+                   for l in range(n - 1) if 1e-12 < np.linalg.norm(np.cross(z[l], z[l + 1])) <= PARALLEL_TOL]
+        if snapped:
+            reach = sum(np.linalg.norm(pts[l + 1] - pts[l]) for l in range(n - 1)) + np.linalg.norm(T_tip[:3, 3] - pts[-1])
+            snap_tol = 2.0 * sum(snapped) * max(reach, 1.0)
+            notes.append(f"{len(snapped)} pair(s) of joint axes within {max(snapped):.2g} rad of parallel were taken as "
+                         f"parallel (rounded angles in the URDF); positions move by at most {snap_tol:.2g} m")
         notes.append("the URDF's joint frames are not modified DH: link frames were moved to DH frames "
                      "(inertials and shapes transformed with them)")
     # A in O_0
@@ -238,11 +255,11 @@ def convert_chain(chain: Chain, source: str, mount=None, stop_stiffness=None, fl
     ee = np.linalg.inv(F[-1]) @ T_tip
     block = {"attachment": {"position": [_clean(v) for v in TA[:3, 3]], "rpy": [_clean(v) for v in att_rpy]},
              "joints": joints, "end_effector": [_clean(v) for v in ee[:3, 3]]}
-    _check_kinematics(chain, block, F, Tj, mount, source)
+    _check_kinematics(chain, block, F, Tj, mount, source, 1e-9 + snap_tol)
     return ImportedArm(block=block, sources=sources, notes=notes, base_mass=chain.base_body.mass)
 
 
-def _check_kinematics(chain, block, F, Tj, mount, source):
+def _check_kinematics(chain, block, F, Tj, mount, source, tol):
     """The DH arm's frames equal the URDF's moving frames times their constant offsets, at
     random joint positions (a guard on the conversion: 1e-9 m and rad)."""
     rng = np.random.default_rng(0)
@@ -267,7 +284,7 @@ def _check_kinematics(chain, block, F, Tj, mount, source):
                 move[:3, 3] = cj.axis * q[l]
             urdf = urdf @ cj.T_fixed @ cj.T_origin @ move
             err = np.max(np.abs(ours @ offsets[l] - urdf))
-            if err > 1e-9:
+            if err > tol:
                 raise UrdfError(source, f"joint '{cj.name}'", f"internal error: DH conversion off by {err:.3g}")
 
 
