@@ -110,8 +110,12 @@ CASES = [
     ("body a number", _put(VEH, "body", 11.5), [("vehicle.body", f"expected a mapping with keys {BODY_KEYS}, got float")]),
     ("thrusters without configuration", _drop(_thr, "configuration"),
      [("vehicle.thrusters.configuration", "missing required key")]),
-    ("thrusters a list", _put(VEH, "thrusters", [1]),
-     [("vehicle.thrusters", "expected a mapping with keys ['configuration', 'max_force', 'min_force'], got list")]),
+    # a list is the per-thruster form (docs/system-file.md): each entry must be a mapping
+    ("thrusters a list of numbers", _put(VEH, "thrusters", [1]),
+     [("vehicle.thrusters[0]", "expected a mapping with keys ['direction', 'max_force', 'min_force', 'name', "
+                               "'position'], got int")]),
+    ("thrusters a number", _put(VEH, "thrusters", 1),
+     [("vehicle.thrusters", "expected a mapping with keys ['configuration', 'max_force', 'min_force'], got int")]),
     ("configuration of 5 rows", lambda d: _thr(d)["configuration"].pop(),
      [("vehicle.thrusters.configuration", "expected 6 rows (Fx, Fy, Fz, Mx, My, Mz) of equal length, one column per "
                                           "thruster, got 5 rows of lengths [8, 8, 8, 8, 8]")]),

@@ -430,7 +430,9 @@ def test_bluerov2_with_urdf_arm_system_file():
     spec = up.load_system_file("systems/bluerov2_heavy_urdf_arm.yaml")
     ref = up.load_system_file("systems/bluerov2_heavy.yaml")
     np.testing.assert_allclose(spec.vehicle.thruster_matrix, ref.vehicle.thruster_matrix, rtol=0, atol=5e-5)
-    assert spec.vehicle.body == ref.vehicle.body or np.array_equal(spec.vehicle.body.inertia, ref.vehicle.body.inertia)
+    b, r = spec.vehicle.body, ref.vehicle.body  # the same vehicle body
+    assert b.mass == r.mass and b.volume == r.volume and np.array_equal(b.inertia, r.inertia)
+    assert np.array_equal(b.hydrodynamics.added_mass, r.hydrodynamics.added_mass)
     assert [a.name for a in spec.arms] == ["alpha"] and len(spec.arms[0].joints) == 4
 
 
