@@ -45,15 +45,28 @@ def test_readme_install_and_quick_start_work_as_written_in_a_fresh_clone(tmp_pat
     r = subprocess.run(["bash", "-e", "-x", "-c", block], cwd=clone, env=env, capture_output=True, text=True,
                        timeout=1800)
     assert r.returncode == 0, (r.stdout[-4000:], r.stderr[-4000:])
-    assert (clone / "pitch.png").read_bytes()[:4] == b"\x89PNG"
-    (run,) = (clone / "results").iterdir()
+    assert (clone / "results" / "pitch.png").read_bytes()[:4] == b"\x89PNG"
+    (run,) = [p for p in (clone / "results").iterdir() if p.is_dir()]
     meta = json.loads((run / "metadata.json").read_text())
-    assert meta["status"] == "completed" and meta["last_time"] == pytest.approx(2.0)
+    assert meta["status"] == "completed" and meta["last_time"] == pytest.approx(30.0)
+    # the plotted signals move: the newcomer sees the arms turn and lift and the vehicle pitch
+    import numpy as np
+    with open(run / "signals.csv") as fh:
+        names = fh.readline().strip().split(",")
+        fh.readline()  # units
+        rows = np.loadtxt(fh, delimiter=",")
+    col = {n: rows[:, i] for i, n in enumerate(names)}
+    for name in ("vehicle.pitch", "arm1.q_1", "arm1.q_2"):
+        assert np.ptp(col[name]) > np.radians(1.0), (name, np.degrees(np.ptp(col[name])))
+    assert np.ptp(col["vehicle.pitch"]) > np.radians(5.0)  # the lifting arms pitch it (about 12 deg by the notes)
+    # what the block makes is ignored by git: a user's `git status` stays clean
+    st = subprocess.run(["git", "status", "--porcelain"], cwd=clone, capture_output=True, text=True, timeout=60)
+    assert st.stdout.strip() == "", st.stdout
     # a user install: the package and its tools, not the test oracle nor the test runner
-    probe = subprocess.run([str(clone / "venv" / "bin" / "python"), "-c",
+    probe = subprocess.run([str(clone / ".venv" / "bin" / "python"), "-c",
                             "import importlib.util as u, uvmms, fmpy, matplotlib; "
                             "print(u.find_spec('pinocchio') is None, u.find_spec('pytest') is None, uvmms.__file__)"],
                            capture_output=True, text=True, timeout=120, env=env, cwd=tmp_path)
     no_pin, no_pytest, where = probe.stdout.split()
     assert (no_pin, no_pytest) == ("True", "True"), probe.stderr
-    assert where.startswith(str(clone / "venv"))  # installed, not imported from the clone's source tree
+    assert where.startswith(str(clone / ".venv"))  # installed, not imported from the clone's source tree
