@@ -451,6 +451,14 @@ def cmd_validate(a) -> int:
         if err:
             print(err, file=sys.stderr)
             return 1
+        from uvmms_control.gain_check import check_scenario
+
+        findings = check_scenario(sc)  # the sampled loops' stability (docs/scenario-file.md)
+        for f in findings:
+            tag = "" if f.severity == "error" else "warning: "
+            print(f"{path}: {tag}{f.field}: {f.message}", file=sys.stderr)
+        if any(f.severity == "error" for f in findings):
+            return 1
         print(f"{path}: valid scenario {sc.name!r} ({sc.stop_time - sc.start_time:g} s, step {sc.step_size:g} s, "
               f"system {sc.system_path.name})")
         return 0
