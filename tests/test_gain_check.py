@@ -79,7 +79,8 @@ def test_the_new_users_unstable_wrist_gain_is_refused_and_a_near_one_warned(tmp_
     """K_D h/J = 483 on the wrist roll: refused with the bound and the margin; at 0.8 x the
     bound: a warning, exit 0."""
     sc = load_scenario(ROOT / "scenarios" / "bluerov2_station_keeping.yaml")
-    from uvmms_control.gain_check import linearised, _quat_level
+    from uvmms_control.gain_check import _quat_level
+    from uvmms_physics.linearise import linearised
     M, _, _ = linearised(sc.model, _quat_level(sc.initial_state.rpy), np.asarray(sc.initial_state.q))
     J4 = 1.0 / np.linalg.inv(M)[-1, -1]
     kd = 483 * J4 / sc.step_size

@@ -136,55 +136,6 @@ def _quat_level(rpy):
     return spatial.quat_from_rpy(*rpy)
 
 
-def linearised(model, Q, q) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """(M, K, C), each (n, n) with n = 6 + nq, of the whole system linearised at rest at
-    (Q, q): coordinates [rotation about the body axes, translation, q] with rates [nu; qd]
-    (nu = [omega; v], body axes). M the wet mass matrix; K = d tau / d x and C = d tau / d xdot
-    of the inverse dynamics' generalised force (central differences; quadratic damping is
-    zero at rest, Coulomb friction is left out). A fixed vehicle keeps only the joints."""
-    import uvmms_physics as up
-    from uvmms_physics import spatial
-    data = up.create_data(model)
-    n = 6 + model.nq
-    M = up.mass_matrix(model, data, Q, q)
-    z6, zq, p0 = np.zeros(6), np.zeros(model.nq), np.zeros(3)
-    R0 = spatial.quat_to_rot(Q)
-
-    def gen(dx=None, dv=None):
-        Qx, px, qx = Q, p0, q
-        nu, qd = z6, zq
-        if dx is not None:
-            i, e = dx
-            if i < 3:
-                dR = (spatial.rot_x, spatial.rot_y, spatial.rot_z)[i](e)
-                Qx = spatial.rot_to_quat(R0 @ dR)
-            elif i < 6:
-                px = p0.copy()
-                px[i - 3] = e  # (a translation changes no force; kept for completeness)
-            else:
-                qx = q.copy()
-                qx[i - 6] += e
-        if dv is not None:
-            i, e = dv
-            if i < 6:
-                nu = z6.copy()
-                nu[i] = e
-            else:
-                qd = zq.copy()
-                qd[i - 6] = e
-        r = up.inverse_dynamics(model, data, px, Qx, nu, qx, qd, z6, zq)
-        return np.concatenate([r.w0, r.tau])
-
-    eps = 1e-6
-    K, C = np.zeros((n, n)), np.zeros((n, n))
-    for i in range(n):
-        K[:, i] = (gen(dx=(i, eps)) - gen(dx=(i, -eps))) / (2 * eps)
-        C[:, i] = (gen(dv=(i, eps)) - gen(dv=(i, -eps))) / (2 * eps)
-    if model.fixed_base:
-        return M[6:, 6:], K[6:, 6:], C[6:, 6:]
-    return M, K, C
-
-
 @dataclass
 class _Loops:
     """The controlled coordinates of a scenario: index into the linearised coordinates,
@@ -233,6 +184,8 @@ def check_scenario(sc) -> list[Finding]:
     """Stability findings of a scenario's joint and vehicle-DOF controllers: the whole
     system linearised and sampled (module docstring), each loop's margin in it."""
     from scipy.linalg import expm
+
+    from uvmms_physics.linearise import linearised
     model = sc.model
     h = float(sc.step_size)
     ist = sc.initial_state

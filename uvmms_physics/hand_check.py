@@ -1,5 +1,7 @@
 """What a user checks by hand before a run (``uvmms validate``): weight and buoyancy, the
-whole system's CoG and CoB, static trim, wet inertia and natural periods.
+whole system's CoG and CoB, static trim, wet inertia and natural periods; per joint its wet
+effective inertia, the static torque that holds it at q = 0 against its effort limit, and
+its natural period where gravity and buoyancy give it one; the thrust each DOF can have.
 
 All at the initial configuration: vehicle frame O_0 at the world origin, upright, every
 joint at q = 0 and locked (the arms do not move). Poses come from the physics package's
@@ -34,6 +36,44 @@ class HandCheck:
     wet_inertia: np.ndarray  # (6,) surge..yaw, kg and kg m^2, about the CoG, vehicle axes
     periods: dict  # dof -> s, or None (no restoring)
     fixed: bool = False  # the vehicle is held (vehicle.fixed): net force, trim and periods are as if free
+    joints: tuple = ()  # JointCheck per joint, arm by arm
+    thrust: tuple | None = None  # ((min, max) per DOF surge..yaw, N and N m) of the thrusters; None: none
+
+
+@dataclass(frozen=True)
+class JointCheck:
+    arm: str
+    joint: int  # 1-based
+    unit: str  # "kg m^2" or "kg"
+    J_free: float  # wet effective inertia, everything else free: 1 / (M^-1)_jj
+    J_locked: float  # wet inertia with every other joint and the vehicle locked: M_jj
+    tau_static: float  # N m or N, what holds the joint at q = 0 against gravity and buoyancy
+    effort_limit: float  # N m or N (inf: none)
+    stiffness: float  # N m/rad or N/m, d tau_static / dq (gravity and buoyancy)
+    period: float | None  # s, 2 pi sqrt(J_locked / stiffness) where stiffness > 0
+
+
+def thrust_capacity(T, u_min, u_max) -> tuple | None:
+    """((lowest, highest) of each body wrench component alone, the other five zero) that the
+    thrusters can give within their bounds (linear programmes, scipy's HiGHS); None without
+    thrusters; +-inf where a bound is missing."""
+    from scipy.optimize import linprog
+    T = np.asarray(T, dtype=float)
+    n = T.shape[1]
+    if n == 0:
+        return None
+    if not (np.all(np.isfinite(u_min)) and np.all(np.isfinite(u_max))):
+        return tuple((-math.inf, math.inf) for _ in range(6))
+    out = []
+    for i in range(6):  # rows Fx Fy Fz Mx My Mz: Fossen's order already
+        others = [j for j in range(6) if j != i]
+        ext = []
+        for sign in (1.0, -1.0):
+            res = linprog(-sign * T[i], A_eq=T[others], b_eq=np.zeros(5), bounds=list(zip(u_min, u_max)),
+                          method="highs")
+            ext.append(sign * -res.fun if res.status == 0 else 0.0)
+        out.append((min(ext[1], 0.0), max(ext[0], 0.0)))
+    return tuple(out)
 
 
 def wet_inertia_at_origin(model: Model, data) -> np.ndarray:
@@ -77,8 +117,38 @@ def hand_check(spec: SystemSpec, model: Model | None = None) -> HandCheck:
     wet = to_fossen_order(d)
     period = (lambda J: 2 * math.pi * math.sqrt(J / K)) if K > 0 else (lambda J: None)
     periods = {"heave": None, "roll": period(wet[3]), "pitch": period(wet[4])}
+    joints = _joint_checks(spec, model)
+    thrust = thrust_capacity(spec.vehicle.thruster_matrix, spec.vehicle.thruster_min, spec.vehicle.thruster_max)
     return HandCheck(groups=tuple(groups), weight=W, buoyancy=B, r_G=r_G, r_B=r_B, trim=trim, stiffness=K,
-                     wet_inertia=wet, periods=periods, fixed=spec.vehicle.fixed)
+                     wet_inertia=wet, periods=periods, fixed=spec.vehicle.fixed, joints=joints, thrust=thrust)
+
+
+def _joint_checks(spec: SystemSpec, model: Model) -> tuple:
+    from .linearise import linearised
+    from .model import PRISMATIC
+    if model.nq == 0:
+        return ()
+    Q, q = np.array([1.0, 0, 0, 0]), np.zeros(model.nq)
+    M, Kmat, _ = linearised(model, Q, q)
+    off = 0 if model.fixed_base else 6
+    J_free = 1.0 / np.diag(np.linalg.inv(M))[off:]
+    J_lock = np.diag(M)[off:]
+    kstat = np.diag(Kmat)[off:]
+    from .dynamics import inverse_dynamics
+    data = create_data(model)
+    z3, z6 = np.zeros(3), np.zeros(6)
+    tau = inverse_dynamics(model, data, z3, Q, z6, q, q, z6, q).tau
+    out = []
+    for k, arm in enumerate(spec.arms):
+        lo = int(model.arm_lo[k]) - 1
+        for j, joint in enumerate(arm.joints):
+            i = lo + j
+            unit = "kg" if int(model.jtype[i + 1]) == PRISMATIC else "kg m^2"
+            per = 2 * math.pi * math.sqrt(J_lock[i] / kstat[i]) if kstat[i] > 0 else None
+            out.append(JointCheck(arm=arm.name, joint=j + 1, unit=unit, J_free=float(J_free[i]),
+                                  J_locked=float(J_lock[i]), tau_static=float(tau[i]),
+                                  effort_limit=float(joint.effort_limit), stiffness=float(kstat[i]), period=per))
+    return tuple(out)
 
 
 def _vec(v) -> str:
@@ -116,4 +186,26 @@ def format_hand_check(hc: HandCheck) -> str:
     lines.append(f"  {'natural periods':20s} " + "; ".join(per) + "   (2 pi sqrt(J/K), small angles)")
     if hc.fixed:
         lines.append("  (vehicle.fixed: the vehicle is held; net force, trim and periods are those it would have if free)")
+    if hc.thrust is not None:
+        lines.append("  thrust capacity per DOF (each alone, the others zero, within the thrusters' bounds):")
+        lines.append("    " + "   ".join(f"{n} {lo:+.4g}..{hi:+.4g} {u}" for n, (lo, hi), u in
+                                         zip(DOF, hc.thrust, ("N",) * 3 + ("N m",) * 3)))
+        net = hc.weight - hc.buoyancy  # N down (+z) to be held by heave thrust
+        have = -hc.thrust[2][0] if net > 0 else hc.thrust[2][1]
+        if net != 0 and math.isfinite(have):
+            lines.append(f"    holding depth takes {abs(net):.3g} N of heave thrust "
+                         f"({'up' if net > 0 else 'down'}): {have / abs(net):.3g} x that is available"
+                         + ("  ** not enough **" if have < abs(net) else ""))
+    if hc.joints:
+        lines.append("  joints at q = 0 (wet; J_free: everything else free, J_locked: everything else locked; the "
+                     "static torque holds the joint against gravity and buoyancy):")
+        lines.append(f"    {'joint':14s} {'J_free':>11s} {'J_locked':>11s} {'static tau':>11s} {'effort limit':>12s}"
+                     f" {'period':>8s}")
+        for jc in hc.joints:
+            eff = "none" if not math.isfinite(jc.effort_limit) else f"{jc.effort_limit:.4g}"
+            flag = "  ** above the effort limit **" if abs(jc.tau_static) > jc.effort_limit else ""
+            per = f"{jc.period:.3g} s" if jc.period is not None else "none"
+            lines.append(f"    {jc.arm + '.q_' + str(jc.joint):14s} {jc.J_free:11.4g} {jc.J_locked:11.4g} "
+                         f"{(jc.tau_static if abs(jc.tau_static) > 1e-12 else 0.0):+11.4g} {eff:>12s} {per:>8s}  ({jc.unit}, {'N' if jc.unit == 'kg' else 'N m'})"
+                         + flag)
     return "\n".join(lines)
