@@ -98,8 +98,11 @@ def test_the_new_users_unstable_wrist_gain_is_refused_and_a_near_one_warned(tmp_
 @pytest.mark.parametrize("name", ["paper_6_4", "paper_6_5", "paper_6_6", "bluerov2_station_keeping",
                                   "bluerov2_steps", "bluerov2_t200_steps", "payload_pickup"])
 def test_the_projects_scenarios_pass(name):
-    fs = check_scenario(load_scenario(ROOT / "scenarios" / f"{name}.yaml"))
+    from uvmms_control.limit_checks import check_limits
+    sc = load_scenario(ROOT / "scenarios" / f"{name}.yaml")
+    fs = check_scenario(sc) + check_limits(sc)
     assert not [f for f in fs if f.severity == "error"], fs
+    assert not [f for f in check_limits(sc)], check_limits(sc)  # nor a limit warning
 
 
 def test_6_6_at_10_ms_is_refused():
@@ -109,3 +112,56 @@ def test_6_6_at_10_ms_is_refused():
     fs = check_scenario(dataclasses.replace(sc, step_size=0.01, integration_step=0.001))
     errs = {f.field for f in fs if f.severity == "error"}
     assert errs & {"vehicle_controller.kd[3]", "vehicle_controller.kd[4]", "vehicle_controller.kd[5]"}, fs
+
+
+# --- the scenario's demands against the hardware's limits (uvmms_control/limit_checks.py) ---
+def _with(d, **joint_extra):
+    import copy
+    d = copy.deepcopy(d)
+    d["manipulators"][0]["joints"][0].update(joint_extra)
+    return d
+
+
+def test_a_reference_past_a_stop_is_refused(tmp_path):
+    from uvmms_control.limit_checks import check_limits
+    sysf = tmp_path / "single.yaml"
+    sysf.write_text(yaml.safe_dump(_with(SINGLE, limits={"lower": -0.5, "upper": 0.5, "stiffness": 50.0})))
+    b = (ScenarioBuilder(sysf, stop_time=4.0, step_size=0.01).vehicle_controller(enabled=False)
+         .arm("arm", "joint", gains={"kp": [1.0], "ki": [0.0], "kd": [0.5]},
+              reference={"q1": {"type": "sine", "amplitude": 0.8, "period": 4.0}}))
+    fs = check_limits(b.build())
+    assert [f.field for f in fs] == ["arms.arm.reference.q1", "arms.arm.reference.q1"]
+    lower, upper = sorted(fs, key=lambda f: "upper" in f.message)
+    assert "past the lower stop -0.5" in lower.message and "limits.lower" in lower.message
+    assert "past the upper stop 0.5" in upper.message and "limits.upper" in upper.message
+    b.arm("arm", "joint", gains={"kp": [1.0], "ki": [0.0], "kd": [0.5]},
+          reference={"q1": {"type": "sine", "amplitude": 0.4, "period": 4.0}})
+    assert check_limits(b.build()) == []
+
+
+def test_a_pose_the_joint_cannot_hold_is_refused(tmp_path):
+    """A horizontal link (its joint axis horizontal) needs (m - rho V) g r = 0.5 * 9.81 * 0.1
+    = 0.49 N m to be held at q = 0 (fluid density 0 here); an effort limit of 0.3 N m cannot."""
+    from uvmms_control.limit_checks import check_limits
+    d = _with(SINGLE, dh={"alpha": "pi/2"}, effort_limit=0.3)
+    sysf = tmp_path / "single.yaml"
+    sysf.write_text(yaml.safe_dump(d))
+    b = (ScenarioBuilder(sysf, stop_time=1.0, step_size=0.01).vehicle_controller(enabled=False)
+         .arm("arm", "joint", gains={"kp": [1.0], "ki": [0.0], "kd": [0.5]}, reference={"q1": 0.0}))
+    fs = check_limits(b.build())
+    assert len(fs) == 1 and fs[0].field == "arms.arm.effort_limit", fs
+    assert "takes 0.4905 N m, above its effort limit 0.3 N m" in fs[0].message
+
+
+def test_thrust_that_cannot_hold_against_a_current_is_warned(tmp_path):
+    """The BlueROV2 Heavy against a 3 m/s surge current: drag 13.7 U + 141 U^2 = 1310 N, its
+    thrusters give 113 N in surge."""
+    from uvmms_control.limit_checks import check_limits
+    d = yaml.safe_load((ROOT / "scenarios" / "bluerov2_station_keeping.yaml").read_text())
+    d["system"] = str(ROOT / "systems" / "bluerov2_heavy.yaml")
+    d["current"] = {"type": "constant", "velocity": [3.0, 0.0, 0.0]}
+    path = tmp_path / "current.yaml"
+    path.write_text(yaml.safe_dump(d))
+    fs = [f for f in check_limits(load_scenario(path)) if "surge" in f.message]
+    assert len(fs) == 1 and fs[0].severity == "warning" and fs[0].field == "vehicle_controller.thrust_limits"
+    assert "113.1 N" in fs[0].message

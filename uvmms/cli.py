@@ -452,8 +452,10 @@ def cmd_validate(a) -> int:
             print(err, file=sys.stderr)
             return 1
         from uvmms_control.gain_check import check_scenario
+        from uvmms_control.limit_checks import check_limits
 
-        findings = check_scenario(sc)  # the sampled loops' stability (docs/scenario-file.md)
+        # the sampled loops' stability, and what the scenario asks of the hardware (docs/scenario-file.md)
+        findings = check_limits(sc) + check_scenario(sc)
         for f in findings:
             tag = "" if f.severity == "error" else "warning: "
             print(f"{path}: {tag}{f.field}: {f.message}", file=sys.stderr)
