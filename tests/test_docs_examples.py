@@ -21,8 +21,9 @@ BLOCK = re.compile(r"^[ \t]*```(python|sh)\n(.*?)^[ \t]*```", re.S | re.M)
 
 # (file, first line) -> what the block needs besides the repository ("ecospy", "libcosim", None)
 RUN = {
-    ("one-fmu.md", "venv/bin/uvmms build-fmus systems/paper_uvmms.yaml build/fmus   # vehicle.fmu, arm1.fmu ... arm4.fmu"):
+    ("one-fmu.md", ".venv/bin/uvmms build-fmus systems/paper_uvmms.yaml build/fmus   # vehicle.fmu, arm1.fmu ... arm4.fmu"):
         None,
+    ("urdf.md", "uvmms export-urdf systems/bluerov2_heavy.yaml --out bluerov2.urdf"): None,
     ("fmi-tools.md", ".venv/bin/uvmms export-ssp scenarios/paper_6_5.yaml paper_6_5.ssp"): None,
     ("fmi-tools.md", ".venv/bin/uvmms run-ssp paper_6_5.ssp --stop 5               # the package's settings, to 5 s"):
         None,
@@ -37,6 +38,7 @@ RUN = {
     ("scenario-file.md", "import tempfile"): None,
 }
 ELSEWHERE = {
+    ("master.md", "import numpy as np"): "tests/test_unit_interface.py::test_the_example_of_docs_master_md_runs_as_written",
     ("one-fmu.md", "import numpy as np"): "tests/test_tools.py::test_one_fmu_examples_in_the_docs_run_and_match_the_library",
     ("one-fmu.md", "from libcosimpy.CosimExecution import CosimExecution"):
         "tests/test_tools.py::test_one_fmu_examples_in_the_docs_run_and_match_the_library",
@@ -48,7 +50,9 @@ NOT_RUN = {
     ("studies.md", "dask scheduler --port 8786                                        # on the head node"):
         "needs a Dask cluster on a host named head-node",
     ("studies.md", "from dask_jobqueue import SLURMCluster          # or PBSCluster"): "needs a SLURM cluster",
-    ("studies.md", 'pip install -e ".[study]"          # dask[distributed], pyarrow (Parquet)'):
+    ("urdf.md", "uvmms import-urdf my_arm.urdf.xacro --base-link arm_base --tip-link jaws \\"):
+        "needs the reader's own URDF (my_arm.urdf.xacro); tests/test_urdf.py imports the repository's URDFs",
+    ("studies.md", '.venv/bin/pip install ".[study]"   # dask[distributed], pyarrow (Parquet); as the README installs the others'):
         "installs into the environment and starts whole Monte Carlo studies (minutes; tests/test_study_dask.py runs "
         "the same commands on small studies)",
     ("studies.md", "from uvmms_study import load_study, run_study"):
@@ -94,8 +98,9 @@ def workdir(tmp_path_factory):
     return d
 
 
-def _env():
+def _env(workdir):
     env = dict(os.environ, PYTHONPATH=os.pathsep.join(filter(None, [str(ROOT), os.environ.get("PYTHONPATH")])))
+    env["PATH"] = os.pathsep.join([str(workdir / ".venv" / "bin"), env.get("PATH", "")])  # a bare `uvmms` too
     lib = os.path.join(sys.prefix, "lib")  # pip's tbb wheel puts libtbb.so.12 there (Ecos)
     env["LD_LIBRARY_PATH"] = os.pathsep.join(filter(None, [lib, env.get("LD_LIBRARY_PATH")]))
     return env
@@ -111,7 +116,7 @@ ORDERED.sort(key=lambda b: (b[0] not in ("one-fmu.md", "fmi-tools.md"), "ecospy"
 @pytest.mark.parametrize("doc,first,lang,code", ORDERED, ids=[f"{b[0]}:{b[1][:40]}" for b in ORDERED])
 def test_example_runs_as_written(workdir, doc, first, lang, code):
     need = RUN[(doc, first)]
-    env = _env()
+    env = _env(workdir)
     if need and subprocess.run([sys.executable, "-c", f"import {need}"], env=env, capture_output=True).returncode:
         pytest.skip(f"{need} is not installed")
     if lang == "python":
