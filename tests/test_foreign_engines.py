@@ -29,8 +29,8 @@ import sys
 import numpy as np
 import pytest
 
-from orchestrator.master import Execution, SignalRecorder
-from orchestrator.recording import read_csv
+from orchestrator.master import Execution
+from orchestrator.recording import SignalRecorder, read_csv
 from orchestrator.ssp import read_ssp
 from tests.conftest import ROOT
 from uvmms_control import load_scenario
@@ -51,8 +51,7 @@ class SampledAfterTheExchange:
         pass
 
     def observe(self, ex):
-        for p in ex.all_sets:
-            ex._set(p)
+        ex.plan.set_inputs()  # every connected input from the outputs just read
 
 
 def ours(package, sampling: str):
