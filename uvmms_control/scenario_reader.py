@@ -11,7 +11,7 @@ from typing import Any
 import numpy as np
 
 import uvmms_physics as up
-from uvmms_physics import coarse
+from uvmms_physics import coarse, plausibility
 from uvmms_physics.current import CurrentSpecError, make_current
 from uvmms_physics.system_file import FieldReader
 
@@ -168,6 +168,12 @@ def parse_scenario(data: Any, source: str = "<scenario>", base_dir: str | Path |
         except PayloadSpecError as exc:
             for f, msg in exc.problems:
                 rd.bad(f, msg)
+        if payload is not None:
+            for f in plausibility.payload_findings(model.spec, payload.arm, payload.body, "payload.body"):
+                rd.bad(f.field, f.message)
+            if math.isfinite(payload.pickup_time) and math.isfinite(t1) and payload.pickup_time >= t1:
+                rd.bad("payload.pickup_time", f"{payload.pickup_time:g} s is not before stop_time ({t1:g} s): the "
+                                              "payload would never be picked up")
     approach = top.get("approach", "intermediate")
     if approach not in APPROACHES:
         rd.bad("approach", f"expected one of {', '.join(APPROACHES)}, got {approach!r}")
@@ -405,6 +411,12 @@ def _initial_state(rd, obj, model) -> InitialStateSpec:
         sm = rd.mapping(so, path, (), ("q", "qd")) or {}
         q[sl] = rd.vector(sm.get("q"), f"{path}.q", L, default=np.zeros(L))
         qd[sl] = rd.vector(sm.get("qd"), f"{path}.qd", L, default=np.zeros(L))
+        for j, jt in enumerate(model.spec.arms[k].joints):
+            qj = float(q[sl.start + j])
+            if not jt.lower <= qj <= jt.upper:  # (a NaN was refused by rd.vector)
+                unit = "rad" if jt.type == "revolute" else "m"
+                rd.bad(f"{path}.q[{j}]", f"{qj:g} {unit} is outside joint {j + 1}'s stops [{jt.lower:g}, "
+                                         f"{jt.upper:g}] {unit} (the system file's limits)")
     return InitialStateSpec(position=pos, rpy=rpy, twist=tw, q=q, qd=qd)
 
 

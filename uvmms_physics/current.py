@@ -41,6 +41,8 @@ __all__ = ["ConstantCurrent", "TableCurrent", "GaussMarkovCurrent", "CurrentSamp
 CURRENT_TYPES = ("constant", "table", "gauss_markov")
 _BLOCK = 1024  # samples per generator draw (fixed: the draws do not depend on access order)
 
+SEED_MAX = 2 ** 31 - 1  # the seed reaches the current FMU as an FMI 2.0 Integer (fmi2Integer: int32)
+
 
 class CurrentSpecError(ValueError):
     """A malformed ``current`` section; ``problems`` lists ``(field, message)``."""
@@ -216,8 +218,9 @@ def make_current(obj: Any, path: str = "current"):
             model = TableCurrent(t, v.reshape(-1, 3))
     else:
         seed = obj.get("seed")
-        if isinstance(seed, bool) or not isinstance(seed, int) or seed < 0:
-            rd.bad(f"{path}.seed", f"expected a non-negative integer, got {seed!r}")
+        if isinstance(seed, bool) or not isinstance(seed, int) or not 0 <= seed <= SEED_MAX:
+            rd.bad(f"{path}.seed", f"expected a whole number 0..{SEED_MAX} (the current FMU's seed is an FMI "
+                                   f"Integer, 32 bits), got {seed!r}")
             seed = 0
         init = obj.get("initial", "mean")
         if isinstance(init, str):

@@ -15,7 +15,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from .hydro_block import DOF
-from .system_file import BodySpec, SystemSpec
+from .system_spec import BodySpec, SystemFileError, SystemSpec
 
 RHO_WATER = 1000.0  # kg/m^3, the reference for densities and sizes (not the file's fluid_density)
 DENSITY_ERROR = (30.0, 30000.0)  # kg/m^3: litres give ~1, grams ~1e6; osmium is 22590
@@ -26,6 +26,8 @@ ADDED_MASS_ERROR, ADDED_MASS_WARNING = 100.0, 5.0  # translational M_A / (rho V)
 NET_FORCE_WARNING = 0.25  # |B - W| / W of a free vehicle
 COB_BELOW_COG = 1e-3  # m: a CoB lower than the CoG by more than this is reported (unstable)
 TRIM_WARNING = math.radians(15.0)  # static tilt at rest beyond which the trim is reported
+PAYLOAD_MASS_ERROR = 30.0  # payload mass / the vehicle's: a tool or sample in one hand is a fraction of it
+PAYLOAD_EFFORT_ERROR = 30.0  # the payload's weight in water at the arm's reach / the joint's effort limit
 
 
 @dataclass(frozen=True)
@@ -139,6 +141,10 @@ def findings(spec: SystemSpec, centres: tuple[np.ndarray, np.ndarray] | None = N
         for j, jt in enumerate(arm.joints):
             out += _length(f"{p}.joints[{j}].dh.a", jt.a, L) + _length(f"{p}.joints[{j}].dh.d", jt.d, L)
             out += _angle(f"{p}.joints[{j}].dh.alpha", jt.alpha) + _angle(f"{p}.joints[{j}].dh.theta", jt.theta)
+            if jt.type == "revolute":  # a stop beyond one turn: degrees (a prismatic stop is a length)
+                for side, v in (("lower", jt.lower), ("upper", jt.upper)):
+                    if math.isfinite(v):
+                        out += _angle(f"{p}.joints[{j}].limits.{side}", v)
     W = sum(b.mass for _, b in bodies(spec))
     B = sum(RHO_WATER * b.volume for _, b in bodies(spec))
     if not spec.vehicle.fixed and abs(B - W) > NET_FORCE_WARNING * W and not any(f.error for f in out):
@@ -163,10 +169,49 @@ def findings(spec: SystemSpec, centres: tuple[np.ndarray, np.ndarray] | None = N
     return out
 
 
+def reach(spec: SystemSpec, k: int, j: int = 0) -> float:
+    """An upper bound (m) of the distance from joint ``j`` of arm ``k`` to its end effector:
+    the DH lengths |a|, |d| of the joints after it and the end effector's offset (a
+    prismatic joint's own travel not counted: its stop, when it has one)."""
+    joints = spec.arms[k].joints
+    r = float(np.linalg.norm(spec.arms[k].end_effector))
+    for jt in joints[j + 1:]:
+        r += abs(jt.a) + abs(jt.d)
+        if jt.type == "prismatic" and math.isfinite(jt.upper):
+            r += max(abs(jt.lower) if math.isfinite(jt.lower) else 0.0, abs(jt.upper))
+    return r
+
+
+def payload_findings(spec: SystemSpec, k: int, body: BodySpec, path: str = "payload.body") -> list[Finding]:
+    """Errors of a payload ``body`` held by arm ``k``: a density no real body has, a mass
+    out of proportion to the vehicle, or a weight in water the arm's joints could not hold
+    within PAYLOAD_EFFORT_ERROR times their effort limits even at the shortest lever the
+    bound allows (the static torque at joint j is at most |W - B| times its reach)."""
+    out = [f for f in _density(path, body) if f.error]
+    if out:
+        return out[:1]
+    m_v = spec.vehicle.body.mass
+    if body.mass > PAYLOAD_MASS_ERROR * m_v:
+        return [Finding(f"{path}.mass", f"{body.mass:g} kg is {body.mass / m_v:.0f} times the vehicle's mass "
+                                        f"({m_v:g} kg; limit {PAYLOAD_MASS_ERROR:g} times): grams? "
+                                        f"{body.mass:g} g is {body.mass * 1e-3:g} kg", True)]
+    w = abs(body.mass - spec.environment.fluid_density * body.volume) * spec.environment.gravity  # N, in water
+    for j, jt in enumerate(spec.arms[k].joints):
+        if not math.isfinite(jt.effort_limit) or w == 0.0:
+            continue
+        need = w if jt.type == "prismatic" else w * reach(spec, k, j)
+        if need > PAYLOAD_EFFORT_ERROR * jt.effort_limit:
+            unit = "N" if jt.type == "prismatic" else "N m"
+            return [Finding(f"{path}.mass", f"{body.mass:g} kg weighs {w:.4g} N in water: joint {j + 1} of arm "
+                                            f"{spec.arms[k].name!r} would need up to {need:.4g} {unit}, "
+                                            f"{need / jt.effort_limit:.0f} times its effort limit "
+                                            f"{jt.effort_limit:g} {unit} (limit {PAYLOAD_EFFORT_ERROR:g} times)",
+                            True)]
+    return []
+
+
 def raise_errors(spec: SystemSpec) -> None:
     """Raise a SystemFileError listing the plausibility errors of ``spec`` (if any)."""
-    from .system_file import SystemFileError
-
     errors = [(f.field, f.message) for f in findings(spec) if f.error]
     if errors:
         raise SystemFileError(spec.source, errors)
