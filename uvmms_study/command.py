@@ -25,6 +25,7 @@ def run(a) -> int:
     from uvmms.results import check_out
 
     from . import StudyFileError, StudyInterrupted, load_study, run_study
+    from .output import StudyOutputError
 
     if a.workers is not None and a.workers < 0:
         print(f"uvmms: --workers {a.workers}: expected a whole number >= 0", file=sys.stderr)
@@ -51,6 +52,9 @@ def run(a) -> int:
         print(f"{study.name}: interrupted ({exc}); the finished runs are in {out / 'results.csv'}; "
               "run the same command again to do the rest", file=sys.stderr)
         return 130
+    except StudyOutputError as exc:  # a file of --out that cannot be written, or another study's folder
+        print(f"uvmms: {exc}", file=sys.stderr)
+        return 2
     except OSError as exc:  # a scheduler that cannot be reached
         print(f"uvmms: --scheduler {a.scheduler}: {exc}" if a.scheduler else f"uvmms: {exc}", file=sys.stderr)
         return 2

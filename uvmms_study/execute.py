@@ -19,6 +19,7 @@ import time
 from dataclasses import dataclass
 from pathlib import Path
 
+from .output import OutputLock, writing
 from .store import DONE, Store
 from .table import write_tables
 
@@ -72,6 +73,7 @@ class ProgressBar:
         if self.show:
             self.stream.write("\n")
             self.stream.flush()
+            self.show = False
 
 
 def _hms(s: float) -> str:
@@ -84,15 +86,22 @@ def metrics_digest(study) -> str:
 
 
 def _client(scheduler: str | None, workers: int | None):
+    """A client of the scheduler at ``scheduler`` (its own security: Dask's configuration),
+    or of a new local cluster that only this study can use: its scheduler and workers
+    listen on 127.0.0.1 and speak TLS with a certificate made for this study alone
+    (``Security.temporary()``: kept in memory, never written), so another process on the
+    machine, another user's included, cannot connect to it and run code as this user."""
     from dask.distributed import Client, LocalCluster
+    from distributed.security import Security
 
     if scheduler:
         return Client(scheduler, timeout="30s"), None
     n = workers or os.cpu_count() or 1
+    security = Security.temporary()
     # one process per worker, one thread each: a co-simulation run is GIL-bound
     cluster = LocalCluster(n_workers=n, threads_per_worker=1, processes=True, dashboard_address=None,
-                           silence_logs=logging.ERROR)
-    return Client(cluster), cluster
+                           host="127.0.0.1", protocol="tls://", security=security, silence_logs=logging.ERROR)
+    return Client(cluster, security=security), cluster
 
 
 def run_study(study, out: str | Path, *, scheduler: str | None = None, workers: int | None = None,
@@ -100,11 +109,18 @@ def run_study(study, out: str | Path, *, scheduler: str | None = None, workers: 
     """Run the study's runs not yet in ``out`` and write the table. ``workers=0``: one
     after another in this process. ``progress``: the stream of the progress line (default
     stderr, shown on a terminal only); False: none. Raises StudyInterrupted (table
-    written) on Ctrl-C."""
+    written) on Ctrl-C, StudyOutputError (naming the file) when ``out`` cannot be written
+    or another study holds it."""
+    out = Path(out)
+    with writing(out):
+        out.mkdir(parents=True, exist_ok=True)
+    with OutputLock(out):
+        return _run(study, out, scheduler, workers, progress)
+
+
+def _run(study, out: Path, scheduler, workers, progress) -> StudyResult:
     from . import runner
 
-    out = Path(out)
-    out.mkdir(parents=True, exist_ok=True)
     store = Store(out)
     mdig = metrics_digest(study)
     have = {h: r for h, r in store.rows().items() if r["status"] in DONE and r.get("metrics_sha") == mdig}
@@ -146,8 +162,9 @@ def run_study(study, out: str | Path, *, scheduler: str | None = None, workers: 
         _close(client, cluster)
         write_tables(study, _rows(study, have), out)
         raise StudyInterrupted(getattr(exc, "signal_name", "SIGINT")) from None
-    bar.close()
-    _close(client, cluster)
+    finally:  # also when a file cannot be written: the cluster does not outlive the study
+        bar.close()
+        _close(client, cluster)
     rows = _rows(study, have)
     files = write_tables(study, rows, out)
     from .report import write_report

@@ -35,6 +35,7 @@ _BINOPS = {ast.Add: operator.add, ast.Sub: operator.sub, ast.Mult: operator.mul,
 SUMMARY_SECTIONS = ("vehicle_tracking", "joint_tracking", "induced_motion", "passive_excursion", "reactions",
                     "thrust", "allocation", "depth_hold", "time")
 MAX_EXPRESSION = 2000  # characters
+MAX_DEPTH = 64  # nesting of the expression's tree (the evaluator recurses once a level)
 
 
 class MetricError(ValueError):
@@ -62,6 +63,8 @@ def parse_expression(text: str) -> ast.Expression:
         tree = ast.parse(text.strip(), mode="eval")
     except SyntaxError as exc:
         raise MetricError(f"{text!r} is not an expression: {exc.msg}") from None
+    if _depth(tree) > MAX_DEPTH:
+        raise MetricError(f"expression nested more than {MAX_DEPTH} levels deep")
     for node in ast.walk(tree):
         if isinstance(node, ast.Call):
             if not isinstance(node.func, ast.Name) or node.func.id not in FUNCTIONS:
@@ -79,6 +82,17 @@ def parse_expression(text: str) -> ast.Expression:
         if isinstance(node, ast.Attribute) and _column_name(node) is None:
             raise MetricError(f"{text!r}: {ast.unparse(node)!r} is not a signal name")
     return tree
+
+
+def _depth(tree) -> int:
+    """The depth of ``tree`` (iteratively: a deep tree cannot exhaust the stack here)."""
+    deepest, todo = 0, [(tree, 1)]
+    while todo:
+        node, d = todo.pop()
+        deepest = max(deepest, d)
+        if d <= MAX_DEPTH:
+            todo += [(c, d + 1) for c in ast.iter_child_nodes(node)]
+    return deepest
 
 
 def signal_names(tree: ast.Expression) -> set[str]:
@@ -105,8 +119,8 @@ def evaluate(tree: ast.Expression, columns: dict) -> float:
     def ev(node):
         if isinstance(node, ast.Expression):
             return ev(node.body)
-        if isinstance(node, ast.Constant):
-            return float(node.value)
+        if isinstance(node, ast.Constant):  # a float64: 9**9**9**9 overflows at once, never a huge int
+            return np.float64(node.value)
         if isinstance(node, (ast.Name, ast.Attribute)):
             name = _column_name(node)
             return math.pi if name == "pi" else columns[name]
@@ -118,11 +132,18 @@ def evaluate(tree: ast.Expression, columns: dict) -> float:
         if isinstance(node, ast.Call):
             return FUNCTIONS[node.func.id][0](*[ev(a) for a in node.args])
         raise MetricError(f"cannot evaluate {type(node).__name__}")  # parse_expression let it through: a bug
-    with np.errstate(all="ignore"):
-        v = np.asarray(ev(tree), float)
+    try:
+        with np.errstate(over="raise", divide="raise", invalid="ignore", under="ignore"):
+            v = np.asarray(ev(tree), float)
+    except (ArithmeticError, FloatingPointError) as exc:  # OverflowError, ZeroDivisionError, numpy's
+        raise MetricError(f"cannot be computed: {exc}") from None
     if v.size != 1:
         raise MetricError(f"gives {v.size} values, not one: reduce it with max(), mean(), rms(), last() ...")
-    return float(v.reshape(()))
+    out = float(v.reshape(()))
+    if not math.isfinite(out):
+        raise MetricError(f"gives {out} (a value outside a function's domain, such as sqrt or log of a "
+                          "negative number, or of no samples)")
+    return out
 
 
 def summary_get(summary: dict, path: str):
@@ -166,7 +187,10 @@ class Metric:
             raise MetricError(f"metric {self.name!r}: no recorded sample in the window {list(self.window)} s")
         if self.expr is not None:
             cols = {c: data[sel, i] for i, c in enumerate(columns)}
-            return evaluate(parse_expression(self.expr), cols)
+            try:
+                return evaluate(parse_expression(self.expr), cols)
+            except MetricError as exc:
+                raise MetricError(f"metric {self.name!r}: {exc}") from None
         key = None if self.window is None else tuple(self.window)
         if key not in summary_cache:
             from uvmms.summary import summarize
@@ -187,7 +211,10 @@ def record_values(metrics, columns, units, data, scenario) -> tuple[dict, dict]:
     for m in metrics:
         try:
             values[m.name] = m.value(columns, units, data, scenario, cache)
-        except (MetricError, KeyError, ValueError, IndexError) as exc:
+        except (KeyboardInterrupt, SystemExit):
+            raise
+        except Exception as exc:  # any failure of one metric is NaN in its column, the others stand
             values[m.name] = math.nan
-            problems[m.name] = str(exc)
+            problems[m.name] = str(exc) if isinstance(exc, MetricError) else f"metric {m.name!r}: " \
+                f"{type(exc).__name__}: {exc}"
     return values, problems

@@ -9,6 +9,8 @@ from pathlib import Path
 
 import numpy as np
 
+from .output import writing
+
 PERCENTILES = (5, 50, 95)
 
 
@@ -74,13 +76,14 @@ def write_report(study, rows, out: Path, *, plots: bool = True) -> list[Path]:
         lines += [f"  {r['metric']:22s} {r['parameter']:18s} S1 {r['S1']:7.3f} +- {r['S1_conf']:.3f}   "
                   f"ST {r['ST']:7.3f} +- {r['ST_conf']:.3f}" for r in sob]
         p = out / "sobol.csv"
-        with open(p, "w", newline="") as fh:
+        with writing(p), open(p, "w", newline="") as fh:
             w = csv.DictWriter(fh, list(sob[0]))
             w.writeheader()
             w.writerows(sob)
         files.append(p)
     p = out / "report.txt"
-    p.write_text("\n".join(lines) + "\n")
+    with writing(p):
+        p.write_text("\n".join(lines) + "\n")
     files.append(p)
     if plots and done:
         try:
@@ -101,9 +104,14 @@ def _plots(study, rows, out: Path, sob) -> list[Path]:
 
     def save(fig, name):
         p = out / name
+        if p.parent != out or name.startswith("."):  # names are checked when the study is read: a bug
+            raise ValueError(f"plot name {name!r} is not a file name in {out}")
         fig.tight_layout()
-        fig.savefig(p, dpi=90)
-        plt.close(fig)
+        try:
+            with writing(p):
+                fig.savefig(p, dpi=90)
+        finally:
+            plt.close(fig)
         files.append(p)
 
     for m in study.metrics:

@@ -8,6 +8,7 @@ the approach and algorithm, and the metrics per run. Format: ``docs/studies.md``
 from __future__ import annotations
 
 import math
+import re
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
@@ -17,7 +18,7 @@ import numpy as np
 from uvmms_control.scenario_reader import ScenarioFileError, _Reader as ScenarioReader
 
 from . import metrics as mt
-from . import paths, resolve, samplers
+from . import paths, resolve, samplers, table
 
 FORMAT = "uvmms-study/1"
 APPROACHES = {"intermediate": "intermediate", "fmus": "intermediate", "coarse": "coarse", "monolithic": "coarse"}
@@ -25,6 +26,14 @@ _TOP_REQUIRED = ("scenario", "metrics")
 _TOP_OPTIONAL = ("format", "name", "description", "approach", "algorithm", "corrections", "stop_time", "step_size",
                  "set", "parameters", "sampling", "seed_paths", "keep_runs", "timeout")
 DEFAULT_TIMEOUT = 3600.0  # s per run
+# A study keeps every run's resolved system and scenario (about 30 kB a run, measured on
+# studies/bluerov2_added_mass.yaml) and resolves and hashes them when read (about 3 ms a
+# run): 10,000 runs are about 300 MB and half a minute. A larger design is refused when
+# its size is computed, before anything of it is allocated: split it into several studies.
+MAX_RUNS = 10_000
+NAME = re.compile(r"^[A-Za-z0-9_][A-Za-z0-9_.+-]{0,63}$")  # a study's, a parameter's, a metric's name
+_NAME_RULE = ("letters, digits, '_', '.', '+', '-', at most 64 characters, not starting with '.', '+' or '-' "
+              "(it names files and folders)")
 
 
 class StudyFileError(ScenarioFileError):
@@ -146,12 +155,31 @@ def _distribution(rd: _Reader, obj, path) -> samplers.Distribution | None:
     return samplers.Distribution(kind, a, b)
 
 
+def _name(rd: _Reader, name, path: str, what: str) -> bool:
+    """A name that becomes part of a file name or a table's column: refused (False) unless NAME."""
+    if not isinstance(name, str) or not NAME.match(name):
+        rd.bad(path, f"{what} must be {_NAME_RULE}; got {_short(name)}")
+        return False
+    if name in table.FIXED_COLUMNS:
+        rd.bad(path, f"{what} {name!r} is a column of the results table already (choose another)")
+        return False
+    return True
+
+
+def _short(obj) -> str:
+    r = repr(obj)
+    return r if len(r) <= 80 else r[:77] + "..."
+
+
 def _grid(rd: _Reader, obj, path) -> tuple | None:
     g = rd.mapping(obj, path, ("low", "high", "num"))
     if g is None or any(k not in g for k in ("low", "high", "num")):
         return None
     lo, hi = rd.number(g["low"], f"{path}.low"), rd.number(g["high"], f"{path}.high")
     num = rd.integer(g["num"], f"{path}.num", minimum=2)
+    if num > MAX_RUNS:  # refused before np.linspace allocates it
+        rd.bad(f"{path}.num", f"{num} grid points: a study has at most {MAX_RUNS} runs")
+        return None
     if math.isfinite(lo) and math.isfinite(hi) and not lo < hi:
         rd.bad(f"{path}.high", f"must be greater than low ({lo:g}); got {hi:g} (bounds reversed or equal)")
         return None
@@ -206,8 +234,8 @@ def _parameter(rd: _Reader, obj, path, docs: dict) -> Parameter | None:
         return None
     last = paths.split(ok[0])[1][-1]
     name = p.get("name", ok[0] if isinstance(last, int) else last)  # default: the last key
-    if not isinstance(name, str) or not name:
-        rd.bad(f"{path}.name", f"expected a name (string), got {name!r}")
+    if not _name(rd, name, f"{path}.name", "a parameter's name" + ("" if "name" in p else
+                                                                  " (default: the path's last key)")):
         return None
     values = dist = None
     if "values" in p:
@@ -230,6 +258,8 @@ def _parameter(rd: _Reader, obj, path, docs: dict) -> Parameter | None:
 
 
 def _metric(rd: _Reader, name, obj, path, columns: set, summary: dict) -> mt.Metric | None:
+    if not _name(rd, name, path, "a metric's name"):
+        return None
     m = rd.mapping(obj, path, (), ("summary", "expr", "window"))
     if m is None:
         return None
@@ -363,6 +393,9 @@ def read_study(data: Any, source: str, base_dir: Path) -> Study:
                                          f"(grid or list: {', '.join(p.name for p in params if p not in sampled)})")
     if sobol and len(sampled) < 2 and sampled:
         rd.bad("sampling.sobol_indices", "Sobol indices need at least two parameters")
+    n_runs = _size(rd, params, samples if sampled else 1, len(sampled) + 2 if sobol and sampled else 1)
+    if n_runs > MAX_RUNS:
+        raise StudyFileError(source, rd.problems)  # nothing of the design allocated
 
     # -- the nominal run, for the metrics' checks ---------------------------------------------
     scenario = None
@@ -381,9 +414,15 @@ def read_study(data: Any, source: str, base_dir: Path) -> Study:
         rd.bad("metrics", "expected a mapping of metric names to {summary: PATH} or {expr: EXPRESSION}")
     elif scenario is not None:
         for name, obj in mo.items():
-            m = _metric(rd, name, obj, f"metrics.{name}", columns, summary)
-            if m is not None:
+            where = f"metrics.{name}" if isinstance(name, str) and NAME.match(name) else f"metrics[{_short(name)}]"
+            m = _metric(rd, name, obj, where, columns, summary)
+            if m is not None and any(p.name == m.name for p in params):
+                rd.bad(f"metrics.{name}", f"{name!r} is the name of a parameter already (both are columns of the "
+                                          "table)")
+            elif m is not None:
                 mets.append(m)
+    _name(rd, top.get("name", Path(source).stem), "name",
+          "the study's name" + ("" if "name" in top else " (default: the file's stem)"))
     if rd.problems:
         raise StudyFileError(source, rd.problems)
 
@@ -396,6 +435,27 @@ def read_study(data: Any, source: str, base_dir: Path) -> Study:
     if rd.problems:
         raise StudyFileError(source, rd.problems)
     return study
+
+
+def _size(rd: _Reader, params: list[Parameter], samples: int, per_sample: int) -> int:
+    """The number of runs of the design (grid/list values multiplied, times the samples,
+    times d + 2 for Saltelli's design), computed from the counts alone; a design above
+    MAX_RUNS is a problem at the field that makes it so."""
+    counts = [(i, len(p.values)) for i, p in enumerate(params) if p.values is not None]
+    n_grid = math.prod(n for _, n in counts)
+    n = n_grid * samples * per_sample
+    if n <= MAX_RUNS:
+        return n
+    if samples * per_sample > MAX_RUNS or (n_grid <= MAX_RUNS and samples > 1):
+        extra = f" x {per_sample} (Saltelli's design: d + 2 runs a sample)" if per_sample > 1 else ""
+        extra += f" x {n_grid} grid/list points" if n_grid > 1 else ""
+        rd.bad("sampling.samples", f"{samples} samples{extra} make {n:.4g} runs; a study has at most {MAX_RUNS}")
+    else:
+        shown = " x ".join(str(c) for _, c in counts)
+        rd.bad("parameters", f"the grids and lists make {shown} = {n_grid:.4g} runs"
+               + (f" (x {samples * per_sample} samples: {n:.4g})" if samples * per_sample > 1 else "")
+               + f"; a study has at most {MAX_RUNS}")
+    return n
 
 
 def design(study: Study) -> list[dict]:

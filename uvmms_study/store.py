@@ -7,6 +7,8 @@ import json
 import os
 from pathlib import Path
 
+from .output import writing
+
 FILE = "runs.jsonl"
 DONE = ("completed", "failed")  # a run's own outcome; "lost" (its worker died, retries spent) is done again
 
@@ -32,7 +34,7 @@ class Store:
 
     def append(self, row: dict) -> None:
         line = json.dumps(row, sort_keys=True) + "\n"
-        with open(self.path, "a") as fh:  # one write() of one line: O_APPEND keeps lines whole
+        with writing(self.path), open(self.path, "a") as fh:  # one write() of one line: O_APPEND keeps it whole
             fh.write(line)
             fh.flush()
             os.fsync(fh.fileno())

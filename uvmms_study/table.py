@@ -3,12 +3,17 @@ wall time, seed, input hashes), as ``results.csv`` (numbers written with repr: r
 bit for bit) and ``results.parquet`` (pyarrow)."""
 from __future__ import annotations
 
+import contextlib
 import csv
 import math
 import os
 from pathlib import Path
 
+from .output import writing
+
 HASHES = ("input_sha256", "system_sha256", "scenario_sha256")
+FIXED_COLUMNS = ("run", "status", "wall_time_s", "cpu_time_s", "last_time", "seed", *HASHES, "host", "worker",
+                 "message")
 
 
 def columns(study) -> list[str]:
@@ -38,6 +43,17 @@ def _cell(v) -> str:
     return str(v)
 
 
+@contextlib.contextmanager
+def _removed_on_error(tmp: Path):
+    """A temporary file that is not renamed into place is removed (a full disk keeps no half table)."""
+    try:
+        yield
+    except BaseException:
+        with contextlib.suppress(OSError):
+            os.unlink(tmp)
+        raise
+
+
 def write_tables(study, rows: list[dict], out: Path) -> list[Path]:
     """results.csv and results.parquet (when pyarrow is there), each written whole under a
     temporary name and renamed. Returns the files written."""
@@ -48,12 +64,13 @@ def write_tables(study, rows: list[dict], out: Path) -> list[Path]:
     written = []
     path = Path(out) / "results.csv"
     tmp = temp_name(path)
-    with open(tmp, "w", newline="") as fh:
+    with writing(path), _removed_on_error(tmp), open(tmp, "w", newline="") as fh:
         w = csv.writer(fh)
         w.writerow(cols)
         for r in flat:
             w.writerow([_cell(r.get(c)) for c in cols])
-    os.replace(tmp, path)
+    with writing(path):
+        os.replace(tmp, path)
     written.append(path)
     try:
         import pyarrow as pa
@@ -71,8 +88,9 @@ def write_tables(study, rows: list[dict], out: Path) -> list[Path]:
             data[c] = pa.array(["" if v is None else str(v) for v in vals], pa.string())
     path = Path(out) / "results.parquet"
     tmp = temp_name(path)
-    pq.write_table(pa.table(data), tmp)
-    os.replace(tmp, path)
+    with writing(path), _removed_on_error(tmp):
+        pq.write_table(pa.table(data), tmp)
+        os.replace(tmp, path)
     written.append(path)
     return written
 
