@@ -168,6 +168,10 @@ def compare_results(a: Results, b: Results) -> Comparison:
         scale = float(max(np.max(np.abs(va)), np.max(np.abs(vb))))
         errs.append(SignalError(c, ua[c], group_of(c, ua[c]), float(d[i]), float(A[i, 0]), scale,
                                 _rel(float(d[i]), scale)))
+    if not errs:
+        why = (f"every signal both have is in other units ({', '.join(other_units[:5])})" if other_units else
+               f"no signal besides time is in both ({len(a.columns) - 1} and {len(b.columns) - 1} signals)")
+        raise ResultsFileError(f"{a.path} and {b.path}: nothing to compare: {why}")
     groups: dict[str, SignalError] = {}
     for e in errs:
         g = groups.get(e.group)

@@ -6,6 +6,7 @@ of the physics package); video: matplotlib GIF/MP4 and PNG frames; html: the off
 interactive page."""
 from __future__ import annotations
 
+import sys
 from pathlib import Path
 
 import numpy as np
@@ -26,6 +27,8 @@ def animate(run_dir, out=None, *, video: str | None = "auto", html: bool = True,
     when ffmpeg is there, else GIF; None: none), ``animation.html`` and, with ``frame_at``
     (s), ``animation_<t>s.png``: the recorded row nearest that time. Returns the paths."""
     run = read_run(run_dir, system=system)
+    for note in run.notes:  # (what the run's CSV had that is not drawn)
+        print(f"note: {note}", file=sys.stderr)
     out = Path(out) if out is not None else run.folder
     out.mkdir(parents=True, exist_ok=True)
     title = f"{run.name} ({run.meta['approach']})" if run.meta.get("approach") else run.name

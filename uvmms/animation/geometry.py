@@ -34,6 +34,7 @@ class Run:
     data: np.ndarray
     meta: dict
     system: Path
+    notes: tuple = ()  # what was left out of the file (a torn last row)
 
     @property
     def name(self) -> str:
@@ -88,7 +89,7 @@ class Frames:
 def read_run(folder, system=None) -> Run:
     """The run folder's signals.csv and metadata.json; the system file is the one the
     metadata names (``system``), or ``system`` when given."""
-    from orchestrator.recording import read_csv
+    from ..compare import ResultsFileError, read_results
 
     folder = Path(folder)
     if not folder.is_dir():
@@ -100,12 +101,16 @@ def read_run(folder, system=None) -> Run:
             meta = json.loads(meta_path.read_text())
         except (OSError, ValueError) as exc:
             raise AnimationError(f"{meta_path}: not readable JSON ({exc})") from None
+        if not isinstance(meta, dict):
+            raise AnimationError(f"{meta_path}: expected a JSON object (the run's metadata), got a JSON "
+                                 f"{type(meta).__name__.replace('dict', 'object')}")
     elif system is None:
         raise AnimationError(f"{meta_path}: missing; it names the system file (or give --system)")
     if system is None:
-        if not meta.get("system"):
-            raise AnimationError(f"{meta_path}: field 'system': missing; expected the path of the run's system "
-                                 "file (or give --system)")
+        if not isinstance(meta.get("system"), str) or not meta["system"]:
+            raise AnimationError(f"{meta_path}: field 'system': "
+                                 + ("missing" if not meta.get("system") else f"{meta['system']!r} is not a path")
+                                 + "; expected the path of the run's system file (or give --system)")
         system = meta["system"]
     system = Path(system)
     if not system.is_file():
@@ -113,12 +118,13 @@ def read_run(folder, system=None) -> Run:
     if not csv_path.is_file():
         raise AnimationError(f"{csv_path}: missing")
     try:
-        columns, units, data = read_csv(csv_path)
-    except (OSError, ValueError, StopIteration) as exc:
-        raise AnimationError(f"{csv_path}: not a results file (row 1 names, row 2 units, then numbers): {exc}") from None
-    if len(data) == 0:
+        res = read_results(csv_path)  # a torn last row (a run killed while writing) is left out, with a note
+    except ResultsFileError as exc:
+        raise AnimationError(str(exc)) from None
+    if len(res.data) == 0:
         raise AnimationError(f"{csv_path}: no rows after the names and units")
-    return Run(folder=folder, columns=columns, units=units, data=data, meta=meta, system=system)
+    return Run(folder=folder, columns=res.columns, units=res.units, data=res.data, meta=meta, system=system,
+               notes=tuple(res.notes))
 
 
 def vehicle_outline(model) -> Outline:
