@@ -142,9 +142,10 @@ def findings(spec: SystemSpec, centres: tuple[np.ndarray, np.ndarray] | None = N
             out += _length(f"{p}.joints[{j}].dh.a", jt.a, L) + _length(f"{p}.joints[{j}].dh.d", jt.d, L)
             out += _angle(f"{p}.joints[{j}].dh.alpha", jt.alpha) + _angle(f"{p}.joints[{j}].dh.theta", jt.theta)
             if jt.type == "revolute":  # a stop beyond one turn: degrees (a prismatic stop is a length)
-                for side, v in (("lower", jt.lower), ("upper", jt.upper)):
-                    if math.isfinite(v):
-                        out += _angle(f"{p}.joints[{j}].limits.{side}", v)
+                side, v = max((("lower", jt.lower), ("upper", jt.upper)),
+                              key=lambda sv: abs(sv[1]) if math.isfinite(sv[1]) else -1.0)
+                if math.isfinite(v):  # (one finding for the joint's stops: the one further out)
+                    out += _angle(f"{p}.joints[{j}].limits.{side}", v)
     W = sum(b.mass for _, b in bodies(spec))
     B = sum(RHO_WATER * b.volume for _, b in bodies(spec))
     if not spec.vehicle.fixed and abs(B - W) > NET_FORCE_WARNING * W and not any(f.error for f in out):
@@ -184,9 +185,10 @@ def reach(spec: SystemSpec, k: int, j: int = 0) -> float:
 
 def payload_findings(spec: SystemSpec, k: int, body: BodySpec, path: str = "payload.body") -> list[Finding]:
     """Errors of a payload ``body`` held by arm ``k``: a density no real body has, a mass
-    out of proportion to the vehicle, or a weight in water the arm's joints could not hold
-    within PAYLOAD_EFFORT_ERROR times their effort limits even at the shortest lever the
-    bound allows (the static torque at joint j is at most |W - B| times its reach)."""
+    more than PAYLOAD_MASS_ERROR times the vehicle's, or a weight in water that would need
+    more than PAYLOAD_EFFORT_ERROR times a joint's effort limit in the arm's worst pose
+    (the static torque at joint j is at most |W - B| times its reach; a prismatic joint
+    carries |W - B| itself). At most one finding (the payload's mass is its field)."""
     out = [f for f in _density(path, body) if f.error]
     if out:
         return out[:1]

@@ -105,6 +105,8 @@ class _Reader(ScenarioReader):
     def integer(self, obj, path, *, minimum: int, default=None) -> int:
         if obj is None and default is not None:
             return default
+        if isinstance(obj, float) and math.isfinite(obj) and obj.is_integer():
+            obj = int(obj)  # 1e3 (YAML reads it as a float) is a whole number
         if isinstance(obj, bool) or not isinstance(obj, int) or obj < minimum:
             self.bad(path, f"expected a whole number >= {minimum}, got {obj!r}")
             return minimum
