@@ -232,31 +232,68 @@ import resource, signal, sys
 sys.path.insert(0, {root!r})
 from uvmms.cli import main
 signal.signal(signal.SIGXFSZ, signal.SIG_IGN)  # a write past the limit fails with EFBIG instead
-main(["study", sys.argv[1], "--workers", "0", "--out", sys.argv[2], "--quiet"])  # compiles nothing after this
-resource.setrlimit(resource.RLIMIT_FSIZE, (int(sys.argv[3]), resource.RLIM_INFINITY))
-sys.exit(main(["study", sys.argv[4], "--workers", "0", "--out", sys.argv[5], "--quiet"]))
+resource.setrlimit(resource.RLIMIT_FSIZE, (int(sys.argv[1]), resource.RLIM_INFINITY))
+sys.exit(main(["study", sys.argv[2], "--workers", "0", "--out", sys.argv[3], "--quiet"]))
 """
 
 
-@pytest.mark.parametrize("limit,victim", [(900, "runs.jsonl"), (20_000, "results.csv")])
-def test_a_study_on_a_full_disk_names_the_file(tmp_path, limit, victim):
-    """A file-size limit (RLIMIT_FSIZE) stands for a full disk: the write that the real
-    code does fails, and the message names that file. 900 bytes: the second run's line of
-    runs.jsonl (~700 bytes a line) does not fit; 20 kB: every line fits (3 runs) but not
-    the table, whose 16-metric rows are longer."""
-    warm = _study(tmp_path, "warm")
-    many = {f"m{i}": {"expr": f"max(abs(vehicle.p_3)) * {i + 1}"} for i in range(16)} if victim == "results.csv" \
-        else None
-    study = _study(tmp_path, "full", **({"metrics": many} if many else {}))
-    out = tmp_path / "full-out"
-    r = subprocess.run([sys.executable, "-c", _FULL.format(root=str(ROOT)), str(warm), str(tmp_path / "warm-out"),
-                        str(limit), str(study), str(out)], capture_output=True, text=True, timeout=600)
+def test_a_full_temporary_folder_names_the_file(tmp_path):
+    """A file-size limit (RLIMIT_FSIZE, in a process of its own) stands for a full disk:
+    the first file the study writes that is larger than 900 bytes is the resolved system
+    file of its nominal run, in a temporary folder (old: a traceback ending in OSError)."""
+    study = _study(tmp_path, "full")
+    r = subprocess.run([sys.executable, "-c", _FULL.format(root=str(ROOT)), "900", str(study),
+                        str(tmp_path / "out")], capture_output=True, text=True, timeout=600)
     lines = [x for x in r.stderr.splitlines() if x.strip()]
-    assert_one_line(r.returncode, lines, str(out / victim), "cannot write it", "File too large")
+    assert_one_line(r.returncode, lines, "uvmms-study-", "paper_uvmms.yaml: cannot write it: File too large")
     assert r.returncode == 2
-    rows = [json.loads(s) for s in (out / "runs.jsonl").read_text().splitlines()]
-    assert all(r["status"] == "completed" for r in rows) and len(rows) >= 1  # what was written is whole
-    assert not [p for p in out.iterdir() if p.name.endswith(".tmp")]  # no half table left behind
+
+
+@pytest.mark.parametrize("victim", ["runs.jsonl", "results.csv", "report.txt", "depth_peak_vs_parameters.png"])
+def test_a_study_on_a_full_disk_names_the_file(cli, tmp_path, monkeypatch, victim):
+    """ENOSPC injected at the write of one file of --out, where the real code writes it
+    (old: "[Errno 28] No space left on device", no file named). The runs written before
+    stay whole and no half-written table is left behind."""
+    import builtins
+    import errno
+    import io
+
+    real_open = builtins.open
+
+    class Full:
+        def __init__(self, fh):
+            self.fh = fh
+
+        def __getattr__(self, name):
+            return getattr(self.fh, name)
+
+        def __enter__(self):
+            return self
+
+        def __exit__(self, *exc):
+            self.fh.close()
+
+        def write(self, data):
+            raise OSError(errno.ENOSPC, os.strerror(errno.ENOSPC))
+
+    def full_open(file, mode="r", *args, **kwargs):
+        fh = real_open(file, mode, *args, **kwargs)
+        name = Path(str(file)).name if isinstance(file, (str, os.PathLike)) else ""
+        return Full(fh) if victim in name and any(m in mode for m in "wa") else fh
+
+    out = tmp_path / "out"
+    study = _study(tmp_path, "full")
+    assert cli("validate", SC66)[0] == 0  # (the kernels compiled before the disk is full)
+    monkeypatch.setattr(builtins, "open", full_open)
+    monkeypatch.setattr(io, "open", full_open)  # (Path.write_text's)
+    code, lines, _ = cli("study", study, "--workers", "0", "--out", out, "--quiet")
+    monkeypatch.undo()
+    assert_one_line(code, lines, f"{out / victim}: cannot write it: No space left on device [Errno 28]")
+    assert code == 2
+    text = (out / "runs.jsonl").read_text() if (out / "runs.jsonl").exists() else ""
+    assert all(json.loads(s)["status"] == "completed" for s in text.splitlines())
+    assert len(text.splitlines()) == (0 if victim == "runs.jsonl" else 3)
+    assert not [p for p in out.iterdir() if p.name.endswith(".tmp")]
 
 
 # ------------------------------------------------------------------ the local cluster is the user's

@@ -39,6 +39,9 @@ def run(a) -> int:
     except StudyFileError as exc:
         print(str(exc), file=sys.stderr)
         return 2
+    except StudyOutputError as exc:  # the temporary system file of the nominal run
+        print(f"uvmms: {exc}", file=sys.stderr)
+        return 2
     out = Path(a.out) if a.out else Path("results") / study.name
     check_out(out)
     if not a.quiet:

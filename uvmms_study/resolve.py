@@ -9,6 +9,7 @@ import tempfile
 from pathlib import Path
 
 from . import paths
+from .output import writing
 
 
 def plain(obj):
@@ -77,6 +78,7 @@ def scenario_of(system: dict, scenario: dict, scenario_path: Path, system_name: 
 
     with tempfile.TemporaryDirectory(prefix="uvmms-study-") as tmp:
         sys_path = Path(tmp) / system_name
-        sys_path.write_text(yaml.safe_dump(system, sort_keys=False))
+        with writing(sys_path):  # (a full temporary folder names this file)
+            sys_path.write_text(yaml.safe_dump(system, sort_keys=False))
         sc = dict(scenario, system=str(sys_path))
         yield parse_scenario(sc, str(scenario_path), base_dir=Path(scenario_path).resolve().parent)
