@@ -300,32 +300,52 @@ def test_a_study_on_a_full_disk_names_the_file(cli, tmp_path, monkeypatch, victi
 _FOREIGN = """
 import sys
 from distributed import Client
+from distributed.core import rpc
 from distributed.security import Security
-addr = sys.argv[1]
+victim, ports = sys.argv[1], sys.argv[2:]
 ran = []
-for how, address, sec in (("plain tcp", addr.replace("tls://", "tcp://"), None),
-                          ("TLS without the study's certificate", addr, Security.temporary())):
-    try:
-        with Client(address, security=sec, timeout="5s") as c:
-            c.submit(open, sys.argv[2], "w").result(timeout=10)  # code run as the study's user
-        ran.append(how)
-    except Exception as exc:
-        print(how, "refused:", type(exc).__name__, flush=True)
+for port in ports:
+    addr = f"tls://127.0.0.1:{port}"
+    for how, address, sec in (("plain tcp", addr.replace("tls://", "tcp://"), None),
+                              ("TLS without the study's certificate", addr, Security.temporary())):
+        try:  # as a client of a scheduler: code run on its workers as the study's user
+            with Client(address, security=sec, timeout="5s") as c:
+                c.submit(open, victim, "w").result(timeout=10)
+            ran.append((port, how))
+        except Exception as exc:
+            print(port, how, "refused:", type(exc).__name__, flush=True)
 print("ran:", ran, flush=True)
 """
 
 
 def _listening(pid: int) -> list[int]:
+    """The ports that process ``pid`` and its children listen on."""
     import psutil
 
-    procs = [psutil.Process(pid)]
     ports = []
+    try:
+        procs = [psutil.Process(pid), *psutil.Process(pid).children(recursive=True)]
+    except psutil.Error:
+        return []
     for p in procs:
         try:
             ports += [c.laddr.port for c in p.net_connections("inet") if c.status == psutil.CONN_LISTEN]
         except psutil.Error:
             pass
-    return ports
+    return sorted(set(ports))
+
+
+def _http(port: int, path: str = "/health") -> str | None:
+    """The status line of an HTTP GET to ``port`` on 127.0.0.1, None if it is no HTTP server."""
+    import socket
+
+    with socket.create_connection(("127.0.0.1", port), timeout=5) as s:
+        s.sendall(f"GET {path} HTTP/1.0\r\nHost: 127.0.0.1\r\n\r\n".encode())
+        try:
+            first = s.recv(200).decode(errors="replace")
+        except (TimeoutError, OSError):
+            return None
+    return first.splitlines()[0] if first.startswith("HTTP/") else None
 
 
 @pytest.mark.integration
@@ -333,7 +353,8 @@ def test_a_foreign_process_cannot_use_a_running_studys_cluster(tmp_path):
     """While `uvmms study` runs its local cluster, another process connects to its
     scheduler's port, once as a plain Dask client and once over TLS with a certificate of
     its own, and tries to make the workers write a file: both are refused, nothing runs
-    (the old cluster ran it: plain TCP, no authentication). The study completes."""
+    (the old cluster ran it: plain TCP, no authentication). The scheduler's HTTP server
+    serves nothing (old: health, metrics, the cluster's state as JSON). The study completes."""
     doc = _study_doc("tls", stop_time=2.0)  # ~1000 steps a run: the cluster stays up a while
     path = _write_yaml(tmp_path / "tls.yaml", doc)
     out, victim = tmp_path / "out", tmp_path / "foreign-code-ran"
@@ -342,26 +363,26 @@ def test_a_foreign_process_cannot_use_a_running_studys_cluster(tmp_path):
     try:
         deadline = time.monotonic() + 240
         ports = []
-        while time.monotonic() < deadline and study.poll() is None and not ports:
+        # the scheduler, its HTTP server and the nanny in the study's process; the worker
+        # and its HTTP server in the nanny's child
+        while time.monotonic() < deadline and study.poll() is None and len(ports) < 5:
             time.sleep(0.2)
             ports = _listening(study.pid)
-        assert ports, study.communicate(timeout=60) if study.poll() is not None else "no listening port"
-        tried = []
-        for port in ports:  # the scheduler's port (and a worker's, if any listens in this process)
-            f = subprocess.run([sys.executable, "-c", _FOREIGN, f"tls://127.0.0.1:{port}", str(victim)],
-                               capture_output=True, text=True, timeout=120)
-            tried.append(f.stdout)
-            assert "ran: []" in f.stdout, (f.stdout, f.stderr)
-            assert f.stdout.count("refused") == 2
+        assert len(ports) >= 5, study.communicate(timeout=60) if study.poll() is not None else ports
+        http = {p: _http(p) for p in ports}
+        dask_ports = [p for p in ports if http[p] is None]
+        assert len(dask_ports) >= 3, http  # scheduler, nanny, worker
+        assert all(http[p].split()[1] == "404" for p in ports if p not in dask_ports), http
+        f = subprocess.run([sys.executable, "-c", _FOREIGN, str(victim), *map(str, dask_ports)],
+                           capture_output=True, text=True, timeout=300)
+        assert "ran: []" in f.stdout and f.stdout.count("refused") == 2 * len(dask_ports), (f.stdout, f.stderr)
         assert not victim.exists()
-        still_running = study.poll() is None
         _, err = study.communicate(timeout=300)
     finally:
         if study.poll() is None:
             study.kill()
             study.communicate()
     assert study.returncode == 0, err
-    assert still_running or len(tried) > 0
     rows = [json.loads(s) for s in (out / "runs.jsonl").read_text().splitlines()]
     assert len(rows) == 3 and all(r["status"] == "completed" for r in rows)
 

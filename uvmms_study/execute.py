@@ -96,11 +96,17 @@ def _client(scheduler: str | None, workers: int | None):
 
     if scheduler:
         return Client(scheduler, timeout="30s"), None
+    import dask
+
     n = workers or os.cpu_count() or 1
     security = Security.temporary()
-    # one process per worker, one thread each: a co-simulation run is GIL-bound
-    cluster = LocalCluster(n_workers=n, threads_per_worker=1, processes=True, dashboard_address=None,
-                           host="127.0.0.1", protocol="tls://", security=security, silence_logs=logging.ERROR)
+    # No HTTP routes: the scheduler and workers open an HTTP server whatever the dashboard
+    # setting (health, Prometheus metrics, the cluster's state as JSON), unauthenticated;
+    # with no routes it answers 404 to all. One process per worker, one thread each: a
+    # co-simulation run is GIL-bound.
+    with dask.config.set({"distributed.scheduler.http.routes": [], "distributed.worker.http.routes": []}):
+        cluster = LocalCluster(n_workers=n, threads_per_worker=1, processes=True, dashboard_address=None,
+                               host="127.0.0.1", protocol="tls://", security=security, silence_logs=logging.ERROR)
     return Client(cluster, security=security), cluster
 
 
