@@ -299,8 +299,8 @@ def test_a_study_on_a_full_disk_names_the_file(cli, tmp_path, monkeypatch, victi
 # ------------------------------------------------------------------ the local cluster is the user's
 _FOREIGN = """
 import sys
+from pathlib import Path
 from distributed import Client
-from distributed.core import rpc
 from distributed.security import Security
 victim, ports = sys.argv[1], sys.argv[2:]
 ran = []
@@ -310,7 +310,7 @@ for port in ports:
                               ("TLS without the study's certificate", addr, Security.temporary())):
         try:  # as a client of a scheduler: code run on its workers as the study's user
             with Client(address, security=sec, timeout="5s") as c:
-                c.submit(open, victim, "w").result(timeout=10)
+                c.submit(Path(victim).touch).result(timeout=10)
             ran.append((port, how))
         except Exception as exc:
             print(port, how, "refused:", type(exc).__name__, flush=True)
