@@ -94,12 +94,21 @@ def test_a_file_stem_that_is_no_name_needs_a_name(cli, tmp_path):
 
 # ------------------------------------------------------------------ a study's size
 _SIZE = """
-import resource, sys
+import sys
 sys.path.insert(0, {root!r})
 from uvmms.cli import main
+
+
+def peak_kb():
+    # VmHWM: this process image's peak RSS (getrusage's ru_maxrss would carry over the
+    # peak of the forked pytest process across exec)
+    with open("/proc/self/status") as fh:
+        return next(int(line.split()[1]) for line in fh if line.startswith("VmHWM:"))
+
+
 for path in sys.argv[1:]:
     code = main(["study", path, "--workers", "0", "--out", path + ".out"])
-    print(code, resource.getrusage(resource.RUSAGE_SELF).ru_maxrss, flush=True)  # kB on Linux: the peak so far
+    print(code, peak_kb(), flush=True)  # the peak so far
 """
 _GRID = {"name": "z0", "path": "scenario.initial_state.vehicle.position[2]"}
 _AXES = ["scenario.initial_state.vehicle.position[0]", "scenario.initial_state.vehicle.position[1]",
@@ -122,6 +131,7 @@ SIZE_CASES = {  # name -> (study file changes, the field named)
 }
 
 
+@pytest.mark.skipif(not Path("/proc/self/status").exists(), reason="needs Linux /proc (VmHWM)")
 def test_oversized_studies_are_refused_in_one_line_under_200_mb(tmp_path):
     paths = [_write_yaml(tmp_path / f"size{i}.yaml", _study_doc(f"size{i}", **over))
              for i, (over, _) in enumerate(SIZE_CASES.values())]
@@ -435,9 +445,9 @@ VALIDATION_CASES = {  # name -> (make(tmp_path) -> the file to validate, the fie
     # 2**80 passed and gave an FMU-run traceback, leaving metadata "running"
     "seed of 2**80": (lambda t: _pickup(t, lambda d: d.update(current={
         "type": "gauss_markov", "std": [0.01, 0, 0], "mu": [0.1, 0.1, 0.1], "seed": 2 ** 80})),
-        "current.seed", "0..2147483647"),
+        "current.seed", "non-negative integer up to 2147483647"),
     "seed of -1": (lambda t: _pickup(t, lambda d: d.update(current={
-        "type": "gauss_markov", "std": [0.01, 0, 0], "mu": [0.1, 0.1, 0.1], "seed": -1})), "current.seed", "0.."),
+        "type": "gauss_markov", "std": [0.01, 0, 0], "mu": [0.1, 0.1, 0.1], "seed": -1})), "current.seed", "non-negative integer"),
     "stops in degrees": (lambda t: Path(_with_stops(t, -170.0, 170.0)), "manipulators[0].joints[0].limits.lower",
                          "degrees?"),
     "start outside the stops": (lambda t: _pickup(t, lambda d: (

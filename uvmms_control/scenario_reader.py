@@ -413,7 +413,7 @@ def _initial_state(rd, obj, model) -> InitialStateSpec:
         qd[sl] = rd.vector(sm.get("qd"), f"{path}.qd", L, default=np.zeros(L))
         for j, jt in enumerate(model.spec.arms[k].joints):
             qj = float(q[sl.start + j])
-            if not jt.lower <= qj <= jt.upper:  # (a NaN was refused by rd.vector)
+            if math.isfinite(qj) and not jt.lower <= qj <= jt.upper:  # (NaN: a vector rd.vector refused)
                 unit = "rad" if jt.type == "revolute" else "m"
                 rd.bad(f"{path}.q[{j}]", f"{qj:g} {unit} is outside joint {j + 1}'s stops [{jt.lower:g}, "
                                          f"{jt.upper:g}] {unit} (the system file's limits)")

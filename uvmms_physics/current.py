@@ -219,8 +219,8 @@ def make_current(obj: Any, path: str = "current"):
     else:
         seed = obj.get("seed")
         if isinstance(seed, bool) or not isinstance(seed, int) or not 0 <= seed <= SEED_MAX:
-            rd.bad(f"{path}.seed", f"expected a whole number 0..{SEED_MAX} (the current FMU's seed is an FMI "
-                                   f"Integer, 32 bits), got {seed!r}")
+            rd.bad(f"{path}.seed", f"expected a non-negative integer up to {SEED_MAX} (the current FMU's seed is "
+                                   f"an FMI Integer, 32 bits), got {seed!r}")
             seed = 0
         init = obj.get("initial", "mean")
         if isinstance(init, str):
