@@ -43,7 +43,7 @@ def study_file(folder: Path, runs: int, stop: float, round_: int) -> Path:
 def _warm():
     from multiprocessing import forkserver
 
-    from uvmms_study.runner import _context
+    from uvmms.study.runner import _context
 
     _context()
     forkserver.ensure_running()
@@ -59,8 +59,8 @@ def main(argv=None) -> int:
 
     from dask.distributed import Client, LocalCluster
 
-    from uvmms_study import load_study, run_study
-    from uvmms_study.runner import execute
+    from uvmms.study import load_study, run_study
+    from uvmms.study.runner import execute
 
     tmp = Path(tempfile.mkdtemp(prefix="bench-study-"))
     s = load_study(study_file(tmp, 1, a.stop, -1))

@@ -154,7 +154,7 @@ def test_oversized_studies_are_refused_in_one_line_under_200_mb(tmp_path):
 
 
 def test_a_study_at_the_limit_is_sized_and_one_more_run_is_refused(tmp_path):
-    from uvmms_study import spec
+    from uvmms.study import spec
 
     grids = [spec.Parameter("a", ("p",), False, tuple(range(100))),
              spec.Parameter("b", ("p",), False, tuple(range(spec.MAX_RUNS // 100)))]
@@ -198,7 +198,7 @@ def test_a_failing_metric_is_nan_in_its_own_column_only(cli, tmp_path):
                                         ("((((((((((" * 30 + "1" + "))))))))))" * 30, "nested"),
                                         ("exp(exp(exp(exp(1e3))))", "overflow")])
 def test_metric_evaluation_is_bounded(expr, words):
-    from uvmms_study import metrics as mt
+    from uvmms.study import metrics as mt
 
     x = {"a": np.linspace(0.0, 1.0, 100_001)}
     t0 = time.perf_counter()
@@ -211,7 +211,7 @@ def test_metric_evaluation_is_bounded(expr, words):
 _HOLD = """
 import sys, time
 sys.path.insert(0, {root!r})
-from uvmms_study.output import OutputLock
+from uvmms.study.output import OutputLock
 with OutputLock(sys.argv[1]):
     print("held", flush=True)
     time.sleep(120)
@@ -231,7 +231,7 @@ def test_two_studies_into_one_out_the_second_is_refused(cli, tmp_path):
     finally:
         holder.kill()
         holder.wait()
-    from uvmms_study.output import OutputLock
+    from uvmms.study.output import OutputLock
 
     with OutputLock(out):  # the lock ended with its process: no stale lock
         pass
@@ -399,7 +399,7 @@ def test_a_foreign_process_cannot_use_a_running_studys_cluster(tmp_path):
 
 def test_the_local_cluster_speaks_tls_on_loopback_only():
     pytest.importorskip("distributed")
-    from uvmms_study.execute import _client
+    from uvmms.study.execute import _client
 
     client, cluster = _client(None, 1)
     try:

@@ -89,7 +89,7 @@ def cluster(tmp_path_factory):
 @pytest.fixture(scope="module")
 def sequential(tmp_path_factory):
     """The 8 runs one after another in this process (no Dask, no child process)."""
-    from uvmms_study import load_study, run_study
+    from uvmms.study import load_study, run_study
 
     d = tmp_path_factory.mktemp("seq")
     res = run_study(load_study(_study(d / "s65.yaml", Z0, W0)), d / "out", workers=0)
@@ -98,7 +98,7 @@ def sequential(tmp_path_factory):
 
 
 def _metric_columns(path: Path):
-    from uvmms_study.table import read_csv
+    from uvmms.study.table import read_csv
 
     cols, rows = read_csv(path)
     names = ["input_sha256", "status", "depth_max", "depth_rms", "pitch_peak", "q2_rms"]
@@ -111,7 +111,7 @@ def test_cluster_equals_sequential(cluster, sequential, tmp_path):
     float64 equal; no tolerance), and the runs ran on both workers."""
     import pyarrow.parquet as pq
 
-    from uvmms_study import load_study, run_study
+    from uvmms.study import load_study, run_study
 
     addr = cluster
     study = load_study(_study(tmp_path / "s65.yaml", Z0, W0))
@@ -137,7 +137,7 @@ def test_failed_run_is_a_row(tmp_path, capsys):
     non-finite state in its first step) is a failed row with the FMU's message; the other
     run completes; `uvmms study` exits 1 and names the failed run."""
     from uvmms.cli import main
-    from uvmms_study.table import read_csv
+    from uvmms.study.table import read_csv
 
     p = _study(tmp_path / "div.yaml", [0.0], [0.0], parameters=[
         {"name": "u0", "path": "scenario.initial_state.vehicle.twist[3]", "values": [0.0, 1.0e4]}])
@@ -154,7 +154,7 @@ def test_coarse_approach_and_kept_runs(tmp_path):
     """approach: coarse runs the monolithic reference; keep_runs writes each run's signals
     and metadata. The peak depth error of a vehicle released 5 cm off its depth reference
     at rest is the initial 5 cm exactly (the PD only brings it back over 0.2 s)."""
-    from uvmms_study import load_study, run_study
+    from uvmms.study import load_study, run_study
 
     s = load_study(_study(tmp_path / "m.yaml", [0.05], [0.0], approach="coarse", keep_runs=True, stop_time=0.2))
     res = run_study(s, tmp_path / "out", workers=0)
@@ -168,7 +168,7 @@ def test_coarse_approach_and_kept_runs(tmp_path):
 def test_run_past_its_timeout_is_a_failed_row(cluster, tmp_path):
     """The process of a run that passes the study's timeout is ended; its row says so and
     the worker goes on (the next test runs on it)."""
-    from uvmms_study import load_study, run_study
+    from uvmms.study import load_study, run_study
 
     res = run_study(load_study(_study(tmp_path / "t.yaml", [0.0], [0.0], timeout=0.2)), tmp_path / "out",
                     scheduler=cluster)
@@ -182,7 +182,7 @@ def test_killed_worker_loses_nothing(cluster, sequential, tmp_path):
     the sequential run (bit for bit)."""
     from dask.distributed import Client
 
-    from uvmms_study import load_study, run_study
+    from uvmms.study import load_study, run_study
 
     addr = cluster
     out = tmp_path / "out"
@@ -219,7 +219,7 @@ def test_killed_worker_loses_nothing(cluster, sequential, tmp_path):
 def test_ctrl_c_keeps_finished_runs(tmp_path):
     """`uvmms study` interrupted (SIGINT) once a run has finished: exit code 130, the
     finished run in the table (a second call skipping it is checked on the cluster above)."""
-    from uvmms_study.table import read_csv
+    from uvmms.study.table import read_csv
 
     p = _study(tmp_path / "c.yaml", [0.0, 0.05, 0.1], [0.0], stop_time=0.2)
     out = tmp_path / "out"
@@ -248,8 +248,8 @@ def test_sobol_study_writes_indices_of_its_table(tmp_path):
     the table's metric column in run order, and its plots."""
     import csv
 
-    from uvmms_study import load_study, run_study
-    from uvmms_study.sobol import sobol_indices
+    from uvmms.study import load_study, run_study
+    from uvmms.study.sobol import sobol_indices
 
     s = load_study(_study(tmp_path / "s.yaml", [0.0], [0.0], approach="coarse", stop_time=0.1, parameters=[
         {"name": "z0", "path": "scenario.initial_state.vehicle.position[2]",

@@ -25,7 +25,7 @@ def _study(tmp_path, **over):
 
 
 def _problems(tmp_path, **over):
-    from uvmms_study import StudyFileError, load_study
+    from uvmms.study import StudyFileError, load_study
 
     p = _study(tmp_path, **over)
     with pytest.raises(StudyFileError) as ei:
@@ -121,7 +121,7 @@ def test_cli_bad_study_is_one_line_exit_2(tmp_path, capsys):
 def test_design_grid_list_scale_and_aliases(tmp_path):
     """Grid x list (last fastest); scale multiplies the base value; a YAML alias (6.5's four
     arms share one mapping) is changed in one place only; fixed `set` values apply to all."""
-    from uvmms_study import load_study
+    from uvmms.study import load_study
 
     p = _study(tmp_path, parameters=[
         {"name": "kp1", "path": "scenario.arms.arm1.gains.kp[1]", "scale": True, "grid": {"low": 0.5, "high": 1.5, "num": 3}},
@@ -145,7 +145,7 @@ def test_samplers_follow_their_distributions(method):
     """2048 draws of each distribution through its inverse CDF: bounds hold exactly, and
     the sample moments are within 5 standard errors of the distribution's (a fixed seed;
     LHS and Sobol are far closer than random)."""
-    from uvmms_study.samplers import Distribution, unit_samples
+    from uvmms.study.samplers import Distribution, unit_samples
 
     n = 2048
     u = unit_samples(method, n, 3, seed=7)
@@ -166,8 +166,8 @@ def test_sobol_indices_equal_salib_on_ishigami():
     the estimator's standard error at N = 1024 is about 0.02)."""
     from SALib.analyze import sobol as salib_sobol
 
-    from uvmms_study.samplers import saltelli
-    from uvmms_study.sobol import sobol_indices
+    from uvmms.study.samplers import saltelli
+    from uvmms.study.sobol import sobol_indices
 
     d, n = 3, 1024
     x = -np.pi + 2 * np.pi * saltelli("sobol", n, d, seed=1)
@@ -185,7 +185,7 @@ def test_sobol_indices_equal_salib_on_ishigami():
 
 def test_summary_metrics_with_dotted_keys(tmp_path):
     """A joint's summary key holds a dot (``arm1.q2``); windows of induced motion are a list."""
-    from uvmms_study import load_study
+    from uvmms.study import load_study
 
     s = load_study(_study(tmp_path, metrics={"q2": {"summary": "joint_tracking.arm1.q2.rms"},
                                              "f": {"summary": "reactions.arm3.force_peak"},
@@ -198,7 +198,7 @@ def test_summary_metrics_with_dotted_keys(tmp_path):
 
 def test_sobol_study_design(tmp_path):
     """sobol_indices: n (d + 2) runs in Saltelli's layout (A, AB_1..AB_d, B per base point)."""
-    from uvmms_study import load_study
+    from uvmms.study import load_study
 
     p = _study(tmp_path, parameters=[
         {"name": "a", "path": "scenario.vehicle_controller.kp[2]", "distribution": {"type": "uniform", "low": 200, "high": 400}},
@@ -213,7 +213,7 @@ def test_sobol_study_design(tmp_path):
 
 def test_expression_evaluator():
     """Signals by name, numpy reductions, a window; anything else refused, never eval'd."""
-    from uvmms_study.metrics import Metric, MetricError, evaluate, parse_expression, signal_names
+    from uvmms.study.metrics import Metric, MetricError, evaluate, parse_expression, signal_names
 
     t = np.linspace(0, 1, 11)
     cols = {"time": t, "vehicle.p_1": t ** 2, "arm1.q_2": -t}

@@ -861,7 +861,7 @@ def main(argv=None) -> int:
     an.add_argument("--system", help="the system file (default: the one metadata.json names)")
     an.set_defaults(fn=cmd_animate)
     st = sub.add_parser("study", help="run a parameter sweep or Monte Carlo study on Dask (docs/studies.md)")
-    from uvmms_study.command import add_arguments, run as run_study
+    from uvmms.study.command import add_arguments, run as run_study
 
     add_arguments(st)
     st.set_defaults(fn=_command(run_study))

@@ -1,7 +1,7 @@
 """Studies: parameter sweeps and Monte Carlo over a scenario, run on a Dask cluster
 (docs/studies.md).
 
-    from uvmms_study import load_study, run_study
+    from uvmms.study import load_study, run_study
     study = load_study("studies/bluerov2_added_mass.yaml")   # validated; errors name the field
     res = run_study(study, "results/study")                 # LocalCluster, one worker per core
     res = run_study(study, "results/study", scheduler="tcp://head:8786")   # an existing cluster

@@ -122,14 +122,14 @@ INTERRUPTED = 130  # exit code of a run's process that Ctrl-C or SIGTERM stopped
 
 
 def _context():
-    """Processes forked from a fork server that imported uvmms_study.warm (Linux, macOS);
+    """Processes forked from a fork server that imported uvmms.study.warm (Linux, macOS);
     elsewhere fresh interpreters."""
     import multiprocessing as mp
 
     if not _CONTEXT:
         if "forkserver" in mp.get_all_start_methods():
             ctx = mp.get_context("forkserver")
-            ctx.set_forkserver_preload(["uvmms_study.warm"])
+            ctx.set_forkserver_preload(["uvmms.study.warm"])
         else:
             ctx = mp.get_context("spawn")
         _CONTEXT.append(ctx)

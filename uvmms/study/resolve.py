@@ -43,7 +43,7 @@ def code_versions() -> dict:
 
         h = hashlib.sha1()
         files = [*sorted((ROOT / "orchestrator").rglob("*.py")), ROOT / "uvmms" / "summary.py",
-                 *(ROOT / "uvmms_study" / f for f in HOST_FILES)]
+                 *(ROOT / "uvmms" / "study" / f for f in HOST_FILES)]
         for f in files:
             h.update(str(f.relative_to(ROOT)).encode() + f.read_bytes())
         out = {"fmu_code": code_digest(), "host_code": h.hexdigest(), "pythonfmu": PYTHONFMU_VERSION}
