@@ -1,7 +1,9 @@
 """Running a study: its runs on a Dask cluster (by default a LocalCluster of one
-single-threaded worker process per core; ``scheduler="tcp://HOST:PORT"`` an existing
-one), each run in a child process of its own; or one after another in this process
-(``workers=0``, no Dask: for debugging, and the reference the cluster must reproduce).
+single-threaded worker process per core, on 127.0.0.1 over TLS with a certificate of
+this study's own; ``scheduler="tcp://HOST:PORT"`` an existing one, as its configuration
+secures it), each run in a child process of its own; or one after another in this
+process (``workers=0``, no Dask: for debugging, and the reference the cluster must
+reproduce). One study at a time writes into an output folder (output.OutputLock).
 
 Finished runs go to ``runs.jsonl`` as they come (see store.py); runs already there from
 an earlier call (same input hash, same metrics) are not run again. At the end, and on
