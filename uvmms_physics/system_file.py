@@ -14,7 +14,8 @@ from typing import Any
 
 import numpy as np
 
-from . import hydro_block, plausibility, shapes  # readers of a body's hydrodynamics block and shape; unit mistakes
+# readers of a body's hydrodynamics block and shape, of thrusters by position; unit mistakes
+from . import hydro_block, plausibility, shapes, thruster_layout
 from .system_spec import (ArmSpec, BodySpec, Environment, FossenHydro, JointSpec,  # noqa: F401  (re-exported)
                           SystemFileError, SystemSpec, VehicleSpec)
 
@@ -311,7 +312,9 @@ def parse_system(data: Any, source: str = "<system>") -> SystemSpec:
         T = np.zeros((6, 0))
         tmin = tmax = np.zeros(0)
         thr = veh.get("thrusters")
-        if thr is not None:
+        if isinstance(thr, list):  # per thruster: position and direction (thruster_layout.py)
+            T, tmin, tmax = thruster_layout.read_thruster_list(rd, thr, "vehicle.thrusters")
+        elif thr is not None:
             tm = rd.mapping(thr, "vehicle.thrusters", {"configuration"}, {"min_force", "max_force"})
             if tm is not None:
                 rows = tm.get("configuration")
@@ -349,6 +352,11 @@ def parse_system(data: Any, source: str = "<system>") -> SystemSpec:
     names = set()
     for k, arm_obj in enumerate(mans):
         p = f"manipulators[{k}]"
+        if isinstance(arm_obj, dict) and "urdf" in arm_obj:  # an arm read from URDF (docs/urdf.md)
+            from .urdf.system_key import expand_urdf_arm
+            arm_obj = expand_urdf_arm(rd, arm_obj, p, source, env.fluid_density)
+            if arm_obj is None:
+                continue
         am = rd.mapping(arm_obj, p, {"joints", "end_effector"}, {"name", "attachment"})
         if am is None:
             continue
