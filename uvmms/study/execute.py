@@ -91,7 +91,8 @@ def _client(scheduler: str | None, workers: int | None):
     """A client of the scheduler at ``scheduler`` (its own security: Dask's configuration),
     or of a new local cluster that only this study can use: its scheduler and workers
     listen on 127.0.0.1 and speak TLS with a certificate made for this study alone
-    (``Security.temporary()``: kept in memory, never written), so another process on the
+    (``Security.temporary()``: in memory; on disk only while ``ssl`` loads it, in a 0700
+temporary folder), so another process on the
     machine, another user's included, cannot connect to it and run code as this user."""
     from dask.distributed import Client, LocalCluster
     from distributed.security import Security
