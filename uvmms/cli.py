@@ -879,7 +879,7 @@ def main(argv=None) -> int:
     add_export_arguments(eu)
     eu.set_defaults(fn=_command(run_export))
     st = sub.add_parser("study", help="run a parameter sweep or Monte Carlo study on Dask (docs/studies.md)")
-    from uvmms_study.command import add_arguments, run as run_study
+    from uvmms.study.command import add_arguments, run as run_study
 
     add_arguments(st)
     st.set_defaults(fn=_command(run_study))

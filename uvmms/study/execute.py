@@ -1,7 +1,9 @@
 """Running a study: its runs on a Dask cluster (by default a LocalCluster of one
-single-threaded worker process per core; ``scheduler="tcp://HOST:PORT"`` an existing
-one), each run in a child process of its own; or one after another in this process
-(``workers=0``, no Dask: for debugging, and the reference the cluster must reproduce).
+single-threaded worker process per core, on 127.0.0.1 over TLS with a certificate of
+this study's own; ``scheduler="tcp://HOST:PORT"`` an existing one, as its configuration
+secures it), each run in a child process of its own; or one after another in this
+process (``workers=0``, no Dask: for debugging, and the reference the cluster must
+reproduce). One study at a time writes into an output folder (output.OutputLock).
 
 Finished runs go to ``runs.jsonl`` as they come (see store.py); runs already there from
 an earlier call (same input hash, same metrics) are not run again. At the end, and on
@@ -19,6 +21,7 @@ import time
 from dataclasses import dataclass
 from pathlib import Path
 
+from .output import OutputLock, writing
 from .store import DONE, Store
 from .table import write_tables
 
@@ -72,6 +75,7 @@ class ProgressBar:
         if self.show:
             self.stream.write("\n")
             self.stream.flush()
+            self.show = False
 
 
 def _hms(s: float) -> str:
@@ -84,15 +88,29 @@ def metrics_digest(study) -> str:
 
 
 def _client(scheduler: str | None, workers: int | None):
+    """A client of the scheduler at ``scheduler`` (its own security: Dask's configuration),
+    or of a new local cluster that only this study can use: its scheduler and workers
+    listen on 127.0.0.1 and speak TLS with a certificate made for this study alone
+    (``Security.temporary()``: in memory; on disk only while ``ssl`` loads it, in a 0700
+temporary folder), so another process on the
+    machine, another user's included, cannot connect to it and run code as this user."""
     from dask.distributed import Client, LocalCluster
+    from distributed.security import Security
 
     if scheduler:
         return Client(scheduler, timeout="30s"), None
+    import dask
+
     n = workers or os.cpu_count() or 1
-    # one process per worker, one thread each: a co-simulation run is GIL-bound
-    cluster = LocalCluster(n_workers=n, threads_per_worker=1, processes=True, dashboard_address=None,
-                           silence_logs=logging.ERROR)
-    return Client(cluster), cluster
+    security = Security.temporary()
+    # No HTTP routes: the scheduler and workers open an HTTP server whatever the dashboard
+    # setting (health, Prometheus metrics, the cluster's state as JSON), unauthenticated;
+    # with no routes it answers 404 to all. One process per worker, one thread each: a
+    # co-simulation run is GIL-bound.
+    with dask.config.set({"distributed.scheduler.http.routes": [], "distributed.worker.http.routes": []}):
+        cluster = LocalCluster(n_workers=n, threads_per_worker=1, processes=True, dashboard_address=None,
+                               host="127.0.0.1", protocol="tls://", security=security, silence_logs=logging.ERROR)
+    return Client(cluster, security=security), cluster
 
 
 def run_study(study, out: str | Path, *, scheduler: str | None = None, workers: int | None = None,
@@ -100,11 +118,18 @@ def run_study(study, out: str | Path, *, scheduler: str | None = None, workers: 
     """Run the study's runs not yet in ``out`` and write the table. ``workers=0``: one
     after another in this process. ``progress``: the stream of the progress line (default
     stderr, shown on a terminal only); False: none. Raises StudyInterrupted (table
-    written) on Ctrl-C."""
+    written) on Ctrl-C, StudyOutputError (naming the file) when ``out`` cannot be written
+    or another study holds it."""
+    out = Path(out)
+    with writing(out):
+        out.mkdir(parents=True, exist_ok=True)
+    with OutputLock(out):
+        return _run(study, out, scheduler, workers, progress)
+
+
+def _run(study, out: Path, scheduler, workers, progress) -> StudyResult:
     from . import runner
 
-    out = Path(out)
-    out.mkdir(parents=True, exist_ok=True)
     store = Store(out)
     mdig = metrics_digest(study)
     have = {h: r for h, r in store.rows().items() if r["status"] in DONE and r.get("metrics_sha") == mdig}
@@ -146,8 +171,9 @@ def run_study(study, out: str | Path, *, scheduler: str | None = None, workers: 
         _close(client, cluster)
         write_tables(study, _rows(study, have), out)
         raise StudyInterrupted(getattr(exc, "signal_name", "SIGINT")) from None
-    bar.close()
-    _close(client, cluster)
+    finally:  # also when a file cannot be written: the cluster does not outlive the study
+        bar.close()
+        _close(client, cluster)
     rows = _rows(study, have)
     files = write_tables(study, rows, out)
     from .report import write_report
