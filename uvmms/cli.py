@@ -594,7 +594,8 @@ def cmd_plot(a) -> int:
                 for p in _replot(Path(run), Path(a.out) if a.out else None):
                     print(p)
             return 0
-        path = plot_signals(a.runs, a.signal, a.out or f"plot.{a.format or 'png'}", fmt=a.format)
+        path = plot_signals(a.runs, a.signal, a.out or f"plot.{a.format or 'png'}", fmt=a.format,
+                            t_from=a.t_from, t_to=a.t_to, folder_names=a.folder_names)
     except (ResultsFileError, ValueError) as exc:
         return _err(str(exc))
     except ImportError as exc:
@@ -825,6 +826,10 @@ def main(argv=None) -> int:
                          "each run's own paper-style figures again, into --out or the run folder)")
     pl.add_argument("--format", choices=["png", "svg"], help="default: by --out's suffix, else png")
     pl.add_argument("--out", help="the file to write (default: plot.png); without --signal, a folder")
+    pl.add_argument("--from", dest="t_from", type=float, metavar="T", help="draw from this time (s)")
+    pl.add_argument("--to", dest="t_to", type=float, metavar="T", help="draw up to this time (s)")
+    pl.add_argument("--folder-names", action="store_true",
+                    help="legend: the run folders' names (default: scenario and approach)")
     pl.set_defaults(fn=cmd_plot)
     e = sub.add_parser("export-ssp", help="write a scenario's system as an SSP 1.0 package (.ssp)")
     e.add_argument("scenario")
