@@ -47,3 +47,25 @@ def test_a_window_without_rows_is_named(tmp_path, t_from, t_to, msg):
     a = _run(tmp_path, "r-coarse-20261224-101010", "coarse")
     with pytest.raises(ValueError, match=msg):
         plot_signals([a], ["vehicle.pitch"], tmp_path / "p.png", t_from=t_from, t_to=t_to)
+
+
+def test_compare_in_a_window(tmp_path):
+    """uvmms compare --from/--to: the error of the window only (two runs that differ after
+    6 s agree within 2..4 s); a window past the runs is one line, exit 2."""
+    import subprocess
+    import sys
+    a = _run(tmp_path, "s-intermediate-20261224-101010", "intermediate")
+    b = _run(tmp_path, "s-coarse-20261224-101010", "coarse")
+    csv = b / "signals.csv"
+    lines = csv.read_text().splitlines()
+    lines = lines[:2] + [ln if float(ln.split(",")[0]) <= 6.0 else ln.split(",")[0] + ",9.0" for ln in lines[2:]]
+    csv.write_text("\n".join(lines) + "\n")
+
+    def cmp(*extra):
+        return subprocess.run([sys.executable, "-m", "uvmms", "compare", str(a), str(b), "--tol", "attitude=1e-12", *extra],
+                              capture_output=True, text=True, timeout=120)
+    assert cmp().returncode == 1
+    r = cmp("--from", "2", "--to", "4")
+    assert r.returncode == 0 and "compared t = 2..4 s (5 rows), the window --from/--to" in r.stdout, r.stdout + r.stderr
+    r = cmp("--from", "30")
+    assert r.returncode == 2 and "no recorded row" in r.stderr and "Traceback" not in r.stderr

@@ -530,7 +530,14 @@ def cmd_compare(a) -> int:
 
     try:
         tol, rtol = parse_tolerances(a.tol, "--tol"), parse_tolerances(a.rtol, "--rtol")
-        cmp = compare_results(read_results(run_csv(a.a)), read_results(run_csv(a.b)))
+        ra, rb = read_results(run_csv(a.a)), read_results(run_csv(a.b))
+        if a.t_from is not None or a.t_to is not None:  # a window: both runs cut to it
+            import dataclasses
+
+            from .signal_plot import window_rows
+            ra, rb = (dataclasses.replace(r, data=window_rows(r.data, a.t_from, a.t_to, run_csv(x)))
+                      for r, x in ((ra, a.a), (rb, a.b)))
+        cmp = compare_results(ra, rb)
         checks = check_tolerances(cmp, tol, rtol)
     except (ResultsFileError, ValueError) as exc:
         return _err(str(exc))
@@ -543,7 +550,8 @@ def cmd_compare(a) -> int:
         print(f"warning: the runs span different times; only t = {cmp.span[0]:g}..{cmp.span[1]:g} s is compared",
               file=sys.stderr)
     print(f"compared t = {cmp.span[0]:g}..{cmp.span[1]:g} s ({cmp.n_rows} rows)"
-          + ("" if cmp.spans_differ else ", the whole of both files"))
+          + ("" if cmp.spans_differ else ", the window --from/--to" if a.t_from is not None or a.t_to is not None
+             else ", the whole of both files"))
     print(f"\n{'group':24s} {'max |a-b|':>12s} {'max rel':>10s}  worst signal (at t s)")
     for g, e in cmp.groups.items():
         print(f"{g:24s} {e.abs:12.4g} {e.rel:10.3g}  {e.signal} ({e.time:g})")
@@ -818,6 +826,8 @@ def main(argv=None) -> int:
     c.add_argument("--rtol", action="append", metavar="GROUP=VALUE",
                    help="relative tolerance of a group (max |a-b| over the group's largest |value|)")
     c.add_argument("--strict", action="store_true", help="refuse runs of different time spans (exit code 2)")
+    c.add_argument("--from", dest="t_from", type=float, metavar="T", help="compare from this time (s)")
+    c.add_argument("--to", dest="t_to", type=float, metavar="T", help="compare up to this time (s)")
     c.set_defaults(fn=cmd_compare)
     pl = sub.add_parser("plot", help="plot recorded signals of one or more runs (overlaid) against time")
     pl.add_argument("runs", nargs="+", metavar="RUN", help="run folders or signals.csv files")
