@@ -37,6 +37,9 @@ environment:
 
 vehicle:
   fixed: false
+  # the hull for viewers (uvmms animate, export-urdf): the 457 x 575 x 254 mm frame [BR],
+  # centred on the CoG [A]
+  geometry: {size: [0.457, 0.575, 0.254], center: [0.0, 0.0, 0.0]}
   body:
     mass: 13.5                       # kg [vB, Wu]: the Heavy with its battery, no arm
     inertia: [0.26, 0.23, 0.37]      # kg m^2, I_x, I_y, I_z about the CoG [vB, Wu]; products 0 [vB]

@@ -18,6 +18,7 @@ environment:
 
 vehicle:
   fixed: false
+  geometry: {size: [0.457, 0.575, 0.254], center: [0.0, 0.0, 0.0]}   # the frame [BR], centred on the CoG [A]
   body:
     mass: 13.5                       # kg [vB, Wu]: the Heavy with its battery, no arm
     inertia: [0.26, 0.23, 0.37]      # kg m^2, I_x, I_y, I_z about the CoG [vB, Wu]; products 0 [vB]

@@ -235,3 +235,15 @@ def test_run_with_animate_writes_it_into_the_run_folder(tmp_path):
     assert {"signals.csv", "animation.html"} <= names and names & {"animation.gif", "animation.mp4"}
     meta = json.loads((folder / "metadata.json").read_text())
     assert set(meta["animation"]) == names - {"signals.csv", "metadata.json", "summary.txt"}
+
+
+def test_the_vehicle_is_drawn_with_its_geometry():
+    """The BlueROV2 file's vehicle.geometry (the 457 x 575 x 254 mm frame) is the drawn box;
+    the paper's system has none: its box spans the thrusters and the attachment points."""
+    import uvmms_physics as up
+    from uvmms.animation.geometry import vehicle_outline
+    box = vehicle_outline(up.load_model("systems/bluerov2_heavy.yaml")).box
+    assert np.allclose(box.max(0) - box.min(0), [0.457, 0.575, 0.254], rtol=0, atol=1e-15)
+    paper = up.load_model("systems/paper_uvmms.yaml")
+    pbox = vehicle_outline(paper).box
+    assert np.all(pbox.max(0) >= paper.oTA[:, :3, 3].max(0))  # spans the attachment points

@@ -302,7 +302,7 @@ def parse_system(data: Any, source: str = "<system>") -> SystemSpec:
     )
 
     vehicle = None
-    veh = rd.mapping(top.get("vehicle"), "vehicle", {"body"}, {"fixed", "thrusters"})
+    veh = rd.mapping(top.get("vehicle"), "vehicle", {"body"}, {"fixed", "thrusters", "geometry"})
     if veh is not None:
         body = _body(rd, veh.get("body"), "vehicle.body", env.fluid_density)
         fixed = veh.get("fixed", False)
@@ -341,7 +341,14 @@ def parse_system(data: Any, source: str = "<system>") -> SystemSpec:
                         which = [int(i) + 1 for i in np.flatnonzero(tmin > tmax)]
                         rd.bad("vehicle.thrusters", f"min_force must not exceed max_force (thrusters {which}, counted from 1)")
         if body is not None:
-            vehicle = VehicleSpec(body=body, fixed=fixed, thruster_matrix=T, thruster_min=tmin, thruster_max=tmax)
+            geometry = None
+            if veh.get("geometry") is not None:  # the hull's box, for viewers only
+                gm = rd.mapping(veh["geometry"], "vehicle.geometry", {"size"}, {"center"})
+                if gm is not None and "size" in gm:
+                    geometry = (rd.vector(gm["size"], "vehicle.geometry.size", 3, positive=True),
+                                rd.vector(gm.get("center"), "vehicle.geometry.center", 3, default=[0, 0, 0]))
+            vehicle = VehicleSpec(body=body, fixed=fixed, thruster_matrix=T, thruster_min=tmin, thruster_max=tmax,
+                                  geometry=geometry)
 
     arms: list[ArmSpec] = []
     mans = top.get("manipulators")
@@ -470,6 +477,8 @@ def spec_to_dict(spec: SystemSpec) -> dict:
     }
     if spec.accept_warnings:
         out["accept_warnings"] = list(spec.accept_warnings)
+    if veh.geometry is not None:
+        out["vehicle"]["geometry"] = {"size": veh.geometry[0].tolist(), "center": veh.geometry[1].tolist()}
     if veh.thruster_matrix.shape[1]:
         thr = out["vehicle"]["thrusters"] = {"configuration": veh.thruster_matrix.tolist()}
         if np.all(np.isfinite(veh.thruster_min)):

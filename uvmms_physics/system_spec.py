@@ -76,6 +76,8 @@ class VehicleSpec:
     thruster_matrix: np.ndarray  # (6, n_thrusters) T(alpha), eq. (38), SI
     thruster_min: np.ndarray  # (n_thrusters,) N
     thruster_max: np.ndarray  # (n_thrusters,) N
+    # the hull's box for viewers (animation, URDF export): (size (3,), center (3,)) m in O_0, or None
+    geometry: tuple | None = None
 
 
 @dataclass(frozen=True)

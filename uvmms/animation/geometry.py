@@ -38,7 +38,20 @@ class Run:
 
     @property
     def name(self) -> str:
-        return Path(str(self.meta.get("scenario", self.folder.name))).stem
+        """The scenario's name (its file's ``name:``), else the file's stem, else the folder's."""
+        path = Path(str(self.meta.get("scenario", self.folder.name)))
+        try:
+            import yaml
+            with open(path, encoding="utf-8") as fh:
+                head = fh.read(1 << 16)
+            for line in head.splitlines():  # the top-level name: key, without reading a whole (large) file
+                if line.startswith("name:"):
+                    name = yaml.safe_load(line).get("name")
+                    if isinstance(name, str) and name:
+                        return name
+        except (OSError, ValueError, AttributeError, yaml.YAMLError):
+            pass
+        return path.stem
 
 
 @dataclass(frozen=True)
@@ -132,8 +145,9 @@ def vehicle_outline(model) -> Outline:
 
     The system file gives each thruster as a column [f; m] of T (eq. 38): its direction d
     and the moment r x d of a unit force. The point of that line of action nearest O_0 is
-    r = d x m / |d|^2 (the position along d is not in T). The box spans those points and
-    every arm's attachment point, BOX_MARGIN beyond."""
+    r = d x m / |d|^2 (the position along d is not in T). The box is the system file's
+    ``vehicle.geometry`` (size and centre), or else spans those points and every arm's
+    attachment point, BOX_MARGIN beyond."""
     T = model.thruster_matrix
     d, m = T[:3].T, T[3:].T
     n2 = np.einsum("ij,ij->i", d, d)
@@ -142,8 +156,13 @@ def vehicle_outline(model) -> Outline:
     r[ok] = np.cross(d[ok], m[ok]) / n2[ok, None]
     u = np.zeros_like(d)
     u[ok] = d[ok] / np.sqrt(n2[ok])[:, None]
-    pts = np.vstack([r, model.oTA[:, :3, 3], np.zeros((1, 3))])
-    lo, hi = pts.min(0) - BOX_MARGIN, pts.max(0) + BOX_MARGIN
+    geometry = model.spec.vehicle.geometry
+    if geometry is not None:  # the system file's vehicle.geometry: the hull as it is
+        size, center = geometry
+        lo, hi = center - 0.5 * size, center + 0.5 * size
+    else:  # fallback: a box around the thrusters and the attachment points
+        pts = np.vstack([r, model.oTA[:, :3, 3], np.zeros((1, 3))])
+        lo, hi = pts.min(0) - BOX_MARGIN, pts.max(0) + BOX_MARGIN
     box = np.array([[hi[a] if i & (4 >> a) else lo[a] for a in range(3)] for i in range(8)])
     return Outline(box=box, thrusters=r, directions=u)
 

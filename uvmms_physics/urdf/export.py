@@ -83,6 +83,12 @@ def _fixed(name, parent, child, R, p) -> str:
             f"{_origin(R, p)}</joint>")
 
 
+def _hull(spec) -> dict | None:
+    """The vehicle's ``geometry`` box as a shape mapping (for the viewer), or None."""
+    g = spec.vehicle.geometry
+    return None if g is None else {"type": "box", "size": g[0].tolist(), "center": g[1].tolist()}
+
+
 def shapes_of(data: dict) -> dict:
     """{"vehicle" | (arm index, joint index): shape mapping} of a system file's raw mapping
     (the shapes as written; the spec keeps only the coefficients derived from them)."""
@@ -122,7 +128,7 @@ def system_to_urdf(spec: SystemSpec, shapes: dict | None = None) -> str:
            f"<!-- {spec.name}: written by 'uvmms export-urdf' from {spec.source}. Frames: the vehicle frame O_0 "
            "(x forward, y starboard, z down); joint origins are the modified DH transforms at q = 0. -->",
            f'<robot name={quoteattr(spec.name)} xmlns:uvmms="{EXT_NS}">',
-           _body_link("vehicle", d["vehicle"]["body"], shapes.get("vehicle"))]
+           _body_link("vehicle", d["vehicle"]["body"], shapes.get("vehicle") or _hull(spec))]
     T = spec.vehicle.thruster_matrix
     for i, (r, dvec) in enumerate(thruster_positions(T)):
         # a frame whose x axis is the thrust direction (for viewers; the wrench is [d; r x d])
