@@ -1,20 +1,36 @@
 """Build FMUs from a system file (and, for controller units, a scenario).
 
-Every FMU gets a generated slave module with a unique name (``uvmms_<kind>_<hash>``):
-pythonfmu FMUs whose modules share a name silently share one class in a process. The
-module subclasses the slave of ``fmus/`` and embeds the unit's data as ``DEFAULTS``; the
-FMU carries ``fmus/`` and ``uvmms_physics/`` (and ``uvmms_control/``) in its resources, so
-it runs with only Python, numpy and an FMI importer. After pythonfmu has built it, the
-modelDescription.xml is completed: SI units (UnitDefinitions), output dependencies,
-InitialUnknowns and a DefaultExperiment, none of which pythonfmu writes. Its Linux binary
-is pythonfmu's own export library with the destructor that corrupted the heap at process
-exit dropped from its fini array (fmus/export_binary.py); other platforms' binaries are
-kept as pythonfmu ships them.
+An FMU is built once per *structure*: its identity (``UnitSpec.digest``) is the unit's kind
+and name, its variable table without start values (which variables exist, their causality,
+type, unit, description and dependencies: the number of arms, thrusters and joints, the
+joint kinds, which hydrodynamic terms are present), the unit's build data that is no FMI
+variable (``BUILD_DATA``), the bundled code, the binary and the pythonfmu version. Not its
+numbers: every number of the system is an FMI parameter (or an input's start value) that
+the master sets before initialisation (``UnitSpec.start_values``); the unit is built from
+its parameters when it leaves initialization mode. So a study over masses, added masses,
+gains or initial states builds each FMU once. The FMU in the build cache carries the numbers
+of the system it was first built for as its start values (so it still runs on its own);
+``build_system_fmus`` builds FMUs that carry the given system's numbers.
+
+Every FMU gets a generated slave module with a unique name (``uvmms_<kind>_<name>_<hash>``):
+pythonfmu FMUs whose modules share a name silently share one class in a process (harmless
+between FMUs of one identity: their class differs only in start values, which the master
+sets). The module subclasses the slave of ``fmus/`` and embeds the unit's data as
+``DEFAULTS``; the FMU carries ``fmus/`` and ``uvmms_physics/`` (and ``uvmms_control/``) in
+its resources, so it runs with only Python, numpy and an FMI importer. After pythonfmu has
+built it, the modelDescription.xml is completed: SI units (UnitDefinitions), output
+dependencies and InitialUnknowns, none of which pythonfmu writes (no DefaultExperiment: the
+step is the scenario's, and a cached FMU serves every scenario). Its Linux binary is
+pythonfmu's own export library with the destructor that corrupted the heap at process exit
+dropped from its fini array (fmus/export_binary.py); other platforms' binaries are kept as
+pythonfmu ships them.
 
 Each build runs pythonfmu in its own process (its builder caches slave modules by name).
+The build cache is bounded (``cache_bound``): least recently used FMUs are evicted.
 """
 from __future__ import annotations
 
+import collections
 import hashlib
 import json
 import os
@@ -64,6 +80,35 @@ def code_digest() -> str:
     return _CODE_DIGEST[0]
 
 
+# The build data of a unit that is no FMI variable, by kind: part of the FMU's identity.
+# A kind listed with ``_NONE`` takes every number as a parameter or an input's start value:
+# its adapter's initialize reads numbers from the variable buffer only, and from DEFAULTS
+# only what the variable table already fixes (the ports, the thruster count, the joint
+# kinds). The joint controller's gravity feed-forward model is build data. Every kind not
+# listed keeps all its data in its identity (its adapter reads numbers from DEFAULTS: the
+# references' signals, the current's process, the thrusters' curve, the payload's body), so
+# it is rebuilt when any of them changes, as before.
+def _NONE(d: dict):
+    return None
+
+
+BUILD_DATA = {
+    "vehicle": _NONE,
+    "manipulator": _NONE,
+    "link": _NONE,
+    "vehicle_controller": _NONE,
+    "joint_controller": lambda d: {k: d[k] for k in ("feedforward", "arm_index", "system") if k in d},
+}
+
+BUILDS: collections.Counter = collections.Counter()  # kind -> FMUs built by this process (build_fmu)
+
+
+def table_signature(table) -> list:
+    """The variable table without its start values: what an FMU's variables are."""
+    return [[v.name, v.causality, v.type, v.unit, v.description, None if v.depends_on is None else list(v.depends_on)]
+            for v in table.vars]
+
+
 @dataclass(frozen=True)
 class UnitSpec:
     """One FMU to build: which slave, under which unique name, with which data."""
@@ -72,13 +117,32 @@ class UnitSpec:
     name: str  # instance-friendly name, e.g. "vehicle", "arm1"
     defaults: dict
 
+    def table(self):
+        """The unit's variable table (names, causalities, units, start values)."""
+        return _slave_class(self.kind).table(self.defaults)
+
+    def structure(self) -> dict:
+        """What the FMU implements, apart from its numbers (see the module docstring)."""
+        build = BUILD_DATA.get(self.kind, lambda d: d)(self.defaults)
+        return {"kind": self.kind, "name": self.name, "variables": table_signature(self.table()), "build": build}
+
+    def start_values(self) -> dict:
+        """Every parameter's and input's start value for this unit's numbers (name -> float
+        or int): what the master sets on the FMU of this structure before initialisation."""
+        return {v.name: v.start for v in self.table().vars if v.causality in ("parameter", "input")}
+
     @property
     def digest(self) -> str:
-        """Content hash: the unit's data, the pythonfmu version, the bundled code and the
-        binary (so a cached FMU is rebuilt whenever anything it carries changes)."""
-        blob = json.dumps({"kind": self.kind, "d": self.defaults, "v": PYTHONFMU_VERSION, "code": code_digest(),
-                           "binary": library_key()}, sort_keys=True)
-        return hashlib.sha1(blob.encode()).hexdigest()[:10]
+        """Identity hash: the unit's structure, the pythonfmu version, the bundled code and
+        the binary (so a cached FMU is rebuilt whenever anything it carries but its start
+        values changes). Computed once per spec."""
+        d = self.__dict__.get("_digest")
+        if d is None:
+            blob = json.dumps({"s": self.structure(), "v": PYTHONFMU_VERSION, "code": code_digest(),
+                               "binary": library_key()}, sort_keys=True)
+            d = hashlib.sha1(blob.encode()).hexdigest()[:10]
+            object.__setattr__(self, "_digest", d)
+        return d
 
     @property
     def module_name(self) -> str:
@@ -191,17 +255,13 @@ def model_description(u: UnitSpec, default_experiment: dict | None = None) -> by
 
     cls = slave_type(u)
     xml = tostring(cls(instance_name="dummyInstance").to_xml(MODEL_OPTIONS), "UTF-8")
-    return complete_model_description(xml, cls.table(u.defaults), default_experiment or DEFAULT_EXPERIMENT)
-
-
-# Written when the caller gives none: the paper's 1 ms step, at which every unit and every
-# closed loop of the paper's scenarios is stable (docs/scenario-file.md, Choosing step_size).
-DEFAULT_EXPERIMENT = {"startTime": 0.0, "stepSize": 1e-3}
+    return complete_model_description(xml, cls.table(u.defaults), default_experiment)
 
 
 def build_fmu(u: UnitSpec, out_dir: str | Path, *, default_experiment: dict | None = None) -> Path:
-    """Build one FMU into out_dir; returns its path (``<name>.fmu``)."""
-    default_experiment = default_experiment or DEFAULT_EXPERIMENT
+    """Build one FMU into out_dir; returns its path (``<name>.fmu``). ``default_experiment``
+    ({"startTime", "stepSize", ...}): written as the DefaultExperiment if given (none by
+    default: the communication step is the scenario's, and a cached FMU serves every one)."""
     if pythonfmu.__version__ != PYTHONFMU_VERSION:
         raise RuntimeError(f"pythonfmu {PYTHONFMU_VERSION} is required (found {pythonfmu.__version__}); FMUs built "
                            "with different pythonfmu versions cannot share one process")
@@ -227,6 +287,7 @@ def build_fmu(u: UnitSpec, out_dir: str | Path, *, default_experiment: dict | No
         built = Path(tmp) / f"{u.class_name}.fmu"
         target = out_dir / f"{u.name}.fmu"
         _postprocess(built, target, table, default_experiment)
+    BUILDS[u.kind] += 1
     return target
 
 
@@ -347,35 +408,100 @@ def _cache_problem(fmu: Path) -> str | None:
     return None
 
 
+def cache_bound() -> int:
+    """The build cache's size bound in bytes: ``$UVMMS_FMU_CACHE_MB`` megabytes (default 1024,
+    about 250 FMUs of 3-4 MB; with an FMU per structure a user's systems need a handful)."""
+    raw = os.environ.get("UVMMS_FMU_CACHE_MB", "1024")
+    try:
+        mb = float(raw)
+    except ValueError:
+        raise ValueError(f"UVMMS_FMU_CACHE_MB: expected a size in megabytes, got {raw!r}") from None
+    if not mb > 0:
+        raise ValueError(f"UVMMS_FMU_CACHE_MB: expected a size in megabytes > 0, got {raw!r}")
+    return int(mb * 2 ** 20)
+
+
+RECENT_S = 600.0  # an entry used this recently (s) is never evicted: another run may be unpacking it
+
+
+def _entry_size(folder: Path) -> int:
+    return sum(f.stat().st_size for f in folder.iterdir() if f.is_file())
+
+
+def evict(root: Path, bound: int | None = None, keep: Path | None = None) -> list[Path]:
+    """Least recently used first, remove build-cache entries until the cache holds at most
+    ``bound`` bytes (default ``cache_bound()``); ``keep`` and entries used in the last
+    RECENT_S seconds stay (a cache of only those may exceed the bound). Last use is an
+    entry folder's modification time, which ``cached_fmu`` sets at every use. Returns the
+    entries removed."""
+    import time
+
+    from .cache import discard
+
+    bound = cache_bound() if bound is None else bound
+    entries = []
+    for e in Path(root).iterdir() if Path(root).is_dir() else ():
+        if e.is_dir() and not e.name.startswith(".") and ".old-" not in e.name:
+            try:
+                entries.append((e.stat().st_mtime, _entry_size(e), e))
+            except FileNotFoundError:  # removed meanwhile by another process
+                continue
+    total = sum(size for _, size, _ in entries)
+    removed = []
+    now = time.time()
+    for mtime, size, e in sorted(entries, key=lambda x: x[0]):
+        if total <= bound:
+            break
+        if (keep is not None and e == Path(keep)) or now - mtime < RECENT_S:
+            continue
+        discard(e)
+        total -= size
+        removed.append(e)
+    return removed
+
+
 def cached_fmu(u: UnitSpec, cache_dir: str | Path | None = None) -> Path:
-    """The FMU of unit ``u`` from the build cache (default ``<user cache>/fmu-build``),
-    built once. Safe for processes building the same unit at the same time (each builds
-    into its own folder, the first to finish publishes it); a damaged entry (its content
-    hash does not match) is built again, with a message."""
-    from .cache import cache_root, cached_entry, file_sha256
+    """The FMU of unit ``u``'s structure from the build cache (default
+    ``<user cache>/fmu-build``), built once (with ``u``'s numbers as its start values: set
+    the numbers of another system with ``u.start_values()``). Safe for processes building
+    the same unit at the same time (each builds into its own folder, the first to finish
+    publishes it); a damaged entry (its content hash does not match) is built again, with a
+    message. Every use marks the entry as used; after a build the least recently used
+    entries beyond ``cache_bound()`` are evicted (``evict``)."""
+    from .cache import cached_entry, cache_root, file_sha256
 
     root = Path(cache_dir) if cache_dir else cache_root() / "fmu-build"
     fmu_name = f"{u.name}.fmu"
+    built = []
 
     def fill(folder: Path) -> None:
         (folder / "sha256").write_text(file_sha256(build_fmu(u, folder)) + "\n")
+        built.append(folder)
 
     entry = root / f"{u.name}-{u.digest}"
-    return cached_entry(entry, lambda e: _cache_problem(e / fmu_name), fill, f"cached FMU {entry / fmu_name}",
-                        "building it again") / fmu_name
+    got = cached_entry(entry, lambda e: _cache_problem(e / fmu_name), fill, f"cached FMU {entry / fmu_name}",
+                       "building it again")
+    try:
+        os.utime(got)  # last use, for the eviction
+    except OSError:
+        pass
+    if built:
+        evict(root, keep=got)
+    return got / fmu_name
 
 
 # ---------------------------------------------------------------------------------------
 # units of a system
-def plant_units(system_file: str | Path, *, n_substeps: int = 1, x0: dict | None = None) -> list[UnitSpec]:
-    """The vehicle unit and one manipulator unit per arm of a system file.
+def plant_units(system, *, n_substeps: int = 1, x0: dict | None = None) -> list[UnitSpec]:
+    """The vehicle unit and one manipulator unit per arm of a system: a system file's path,
+    or its parsed ``SystemSpec`` (a run parses its system file once, on the master's side).
 
     x0: optional initial state {"p", "rpy", "nu", "arms": {name: {"q", "qd"}}} (defaults: rest)."""
     from uvmms_physics.system_file import load_system_file, spec_to_dict
 
     if isinstance(n_substeps, bool) or int(n_substeps) != n_substeps or n_substeps < 1:
         raise ValueError(f"n_substeps: expected a whole number >= 1 (RK4 substeps per macro step), got {n_substeps!r}")
-    spec = load_system_file(system_file)
+    spec = load_system_file(system) if isinstance(system, (str, Path)) else system
     sd = spec_to_dict(spec)
     x0 = x0 or {}
     units = [UnitSpec("vehicle", "vehicle", {
@@ -400,11 +526,11 @@ def link_name(arm: str, l: int) -> str:
     return f"{arm}_link{l}"
 
 
-def refined_units(system_file: str | Path, *, n_substeps: int = 1) -> list[UnitSpec]:
+def refined_units(system, *, n_substeps: int = 1) -> list[UnitSpec]:
     """The refined approach's plant (paper Figure 7): the vehicle unit and one link unit
     per link of every arm; every link but the last has a port at its own frame, from which
     the next link hangs (the next joint's transform is relative to it)."""
-    plant = plant_units(system_file, n_substeps=n_substeps)
+    plant = plant_units(system, n_substeps=n_substeps)
     units = [plant[0]]
     for u in plant[1:]:
         a = u.defaults["arm"]

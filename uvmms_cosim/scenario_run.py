@@ -2,8 +2,10 @@
 
 Units of a scenario: the vehicle and one manipulator per arm (plant, from the system
 file), the references, the vehicle controller (if enabled) and one joint controller per
-controlled arm (from the scenario). The plant FMUs depend on the system file only; the
-initial state and the RK4 substeps are set as parameters.
+controlled arm (from the scenario). The system file is parsed once, with the scenario; each
+unit's FMU is the one of its structure (``fmus.build``: built once, cached), and every
+number of the unit reaches it as a start value set before initialisation
+(``unit_start_values``), as do the initial state and the RK4 substeps.
 """
 from __future__ import annotations
 
@@ -112,7 +114,7 @@ def scenario_system(scenario, *, step_size: float | None = None, coupling: str =
     if approach not in refined.APPROACHES:
         raise ValueError(f"approach: expected one of {', '.join(refined.APPROACHES)}, got {approach!r}")
     fine = approach == "refined"
-    plant = refined_units(scenario.system_path) if fine else plant_units(scenario.system_path)
+    plant = refined_units(m.spec) if fine else plant_units(m.spec)
     plant = payload_wiring.with_payload(plant, scenario, fine)
     ctrl = controller_units(scenario)
     replace = {**scenario.unit_fmus, **{k: Path(v) for k, v in (units or {}).items()}}
@@ -180,6 +182,10 @@ def scenario_system(scenario, *, step_size: float | None = None, coupling: str =
                  for c in a.control.connections(a, L, measured_to_references=measured)]
     if scenario.payload is not None:  # released on another unit's output
         cons += payload_wiring.release_connection(scenario, comps)
+    specs = {u.name: u for u in plant + ctrl}
+    for c in comps:  # the unit's numbers, then what the wiring set (initial state, substeps)
+        if c.name in specs and c.name not in replace:
+            c.parameters = {**unit_start_values(specs[c.name], paths[c.name]), **c.parameters}
     system = SystemStructure(scenario.name, comps, cons)
     problems = [p for name in replace for p in replacement_problems(system, name)]
     if problems:
@@ -193,6 +199,20 @@ def scenario_system(scenario, *, step_size: float | None = None, coupling: str =
     if fine:
         signals, alias = refined.refined_signals(m, signals)
     return ScenarioSystem(system, signals, H, n_sub, paths, alias)
+
+
+def unit_start_values(u: UnitSpec, fmu) -> dict:
+    """The start values that give the FMU ``fmu`` of ``u``'s structure ``u``'s numbers: every
+    parameter (so the system's numbers are in the run's parameters and an SSP export's
+    parameter set, whatever system the cached FMU was first built for), and each input whose
+    start value differs from the one the FMU declares (the fluid's velocity...)."""
+    declared = variables(fmu)
+    out = {}
+    for name, value in u.start_values().items():
+        v = declared[name]
+        if v.causality == "parameter" or v.start is None or float(v.start) != float(value):
+            out[name] = value
+    return out
 
 
 def default_signals(scenario, with_vehicle_controller: bool) -> list[str]:
