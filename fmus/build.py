@@ -490,6 +490,51 @@ def cached_fmu(u: UnitSpec, cache_dir: str | Path | None = None) -> Path:
     return got / fmu_name
 
 
+def standalone_fmu(u: UnitSpec, fmu: str | Path, out: str | Path) -> Path:
+    """A copy of ``fmu`` (the FMU of ``u``'s structure, e.g. from ``cached_fmu``) that carries
+    ``u``'s numbers as its own start values, for a host that runs it as it is (SSP packages,
+    ``build-fmus``, the variable tables of docs/fmus): its modelDescription's start values
+    and ``resources/uvmms_start_values.json`` (read by the slave at instantiation) are ``u``'s;
+    everything else is the structure FMU's, byte for byte. No build: a rewrite of the zip
+    (tens of milliseconds). Written whole under a temporary name, then renamed to ``out``."""
+    from .cache import temp_name
+    from .common.params import START_VALUES_FILE
+
+    values = u.start_values()
+    out = Path(out)
+    out.parent.mkdir(parents=True, exist_ok=True)
+    tmp = temp_name(out)
+    try:
+        with open(tmp, "xb") as fh, zipfile.ZipFile(fmu) as zin, zipfile.ZipFile(fh, "w", zipfile.ZIP_DEFLATED) as zout:
+            for item in zin.infolist():
+                if item.filename == f"resources/{START_VALUES_FILE}":
+                    continue
+                data = zin.read(item.filename)
+                if item.filename == "modelDescription.xml":
+                    data = _with_start_attributes(data, values, f"{fmu}")
+                zout.writestr(item, data)
+            zout.writestr(f"resources/{START_VALUES_FILE}", json.dumps(values, sort_keys=True))
+        os.replace(tmp, out)
+    except BaseException:
+        Path(tmp).unlink(missing_ok=True)
+        raise
+    return out
+
+
+def _with_start_attributes(xml: bytes, values: dict, what: str) -> bytes:
+    root = ET.fromstring(xml)
+    seen = set()
+    for sv in root.find("ModelVariables"):
+        name = sv.get("name")
+        if name in values:
+            # as pythonfmu writes them (16 digits; the slave reads the exact values from the json)
+            sv[0].set("start", f"{float(values[name]):.16g}" if sv[0].tag == "Real" else str(int(values[name])))
+            seen.add(name)
+    if seen != set(values):
+        raise RuntimeError(f"{what}: not an FMU of this unit's structure (no variable {sorted(set(values) - seen)[:3]})")
+    return ET.tostring(root, encoding="UTF-8", xml_declaration=True)
+
+
 # ---------------------------------------------------------------------------------------
 # units of a system
 def plant_units(system, *, n_substeps: int = 1, x0: dict | None = None) -> list[UnitSpec]:
@@ -547,8 +592,11 @@ def refined_units(system, *, n_substeps: int = 1) -> list[UnitSpec]:
 
 
 def build_system_fmus(system_file: str | Path, out_dir: str | Path, *, n_substeps: int = 1) -> dict[str, Path]:
-    """Build the vehicle FMU and the manipulator FMUs of a system file; returns name -> path."""
-    return {u.name: build_fmu(u, out_dir) for u in plant_units(system_file, n_substeps=n_substeps)}
+    """The vehicle FMU and the manipulator FMUs of a system file, carrying its numbers as
+    their start values (per-system copies of the cached FMUs of its structure: built only
+    when the structure is new); returns name -> path."""
+    return {u.name: standalone_fmu(u, cached_fmu(u), Path(out_dir) / f"{u.name}.fmu")
+            for u in plant_units(system_file, n_substeps=n_substeps)}
 
 
 def main(argv=None):

@@ -14,7 +14,7 @@ pytestmark = pytest.mark.integration
 
 
 def test_fmu_variable_tables_are_current(tmp_path):
-    units = scenario_system(load_scenario(ROOT / "scenarios" / "paper_6_5.yaml")).units
+    units = scenario_system(load_scenario(ROOT / "scenarios" / "paper_6_5.yaml")).standalone_units(tmp_path / "fmus")
     written = write_fmu_docs(units, tmp_path)
     committed = ROOT / "docs" / "fmus"
     assert sorted(p.name for p in committed.glob("*.md")) == sorted(p.name for p in written)

@@ -704,10 +704,14 @@ def cmd_fmu_docs(a) -> int:
     ss, err = _scenario_units(sc, a.scenario)
     if err:
         return err
+    import tempfile
+
     try:
         arms = list(sc.model.arm_names)
-        for p in write_fmu_docs(ss.units, Path(a.out_dir), arm_names=arms, scenario=_docs_scenario(a.scenario)):
-            print(p)
+        with tempfile.TemporaryDirectory(prefix="uvmms-fmu-docs-") as tmp:  # the FMUs with this system's start values
+            for p in write_fmu_docs(ss.standalone_units(tmp), Path(a.out_dir), arm_names=arms,
+                                    scenario=_docs_scenario(a.scenario)):
+                print(p)
     except OSError as exc:
         return _err(f"OUT_DIR {a.out_dir}: cannot write the tables there: {exc.strerror or exc}")
     return 0

@@ -16,7 +16,7 @@ from pathlib import Path
 
 import numpy as np
 
-from fmus.build import UnitSpec, cached_fmu, plant_units, refined_units
+from fmus.build import UnitSpec, cached_fmu, plant_units, refined_units, standalone_fmu
 from fmus.manipulator.slave import NO_LIMIT as BIG  # "no limit" in FMI start values (XML doubles cannot be inf)
 from uvmms_control.allocation import ALLOC_ROWS
 from uvmms_control import signal_names as sn
@@ -79,6 +79,14 @@ class ScenarioSystem:
     n_substeps: int
     units: dict = field(default_factory=dict)  # name -> fmu path
     aliases: dict = field(default_factory=dict)  # recorded variable -> column name (refined approach)
+    specs: dict = field(default_factory=dict)  # name -> UnitSpec of the units built here (not a user's FMU)
+
+    def standalone_units(self, out_dir) -> dict:
+        """name -> FMU carrying this system's numbers as its own start values (for a host
+        that runs it as it is): per-system copies of the cached FMUs written into
+        ``out_dir`` (``fmus.build.standalone_fmu``); a user's FMU as it is."""
+        return {n: standalone_fmu(self.specs[n], p, Path(out_dir) / f"{n}.fmu") if n in self.specs else p
+                for n, p in self.units.items()}
 
 
 _JOINT_VAR = re.compile(r"(q|qd|tau)_(\d+)")
@@ -198,7 +206,8 @@ def scenario_system(scenario, *, step_size: float | None = None, coupling: str =
     alias = {}
     if fine:
         signals, alias = refined.refined_signals(m, signals)
-    return ScenarioSystem(system, signals, H, n_sub, paths, alias)
+    return ScenarioSystem(system, signals, H, n_sub, paths, alias,
+                          {n: u for n, u in specs.items() if n not in replace})
 
 
 def unit_start_values(u: UnitSpec, fmu) -> dict:
@@ -331,16 +340,22 @@ def export_scenario_ssp(scenario, path, *, step_size: float | None = None, algor
     SSP 1.0 package; the recorded signals and run settings go in the uvmms annotation.
     ``approach``: as for ``scenario_system`` (the refined package records the link units'
     own variable names)."""
+    import tempfile
+
     from orchestrator.ssp import write_ssp
 
     ss = scenario_system(scenario, step_size=step_size, coupling=coupling, cache_dir=cache_dir, units=units,
                          approach=approach)
-    return write_ssp(ss.system, path, step_size=ss.step_size, start_time=scenario.start_time,
-                     stop_time=scenario.stop_time, signals=ss.signals,
-                     record_interval=record_every(scenario.record.interval, ss.step_size), algorithm=algorithm,
-                     corrections=corrections, osp_config=osp_config, parameter_set="initial",
-                     description=scenario.description.strip().splitlines()[0] if scenario.description.strip()
-                     else None)
+    with tempfile.TemporaryDirectory(prefix="uvmms-ssp-fmus-") as tmp:
+        own = ss.standalone_units(tmp)  # the package's FMUs carry this system's numbers, as its parameter set does
+        for c in ss.system.components:
+            c.fmu = str(own[c.name])
+        return write_ssp(ss.system, path, step_size=ss.step_size, start_time=scenario.start_time,
+                         stop_time=scenario.stop_time, signals=ss.signals,
+                         record_interval=record_every(scenario.record.interval, ss.step_size), algorithm=algorithm,
+                         corrections=corrections, osp_config=osp_config, parameter_set="initial",
+                         description=scenario.description.strip().splitlines()[0] if scenario.description.strip()
+                         else None)
 
 
 def monolithic_columns(scenario, res) -> dict[str, np.ndarray]:

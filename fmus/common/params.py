@@ -1,7 +1,12 @@
 """Mapping between system-file data (the YAML dict format of ``uvmms_physics``) and flat
 FMI parameters, both ways, so that every number of the system file is an FMI parameter
-with its start value, and a bad value set by another tool is reported under its FMI name."""
+with its start value, and a bad value set by another tool is reported under its FMI name;
+and the start values of a per-system copy of an FMU (``with_start_values``)."""
 from __future__ import annotations
+
+import dataclasses
+import json
+import os
 
 import numpy as np
 
@@ -139,3 +144,25 @@ def parse_with_fmi_names(system: dict, fieldmap: dict[str, str], source: str):
             fmi = next((v for k, v in fieldmap.items() if fld == k or fld.startswith(k + "[") or base == k), None)
             lines.append(f"parameter {fmi} ({fld}): {msg}" if fmi else f"{fld}: {msg}")
         raise ValueError("; ".join(lines)) from None
+
+
+# A per-system copy of an FMU (fmus/build.py standalone_fmu) differs from the FMU of its
+# structure only in its modelDescription's start values and this file, which holds the same
+# values for the slave: its class (one per structure and process) cannot carry them.
+START_VALUES_FILE = "uvmms_start_values.json"
+
+
+def with_start_values(table, resources):
+    """``table`` with the start values of ``<resources>/START_VALUES_FILE`` (name -> value)
+    in place of its own, if the FMU has that file (else ``table`` itself)."""
+    path = os.path.join(resources, START_VALUES_FILE) if isinstance(resources, str) else None
+    if path is None or not os.path.isfile(path):
+        return table
+    with open(path) as fh:
+        values = json.load(fh)
+    out = type(table)()
+    out.groups = dict(table.groups)
+    out.vars = [v if v.name not in values else
+                dataclasses.replace(v, start=float(values[v.name]) if v.type == "Real" else int(values[v.name]))
+                for v in table.vars]
+    return out

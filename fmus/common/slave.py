@@ -37,6 +37,7 @@ from pythonfmu import Fmi2Causality, Fmi2Slave, Fmi2Variability, Integer, Real
 from pythonfmu.enums import Fmi2Status
 
 from . import fmu_state
+from .params import with_start_values
 from .variables import Table
 
 _MODULE_DICT_REFS: list = []
@@ -88,7 +89,8 @@ class BulkSlave(Fmi2Slave):
         _balance_module_dict_ref(type(self))
         doc = self.__class__.__doc__
         self.description = " ".join(doc.strip().split("\n\n")[0].split()) if doc else None  # first paragraph
-        self.tab = tab = self.table(self.DEFAULTS)
+        # (an FMU's per-system copy carries its own start values in its resources)
+        self.tab = tab = with_start_values(self.table(self.DEFAULTS), kwargs.get("resources"))
         reals = tab.reals()
         self.r = np.array([v.start for v in reals], dtype=float)
         self.ints: dict[str, int] = {}
