@@ -176,10 +176,18 @@ def _plant_run(paths: dict, params: dict, arm: str) -> np.ndarray:
     return res.data
 
 
+def _declared(path) -> list:
+    from fmpy import read_model_description
+
+    return [(v.name, v.causality, v.variability, v.type, v.start, v.unit) for v in
+            read_model_description(str(path)).modelVariables]
+
+
 def test_changed_numbers_on_the_structure_fmu_equal_a_fresh_build(private_cache, tmp_path):
     """The cached FMUs of the BlueROV2's vehicle and arm (built with its numbers), given
     another system's numbers as start values, give bit for bit the signals of FMUs built
-    afresh for that other system and run with their own start values. (The fresh FMUs are
+    afresh for that other system and run with their own start values, and so do per-system
+    copies of the cached FMUs (``standalone_fmu``) run as they are. (The fresh FMUs are
     built under other unit names: a different identity, hence a slave module of their own,
     so the run cannot borrow the cached FMU's class in this process.)"""
     from uvmms_cosim.scenario_run import unit_start_values
@@ -194,6 +202,15 @@ def test_changed_numbers_on_the_structure_fmu_equal_a_fresh_build(private_cache,
     fresh_paths = {n: fb.build_fmu(UnitSpec(u.kind, f"{n}_fresh", u.defaults), tmp_path) for n, u in target.items()}
     fresh = _plant_run(fresh_paths, {n: {} for n in fresh_paths}, arm)
     assert shared.shape == fresh.shape and np.array_equal(shared, fresh)
+    # a per-system copy of the cached FMUs (no build) runs as the fresh FMUs with no start
+    # values set, here in the process that loaded the cached FMUs' class (the copy's start
+    # values are its own); its variables are what a build for that system declares
+    copies = {n: fb.standalone_fmu(target[n], cached[n], tmp_path / "copies" / f"{n}.fmu") for n in cached}
+    assert np.array_equal(_plant_run(copies, {n: {} for n in copies}, arm), fresh)
+    for n in copies:
+        want = tmp_path / f"{n}.xml"
+        want.write_bytes(fb.model_description(target[n]))
+        assert _declared(copies[n]) == _declared(want), n
     # and the numbers mattered: the base system's own start values give other signals
     own = _plant_run(cached, {n: unit_start_values(UnitSpec(u.kind, u.name, u.defaults), cached[n])
                               for n, u in ((n, next(x for x in plant_units(_spec(base), x0=x0) if x.name == n))
