@@ -330,11 +330,13 @@ def test_a_package_we_did_not_write(paper_fmus, tmp_path):
     system, exp = read_ssp(ssd)
     assert system.component("arm").parameters == {"q0_2": 0.3, "n_substeps": 10}
     assert exp.step_size is None and exp.stop_time is None and exp.signals == []
-    # no step in the package: the smallest DefaultExperiment stepSize of its FMUs (the
-    # arm's 0.001 s; the pythonfmu PD declares none); no stop time anywhere: refused
-    assert exp.settings(ssd, system, stop_time=1.0)[0] == 0.001
+    # no step in the package nor a DefaultExperiment in its FMUs (ours declare none: the
+    # step is a scenario's; nor does the pythonfmu PD): refused, as a run without a stop time
+    with pytest.raises(ValueError, match="no step size in the package .* nor in its FMUs' DefaultExperiment"):
+        exp.settings(ssd, system, stop_time=1.0)
+    assert exp.settings(ssd, system, step_size=0.01, stop_time=1.0)[0] == 0.01
     with pytest.raises(ValueError, match="no stopTime in ssd:DefaultExperiment; give one"):
-        run_ssp(ssd)
+        run_ssp(ssd, step_size=0.01)
     res = run_ssp(ssd, step_size=0.01, stop_time=5.0, algorithm="gauss-seidel")
     assert "arm.q_2" in res.columns and "pd.tau_2" in res.columns  # default: every connected output
     t, q2 = res.column("time"), res.column("arm.q_2")
