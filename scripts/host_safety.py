@@ -49,7 +49,7 @@ from fmpy.fmi2 import FMU2Slave
 path, stop, cycles = sys.argv[1], float(sys.argv[2]), int(sys.argv[3])
 md = read_model_description(path)
 d = extract(path)
-h = float(md.defaultExperiment.stepSize)
+h = 1e-3  # the paper's step (our FMUs declare no DefaultExperiment: the step is a scenario's)
 for k in range(cycles):
     fmu = FMU2Slave(guid=md.guid, unzipDirectory=d, modelIdentifier=md.coSimulation.modelIdentifier,
                     instanceName=f"u{k}")

@@ -124,12 +124,12 @@ def test_fmpy_processes_exit_normally(paper_fmus):
     library about half of such runs aborted (4 of 8 measured), so three passing with the
     fault present has a chance of about 1/8: a smoke test; the binary checks above are the
     deterministic guard, and scripts/host_safety.py the 50-run count of every kind."""
-    code = "import sys, fmpy; r = fmpy.simulate_fmu(sys.argv[1], stop_time=0.05); print(len(r))"
+    code = "import sys, fmpy; r = fmpy.simulate_fmu(sys.argv[1], stop_time=0.05, output_interval=1e-3); print(len(r))"
     for _ in range(3):
         p = subprocess.run([sys.executable, "-c", code, str(paper_fmus["arm1"])], capture_output=True, text=True,
                            timeout=120)
         assert p.returncode == 0, (p.returncode, p.stderr[-500:])
-        assert p.stdout.strip() == "51"  # 0.05 s at the default experiment's step 1 ms: 51 rows
+        assert p.stdout.strip() == "51"  # 0.05 s at 1 ms steps: 51 rows
 
 
 @pytest.mark.integration
