@@ -118,8 +118,12 @@ class UnitSpec:
     defaults: dict
 
     def table(self):
-        """The unit's variable table (names, causalities, units, start values)."""
-        return _slave_class(self.kind).table(self.defaults)
+        """The unit's variable table (names, causalities, units, start values); made once."""
+        t = self.__dict__.get("_table")
+        if t is None:
+            t = _slave_class(self.kind).table(self.defaults)
+            object.__setattr__(self, "_table", t)
+        return t
 
     def structure(self) -> dict:
         """What the FMU implements, apart from its numbers (see the module docstring)."""

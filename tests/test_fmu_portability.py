@@ -47,7 +47,7 @@ def test_all_fmus_validate_and_describe_every_variable(scenario_fmus):
         for u in root.find("ModelStructure/Outputs"):
             assert "dependencies" in u.attrib, (name, u.get("index"))
         assert root.find("CoSimulation").get("canGetAndSetFMUstate") == "true"
-        assert root.find("DefaultExperiment") is not None, name
+        assert root.find("DefaultExperiment") is None, name  # the step is a scenario's (one FMU serves every one)
         initial = {int(u.get("index")) for u in root.find("ModelStructure/InitialUnknowns")}
         assert outputs <= initial, name  # every output is computable in initialization mode
         assert root.get("generationTool") == "PythonFMU 0.7.0", name  # one pinned version
