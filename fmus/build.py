@@ -9,13 +9,15 @@ numbers: every number of the system is an FMI parameter (or an input's start val
 the master sets before initialisation (``UnitSpec.start_values``); the unit is built from
 its parameters when it leaves initialization mode. So a study over masses, added masses,
 gains or initial states builds each FMU once. The FMU in the build cache carries the numbers
-of the system it was first built for as its start values (so it still runs on its own);
-``build_system_fmus`` builds FMUs that carry the given system's numbers.
+of the system it was first built for as its start values; an FMU handed to another host
+(``build_system_fmus``, SSP export, docs/fmus) is a per-system copy of it
+(``standalone_fmu``: the modelDescription's start values and a small file in its
+resources rewritten, no build) that runs on its own with that system's numbers.
 
 Every FMU gets a generated slave module with a unique name (``uvmms_<kind>_<name>_<hash>``):
 pythonfmu FMUs whose modules share a name silently share one class in a process (harmless
-between FMUs of one identity: their class differs only in start values, which the master
-sets). The module subclasses the slave of ``fmus/`` and embeds the unit's data as
+between FMUs of one identity: the structure FMU and its per-system copies, whose instances
+take their start values from their own resources, and whose numbers our master sets). The module subclasses the slave of ``fmus/`` and embeds the unit's data as
 ``DEFAULTS``; the FMU carries ``fmus/`` and ``uvmms_physics/`` (and ``uvmms_control/``) in
 its resources, so it runs with only Python, numpy and an FMI importer. After pythonfmu has
 built it, the modelDescription.xml is completed: SI units (UnitDefinitions), output
@@ -599,8 +601,15 @@ def build_system_fmus(system_file: str | Path, out_dir: str | Path, *, n_substep
     """The vehicle FMU and the manipulator FMUs of a system file, carrying its numbers as
     their start values (per-system copies of the cached FMUs of its structure: built only
     when the structure is new); returns name -> path."""
-    return {u.name: standalone_fmu(u, cached_fmu(u), Path(out_dir) / f"{u.name}.fmu")
-            for u in plant_units(system_file, n_substeps=n_substeps)}
+    out = {}
+    for u in plant_units(system_file, n_substeps=n_substeps):
+        try:
+            fmu = cached_fmu(u)
+        except OSError:  # no writable cache: a build of its own, straight into out_dir
+            out[u.name] = build_fmu(u, out_dir)
+            continue
+        out[u.name] = standalone_fmu(u, fmu, Path(out_dir) / f"{u.name}.fmu")
+    return out
 
 
 def main(argv=None):

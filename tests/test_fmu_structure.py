@@ -128,7 +128,8 @@ def test_monte_carlo_over_mass_and_added_mass_builds_each_fmu_once(private_cache
     unit's FMU is built once (by the first sample), every sample runs the same FMU files,
     and the whole cache (built FMUs, unpacked FMUs, the FMUs' code) grows by less than 20 MB
     (before: one new vehicle FMU, 1.3 MB built and about as much unpacked, per sample). The
-    samples' signals differ (the numbers reached the units)."""
+    samples' signals differ (the numbers reached the units). About 80 s from a cold cache
+    (the six builds about 15 s, each sample about 0.6 s on a loaded machine)."""
     from uvmms_cosim.scenario_run import run_scenario_cosim
     from uvmms_study.resolve import apply, scenario_of
 
@@ -145,6 +146,9 @@ def test_monte_carlo_over_mass_and_added_mass_builds_each_fmu_once(private_cache
         with scenario_of(sys_k, sc_k, SCENARIO) as sc:
             res = run_scenario_cosim(sc, stop_time=sc.start_time + sc.step_size)
         units.add(tuple(sorted(res.info["units"].items())))
+        # the FMUs declare no DefaultExperiment: no note about a step other than theirs (the
+        # 1 ms they declared made one at this scenario's 10 ms step)
+        assert not [n for n in res.info.get("notes", []) if "DefaultExperiment" in n]
         finals.add(tuple(res.data[-1]))
         if k == 0:
             first = fb.BUILDS - before_builds
