@@ -86,10 +86,10 @@ def code_digest() -> str:
 # A kind listed with ``_NONE`` takes every number as a parameter or an input's start value:
 # its adapter's initialize reads numbers from the variable buffer only, and from DEFAULTS
 # only what the variable table already fixes (the ports, the thruster count, the joint
-# kinds). The joint controller's gravity feed-forward model is build data. Every kind not
-# listed keeps all its data in its identity (its adapter reads numbers from DEFAULTS: the
-# references' signals, the current's process, the thrusters' curve, the payload's body), so
-# it is rebuilt when any of them changes, as before.
+# kinds). The joint controller's gravity feed-forward model and the current's kind of
+# process are build data. Every kind not listed keeps all its data in its identity (its
+# adapter reads numbers from DEFAULTS: the references' signals, the thrusters' curve, the
+# payload's body), so it is rebuilt when any of them changes, as before.
 def _NONE(d: dict):
     return None
 
@@ -100,6 +100,7 @@ BUILD_DATA = {
     "link": _NONE,
     "vehicle_controller": _NONE,
     "joint_controller": lambda d: {k: d[k] for k in ("feedforward", "arm_index", "system") if k in d},
+    "current": lambda d: {k: v for k, v in d["current"].items() if isinstance(v, str)},  # its type, "initial"
 }
 
 BUILDS: collections.Counter = collections.Counter()  # kind -> FMUs built by this process (build_fmu)

@@ -86,6 +86,16 @@ def test_identity_is_the_structure_not_the_numbers():
     assert UnitSpec(u.kind, u.name, {**vc, "kp": [5.0] * 6, "thrust_max": [3.0] * 4}).digest == u.digest
     assert UnitSpec(u.kind, u.name, {**vc, "thruster_matrix": np.eye(6)[:, :3].tolist(), "thrust_min": [-1.0] * 3,
                                      "thrust_max": [1.0] * 3}).digest != u.digest
+    # a current: its velocities and process numbers are parameters; its kind is structure
+    gm = {"type": "gauss_markov", "mean": [0.1, 0.0, 0.0], "std": [0.02, 0.02, 0.01], "mu": [0.05] * 3, "seed": 3,
+          "initial": "mean"}
+    cur = UnitSpec("current", "current", {"current": gm, "step_size": 0.01})
+    assert UnitSpec("current", "current", {"current": {**gm, "mean": [0.3, 0.1, 0.0], "seed": 4},
+                                           "step_size": 0.02}).digest == cur.digest
+    assert UnitSpec("current", "current", {"current": {**gm, "initial": "stationary"},
+                                           "step_size": 0.01}).digest != cur.digest
+    assert UnitSpec("current", "current", {"current": {"type": "constant", "velocity": [0.1, 0, 0]},
+                                           "step_size": 0.01}).digest != cur.digest
     # a kind whose adapter reads numbers from its data keeps them in its identity
     from uvmms_control import load_scenario
     from uvmms_cosim.scenario_run import controller_units
@@ -243,3 +253,29 @@ def test_cache_is_bounded_least_recently_used_first(tmp_path, monkeypatch):
     monkeypatch.setenv("UVMMS_FMU_CACHE_MB", "lots")
     with pytest.raises(ValueError, match="UVMMS_FMU_CACHE_MB: expected a size in megabytes"):
         fb.cache_bound()
+
+
+def test_changed_current_on_the_structure_fmu_equals_a_fresh_build(private_cache, tmp_path):
+    """The same for the current unit: the scenario's Gauss-Markov current FMU given another
+    mean, deviation, time constant and seed, against a fresh build with those numbers."""
+    from orchestrator.run import run_system
+    from orchestrator.system import Component, SystemStructure
+    from uvmms_control import load_scenario
+    from uvmms_cosim.scenario_run import controller_units, unit_start_values
+
+    base = next(u for u in controller_units(load_scenario(SCENARIO)) if u.kind == "current")
+    cur = copy.deepcopy(base.defaults)
+    cur["current"].update(mean=[0.05, -0.1, 0.02], std=[0.03, 0.01, 0.02], mu=[0.2, 0.1, 0.5], seed=99)
+    other = UnitSpec(base.kind, base.name, cur)
+    cached = fb.cached_fmu(base)
+    fresh = fb.build_fmu(UnitSpec(base.kind, "current_fresh", cur), tmp_path)
+
+    def run(path, params):
+        sig = [f"current.{v}_{i}" for v in ("v_f", "a_f") for i in (1, 2, 3)]
+        h = cur["step_size"]
+        return run_system(SystemStructure("current", [Component("current", str(path), params)], []), step_size=h,
+                          stop_time=50 * h, signals=sig, algorithm="jacobi").data
+
+    shared = run(cached, unit_start_values(other, cached))
+    assert np.array_equal(shared, run(fresh, {}))
+    assert not np.array_equal(shared, run(cached, unit_start_values(base, cached)))

@@ -166,3 +166,39 @@ def with_start_values(table, resources):
                 dataclasses.replace(v, start=float(values[v.name]) if v.type == "Real" else int(values[v.name]))
                 for v in table.vars]
     return out
+
+
+def nested_numbers(obj: dict, skip: tuple = ()) -> list[tuple[str, str, float]]:
+    """(FMI name, key, value) of every number of a flat data dict whose values are numbers,
+    lists of numbers or lists of such lists (strings and the keys in ``skip`` are left
+    out): ``velocity: [a, b, c]`` gives velocity_1 .. velocity_3, a list of rows
+    ``velocity_<row>_<column>`` (1-based)."""
+    out = []
+
+    def walk(name, key, v):
+        if isinstance(v, bool) or isinstance(v, str) or v is None:
+            return
+        if isinstance(v, (int, float)):
+            out.append((name, key, float(v)))
+        elif isinstance(v, (list, tuple)):
+            for i, x in enumerate(v, 1):
+                walk(f"{name}_{i}", key, x)
+
+    for k, v in obj.items():
+        if k not in skip:
+            walk(k, k, v)
+    return out
+
+
+def with_nested_numbers(obj: dict, values: dict, skip: tuple = ()) -> dict:
+    """``obj`` with each number that ``nested_numbers`` names replaced by ``values[name]``."""
+    def walk(name, v):
+        if isinstance(v, bool) or isinstance(v, str) or v is None:
+            return v
+        if isinstance(v, (int, float)):
+            return values[name]
+        if isinstance(v, (list, tuple)):
+            return [walk(f"{name}_{i}", x) for i, x in enumerate(v, 1)]
+        return v
+
+    return {k: (v if k in skip else walk(k, v)) for k, v in obj.items()}

@@ -6,8 +6,17 @@ from __future__ import annotations
 
 from uvmms_physics.current import CurrentSampler, make_current
 
+from ..common.params import nested_numbers, with_nested_numbers
 from ..common.slave import BulkSlave, UnitError
 from ..common.variables import Table
+
+# SI unit of each number of a current's description (uvmms_physics.current's to_dict)
+_UNITS = {"velocity": "m/s", "times": "s", "mean": "m/s", "std": "m/s", "mu": "1/s", "initial": "m/s",
+          "min": "m/s", "max": "m/s"}
+_WHAT = {"velocity": "velocity, world frame", "times": "time of a table row", "mean": "mean velocity, world frame",
+         "std": "stationary standard deviation of the Gauss-Markov process",
+         "mu": "inverse time constant of the Gauss-Markov process", "initial": "initial velocity, world frame",
+         "min": "lower velocity bound (-1e300: none)", "max": "upper velocity bound (1e300: none)"}
 
 
 def current_table(d: dict) -> Table:
@@ -17,6 +26,8 @@ def current_table(d: dict) -> Table:
     if d["current"]["type"] == "gauss_markov":
         t.add("seed", "seed", "parameter", "1", "seed of the Gauss-Markov process's random generator (PCG64)",
               d["current"]["seed"], type="Integer")
+    for name, key, value in nested_numbers(d["current"], skip=("seed",)):  # every number a parameter
+        t.add(name, name, "parameter", _UNITS[key], f"current ({d['current']['type']}): {_WHAT[key]}", value)
     t.add("v_f", ["v_f_1", "v_f_2", "v_f_3"], "output", "m/s", "current (fluid) velocity at the step start, world frame",
           depends_on=())
     t.add("a_f", ["a_f_1", "a_f_2", "a_f_3"], "output", "m/s2",
@@ -33,7 +44,8 @@ class CurrentSlave(BulkSlave):
         return current_table(defaults)
 
     def initialize(self):
-        spec = dict(self.DEFAULTS["current"])
+        p = {v.name: float(self.r[i]) for i, v in enumerate(self.tab.reals()) if v.causality == "parameter"}
+        spec = with_nested_numbers(self.DEFAULTS["current"], p, skip=("seed",))  # its numbers: the parameters
         if "seed" in self.ints:
             if self.ints["seed"] < 0:
                 raise UnitError(f"parameter seed: expected a non-negative integer, got {self.ints['seed']}")
