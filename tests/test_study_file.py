@@ -228,3 +228,62 @@ def test_expression_evaluator():
             parse_expression(bad)
     with pytest.raises(MetricError, match="gives 11 values"):
         evaluate(parse_expression("abs(vehicle.p_1)"), cols)
+
+
+def test_grid_points_are_written_as_the_user_would_read_them(tmp_path):
+    """A grid 100..300 in 4 points: 166.666666667 (12 significant digits), not the division's
+    166.66666666666669; the ends exactly as given; the table's cell is that number."""
+    from uvmms.study import load_study
+    from uvmms.study.table import _cell
+    p = _study(tmp_path, parameters=[{"name": "kp_x", "path": "scenario.vehicle_controller.kp[2]", "unit": "N/m",
+                                      "grid": {"low": 100, "high": 300, "num": 4}}])
+    st = load_study(p)
+    (par,) = st.parameters
+    assert par.values == (100.0, 166.666666667, 233.333333333, 300.0) and par.unit == "N/m"
+    assert _cell(par.values[1]) == "166.666666667"
+
+
+@pytest.mark.parametrize("where,obj,msg", [
+    ("parameters[0].unit", {"parameters": [{"path": "scenario.vehicle_controller.kp[2]", "unit": ["kg"],
+                                            "values": [1, 2]}]}, "short unit string"),
+    ("parameters[0].unit", {"parameters": [{"path": "scenario.vehicle_controller.kp[2]", "unit": "kg", "scale": True,
+                                            "values": [1, 2]}]}, "a scale factor has no unit"),
+    ("metrics.depth.unit", {"metrics": {"depth": {"summary": "depth_hold.max_error", "unit": 3}}}, "short unit string"),
+])
+def test_bad_units_are_named(tmp_path, where, obj, msg):
+    _one(tmp_path, where, msg, **obj)
+
+
+def test_study_plots_label_their_units(tmp_path):
+    """The metric-vs-parameter plot's axes carry the units the study file gives."""
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    from uvmms.study import load_study
+    from uvmms.study.report import _plots
+    p = _study(tmp_path, parameters=[{"name": "kp_z", "path": "scenario.vehicle_controller.kp[2]", "unit": "N/m",
+                                      "values": [200, 300]}],
+               metrics={"depth": {"summary": "depth_hold.max_error", "unit": "m"}})
+    st = load_study(p)
+    rows = [{"status": "completed", "params": {"kp_z": v}, "metrics": {"depth": d}} for v, d in ((200, 0.1), (300, 0.05))]
+    labels = []
+    orig = plt.Figure.savefig
+
+    def grab(fig, *a, **k):
+        labels.extend((ax.get_xlabel(), ax.get_ylabel()) for ax in fig.axes)
+        return orig(fig, *a, **k)
+
+    plt.Figure.savefig = grab
+    try:
+        _plots(st, rows, tmp_path, [])
+    finally:
+        plt.Figure.savefig = orig
+    assert ("kp_z [N/m]", "depth [m]") in labels
+
+
+def test_a_parameter_path_ending_in_an_index_gets_a_valid_default_name(tmp_path):
+    """path scenario.vehicle_controller.kp[2] without a name: 'kp_2' (a name becomes file names)."""
+    from uvmms.study import load_study
+    p = _study(tmp_path, parameters=[{"path": "scenario.vehicle_controller.kp[2]", "values": [200, 300]}])
+    assert [x.name for x in load_study(p).parameters] == ["kp_2"]

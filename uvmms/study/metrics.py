@@ -176,6 +176,7 @@ class Metric:
     summary: str | None = None  # a path into the summary dict
     expr: str | None = None
     window: tuple[float, float] | None = None  # s, inclusive
+    unit: str = ""  # for labels and tables; "" when not given
 
 
     def value(self, columns, units, data, scenario, summary_cache: dict) -> float:

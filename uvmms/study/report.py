@@ -64,7 +64,7 @@ def write_report(study, rows, out: Path, *, plots: bool = True) -> list[Path]:
     for m in study.metrics:
         s = statistics(rows, m.name)
         if s["n"]:
-            lines.append(f"{m.name:24s} {s['n']:5d} {s['mean']:12.5g} {s['std']:12.5g} {s['min']:12.5g} "
+            lines.append(f"{(m.name + (f' [{m.unit}]' if m.unit else '')):24s} {s['n']:5d} {s['mean']:12.5g} {s['std']:12.5g} {s['min']:12.5g} "
                          + " ".join(f"{s[f'p{q}']:12.5g}" for q in PERCENTILES) + f" {s['max']:12.5g}")
         else:
             lines.append(f"{m.name:24s}     0   (no completed run)")
@@ -102,6 +102,9 @@ def _plots(study, rows, out: Path, sob) -> list[Path]:
     files = []
     grid, sampled = study.grid_parameters, study.sampled_parameters
 
+    def label(x) -> str:
+        return f"{x.name} [{x.unit}]" if getattr(x, "unit", "") else x.name
+
     def save(fig, name):
         p = out / name
         if p.parent != out or name.startswith("."):  # names are checked when the study is read: a bug
@@ -109,7 +112,7 @@ def _plots(study, rows, out: Path, sob) -> list[Path]:
         fig.tight_layout()
         try:
             with writing(p):
-                fig.savefig(p, dpi=90)
+                fig.savefig(p, dpi=120)
         finally:
             plt.close(fig)
         files.append(p)
@@ -121,7 +124,7 @@ def _plots(study, rows, out: Path, sob) -> list[Path]:
             continue
         params = [p for p in study.parameters if _numeric(rows, p.name) is not None]
         if params:
-            fig, axes = plt.subplots(1, len(params), figsize=(3.6 * len(params), 3.2), squeeze=False)
+            fig, axes = plt.subplots(1, len(params), figsize=(5.0 * len(params), 4.2), squeeze=False)
             for ax, p in zip(axes[0], params):
                 x = _numeric(rows, p.name)
                 if len(study.parameters) == 1 and p.values is not None:
@@ -129,8 +132,8 @@ def _plots(study, rows, out: Path, sob) -> list[Path]:
                     ax.plot(x[order], y[order], "o-")
                 else:
                     ax.scatter(x[ok], y[ok], s=12)
-                ax.set_xlabel(p.name)
-                ax.set_ylabel(m.name)
+                ax.set_xlabel(label(p))
+                ax.set_ylabel(label(m))
                 ax.grid(alpha=0.3)
             save(fig, f"{m.name}_vs_parameters.png")
         if len(grid) == 2 and not sampled:
@@ -138,29 +141,29 @@ def _plots(study, rows, out: Path, sob) -> list[Path]:
             z = np.full((len(ys), len(xs)), np.nan)
             for r, v in zip(rows, y):
                 z[ys.index(r["params"][grid[1].name]), xs.index(r["params"][grid[0].name])] = v
-            fig, ax = plt.subplots(figsize=(5, 4))
+            fig, ax = plt.subplots(figsize=(6.5, 5))
             im = ax.imshow(z, origin="lower", aspect="auto", cmap="viridis")
-            ax.set_xticks(range(len(xs)), [f"{v:g}" if isinstance(v, float) else str(v) for v in xs])
-            ax.set_yticks(range(len(ys)), [f"{v:g}" if isinstance(v, float) else str(v) for v in ys])
-            ax.set_xlabel(grid[0].name)
-            ax.set_ylabel(grid[1].name)
-            fig.colorbar(im, label=m.name)
+            ax.set_xticks(range(len(xs)), [f"{v:.6g}" if isinstance(v, float) else str(v) for v in xs])
+            ax.set_yticks(range(len(ys)), [f"{v:.6g}" if isinstance(v, float) else str(v) for v in ys])
+            ax.set_xlabel(label(grid[0]))
+            ax.set_ylabel(label(grid[1]))
+            fig.colorbar(im, label=label(m))
             save(fig, f"{m.name}_heatmap.png")
         if sampled:
-            fig, ax = plt.subplots(figsize=(5, 3.4))
+            fig, ax = plt.subplots(figsize=(6.5, 4.2))
             ax.hist(y[ok], bins=max(5, min(40, int(np.sqrt(ok.sum())) * 2)), color="0.6")
             for q in PERCENTILES:
                 v = np.percentile(y[ok], q)
                 ax.axvline(v, color="C3", ls="--" if q != 50 else "-")
                 ax.text(v, ax.get_ylim()[1] * 0.95, f" p{q}", color="C3", va="top", fontsize=8)
-            ax.set_xlabel(m.name)
+            ax.set_xlabel(label(m))
             ax.set_ylabel("runs")
             save(fig, f"{m.name}_histogram.png")
     for m in study.metrics:
         rs = [r for r in sob if r["metric"] == m.name]
         if not rs or not all(np.isfinite([r["S1"] for r in rs])):
             continue
-        fig, ax = plt.subplots(figsize=(1.2 * len(rs) + 2, 3.2))
+        fig, ax = plt.subplots(figsize=(1.5 * len(rs) + 3, 4.2))
         x = np.arange(len(rs))
         ax.bar(x - 0.2, [r["S1"] for r in rs], 0.4, yerr=[r["S1_conf"] for r in rs], label="first order")
         ax.bar(x + 0.2, [r["ST"] for r in rs], 0.4, yerr=[r["ST_conf"] for r in rs], label="total")

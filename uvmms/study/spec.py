@@ -48,6 +48,7 @@ class Parameter:
     scale: bool  # the value multiplies each path's base value
     values: tuple | None = None  # grid or list
     distribution: samplers.Distribution | None = None
+    unit: str = ""  # for labels and tables ("kg", "N m s/rad"); "" when not given
 
 
 @dataclass(frozen=True)
@@ -185,7 +186,11 @@ def _grid(rd: _Reader, obj, path) -> tuple | None:
     if math.isfinite(lo) and math.isfinite(hi) and not lo < hi:
         rd.bad(f"{path}.high", f"must be greater than low ({lo:g}); got {hi:g} (bounds reversed or equal)")
         return None
-    return tuple(float(x) for x in np.linspace(lo, hi, num))
+    # grid points to 12 significant digits: the values the runs use and the tables show
+    # (166.666666667, not the division's 166.66666666666669); the ends exactly as given
+    pts = [float(f"{x:.12g}") for x in np.linspace(lo, hi, num)]
+    pts[0], pts[-1] = lo, hi
+    return tuple(pts)
 
 
 _MISSING = object()
@@ -203,7 +208,7 @@ def _lookup(rd: _Reader, docs: dict, ps, field: str):
 
 def _parameter(rd: _Reader, obj, path, docs: dict) -> Parameter | None:
     kinds = ("values", "grid", "distribution")
-    p = rd.mapping(obj, path, ("path",), ("name", "scale") + kinds)
+    p = rd.mapping(obj, path, ("path",), ("name", "scale", "unit") + kinds)
     if p is None or "path" not in p:
         return None
     given = [k for k in kinds if k in p]
@@ -234,8 +239,14 @@ def _parameter(rd: _Reader, obj, path, docs: dict) -> Parameter | None:
         if not raw:
             rd.bad(f"{path}.path", "expected a path or a list of paths")
         return None
-    last = paths.split(ok[0])[1][-1]
-    name = p.get("name", ok[0] if isinstance(last, int) else last)  # default: the last key
+    keys = paths.split(ok[0])[1]
+    # default: the last key, with the indices after it ("kp[2]" -> "kp_2"; a name becomes file names)
+    tail = []
+    for k in reversed(keys):
+        tail.insert(0, str(k))
+        if not isinstance(k, int):
+            break
+    name = p.get("name", "_".join(tail))
     if not _name(rd, name, f"{path}.name", "a parameter's name" + ("" if "name" in p else
                                                                   " (default: the path's last key)")):
         return None
@@ -256,13 +267,28 @@ def _parameter(rd: _Reader, obj, path, docs: dict) -> Parameter | None:
         dist = _distribution(rd, p["distribution"], f"{path}.distribution")
         if dist is None:
             return None
-    return Parameter(name, tuple(ok), scale, values, dist)
+    unit = p.get("unit", "")
+    if not isinstance(unit, str) or len(unit) > 32 or "\n" in unit:
+        rd.bad(f"{path}.unit", f"expected a short unit string such as 'kg' or 'N m/rad', got {unit!r}")
+        return None
+    if scale and unit:
+        rd.bad(f"{path}.unit", "a scale factor has no unit (scale: true multiplies the base values)")
+        return None
+    return Parameter(name, tuple(ok), scale, values, dist, unit)
+
+
+def _unit(rd: _Reader, m: dict, path: str) -> str:
+    unit = m.get("unit", "")
+    if not isinstance(unit, str) or len(unit) > 32 or "\n" in unit:
+        rd.bad(f"{path}.unit", f"expected a short unit string such as 'rad' or 'N', got {unit!r}")
+        return ""
+    return unit
 
 
 def _metric(rd: _Reader, name, obj, path, columns: set, summary: dict) -> mt.Metric | None:
     if not _name(rd, name, path, "a metric's name"):
         return None
-    m = rd.mapping(obj, path, (), ("summary", "expr", "window"))
+    m = rd.mapping(obj, path, (), ("summary", "expr", "window", "unit"))
     if m is None:
         return None
     if ("summary" in m) == ("expr" in m):
@@ -281,7 +307,7 @@ def _metric(rd: _Reader, name, obj, path, columns: set, summary: dict) -> mt.Met
             rd.bad(f"{path}.expr", f"unknown signal(s) {', '.join(unknown)}; a run records: "
                                    f"{', '.join(sorted(columns)[:40])}" + (" ..." if len(columns) > 40 else ""))
             return None
-        return mt.Metric(str(name), expr=m["expr"], window=window)
+        return mt.Metric(str(name), expr=m["expr"], window=window, unit=_unit(rd, m, path))
     sp = m["summary"]
     try:
         if not isinstance(sp, str):
@@ -302,7 +328,7 @@ def _metric(rd: _Reader, name, obj, path, columns: set, summary: dict) -> mt.Met
     except paths.PathError as exc:
         rd.bad(f"{path}.summary", f"unknown metric: {exc}")
         return None
-    return mt.Metric(str(name), summary=sp, window=window)
+    return mt.Metric(str(name), summary=sp, window=window, unit=_unit(rd, m, path))
 
 
 def _base_summary(sc) -> tuple[set, dict]:
