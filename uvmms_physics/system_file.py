@@ -446,8 +446,21 @@ def _unit_name_clash(name: str, earlier: list[str]) -> str | None:
 def load_system_file(path: str | Path) -> SystemSpec:
     """Read and validate a system YAML file, refusing implausible values (unit mistakes,
     see :mod:`~uvmms_physics.plausibility`). Raises :class:`SystemFileError`."""
-    spec = parse_system(read_yaml_file(path, SystemFileError), str(path))
-    plausibility.raise_errors(spec)
+    from .plausibility_written import root_causes, written_findings
+
+    data = read_yaml_file(path, SystemFileError)
+    written = written_findings(data)  # unit mistakes in the fields as written, whether or not the file parses
+    try:
+        spec = parse_system(data, str(path))
+    except SystemFileError as exc:  # every problem of the file in one pass
+        seen = {f for f, _ in exc.problems}
+        extra = [(f.field, f.message) for f in written if f.field not in seen]
+        if extra:
+            raise SystemFileError(str(path), list(exc.problems) + extra) from None
+        raise
+    errors = root_causes(written, [f for f in plausibility.findings(spec) if f.error])
+    if errors:
+        raise SystemFileError(spec.source, [(f.field, f.message) for f in errors])
     return spec
 
 
