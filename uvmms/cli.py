@@ -530,7 +530,14 @@ def cmd_compare(a) -> int:
 
     try:
         tol, rtol = parse_tolerances(a.tol, "--tol"), parse_tolerances(a.rtol, "--rtol")
-        cmp = compare_results(read_results(run_csv(a.a)), read_results(run_csv(a.b)))
+        ra, rb = read_results(run_csv(a.a)), read_results(run_csv(a.b))
+        if a.t_from is not None or a.t_to is not None:  # a window: both runs cut to it
+            import dataclasses
+
+            from .signal_plot import window_rows
+            ra, rb = (dataclasses.replace(r, data=window_rows(r.data, a.t_from, a.t_to, run_csv(x)))
+                      for r, x in ((ra, a.a), (rb, a.b)))
+        cmp = compare_results(ra, rb)
         checks = check_tolerances(cmp, tol, rtol)
     except (ResultsFileError, ValueError) as exc:
         return _err(str(exc))
@@ -543,7 +550,8 @@ def cmd_compare(a) -> int:
         print(f"warning: the runs span different times; only t = {cmp.span[0]:g}..{cmp.span[1]:g} s is compared",
               file=sys.stderr)
     print(f"compared t = {cmp.span[0]:g}..{cmp.span[1]:g} s ({cmp.n_rows} rows)"
-          + ("" if cmp.spans_differ else ", the whole of both files"))
+          + ("" if cmp.spans_differ else ", the window --from/--to" if a.t_from is not None or a.t_to is not None
+             else ", the whole of both files"))
     print(f"\n{'group':24s} {'max |a-b|':>12s} {'max rel':>10s}  worst signal (at t s)")
     for g, e in cmp.groups.items():
         print(f"{g:24s} {e.abs:12.4g} {e.rel:10.3g}  {e.signal} ({e.time:g})")
@@ -594,7 +602,8 @@ def cmd_plot(a) -> int:
                 for p in _replot(Path(run), Path(a.out) if a.out else None):
                     print(p)
             return 0
-        path = plot_signals(a.runs, a.signal, a.out or f"plot.{a.format or 'png'}", fmt=a.format)
+        path = plot_signals(a.runs, a.signal, a.out or f"plot.{a.format or 'png'}", fmt=a.format,
+                            t_from=a.t_from, t_to=a.t_to, folder_names=a.folder_names)
     except (ResultsFileError, ValueError) as exc:
         return _err(str(exc))
     except ImportError as exc:
@@ -714,10 +723,14 @@ def cmd_fmu_docs(a) -> int:
     ss, err = _scenario_units(sc, a.scenario)
     if err:
         return err
+    import tempfile
+
     try:
         arms = list(sc.model.arm_names)
-        for p in write_fmu_docs(ss.units, Path(a.out_dir), arm_names=arms, scenario=_docs_scenario(a.scenario)):
-            print(p)
+        with tempfile.TemporaryDirectory(prefix="uvmms-fmu-docs-") as tmp:  # the FMUs with this system's start values
+            for p in write_fmu_docs(ss.standalone_units(tmp), Path(a.out_dir), arm_names=arms,
+                                    scenario=_docs_scenario(a.scenario)):
+                print(p)
     except OSError as exc:
         return _err(f"OUT_DIR {a.out_dir}: cannot write the tables there: {exc.strerror or exc}")
     return 0
@@ -817,6 +830,8 @@ def main(argv=None) -> int:
     c.add_argument("--rtol", action="append", metavar="GROUP=VALUE",
                    help="relative tolerance of a group (max |a-b| over the group's largest |value|)")
     c.add_argument("--strict", action="store_true", help="refuse runs of different time spans (exit code 2)")
+    c.add_argument("--from", dest="t_from", type=float, metavar="T", help="compare from this time (s)")
+    c.add_argument("--to", dest="t_to", type=float, metavar="T", help="compare up to this time (s)")
     c.set_defaults(fn=cmd_compare)
     pl = sub.add_parser("plot", help="plot recorded signals of one or more runs (overlaid) against time")
     pl.add_argument("runs", nargs="+", metavar="RUN", help="run folders or signals.csv files")
@@ -825,6 +840,10 @@ def main(argv=None) -> int:
                          "each run's own paper-style figures again, into --out or the run folder)")
     pl.add_argument("--format", choices=["png", "svg"], help="default: by --out's suffix, else png")
     pl.add_argument("--out", help="the file to write (default: plot.png); without --signal, a folder")
+    pl.add_argument("--from", dest="t_from", type=float, metavar="T", help="draw from this time (s)")
+    pl.add_argument("--to", dest="t_to", type=float, metavar="T", help="draw up to this time (s)")
+    pl.add_argument("--folder-names", action="store_true",
+                    help="legend: the run folders' names (default: scenario and approach)")
     pl.set_defaults(fn=cmd_plot)
     e = sub.add_parser("export-ssp", help="write a scenario's system as an SSP 1.0 package (.ssp)")
     e.add_argument("scenario")
@@ -879,7 +898,7 @@ def main(argv=None) -> int:
     add_export_arguments(eu)
     eu.set_defaults(fn=_command(run_export))
     st = sub.add_parser("study", help="run a parameter sweep or Monte Carlo study on Dask (docs/studies.md)")
-    from uvmms_study.command import add_arguments, run as run_study
+    from uvmms.study.command import add_arguments, run as run_study
 
     add_arguments(st)
     st.set_defaults(fn=_command(run_study))

@@ -97,9 +97,11 @@ class UnitAdapter:
         raise NotImplementedError
 
     # -- construction ---------------------------------------------------------------------
-    def _init_adapter(self, instance_name: str) -> None:
+    def _init_adapter(self, instance_name: str, table: Table | None = None) -> None:
+        """``table``: the variable table (default ``table(DEFAULTS)``; a binding may give
+        one with other start values)."""
         self.instance_name = instance_name
-        self.tab = tab = self.table(self.DEFAULTS)
+        self.tab = tab = self.table(self.DEFAULTS) if table is None else table
         reals = tab.reals()
         self.r = np.array([v.start for v in reals], dtype=float)
         self.ints: dict[str, int] = {v.name: int(v.start) for v in tab.vars if v.type != "Real"}

@@ -25,6 +25,7 @@ from pythonfmu import Fmi2Causality, Fmi2Slave, Fmi2Variability, Integer, Real
 from pythonfmu.enums import Fmi2Status
 
 from . import fmu_state
+from .params import with_start_values
 from .adapter import Freshness, PlantAdapter, UnitAdapter, UnitError  # noqa: F401  (re-exported)
 
 _MODULE_DICT_REFS: list = []
@@ -67,7 +68,8 @@ class BulkSlave(UnitAdapter, Fmi2Slave):
         _balance_module_dict_ref(type(self))
         doc = self.__class__.__doc__
         self.description = " ".join(doc.strip().split("\n\n")[0].split()) if doc else None  # first paragraph
-        self._init_adapter(self.instance_name)
+        # (an FMU's per-system copy carries its own start values in its resources)
+        self._init_adapter(self.instance_name, with_start_values(self.table(self.DEFAULTS), kwargs.get("resources")))
         vr_to_real = {}
         ri = 0
         for v in self.tab.vars:

@@ -34,10 +34,24 @@ class Run:
     data: np.ndarray
     meta: dict
     system: Path
+    notes: tuple = ()  # what was left out of the file (a torn last row)
 
     @property
     def name(self) -> str:
-        return Path(str(self.meta.get("scenario", self.folder.name))).stem
+        """The scenario's name (its file's ``name:``), else the file's stem, else the folder's."""
+        path = Path(str(self.meta.get("scenario", self.folder.name)))
+        try:
+            import yaml
+            with open(path, encoding="utf-8") as fh:
+                head = fh.read(1 << 16)
+            for line in head.splitlines():  # the top-level name: key, without reading a whole (large) file
+                if line.startswith("name:"):
+                    name = yaml.safe_load(line).get("name")
+                    if isinstance(name, str) and name:
+                        return name
+        except (OSError, ValueError, AttributeError, yaml.YAMLError):
+            pass
+        return path.stem
 
 
 @dataclass(frozen=True)
@@ -88,7 +102,7 @@ class Frames:
 def read_run(folder, system=None) -> Run:
     """The run folder's signals.csv and metadata.json; the system file is the one the
     metadata names (``system``), or ``system`` when given."""
-    from orchestrator.recording import read_csv
+    from ..compare import ResultsFileError, read_results
 
     folder = Path(folder)
     if not folder.is_dir():
@@ -100,12 +114,16 @@ def read_run(folder, system=None) -> Run:
             meta = json.loads(meta_path.read_text())
         except (OSError, ValueError) as exc:
             raise AnimationError(f"{meta_path}: not readable JSON ({exc})") from None
+        if not isinstance(meta, dict):
+            raise AnimationError(f"{meta_path}: expected a JSON object (the run's metadata), got a JSON "
+                                 f"{type(meta).__name__.replace('dict', 'object')}")
     elif system is None:
         raise AnimationError(f"{meta_path}: missing; it names the system file (or give --system)")
     if system is None:
-        if not meta.get("system"):
-            raise AnimationError(f"{meta_path}: field 'system': missing; expected the path of the run's system "
-                                 "file (or give --system)")
+        if not isinstance(meta.get("system"), str) or not meta["system"]:
+            raise AnimationError(f"{meta_path}: field 'system': "
+                                 + ("missing" if not meta.get("system") else f"{meta['system']!r} is not a path")
+                                 + "; expected the path of the run's system file (or give --system)")
         system = meta["system"]
     system = Path(system)
     if not system.is_file():
@@ -113,12 +131,13 @@ def read_run(folder, system=None) -> Run:
     if not csv_path.is_file():
         raise AnimationError(f"{csv_path}: missing")
     try:
-        columns, units, data = read_csv(csv_path)
-    except (OSError, ValueError, StopIteration) as exc:
-        raise AnimationError(f"{csv_path}: not a results file (row 1 names, row 2 units, then numbers): {exc}") from None
-    if len(data) == 0:
+        res = read_results(csv_path)  # a torn last row (a run killed while writing) is left out, with a note
+    except ResultsFileError as exc:
+        raise AnimationError(str(exc)) from None
+    if len(res.data) == 0:
         raise AnimationError(f"{csv_path}: no rows after the names and units")
-    return Run(folder=folder, columns=columns, units=units, data=data, meta=meta, system=system)
+    return Run(folder=folder, columns=res.columns, units=res.units, data=res.data, meta=meta, system=system,
+               notes=tuple(res.notes))
 
 
 def vehicle_outline(model) -> Outline:
@@ -126,8 +145,9 @@ def vehicle_outline(model) -> Outline:
 
     The system file gives each thruster as a column [f; m] of T (eq. 38): its direction d
     and the moment r x d of a unit force. The point of that line of action nearest O_0 is
-    r = d x m / |d|^2 (the position along d is not in T). The box spans those points and
-    every arm's attachment point, BOX_MARGIN beyond."""
+    r = d x m / |d|^2 (the position along d is not in T). The box is the system file's
+    ``vehicle.geometry`` (size and centre), or else spans those points and every arm's
+    attachment point, BOX_MARGIN beyond."""
     T = model.thruster_matrix
     d, m = T[:3].T, T[3:].T
     n2 = np.einsum("ij,ij->i", d, d)
@@ -136,8 +156,13 @@ def vehicle_outline(model) -> Outline:
     r[ok] = np.cross(d[ok], m[ok]) / n2[ok, None]
     u = np.zeros_like(d)
     u[ok] = d[ok] / np.sqrt(n2[ok])[:, None]
-    pts = np.vstack([r, model.oTA[:, :3, 3], np.zeros((1, 3))])
-    lo, hi = pts.min(0) - BOX_MARGIN, pts.max(0) + BOX_MARGIN
+    geometry = model.spec.vehicle.geometry
+    if geometry is not None:  # the system file's vehicle.geometry: the hull as it is
+        size, center = geometry
+        lo, hi = center - 0.5 * size, center + 0.5 * size
+    else:  # fallback: a box around the thrusters and the attachment points
+        pts = np.vstack([r, model.oTA[:, :3, 3], np.zeros((1, 3))])
+        lo, hi = pts.min(0) - BOX_MARGIN, pts.max(0) + BOX_MARGIN
     box = np.array([[hi[a] if i & (4 >> a) else lo[a] for a in range(3)] for i in range(8)])
     return Outline(box=box, thrusters=r, directions=u)
 
