@@ -55,7 +55,7 @@ NOT_RUN = {
     ("studies.md", '.venv/bin/pip install ".[study]"   # dask[distributed], pyarrow (Parquet); as the README installs the others'):
         "installs into the environment and starts whole Monte Carlo studies (minutes; tests/test_study_dask.py runs "
         "the same commands on small studies)",
-    ("studies.md", "from uvmms_study import load_study, run_study"):
+    ("studies.md", "from uvmms.study import load_study, run_study"):
         "a whole Monte Carlo study (minutes; tests/test_study_dask.py runs run_study on small studies)",
     ("studies.md", "uvmms study studies/bluerov2_added_mass.yaml --out results/bluerov2_added_mass"):
         "a whole Monte Carlo study (minutes)",
