@@ -22,6 +22,7 @@ sys.path.insert(0, str(ROOT))
 
 from uvmms_cosim.scenario_run import compare, monolithic_columns, run_scenario_cosim, scenario_system  # noqa: E402
 from uvmms_control import load_scenario, run_monolithic  # noqa: E402
+from uvmms_physics.approach import COSIM_APPROACHES, Approach  # noqa: E402
 
 
 def main(argv=None) -> int:
@@ -38,8 +39,8 @@ def main(argv=None) -> int:
     run_monolithic(warm, step_size=H, record_interval=rec)
     t = time.perf_counter()
     mono = monolithic_columns(sc, run_monolithic(sc, step_size=H, record_interval=rec))
-    rows = [("coarse", 1, 0, time.perf_counter() - t, None)]
-    for ap_name in ("intermediate", "refined"):
+    rows = [(Approach.COARSE, 1, 0, time.perf_counter() - t, None)]
+    for ap_name in COSIM_APPROACHES:
         ss = scenario_system(sc, approach=ap_name)
         run_scenario_cosim(warm, system=ss)
         t = time.perf_counter()

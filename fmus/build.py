@@ -29,6 +29,7 @@ from pathlib import Path
 import pythonfmu
 from pythonfmu.fmi2slave import FMI2_MODEL_OPTIONS
 
+from .common.ports import port_annotations
 from .export_binary import PLATFORM as EXPORT_PLATFORM
 from .export_binary import export_binary, library_key, registry_binary, source_sha256
 
@@ -46,6 +47,7 @@ SLAVES = {
     "references": ("fmus.controllers.references", "ReferencesSlave"),
     "current": ("fmus.environment.current", "CurrentSlave"),
     "thrusters": ("fmus.actuators.thrusters", "ThrustersSlave"),
+    "disturbance": ("fmus.environment.disturbance", "DisturbanceSlave"),
 }
 
 
@@ -292,6 +294,9 @@ def complete_model_description(xml: bytes, table, default_experiment: dict | Non
         for sv in outs:
             unknown(ie, sv)
     _insert_ordered(root, ms)
+    ports = port_annotations(table)  # the variable groups that are ports (fmus/common/ports.py)
+    if ports is not None:
+        _insert_ordered(root, ports)
     ET.indent(root, "  ")
     return ET.tostring(root, encoding="UTF-8", xml_declaration=True)
 

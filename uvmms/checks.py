@@ -7,6 +7,8 @@ from __future__ import annotations
 
 import numpy as np
 
+from uvmms_physics.approach import Approach
+
 # m: an IK miss above this means the reference left the arm's workspace. The IK converges
 # to 1e-12 m where the target is reachable (uvmms_control/ik.py, tol); 1 mm is far above
 # that and far below any reference a user would call reached.
@@ -70,7 +72,7 @@ JACOBI_UNSTABLE_STEP = 2e-3  # s
 def algorithm_warnings(scenario, approach: str, algorithm: str | None) -> list[str]:
     """A warning for a Jacobi run with closed-loop (sampled) controllers: the one-step
     controller delay it adds; what to use instead."""
-    if approach != "intermediate" or algorithm != "jacobi":
+    if approach != Approach.INTERMEDIATE or algorithm != "jacobi":
         return []
     loops = (["vehicle"] if scenario.vehicle_controller.enabled else []) + \
         [a.name for a in scenario.arms if a.control.controlled]

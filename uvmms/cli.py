@@ -33,6 +33,7 @@ from pathlib import Path
 import numpy as np
 
 from orchestrator import ALGORITHMS
+from uvmms_physics.approach import APPROACHES, COSIM_APPROACHES, Approach
 
 ROOT = Path(__file__).resolve().parents[1]
 PAPER = ("paper_6_4", "paper_6_5", "paper_6_6")
@@ -173,7 +174,7 @@ def _unit_args(items) -> dict:
     return out
 
 
-def run_one(sc, scenario_path, *, approach="intermediate", algorithm="predictor-corrector", out=Path("results"),
+def run_one(sc, scenario_path, *, approach=Approach.INTERMEDIATE, algorithm="predictor-corrector", out=Path("results"),
             quiet=False, corrections=1, units=None, plots=True, animation=False) -> int:
     from orchestrator.master import SimulationError
     from uvmms_cosim.scenario_run import run_scenario_cosim
@@ -187,7 +188,8 @@ def run_one(sc, scenario_path, *, approach="intermediate", algorithm="predictor-
             "integration_step": min(sc.integration_step, sc.step_size), "record_interval": sc.record.interval,
             "versions": versions(), "command": " ".join(sys.argv)}
     ss = None
-    cosim = approach in ("intermediate", "refined")
+    approach = Approach.parse(approach)
+    cosim = approach.cosim
     if cosim:
         from uvmms_cosim.scenario_run import scenario_system
         from orchestrator.system import ConnectorMismatch
@@ -768,7 +770,7 @@ def main(argv=None) -> int:
     sub = ap.add_subparsers(dest="cmd", required=True, parser_class=_Parser)
     r = sub.add_parser("run", help="run a scenario and write results, plots and a summary")
     r.add_argument("scenario")
-    r.add_argument("--approach", choices=["intermediate", "refined", "coarse"], default=None,
+    r.add_argument("--approach", choices=list(APPROACHES), default=None,
                    help="intermediate: through the FMUs, one unit per arm (default, or the scenario's "
                         "approach); refined: one unit per link; coarse: the monolithic reference")
     r.add_argument("--algorithm", choices=ALGORITHMS, default="predictor-corrector")
@@ -823,7 +825,7 @@ def main(argv=None) -> int:
     e.add_argument("--algorithm", choices=ALGORITHMS, default="predictor-corrector",
                    help="what our orchestrator runs it with by default")
     _unit_option(e)
-    e.add_argument("--approach", choices=["intermediate", "refined"], default=None,
+    e.add_argument("--approach", choices=[a.value for a in COSIM_APPROACHES], default=None,
                    help="one unit per arm or one per link (default: the scenario's approach)")
     e.add_argument("--no-osp", action="store_true", help="leave out OspSystemStructure.xml")
     e.set_defaults(fn=cmd_export_ssp)

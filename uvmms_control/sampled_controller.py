@@ -6,6 +6,7 @@ import numpy as np
 
 import uvmms_physics as up
 from uvmms_physics import coarse
+from uvmms_physics.disturbance import body_wrench
 from uvmms_physics.thrusters import ThrusterBank
 
 from .scenario_spec import Scenario
@@ -147,7 +148,9 @@ class SampledController:
         rec.update(thrust=u, tau=tau, q_ref=q_ref, qd_ref=qd_ref, task=task, v_f=v_f, a_f=a_f)
         self.log.append(rec)
         self._k = k
-        self._last = coarse.Inputs(tau=tau, w_thr=w_thr, fluid_velocity=v_f, fluid_acceleration=a_f)
+        d = self.scenario.disturbance  # a constant wrench, held over the step like the FMU's output
+        w_ext = None if d is None else body_wrench(d.force, d.moment, d.frame == "world", Q)
+        self._last = coarse.Inputs(tau=tau, w_thr=w_thr, fluid_velocity=v_f, fluid_acceleration=a_f, w_ext=w_ext)
         return self._last
 
 

@@ -12,6 +12,7 @@ import numpy as np
 
 import uvmms_physics as up
 from uvmms_physics import coarse
+from uvmms_physics.approach import COSIM_APPROACHES, Approach
 from uvmms_physics.current import CurrentSpecError, make_current
 from uvmms_physics.system_file import FieldReader
 
@@ -52,8 +53,7 @@ class _Reader(FieldReader):
 _TOP_REQUIRED = {"format", "system", "stop_time"}
 _TOP_OPTIONAL = {"name", "description", "start_time", "step_size", "integration_step", "initial_state",
                  "vehicle_controller", "vehicle_reference", "arms", "record", "definitions", "units",
-                 "current", "thrusters", "approach", "payload"}
-APPROACHES = ("intermediate", "refined")  # co-simulation approaches (paper Section 5); coarse: run_monolithic
+                 "current", "thrusters", "approach", "payload", "disturbance"}
 
 
 def parse_scenario(data: Any, source: str = "<scenario>", base_dir: str | Path | None = None) -> Scenario:
@@ -168,16 +168,26 @@ def parse_scenario(data: Any, source: str = "<scenario>", base_dir: str | Path |
         except PayloadSpecError as exc:
             for f, msg in exc.problems:
                 rd.bad(f, msg)
-    approach = top.get("approach", "intermediate")
-    if approach not in APPROACHES:
-        rd.bad("approach", f"expected one of {', '.join(APPROACHES)}, got {approach!r}")
+    disturbance = None
+    if top.get("disturbance") is not None:
+        from uvmms_physics.disturbance import DisturbanceSpecError, parse_disturbance
+        try:
+            disturbance = parse_disturbance(top["disturbance"], "disturbance")
+        except DisturbanceSpecError as exc:
+            for f, msg in exc.problems:
+                rd.bad(f, msg)
+    approach = Approach.INTERMEDIATE  # a scenario's co-simulation approach; coarse: run_monolithic
+    try:
+        approach = Approach.parse(top.get("approach", approach), allowed=COSIM_APPROACHES)
+    except ValueError as exc:
+        rd.bad("approach", str(exc).split(": ", 1)[1])
     if rd.problems:
         raise ScenarioFileError(source, rd.problems)
     sc = Scenario(name=str(name), description=str(description), source=source, system_path=sys_path, model=model,
                   start_time=t0, stop_time=t1, step_size=h, integration_step=dt, initial_state=init,
                   vehicle_controller=vc, vehicle_reference=vref, arms=arms,
                   record=RecordSpec(interval=interval, signals=signals), unit_fmus=unit_fmus, current=current,
-                  thrusters=thrusters, approach=approach, payload=payload)
+                  thrusters=thrusters, approach=approach, payload=payload, disturbance=disturbance)
     grid = sc.timing_problems()
     if grid:
         raise ScenarioFileError(source, grid)

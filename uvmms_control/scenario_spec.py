@@ -11,6 +11,7 @@ from typing import Any
 import numpy as np
 
 from uvmms_physics import coarse
+from uvmms_physics.approach import Approach
 from uvmms_physics.current import CurrentSampler
 
 from . import signal_names as sn
@@ -150,8 +151,9 @@ class Scenario:
     unit_fmus: dict = field(default_factory=dict)  # controller unit name -> a user's FMU (co-simulation)
     current: Any = None  # uvmms_physics.current model (world frame), None: the system file's environment
     thrusters: Any = None  # uvmms_physics.thrusters.ThrusterModel, None: ideal thrusters (the paper's)
-    approach: str = "intermediate"  # co-simulation: one unit per arm, or "refined": one unit per link
+    approach: Approach = Approach.INTERMEDIATE  # co-simulation: one unit per arm, or REFINED: one per link
     payload: Any = None  # uvmms_physics.payload.PayloadSpec carried at an arm's end effector, or None
+    disturbance: Any = None  # uvmms_physics.disturbance.DisturbanceSpec: a constant wrench on the vehicle, or None
 
     def current_sampler(self, step_size: float | None = None) -> CurrentSampler | None:
         """The current on the control grid (None when the scenario has no ``current``)."""

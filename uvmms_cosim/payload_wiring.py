@@ -9,9 +9,10 @@ from fmus.build import UnitSpec, link_name
 
 from fmus.payload.slave import NEVER
 from orchestrator.fmu_files import variables
+from orchestrator.ports import PortBoard
 from orchestrator.system import Component, Connection
 from uvmms_physics.spatial import quat_to_rot, rpy_from_rot
-from .wiring import SYM6
+from .wiring import hang
 
 NAME = "payload"
 
@@ -78,19 +79,15 @@ def release_connection(scenario, components: list[Component]) -> list[Connection
     return [Connection(unit, var, NAME, "release")]
 
 
-def payload_system(scenario, paths: dict, refined: bool, n_sub: int, replaced: bool = False
+def payload_system(scenario, board: PortBoard, refined: bool, n_sub: int, replaced: bool = False
                    ) -> tuple[list[Component], list[Connection], list[str]]:
     """(components, connections, recorded signals) of the payload; nothing without one.
+    ``board``: the run's units and their ports; the payload hangs at its carrier's port C1.
     ``replaced``: a user's FMU stands in for ours (its parameters are its own)."""
     if scenario.payload is None:
         return [], [], []
-    c = carrier(scenario, refined)
-    cons = [Connection(c, f"{o}_1_{i}", NAME, f"{n}_{i}")
-            for o, n, m in (("vC", "vA", 6), ("aC", "aA", 6), ("QC", "QA", 4), ("pC", "pA", 3))
-            for i in range(1, m + 1)]
-    cons += [Connection(NAME, f"Ma_{ij}", c, f"MaC_1_{ij}") for ij in SYM6]
-    cons += [Connection(NAME, f"b_{i}", c, f"bC_1_{i}") for i in range(1, 7)]
+    cons = hang(board, carrier(scenario, refined), "C1", NAME)
     signals = [f"{NAME}.p_{i}" for i in (1, 2, 3)] + [f"{NAME}.nu_{i}" for i in range(1, 7)] + [f"{NAME}.carried"]
     signals += [f"{NAME}.impulse_{i}" for i in range(1, 7)] if not scenario.payload.carried_at_start else []
     params = {} if replaced else {"n_substeps": n_sub, **_start_parameters(scenario)}
-    return [Component(NAME, str(paths[NAME]), params)], cons, signals
+    return [Component(NAME, str(board.path(NAME)), params)], cons, signals

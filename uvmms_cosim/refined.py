@@ -15,10 +15,9 @@ from __future__ import annotations
 
 from fmus.build import link_name
 
+from orchestrator.ports import PortBoard
 from orchestrator.system import Component, Connection
-from .wiring import SYM6, plant_connections
-
-APPROACHES = ("intermediate", "refined")
+from .wiring import hang, plant_connections
 
 
 def chain_lengths(model) -> dict[str, int]:
@@ -39,18 +38,14 @@ def link_components(model, paths: dict, q0, qd0, n_sub: int) -> list[Component]:
     return comps
 
 
-def link_connections(model, vehicle: str = "vehicle") -> list[Connection]:
-    """Vehicle -> first links (as the intermediate approach's arms), then each chain."""
+def link_connections(board: PortBoard, model, vehicle: str = "vehicle") -> list[Connection]:
+    """Vehicle -> first links (as the intermediate approach's arms), then each chain: link
+    l+1 hangs at link l's port C1."""
     chains = chain_lengths(model)
-    cons = plant_connections(vehicle, [link_name(a, 1) for a in chains])
+    cons = plant_connections(board, vehicle, [link_name(a, 1) for a in chains])
     for arm, L in chains.items():
         for l in range(1, L):
-            up, down = link_name(arm, l), link_name(arm, l + 1)
-            cons += [Connection(up, f"{o}_1_{i}", down, f"{n}_{i}")
-                     for o, n, m in (("vC", "vA", 6), ("aC", "aA", 6), ("QC", "QA", 4), ("pC", "pA", 3))
-                     for i in range(1, m + 1)]
-            cons += [Connection(down, f"Ma_{ij}", up, f"MaC_1_{ij}") for ij in SYM6]
-            cons += [Connection(down, f"b_{i}", up, f"bC_1_{i}") for i in range(1, 7)]
+            cons += hang(board, link_name(arm, l), "C1", link_name(arm, l + 1))
     return cons
 
 

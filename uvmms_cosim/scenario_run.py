@@ -18,14 +18,16 @@ from fmus.build import UnitSpec, cached_fmu, plant_units, refined_units
 from fmus.manipulator.slave import NO_LIMIT as BIG  # "no limit" in FMI start values (XML doubles cannot be inf)
 from uvmms_control.allocation import ALLOC_ROWS
 from uvmms_control import signal_names as sn
+from uvmms_physics.approach import COSIM_APPROACHES, Approach
 from uvmms_physics.system_file import spec_to_dict
 
 from orchestrator.fmu_files import variables
+from orchestrator.ports import PortBoard
 from orchestrator.run import CosimResult, record_every, run_system
 from orchestrator.system import Component, Connection, ConnectorMismatch, SystemStructure, replacement_problems
 
-from . import payload_wiring, refined
-from .wiring import current_connections, plant_connections
+from . import disturbance_wiring, payload_wiring, refined
+from .wiring import current_connections, plant_connections, vehicle_controller_connections
 
 ROOT = Path(__file__).resolve().parents[1]
 DOFS = ("x", "y", "z", "roll", "pitch", "yaw")
@@ -100,20 +102,19 @@ def scenario_system(scenario, *, step_size: float | None = None, coupling: str =
     ``units`` (and the scenario file's ``units``): a user's FMU in place of any controller
     unit or of the payload. Its connectors are checked before anything runs; a mismatch raises
     ConnectorMismatch naming each connector. Recorded signals of a replaced unit that its
-    FMU does not have are left out. ``approach`` (default: the scenario's): "intermediate"
-    (one unit per arm) or "refined" (one unit per link, ``refined``)."""
+    FMU does not have are left out. ``approach`` (default: the scenario's): an Approach (or
+    its value), INTERMEDIATE (one unit per arm) or REFINED (one unit per link, ``refined``)."""
     H = float(scenario.step_size if step_size is None else step_size)
     dt = min(scenario.integration_step, H)
     n_sub = int(round(H / dt))
     if abs(n_sub * dt - H) > 1e-9 * H:
         raise ValueError(f"step size {H} is not a multiple of the integration step {dt}")
     m = scenario.model
-    approach = approach or getattr(scenario, "approach", "intermediate")
-    if approach not in refined.APPROACHES:
-        raise ValueError(f"approach: expected one of {', '.join(refined.APPROACHES)}, got {approach!r}")
-    fine = approach == "refined"
+    approach = Approach.parse(approach or getattr(scenario, "approach", Approach.INTERMEDIATE),
+                              allowed=COSIM_APPROACHES)
+    fine = approach is Approach.REFINED
     plant = refined_units(scenario.system_path) if fine else plant_units(scenario.system_path)
-    plant = payload_wiring.with_payload(plant, scenario, fine)
+    plant = disturbance_wiring.with_disturbance(payload_wiring.with_payload(plant, scenario, fine), scenario)
     ctrl = controller_units(scenario)
     replace = {**scenario.unit_fmus, **{k: Path(v) for k, v in (units or {}).items()}}
     known = [u.name for u in ctrl] + ([payload_wiring.NAME] if scenario.payload is not None else [])
@@ -125,6 +126,7 @@ def scenario_system(scenario, *, step_size: float | None = None, coupling: str =
         if not Path(v).is_file():
             raise ValueError(f"unit {k!r}: FMU file {v} does not exist")
     paths = {u.name: Path(replace[u.name]) if u.name in replace else cached_fmu(u, cache_dir) for u in plant + ctrl}
+    board = PortBoard(paths)  # the units' ports: the wiring connects port to port
     s = scenario.initial_state
     arm_names = [a.name for a in m.spec.arms]
     comps = [Component("vehicle", str(paths["vehicle"]), {
@@ -142,34 +144,27 @@ def scenario_system(scenario, *, step_size: float | None = None, coupling: str =
         if coupling != "articulated":
             raise ValueError("the refined approach couples its units by articulated inertia only")
         comps += refined.link_components(m, paths, s.q, s.qd, n_sub)
-        cons = refined.link_connections(m)
+        cons = refined.link_connections(board, m)
     else:
-        cons = plant_connections("vehicle", arm_names, coupling=coupling)
-    pl_comps, pl_cons, pl_signals = payload_wiring.payload_system(scenario, paths, fine, n_sub,
-                                                                          payload_wiring.NAME in replace)
+        cons = plant_connections(board, "vehicle", arm_names, coupling=coupling)
+    pl_comps, pl_cons, pl_signals = payload_wiring.payload_system(scenario, board, fine, n_sub,
+                                                                  payload_wiring.NAME in replace)
     comps += pl_comps
     cons += pl_cons
+    dist_comps, dist_cons, dist_signals = disturbance_wiring.disturbance_system(scenario, board, coupling=coupling)
+    comps += dist_comps
+    cons += dist_cons
     if "current" in paths:
         comps.append(Component("current", str(paths["current"]), {"step_size": H}))
-        cons += current_connections("current", ["vehicle", *(refined.plant_names(m) if fine else arm_names),
+        cons += current_connections(board, "current", ["vehicle", *(refined.plant_names(m) if fine else arm_names),
                                                 *(c.name for c in pl_comps)])
     comps.append(Component("references", str(paths["references"])))
     if "vehicle_controller" in paths:
         comps.append(Component("vehicle_controller", str(paths["vehicle_controller"])))
-        n_thr = m.thruster_matrix.shape[1]
-        cons += [Connection(sn.REFERENCES, sn.vehicle_reference(d), "vehicle_controller", sn.vehicle_reference(d))
-                 for d in DOFS]
-        cons += [Connection(sn.REFERENCES, sn.vehicle_reference_rate(d), "vehicle_controller",
-                            sn.vehicle_reference_rate(d)) for d in DOFS]
-        cons += [Connection("vehicle", f"p_{i}", "vehicle_controller", f"p_{i}") for i in (1, 2, 3)]
-        cons += [Connection("vehicle", f"Q_{i}", "vehicle_controller", f"Q_{i}") for i in (1, 2, 3, 4)]
-        cons += [Connection("vehicle", f"nu_{i}", "vehicle_controller", f"nu_{i}") for i in range(1, 7)]
         if "thrusters" in paths:  # demand -> thrusters -> force on the vehicle
             comps.append(Component("thrusters", str(paths["thrusters"])))
-            cons += [Connection("vehicle_controller", f"u_{j}", "thrusters", f"u_{j}") for j in range(1, n_thr + 1)]
-            cons += [Connection("thrusters", f"f_{j}", "vehicle", f"u_{j}") for j in range(1, n_thr + 1)]
-        else:
-            cons += [Connection("vehicle_controller", f"u_{j}", "vehicle", f"u_{j}") for j in range(1, n_thr + 1)]
+        cons += vehicle_controller_connections(board, references=sn.REFERENCES,
+                                               thrusters="thrusters" if "thrusters" in paths else None)
     for a in scenario.arms:
         comps += [Component(n, str(paths[n])) for n in a.control.unit_names(a)]
         L = m.arm_slice(a.index).stop - m.arm_slice(a.index).start
@@ -185,7 +180,7 @@ def scenario_system(scenario, *, step_size: float | None = None, coupling: str =
     if problems:
         raise ConnectorMismatch(problems)
     if signals is None:
-        signals = default_signals(scenario, "vehicle_controller" in paths) + pl_signals
+        signals = default_signals(scenario, "vehicle_controller" in paths) + pl_signals + dist_signals
         if replace:
             have = {k: variables(p) for k, p in replace.items()}
             signals = [s for s in signals if s.split(".")[0] not in have or s.split(".", 1)[1] in have[s.split(".")[0]]]
@@ -249,7 +244,7 @@ def run_scenario_cosim(scenario, *, algorithm: str = "predictor-corrector", step
     info = {"n_substeps": ss.n_substeps, "coupling": coupling, "scenario": scenario.name,
             "units": {k: str(v) for k, v in ss.units.items()}}
     if ss.aliases:
-        info["approach"] = "refined"
+        info["approach"] = Approach.REFINED.value
     peaks = control_peak_signals(scenario)
     if ss.aliases:  # the refined approach's units carry the joints: their names for the plant inputs
         fwd = {v: k for k, v in ss.aliases.items()}

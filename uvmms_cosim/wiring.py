@@ -1,33 +1,62 @@
-"""Connections of the project's units, by their variable naming conventions."""
+"""Connections of the project's units, port to port (``orchestrator.ports``): every rule
+names the ports it joins; their kinds, frames and sizes are checked and the scalar
+connections come from the ports' serialisation in the FMUs."""
 from __future__ import annotations
 
+from orchestrator.ports import PortBoard
 from orchestrator.system import Connection
 
 SYM6 = tuple(f"{i}{j}" for i in range(1, 7) for j in range(i, 7))
+MOTION = ("v", "a", "Q", "p")  # the motion of a frame sent down: twist, acceleration, attitude, origin
 
 
-def plant_connections(vehicle: str, arms: list[str], *, coupling: str = "articulated") -> list[Connection]:
-    """Vehicle <-> arm k (1-based port k = position in ``arms``): motion of A_k down,
-    articulated inertia and bias wrench up ("articulated"), or the reaction wrench up
-    ("wrench": the naive acceleration-for-wrench exchange)."""
+def hang(board: PortBoard, parent: str, port: str, child: str, *, coupling: str = "articulated"
+         ) -> list[Connection]:
+    """``child`` hung at ``parent``'s port ``port`` ("1" .. on the vehicle: its attachment
+    frame A_k; "C1" .. on a link or arm: its port frame C_p): the motion of that frame
+    down to the child's base A, the child's articulated inertia and bias wrench up
+    ("articulated"; paper Section 5.3) or its reaction wrench ("wrench": the naive
+    acceleration-for-wrench exchange, vehicle ports only)."""
+    on_link = port.startswith("C")
+    down = [f"{m}C{port[1:]}" if on_link else f"{m}A{port}" for m in MOTION]
     cons: list[Connection] = []
-    for k, arm in enumerate(arms, 1):
-        cons += [Connection(vehicle, f"vA_{k}_{i}", arm, f"vA_{i}") for i in range(1, 7)]
-        cons += [Connection(vehicle, f"aA_{k}_{i}", arm, f"aA_{i}") for i in range(1, 7)]
-        cons += [Connection(vehicle, f"QA_{k}_{i}", arm, f"QA_{i}") for i in range(1, 5)]
-        cons += [Connection(vehicle, f"pA_{k}_{i}", arm, f"pA_{i}") for i in range(1, 4)]
-        if coupling == "articulated":
-            cons += [Connection(arm, f"Ma_{ij}", vehicle, f"Ma_{k}_{ij}") for ij in SYM6]
-            cons += [Connection(arm, f"b_{i}", vehicle, f"b_{k}_{i}") for i in range(1, 7)]
-        elif coupling == "wrench":
-            cons += [Connection(arm, f"w_{i}", vehicle, f"w_{k}_{i}") for i in range(1, 7)]
-        else:
-            raise ValueError(f"Unknown coupling {coupling!r}. Must be one of 'articulated', 'wrench'.")
+    for out, inp in zip(down, (f"{m}A" for m in MOTION)):
+        cons += board.connect(parent, out, child, inp)
+    if coupling == "articulated":
+        cons += board.connect(child, "Ma", parent, f"Ma{port}")
+        cons += board.connect(child, "b", parent, f"b{port}")
+    elif coupling == "wrench" and not on_link:
+        cons += board.connect(child, "w", parent, f"w{port}")
+    else:
+        raise ValueError(f"Unknown coupling {coupling!r}. Must be one of 'articulated', 'wrench'"
+                         + (" (a link's port: 'articulated' only)" if on_link else "") + ".")
     return cons
 
 
-def current_connections(current: str, plants: list[str]) -> list[Connection]:
+def plant_connections(board: PortBoard, vehicle: str, arms: list[str], *, coupling: str = "articulated"
+                      ) -> list[Connection]:
+    """Vehicle <-> arm k (port k = position in ``arms``, 1-based), by ``hang``."""
+    cons: list[Connection] = []
+    for k, arm in enumerate(arms, 1):
+        cons += hang(board, vehicle, str(k), arm, coupling=coupling)
+    return cons
+
+
+def current_connections(board: PortBoard, current: str, plants: list[str]) -> list[Connection]:
     """The current unit's fluid velocity and acceleration (world frame) to every plant unit
     (the vehicle and each arm): the same current for all, linear over each step."""
-    return [Connection(current, f"{v}_{i}", plant, f"{v}_{i}") for plant in plants for v in ("v_f", "a_f")
-            for i in (1, 2, 3)]
+    return [c for plant in plants for port in ("v_f", "a_f") for c in board.connect(current, port, plant, port)]
+
+
+def vehicle_controller_connections(board: PortBoard, *, references: str = "references",
+                                   vehicle: str = "vehicle", controller: str = "vehicle_controller",
+                                   thrusters: str | None = None) -> list[Connection]:
+    """References -> vehicle PD (pose and its rate), vehicle -> PD (p, Q, nu), and the PD's
+    thruster forces to the vehicle, through the thruster unit if there is one."""
+    cons = board.connect(references, "eta_d", controller, "eta_d")
+    cons += board.connect(references, "eta_d_dot", controller, "eta_d_dot")
+    for port in ("p", "Q", "nu"):
+        cons += board.connect(vehicle, port, controller, port)
+    if thrusters is not None:  # demand -> thrusters -> force on the vehicle
+        return cons + board.connect(controller, "u", thrusters, "u") + board.connect(thrusters, "f", vehicle, "u")
+    return cons + board.connect(controller, "u", vehicle, "u")

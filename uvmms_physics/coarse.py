@@ -27,6 +27,12 @@ class Inputs:
     f_ee: np.ndarray | None = None  # (K,6)
     fluid_velocity: np.ndarray | None = None  # (3,) m/s, world, at the interval's start (None: the model's)
     fluid_acceleration: np.ndarray | None = None  # (3,) m/s^2, world; the velocity's slope over the interval
+    w_ext: np.ndarray | None = None  # (6,) another wrench [n; f] at O_0, vehicle axes (a disturbance), or None
+
+    def vehicle_wrench(self) -> np.ndarray:
+        """The wrench on the vehicle at O_0 the kernels take: w_thr (+ w_ext)."""
+        w = np.asarray(self.w_thr, float)
+        return w if self.w_ext is None else w + self.w_ext
 
 
 Controller = Callable[[float, np.ndarray], Inputs]
@@ -88,7 +94,7 @@ class CoarseSimulator:
             v_f = v_f + a_f * s
         out = np.zeros(m.nx)
         kernels.state_derivative_t(m.kernel, self.data.kernel, np.ascontiguousarray(x, float),
-                                   np.asarray(inp.tau, float), np.asarray(inp.w_thr, float), _fee(m, inp.f_ee),
+                                   np.asarray(inp.tau, float), inp.vehicle_wrench(), _fee(m, inp.f_ee),
                                    v_f, a_f, out)
         return out
 
@@ -98,7 +104,7 @@ class CoarseSimulator:
         m = self.model
         v_f, a_f = _fluid(m, inp.fluid_velocity, inp.fluid_acceleration)
         kernels.rk4_steps_t(m.kernel, self.data.kernel, self.x, dt, n_steps, np.asarray(inp.tau, float),
-                            np.asarray(inp.w_thr, float), _fee(m, inp.f_ee), v_f, a_f)
+                            inp.vehicle_wrench(), _fee(m, inp.f_ee), v_f, a_f)
 
     def step_scipy(self, dt: float, inp: Inputs, rtol=1e-11, atol=1e-12) -> None:
         from scipy.integrate import solve_ivp

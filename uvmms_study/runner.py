@@ -20,6 +20,8 @@ import tempfile
 import time
 from pathlib import Path
 
+from uvmms_physics.approach import Approach
+
 from . import metrics as mt
 from .resolve import scenario_of
 
@@ -38,7 +40,7 @@ def lost_row(payload, message: str) -> dict:
 
 def _simulate(sc, payload, csv_path):
     """(columns, units, data) of the run, or raises (SimulationError, FloatingPointError)."""
-    if payload["approach"] == "coarse":
+    if not Approach(payload["approach"]).cosim:
         from uvmms_cosim.scenario_run import monolithic_record
         from uvmms_control import run_monolithic
 

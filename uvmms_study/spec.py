@@ -15,12 +15,15 @@ from typing import Any
 import numpy as np
 
 from uvmms_control.scenario_reader import ScenarioFileError, _Reader as ScenarioReader
+from uvmms_physics.approach import Approach
 
 from . import metrics as mt
 from . import paths, resolve, samplers
 
 FORMAT = "uvmms-study/1"
-APPROACHES = {"intermediate": "intermediate", "fmus": "intermediate", "coarse": "coarse", "monolithic": "coarse"}
+# a study file's approach: an Approach's name or an alias of it
+APPROACH_NAMES = {"intermediate": Approach.INTERMEDIATE, "fmus": Approach.INTERMEDIATE, "coarse": Approach.COARSE,
+                  "monolithic": Approach.COARSE}
 _TOP_REQUIRED = ("scenario", "metrics")
 _TOP_OPTIONAL = ("format", "name", "description", "approach", "algorithm", "corrections", "stop_time", "step_size",
                  "set", "parameters", "sampling", "seed_paths", "keep_runs", "timeout")
@@ -73,8 +76,9 @@ class Study:
 
     @property
     def settings(self) -> dict:
-        return {"approach": self.approach, "algorithm": self.algorithm if self.approach == "intermediate" else None,
-                "corrections": self.corrections if self.approach == "intermediate" else None}
+        cosim = Approach(self.approach).cosim
+        return {"approach": self.approach, "algorithm": self.algorithm if cosim else None,
+                "corrections": self.corrections if cosim else None}
 
     @property
     def grid_parameters(self) -> list[Parameter]:
@@ -297,7 +301,7 @@ def read_study(data: Any, source: str, base_dir: Path) -> Study:
         raise StudyFileError(source, rd.problems)
     if "format" in top and top["format"] != FORMAT:
         rd.bad("format", f"expected {FORMAT!r}, got {top['format']!r}")
-    approach = APPROACHES.get(rd.choice(top.get("approach"), "approach", tuple(APPROACHES), "intermediate"))
+    approach = APPROACH_NAMES.get(rd.choice(top.get("approach"), "approach", tuple(APPROACH_NAMES), "intermediate"))
     algorithm = rd.choice(top.get("algorithm"), "algorithm", ALGORITHMS, "predictor-corrector")
     corrections = rd.integer(top.get("corrections"), "corrections", minimum=0, default=1)
     keep = rd.boolean(top.get("keep_runs"), "keep_runs", False)

@@ -4,6 +4,8 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field
 
+from .ports import PortDecl
+
 
 @dataclass(frozen=True)
 class Var:
@@ -17,15 +19,20 @@ class Var:
 
 
 class Table:
-    """An ordered list of variables with named groups (contiguous slices)."""
+    """An ordered list of variables with named groups (contiguous slices); a group given a
+    ``kind`` and a ``frame`` is a port (``fmus.common.ports``), named as the group."""
 
     def __init__(self):
         self.vars: list[Var] = []
         self.groups: dict[str, slice] = {}
+        self.ports: dict[str, PortDecl] = {}
 
     def add(self, group: str, names, causality: str, unit, description: str, start=0.0, *,
-            type: str = "Real", depends_on=None) -> None:
-        """unit: one SI unit string for all, or one per name."""
+            type: str = "Real", depends_on=None, kind: str | None = None, frame: str | None = None) -> None:
+        """unit: one SI unit string for all, or one per name. kind, frame: the group is a
+        port of that kind, in that frame (both or neither)."""
+        if (kind is None) != (frame is None):
+            raise ValueError(f"group {group}: a port needs both a kind and a frame")
         names = [names] if isinstance(names, str) else list(names)
         starts = list(start) if isinstance(start, (list, tuple)) else [start] * len(names)
         units = list(unit) if isinstance(unit, (list, tuple)) else [unit] * len(names)
@@ -38,6 +45,10 @@ class Table:
                                  None if depends_on is None else tuple(depends_on)))
         if type == "Real":
             self.groups[group] = slice(lo, lo + len(names))
+        if kind is not None:
+            if type != "Real":
+                raise ValueError(f"group {group}: ports are Real groups")
+            self.ports[group] = PortDecl(kind, frame)
 
     def reals(self) -> list[Var]:
         return [v for v in self.vars if v.type == "Real"]

@@ -20,9 +20,9 @@ from .vehicle_controller import DOFS, POSE_UNITS, RATE_UNITS
 def references_table(d: dict) -> Table:
     t = Table()
     t.add("eta_d", [sn.vehicle_reference(x) for x in DOFS], "output", POSE_UNITS, "reference pose (world position, ZYX angles)",
-          depends_on=())
+          depends_on=(), kind="pose", frame="body")
     t.add("eta_d_dot", [sn.vehicle_reference_rate(x) for x in DOFS], "output", RATE_UNITS, "reference pose rate (analytic)",
-          depends_on=())
+          depends_on=(), kind="pose_rate", frame="body")
     for arm in d["arms"]:
         qu = ["rad" if j == "revolute" else "m" for j in arm["joint_types"]]
         L = len(qu)

@@ -18,9 +18,9 @@ def current_table(d: dict) -> Table:
         t.add("seed", "seed", "parameter", "1", "seed of the Gauss-Markov process's random generator (PCG64)",
               d["current"]["seed"], type="Integer")
     t.add("v_f", ["v_f_1", "v_f_2", "v_f_3"], "output", "m/s", "current (fluid) velocity at the step start, world frame",
-          depends_on=())
+          depends_on=(), kind="linear_velocity", frame="world")
     t.add("a_f", ["a_f_1", "a_f_2", "a_f_3"], "output", "m/s2",
-          "current (fluid) acceleration over the coming step, world frame", depends_on=())
+          "current (fluid) acceleration over the coming step, world frame", depends_on=(), kind="linear_acceleration", frame="world")
     return t
 
 
