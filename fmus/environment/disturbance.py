@@ -50,6 +50,9 @@ class DisturbanceSlave(BulkSlave):
             raise UnitError(f"parameter world: expected 0 (vehicle frame) or 1 (world frame), got {self.ints['world']}")
         self._W = np.empty(6)
 
+    def step(self, t, dt):  # no state: the outputs follow the port's attitude at each point
+        pass
+
     def compute_outputs(self):
         Q = self.g("QA")
         n = float(np.linalg.norm(Q))
