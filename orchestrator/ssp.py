@@ -4,7 +4,10 @@
 Written (``write_ssp``):
   SystemStructure.ssd   one ssd:System; a ssd:Component per FMU (source resources/<name>.fmu)
                         with its inputs, outputs and parameters as connectors (ssc:Real with
-                        the FMU's unit, ssc:Integer, ssc:Boolean, ssc:String); the connections; a ParameterBinding per
+                        the FMU's unit, ssc:Integer, ssc:Boolean, ssc:String; a connector
+                        that is part of a port the FMU declares (orchestrator/ports.py) carries
+                        an ``org.uvmms.port`` annotation: port name, kind, frame, size and
+                        its element index); the connections; a ParameterBinding per
                         component to resources/<name>.ssv; ssd:Units (the base-unit
                         exponents of every unit used); a ssd:DefaultExperiment with the
                         OSP fixed-step annotation (what libcosim reads for its step); and a
@@ -35,6 +38,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 from .fmu_files import CACHE_ROOT, model_description, unpack_once, variables
+from .ports import Port, fmu_ports
 from .system import Component, Connection, SystemStructure
 
 SSD = "http://ssp-standard.org/SSP1/SystemStructureDescription"
@@ -141,6 +145,32 @@ def _ssv_text(ptype: str, value) -> str:
     return str(value)
 
 
+PORT_ANNOTATION = "org.uvmms.port"
+
+
+def _port_annotation(connector: ET.Element, port: Port, index: int) -> None:
+    """``<ssd:Annotations><ssc:Annotation type="org.uvmms.port"><uvmms:Port name kind frame
+    size index/>``: the connector is element ``index`` (1-based) of that port."""
+    ann = ET.SubElement(ET.SubElement(connector, _q(SSD, "Annotations")), _q(SSC, "Annotation"),
+                        {"type": PORT_ANNOTATION})
+    ET.SubElement(ann, _q(UVMMS, "Port"), {"name": port.name, "kind": port.kind, "frame": port.frame,
+                                           "size": str(port.size), "index": str(index)})
+
+
+def connector_ports(ssd_xml: bytes | str) -> dict[tuple[str, str], dict]:
+    """(component, connector) -> its port annotation's attributes, from an SSD's text."""
+    root = ET.fromstring(ssd_xml)
+    out = {}
+    for comp in root.iter(_q(SSD, "Component")):
+        for ce in comp.iter(_q(SSD, "Connector")):
+            for ann in ce.iter(_q(SSC, "Annotation")):
+                if ann.get("type") == PORT_ANNOTATION:
+                    pe = ann.find(_q(UVMMS, "Port"))
+                    if pe is not None:
+                        out[(comp.get("name"), ce.get("name"))] = dict(pe.attrib)
+    return out
+
+
 def _parameter_set(name: str, values: list[tuple[str, str, object]]) -> ET.Element:
     ps = ET.Element(_q(SSV, "ParameterSet"), {"version": "1.0", "name": name})
     params = ET.SubElement(ps, _q(SSV, "Parameters"))
@@ -185,6 +215,7 @@ def write_ssp(system: SystemStructure, path, *, step_size: float, start_time: fl
             "name": c.name, "type": FMU_TYPE, "source": src, "implementation": "CoSimulation"})
         cons = ET.SubElement(comp, _q(SSD, "Connectors"))
         by_name = {}
+        in_port = {n: (p, i) for p in fmu_ports(c.fmu).values() for i, n in enumerate(p.variables, 1)}
         for v in md.modelVariables:
             by_name[v.name] = v
             kind = v.causality
@@ -197,6 +228,8 @@ def write_ssp(system: SystemStructure, path, *, step_size: float, start_time: fl
                 attrs["unit"] = v.unit
                 used_units[v.unit] = unit_defs.get(v.unit)
             ET.SubElement(ce, _q(SSC, v.type), attrs)
+            if v.name in in_port:  # the port the FMU declares this variable part of (element i)
+                _port_annotation(ce, *in_port[v.name])
         if c.parameters:
             values = [(n, by_name[n].type, val) for n, val in c.parameters.items()]
             ssv = f"resources/{c.name}.ssv"

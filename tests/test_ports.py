@@ -199,3 +199,32 @@ def test_table_refuses_an_unknown_kind_or_frame():
         t.add("w", ["w_1"], "output", "m/s", "w", kind="linear_velocity", frame="earth")
     with pytest.raises(ValueError, match="needs both a kind and a frame"):
         t.add("x", ["x_1"], "output", "m", "x", kind="position")
+
+
+@pytest.mark.integration
+def test_ssd_connectors_carry_the_ports(tmp_path):
+    """The SSP export of scenario 6.5: every connector of a port carries its port's name,
+    kind, frame, size and element index; the SSD stays valid SSP 1.0 (fmpy's schema), and
+    our reader takes the package back."""
+    from lxml import etree
+    from fmpy.ssp.ssd import validate_tree
+
+    from orchestrator.ssp import connector_ports, read_ssp
+    from uvmms_control import load_scenario
+    from uvmms_cosim.scenario_run import export_scenario_ssp, scenario_system
+
+    sc = load_scenario(ROOT / "scenarios" / "paper_6_5.yaml")
+    path = export_scenario_ssp(sc, tmp_path / "p.ssp", osp_config=False)
+    with zipfile.ZipFile(path) as z:
+        ssd = z.read("SystemStructure.ssd")
+    validate_tree(etree.fromstring(ssd), "SystemStructureDescription.xsd")
+    ann = connector_ports(ssd)
+    assert ann[("vehicle", "vA_1_4")] == {"name": "vA1", "kind": "twist", "frame": "attachment", "size": "6",
+                                          "index": "4"}
+    assert ann[("arm1", "Ma_12")]["kind"] == "articulated_inertia" and ann[("arm1", "Ma_12")]["index"] == "2"
+    ss = scenario_system(sc)
+    for c in ss.system.connections:  # both ends of every plant connection are port elements, same index
+        a, b = ann.get((c.src, c.src_var)), ann.get((c.dst, c.dst_var))
+        if a is not None and b is not None:
+            assert (a["kind"], a["frame"], a["size"], a["index"]) == (b["kind"], b["frame"], b["size"], b["index"]), c
+    assert len(read_ssp(path)[0].connections) == len(ss.system.connections)
