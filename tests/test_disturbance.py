@@ -132,3 +132,37 @@ def test_bad_disturbance_names_the_field(raw, field, words):
     with pytest.raises(ScenarioFileError) as e:
         _scenario(1.0, raw)
     assert field in str(e.value) and words in str(e.value), str(e.value)
+
+
+DOCS_SCENARIO = "a scenario with a `disturbance` (its disturbance unit)"
+
+
+def _disturbance_fmu(cache_dir=None):
+    from fmus.build import cached_fmu, plant_units
+    from uvmms_cosim.disturbance_wiring import NAME, with_disturbance
+
+    sc = _scenario(1.0, {"force": FORCE})
+    unit = next(u for u in with_disturbance(plant_units(sc.system_path), sc) if u.name == NAME)
+    return cached_fmu(unit, cache_dir)
+
+
+@pytest.mark.integration
+def test_disturbance_fmu_variable_table_is_current(tmp_path):
+    """docs/fmus/disturbance/ is what ``write_fmu_docs`` writes for the disturbance FMU
+    (generated, never edited by hand), and the FMU validates in fmpy."""
+    from fmpy.validation import validate_fmu
+
+    from uvmms.fmu_docs import write_fmu_docs
+
+    fmu = _disturbance_fmu()
+    assert validate_fmu(str(fmu)) == []
+    for p in write_fmu_docs({"disturbance": fmu}, tmp_path, scenario=DOCS_SCENARIO):
+        assert (ROOT / "docs" / "fmus" / "disturbance" / p.name).read_text() == p.read_text(), (
+            f"docs/fmus/disturbance/{p.name} is stale: regenerate it (tests/test_disturbance.py, write_docs)")
+
+
+def write_docs():
+    """Regenerate docs/fmus/disturbance/ (``python -c "from tests.test_disturbance import write_docs; write_docs()"``)."""
+    from uvmms.fmu_docs import write_fmu_docs
+
+    write_fmu_docs({"disturbance": _disturbance_fmu()}, ROOT / "docs" / "fmus" / "disturbance", scenario=DOCS_SCENARIO)
