@@ -33,7 +33,8 @@ def thrusters_table(d: dict) -> Table:
           list(curve["command"]))
     t.add("curve_thrust", [f"curve_thrust_{i}" for i in k], "parameter", "N",
           f"thrust curve {curve.get('name', 'table')!r}: steady thrust of each point", list(curve["thrust"]))
-    t.add("u", [f"u_{j}" for j in idx], "input", "N", "demanded thruster force (the allocation's output)", kind="thruster_force", frame="thruster")
+    t.add("u", [f"u_{j}" for j in idx], "input", "N", "demanded thruster force (the allocation's output)",
+          kind="thruster_force", frame="thruster")
     t.add("f", [f"f_{j}" for j in idx], "output", "N", "thruster force (lagged, within the curve and limits)",
           depends_on=(), kind="thruster_force", frame="thruster")
     t.add("cmd", [f"cmd_{j}" for j in idx], "output", "1", "normalised thruster command (-1 .. 1; PWM 1500 + 400 cmd us)",

@@ -17,10 +17,11 @@ Kinds (the physical quantity; a connection needs the same kind on both ends):
   A ``*_rate`` input (the time rate over the coming step) has the kind of its signal + "_rate".
 Frames (both ends must agree): for a vector, the frame of its axes and reference point;
 for a position, attitude or pose, the frame it locates (in the world).
-  world (NED), body (the vehicle frame at O_0), attachment (the frame A at which a body
-  hangs on its parent: the vehicle's port k, an arm's base, a link's joint frame, a
-  payload's grasp), link (a link's own frame), end_effector, thruster (each thruster's own
-  axis), none (scalars and joint vectors: the joints' own coordinates).
+  world (NED); body (the unit's own body frame: the vehicle's at O_0, a payload's);
+  attachment (the frame A at which a body hangs on its parent: the vehicle's port k, an
+  arm's base, a link's joint frame, a payload's grasp); link (a link's own frame);
+  end_effector; thruster (each thruster's own axis); none (scalars and joint vectors: the
+  joints' own coordinates).
 """
 from __future__ import annotations
 

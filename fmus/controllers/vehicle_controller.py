@@ -43,10 +43,14 @@ def vehicle_controller_table(d: dict) -> Table:
     t.add("u_max", [f"u_max_{j + 1}" for j in range(n)], "parameter", "N", "thruster force upper limit",
           list(d["thrust_max"]))
     t.add("p", ["p_1", "p_2", "p_3"], "input", "m", "vehicle position, world NED", kind="position", frame="body")
-    t.add("Q", ["Q_1", "Q_2", "Q_3", "Q_4"], "input", "1", "vehicle attitude quaternion (w, x, y, z)", [1, 0, 0, 0], kind="attitude", frame="body")
-    t.add("nu", [f"nu_{i}" for i in range(1, 7)], "input", TWIST, "vehicle body twist [omega; v]", kind="twist", frame="body")
-    t.add("eta_d", [sn.vehicle_reference(x) for x in DOFS], "input", POSE_UNITS, "reference pose (world position, ZYX angles)", kind="pose", frame="body")
-    t.add("eta_d_dot", [sn.vehicle_reference_rate(x) for x in DOFS], "input", RATE_UNITS, "reference pose rate (analytic)", kind="pose_rate", frame="body")
+    t.add("Q", ["Q_1", "Q_2", "Q_3", "Q_4"], "input", "1", "vehicle attitude quaternion (w, x, y, z)", [1, 0, 0, 0],
+          kind="attitude", frame="body")
+    t.add("nu", [f"nu_{i}" for i in range(1, 7)], "input", TWIST, "vehicle body twist [omega; v]",
+          kind="twist", frame="body")
+    t.add("eta_d", [sn.vehicle_reference(x) for x in DOFS], "input", POSE_UNITS, "reference pose (world position, ZYX angles)",
+          kind="pose", frame="body")
+    t.add("eta_d_dot", [sn.vehicle_reference_rate(x) for x in DOFS], "input", RATE_UNITS, "reference pose rate (analytic)",
+          kind="pose_rate", frame="body")
     deps = tuple(t.group_names("p", "Q", "nu", "eta_d", "eta_d_dot"))
     t.add("u", [f"u_{j + 1}" for j in range(n)], "output", "N", "thruster force command (saturated)",
           depends_on=deps, kind="thruster_force", frame="thruster")

@@ -20,7 +20,8 @@ def current_table(d: dict) -> Table:
     t.add("v_f", ["v_f_1", "v_f_2", "v_f_3"], "output", "m/s", "current (fluid) velocity at the step start, world frame",
           depends_on=(), kind="linear_velocity", frame="world")
     t.add("a_f", ["a_f_1", "a_f_2", "a_f_3"], "output", "m/s2",
-          "current (fluid) acceleration over the coming step, world frame", depends_on=(), kind="linear_acceleration", frame="world")
+          "current (fluid) acceleration over the coming step, world frame", depends_on=(),
+          kind="linear_acceleration", frame="world")
     return t
 
 

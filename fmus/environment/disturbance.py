@@ -17,12 +17,13 @@ from ..common.variables import MA6, SYM6, WRENCH, Table
 
 def disturbance_table(d: dict) -> Table:
     t = Table()
-    t.add("force", ["force_1", "force_2", "force_3"], "parameter", "N", "force on the vehicle at O_0, world axes (world = 1) or vehicle axes",
-          list(d["force"]))
-    t.add("moment", ["moment_1", "moment_2", "moment_3"], "parameter", "N.m", "moment on the vehicle, world axes (world = 1) or vehicle axes",
-          list(d["moment"]))
-    t.add("world", "world", "parameter", "1", "1: force and moment constant in the world frame; 0: in the vehicle frame",
-          int(d["frame"] == "world"), type="Integer")
+    t.add("force", ["force_1", "force_2", "force_3"], "parameter", "N",
+          "force on the vehicle at O_0, world axes (world = 1) or vehicle axes", list(d["force"]))
+    t.add("moment", ["moment_1", "moment_2", "moment_3"], "parameter", "N.m",
+          "moment on the vehicle, world axes (world = 1) or vehicle axes", list(d["moment"]))
+    t.add("world", "world", "parameter", "1",
+          "1: force and moment constant in the world frame; 0: in the vehicle frame", int(d["frame"] == "world"),
+          type="Integer")
     t.add("QA", [f"QA_{i}" for i in range(1, 5)], "input", "1", "attitude of the port (vehicle axes at O_0), "
           "quaternion (w, x, y, z), to world", [1, 0, 0, 0], kind="attitude", frame="attachment")
     qa = tuple(t.names("QA"))

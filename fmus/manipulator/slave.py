@@ -104,16 +104,23 @@ def manipulator_table(d: dict) -> Table:
           "spatial acceleration of A in A axes [rad/s2; m/s2]", kind="spatial_acceleration", frame="attachment")
     t.add("QA", [f"QA_{i}" for i in range(1, 5)], "input", "1", "attitude of A, quaternion (w, x, y, z), A to world",
           [1, 0, 0, 0], kind="attitude", frame="attachment")
-    t.add("pA", [f"pA_{i}" for i in range(1, 4)], "input", "m", "origin of A in the world", kind="position", frame="attachment")
-    t.add("tau", [f"tau_{l}" for l in range(1, L + 1)], "input", tu, "joint torque (revolute) or force (prismatic)", kind="joint_effort", frame="none")
+    t.add("pA", [f"pA_{i}" for i in range(1, 4)], "input", "m", "origin of A in the world",
+          kind="position", frame="attachment")
+    t.add("tau", [f"tau_{l}" for l in range(1, L + 1)], "input", tu, "joint torque (revolute) or force (prismatic)",
+          kind="joint_effort", frame="none")
     t.add("f_ee", [f"f_ee_{i}" for i in range(1, 7)], "input", WRENCH,
-          "wrench the end effector exerts on the environment [n (N.m); f (N)], last-link axes (paper's f_ee, n_ee)", kind="wrench", frame="end_effector")
-    t.add("v_f", ["v_f_1", "v_f_2", "v_f_3"], "input", "m/s", "fluid velocity, world frame", list(env["fluid_velocity"]), kind="linear_velocity", frame="world")
+          "wrench the end effector exerts on the environment [n (N.m); f (N)], last-link axes (paper's f_ee, n_ee)",
+          kind="wrench", frame="end_effector")
+    t.add("v_f", ["v_f_1", "v_f_2", "v_f_3"], "input", "m/s", "fluid velocity, world frame", list(env["fluid_velocity"]),
+          kind="linear_velocity", frame="world")
     t.add("a_f", ["a_f_1", "a_f_2", "a_f_3"], "input", "m/s2", "fluid acceleration, world frame",
           list(env["fluid_acceleration"]), kind="linear_acceleration", frame="world")
-    t.add("vA_rate", [f"vA_{i}_rate" for i in range(1, 7)], "input", per_second(TWIST), "time rate of vA_* over the coming step", kind="twist_rate", frame="attachment")
-    t.add("aA_rate", [f"aA_{i}_rate" for i in range(1, 7)], "input", per_second(SPATIAL_ACC), "time rate of aA_* over the coming step", kind="spatial_acceleration_rate", frame="attachment")
-    t.add("QA_rate", [f"QA_{i}_rate" for i in range(1, 5)], "input", "1/s", "time rate of QA_* over the coming step", kind="attitude_rate", frame="attachment")
+    t.add("vA_rate", [f"vA_{i}_rate" for i in range(1, 7)], "input", per_second(TWIST), "time rate of vA_* over the coming step",
+          kind="twist_rate", frame="attachment")
+    t.add("aA_rate", [f"aA_{i}_rate" for i in range(1, 7)], "input", per_second(SPATIAL_ACC), "time rate of aA_* over the coming step",
+          kind="spatial_acceleration_rate", frame="attachment")
+    t.add("QA_rate", [f"QA_{i}_rate" for i in range(1, 5)], "input", "1/s", "time rate of QA_* over the coming step",
+          kind="attitude_rate", frame="attachment")
     ports = d.get("ports") or []
     port_inputs(t, ports)
     Ma_deps = tuple(t.group_names(*[f"MaC{p}" for p in range(1, len(ports) + 1)]))
@@ -128,18 +135,23 @@ def manipulator_table(d: dict) -> Table:
     t.add("qdd", [f"qdd_{l}" for l in range(1, L + 1)], "output", [u + "/s2" for u in qu], "joint acceleration",
           depends_on=all_deps, kind="joint_acceleration", frame="none")
     t.add("Ma", [f"Ma_{ij}" for ij in SYM6], "output", MA6,
-          "articulated inertia M_a at A, A axes (upper triangle; kg, kg.m, kg.m2 blocks)", depends_on=Ma_deps, kind="articulated_inertia", frame="attachment")
+          "articulated inertia M_a at A, A axes (upper triangle; kg, kg.m, kg.m2 blocks)", depends_on=Ma_deps,
+          kind="articulated_inertia", frame="attachment")
     t.add("b", [f"b_{i}" for i in range(1, 7)], "output", WRENCH,
-          "bias wrench at A: the base exerts M_a aA + b on the arm [n (N.m); f (N)]", depends_on=b_deps, kind="wrench", frame="attachment")
+          "bias wrench at A: the base exerts M_a aA + b on the arm [n (N.m); f (N)]", depends_on=b_deps,
+          kind="wrench", frame="attachment")
     t.add("w", [f"w_{i}" for i in range(1, 7)], "output", WRENCH,
-          "reaction wrench of the arm on the vehicle at A, A axes [n (N.m); f (N)] (eq. 32)", depends_on=all_deps, kind="wrench", frame="attachment")
+          "reaction wrench of the arm on the vehicle at A, A axes [n (N.m); f (N)] (eq. 32)", depends_on=all_deps,
+          kind="wrench", frame="attachment")
     t.add("p_ee", ["p_ee_1", "p_ee_2", "p_ee_3"], "output", "m", "end-effector position, world NED",
           depends_on=tuple(t.group_names("pA", "QA")), kind="position", frame="end_effector")
     t.add("Q_ee", [f"Q_ee_{i}" for i in range(1, 5)], "output", "1",
-          "end-effector (last link) attitude quaternion (w, x, y, z)", [1, 0, 0, 0], depends_on=tuple(t.names("QA")), kind="attitude", frame="end_effector")
+          "end-effector (last link) attitude quaternion (w, x, y, z)", [1, 0, 0, 0], depends_on=tuple(t.names("QA")),
+          kind="attitude", frame="end_effector")
     for l in range(1, L + 1):
         t.add(f"F{l}", [f"F_{l}_{i}" for i in range(1, 7)], "output", WRENCH,
-              f"wrench through joint {l} on link {l} [n (N.m); f (N)], link axes (eq. 30)", depends_on=all_deps, kind="wrench", frame="link")
+              f"wrench through joint {l} on link {l} [n (N.m); f (N)], link axes (eq. 30)", depends_on=all_deps,
+              kind="wrench", frame="link")
     port_outputs(t, ports, all_deps)
     return t
 
@@ -154,12 +166,15 @@ def port_inputs(t: Table, ports: list[dict]) -> None:
               f"axes of port frame C{p}: roll, pitch, yaw relative to link {port['link']}", list(port["rpy"]))
     for p in range(1, len(ports) + 1):
         t.add(f"MaC{p}", [f"MaC_{p}_{ij}" for ij in SYM6], "input", MA6,
-              f"articulated inertia M_a of the child at port C{p}, C{p} axes (upper triangle)", kind="articulated_inertia", frame="attachment")
+              f"articulated inertia M_a of the child at port C{p}, C{p} axes (upper triangle)",
+              kind="articulated_inertia", frame="attachment")
         t.add(f"bC{p}", [f"bC_{p}_{i}" for i in range(1, 7)], "input", WRENCH,
-              f"bias wrench b of the child at C{p}: this unit exerts M_a aC + b on it [n (N.m); f (N)]", kind="wrench", frame="attachment")
+              f"bias wrench b of the child at C{p}: this unit exerts M_a aC + b on it [n (N.m); f (N)]",
+              kind="wrench", frame="attachment")
     for p in range(1, len(ports) + 1):
         t.add(f"MaC{p}_rate", [f"MaC_{p}_{ij}_rate" for ij in SYM6], "input", per_second(MA6),
-              f"time rate of MaC_{p}_* over the coming step (0: held)", kind="articulated_inertia_rate", frame="attachment")
+              f"time rate of MaC_{p}_* over the coming step (0: held)",
+              kind="articulated_inertia_rate", frame="attachment")
         t.add(f"bC{p}_rate", [f"bC_{p}_{i}_rate" for i in range(1, 7)], "input", per_second(WRENCH),
               f"time rate of bC_{p}_* over the coming step (0: held)", kind="wrench_rate", frame="attachment")
 
@@ -168,9 +183,11 @@ def port_outputs(t: Table, ports: list[dict], acc_deps: tuple) -> None:
     """The motion of every port frame C, sent down to the child hanging there."""
     for p in range(1, len(ports) + 1):
         t.add(f"vC{p}", [f"vC_{p}_{i}" for i in range(1, 7)], "output", TWIST,
-              f"twist of port frame C{p} in its axes [rad/s; m/s]", depends_on=tuple(t.names("vA")), kind="twist", frame="attachment")
+              f"twist of port frame C{p} in its axes [rad/s; m/s]", depends_on=tuple(t.names("vA")),
+              kind="twist", frame="attachment")
         t.add(f"aC{p}", [f"aC_{p}_{i}" for i in range(1, 7)], "output", SPATIAL_ACC,
-              f"spatial acceleration of C{p} in its axes [rad/s2; m/s2]", depends_on=acc_deps, kind="spatial_acceleration", frame="attachment")
+              f"spatial acceleration of C{p} in its axes [rad/s2; m/s2]", depends_on=acc_deps,
+              kind="spatial_acceleration", frame="attachment")
         t.add(f"QC{p}", [f"QC_{p}_{i}" for i in range(1, 5)], "output", "1",
               f"attitude of C{p}, quaternion (w, x, y, z), C{p} to world", [1, 0, 0, 0],
               depends_on=tuple(t.names("QA")), kind="attitude", frame="attachment")

@@ -34,26 +34,35 @@ def payload_table(d: dict) -> Table:
     t.add("p0", ["p0_1", "p0_2", "p0_3"], "parameter", "m", "initial position if free (carried0 = 0), world NED")
     t.add("rpy0", ["rpy0_1", "rpy0_2", "rpy0_3"], "parameter", "rad", "initial roll, pitch, yaw if free")
     t.add("nu0", [f"nu0_{i}" for i in range(1, 7)], "parameter", TWIST, "initial twist if free, body axes")
-    t.add("vA", [f"vA_{i}" for i in range(1, 7)], "input", TWIST, "twist of the port frame C in C axes", kind="twist", frame="attachment")
-    t.add("aA", [f"aA_{i}" for i in range(1, 7)], "input", SPATIAL_ACC, "spatial acceleration of C in C axes", kind="spatial_acceleration", frame="attachment")
+    t.add("vA", [f"vA_{i}" for i in range(1, 7)], "input", TWIST, "twist of the port frame C in C axes",
+          kind="twist", frame="attachment")
+    t.add("aA", [f"aA_{i}" for i in range(1, 7)], "input", SPATIAL_ACC, "spatial acceleration of C in C axes",
+          kind="spatial_acceleration", frame="attachment")
     t.add("QA", [f"QA_{i}" for i in range(1, 5)], "input", "1", "attitude of C, quaternion (w, x, y, z), C to world",
           [1, 0, 0, 0], kind="attitude", frame="attachment")
-    t.add("pA", [f"pA_{i}" for i in range(1, 4)], "input", "m", "origin of C in the world", kind="position", frame="attachment")
-    t.add("release", "release", "input", "1", "> 0.5: released at the next communication point", kind="signal", frame="none")
-    t.add("v_f", ["v_f_1", "v_f_2", "v_f_3"], "input", "m/s", "fluid velocity, world frame", list(env["fluid_velocity"]), kind="linear_velocity", frame="world")
+    t.add("pA", [f"pA_{i}" for i in range(1, 4)], "input", "m", "origin of C in the world",
+          kind="position", frame="attachment")
+    t.add("release", "release", "input", "1", "> 0.5: released at the next communication point",
+          kind="signal", frame="none")
+    t.add("v_f", ["v_f_1", "v_f_2", "v_f_3"], "input", "m/s", "fluid velocity, world frame", list(env["fluid_velocity"]),
+          kind="linear_velocity", frame="world")
     t.add("a_f", ["a_f_1", "a_f_2", "a_f_3"], "input", "m/s2", "fluid acceleration, world frame",
           list(env["fluid_acceleration"]), kind="linear_acceleration", frame="world")
     motion = tuple(t.group_names("vA", "QA", "pA"))
     t.add("Ma", [f"Ma_{ij}" for ij in SYM6], "output", MA6,
-          "articulated inertia at C: I_RB + M_A while carried, 0 once free (upper triangle)", depends_on=(), kind="articulated_inertia", frame="attachment")
+          "articulated inertia at C: I_RB + M_A while carried, 0 once free (upper triangle)", depends_on=(),
+          kind="articulated_inertia", frame="attachment")
     t.add("b", [f"b_{i}" for i in range(1, 7)], "output", WRENCH,
           "bias wrench at C: the port exerts Ma aC + b on the payload [n (N.m); f (N)]",
           depends_on=motion + tuple(t.group_names("v_f", "a_f")), kind="wrench", frame="attachment")
-    t.add("p", ["p_1", "p_2", "p_3"], "output", "m", "payload frame origin, world NED", depends_on=motion, kind="position", frame="body")
+    t.add("p", ["p_1", "p_2", "p_3"], "output", "m", "payload frame origin, world NED", depends_on=motion,
+          kind="position", frame="body")
     t.add("Q", [f"Q_{i}" for i in range(1, 5)], "output", "1", "payload attitude quaternion (w, x, y, z)",
           [1, 0, 0, 0], depends_on=motion, kind="attitude", frame="body")
-    t.add("nu", [f"nu_{i}" for i in range(1, 7)], "output", TWIST, "payload twist, body axes", depends_on=motion, kind="twist", frame="body")
-    t.add("carried", "carried", "output", "1", "1 while carried at the port, 0 once free", depends_on=(), kind="signal", frame="none")
+    t.add("nu", [f"nu_{i}" for i in range(1, 7)], "output", TWIST, "payload twist, body axes", depends_on=motion,
+          kind="twist", frame="body")
+    t.add("carried", "carried", "output", "1", "1 while carried at the port, 0 once free", depends_on=(),
+          kind="signal", frame="none")
     t.add("impulse", [f"impulse_{i}" for i in range(1, 7)], "output", ["N.m.s"] * 3 + ["N.s"] * 3,
           "momentum change I (v_C - v_p) at the last pick-up [N.m.s; N.s]", depends_on=())
     return t

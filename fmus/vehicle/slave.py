@@ -48,45 +48,58 @@ def vehicle_table(d: dict) -> Table:
     t.add("fixed", "fixed", "parameter", "1", "1: vehicle held at its initial pose", int(bool(veh.get("fixed"))),
           type="Integer")
     # ---- inputs
-    t.add("u", [f"u_{j + 1}" for j in range(n_thr)], "input", "N", "thruster force", 0.0, kind="thruster_force", frame="thruster")
-    t.add("v_f", ["v_f_1", "v_f_2", "v_f_3"], "input", "m/s", "fluid velocity, world frame", list(env["fluid_velocity"]), kind="linear_velocity", frame="world")
+    t.add("u", [f"u_{j + 1}" for j in range(n_thr)], "input", "N", "thruster force", 0.0,
+          kind="thruster_force", frame="thruster")
+    t.add("v_f", ["v_f_1", "v_f_2", "v_f_3"], "input", "m/s", "fluid velocity, world frame", list(env["fluid_velocity"]),
+          kind="linear_velocity", frame="world")
     t.add("a_f", ["a_f_1", "a_f_2", "a_f_3"], "input", "m/s2", "fluid acceleration, world frame",
           list(env["fluid_acceleration"]), kind="linear_acceleration", frame="world")
     coupling_in = []
     for k, port in enumerate(ports, 1):
         t.add(f"Ma{k}", [f"Ma_{k}_{ij}" for ij in SYM6], "input", MA6,
-              f"articulated inertia M_a of arm {k} at A_{k}, A_{k} axes (upper triangle; kg, kg.m, kg.m2 blocks)", kind="articulated_inertia", frame="attachment")
+              f"articulated inertia M_a of arm {k} at A_{k}, A_{k} axes (upper triangle; kg, kg.m, kg.m2 blocks)",
+              kind="articulated_inertia", frame="attachment")
         t.add(f"b{k}", [f"b_{k}_{i}" for i in range(1, 7)], "input", WRENCH,
-              f"bias wrench b of arm {k} at A_{k}: vehicle exerts M_a aA + b on the arm [n (N.m); f (N)]", kind="wrench", frame="attachment")
+              f"bias wrench b of arm {k} at A_{k}: vehicle exerts M_a aA + b on the arm [n (N.m); f (N)]",
+              kind="wrench", frame="attachment")
         t.add(f"w{k}", [f"w_{k}_{i}" for i in range(1, 7)], "input", WRENCH,
-              f"reaction wrench of arm {k} on the vehicle at A_{k} [n (N.m); f (N)] (coupling=1 only)", kind="wrench", frame="attachment")
+              f"reaction wrench of arm {k} on the vehicle at A_{k} [n (N.m); f (N)] (coupling=1 only)",
+              kind="wrench", frame="attachment")
         coupling_in += t.group_names(f"Ma{k}", f"b{k}", f"w{k}")
     for k, port in enumerate(ports, 1):
         t.add(f"Ma{k}_rate", [f"Ma_{k}_{ij}_rate" for ij in SYM6], "input", per_second(MA6),
-              f"time rate of Ma_{k}_* over the coming step (0: held)", kind="articulated_inertia_rate", frame="attachment")
+              f"time rate of Ma_{k}_* over the coming step (0: held)",
+              kind="articulated_inertia_rate", frame="attachment")
         t.add(f"b{k}_rate", [f"b_{k}_{i}_rate" for i in range(1, 7)], "input", per_second(WRENCH),
               f"time rate of b_{k}_* over the coming step (0: held)", kind="wrench_rate", frame="attachment")
         t.add(f"w{k}_rate", [f"w_{k}_{i}_rate" for i in range(1, 7)], "input", per_second(WRENCH),
               f"time rate of w_{k}_* over the coming step (0: held)", kind="wrench_rate", frame="attachment")
     feed = tuple(t.group_names("u", "v_f", "a_f") + coupling_in)
     # ---- outputs
-    t.add("p", ["p_1", "p_2", "p_3"], "output", "m", "position of O_0, world NED", list(x0["p"]), depends_on=(), kind="position", frame="body")
+    t.add("p", ["p_1", "p_2", "p_3"], "output", "m", "position of O_0, world NED", list(x0["p"]), depends_on=(),
+          kind="position", frame="body")
     t.add("Q", ["Q_1", "Q_2", "Q_3", "Q_4"], "output", "1", "attitude quaternion (w, x, y, z), vehicle to world",
           [1, 0, 0, 0], depends_on=(), kind="attitude", frame="body")
-    t.add("rpy", ["roll", "pitch", "yaw"], "output", "rad", "{name} (ZYX Euler angles, eq. 11)", depends_on=(), kind="euler_angles", frame="body")
+    t.add("rpy", ["roll", "pitch", "yaw"], "output", "rad", "{name} (ZYX Euler angles, eq. 11)", depends_on=(),
+          kind="euler_angles", frame="body")
     t.add("nu", [f"nu_{i}" for i in range(1, 7)], "output", TWIST,
           "body twist [omega (rad/s); v (m/s)] in vehicle axes at O_0", depends_on=(), kind="twist", frame="body")
     t.add("nu_dot", [f"nu_dot_{i}" for i in range(1, 7)], "output", SPATIAL_ACC,
-          "time derivative of the body twist [rad/s2; m/s2]", depends_on=feed, kind="spatial_acceleration", frame="body")
+          "time derivative of the body twist [rad/s2; m/s2]", depends_on=feed,
+          kind="spatial_acceleration", frame="body")
     t.add("w_thr", [f"w_thr_{i}" for i in range(1, 7)], "output", WRENCH,
-          "thruster wrench T(alpha) u at O_0 [n (N.m); f (N)]", depends_on=tuple(t.names("u")), kind="wrench", frame="body")
+          "thruster wrench T(alpha) u at O_0 [n (N.m); f (N)]", depends_on=tuple(t.names("u")),
+          kind="wrench", frame="body")
     for k, port in enumerate(ports, 1):
         t.add(f"vA{k}", [f"vA_{k}_{i}" for i in range(1, 7)], "output", TWIST,
-              f"twist of attachment frame A_{k} in its axes [rad/s; m/s]", depends_on=(), kind="twist", frame="attachment")
+              f"twist of attachment frame A_{k} in its axes [rad/s; m/s]", depends_on=(),
+              kind="twist", frame="attachment")
         t.add(f"aA{k}", [f"aA_{k}_{i}" for i in range(1, 7)], "output", SPATIAL_ACC,
-              f"spatial acceleration of A_{k} in its axes [rad/s2; m/s2]", depends_on=feed, kind="spatial_acceleration", frame="attachment")
+              f"spatial acceleration of A_{k} in its axes [rad/s2; m/s2]", depends_on=feed,
+              kind="spatial_acceleration", frame="attachment")
         t.add(f"QA{k}", [f"QA_{k}_{i}" for i in range(1, 5)], "output", "1",
-              f"attitude of A_{k}, quaternion (w, x, y, z), A_{k} to world", [1, 0, 0, 0], depends_on=(), kind="attitude", frame="attachment")
+              f"attitude of A_{k}, quaternion (w, x, y, z), A_{k} to world", [1, 0, 0, 0], depends_on=(),
+              kind="attitude", frame="attachment")
         t.add(f"pA{k}", [f"pA_{k}_{i}" for i in range(1, 4)], "output", "m", f"origin of A_{k} in the world",
               depends_on=(), kind="position", frame="attachment")
     return t
