@@ -114,12 +114,14 @@ class PortBoard:
     """The ports of a system's units (name -> FMU path) and the connections between them.
 
     ``connect(src, "vA1", dst, "vA")`` checks the two ports and returns the scalar
-    connections. A unit whose FMU declares no ports (a user's FMU) is taken as serialising a
-    port of the same name as its peer does (the same scalar names); nothing but the names
-    can be checked then (the system's connector check does that)."""
+    connections. A unit whose FMU declares no ports (a user's FMU) has the ports
+    ``expected`` gives it (those of the unit it stands in for), if any; else it is taken as
+    serialising a port of the same name as its peer does (the same scalar names). Either
+    way its FMU's variables are checked by the system's connector check, not here."""
 
-    def __init__(self, fmus: dict[str, str | Path]):
+    def __init__(self, fmus: dict[str, str | Path], expected: dict[str, dict[str, Port]] | None = None):
         self._paths = dict(fmus)
+        self._expected = dict(expected or {})
         self._ports: dict[str, dict[str, Port]] = {}
 
     def path(self, unit: str) -> Path:
@@ -129,7 +131,7 @@ class PortBoard:
         if unit not in self._ports:
             if unit not in self._paths:
                 raise KeyError(f"no unit {unit!r} (units: {', '.join(self._paths)})")
-            self._ports[unit] = fmu_ports(self._paths[unit])
+            self._ports[unit] = fmu_ports(self._paths[unit]) or self._expected.get(unit, {})
         return self._ports[unit]
 
     def port(self, unit: str, name: str) -> Port | None:

@@ -181,6 +181,29 @@ def test_unit_without_ports_takes_its_peers_serialisation(tmp_path, board):
     _one_line(e, "user.thrust", "vehicle.u", "not declared")
 
 
+def test_unit_without_ports_has_those_of_the_unit_it_replaces(tmp_path, board):
+    """A user's payload FMU without port annotations is wired (and checked) by the ports of
+    our payload unit, whose names differ from its peer's (the carrier's vC1 -> its vA)."""
+    from uvmms_cosim.wiring import table_ports
+    from fmus.build import UnitSpec
+
+    b, units = board
+    plain = tmp_path / "user.fmu"
+    with zipfile.ZipFile(plain, "w") as z:
+        z.writestr("modelDescription.xml", "<fmiModelDescription/>")
+    ours = UnitSpec("payload", "payload", {"environment": units["arm1"].defaults["environment"],
+                                           "body": {"mass": 1.0, "inertia": [1e-3, 1e-3, 1e-3],
+                                                    "center_of_gravity": [0, 0, 0], "volume": 0.0},
+                                           "release_time": 1e30})
+    pb = PortBoard({"arm1_link2": b.path("arm1_link2"), "payload": plain}, {"payload": table_ports(ours)})
+    cons = hang(pb, "arm1_link2", "C1", "payload")
+    assert (cons[0].src_var, cons[0].dst_var, cons[-1].src_var, cons[-1].dst_var) == ("vC_1_1", "vA_1", "b_6",
+                                                                                       "bC_1_6")
+    with pytest.raises(PortMismatch) as e:
+        pb.connect("payload", "b", "arm1_link2", "MaC1")
+    _one_line(e, "payload.b (wrench, attachment, 6)", "arm1_link2.MaC1", "kinds differ")
+
+
 def test_malformed_annotation_is_refused():
     xml = ('<fmiModelDescription><VendorAnnotations><Tool name="uvmms"><Ports format="uvmms-ports/1">'
            '<Port name="p" causality="output" kind="position" frame="body" size="3" unit="m" variables="p_1 p_2"/>'

@@ -27,7 +27,7 @@ from orchestrator.run import CosimResult, record_every, run_system
 from orchestrator.system import Component, Connection, ConnectorMismatch, SystemStructure, replacement_problems
 
 from . import disturbance_wiring, payload_wiring, refined
-from .wiring import current_connections, plant_connections, vehicle_controller_connections
+from .wiring import current_connections, plant_connections, table_ports, vehicle_controller_connections
 
 ROOT = Path(__file__).resolve().parents[1]
 DOFS = ("x", "y", "z", "roll", "pitch", "yaw")
@@ -126,7 +126,9 @@ def scenario_system(scenario, *, step_size: float | None = None, coupling: str =
         if not Path(v).is_file():
             raise ValueError(f"unit {k!r}: FMU file {v} does not exist")
     paths = {u.name: Path(replace[u.name]) if u.name in replace else cached_fmu(u, cache_dir) for u in plant + ctrl}
-    board = PortBoard(paths)  # the units' ports: the wiring connects port to port
+    # the units' ports: the wiring connects port to port (a user's FMU without declared ports:
+    # those of the unit it replaces)
+    board = PortBoard(paths, {u.name: table_ports(u) for u in plant + ctrl if u.name in replace})
     s = scenario.initial_state
     arm_names = [a.name for a in m.spec.arms]
     comps = [Component("vehicle", str(paths["vehicle"]), {

@@ -3,11 +3,24 @@ names the ports it joins; their kinds, frames and sizes are checked and the scal
 connections come from the ports' serialisation in the FMUs."""
 from __future__ import annotations
 
-from orchestrator.ports import PortBoard
+from orchestrator.ports import Port, PortBoard
 from orchestrator.system import Connection
 
 SYM6 = tuple(f"{i}{j}" for i in range(1, 7) for j in range(i, 7))
 MOTION = ("v", "a", "Q", "p")  # the motion of a frame sent down: twist, acceleration, attitude, origin
+
+
+def table_ports(unit) -> dict[str, Port]:
+    """The ports our adapter for ``unit`` (a UnitSpec) declares, made in this process from
+    its variable table: what a user's FMU standing in for it is expected to offer."""
+    from fmus.build import slave_type
+
+    tab = slave_type(unit).table(unit.defaults)
+    out = {}
+    for g, d in tab.ports.items():
+        vs = tab.reals()[tab.groups[g]]
+        out[g] = Port(g, vs[0].causality, d.kind, d.frame, tuple(v.unit for v in vs), tuple(v.name for v in vs))
+    return out
 
 
 def hang(board: PortBoard, parent: str, port: str, child: str, *, coupling: str = "articulated"
