@@ -32,8 +32,8 @@ def _fmu(u, folder):
 @pytest.fixture(scope="module")
 def board(tmp_path_factory):
     """The paper system's vehicle and arms, the refined approach's links of arm1, a current
-    unit, a vehicle controller with two thrusters fewer than the vehicle has, and the
-    scenario's references."""
+    unit, scenario 6.5's controller units and references, and a vehicle controller with two
+    thrusters fewer than the vehicle has."""
     from uvmms_control import load_scenario
     from uvmms_cosim.scenario_run import controller_units
 
@@ -44,7 +44,7 @@ def board(tmp_path_factory):
     vc = ctrl["vehicle_controller"]
     d = dict(vc.defaults, thruster_matrix=[row[:-2] for row in vc.defaults["thruster_matrix"]],
              thrust_min=vc.defaults["thrust_min"][:-2], thrust_max=vc.defaults["thrust_max"][:-2])
-    units += [ctrl["references"], vc, dataclasses.replace(vc, name="small_controller", defaults=d)]
+    units += [*ctrl.values(), dataclasses.replace(vc, name="small_controller", defaults=d)]
     from fmus.build import UnitSpec
     units.append(UnitSpec("current", "current", {"current": {"type": "constant", "velocity": [0.1, 0, 0]},
                                                  "step_size": 0.01}))

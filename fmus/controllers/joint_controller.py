@@ -30,17 +30,21 @@ def joint_controller_table(d: dict) -> Table:
     if "integral0" in d:
         t.add("I0", names("I0"), "parameter", [f"{u}.s" for u in qu],
               "initial integrator state (start at static equilibrium: K_I I0 = static torque)", list(d["integral0"]))
-    t.add("q", names("q"), "input", qu, "measured joint position")
-    t.add("qd", names("qd"), "input", [u + "/s" for u in qu], "measured joint rate")
-    t.add("q_d", names("q_d"), "input", qu, "reference joint position")
-    t.add("qd_d", names("qd_d"), "input", [u + "/s" for u in qu], "reference joint rate (analytic)")
+    t.add("q", names("q"), "input", qu, "measured joint position", kind="joint_position", frame="none")
+    t.add("qd", names("qd"), "input", [u + "/s" for u in qu], "measured joint rate",
+          kind="joint_velocity", frame="none")
+    t.add("q_d", names("q_d"), "input", qu, "reference joint position", kind="joint_position", frame="none")
+    t.add("qd_d", names("qd_d"), "input", [u + "/s" for u in qu], "reference joint rate (analytic)",
+          kind="joint_velocity", frame="none")
     groups = ("q", "qd", "q_d", "qd_d")
     if d.get("feedforward") == "gravity":
         t.add("Q", [f"Q_{i}" for i in range(1, 5)], "input", "1",
-              "vehicle attitude quaternion (w, x, y, z), vehicle to world (gravity feed-forward)", [1.0, 0, 0, 0])
+              "vehicle attitude quaternion (w, x, y, z), vehicle to world (gravity feed-forward)", [1.0, 0, 0, 0],
+              kind="attitude", frame="body")
         groups += ("Q",)
     deps = tuple(t.group_names(*groups))
-    t.add("tau", names("tau"), "output", tu, "joint torque/force command (saturated)", depends_on=deps)
+    t.add("tau", names("tau"), "output", tu, "joint torque/force command (saturated)", depends_on=deps,
+          kind="joint_effort", frame="none")
     return t
 
 

@@ -29,9 +29,9 @@ def references_table(d: dict) -> Table:
         k = arm["name"]
         t.add(f"{k}_q_d", [sn.joint_reference(k, l) for l in range(1, L + 1)], "output", qu,
               f"reference joint position of {k}" + (" (inverse kinematics of eq. 44)" if arm["mode"] == "task" else ""),
-              depends_on=())
+              depends_on=(), kind="joint_position", frame="none")
         t.add(f"{k}_qd_d", [sn.joint_reference_rate(k, l) for l in range(1, L + 1)], "output", [u + "/s" for u in qu],
-              f"reference joint rate of {k}", depends_on=())
+              f"reference joint rate of {k}", depends_on=(), kind="joint_velocity", frame="none")
         if arm["mode"] == "task":
             _task_variables(t, k, qu, len(arm["task_reference"]) == 6)
     return t
@@ -41,7 +41,8 @@ def _task_variables(t: Table, k: str, qu: list[str], orientation: bool) -> None:
     """A task arm's measured joints (in) and end-effector reference, error, IK residual (out)."""
     names = sn.task_signals(k, orientation)
     L = len(qu)
-    t.add(f"{k}_q", [sn.measured_joint(k, l) for l in range(1, L + 1)], "input", qu, f"measured joint position of {k}")
+    t.add(f"{k}_q", [sn.measured_joint(k, l) for l in range(1, L + 1)], "input", qu, f"measured joint position of {k}",
+          kind="joint_position", frame="none")
     deps = tuple(t.names(f"{k}_q"))
     t.add(f"{k}_p_ee_d", names["p_ee_d"], "output", "m", f"end-effector position reference of {k}, A axes",
           depends_on=())
