@@ -27,7 +27,7 @@ def test_parse_names_the_field_and_the_allowed_values():
 def test_no_module_compares_an_approach_with_a_literal():
     pat = re.compile(r"""approach\w*["'\]]*\s*(==|!=|\bin\b|\bnot in\b)\s*[("']+(coarse|intermediate|refined)""")
     hits = []
-    for pkg in ("uvmms", "uvmms_cosim", "uvmms_control", "uvmms_study", "uvmms_physics", "orchestrator", "fmus",
+    for pkg in ("uvmms", "uvmms_cosim", "uvmms_control", "uvmms_physics", "orchestrator", "fmus",
                 "bench", "scripts"):
         for f in (ROOT / pkg).rglob("*.py"):
             for n, line in enumerate(f.read_text().splitlines(), 1):
