@@ -85,6 +85,66 @@ def write_csv(path: Path, columns, units, data: np.ndarray) -> None:
             w.writerow([repr(float(x)) for x in row])
 
 
+def csv_chunks(path: Path, rows: int = 2000):
+    """(columns, units, iterator of (n <= rows, len(columns)) float arrays) of a results CSV
+    (names, units, then rows): its rows read a chunk at a time, so that memory does not
+    grow with the file's length. A row that is not numbers is a ValueError naming the file
+    and the line."""
+    import csv
+
+    fh = open(path, newline="")
+    r = csv.reader(fh)
+    try:
+        columns, units = next(r), next(r)
+    except StopIteration:
+        fh.close()
+        raise ValueError(f"{path}: no header rows (names, units)") from None
+
+    def chunks():
+        with fh:
+            buf = []
+            for row in r:
+                if not row:
+                    continue
+                try:
+                    buf.append([float(x) for x in row])
+                except ValueError:
+                    raise ValueError(f"{path}: line {r.line_num}: expected numbers") from None
+                if len(buf) >= rows:
+                    yield np.array(buf).reshape(len(buf), len(columns))
+                    buf = []
+            if buf:
+                yield np.array(buf).reshape(len(buf), len(columns))
+
+    return columns, units, chunks()
+
+
+class CsvRows:
+    """A results CSV written as the rows come: the header (names, SI units) when the first
+    rows arrive, each chunk flushed after it is written, so an interrupted run keeps them."""
+
+    def __init__(self, path: Path):
+        self.path, self.fh, self.rows = Path(path), None, 0
+
+    def write(self, columns, units, data: np.ndarray) -> None:
+        import csv
+
+        if self.fh is None:
+            self.fh = open(self.path, "w", newline="")
+            self._w = csv.writer(self.fh)
+            self._w.writerow(columns)
+            self._w.writerow(units)
+        for row in data:
+            self._w.writerow([repr(float(x)) for x in row])
+        self.fh.flush()
+        self.rows += len(data)
+
+    def close(self) -> None:
+        if self.fh is not None:
+            fh, self.fh = self.fh, None
+            fh.close()
+
+
 def keep_whole_rows(path: Path) -> int:
     """Cut a CSV written row by row back to the end of its last complete row (a write that
     failed part-way, e.g. on a full disk, leaves a torn row). Returns the bytes removed."""

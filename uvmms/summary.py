@@ -67,7 +67,7 @@ from uvmms_control.allocation import ALLOC_ROWS
 
 from .task_summary import format_task_space, task_space_summary
 
-__all__ = ["Record", "summarize", "format_summary", "active_windows", "arm_motion_windows", "vehicle_motion_start",
+__all__ = ["Record", "summarize", "summarize_csv", "format_summary", "active_windows", "arm_motion_windows", "vehicle_motion_start",
            "wrap", "VEHICLE_DOFS", "ANGLE_DOFS"]
 
 VEHICLE_DOFS = ("x", "y", "z", "roll", "pitch", "yaw")
@@ -248,160 +248,42 @@ def summarize(columns, units, data, scenario, extra: dict | None = None,
     a <= t <= b, e.g. to leave out the start-up transient; default: the whole record.
     ``control_peaks``: {signal: {"peak", "time", "samples", ...}} over every control
     sample (orchestrator.peaks); the thrust and joint torque peaks are taken from it.
+
+    The same as ``summary_stream.SummaryStream`` fed all rows at once (a run's summary is
+    computed that way as its rows are read, in bounded memory: ``summarize_csv``).
     """
+    from .summary_stream import SummaryStream
+
     rec = Record(columns, units, data)
-    t0, t1 = rec.t0, rec.t1
-    tw = (t0, t1) if tracking_window is None else (max(t0, float(tracking_window[0])), min(t1, float(tracking_window[1])))
-    sel = rec.mask(*tw)
-    ctrl = _controlled_dofs(scenario)
-    s: dict[str, Any] = {
-        "scenario": scenario.name,
-        "time": {"start": t0, "stop": t1, "samples": int(len(rec.t)),
-                 "scenario_stop": float(scenario.stop_time)},
-        "tracking_window": [float(tw[0]), float(tw[1])],
-        "controlled_dofs": list(ctrl),
-        "vehicle_tracking": {},
-        "joint_tracking": {},
-        "induced_motion": [],
-        "passive_excursion": None,
-        "reactions": {},
-        "thrust": None,
-        "joint_torque": {},
-        "allocation": None,
-        "thrusters": thruster_summary(rec, scenario),
-        "depth_hold": None,
-        "task_space": task_space_summary(rec, scenario, sel),
-        "extra": dict(extra or {}),
-        "warnings": list(warnings or []),
-    }
+    st = SummaryStream(rec.columns, rec.units, scenario, tracking_window=tracking_window)
+    st.add(rec.data)
+    return st.result(extra=extra, control_peaks=control_peaks, warnings=warnings)
 
-    # -- vehicle tracking (controlled DOF) ---------------------------------------------
-    if sel.any():
-        for d in (d for d in ctrl if rec.has_vehicle(d)):
-            ang = d in ANGLE_DOFS
-            err = rec.vehicle_reference(d, scenario) - rec.vehicle(d)
-            if ang:
-                err = wrap(err)
-            s["vehicle_tracking"][d] = {"unit": "rad" if ang else "m", **_stats(err[sel], ang)}
 
-    # -- joint tracking (controlled joints) --------------------------------------------
-    for a in scenario.arms:
-        if not a.control.controlled:
-            continue
-        l = 0
-        while rec.has(f"{a.name}.q_{l + 1}"):
-            ref = rec.joint_reference(a, l)
-            if ref is not None and sel.any():
-                name = f"{a.name}.q_{l + 1}"
-                unit = rec.unit(name)
-                s["joint_tracking"][f"{a.name}.q{l + 1}"] = {"unit": unit, "mode": a.mode,
-                                                            **_stats((ref - rec[name])[sel], _is_angle_unit(unit))}
-            l += 1
+def summarize_csv(path, scenario, *, chunk_rows: int = 2000, **options) -> dict:
+    """``summarize`` of a results CSV (names, units, rows), read ``chunk_rows`` rows at a
+    time: memory does not grow with the file's length. ``options``: as for summarize."""
+    from .results import csv_chunks
+    from .summary_stream import SummaryStream
 
-    # -- motion induced on the DOF the vehicle does not control ------------------------
-    free = [d for d in VEHICLE_DOFS if d not in ctrl and rec.has_vehicle(d)]
-    windows = arm_motion_windows(scenario, t0, t1)
-    if free and windows:
-        rows = []
-        if windows[0]["start"] > t0:
-            rows.append({"start": t0, "end": windows[0]["start"], "moving": [], "label": "before arms move"})
-        rows += windows
-        for w in rows:
-            m = rec.mask(w["start"], w["end"])
-            if not m.any():
-                continue
-            entry = {"start": float(w["start"]), "end": float(min(w["end"], t1)), "label": w["label"],
-                     "moving": [f"{arm}.{j}" for arm, j in w["moving"]], "dofs": {}}
-            for d in free:
-                v = rec.vehicle(d)[m]
-                ang = d in ANGLE_DOFS
-                dv = wrap(v - v[0]) if ang else v - v[0]
-                vv = wrap(v) if ang else v
-                row = {"unit": "rad" if ang else "m", "peak": float(np.abs(vv).max()),
-                       "change": float(np.abs(dv).max()), "range": float(np.ptp(vv))}
-                if ang:
-                    row.update(peak_deg=math.degrees(row["peak"]), change_deg=math.degrees(row["change"]),
-                               range_deg=math.degrees(row["range"]))
-                entry["dofs"][d] = row
-            s["induced_motion"].append(entry)
-
-    # -- passive joints while the vehicle moves ----------------------------------------
-    passive = [a for a in scenario.arms if not a.control.controlled]
-    if passive:
-        tm = vehicle_motion_start(scenario, t0, t1)
-        before = rec.t <= tm + 1e-12 if tm is not None else np.ones(len(rec.t), bool)
-        after = rec.t >= tm - 1e-12 if tm is not None else np.zeros(len(rec.t), bool)
-        joints = {}
-        for a in passive:
-            l = 0
-            while rec.has(f"{a.name}.q_{l + 1}"):
-                name = f"{a.name}.q_{l + 1}"
-                q = rec[name]
-                dq = np.abs(q - q[0])
-                unit = rec.unit(name)
-                row = {"unit": unit, "before": float(dq[before].max()) if before.any() else None,
-                       "after": float(dq[after].max()) if after.any() else None}
-                if _is_angle_unit(unit):
-                    row.update({f"{k}_deg": (None if row[k] is None else math.degrees(row[k]))
-                                for k in ("before", "after")})
-                joints[f"{a.name}.q{l + 1}"] = row
-                l += 1
-        s["passive_excursion"] = {"t_vehicle_moves": tm, "joints": joints}
-
-    # -- reaction wrenches --------------------------------------------------------------
-    for a in scenario.arms:
-        if not all(rec.has(f"{a.name}.w_{i}") for i in range(1, 7)):
-            continue
-        n = np.linalg.norm(np.column_stack([rec[f"{a.name}.w_{i}"] for i in (1, 2, 3)]), axis=1)
-        f = np.linalg.norm(np.column_stack([rec[f"{a.name}.w_{i}"] for i in (4, 5, 6)]), axis=1)
-        i_f, i_n = int(np.argmax(f)), int(np.argmax(n))
-        s["reactions"][a.name] = {"force_peak": float(f[i_f]), "force_peak_time": float(rec.t[i_f]),
-                                  "force_min": float(f.min()),
-                                  "moment_peak": float(n[i_n]), "moment_peak_time": float(rec.t[i_n]),
-                                  "moment_min": float(n.min()),
-                                  "force_unit": rec.unit(f"{a.name}.w_4"), "moment_unit": rec.unit(f"{a.name}.w_1")}
-
-    # -- thrusters and joint torques ------------------------------------------------------
-    s["thrust"], s["joint_torque"] = output_peaks(rec, scenario, control_peaks)
-
-    # -- allocation residual (bounded allocation) ---------------------------------------
-    res_cols = [f"vehicle_controller.alloc_residual_{r}" for r in ALLOC_ROWS]
-    if all(rec.has(c) for c in res_cols) and len(rec.t):
-        r = np.column_stack([rec[c] for c in res_cols])
-        f, n = np.linalg.norm(r[:, :3], axis=1), np.linalg.norm(r[:, 3:], axis=1)
-        off = (f > ALLOC_RESIDUAL_TOL) | (n > ALLOC_RESIDUAL_TOL)
-        i_f, i_n = int(np.argmax(f)), int(np.argmax(n))
-        s["allocation"] = {"unreachable_share": float(np.mean(off)), "force_peak": float(f[i_f]),
-                           "force_peak_time": float(rec.t[i_f]), "moment_peak": float(n[i_n]),
-                           "moment_peak_time": float(rec.t[i_n]), "threshold": ALLOC_RESIDUAL_TOL}
-
-    # -- depth hold -----------------------------------------------------------------------
-    if "z" in ctrl and rec.has_vehicle("z"):
-        ez = rec.vehicle("z") - rec.vehicle_reference("z", scenario)
-        i = int(np.argmax(np.abs(ez)))
-        s["depth_hold"] = {"max_error": float(abs(ez[i])), "time": float(rec.t[i]),
-                           "rms": float(np.sqrt(np.mean(ez ** 2))), "unit": "m"}
-    return s
+    extra = {k: options.pop(k) for k in ("extra", "control_peaks", "warnings") if k in options}
+    columns, units, chunks = csv_chunks(path, chunk_rows)
+    st = SummaryStream(columns, units, scenario, **options)
+    for rows in chunks:
+        st.add(rows)
+    return st.result(**extra)
 
 
 def thruster_summary(rec: "Record", scenario) -> list[dict] | None:
     """Per thruster: peak |force| (N) and when, and the share of samples in which its
     demand was saturated (at or beyond a thrust limit of the vehicle controller, which
     with a thruster model are the thrusters' limits). None without recorded forces."""
-    vc = scenario.vehicle_controller
-    rows = []
-    j = 1
-    while rec.has(f"vehicle.u_{j}") and len(rec.t):
-        f = rec[f"vehicle.u_{j}"]
-        dem = rec[f"vehicle_controller.u_{j}"] if rec.has(f"vehicle_controller.u_{j}") else f
-        lo, hi = float(vc.thrust_min[j - 1]), float(vc.thrust_max[j - 1])
-        sat = (dem >= hi - SATURATION_TOL * max(1.0, abs(hi))) | (dem <= lo + SATURATION_TOL * max(1.0, abs(lo)))
-        i = int(np.argmax(np.abs(f)))
-        rows.append({"thruster": j, "peak": float(abs(f[i])), "peak_time": float(rec.t[i]),
-                     "saturation_share": float(np.mean(sat)), "min_limit": lo, "max_limit": hi,
-                     "unit": rec.unit(f"vehicle.u_{j}")})
-        j += 1
-    return rows or None
+    from .summary_stream import ThrusterStream
+
+    st = ThrusterStream(rec.columns, rec.units, scenario)
+    if len(rec.t):
+        st.add(rec)
+    return st.result()
 
 
 def _thruster_lines(rows: list[dict]) -> list[str]:
@@ -419,6 +301,20 @@ def output_peaks(rec: Record, scenario, control_peaks: dict | None) -> tuple[dic
     control sample) where it has the signal, else from the recorded rows. A peak between
     two recorded rows is missed by the rows alone (6.4: 23 N in the 10 ms rows, 132 N at
     t = 15.002 s over the 2 ms control samples)."""
+
+    def row_peak(name):  # (peak |value|, its time, rows) or None
+        if rec.has(name) and len(rec.t):
+            v = np.abs(rec[name])
+            i = int(np.argmax(v))
+            return float(v[i]), float(rec.t[i]), int(len(v))
+        return None
+
+    return peaks_of_outputs(scenario, control_peaks, row_peak)
+
+
+def peaks_of_outputs(scenario, control_peaks: dict | None, row_peak) -> tuple[dict | None, dict]:
+    """output_peaks with the recorded rows' peaks given by ``row_peak(name)`` -> (peak,
+    time, rows) or None (a running peak, summary_stream)."""
     cp = control_peaks or {}
 
     def peak(name):  # (peak, time, samples, basis, share of samples at the limit or None) or None
@@ -427,11 +323,8 @@ def output_peaks(rec: Record, scenario, control_peaks: dict | None) -> tuple[dic
             at = p.get("at_bound")
             return p["peak"], p["time"], p["samples"], "control", (at / p["samples"] if at is not None and p["samples"]
                                                                     else None)
-        if rec.has(name) and len(rec.t):
-            v = np.abs(rec[name])
-            i = int(np.argmax(v))
-            return float(v[i]), float(rec.t[i]), int(len(v)), "rows", None
-        return None
+        r = row_peak(name)
+        return None if r is None else (*r, "rows", None)
 
     def basis(kind, n):
         return f"every control sample ({n})" if kind == "control" else f"recorded rows only ({n})"

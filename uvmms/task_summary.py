@@ -22,38 +22,66 @@ from uvmms_control.signal_names import task_signals
 __all__ = ["task_space_summary", "format_task_space"]
 
 
-def _norm_stats(rec, names, sel) -> dict | None:
-    cols = [f"references.{n}" for n in names]
-    if not all(rec.has(c) for c in cols) or not sel.any():
-        return None
-    e = np.linalg.norm(np.column_stack([rec[c] for c in cols])[sel], axis=1)
-    i = int(np.argmax(e))
-    return {"rms": float(np.sqrt(np.mean(e ** 2))), "max": float(e[i]), "max_time": float(rec.t[sel][i])}
-
-
-def _peak(rec, names) -> float | None:
-    c = f"references.{names[0]}"
-    return float(np.max(np.abs(rec[c]))) if rec.has(c) and len(rec.t) else None
-
-
 def task_space_summary(rec, scenario, sel) -> dict:
     """{arm: {position, orientation, ik_residual, ik_residual_rotation}} (see module doc);
     ``rec`` a ``summary.Record``, ``sel`` the boolean selection of samples."""
-    out = {}
-    for a in scenario.arms:
-        if not a.control.task_space:
-            continue
-        names = task_signals(a.name, a.has_orientation)
-        pos = _norm_stats(rec, names["e_ee"], sel)
-        if pos is None:
-            continue
-        rot = _norm_stats(rec, names["e_ee_rot"], sel) if "e_ee_rot" in names else None
-        if rot is not None:
-            rot.update(rms_deg=math.degrees(rot["rms"]), max_deg=math.degrees(rot["max"]))
-        out[a.name] = {"position": pos, "orientation": rot, "ik_residual": _peak(rec, names["ik_residual"]),
-                       "ik_residual_rotation": _peak(rec, names["ik_residual_rot"]) if "ik_residual_rot" in names
-                       else None}
-    return out
+    st = TaskSpaceStream(rec, scenario)
+    st.add(rec, np.asarray(sel, bool))
+    return st.result()
+
+
+class TaskSpaceStream:
+    """task_space_summary as the rows come: running RMS and max of the error norms over
+    the selected samples, running peak of the IK residuals over all samples."""
+
+    def __init__(self, rec, scenario, _running=None):
+        from .summary_stream import Running
+
+        self.arms = []  # (arm, position error columns, rotation error columns or None, residual, rot residual)
+        for a in scenario.arms:
+            if not a.control.task_space:
+                continue
+            names = task_signals(a.name, a.has_orientation)
+            cols = lambda key: [f"references.{n}" for n in names[key]] if key in names else None
+            pos = cols("e_ee")
+            if not all(rec.has(c) for c in pos):
+                continue
+            rot = cols("e_ee_rot")
+            if rot is not None and not all(rec.has(c) for c in rot):
+                rot = None
+            res = [c for c in (cols("ik_residual") or [])[:1] if rec.has(c)]
+            rres = [c for c in (cols("ik_residual_rot") or [])[:1] if rec.has(c)] if "ik_residual_rot" in names \
+                else None
+            self.arms.append((a.name, pos, rot, res, rres,
+                              Running(), Running() if rot else None, Running() if res else None,
+                              Running() if rres else None))
+
+    def add(self, rec, sel) -> None:
+        ts = rec.t[sel]
+        for _, pos, rot, res, rres, rp, rr, pk, pkr in self.arms:
+            rp.add(np.linalg.norm(np.column_stack([rec[c] for c in pos])[sel], axis=1), ts)
+            if rr is not None:
+                rr.add(np.linalg.norm(np.column_stack([rec[c] for c in rot])[sel], axis=1), ts)
+            if pk is not None:
+                pk.add(np.abs(rec[res[0]]))
+            if pkr is not None:
+                pkr.add(np.abs(rec[rres[0]]))
+
+    def result(self) -> dict:
+        out = {}
+        for name, _, _, _, rres, rp, rr, pk, pkr in self.arms:
+            if not rp.n:
+                continue
+            pos = {"rms": rp.rms, "max": rp.max, "max_time": rp.t_max}
+            rot = None
+            if rr is not None and rr.n:
+                rot = {"rms": rr.rms, "max": rr.max, "max_time": rr.t_max}
+                rot.update(rms_deg=math.degrees(rot["rms"]), max_deg=math.degrees(rot["max"]))
+            out[name] = {"position": pos, "orientation": rot,
+                         "ik_residual": pk.max if pk is not None and pk.n else None,
+                         "ik_residual_rotation": (pkr.max if pkr is not None and pkr.n else None)
+                         if rres is not None else None}
+        return out
 
 
 def format_task_space(ts: dict, rule: str) -> list[str]:

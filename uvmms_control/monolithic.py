@@ -15,7 +15,8 @@ from .scenario_spec import VEHICLE_DOFS, Scenario, _is_multiple
 
 
 def run_monolithic(scenario: Scenario, step_size: float | None = None, integration_step: float | None = None,
-                   *, method: str = "rk4", record_interval: float | None = None) -> coarse.SimulationResult:
+                   *, method: str = "rk4", record_interval: float | None = None,
+                   on_rows=None, chunk_rows: int = 1000) -> coarse.SimulationResult:
     """Simulate the scenario with the coarse (monolithic) simulator and the SampledController.
 
     step_size / integration_step / record_interval override the file's (they must still fit
@@ -36,6 +37,14 @@ def run_monolithic(scenario: Scenario, step_size: float | None = None, integrati
       control_samples: {"t", "thrust" (K, n_thr), "tau" (K, nq)} at every control sample
       signals: {name: array} the record.signals groups
       runtime_s, step_size, integration_step, scenario
+
+    ``on_rows(chunk)``: streaming (memory does not grow with the run's length): the rows
+    are handed over as they come, in chunks of about ``chunk_rows`` rows (coarse.simulate),
+    each a SimulationResult whose ``info`` has the keys above for its rows and control
+    samples (``control_samples`` those from its first row to the next chunk's); neither
+    the rows nor the controller's log are kept. The returned result then has no rows; its
+    ``info`` has runtime_s, step_size, integration_step, scenario, peak_thrust and
+    ik_residual_max over the whole run.
     """
     sc = scenario
     h = sc.step_size if step_size is None else float(step_size)
@@ -50,28 +59,52 @@ def run_monolithic(scenario: Scenario, step_size: float | None = None, integrati
     if probs:
         raise ValueError("; ".join(f"{f}: {m}" for f, m in probs))
     ctrl = SampledController(sc, step_size=h)
+    every = int(round(rec / h))
+    run_info = {"peak_thrust": 0.0, "ik_residual_max": 0.0}
+    sink = None
+    if on_rows is not None:
+        def sink(chunk):  # the chunk's rows with its control samples; the log is then forgotten
+            log, ctrl.log = ctrl.log, []
+            if log:
+                run_info["t_last"] = log[-1]["t"]
+            _fill_info(sc, chunk, log, every)
+            run_info["peak_thrust"] = max(run_info["peak_thrust"], chunk.info["peak_thrust"])
+            run_info["ik_residual_max"] = max(run_info["ik_residual_max"], chunk.info["ik_residual_max"])
+            on_rows(chunk)
     wall = _time.perf_counter()
     try:
         res = coarse.simulate(sc.model, sc.x0(), sc.stop_time, dt, ctrl, control_dt=h, record_dt=rec,
-                              t0=sc.start_time)
+                              t0=sc.start_time, on_rows=sink, chunk_rows=chunk_rows)
     except (FloatingPointError, np.linalg.LinAlgError) as exc:
-        t_fail = ctrl.log[-1]["t"] if ctrl.log else sc.start_time
+        t_fail = ctrl.log[-1]["t"] if ctrl.log else run_info.get("t_last", sc.start_time)
         raise FloatingPointError(
             f"{sc.source}: the monolithic run diverged near t = {t_fail:.6g} s (step_size {h:g} s, integration_step "
             f"{dt:g} s): {str(exc).rstrip('.')}. Either a loop is unstable as configured (e.g. the literal Table 5 "
             "q1 PID) or step_size is too large for the gains (the Table 4 attitude PD needs <= ~5 ms); see "
             "docs/scenario-file.md, 'Choosing step_size'.") from exc
     runtime = _time.perf_counter() - wall
-    every = int(round(rec / h))
-    log = ctrl.log[::every]
+    if on_rows is None:
+        _fill_info(sc, res, ctrl.log, every)
+    else:
+        run_info.pop("t_last", None)
+        res.info.update(run_info)
+    res.info.update(runtime_s=runtime, step_size=h, integration_step=dt, scenario=sc.name)
+    return res
+
+
+def _fill_info(sc: Scenario, res: coarse.SimulationResult, all_log: list[dict], every: int) -> None:
+    """run_monolithic's ``info`` entries of the rows of res, whose first row is the control
+    sample all_log[0] (all_log: every control sample from there on, one record per
+    ``every``)."""
+    log = all_log[::every][:len(res.t)]
     m = sc.model
     refs, rates = {}, {}
-    eta = np.array([r["eta_ref"] for r in log])
-    deta = np.array([r["eta_ref_rate"] for r in log])
+    eta = np.array([r["eta_ref"] for r in log]).reshape(len(log), 6)
+    deta = np.array([r["eta_ref_rate"] for r in log]).reshape(len(log), 6)
     for i, d in enumerate(VEHICLE_DOFS):
         refs[sn.info_vehicle(d)], rates[sn.info_vehicle(d)] = eta[:, i], deta[:, i]
-    qr = np.array([r["q_ref"] for r in log])
-    qdr = np.array([r["qd_ref"] for r in log])
+    qr = np.array([r["q_ref"] for r in log]).reshape(len(log), m.nq)
+    qdr = np.array([r["qd_ref"] for r in log]).reshape(len(log), m.nq)
     ik_res = 0.0
     task_space = {}
     for a in sc.arms:
@@ -83,7 +116,7 @@ def run_monolithic(scenario: Scenario, step_size: float | None = None, integrati
             refs[key], rates[key] = qr[:, sl.start + j], qdr[:, sl.start + j]
         if a.control.task_space:
             smp = [r["task"][a.name][0] for r in log]
-            ik_res = max(ik_res, max(r["task"][a.name][0].residual for r in ctrl.log))
+            ik_res = max(ik_res, max((r["task"][a.name][0].residual for r in all_log), default=0.0))
             pr = np.array([x.p_ref for x in smp])
             pdr = np.array([x.p_rate for x in smp])
             ts = {"p_ref": pr, "error": np.array([r["task"][a.name][1] for r in log]),
@@ -102,22 +135,19 @@ def run_monolithic(scenario: Scenario, step_size: float | None = None, integrati
     current = None
     if sc.current is not None:
         current = {"v_f": np.array([r["v_f"] for r in log]), "a_f": np.array([r["a_f"] for r in log])}
-    all_thrust = np.array([r["thrust"] for r in ctrl.log])
-    samples = {"t": np.array([r["t"] for r in ctrl.log]), "thrust": all_thrust,
-               "tau": np.array([r["tau"] for r in ctrl.log])}  # every control sample, for the summary's peaks
+    all_thrust = np.array([r["thrust"] for r in all_log])
+    samples = {"t": np.array([r["t"] for r in all_log]), "thrust": all_thrust,
+               "tau": np.array([r["tau"] for r in all_log])}  # every control sample, for the summary's peaks
     nq = m.nq
     groups = {"vehicle.position": res.x[:, 0:3], "vehicle.rpy": res.rpy, "vehicle.twist": res.x[:, 7:13],
               "arms.q": res.x[:, 13:13 + nq], "arms.qd": res.x[:, 13 + nq:], "arms.tau": res.tau, "thrust": thrust,
               "thrust_wrench": res.w_thr, "reactions": res.w_arm_on_vehicle, "references": refs,
               "current": current}
-    alloc_res = np.array([r["alloc_residual"] for r in log]) if ctrl.vehicle is not None else None
-    thr_log = {k: np.array([r[k] for r in log]) if ctrl.thrusters is not None else None
+    alloc_res = np.array([r["alloc_residual"] for r in log]) if sc.vehicle_controller.enabled else None
+    thr_log = {k: np.array([r[k] for r in log]) if sc.thrusters is not None else None
                for k in ("thrust_demand", "thrust_command")}
     res.info.update(references=refs, reference_rates=rates, thrust=thrust, alloc_residual=alloc_res,
                     peak_thrust=float(np.abs(all_thrust).max()) if all_thrust.size else 0.0,
                     ik_residual_max=ik_res, current=current, task_space=task_space, control_samples=samples,
                     **thr_log,
-                    signals={s: groups[s] for s in sc.record.signals if groups[s] is not None},
-                    runtime_s=runtime, step_size=h, integration_step=dt, scenario=sc.name)
-    return res
-
+                    signals={s: groups[s] for s in sc.record.signals if groups[s] is not None})

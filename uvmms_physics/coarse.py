@@ -119,7 +119,8 @@ class CoarseSimulator:
 
 def simulate(model: Model, x0: np.ndarray, t_end: float, dt: float, controller: Controller | None = None,
              *, method: str = "rk4", control_dt: float | None = None, record_dt: float | None = None,
-             t0: float = 0.0) -> SimulationResult:
+             t0: float = 0.0, on_rows: Callable[[SimulationResult], None] | None = None,
+             chunk_rows: int = 1000) -> SimulationResult:
     """Simulate from t0 to t_end.
 
     dt: integration step (s; RK4) — for method='scipy' the adaptive integrator runs over
@@ -127,6 +128,12 @@ def simulate(model: Model, x0: np.ndarray, t_end: float, dt: float, controller: 
     (default dt) and held (zero-order hold). Records every record_dt (default control_dt).
     Unless the Inputs give a fluid velocity, the current is the model's, v_f at t0 with
     the constant acceleration a_f: v_f + a_f (t - t0), also within each step.
+
+    ``on_rows(chunk)``: the records are handed over as they come, in SimulationResults of
+    about ``chunk_rows`` rows (each chunk's first row is a record time, handed over just
+    before the controller is called there), and not kept: memory does not grow with the
+    run's length. The last chunk goes out at the end, and also before an error or an
+    interrupt is raised (its ``partial`` is then empty); the returned result is empty.
     """
     if method not in ("rk4", "scipy"):
         raise ValueError(f"Unknown method {method!r}. Must be one of 'rk4', 'scipy'.")
@@ -143,24 +150,47 @@ def simulate(model: Model, x0: np.ndarray, t_end: float, dt: float, controller: 
     nq = model.nq
     zero = Inputs(tau=np.zeros(nq), w_thr=np.zeros(6))
     drift = bool(np.any(model.fluid_acceleration))
-    ts, xs, rpys, wrs, taus, wts = [], [], [], [], [], []
+    records = ([], [], [], [], [], [])
+    flush = None
+    if on_rows is not None:
+        def flush(n=None):  # the (first n) records so far to on_rows, then forgotten
+            n = min(map(len, records)) if n is None else n
+            if n:
+                chunk = _result(*(r[:n] for r in records), method, dt, control_dt)
+                for r in records:
+                    del r[:]
+                on_rows(chunk)
     try:
-        _run(sim, controller, zero, drift, t0, control_dt, dt, sub, every, n_ctrl, method,
-             (ts, xs, rpys, wrs, taus, wts))
+        _run(sim, controller, zero, drift, t0, control_dt, dt, sub, every, n_ctrl, method, records,
+             flush, max(1, int(chunk_rows)))
     except KeyboardInterrupt as exc:  # Ctrl-C or SIGTERM: keep the complete records so far
-        n = min(map(len, (ts, xs, rpys, wrs, taus, wts)))
-        exc.partial = _result(ts[:n], xs[:n], rpys[:n], wrs[:n], taus[:n], wts[:n], method, dt, control_dt)
+        n = min(map(len, records))
+        if flush is not None:
+            flush(n)
+            n = 0
+        exc.partial = _result(*(r[:n] for r in records), method, dt, control_dt)
         raise
-    return _result(ts, xs, rpys, wrs, taus, wts, method, dt, control_dt)
+    except FloatingPointError as exc:
+        if flush is not None:
+            flush()
+            exc.partial = _result([], [], [], [], [], [], method, dt, control_dt)
+        raise
+    if flush is not None:
+        flush()
+    return _result(*records, method, dt, control_dt)
 
 
-def _run(sim, controller, zero, drift, t0, control_dt, dt, sub, every, n_ctrl, method, records):
-    """The control loop of simulate(), appending to its record lists. drift: the model's
-    own current accelerates (its fluid velocity is then advanced to each control time)."""
+def _run(sim, controller, zero, drift, t0, control_dt, dt, sub, every, n_ctrl, method, records, flush=None,
+         chunk_rows=1000):
+    """The control loop of simulate(), appending to its record lists (handed to flush()
+    every chunk_rows records, before the controller's call at a record time). drift: the
+    model's own current accelerates (its fluid velocity is then advanced to each control time)."""
     ts, xs, rpys, wrs, taus, wts = records
     model = sim.model
     for k in range(n_ctrl + 1):
         t = t0 + k * control_dt  # time as an integer count of steps
+        if flush is not None and k % every == 0 and len(ts) >= chunk_rows:
+            flush()
         inp = controller(t, sim.x.copy()) if controller is not None else zero
         if inp.fluid_velocity is None and drift:  # the model's current: v_f(t0) + a_f (t - t0)
             inp = dataclasses.replace(inp, fluid_velocity=model.fluid_velocity + model.fluid_acceleration * (t - t0))
