@@ -35,6 +35,23 @@ def at_bound(v, lo, hi) -> np.ndarray:
     return (v <= lo_at) | (v >= hi_at)
 
 
+def merge_peaks(a: dict, b: dict) -> dict:
+    """Peaks {signal: {"peak", "time", "samples", "at_bound"}} (PeakObserver.summary's form)
+    of two consecutive stretches of one run merged into those of the whole: the larger peak
+    (the earlier one on a tie, as over the whole at once), samples and at-bound counts added."""
+    out = {k: dict(v) for k, v in a.items()}
+    for s, p in b.items():
+        q = out.get(s)
+        if q is None:
+            out[s] = dict(p)
+            continue
+        if p["peak"] > q["peak"] or (np.isnan(p["peak"]) and not np.isnan(q["peak"])):
+            q["peak"], q["time"] = p["peak"], p["time"]
+        q["samples"] += p["samples"]
+        q["at_bound"] = None if q["at_bound"] is None or p["at_bound"] is None else q["at_bound"] + p["at_bound"]
+    return out
+
+
 class PeakObserver:
     """``PeakObserver({"unit.y_1": (lo, hi), "other.y_2": None, ...})``: bounds (lo, hi)
     to count saturated samples against, or None. After the run ``summary()`` gives

@@ -17,30 +17,53 @@ def task_reach_warnings(scenario, columns: list[str], data: np.ndarray) -> list[
     """One warning per task-space arm whose recorded joint references (the IK's output,
     ``references.<arm>_q_d_<j>``) place the end effector more than IK_RESIDUAL_WARN from
     its task reference: |p(q_d(t)) - p_ref(t)| at the recorded times (eq. 44's target)."""
-    from uvmms_control import signal_names as sn
-    from uvmms_control.ik import ArmIK
-
-    out = []
     if data is None or not len(data):
+        return []
+    st = TaskReach(scenario, columns)
+    st.add(data)
+    return st.warnings()
+
+
+class TaskReach:
+    """task_reach_warnings as the rows come (``add(rows)`` in time order, ``warnings()``):
+    per task arm the running peak IK miss, its time and the count of misses above the
+    threshold."""
+
+    def __init__(self, scenario, columns: list[str]):
+        from uvmms_control import signal_names as sn
+        from uvmms_control.ik import ArmIK
+        from uvmms.summary_stream import Running
+
+        self.columns = list(columns)
+        self.arms = []  # (name, column indices of q_d, ik, position references, running miss, count)
+        for a in scenario.arms:
+            if not a.control.task_space:
+                continue
+            L = len(scenario.model.spec.arms[a.index].joints)
+            names = [sn.column(sn.REFERENCES, sn.joint_reference(a.name, j)) for j in range(1, L + 1)]
+            if not all(n in self.columns for n in names):
+                continue  # references not recorded: nothing to check against
+            self.arms.append([a.name, [self.columns.index(n) for n in names], ArmIK(scenario.model, a.index),
+                              a.task_reference[:3], Running(), 0])  # (an orientation's miss is in the summary)
+
+    def add(self, data) -> None:
+        data = np.asarray(data, float).reshape(-1, len(self.columns))
+        t = data[:, 0]
+        for arm in self.arms:
+            _, idx, ik, pos, run, _ = arm
+            miss = np.array([np.linalg.norm(ik.position(q) - np.array([r.value(ti) for r in pos]))
+                             for ti, q in zip(t, data[:, idx])])
+            run.add(miss, t)
+            arm[5] += int(np.count_nonzero(miss > IK_RESIDUAL_WARN))
+
+    def warnings(self) -> list[str]:
+        out = []
+        for name, _, _, _, run, over in self.arms:
+            if run.n and run.max > IK_RESIDUAL_WARN:
+                out.append(f"arm {name!r}: the task reference is out of reach: the inverse kinematics missed it by up "
+                           f"to {run.max:.3g} m (at t = {run.t_max:g} s; {over / run.n:.0%} of the "
+                           "recorded times); the arm tracked the closest configuration found")
         return out
-    t = data[:, 0]
-    for a in scenario.arms:
-        if not a.control.task_space:
-            continue
-        L = len(scenario.model.spec.arms[a.index].joints)
-        names = [sn.column(sn.REFERENCES, sn.joint_reference(a.name, j)) for j in range(1, L + 1)]
-        if not all(n in columns for n in names):
-            continue  # references not recorded: nothing to check against
-        q_d = data[:, [columns.index(n) for n in names]]
-        ik = ArmIK(scenario.model, a.index)
-        pos = a.task_reference[:3]  # the position part (an orientation's miss is in the summary)
-        miss = np.array([np.linalg.norm(ik.position(q) - np.array([r.value(ti) for r in pos])) for ti, q in zip(t, q_d)])
-        if miss.max() > IK_RESIDUAL_WARN:
-            k = int(np.argmax(miss))
-            out.append(f"arm {a.name!r}: the task reference is out of reach: the inverse kinematics missed it by up "
-                       f"to {miss[k]:.3g} m (at t = {t[k]:g} s; {np.mean(miss > IK_RESIDUAL_WARN):.0%} of the "
-                       "recorded times); the arm tracked the closest configuration found")
-    return out
 
 
 def saturation_warnings(control_peaks: dict) -> list[str]:

@@ -211,7 +211,6 @@ def run_one(sc, scenario_path, *, approach="intermediate", algorithm="predictor-
     csv_path = folder / "signals.csv"
     status, code = "completed", 0
     t0 = time.perf_counter()
-    columns = units = data = None
     try:
         if not quiet:
             print(f"{sc.name}: {approach} approach" + (f", {algorithm}" if cosim else "")
@@ -222,7 +221,6 @@ def run_one(sc, scenario_path, *, approach="intermediate", algorithm="predictor-
             try:
                 res = run_scenario_cosim(sc, algorithm=algorithm, corrections=corrections, csv_path=csv_path,
                                          progress=prog, system=ss)
-                columns, units, data = res.columns, res.units, res.data
                 meta["rtf"] = res.info["rtf"]
                 meta["startup_s"], meta["step_loop_s"] = res.info.get("startup_s"), res.info.get("step_loop_s")
                 meta["levels"] = res.info.get("levels")
@@ -232,22 +230,24 @@ def run_one(sc, scenario_path, *, approach="intermediate", algorithm="predictor-
                 status, code = f"failed: {exc}", 1
                 _run_info(meta, getattr(getattr(exc, "partial", None), "info", None) or {})
         else:
-            status, code, columns, units, data = _coarse_run(sc, csv_path, meta)
+            status, code = _coarse_run(sc, csv_path, meta)
     except KeyboardInterrupt as exc:
         status, code = "interrupted", 130
         meta["signal"] = getattr(exc, "signal_name", "SIGINT")
     except OSError as exc:  # the results cannot be written (a full disk, a folder taken away)
         status, code = f"failed: cannot write {csv_path.name}: {exc.strerror or exc}", 1
     wall = time.perf_counter() - t0
+    res = None  # (the co-simulation's rows in memory) the rows are read back from the file, a chunk at a time
     if status != "completed":
-        columns, units, data = run.rows_kept(csv_path)  # exactly what the file holds
-    t_last = float(data[-1, 0]) if data is not None and len(data) else sc.start_time
+        _keep_whole_rows(csv_path)  # a torn last row is cut off: the rows are exactly what the file holds
+    scan = _scan_rows(sc, csv_path, keep_columns=plots)
+    t_last = scan["t_last"] if scan else sc.start_time
     meta.update(status=status, wall_time_s=wall, last_time=t_last,
                 rtf=meta.get("rtf", (t_last - sc.start_time) / wall if wall > 0 else None))
-    from .checks import algorithm_warnings, saturation_warnings, task_reach_warnings
+    from .checks import algorithm_warnings, saturation_warnings
 
-    if data is not None:
-        meta["warnings"] = (task_reach_warnings(sc, columns, data) + saturation_warnings(meta.get("control_peaks", {}))
+    if scan:
+        meta["warnings"] = (scan["reach"].warnings() + saturation_warnings(meta.get("control_peaks", {}))
                             + algorithm_warnings(sc, approach, meta.get("algorithm")))
     code = run.save_metadata(code)
     for w in meta.get("warnings", []):
@@ -255,12 +255,16 @@ def run_one(sc, scenario_path, *, approach="intermediate", algorithm="predictor-
     if status != "completed":
         print(f"{sc.name}: {status}; results up to t = {t_last:g} s kept in {folder}", file=sys.stderr)
     summary_text = ""
-    if data is not None and len(data) > 1:
-        summary_text, ok = _plots_and_summary(sc, columns, units, data, folder, meta, plots=plots)
+    if scan and scan["rows"] > 1:
+        try:
+            summary_text, ok = _plots_and_summary(sc, scan, csv_path, folder, meta, plots=plots)
+        finally:
+            if scan["store"] is not None:
+                scan["store"].close()
         code = run.save_metadata(code if ok else max(code, 1))
     if summary_text and not quiet:
         print(summary_text)
-    if animation and data is not None and len(data) > 1:
+    if animation and scan and scan["rows"] > 1:
         meta["animation"], ok = _animate_folder(folder, quiet)
         code = run.save_metadata(code if ok else max(code, 1))
     if not quiet:
@@ -294,57 +298,124 @@ def _run_info(meta: dict, info: dict) -> None:
 
 
 def _coarse_run(sc, csv_path, meta):
-    """The monolithic (coarse) run, its rows written to csv_path (also those of a run that
-    diverged or was interrupted): (status, exit code, columns, units, data). The kernels'
-    compilation (or numba cache load) is timed apart, by one integration step first."""
+    """The monolithic (coarse) run, its rows written to csv_path as they come (a run that
+    diverged or was interrupted keeps them; memory does not grow with the run's length):
+    (status, exit code). The kernels' compilation (or numba cache load) is timed apart, by
+    one integration step first. With a payload the merged reference runs whole, and its
+    rows are written at the end."""
+    from orchestrator.peaks import merge_peaks
     from uvmms_cosim.scenario_run import monolithic_control_peaks, monolithic_record
     from uvmms_control import run_monolithic
     from uvmms_physics import coarse
 
-    from .results import write_csv
+    from .results import CsvRows, write_csv
 
     status, code, part = "completed", 0, None
-    columns = units = data = None
+    out = CsvRows(csv_path)
+    peaks: dict = {}
+
+    def on_rows(chunk):  # each chunk's rows into the file, its control samples into the peaks
+        nonlocal peaks
+        peaks = merge_peaks(peaks, monolithic_control_peaks(sc, chunk))
+        out.write(*monolithic_record(sc, chunk))
+
     try:
         t0 = time.perf_counter()
         dt = min(sc.integration_step, sc.step_size)
         coarse.simulate(sc.model, sc.x0(), sc.start_time + dt, dt, t0=sc.start_time)
         t1 = time.perf_counter()
-        pl = None
         if getattr(sc, "payload", None) is not None:  # merged into the last link while carried
             from uvmms_control.payload_reference import payload_record, run_monolithic_payload
 
             res, *pl = run_monolithic_payload(sc, with_impulse=True)
+            peaks = monolithic_control_peaks(sc, res)
+            columns, units, data = monolithic_record(sc, res)
+            names, pu, cols = payload_record(sc, res, *pl)  # the payload's columns, as the co-simulation names them
+            write_csv(csv_path, list(columns) + names, list(units) + pu, np.hstack([data, cols]))
         else:
-            res = run_monolithic(sc)
+            run_monolithic(sc, on_rows=on_rows)
         t2 = time.perf_counter()
         span = sc.stop_time - sc.start_time
         meta["timing"] = {"startup_s": t1 - t0, "step_loop_s": t2 - t1,
                           "rtf_step_loop": span / (t2 - t1) if t2 > t1 else None}
-        meta["control_peaks"] = monolithic_control_peaks(sc, res)
-        columns, units, data = monolithic_record(sc, res)
-        if pl is not None:  # the payload's columns, as the co-simulation names them
-            names, pu, cols = payload_record(sc, res, *pl)
-            columns, units, data = list(columns) + names, list(units) + pu, np.hstack([data, cols])
     except FloatingPointError as exc:
         status, code = f"failed: {exc}", 1
         part = getattr(exc, "partial", None) or getattr(exc.__cause__, "partial", None)
-    except KeyboardInterrupt as exc:  # re-raised once the rows so far are written
-        part = getattr(exc, "partial", None)
-        raise
     finally:
-        if part is not None and len(part.t):
+        out.close()
+        meta["control_peaks"] = peaks
+        if part is not None and len(part.t) and not out.rows:  # (the payload reference's rows so far)
             part.info.setdefault("references", {})
-            columns, units, data = monolithic_record(sc, part)
-        if data is not None:
-            write_csv(csv_path, columns, units, data)
-    return status, code, columns, units, data
+            write_csv(csv_path, *monolithic_record(sc, part))
+    return status, code
 
 
-def _plots_and_summary(sc, columns, units, data, folder, meta, *, plots=True):
-    """Plots (PNG), summary.txt and meta["summary"] of a run: (summary text, all written)."""
+def _keep_whole_rows(csv_path) -> None:
+    from .results import keep_whole_rows
+
     try:
-        from .summary import format_summary, summarize
+        keep_whole_rows(csv_path)
+    except OSError:  # no file (the run ended before its first row) or not writable: read as it is
+        pass
+
+
+def _scan_rows(sc, csv_path, *, keep_columns: bool = False):
+    """One pass over the rows of a run's CSV, a chunk at a time: {"columns", "units",
+    "rows", "t_last", "summary" (a SummaryStream), "reach" (checks.TaskReach), "store" (with
+    keep_columns: a ColumnStore of the rows for the plots, or None if it could not be
+    written)}, or None without rows (no file, a header only, or rows that are not numbers:
+    said in one line)."""
+    from .checks import TaskReach
+    from .column_store import ColumnStore
+    from .results import csv_chunks
+    from .summary_stream import SummaryStream
+
+    store = None
+    try:
+        columns, units, chunks = csv_chunks(csv_path)
+        st, reach = SummaryStream(columns, units, sc), TaskReach(sc, columns)
+        if keep_columns:
+            try:
+                store = ColumnStore(len(columns))
+            except OSError:
+                store = None
+        n, t_last = 0, None
+        for rows in chunks:
+            st.add(rows)
+            reach.add(rows)
+            if store is not None:
+                try:
+                    store.add(rows)
+                except OSError:  # (no room for it: the plots read the whole file instead)
+                    store.close()
+                    store = None
+            n, t_last = n + len(rows), float(rows[-1, 0])
+    except FileNotFoundError:
+        return None
+    except (OSError, ValueError) as exc:
+        print(f"uvmms: {csv_path}: no summary: {getattr(exc, 'strerror', None) or exc}", file=sys.stderr)
+        return None
+    if not n:
+        return None
+    return {"columns": columns, "units": units, "rows": n, "t_last": t_last, "summary": st, "reach": reach,
+            "store": store}
+
+
+def _load_rows(csv_path):
+    """All rows of a run's CSV as one float array (for the plots and the payload summary)."""
+    import warnings
+
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")  # (an empty file is caught by the caller: no rows, no plots)
+        return np.loadtxt(csv_path, delimiter=",", skiprows=2, ndmin=2)
+
+
+def _plots_and_summary(sc, scan, csv_path, folder, meta, *, plots=True):
+    """Plots (PNG), summary.txt and meta["summary"] of a run (``scan``: _scan_rows' pass over
+    its rows): (summary text, all written)."""
+    columns, units = scan["columns"], scan["units"]
+    try:
+        from .summary import format_summary
 
         if plots:
             try:
@@ -353,9 +424,13 @@ def _plots_and_summary(sc, columns, units, data, folder, meta, *, plots=True):
                 meta["plots_left_out"] = f"no plots: {exc} (pip install '.[plots]')"
                 print(f"{sc.name}: {meta['plots_left_out']}", file=sys.stderr)
             else:
-                meta["plots"] = [p.name for p in make_plots(columns, units, data, sc, folder)]
-        summ = summarize(columns, units, data, sc, control_peaks=meta.get("control_peaks"),
-                         warnings=meta.get("warnings"))
+                from .column_store import StoredRecord
+
+                rows = StoredRecord(columns, units, scan["store"]) if scan["store"] is not None \
+                    else _load_rows(csv_path)
+                meta["plots"] = [p.name for p in make_plots(columns, units, rows, sc, folder)]
+                del rows
+        summ = scan["summary"].result(control_peaks=meta.get("control_peaks"), warnings=meta.get("warnings"))
         timing = meta.get("timing") or {}
         text = format_summary(summ, extra={"RTF": meta.get("rtf"), "wall time (s)": meta["wall_time_s"],
                                            "start-up, compile (s)": timing.get("startup_s"),
@@ -364,7 +439,7 @@ def _plots_and_summary(sc, columns, units, data, folder, meta, *, plots=True):
         if getattr(sc, "payload", None) is not None:  # its state; the vehicle's reaction to the release
             from .release_summary import payload_summary
 
-            entries, lines = payload_summary(columns, data, sc.payload)
+            entries, lines = payload_summary(columns, _load_rows(csv_path), sc.payload)
             summ.update(entries)
             text += "\n" + "\n".join(lines)
         meta["summary"] = summ

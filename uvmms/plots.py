@@ -435,8 +435,10 @@ def _plot_thrusters(rec: Record, scenario, bands, path: Path) -> Path | None:
 def make_plots(columns, units, data, scenario, out_dir) -> list[Path]:
     """Write the figures of one record into ``out_dir`` (created) and return their paths,
     in the order vehicle_pose, joints, reactions, reaction_components, path_3d, thrusters,
-    payload_path (those that apply)."""
-    rec = Record(columns, units, data)
+    payload_path (those that apply). ``data``: the (N, len(columns)) rows, or a
+    ``summary.Record`` of them (e.g. ``column_store.StoredRecord``, which reads a column
+    from a file when a figure needs it)."""
+    rec = data if isinstance(data, Record) else Record(columns, units, data)
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
     bands = _bands(rec, scenario)
