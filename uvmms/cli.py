@@ -342,8 +342,8 @@ def _coarse_run(sc, csv_path, meta):
         status, code = f"failed: {exc}", 1
         part = getattr(exc, "partial", None) or getattr(exc.__cause__, "partial", None)
     finally:
-        out.close()
         meta["control_peaks"] = peaks
+        out.close()
         if part is not None and len(part.t) and not out.rows:  # (the payload reference's rows so far)
             part.info.setdefault("references", {})
             write_csv(csv_path, *monolithic_record(sc, part))
