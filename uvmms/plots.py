@@ -29,6 +29,7 @@ drawn. The figures are drawn with
 """
 from __future__ import annotations
 
+import gc
 import math
 from pathlib import Path
 
@@ -48,6 +49,47 @@ _ARM_COLORS = ("tab:blue", "tab:orange", "tab:green", "tab:red", "tab:purple", "
 _ARM_BAND = "#f5c27a"
 _VEH_BAND = "#9ecae1"
 _REF_KW = dict(color="black", linestyle="--", linewidth=1.2)
+
+
+_THIN_BINS = 2000  # a line of more than 4 points per bin is drawn from each bin's first, last, min and max
+
+
+def _keep(*ys) -> np.ndarray | None:
+    """Indices of the points a long line is drawn from (None: all; lines of at most
+    4 * _THIN_BINS points, every paper scenario's, are drawn whole): its samples cut into
+    _THIN_BINS bins, and of each bin the first and last point, the min and max of every
+    y (and its first NaN, a gap). At a figure's width (~1,400 px, fewer than the bins)
+    this draws the same envelope, every peak included, from at most ~8,000 points a line,
+    so a long run's figures take the same memory as a short one's."""
+    n = len(ys[0])
+    if n <= 4 * _THIN_BINS:
+        return None
+    s = -(-n // _THIN_BINS)
+    b = -(-n // s)
+    base = np.arange(b) * s
+    idx = [base, np.minimum(base + s - 1, n - 1)]
+    for y in ys:
+        a = np.empty(b * s)
+        a[:n] = y
+        a[n:] = y[-1]  # (the last bin's padding: never before the real last point)
+        a = a.reshape(b, s)
+        nan = np.isnan(a)
+        idx += [base + np.argmin(np.where(nan, np.inf, a), axis=1), base + np.argmax(np.where(nan, -np.inf, a), axis=1)]
+        has = nan.any(axis=1)
+        idx.append((base + np.argmax(nan, axis=1))[has])
+    return np.unique(np.minimum(np.concatenate(idx), n - 1))
+
+
+def _thin(t: np.ndarray, *ys: np.ndarray):
+    """(t, y, ...) of a time series, thinned by _keep over the ys."""
+    k = _keep(*ys)
+    return (t, *ys) if k is None else (t[k], *(y[k] for y in ys))
+
+
+def _thin_path(*xs: np.ndarray):
+    """The coordinates of a path (x, y[, z]), thinned by _keep over all of them."""
+    k = _keep(*xs)
+    return xs if k is None else tuple(x[k] for x in xs)
 
 
 def _break_wraps(t: np.ndarray, a: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
@@ -150,18 +192,18 @@ def _plot_vehicle_pose(rec: Record, scenario, bands, path: Path) -> Path | None:
         v = rec.vehicle(d)
         r = rec.vehicle_reference(d, scenario) if d in ctrl else None
         if ang:
-            tv, vv = _break_wraps(t, np.degrees(wrap(v)))
+            tv, vv = _break_wraps(*_thin(t, np.degrees(wrap(v))))
             ax.plot(tv, vv, color="tab:blue", linewidth=1.4, label="vehicle")
             if r is not None:
-                tr, rr = _break_wraps(t, np.degrees(wrap(r)))
+                tr, rr = _break_wraps(*_thin(t, np.degrees(wrap(r))))
                 ax.plot(tr, rr, label="reference", **_REF_KW)
             ax.set_ylabel(f"{d} [deg]")
         else:
             big = max(float(np.max(np.abs(v))), float(np.max(np.abs(r))) if r is not None else 0.0)
             k, unit = (1.0, "m") if big >= 0.05 else (1e3, "mm")  # small motions in mm: no 1e-5 offsets
-            ax.plot(t, k * v, color="tab:blue", linewidth=1.4, label="vehicle")
+            ax.plot(*_thin(t, k * v), color="tab:blue", linewidth=1.4, label="vehicle")
             if r is not None:
-                ax.plot(t, k * r, label="reference", **_REF_KW)
+                ax.plot(*_thin(t, k * r), label="reference", **_REF_KW)
             ax.set_ylabel(f"{labels[d]} [{unit}]")
         state = "controlled" if d in ctrl else "not controlled"
         ax.set_title(f"{d} ({state})", fontsize=10)
@@ -218,7 +260,7 @@ def _plot_joints(rec: Record, scenario, bands, path: Path) -> Path | None:
             kinds_seen[kind] = shown
             target = axis_of.get(unit, ax)
             c = _ARM_COLORS[k % len(_ARM_COLORS)]
-            target.plot(t, scale(rec[name]), color=c, linewidth=1.3, label=f"{a.name} ({a.mode}, {kind})")
+            target.plot(*_thin(t, scale(rec[name])), color=c, linewidth=1.3, label=f"{a.name} ({a.mode}, {kind})")
             r = rec.joint_reference(a, l)
             if r is not None:
                 refs.append((a.name, c, scale(r), target))
@@ -233,9 +275,9 @@ def _plot_joints(rec: Record, scenario, bands, path: Path) -> Path | None:
                 groups.append([[n], c, r, target])
         for names_, c, r, target in groups:
             if len(names_) > 1:
-                target.plot(t, r, label=f"reference ({', '.join(names_)})", **_REF_KW)
+                target.plot(*_thin(t, r), label=f"reference ({', '.join(names_)})", **_REF_KW)
             else:
-                target.plot(t, r, color=c, linestyle="--", linewidth=1.1, label=f"{names_[0]} reference")
+                target.plot(*_thin(t, r), color=c, linestyle="--", linewidth=1.1, label=f"{names_[0]} reference")
         parts = []
         for u, axis in axis_of.items():
             kind, shown, _ = _joint_kind(u)
@@ -292,8 +334,8 @@ def _plot_reactions(rec: Record, scenario, bands, path: Path) -> Path | None:
         f = np.linalg.norm(np.column_stack([rec[f"{a.name}.w_{i}"] for i in (4, 5, 6)]), axis=1)
         fs.append(f)
         ns.append(n)
-        ax_f.plot(t, f, color=c, linewidth=1.2, label=a.name)
-        ax_n.plot(t, n, color=c, linewidth=1.2, label=a.name)
+        ax_f.plot(*_thin(t, f), color=c, linewidth=1.2, label=a.name)
+        ax_n.plot(*_thin(t, n), color=c, linewidth=1.2, label=a.name)
     for ax, vals, what, unit in ((ax_f, fs, "force", "N"), (ax_n, ns, "moment", "N m")):
         _shade(ax, bands, annotate=(ax is ax_f))
         top, peak, tp = _robust_top(t, vals)
@@ -329,7 +371,7 @@ def _plot_reaction_components(rec: Record, scenario, bands, path: Path) -> Path 
             ax = axes[r, col]
             _shade(ax, bands, annotate=(r == 0))
             for c, i, axis in zip(comp_colors, idx, "xyz"):
-                ax.plot(t, rec[f"{a.name}.w_{i}"], color=c, linewidth=1.0, label=f"{sym}_{axis} (w_{i})")
+                ax.plot(*_thin(t, rec[f"{a.name}.w_{i}"]), color=c, linewidth=1.0, label=f"{sym}_{axis} (w_{i})")
             ax.set_ylim(-top, top)
             ax.set_ylabel(f"{a.name} {sym} [{unit}]")
             ax.grid(True, alpha=0.3)
@@ -363,13 +405,13 @@ def _plot_path_3d(rec: Record, scenario, path: Path) -> Path:
     top = fig.add_subplot(1, 2, 2)
     x, y, z = rec.vehicle("x"), rec.vehicle("y"), rec.vehicle("z")
     rx, ry, rz = (rec.vehicle_reference(d, scenario) for d in ("x", "y", "z"))
-    ax.plot(x, y, z, color="tab:blue", linewidth=1.8, label="vehicle")
-    ax.plot(rx, ry, rz, label="reference", **_REF_KW)
+    ax.plot(*_thin_path(x, y, z), color="tab:blue", linewidth=1.8, label="vehicle")
+    ax.plot(*_thin_path(rx, ry, rz), label="reference", **_REF_KW)
     ax.scatter([x[0]], [y[0]], [z[0]], color="tab:green", s=40, label=f"start (t = {rec.t0:g} s)")
     ax.scatter([x[-1]], [y[-1]], [z[-1]], color="tab:red", s=40, label=f"end (t = {rec.t1:g} s)")
     task = [a for a in scenario.arms if a.control.task_space and rec.has(f"{a.name}.p_ee_1")]
     for a in task:
-        ax.plot(rec[f"{a.name}.p_ee_1"], rec[f"{a.name}.p_ee_2"], rec[f"{a.name}.p_ee_3"], color="tab:orange",
+        ax.plot(*_thin_path(rec[f"{a.name}.p_ee_1"], rec[f"{a.name}.p_ee_2"], rec[f"{a.name}.p_ee_3"]), color="tab:orange",
                 linewidth=0.8, alpha=0.8, label=f"{a.name} end effector (task arm)")
     ax.invert_zaxis()  # NED: depth grows downward
     ax.set_xlabel("x (north) [m]")
@@ -377,8 +419,8 @@ def _plot_path_3d(rec: Record, scenario, path: Path) -> Path:
     ax.set_zlabel("z (depth, down) [m]")
     ax.set_title("3-D path (z axis inverted: deeper is lower)", fontsize=10)
     ax.legend(loc="upper left", fontsize=8)
-    top.plot(y, x, color="tab:blue", linewidth=1.8, label="vehicle")
-    top.plot(ry, rx, label="reference", **_REF_KW)
+    top.plot(*_thin_path(y, x), color="tab:blue", linewidth=1.8, label="vehicle")
+    top.plot(*_thin_path(ry, rx), label="reference", **_REF_KW)
     top.plot([y[0]], [x[0]], "o", color="tab:green", label="start")
     top.plot([y[-1]], [x[-1]], "o", color="tab:red", label="end")
     top.set_xlabel("y (east) [m]")
@@ -416,7 +458,7 @@ def _plot_thrusters(rec: Record, scenario, bands, path: Path) -> Path | None:
         for j in js:
             u = rec[f"vehicle.u_{j + 1}"]
             vals.append(np.abs(u))
-            ax.plot(t, u, linewidth=1.1, color=_ARM_COLORS[j % len(_ARM_COLORS)], label=f"u{j + 1}")
+            ax.plot(*_thin(t, u), linewidth=1.1, color=_ARM_COLORS[j % len(_ARM_COLORS)], label=f"u{j + 1}")
         top, pk, tp = _robust_top(t, vals)
         peak = max(peak, pk)
         ax.set_ylim(-top, top)
@@ -442,13 +484,17 @@ def make_plots(columns, units, data, scenario, out_dir) -> list[Path]:
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
     bands = _bands(rec, scenario)
-    paths: list[Path | None] = [
-        _plot_vehicle_pose(rec, scenario, bands, out / "vehicle_pose.png"),
-        _plot_joints(rec, scenario, bands, out / "joints.png"),
-        _plot_reactions(rec, scenario, bands, out / "reactions.png"),
-        _plot_reaction_components(rec, scenario, bands, out / "reaction_components.png"),
-        _plot_path_3d(rec, scenario, out / "path_3d.png") if _has_spiral(rec, scenario) else None,
-        _plot_thrusters(rec, scenario, bands, out / "thrusters.png"),
-        plot_payload_path(rec, scenario, out / "payload_path.png"),
+    figures = [
+        lambda: _plot_vehicle_pose(rec, scenario, bands, out / "vehicle_pose.png"),
+        lambda: _plot_joints(rec, scenario, bands, out / "joints.png"),
+        lambda: _plot_reactions(rec, scenario, bands, out / "reactions.png"),
+        lambda: _plot_reaction_components(rec, scenario, bands, out / "reaction_components.png"),
+        lambda: _plot_path_3d(rec, scenario, out / "path_3d.png") if _has_spiral(rec, scenario) else None,
+        lambda: _plot_thrusters(rec, scenario, bands, out / "thrusters.png"),
+        lambda: plot_payload_path(rec, scenario, out / "payload_path.png"),
     ]
+    paths = []
+    for draw in figures:
+        paths.append(draw())
+        gc.collect()  # a figure is a cycle of references: freed now, before the next one is drawn
     return [p for p in paths if p is not None]
