@@ -441,7 +441,9 @@ class SignalRecorder:
     seconds: one transfer per unit and type, columns in the order of ``signals`` grouped
     by component."""
 
-    def __init__(self, signals: list[str], interval: float, path=None, rename: dict | None = None):
+    def __init__(self, signals: list[str], interval: float, path=None, rename: dict | None = None,
+                 keep: bool = True):
+        self.keep = keep  # False (with a path): the rows go only to the file (Recorder)
         self.rename = rename or {}  # signal -> column name (default: the signal)
         self.signals = list(signals)
         self.interval = interval
@@ -468,7 +470,8 @@ class SignalRecorder:
         self.perm = None if perm == list(range(len(order))) else np.array(perm, dtype=int)
         var_of = [ex.units[ex.index[c]].variables[v] for c, vs in by_comp.items() for v in vs]
         self.recorder = Recorder([self.rename.get(c, c) for c in cols],
-                                 [v.unit or "" for v in var_of], self.path, types=[v.type for v in var_of])
+                                 [v.unit or "" for v in var_of], self.path, types=[v.type for v in var_of],
+                                 keep=self.keep)
 
     def observe(self, ex: Execution) -> None:
         if ex.k % self.every:

@@ -31,7 +31,8 @@ def transfers_of(ex, by_comp: dict[str, list[str]]) -> tuple[list, list[str]]:
 
 
 class Recorder:
-    """Keeps rows in memory and, with a path, appends them to a CSV file as they come.
+    """Keeps rows in memory and, with a path, appends them to a CSV file as they come
+    (``keep=False``: only to the file; memory then does not grow with the run's length).
 
     columns: names like "unit.variable"; units: one SI unit per column (header row 2);
     types: the FMI type per column (default Real): Integer, Enumeration and Boolean columns
@@ -39,12 +40,14 @@ class Recorder:
     column the rows are object arrays."""
 
     def __init__(self, columns: list[str], units: list[str] | None = None, path: str | Path | None = None,
-                 types: list[str] | None = None):
+                 types: list[str] | None = None, keep: bool = True):
         self.columns = ["time"] + list(columns)
         self.units = ["s"] + list(units or [""] * len(columns))
         kinds = ["Real"] + list(types or ["Real"] * len(columns))
         self._fmt = None if set(kinds) == {"Real"} else [_FORMAT.get(k, _real) for k in kinds]
         self.rows: list[np.ndarray] = []
+        self.keep = keep or not path
+        self.n = 0  # rows recorded (kept or not)
         self.path = Path(path) if path else None
         self._fh = None
         if self.path:
@@ -57,13 +60,15 @@ class Recorder:
 
     def record(self, t: float, values: np.ndarray) -> None:
         row = np.concatenate([[t], values])
-        self.rows.append(row)
+        self.n += 1
+        if self.keep:
+            self.rows.append(row)
         if self._fh:
             if self._fmt is None:
                 self._w.writerow([repr(float(x)) for x in row])
             else:
                 self._w.writerow([f(x) for f, x in zip(self._fmt, row)])
-            if len(self.rows) % 50 == 0:
+            if self.n % 50 == 0:
                 self._fh.flush()
 
     def close(self) -> None:

@@ -52,7 +52,7 @@ def run_system(system: SystemStructure, *, step_size: float, stop_time: float, s
                signals: list[str], algorithm: str = "predictor-corrector", corrections: int = 1,
                record_interval: float | None = None, csv_path=None, progress=None,
                info: dict | None = None, notes=None, peaks: dict | None = None,
-               rename: dict | None = None) -> CosimResult:
+               rename: dict | None = None, keep_rows: bool = True) -> CosimResult:
     """Run ``system`` from start_time to stop_time at step_size, recording ``signals``
     ("component.variable", any type). ``peaks``: {signal: (lo, hi) bounds or None} whose
     peak |value| over every step is kept in ``info["control_peaks"]`` (PeakObserver).
@@ -62,10 +62,12 @@ def run_system(system: SystemStructure, *, step_size: float, stop_time: float, s
     SimulationError after the rows recorded so far were written (csv_path) and kept
     (``exc.partial``). ``notes``: called
     once with each thing the run adapted (held units, DefaultExperiment steps); they are
-    in ``info["notes"]`` as well. ``rename``: signal -> column name of the record."""
+    in ``info["notes"]`` as well. ``rename``: signal -> column name of the record.
+    ``keep_rows=False`` (with csv_path): the rows go only to the file, the result's data
+    has none (memory does not grow with the run's length)."""
     H = float(step_size)
     rec = SignalRecorder(signals, record_every(H if record_interval is None else record_interval, H), csv_path,
-                         rename)
+                         rename, keep=keep_rows)
     from .peaks import PeakObserver
 
     peak_obs = PeakObserver(peaks) if peaks else None

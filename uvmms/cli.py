@@ -220,7 +220,7 @@ def run_one(sc, scenario_path, *, approach="intermediate", algorithm="predictor-
             prog = None if quiet or not sys.stderr.isatty() else Progress(sc.stop_time)
             try:
                 res = run_scenario_cosim(sc, algorithm=algorithm, corrections=corrections, csv_path=csv_path,
-                                         progress=prog, system=ss)
+                                         progress=prog, system=ss, keep_rows=False)  # (read back from the file)
                 meta["rtf"] = res.info["rtf"]
                 meta["startup_s"], meta["step_loop_s"] = res.info.get("startup_s"), res.info.get("step_loop_s")
                 meta["levels"] = res.info.get("levels")
