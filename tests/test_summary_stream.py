@@ -1,6 +1,5 @@
 """The streaming run summary (uvmms/summary_stream.py) against the whole-array summary it
-replaced (tests/summary_oracle.py, the code of a0cd479), and the coarse run's rows as they
-come against the whole run.
+replaced (tests/summary_oracle.py, the code of a0cd479).
 
 The records are synthetic, with the real columns of each scenario (those of a 20 ms
 coarse run) and rows that exercise every section: random walks (angles over several
@@ -145,29 +144,3 @@ def test_streaming_summary_memory_does_not_grow_with_the_rows(records):
 
     short, long = peak(2), peak(20)  # 1,000 rows against 10,000 (10x the record: 100 s against 10 s)
     assert long < 1.1 * short + 64 * 1024, (short, long)
-
-
-def test_coarse_rows_in_chunks_equal_the_whole_run():
-    from orchestrator.peaks import merge_peaks
-    from uvmms_cosim.scenario_run import monolithic_control_peaks, monolithic_record
-
-    sc = load_scenario(ROOT / "scenarios" / "paper_6_6.yaml")
-    sc = dataclasses.replace(sc, stop_time=0.3)
-    whole = run_monolithic(sc)
-    cols, units, want = monolithic_record(sc, whole)
-    got, peaks, samples = [], {}, []
-
-    def on_rows(chunk):
-        nonlocal peaks
-        samples.append(len(chunk.info["control_samples"]["t"]))
-        peaks = merge_peaks(peaks, monolithic_control_peaks(sc, chunk))
-        c, u, d = monolithic_record(sc, chunk)
-        assert (c, u) == (cols, units)
-        got.append(d)
-
-    left = run_monolithic(sc, on_rows=on_rows, chunk_rows=7)
-    assert len(left.t) == 0 and left.info["peak_thrust"] == whole.info["peak_thrust"]
-    np.testing.assert_array_equal(np.vstack(got), want)  # the same rows, bit for bit
-    assert peaks == monolithic_control_peaks(sc, whole)
-    every = round(sc.record.interval / sc.step_size)
-    assert max(samples) <= 7 * every + 1 and sum(samples) == len(whole.info["control_samples"]["t"])

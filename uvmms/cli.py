@@ -333,7 +333,7 @@ def _coarse_run(sc, csv_path, meta):
             names, pu, cols = payload_record(sc, res, *pl)  # the payload's columns, as the co-simulation names them
             write_csv(csv_path, list(columns) + names, list(units) + pu, np.hstack([data, cols]))
         else:
-            run_monolithic(sc, on_rows=on_rows)
+            run_monolithic(sc, on_rows=on_rows, chunk_rows=100)  # (1 s of 6.6's 10 ms rows)
         t2 = time.perf_counter()
         span = sc.stop_time - sc.start_time
         meta["timing"] = {"startup_s": t1 - t0, "step_loop_s": t2 - t1,

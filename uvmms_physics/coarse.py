@@ -132,7 +132,9 @@ def simulate(model: Model, x0: np.ndarray, t_end: float, dt: float, controller: 
     ``on_rows(chunk)``: the records are handed over as they come, in SimulationResults of
     about ``chunk_rows`` rows (each chunk's first row is a record time, handed over just
     before the controller is called there), and not kept: memory does not grow with the
-    run's length. The last chunk goes out at the end, and also before an error or an
+    run's length. The last chunk has at least two rows (numpy's batched solves, as in
+    a record's reaction wrenches, take another path for one right-hand side and may
+    differ from it in the last bit). The last chunk goes out at the end, and also before an error or an
     interrupt is raised (its ``partial`` is then empty); the returned result is empty.
     """
     if method not in ("rk4", "scipy"):
@@ -189,8 +191,8 @@ def _run(sim, controller, zero, drift, t0, control_dt, dt, sub, every, n_ctrl, m
     model = sim.model
     for k in range(n_ctrl + 1):
         t = t0 + k * control_dt  # time as an integer count of steps
-        if flush is not None and k % every == 0 and len(ts) >= chunk_rows:
-            flush()
+        if flush is not None and k % every == 0 and len(ts) >= chunk_rows and n_ctrl - k >= every:
+            flush()  # (not before the last row: a chunk of one row would be the only one of its size)
         inp = controller(t, sim.x.copy()) if controller is not None else zero
         if inp.fluid_velocity is None and drift:  # the model's current: v_f(t0) + a_f (t - t0)
             inp = dataclasses.replace(inp, fluid_velocity=model.fluid_velocity + model.fluid_acceleration * (t - t0))
