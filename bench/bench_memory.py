@@ -3,7 +3,7 @@ short one?
 
     python bench/bench_memory.py                                   # coarse 6.6, 60 s and 600 s
     python bench/bench_memory.py --approach intermediate --stops 20 200
-    python bench/bench_memory.py --no-plots --stops 30 300
+    python bench/bench_memory.py --no-plots --stops 30 300 --out results/bench_memory
 
 Each run is ``python -m uvmms run SCENARIO --approach A --stop T`` (plots and summary
 included, as a user runs it) in a fresh subprocess after one short warm-up run (the
@@ -62,11 +62,12 @@ def main(argv=None) -> int:
     ap.add_argument("--approach", default="coarse", choices=("coarse", "intermediate", "refined"))
     ap.add_argument("--stops", nargs="+", type=float, default=[60.0, 600.0], metavar="T")
     ap.add_argument("--no-plots", action="store_true")
+    ap.add_argument("--out", type=Path, help="keep the run folders here (default: a temporary folder)")
     ap.add_argument("--limit", type=float, default=1.3, help="largest allowed ratio longest/shortest (default 1.3)")
     a = ap.parse_args(argv)
     stops = sorted(a.stops)
     with tempfile.TemporaryDirectory(prefix="bench_memory_") as tmp:
-        tmp = Path(tmp)
+        tmp = a.out or Path(tmp)
         w, _, _ = _run(a.scenario, a.approach, min(stops[0], 0.1), tmp / "warm", False)
         print(f"warm-up ({a.approach}, 0.1 s): {w:.1f} s")
         peaks = []

@@ -61,21 +61,28 @@ def run_monolithic(scenario: Scenario, step_size: float | None = None, integrati
     ctrl = SampledController(sc, step_size=h)
     every = int(round(rec / h))
     run_info = {"peak_thrust": 0.0, "ik_residual_max": 0.0}
-    sink = None
-    if on_rows is not None:
-        def sink(chunk):  # the chunk's rows with its control samples; the log is then forgotten
-            log, ctrl.log = ctrl.log, []
-            if log:
-                run_info["t_last"] = log[-1]["t"]
-            _fill_info(sc, chunk, log, every)
-            run_info["peak_thrust"] = max(run_info["peak_thrust"], chunk.info["peak_thrust"])
-            run_info["ik_residual_max"] = max(run_info["ik_residual_max"], chunk.info["ik_residual_max"])
-            on_rows(chunk)
+    chunks: list[coarse.SimulationResult] = []  # (whole run: its chunks, joined at the end)
+
+    def sink(chunk):  # the chunk's rows with its control samples; the log is then forgotten
+        log, ctrl.log = ctrl.log, []
+        if log:
+            run_info["t_last"] = log[-1]["t"]
+        _fill_info(sc, chunk, log, every)
+        run_info["peak_thrust"] = max(run_info["peak_thrust"], chunk.info["peak_thrust"])
+        run_info["ik_residual_max"] = max(run_info["ik_residual_max"], chunk.info["ik_residual_max"])
+        (chunks.append if on_rows is None else on_rows)(chunk)
+
     wall = _time.perf_counter()
     try:
         res = coarse.simulate(sc.model, sc.x0(), sc.stop_time, dt, ctrl, control_dt=h, record_dt=rec,
                               t0=sc.start_time, on_rows=sink, chunk_rows=chunk_rows)
+    except KeyboardInterrupt as exc:
+        if on_rows is None:  # the complete rows so far, as coarse.simulate keeps them
+            exc.partial = _rows_of(chunks, exc.partial)
+        raise
     except (FloatingPointError, np.linalg.LinAlgError) as exc:
+        if on_rows is None and isinstance(exc, FloatingPointError):
+            exc.partial = _rows_of(chunks, exc.partial)
         t_fail = ctrl.log[-1]["t"] if ctrl.log else run_info.get("t_last", sc.start_time)
         raise FloatingPointError(
             f"{sc.source}: the monolithic run diverged near t = {t_fail:.6g} s (step_size {h:g} s, integration_step "
@@ -83,11 +90,10 @@ def run_monolithic(scenario: Scenario, step_size: float | None = None, integrati
             "q1 PID) or step_size is too large for the gains (the Table 4 attitude PD needs <= ~5 ms); see "
             "docs/scenario-file.md, 'Choosing step_size'.") from exc
     runtime = _time.perf_counter() - wall
+    run_info.pop("t_last", None)
     if on_rows is None:
-        _fill_info(sc, res, ctrl.log, every)
-    else:
-        run_info.pop("t_last", None)
-        res.info.update(run_info)
+        res = _joined(chunks, res)
+    res.info.update(run_info)
     res.info.update(runtime_s=runtime, step_size=h, integration_step=dt, scenario=sc.name)
     return res
 
@@ -151,3 +157,43 @@ def _fill_info(sc: Scenario, res: coarse.SimulationResult, all_log: list[dict], 
                     ik_residual_max=ik_res, current=current, task_space=task_space, control_samples=samples,
                     **thr_log,
                     signals={s: groups[s] for s in sc.record.signals if groups[s] is not None})
+
+
+def _rows_of(chunks: list[coarse.SimulationResult], tail: coarse.SimulationResult) -> coarse.SimulationResult:
+    """The rows of the chunks (and of tail) as one SimulationResult with coarse.simulate's
+    own info (a partial run's, as coarse.simulate gives it)."""
+    parts = [c for c in chunks if len(c.t)] + ([tail] if tail is not None and len(tail.t) else [])
+    if not parts:
+        return tail
+    info = {k: parts[0].info[k] for k in ("method", "dt", "control_dt") if k in parts[0].info}
+    return coarse.SimulationResult(*(np.concatenate([getattr(c, f) for c in parts]) for f in
+                                     ("t", "x", "rpy", "w_arm_on_vehicle", "tau", "w_thr")), info=info)
+
+
+def _join_info(values: list):
+    """The chunks' info values of one key joined: arrays end to end, dicts key by key, None
+    stays None, numbers (the running maxima, set again afterwards) from the first."""
+    v = values[0]
+    if isinstance(v, np.ndarray):
+        return np.concatenate(values)
+    if isinstance(v, dict):
+        return {k: _join_info([x[k] for x in values]) for k in v}
+    return v
+
+
+def _joined(chunks: list[coarse.SimulationResult], left: coarse.SimulationResult) -> coarse.SimulationResult:
+    """The whole run from its chunks: the rows and every info array end to end (the same
+    numbers as a run whose controller log is kept whole and turned into arrays once)."""
+    if not chunks:
+        return left
+    res = _rows_of(chunks, None)
+    info = _join_info([c.info for c in chunks])
+    res.info.update({k: v for k, v in info.items() if k not in res.info})
+    groups = info["signals"]  # (views of the joined arrays, as _fill_info makes them)
+    nq = (res.x.shape[1] - 13) // 2  # x = [p, Q, nu, q, qd]
+    views = {"vehicle.position": res.x[:, 0:3], "vehicle.rpy": res.rpy, "vehicle.twist": res.x[:, 7:13],
+             "arms.q": res.x[:, 13:13 + nq], "arms.qd": res.x[:, 13 + nq:], "arms.tau": res.tau,
+             "thrust": res.info["thrust"], "thrust_wrench": res.w_thr, "reactions": res.w_arm_on_vehicle,
+             "references": res.info["references"], "current": res.info["current"]}
+    res.info["signals"] = {k: views[k] for k in groups}
+    return res
