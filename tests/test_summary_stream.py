@@ -144,3 +144,46 @@ def test_streaming_summary_memory_does_not_grow_with_the_rows(records):
 
     short, long = peak(2), peak(20)  # 1,000 rows against 10,000 (10x the record: 100 s against 10 s)
     assert long < 1.1 * short + 64 * 1024, (short, long)
+
+
+def test_summary_of_a_results_csv_read_in_chunks_equals_the_summary_of_its_rows(records, tmp_path):
+    from uvmms.results import write_csv
+    from uvmms.summary import summarize_csv
+
+    sc, cols, units, data = records["paper_6_5"]
+    path = tmp_path / "signals.csv"
+    write_csv(path, cols, units, data)  # repr of every float: read back exactly
+    want = summarize_full(cols, units, data, sc, control_peaks=PEAKS)
+    _compare(summarize_csv(path, sc, chunk_rows=333, control_peaks=PEAKS), want)
+
+
+def test_column_store_gives_back_every_column_and_the_plots_thin_only_long_lines(records):
+    from uvmms.column_store import ColumnStore, StoredRecord
+    from uvmms.plots import _THIN_BINS, _keep
+
+    sc, cols, units, data = records["paper_6_6"]
+    store = ColumnStore(len(cols))
+    for i, n in ((0, 1), (1, 700), (701, 5000)):  # chunks of different sizes, one of a single row
+        store.add(data[i:i + n])
+    try:
+        rec = StoredRecord(cols, units, store)
+        np.testing.assert_array_equal(rec.t, data[:, 0])
+        for j, c in enumerate(cols):
+            np.testing.assert_array_equal(rec[c], data[:, j])
+        assert rec.unit(cols[3]) == units[3] and rec.has(cols[-1]) and not rec.has("nothing")
+    finally:
+        store.close()
+    short = data[:4 * _THIN_BINS, 5]
+    assert _keep(short) is None  # every paper scenario's lines (<= 5,500 rows) are drawn whole
+    rng = np.random.default_rng(3)
+    y = np.cumsum(rng.normal(size=50_001))
+    y[20_000:20_010] = np.nan  # a gap
+    k = _keep(y)
+    assert len(k) <= 4 * _THIN_BINS + 2 and k[0] == 0 and k[-1] == len(y) - 1  # (+ the gap's first NaN per bin)
+    kept = set(k.tolist())
+    assert int(np.nanargmax(y)) in kept and int(np.nanargmin(y)) in kept and 20_000 in kept
+    s = -(-len(y) // _THIN_BINS)
+    for b in range(0, len(y), s):  # every bin's own extremes are drawn: the envelope is the line's
+        seg = y[b:b + s]
+        if not np.all(np.isnan(seg)):
+            assert b + int(np.nanargmax(seg)) in kept and b + int(np.nanargmin(seg)) in kept

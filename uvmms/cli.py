@@ -341,6 +341,9 @@ def _coarse_run(sc, csv_path, meta):
     except FloatingPointError as exc:
         status, code = f"failed: {exc}", 1
         part = getattr(exc, "partial", None) or getattr(exc.__cause__, "partial", None)
+    except KeyboardInterrupt as exc:  # re-raised once the rows so far are written
+        part = getattr(exc, "partial", None)
+        raise
     finally:
         meta["control_peaks"] = peaks
         out.close()

@@ -38,6 +38,9 @@ def run_monolithic(scenario: Scenario, step_size: float | None = None, integrati
       signals: {name: array} the record.signals groups
       runtime_s, step_size, integration_step, scenario
 
+    The controller's log is turned into these arrays a chunk of ``chunk_rows`` rows at a
+    time and then forgotten (a run keeps its arrays, not a record per control sample).
+
     ``on_rows(chunk)``: streaming (memory does not grow with the run's length): the rows
     are handed over as they come, in chunks of about ``chunk_rows`` rows (coarse.simulate),
     each a SimulationResult whose ``info`` has the keys above for its rows and control
