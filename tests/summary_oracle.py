@@ -25,11 +25,9 @@ def _stats(err: np.ndarray, angle: bool) -> dict:
     return out
 
 
-
-
 def summarize_full(columns, units, data, scenario, extra: dict | None = None,
-              tracking_window: tuple[float, float] | None = None, control_peaks: dict | None = None,
-              warnings: list[str] | None = None) -> dict:
+                   tracking_window: tuple[float, float] | None = None, control_peaks: dict | None = None,
+                   warnings: list[str] | None = None) -> dict:
     """Metrics of one scenario record (see the module docstring for the keys).
 
     ``tracking_window=(a, b)`` restricts the tracking statistics (vehicle and joints) to
