@@ -25,7 +25,7 @@ def _study(tmp_path, **over):
 
 
 def _problems(tmp_path, **over):
-    from uvmms_study import StudyFileError, load_study
+    from uvmms.study import StudyFileError, load_study
 
     p = _study(tmp_path, **over)
     with pytest.raises(StudyFileError) as ei:
@@ -121,7 +121,7 @@ def test_cli_bad_study_is_one_line_exit_2(tmp_path, capsys):
 def test_design_grid_list_scale_and_aliases(tmp_path):
     """Grid x list (last fastest); scale multiplies the base value; a YAML alias (6.5's four
     arms share one mapping) is changed in one place only; fixed `set` values apply to all."""
-    from uvmms_study import load_study
+    from uvmms.study import load_study
 
     p = _study(tmp_path, parameters=[
         {"name": "kp1", "path": "scenario.arms.arm1.gains.kp[1]", "scale": True, "grid": {"low": 0.5, "high": 1.5, "num": 3}},
@@ -145,7 +145,7 @@ def test_samplers_follow_their_distributions(method):
     """2048 draws of each distribution through its inverse CDF: bounds hold exactly, and
     the sample moments are within 5 standard errors of the distribution's (a fixed seed;
     LHS and Sobol are far closer than random)."""
-    from uvmms_study.samplers import Distribution, unit_samples
+    from uvmms.study.samplers import Distribution, unit_samples
 
     n = 2048
     u = unit_samples(method, n, 3, seed=7)
@@ -166,8 +166,8 @@ def test_sobol_indices_equal_salib_on_ishigami():
     the estimator's standard error at N = 1024 is about 0.02)."""
     from SALib.analyze import sobol as salib_sobol
 
-    from uvmms_study.samplers import saltelli
-    from uvmms_study.sobol import sobol_indices
+    from uvmms.study.samplers import saltelli
+    from uvmms.study.sobol import sobol_indices
 
     d, n = 3, 1024
     x = -np.pi + 2 * np.pi * saltelli("sobol", n, d, seed=1)
@@ -185,7 +185,7 @@ def test_sobol_indices_equal_salib_on_ishigami():
 
 def test_summary_metrics_with_dotted_keys(tmp_path):
     """A joint's summary key holds a dot (``arm1.q2``); windows of induced motion are a list."""
-    from uvmms_study import load_study
+    from uvmms.study import load_study
 
     s = load_study(_study(tmp_path, metrics={"q2": {"summary": "joint_tracking.arm1.q2.rms"},
                                              "f": {"summary": "reactions.arm3.force_peak"},
@@ -198,7 +198,7 @@ def test_summary_metrics_with_dotted_keys(tmp_path):
 
 def test_sobol_study_design(tmp_path):
     """sobol_indices: n (d + 2) runs in Saltelli's layout (A, AB_1..AB_d, B per base point)."""
-    from uvmms_study import load_study
+    from uvmms.study import load_study
 
     p = _study(tmp_path, parameters=[
         {"name": "a", "path": "scenario.vehicle_controller.kp[2]", "distribution": {"type": "uniform", "low": 200, "high": 400}},
@@ -213,7 +213,7 @@ def test_sobol_study_design(tmp_path):
 
 def test_expression_evaluator():
     """Signals by name, numpy reductions, a window; anything else refused, never eval'd."""
-    from uvmms_study.metrics import Metric, MetricError, evaluate, parse_expression, signal_names
+    from uvmms.study.metrics import Metric, MetricError, evaluate, parse_expression, signal_names
 
     t = np.linspace(0, 1, 11)
     cols = {"time": t, "vehicle.p_1": t ** 2, "arm1.q_2": -t}
@@ -228,3 +228,62 @@ def test_expression_evaluator():
             parse_expression(bad)
     with pytest.raises(MetricError, match="gives 11 values"):
         evaluate(parse_expression("abs(vehicle.p_1)"), cols)
+
+
+def test_grid_points_are_written_as_the_user_would_read_them(tmp_path):
+    """A grid 100..300 in 4 points: 166.666666667 (12 significant digits), not the division's
+    166.66666666666669; the ends exactly as given; the table's cell is that number."""
+    from uvmms.study import load_study
+    from uvmms.study.table import _cell
+    p = _study(tmp_path, parameters=[{"name": "kp_x", "path": "scenario.vehicle_controller.kp[2]", "unit": "N/m",
+                                      "grid": {"low": 100, "high": 300, "num": 4}}])
+    st = load_study(p)
+    (par,) = st.parameters
+    assert par.values == (100.0, 166.666666667, 233.333333333, 300.0) and par.unit == "N/m"
+    assert _cell(par.values[1]) == "166.666666667"
+
+
+@pytest.mark.parametrize("where,obj,msg", [
+    ("parameters[0].unit", {"parameters": [{"path": "scenario.vehicle_controller.kp[2]", "unit": ["kg"],
+                                            "values": [1, 2]}]}, "short unit string"),
+    ("parameters[0].unit", {"parameters": [{"path": "scenario.vehicle_controller.kp[2]", "unit": "kg", "scale": True,
+                                            "values": [1, 2]}]}, "a scale factor has no unit"),
+    ("metrics.depth.unit", {"metrics": {"depth": {"summary": "depth_hold.max_error", "unit": 3}}}, "short unit string"),
+])
+def test_bad_units_are_named(tmp_path, where, obj, msg):
+    _one(tmp_path, where, msg, **obj)
+
+
+def test_study_plots_label_their_units(tmp_path):
+    """The metric-vs-parameter plot's axes carry the units the study file gives."""
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    from uvmms.study import load_study
+    from uvmms.study.report import _plots
+    p = _study(tmp_path, parameters=[{"name": "kp_z", "path": "scenario.vehicle_controller.kp[2]", "unit": "N/m",
+                                      "values": [200, 300]}],
+               metrics={"depth": {"summary": "depth_hold.max_error", "unit": "m"}})
+    st = load_study(p)
+    rows = [{"status": "completed", "params": {"kp_z": v}, "metrics": {"depth": d}} for v, d in ((200, 0.1), (300, 0.05))]
+    labels = []
+    orig = plt.Figure.savefig
+
+    def grab(fig, *a, **k):
+        labels.extend((ax.get_xlabel(), ax.get_ylabel()) for ax in fig.axes)
+        return orig(fig, *a, **k)
+
+    plt.Figure.savefig = grab
+    try:
+        _plots(st, rows, tmp_path, [])
+    finally:
+        plt.Figure.savefig = orig
+    assert ("kp_z [N/m]", "depth [m]") in labels
+
+
+def test_a_parameter_path_ending_in_an_index_gets_a_valid_default_name(tmp_path):
+    """path scenario.vehicle_controller.kp[2] without a name: 'kp_2' (a name becomes file names)."""
+    from uvmms.study import load_study
+    p = _study(tmp_path, parameters=[{"path": "scenario.vehicle_controller.kp[2]", "values": [200, 300]}])
+    assert [x.name for x in load_study(p).parameters] == ["kp_2"]

@@ -1,7 +1,12 @@
 """Mapping between system-file data (the YAML dict format of ``uvmms_physics``) and flat
 FMI parameters, both ways, so that every number of the system file is an FMI parameter
-with its start value, and a bad value set by another tool is reported under its FMI name."""
+with its start value, and a bad value set by another tool is reported under its FMI name;
+and the start values of a per-system copy of an FMU (``with_start_values``)."""
 from __future__ import annotations
+
+import dataclasses
+import json
+import os
 
 import numpy as np
 
@@ -139,3 +144,61 @@ def parse_with_fmi_names(system: dict, fieldmap: dict[str, str], source: str):
             fmi = next((v for k, v in fieldmap.items() if fld == k or fld.startswith(k + "[") or base == k), None)
             lines.append(f"parameter {fmi} ({fld}): {msg}" if fmi else f"{fld}: {msg}")
         raise ValueError("; ".join(lines)) from None
+
+
+# A per-system copy of an FMU (fmus/build.py standalone_fmu) differs from the FMU of its
+# structure only in its modelDescription's start values and this file, which holds the same
+# values for the slave: its class (one per structure and process) cannot carry them.
+START_VALUES_FILE = "uvmms_start_values.json"
+
+
+def with_start_values(table, resources):
+    """``table`` with the start values of ``<resources>/START_VALUES_FILE`` (name -> value)
+    in place of its own, if the FMU has that file (else ``table`` itself)."""
+    path = os.path.join(resources, START_VALUES_FILE) if isinstance(resources, str) else None
+    if path is None or not os.path.isfile(path):
+        return table
+    with open(path) as fh:
+        values = json.load(fh)
+    out = type(table)()
+    out.groups = dict(table.groups)
+    out.vars = [v if v.name not in values else
+                dataclasses.replace(v, start=float(values[v.name]) if v.type == "Real" else int(values[v.name]))
+                for v in table.vars]
+    return out
+
+
+def nested_numbers(obj: dict, skip: tuple = ()) -> list[tuple[str, str, float]]:
+    """(FMI name, key, value) of every number of a flat data dict whose values are numbers,
+    lists of numbers or lists of such lists (strings and the keys in ``skip`` are left
+    out): ``velocity: [a, b, c]`` gives velocity_1 .. velocity_3, a list of rows
+    ``velocity_<row>_<column>`` (1-based)."""
+    out = []
+
+    def walk(name, key, v):
+        if isinstance(v, bool) or isinstance(v, str) or v is None:
+            return
+        if isinstance(v, (int, float)):
+            out.append((name, key, float(v)))
+        elif isinstance(v, (list, tuple)):
+            for i, x in enumerate(v, 1):
+                walk(f"{name}_{i}", key, x)
+
+    for k, v in obj.items():
+        if k not in skip:
+            walk(k, k, v)
+    return out
+
+
+def with_nested_numbers(obj: dict, values: dict, skip: tuple = ()) -> dict:
+    """``obj`` with each number that ``nested_numbers`` names replaced by ``values[name]``."""
+    def walk(name, v):
+        if isinstance(v, bool) or isinstance(v, str) or v is None:
+            return v
+        if isinstance(v, (int, float)):
+            return values[name]
+        if isinstance(v, (list, tuple)):
+            return [walk(f"{name}_{i}", x) for i, x in enumerate(v, 1)]
+        return v
+
+    return {k: (v if k in skip else walk(k, v)) for k, v in obj.items()}
