@@ -174,7 +174,7 @@ class ExchangePlan:
         """How the slope of connection ``c`` over a step reaches its Real input: "companion"
         (an input "<name>_rate"), "derivative" (the unit interpolates its inputs), or None."""
         u = self.units[self.index[c.dst]]
-        if u.variables[c.dst_var].type != "Real":
+        if getattr(c, "held", False) or u.variables[c.dst_var].type != "Real":
             return None
         rate = u.variables.get(f"{c.dst_var}_rate")
         if rate is not None and rate.type == "Real" and rate.causality == "input":

@@ -40,6 +40,9 @@ class Connection:
     src_var: str
     dst: str
     dst_var: str
+    # sampled data: the source's value at t is held over the step, never interpolated (an
+    # open-loop input such as a step; the coupling algorithms give it no rate)
+    held: bool = False
 
     def __str__(self):
         return f"{self.src}.{self.src_var} -> {self.dst}.{self.dst_var}"

@@ -159,6 +159,28 @@ class Cosine(_Harmonic):
 
 
 @dataclass(frozen=True)
+class Step:
+    """``value`` for start < t <= end, else 0 (the window's rule of every windowed reference):
+    the step input of an open-loop test (``disturbance``, docs/scenario-file.md)."""
+
+    level: float
+    start: float = 0.0
+    end: float = math.inf
+
+    def value(self, t: float) -> float:
+        return self.level if _in_window(t, self.start, self.end) else 0.0
+
+    def rate(self, t: float) -> float:
+        return 0.0
+
+    def breakpoints(self) -> tuple[float, ...]:
+        return _edges(self.start, self.end)
+
+    def to_dict(self) -> dict:
+        return _window_dict({"type": "step", "value": self.level}, self.start, self.end)
+
+
+@dataclass(frozen=True)
 class Ramp:
     """r(t) = offset + slope (t - t0), held at its end values outside start <= t <= end.
 
@@ -286,6 +308,7 @@ REFERENCE_TYPES: dict[str, tuple[type, tuple[str, ...], dict[str, float]]] = {
                {"phase": 0.0, "offset": 0.0, "start": -math.inf, "end": math.inf}),
     "ramp": (Ramp, ("slope",), {"t0": 0.0, "offset": 0.0, "start": -math.inf, "end": math.inf}),
     "wrapped_ramp": (WrappedRamp, ("slope",), {"offset": 0.0, "t0": 0.0}),
+    "step": (Step, ("value",), {"start": 0.0, "end": math.inf}),
 }
 
 

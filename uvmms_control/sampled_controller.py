@@ -148,8 +148,8 @@ class SampledController:
         rec.update(thrust=u, tau=tau, q_ref=q_ref, qd_ref=qd_ref, task=task, v_f=v_f, a_f=a_f)
         self.log.append(rec)
         self._k = k
-        d = self.scenario.disturbance  # a constant wrench, held over the step like the FMU's output
-        w_ext = None if d is None else body_wrench(d.force, d.moment, d.frame == "world", Q)
+        d = self.scenario.disturbance  # the wrench at t_k, held over the step like the FMU's output
+        w_ext = None if d is None else body_wrench(*d.wrench_at(t), d.frame == "world", Q)
         self._last = coarse.Inputs(tau=tau, w_thr=w_thr, fluid_velocity=v_f, fluid_acceleration=a_f, w_ext=w_ext)
         return self._last
 

@@ -177,8 +177,16 @@ def parse_scenario(data: Any, source: str = "<scenario>", base_dir: str | Path |
     disturbance = None
     if top.get("disturbance") is not None:
         from uvmms_physics.disturbance import DisturbanceSpecError, parse_disturbance
+
+        from .references import ReferenceSpecError, make_reference
+
+        def component(obj, field):  # an open-loop input: a reference shape (step, ramp, sine, table ...)
+            try:
+                return make_reference(obj, field, base_dir)
+            except ReferenceSpecError as exc:
+                raise DisturbanceSpecError(exc.problems) from None
         try:
-            disturbance = parse_disturbance(top["disturbance"], "disturbance")
+            disturbance = parse_disturbance(top["disturbance"], "disturbance", component)
         except DisturbanceSpecError as exc:
             for f, msg in exc.problems:
                 rd.bad(f, msg)

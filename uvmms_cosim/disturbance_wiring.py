@@ -23,7 +23,11 @@ def with_disturbance(units: list[UnitSpec], scenario) -> list[UnitSpec]:
         return units
     out = [dataclasses.replace(u, defaults={**u.defaults, "ports": [*u.defaults["ports"], _PORT]})
            if u.kind == "vehicle" else u for u in units]
-    return out + [UnitSpec("disturbance", NAME, {"force": [0.0] * 3, "moment": [0.0] * 3, "frame": "world"})]
+    d = scenario.disturbance
+    data = {"force": [0.0] * 3, "moment": [0.0] * 3, "frame": "world"}
+    if d.profile is not None:  # the open-loop shapes are the unit's build data (its numbers stay parameters)
+        data["profile"] = d.to_dict()["profile"]
+    return out + [UnitSpec("disturbance", NAME, data)]
 
 
 def disturbance_system(scenario, board: PortBoard, *, coupling: str = "articulated", vehicle: str = "vehicle"
@@ -38,6 +42,8 @@ def disturbance_system(scenario, board: PortBoard, *, coupling: str = "articulat
         cons += board.connect(NAME, "Ma", vehicle, f"Ma{k}") + board.connect(NAME, "b", vehicle, f"b{k}")
     else:
         cons += board.connect(NAME, "w", vehicle, f"w{k}")
+    if d.profile is not None:  # an open-loop input is sampled data: held over the step, as in the monolithic run
+        cons = [dataclasses.replace(c, held=True) if c.src == NAME else c for c in cons]
     params = {**{f"force_{i + 1}": float(d.force[i]) for i in range(3)},
               **{f"moment_{i + 1}": float(d.moment[i]) for i in range(3)}, "world": int(d.frame == "world")}
     return ([Component(NAME, str(board.path(NAME)), params)], cons, [f"{NAME}.w_{i}" for i in range(1, 7)])

@@ -5,6 +5,7 @@ monolithic reference (``uvmms_control.sampled_controller``)."""
 from __future__ import annotations
 
 import dataclasses
+import math
 
 import numpy as np
 
@@ -27,22 +28,59 @@ class DisturbanceSpec:
     force: tuple[float, float, float]
     moment: tuple[float, float, float]
     frame: str = "world"
+    # open loop: (6,) per component (fx fy fz mx my mz) None (the constant above) or a
+    # reference with value(t) and to_dict() (uvmms_control.references), held over each step
+    profile: tuple | None = None
+
+    def wrench_at(self, t: float) -> tuple[np.ndarray, np.ndarray]:
+        """(force (3,), moment (3,)) at time t: the constants, or the profile's values."""
+        c = np.array([*self.force, *self.moment], dtype=float)
+        if self.profile is not None:
+            for i, r in enumerate(self.profile):
+                if r is not None:
+                    c[i] = r.value(t)
+        return c[:3], c[3:]
 
     def to_dict(self) -> dict:
-        return {"force": list(self.force), "moment": list(self.moment), "frame": self.frame}
+        out = {"force": list(self.force), "moment": list(self.moment), "frame": self.frame}
+        if self.profile is not None:
+            out["profile"] = [None if r is None else r.to_dict() for r in self.profile]
+        return out
 
 
-def parse_disturbance(raw, where: str = "disturbance") -> DisturbanceSpec:
+def parse_disturbance(raw, where: str = "disturbance", component=None) -> DisturbanceSpec:
     """A scenario's ``disturbance: {force: [fx, fy, fz], moment: [mx, my, mz], frame: world|body}``
     (force and moment default to zero, frame to world); DisturbanceSpecError listing every
-    bad field."""
+    bad field. ``component(obj, field)``, when given, reads a component that is not a number
+    (a reference shape: the open-loop input) and returns an object with ``value(t)``, or
+    raises DisturbanceSpecError."""
     if not isinstance(raw, dict):
         raise DisturbanceSpecError([(where, f"expected a mapping with force, moment, frame; got {raw!r}")])
     probs = [(f"{where}.{k}", "unknown key; expected force, moment, frame") for k in raw
              if k not in ("force", "moment", "frame")]
     vec = {}
-    for key, unit in (("force", "N"), ("moment", "N.m")):
+    profile: list = [None] * 6
+    for j, (key, unit) in enumerate((("force", "N"), ("moment", "N.m"))):
         v = raw.get(key, [0.0, 0.0, 0.0])
+        if component is not None and isinstance(v, list) and len(v) == 3 and any(isinstance(x, dict) for x in v):
+            consts = []
+            for i, x in enumerate(v):
+                if isinstance(x, dict):
+                    try:
+                        profile[3 * j + i] = component(x, f"{where}.{key}[{i}]")
+                    except DisturbanceSpecError as exc:
+                        probs += exc.problems
+                    consts.append(0.0)
+                else:
+                    try:
+                        consts.append(float(x))
+                    except (TypeError, ValueError):
+                        consts.append(math.nan)
+                    if not math.isfinite(consts[-1]) or isinstance(x, bool):
+                        probs.append((f"{where}.{key}[{i}]", f"expected a finite number ({unit}) or a reference "
+                                                             f"mapping (type: step, ramp, sine, ...), got {x!r}"))
+            vec[key] = tuple(consts)
+            continue
         try:
             a = np.asarray(v, dtype=float)
         except (TypeError, ValueError):
@@ -56,7 +94,8 @@ def parse_disturbance(raw, where: str = "disturbance") -> DisturbanceSpec:
         probs.append((f"{where}.frame", f"expected one of {', '.join(FRAMES)}, got {frame!r}"))
     if probs:
         raise DisturbanceSpecError(probs)
-    return DisturbanceSpec(vec["force"], vec["moment"], frame)
+    return DisturbanceSpec(vec["force"], vec["moment"], frame,
+                           tuple(profile) if any(r is not None for r in profile) else None)
 
 
 def body_wrench(force, moment, world: bool, Q, out=None) -> np.ndarray:

@@ -50,6 +50,11 @@ class DisturbanceSlave(BulkSlave):
         if self.ints["world"] not in (0, 1):
             raise UnitError(f"parameter world: expected 0 (vehicle frame) or 1 (world frame), got {self.ints['world']}")
         self._W = np.empty(6)
+        prof = self.DEFAULTS.get("profile")  # the build data (UnitSpec defaults)
+        self._profile = None
+        if prof:  # open loop: the components given as reference shapes, evaluated at each communication point
+            from uvmms_control.references import make_reference
+            self._profile = [None if p is None else make_reference(p, f"profile[{i}]") for i, p in enumerate(prof)]
 
     def step(self, t, dt):  # no state: the outputs follow the port's attitude at each point
         pass
@@ -59,7 +64,13 @@ class DisturbanceSlave(BulkSlave):
         n = float(np.linalg.norm(Q))
         if not (np.isfinite(n) and n > 0):
             raise UnitError(f"input QA: expected a unit quaternion, got {Q.tolist()}")
-        body_wrench(self.g("force"), self.g("moment"), bool(self.ints["world"]), Q / n, self._W)
+        f, m = self.g("force").copy(), self.g("moment").copy()
+        if self._profile is not None:
+            t = self._time
+            for i, r in enumerate(self._profile):
+                if r is not None:
+                    (f if i < 3 else m)[i % 3] = r.value(t)
+        body_wrench(f, m, bool(self.ints["world"]), Q / n, self._W)
         self.g("Ma")[:] = 0.0
         self.g("b")[:] = -self._W
         self.g("w")[:] = self._W
