@@ -66,6 +66,7 @@ SLAVES = {
     "current": ("fmus.environment.current", "CurrentSlave"),
     "thrusters": ("fmus.actuators.thrusters", "ThrustersSlave"),
     "disturbance": ("fmus.environment.disturbance", "DisturbanceSlave"),
+    "torque_profile": ("fmus.controllers.torque_profile", "TorqueProfileSlave"),
 }
 
 

@@ -37,8 +37,9 @@ def test_builtin_modes_registered_with_their_properties():
         [(False, False), (True, False), (True, True), (True, False)]
     with pytest.raises(ValueError, match="already registered"):
         register(HoldMode())
-    with pytest.raises(ValueError, match="unknown arm mode 'torque'"):
-        arm_mode("torque")
+    with pytest.raises(ValueError, match="unknown arm mode 'dance'"):
+        arm_mode("dance")
+    assert "torque" in arm_mode_names() and arm_mode("torque").build_pid(None) is None  # open loop
 
 
 def test_hold_equals_joint_mode_on_constant_references(hold_and_joint):

@@ -64,3 +64,49 @@ def test_the_profile_is_read_and_named(tmp_path):
     b.set("disturbance", {"force": [{"type": "step"}, "x", 0]})
     fields = [f for f, _ in b.validate()]
     assert "disturbance.force[0].value" in fields and "disturbance.force[1]" in fields
+
+
+def _pendulum_torque(tmp_path, stop=2.0):
+    """One link on a fixed vehicle, its axis vertical (no gravity torque), in no fluid: a
+    torque step tau gives q = tau (t - t0)^2 / (2 J), J = I_zz + m r^2."""
+    sys_ = {"format": "uvmms-system/1", "environment": {"fluid_density": 0.0},
+            "vehicle": {"fixed": True, "body": {"mass": 10.0, "inertia": [0.2, 0.3, 0.3],
+                                                "center_of_gravity": [0, 0, 0], "volume": 0.0}},
+            "manipulators": [{"name": "arm", "end_effector": [0.2, 0, 0], "joints": [{
+                "type": "revolute", "effort_limit": 1.0,
+                "link": {"mass": 0.5, "inertia": [1e-4, 2e-3, 2e-3], "center_of_gravity": [0.1, 0, 0],
+                         "volume": 0.0}}]}]}
+    p = tmp_path / "pendulum.yaml"
+    p.write_text(yaml.safe_dump(sys_))
+    return (ScenarioBuilder(p, stop_time=stop, step_size=0.01, integration_step=0.001)
+            .vehicle_controller(enabled=False)
+            .arm("arm", "torque", reference={"tau1": {"type": "step", "value": 0.05, "start": 0.5}}))
+
+
+@pytest.mark.integration
+def test_open_loop_joint_torque_step(tmp_path):
+    """Mode torque: q = tau (t - 0.5)^2 / (2 J) after the step (monolithic, RK4: exact for a
+    constant acceleration), and the FMUs equal the monolithic run to 1e-9."""
+    from uvmms_control import run_monolithic
+    from uvmms_cosim.scenario_run import run_scenario_cosim
+    sc = _pendulum_torque(tmp_path).build()
+    mono = run_monolithic(sc)
+    J = 2e-3 + 0.5 * 0.1 ** 2
+    t = mono.t
+    want = np.where(t > 0.5, 0.05 * (t - 0.5) ** 2 / (2 * J), 0.0)
+    # the step acts from the first sample after 0.5 s (start < t): 0.51 s on the 10 ms grid
+    want = np.where(t > 0.51, 0.05 * (t - 0.51) ** 2 / (2 * J), 0.0)
+    assert np.max(np.abs(mono.x[:, 13] - want)) < 1e-9
+    co = run_scenario_cosim(sc)
+    n = min(len(t), len(co.column("time")))
+    assert np.max(np.abs(co.column("arm.q_1")[:n] - mono.x[:n, 13])) < 1e-9
+
+
+def test_a_torque_arm_reads_only_its_torques(tmp_path):
+    b = _pendulum_torque(tmp_path)
+    b.arm("arm", "torque", reference={"tau1": 0.1}, gains={"kp": [1], "ki": [0], "kd": [0]})
+    probs = b.validate()
+    assert probs and probs[0][0] == "arms.arm.gains" and "open loop" in probs[0][1]
+    b.arm("arm", "torque", reference={"q1": 0.1})
+    fields = [f for f, _ in b.validate()]
+    assert "arms.arm.reference.q1" in fields

@@ -167,7 +167,7 @@ CASES = [
       ("arms.3", "arm 'arm3' is given twice (by name and by index)"),
       ("arms.arm1", "expected a mapping with keys ['effort_limit', 'feedforward', 'gains', 'ik', 'mode', 'reference', "
                     "'start'], got int"),
-      ("arms.arm2.mode", "unknown arm mode 'dance'; expected one of ['passive', 'joint', 'task', 'hold']"),
+      ("arms.arm2.mode", "unknown arm mode 'dance'; expected one of ['passive', 'joint', 'task', 'hold', 'torque']"),
       ("arms.arm4.gains", "unknown gain preset 'nope'; expected one of ['table5', 'table5_q1_pd'] or {kp, ki, kd}")]),
     ("initial arms after an unknown one", lambda d: d.update(initial_state={"arms": {
         "arm9": {"q": [0, 0, 0]}, "arm1": {"q": [0.1, 0.2, 0.3]}, 1: {"q": [0, 0, 0]}, "arm2": {"q": [1, 2]}}}),
@@ -179,7 +179,7 @@ CASES = [
      [("vehicle_reference.z.period", "expected a positive period (s), got -1.0")]),
     ("unknown joint reference type", lambda d: d["definitions"]["arm"]["reference"].update(q2={"type": "wobble"}),
      [(f"arms.arm{k}.reference.q2.type", "unknown reference type 'wobble'; expected one of ['constant', 'cosine', "
-                                         "'ramp', 'sequence', 'sine', 'table', 'waypoints', 'wrapped_ramp']")
+                                         "'ramp', 'sequence', 'sine', 'step', 'table', 'waypoints', 'wrapped_ramp']")
       for k in (1, 2, 3, 4)]),
     ("reference table beside the scenario file",  # a relative CSV path is resolved in the scenario's folder
      lambda d: d["definitions"]["arm"]["reference"].update(q2={"type": "table", "file": "no_such.csv", "column": "q1"}),
@@ -203,7 +203,7 @@ CASES = [
                     "'start'], got str")]),
     ("arm without mode", _put(lambda d: d["arms"], "arm2", {}), [("arms.arm2.mode", "missing required key")]),
     ("unknown arm mode", _put(lambda d: d["arms"], "arm2", {"mode": "free"}),
-     [("arms.arm2.mode", "unknown arm mode 'free'; expected one of ['passive', 'joint', 'task', 'hold']")]),
+     [("arms.arm2.mode", "unknown arm mode 'free'; expected one of ['passive', 'joint', 'task', 'hold', 'torque']")]),
     ("gains on a passive arm", _put(lambda d: d["arms"], "arm2", {"mode": "passive", "gains": "table5"}),
      [("arms.arm2.gains", "not used by a passive arm (its joint torques are exactly zero)")]),
     ("unknown gain preset", lambda d: d["arms"].update(arm1=dict(d["arms"]["arm1"], gains="table6")),

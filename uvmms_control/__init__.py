@@ -17,6 +17,7 @@ so the FMU adapters can wrap the same code the monolithic reference runs:
 Never imports fmpy or pythonfmu.
 """
 from . import hold_mode  # noqa: F401  (registers the arm mode "hold")
+from . import torque_mode  # noqa: F401  (registers the arm mode "torque": open-loop joint torques)
 from .allocation import ALLOCATIONS, BoundedAllocation, PseudoInverseAllocation
 from .builder import ScenarioBuilder
 from .ik import ArmIK, forward_position, position_jacobian

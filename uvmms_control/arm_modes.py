@@ -71,6 +71,10 @@ class ArmMode:
     def build_pid(self, spec, model=None, x0=None) -> JointPID | None:
         return None
 
+    def open_loop_torque(self, spec, t: float) -> np.ndarray | None:
+        """(L,) joint torques given directly at t (an open-loop mode), or None."""
+        return None
+
     def initial_integral(self, spec, model, x0) -> np.ndarray | None:
         return None
 

@@ -130,6 +130,9 @@ class SampledController:
         for a, pid, ts, ff, sl, const in zip(self.scenario.arms, self.pids, self.tasks, self.feedforwards,
                                              self._slices, self._const_refs):
             if pid is None:
+                tq = a.control.open_loop_torque(a, t)  # an open-loop arm (mode torque): the torques as given
+                if tq is not None:
+                    tau[sl] = tq
                 continue
             if ts is not None:  # task space: IK of the end-effector reference, and the tracking error at t_k
                 smp = ts.evaluate(t)

@@ -73,6 +73,7 @@ class ArmControlSpec:
     effort_limit: np.ndarray | None = None  # (L,) N m
     joint_reference: tuple[Reference, ...] | None = None  # (L,) mode "joint"
     task_reference: tuple[Reference, ...] | None = None  # x y z [roll pitch yaw] in A_k, mode "task"
+    torque_reference: tuple[Reference, ...] | None = None  # (L,) N m or N, open loop, mode "torque"
     ik_options: dict = field(default_factory=dict)  # ArmIK keyword arguments
     feedforward: str = "none"  # | "gravity": static gravity and buoyancy torques added (feedforward.py)
     start: str = "rest"  # | "equilibrium": integrator preset to hold the initial pose

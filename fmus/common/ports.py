@@ -64,6 +64,8 @@ def port_annotations(table) -> ET.Element | None:
     reals = table.reals()
     for group, decl in table.ports.items():
         vs = reals[table.groups[group]]
+        if not vs:  # an empty group (e.g. a references unit with no signal to give) is no port
+            continue
         units = [v.unit for v in vs]
         ET.SubElement(pe, "Port", {"name": group, "causality": vs[0].causality, "kind": decl.kind,
                                    "frame": decl.frame, "size": str(len(vs)),
