@@ -57,6 +57,12 @@ def unit_specs() -> dict:
     with_p = payload_wiring.with_payload(plant_units(pick.system_path), pick, False)
     out["payload"] = next(u for u in with_p if u.kind == "payload")
     out["carrier"] = next(u for u in with_p if u.kind == "manipulator" and u.defaults.get("ports"))
+    from uvmms_control import ScenarioBuilder  # an arm played open-loop torques (a step, a constant, a sine)
+
+    torque = (ScenarioBuilder(paper, stop_time=1.0, step_size=0.01).vehicle_controller(enabled=False)
+              .arm("arm1", "torque", reference={"tau1": {"type": "step", "value": 0.05, "start": 0.02}, "tau2": 0.1,
+                                                "tau3": {"type": "sine", "amplitude": 0.2, "period": 0.05}}))
+    out["torque_profile"] = next(u for u in controller_units(torque.build()) if u.kind == "torque_profile")
     from fmus.build import UnitSpec  # the disturbance: a constant wrench in the world frame (turned by QA)
     out["disturbance"] = UnitSpec("disturbance", "disturbance",
                                   {"force": [3.0, -2.0, 1.0], "moment": [0.1, 0.2, -0.3], "frame": "world"})
