@@ -227,6 +227,19 @@ def edit_if_faulty(path: str | Path) -> bool:
     return changed
 
 
+UNPACK_HOOK = f"pythonfmu-0.7.0-exit-destructor-edit{EDIT_VERSION}"  # the hook's name (orchestrator.fmu_files)
+
+
+def unpack_hook(folder: Path, names: list[str]) -> list[str]:
+    """The edit as an unpack hook (``orchestrator.fmu_files.register_unpack_hook``): every
+    Linux binary of an unpacked FMU that is pythonfmu 0.7.0's export library with its exit
+    destructor still live is edited in the copy; returns the names edited. Registered by
+    the application (uvmms_cosim) so that a user's pythonfmu FMU cannot abort our process
+    at exit; the orchestrator alone edits nothing."""
+    return [n for n in names if n.startswith(f"binaries/{PLATFORM}/") and n.endswith(".so")
+            and edit_if_faulty(Path(folder) / n)]
+
+
 def _file_offset(data, addr, name, size=8) -> int:
     """Where the ``size`` bytes at load address ``addr`` are in the file (a PT_LOAD segment)."""
     _, _, _, _, _, phoff, _, _, _, phentsize, phnum, _, _, _ = _EHDR.unpack_from(data)

@@ -1,15 +1,22 @@
 """FMU and SSP files on disk: a modelDescription read once per file version, and a zip
-unpacked once per content into a folder that later processes reuse."""
+unpacked once per content into a folder that later processes reuse.
+
+Unpacking goes through the bounded extractor (orchestrator/archive.py): a bad archive is
+refused with one line before anything is written. What an application needs done to an
+unpacked copy (for uvmms: pythonfmu 0.7.0's faulty exit destructor dropped from a binary)
+is injected with ``register_unpack_hook``; without a hook, an archive is unpacked as it is.
+"""
 from __future__ import annotations
 
 import functools
 import json
 import os
-import zipfile
-import zlib
+import shutil
 from pathlib import Path
+from typing import Callable
 
-from fmus.cache import cache_root, file_sha256
+from . import archive
+from .store import cache_root, cached_entry, file_sha256
 
 CACHE_ROOT = cache_root()  # unpacked FMUs under fmu/, SSP packages under ssp/
 
@@ -25,6 +32,8 @@ def model_description(path):
 def _model_description(path: str, size: int, mtime_ns: int):
     from fmpy import read_model_description
 
+    if not os.path.isdir(path):
+        archive.plan(path)  # a bad archive is refused before fmpy reads a member of it
     return read_model_description(path)
 
 
@@ -38,51 +47,67 @@ def content_hash(path) -> str:
     return file_sha256(path)[:24]
 
 
-MANIFEST = ".manifest.json"  # {member name: [size, CRC-32]} of the unpacked files, written last
-UNPACK_VERSION = "e1"  # part of every unpacked folder's name: bump when fill() changes what it writes
+MANIFEST = ".manifest.json"  # {"files": {member name: [size, sha256]}, "hooks": [...]}, written last
+UNPACK_VERSION = "e2"  # part of every unpacked folder's name: bump when fill() changes what it writes
+
+# name -> hook(folder, file names) -> names of the files it changed; run on every copy
+# unpacked after registration (their names are part of the copy's folder name)
+_HOOKS: dict[str, Callable[[Path, list[str]], list[str]]] = {}
+
+
+def register_unpack_hook(name: str, hook: Callable[[Path, list[str]], list[str]]) -> None:
+    """Have ``hook(folder, names)`` run on every archive this process unpacks from now on,
+    after extraction and before the copy is sealed; it returns the names of the files it
+    changed (their hashes are taken after it). ``name`` identifies what the hook does
+    (bump it when that changes): copies unpacked with and without it are kept apart."""
+    _HOOKS[name] = hook
+
+
+def _hooks_key() -> str:
+    import hashlib
+
+    return hashlib.sha256("\n".join(sorted(_HOOKS)).encode()).hexdigest()[:8] if _HOOKS else "plain"
+
+
+def _pycache(rel: str) -> bool:
+    return "__pycache__" in rel.split("/")
 
 
 def _unpacked_problem(folder: Path) -> str | None:
     """Why an unpacked copy cannot be used ("missing", or the first damaged file), or None.
-    Checks every file of the zip against its size and CRC-32 (files added later, such
-    as numba's caches, are not the zip's and are left alone)."""
+    Every file the extractor wrote is checked against its size and sha256, opened by the
+    names it wrote (never a name the archive chose that was not checked) without following
+    links; any other file is unexpected, except Python's bytecode caches, which are not
+    trusted: they are deleted (Python writes them again)."""
     try:
         manifest = json.loads((folder / MANIFEST).read_text())
+        files = manifest["files"]
     except FileNotFoundError:
         return "missing" if not folder.exists() else "incomplete (no manifest)"
-    except (OSError, ValueError):
+    except (OSError, ValueError, KeyError, TypeError):
         return "its manifest is unreadable"
-    for name, (size, crc) in manifest.items():
-        f = folder / name
-        try:
-            if f.stat().st_size != size:
-                return f"{name} has {f.stat().st_size} bytes, expected {size}"
-            if zlib.crc32(f.read_bytes()) != crc:
-                return f"{name} does not match its CRC-32"
-        except FileNotFoundError:
-            return f"{name} is missing"
-    return None
+    for d, dirs, _ in os.walk(folder):
+        if "__pycache__" in dirs and not os.path.islink(os.path.join(d, "__pycache__")):
+            shutil.rmtree(os.path.join(d, "__pycache__"), ignore_errors=True)
+    return archive.check(folder, files, lambda rel: rel == MANIFEST or _pycache(rel))
 
 
 def unpack_once(path, root: Path) -> Path:
-    """The zip ``path`` unpacked into ``root/<content hash>``, done once: a folder is only
+    """The archive ``path`` unpacked into ``root/<content hash>``, done once: a folder is only
     used once it is complete (unpacked under a unique temporary name, then renamed), so
     processes running at the same time share it safely. A copy whose files no longer
-    match the zip (truncated, altered, deleted) is unpacked again, with a message."""
-    from fmus.cache import cached_entry
-    from fmus.export_binary import PLATFORM, edit_if_faulty
+    match the archive (truncated, altered, deleted, replaced, added) is unpacked again,
+    with a message. A bad archive raises archive.ArchiveError (one line, nothing kept)."""
+    archive.plan(path)  # refuse a bad archive before any folder is made
 
     def fill(folder: Path) -> None:
-        with zipfile.ZipFile(path) as z:
-            z.extractall(folder)
-            manifest = {i.filename: [i.file_size, i.CRC] for i in z.infolist() if not i.is_dir()}
-        # a pythonfmu 0.7.0 binary that still runs its faulty exit destructor (a user's
-        # pythonfmu FMU; ours carry the edited one) is edited in the copy we load, so that
-        # it cannot corrupt this process's heap at exit (docs/fmi-tools.md)
-        for name in manifest:
-            if name.startswith(f"binaries/{PLATFORM}/") and name.endswith(".so") and edit_if_faulty(folder / name):
-                manifest[name][1] = zlib.crc32((folder / name).read_bytes())
-        (folder / MANIFEST).write_text(json.dumps(manifest))
+        if any(check_name == MANIFEST for _, check_name in archive.plan(path)):
+            raise archive.ArchiveError(f"{path}: member {MANIFEST!r}: a name this cache reserves")
+        files = archive.extract(path, folder)
+        for key, hook in sorted(_HOOKS.items()):
+            for name in hook(folder, sorted(files)):
+                files[name] = [(folder / name).stat().st_size, file_sha256(folder / name)]
+        (folder / MANIFEST).write_text(json.dumps({"files": files, "hooks": sorted(_HOOKS)}))
 
-    target = Path(root) / f"{content_hash(path)}-{UNPACK_VERSION}"
+    target = Path(root) / f"{content_hash(path)}-{UNPACK_VERSION}-{_hooks_key()}"
     return cached_entry(target, _unpacked_problem, fill, f"the unpacked copy {target} of {path}", "unpacking it again")

@@ -34,6 +34,7 @@ import zipfile
 from dataclasses import dataclass, field
 from pathlib import Path
 
+from .archive import ArchiveError
 from .fmu_files import CACHE_ROOT, model_description, unpack_once, variables
 from .system import Component, Connection, SystemStructure
 
@@ -295,7 +296,10 @@ def locate(path, ssd_name: str = "SystemStructure.ssd") -> tuple[Path, Path]:
         return path, path.parent
     if not zipfile.is_zipfile(path):
         raise SspError(path, ["not an SSP package (.ssp zip), an .ssd file or an SSP folder"])
-    folder = unpack_once(path, CACHE_ROOT / "ssp")
+    try:
+        folder = unpack_once(path, CACHE_ROOT / "ssp")
+    except ArchiveError as exc:  # refused before anything was written
+        raise SspError(path, [str(exc).removeprefix(f"{path}: ")]) from None
     return folder / ssd_name, folder
 
 

@@ -32,6 +32,7 @@ from pathlib import Path
 
 import numpy as np
 
+import uvmms_cosim  # noqa: F401  (registers the application's unpack hook with the orchestrator)
 from orchestrator import ALGORITHMS
 
 ROOT = Path(__file__).resolve().parents[1]
