@@ -36,7 +36,7 @@ import numpy as np
 from pythonfmu import Fmi2Causality, Fmi2Slave, Fmi2Variability, Integer, Real
 from pythonfmu.enums import Fmi2Status
 
-from . import fmu_state
+from . import fmu_state, state_refusal
 from .variables import Table
 
 _MODULE_DICT_REFS: list = []
@@ -75,6 +75,7 @@ class BulkSlave(Fmi2Slave):
     license = "MIT"
     version = "0.1.0"
     DEFAULTS: dict = {}  # set by the generated module: the unit's description (system data)
+    REFUSE_BY_RAISING = False  # True in a built FMU: a refused state raises (fmi2Error, state_refusal.py)
     MONITOR_GROUPS: tuple = ()  # output groups computed only when read (compute_monitors)
     STATE_OUTPUTS = False  # True: compute_state_outputs serves a read of state-only outputs after a step
     PARTIAL_GROUPS: tuple = ()  # input groups whose change alone compute_outputs_partial serves
@@ -86,6 +87,7 @@ class BulkSlave(Fmi2Slave):
     def __init__(self, **kwargs):
         super().__init__(**kwargs)
         _balance_module_dict_ref(type(self))
+        state_refusal.track(self)
         doc = self.__class__.__doc__
         self.description = " ".join(doc.strip().split("\n\n")[0].split()) if doc else None  # first paragraph
         self.tab = tab = self.table(self.DEFAULTS)
@@ -366,6 +368,8 @@ class BulkSlave(Fmi2Slave):
     def _set_fmu_state(self, state):
         if isinstance(state, RejectedState):
             self.log(f"{self.instance_name}: fmi2SetFMUstate: {state.rejected}", Fmi2Status.error)
+            if self.REFUSE_BY_RAISING:  # fmi2Error through our edited binary (state_refusal.py)
+                state_refusal.refuse(self, state.rejected)
             return False
         try:
             self.r[:] = state["r"]
@@ -391,9 +395,12 @@ class BulkSlave(Fmi2Slave):
             state["fp"] = fp
             return state
         except fmu_state.StateRejected as exc:
-            return RejectedState(f"fmi2DeSerializeFMUstate: {exc}")
-        except Exception as exc:  # never raise through the C layer
-            return RejectedState(f"fmi2DeSerializeFMUstate: {exc!r}")
+            why = f"fmi2DeSerializeFMUstate: {exc}"
+        except Exception as exc:  # never raise through the C layer but as below
+            why = f"fmi2DeSerializeFMUstate: {exc!r}"
+        if cls.REFUSE_BY_RAISING:  # fmi2Error through our edited binary (state_refusal.py)
+            state_refusal.refuse_in_class(cls, why)
+        return RejectedState(why)
 
 
 class PlantSlave(BulkSlave):
