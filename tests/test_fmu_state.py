@@ -3,16 +3,21 @@ through the real fmpy and the real FMU binary (pythonfmu's, exit destructor drop
 exact round trip, and every buffer the FMU did not write refused with the reason, no
 pickle run, the instance left as it was and working.
 
-pythonfmu's binary turns any exception in the slave's state methods into fmi2Fatal (and
-destroys the instance), so fmi2DeSerializeFMUstate cannot refuse a buffer: it returns
-fmi2OK with a placeholder state, and fmi2SetFMUstate of that placeholder logs the reason
-as an [ERROR], changes nothing and returns fmi2OK. That is what is asserted.
+pythonfmu 0.7.0's binary returns fmi2OK from its state functions whatever the slave
+returns, and fmi2Fatal on an exception; our FMUs' binary is edited to return fmi2Error
+there, and the slave keeps its instance alive through the exception
+(fmus/common/state_refusal.py). So a refused buffer is fmi2Error from
+fmi2DeSerializeFMUstate, a state of another FMU fmi2Error from fmi2SetFMUstate, each with
+the reason logged, and the instance goes on as it was: asserted from fmpy and from a C
+host (tests/host/state_host.c).
 
 Exactness: the state is the Real buffer, the Integer values, the time and the unit's own
 state as float64 arrays; restoring it and stepping again repeats the same floating-point
 operations on the same numbers, so the outputs agree bit for bit (no tolerance)."""
 import ast
 import pickle
+import shutil
+import sysconfig
 from pathlib import Path
 
 import numpy as np
@@ -23,6 +28,7 @@ from orchestrator.fmu import FmuInstance
 pytestmark = pytest.mark.integration
 ROOT = Path(__file__).resolve().parents[1]
 H = 0.01
+LIBPYTHON = Path(sysconfig.get_config_var("LIBDIR") or "") / (sysconfig.get_config_var("LDLIBRARY") or "")
 
 
 def _started(name, path):
@@ -86,14 +92,19 @@ def _snapshot(fmu):
     return blob
 
 
+FMI2_ERROR = 3
+
+
 def _refused(fmu, data):
-    """Hand ``data`` to the FMU as a state; returns the messages it logged. Asserts the
-    statuses pythonfmu's binary gives (fmi2OK for both calls) and that nothing changed."""
+    """Hand ``data`` to the FMU as a state; returns the messages it logged. Asserts that
+    fmi2DeSerializeFMUstate returns fmi2Error and that nothing changed."""
+    from fmpy.fmi1 import FMICallException
+
     before = _snapshot(fmu)
     fmu.messages.clear()  # a bounded deque of the unit's last log lines
-    state = fmu.fmu.deSerializeFMUstate(data)  # fmpy raises on any status worse than fmi2Warning
-    assert fmu.fmu.fmi2SetFMUstate(fmu.fmu.component, state) == 0  # fmi2OK, the reason logged
-    fmu.free_state(state)
+    with pytest.raises(FMICallException) as e:  # fmpy raises on any status worse than fmi2Warning
+        fmu.fmu.deSerializeFMUstate(data)
+    assert e.value.status == FMI2_ERROR, e.value
     log = list(fmu.messages)
     assert _snapshot(fmu) == before  # the instance untouched
     return log
@@ -121,8 +132,9 @@ def test_foreign_truncated_tampered_and_pickle_buffers_are_refused(arm, paper_fm
     for what, (data, reason) in cases.items():
         log = _refused(fmu, data)
         errors = [m for m in log if m.startswith("[ERROR]")]
-        assert len(errors) == 1 and "fmi2SetFMUstate: fmi2DeSerializeFMUstate" in errors[0], (what, log)
+        assert len(errors) == 1 and "fmi2DeSerializeFMUstate" in errors[0], (what, log)
         assert reason in errors[0], (what, log)
+        assert not [m for m in log if m.startswith("[FATAL]")], (what, log)
     assert not marker.exists()  # no pickle ran
     # the instance is intact: the saved state still restores and steps (the refusals'
     # messages read, as a master would)
@@ -131,6 +143,66 @@ def test_foreign_truncated_tampered_and_pickle_buffers_are_refused(arm, paper_fm
     fmu.set_state(state)
     fmu.free_state(state)
     assert np.all(np.isfinite(_run(fmu, out, 10 * H, 2)))
+
+
+def test_a_state_of_another_fmu_is_fmi2error_from_set(arm, paper_fmus):
+    """fmi2SetFMUstate with the state the vehicle FMU gave (one process, both pythonfmu):
+    fmi2Error, the reason logged, the arm unchanged and still stepping."""
+    fmu, out, blob = arm
+    vehicle = _started("vehicle", paper_fmus["vehicle"])
+    try:
+        vstate = vehicle.get_state()
+        before = _snapshot(fmu)
+        fmu.messages.clear()
+        from fmpy.fmi1 import FMICallException
+
+        with pytest.raises(FMICallException) as e:
+            fmu.fmu.fmi2SetFMUstate(fmu.fmu.component, vstate)
+        assert e.value.status == FMI2_ERROR
+        assert any("not taken from this FMU" in m for m in fmu.messages if m.startswith("[ERROR]")), fmu.messages
+        assert _snapshot(fmu) == before
+        vehicle.free_state(vstate)
+    finally:
+        vehicle.close()
+    fmu.messages.clear()  # read, as a master would
+    assert np.all(np.isfinite(_run(fmu, out, 10 * H, 2)))
+
+
+@pytest.mark.skipif(shutil.which("gcc") is None, reason="no C compiler on this machine")
+@pytest.mark.skipif(not sysconfig.get_config_var("Py_ENABLE_SHARED") or not LIBPYTHON.is_file(),
+                    reason="this Python has no shared libpython")
+def test_refused_buffers_are_fmi2error_in_a_c_host(arm, paper_fmus, tmp_path):
+    """The same refusals seen by a native host (tests/host/state_host.c): every bad buffer
+    fmi2Error from fmi2DeSerializeFMUstate, then its own state restores (fmi2OK) and it
+    steps on (fmi2OK), exit 0."""
+    import os
+    import subprocess
+    import sys
+    import zipfile
+
+    from fmpy import read_model_description
+
+    _, _, blob = arm
+    host = tmp_path / "state_host"
+    subprocess.run(["gcc", "-O1", "-o", str(host), str(ROOT / "tests" / "host" / "state_host.c"), "-ldl"], check=True)
+    bad = {"random": os.urandom(len(blob)), "truncated": blob[:-9], "pickle": pickle.dumps({"x": 1}),
+           "tampered": blob[:40] + bytes([blob[40] ^ 1]) + blob[41:]}  # an arm state of another run
+    for k, v in bad.items():
+        (tmp_path / k).write_bytes(v)
+    fmu = paper_fmus["arm1"]
+    md = read_model_description(str(fmu))
+    unz = tmp_path / "arm1"
+    zipfile.ZipFile(fmu).extractall(unz)
+    so = unz / "binaries" / "linux64" / f"{md.coSimulation.modelIdentifier}.so"
+    env = dict(os.environ, PYTHONHOME=sys.base_prefix, PYTHONPATH=sysconfig.get_paths()["purelib"], UVMMS_NO_JIT="1")
+    res = subprocess.run([str(host), str(LIBPYTHON), str(so), (unz / "resources").as_uri(), md.guid, repr(H),
+                          *[str(tmp_path / k) for k in bad]], capture_output=True, text=True, env=env, timeout=300,
+                         cwd=tmp_path)
+    assert res.returncode == 0, res.stdout + res.stderr
+    lines = res.stdout.splitlines()
+    assert lines == [f"deserialize {tmp_path / k} {FMI2_ERROR}" for k in bad] + ["restore 0", "step 0"], \
+        res.stdout + res.stderr
+    assert res.stderr.count("fmi2DeSerializeFMUstate: ") >= len(bad) and "status 4]" not in res.stderr, res.stderr
 
 
 def test_no_pickle_on_the_state_path():

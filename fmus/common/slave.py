@@ -225,6 +225,8 @@ class BulkSlave(Fmi2Slave):
             return True
         except Exception as exc:
             self._report(exc)
+            if self.REFUSE_BY_RAISING:
+                state_refusal.refuse(self, f"fmi2SetFMUstate: {exc!r}")
             return False
 
     def _refresh(self):
@@ -371,6 +373,12 @@ class BulkSlave(Fmi2Slave):
             if self.REFUSE_BY_RAISING:  # fmi2Error through our edited binary (state_refusal.py)
                 state_refusal.refuse(self, state.rejected)
             return False
+        if not isinstance(state, dict) or state.get("fp") != self._state_layout()[0]:
+            why = "fmi2SetFMUstate: the state was not taken from this FMU (another FMU's?); nothing changed"
+            self.log(f"{self.instance_name} at t = {self._time:.6g} s: {why}", Fmi2Status.error)
+            if self.REFUSE_BY_RAISING:
+                state_refusal.refuse(self, why)
+            return False
         try:
             self.r[:] = state["r"]
             self.ints.update(zip(list(self.ints), state["ints"]))
@@ -381,6 +389,8 @@ class BulkSlave(Fmi2Slave):
             return True
         except Exception as exc:
             self._report(exc)
+            if self.REFUSE_BY_RAISING:
+                state_refusal.refuse(self, f"fmi2SetFMUstate: {exc!r}")
             return False
 
     @staticmethod
