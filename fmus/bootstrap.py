@@ -21,8 +21,10 @@ imported from there. Whatever is imported from that copy is code this user runs,
 * compiled files (``__pycache__``: Python bytecode, numba's cache, itself a pickle) are
   trusted only when sealed: the process that wrote them records their sha256 when it
   exits (``.pycache-seal.json``); any other one, or one that changed, is deleted (Python
-  and numba make it again). A host that never finalises Python (a C host) seals nothing:
-  its runs compile again, nothing unverified is run.
+  and numba make it again) by a process that has the copy to itself (a lock); while
+  other processes use the copy, a process that finds an unsealed file (perhaps theirs,
+  being written) runs the FMU's own code instead, this once. A host that never finalises
+  Python (a C host) seals nothing: its runs compile again, nothing unverified is run.
 """
 from __future__ import annotations
 
@@ -37,8 +39,10 @@ import tempfile
 
 SEAL = ".pycache-seal.json"
 COMPLETE = ".complete"
+LOCK = ".in-use"  # flock: shared while a process imports from the copy, exclusive to clean it
 _HOMES: dict = {}  # FMU resources folder -> the folder its packages are imported from
 _SEALING: set = set()
+_LOCKS: dict = {}  # target -> open descriptor of its lock file, held for the life of the process
 
 
 def say(msg: str) -> None:
@@ -126,7 +130,7 @@ def problem(target: str, own: dict) -> str | None:
         for f in files + [x for x in dirs if os.path.islink(os.path.join(d, x))]:
             p = os.path.join(d, f)
             rel = os.path.relpath(p, target).replace(os.sep, "/")
-            if rel in (COMPLETE, SEAL) or _pycache(rel):
+            if rel in (COMPLETE, SEAL, LOCK) or _pycache(rel):
                 continue
             if rel not in own:
                 return f"{rel} is not one of the FMU's files"
@@ -139,9 +143,10 @@ def problem(target: str, own: dict) -> str | None:
     return f"{lost[0]} is missing" if lost else None
 
 
-def check_compiled(target: str) -> None:
-    """Delete every file under a ``__pycache__`` of ``target`` that its seal does not
-    vouch for (not sealed, or changed since), with a message when a sealed one changed."""
+def check_compiled(target: str, delete: bool) -> bool:
+    """Whether every file under a ``__pycache__`` of ``target`` is vouched for by its seal
+    (sealed, and unchanged since). With ``delete``, the others are deleted (Python and numba
+    make them again), with a message when a sealed one changed."""
     try:
         with open(os.path.join(target, SEAL)) as fh:
             seal = json.load(fh)
@@ -149,7 +154,7 @@ def check_compiled(target: str) -> None:
             seal = {}
     except (OSError, ValueError):
         seal = {}
-    changed = []
+    changed, clean = [], True
     for d, dirs, files in os.walk(target):
         if os.path.basename(d) != "__pycache__":
             continue
@@ -158,15 +163,48 @@ def check_compiled(target: str) -> None:
             rel = os.path.relpath(p, target).replace(os.sep, "/")
             ok = not os.path.islink(p) and os.path.isfile(p) and rel in seal and _sha256(p) == seal[rel]
             if not ok:
+                clean = False
                 if rel in seal:
                     changed.append(rel)
-                try:
-                    (shutil.rmtree if os.path.isdir(p) and not os.path.islink(p) else os.unlink)(p)
-                except OSError:
-                    pass
+                if delete:
+                    try:
+                        (shutil.rmtree if os.path.isdir(p) and not os.path.islink(p) else os.unlink)(p)
+                    except OSError:
+                        pass
     if changed:
         say(f"the compiled file {changed[0]} of the cached code {target} changed since it was written "
-            f"({len(changed)} such); deleted, it is made again")
+            f"({len(changed)} such); " + ("deleted, it is made again" if delete else
+                                          "not using the cache in this process"))
+    return clean
+
+
+def _use(target: str) -> bool:
+    """Whether this process may import from the verified copy ``target``: alone (no other
+    process holds its lock), it deletes every compiled file the seal does not vouch for;
+    while others use it, unvouched files may be theirs, being written: then only a copy
+    whose compiled files are all vouched for is used (else the FMU's own code, this once).
+    The lock is held (shared) until the process ends."""
+    import fcntl
+
+    fd = os.open(os.path.join(target, LOCK), os.O_RDWR | os.O_CREAT | os.O_NOFOLLOW, 0o600)
+    try:
+        try:
+            fcntl.flock(fd, fcntl.LOCK_EX | fcntl.LOCK_NB)
+            check_compiled(target, delete=True)
+            ok = True
+        except BlockingIOError:
+            fcntl.flock(fd, fcntl.LOCK_SH)
+            ok = check_compiled(target, delete=False)
+        if not ok:
+            os.close(fd)
+            return False
+        fcntl.flock(fd, fcntl.LOCK_SH)
+        _LOCKS[target] = fd
+        return True
+    except BaseException:
+        if target not in _LOCKS:
+            os.close(fd)
+        raise
 
 
 def seal(target: str) -> None:
@@ -242,8 +280,7 @@ def code_home(here: str, packages) -> str:
                         pass
                     shutil.rmtree(old, ignore_errors=True)
                 _copy(here, base, target, own)
-            if why is None:
-                check_compiled(target)
+            if why is None and (target in _LOCKS or _use(target)):
                 home = target
                 if target not in _SEALING:
                     _SEALING.add(target)

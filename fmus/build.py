@@ -126,7 +126,7 @@ def _script(u: UnitSpec) -> str:
         f"class {u.class_name}(_impl.{cls}):\n"
         f"    __doc__ = _impl.{cls}.__doc__\n"
         f"    DEFAULTS = json.loads({json.dumps(json.dumps(u.defaults))})\n"
-        "    REFUSE_BY_RAISING = True  # a refused state is fmi2Error through our binary (state_refusal.py)\n\n"
+        "\n"
         "    @classmethod\n"
         "    def table(cls, defaults):\n"
         f"        return _impl.{cls}.table.__func__(cls, defaults)\n"

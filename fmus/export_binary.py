@@ -41,7 +41,7 @@ import pythonfmu
 
 PLATFORM = "linux64"  # the FMI binaries folder the edited library goes into
 NAME = "libpythonfmu-export.so"
-EDIT_VERSION = 2  # part of library_key(): bump when the edits change (2: state refusals are fmi2Error)
+EDIT_VERSION = 1  # part of library_key(): bump when the edit changes
 DROPPED = "_ZN12_GLOBAL__N_115onLibraryUnloadEv"  # (anonymous namespace)::onLibraryUnload()
 
 # ELF constants (System V gABI; x86-64 psABI)
@@ -212,94 +212,6 @@ def drop_fini_function(data: bytes, name: str = "<bytes>", symbol: str = DROPPED
     return bytes(out), True
 
 
-# -- fmi2SetFMUstate / fmi2DeSerializeFMUstate: a refused state is fmi2Error, not fmi2Fatal ----
-# pythonfmu 0.7.0 returns fmi2OK from both whatever the slave's Python returns; only an
-# exception reaches the host, and that as fmi2Fatal (catch of pythonfmu::fatal_error:
-# ``logger->log(fmi2Fatal, what); return fmi2Fatal;``). The exception also drops one
-# reference each to the slave's class, instance and log queue (cleanPyObject), which our
-# slaves give back before raising (fmus/common/state_refusal.py), so the instance lives
-# on. The edit makes that catch log and return fmi2Error (3) instead of fmi2Fatal (4) in
-# these two functions only: in each one's cold part (``<function>.cold``, where GCC put
-# the catch blocks) the one ``mov $4,%esi`` (the status logged) and the one ``mov $4,%eax``
-# followed by a jump back into the function (the status returned) become ``$3``.
-STATE_FUNCTIONS = ("fmi2SetFMUstate", "fmi2DeSerializeFMUstate")
-_LOG_STATUS = b"\xbe"  # mov imm32,%esi
-_RET_STATUS = b"\xb8"  # mov imm32,%eax (followed by e9 rel32: jmp back)
-FMI2_ERROR, FMI2_FATAL = 3, 4
-
-
-def _symbols_with_size(data: bytes, name: str) -> dict[str, tuple[int, int]]:
-    """name -> (address, size) of the defined functions of the .symtab."""
-    _, _, _, _, _, _, shoff, _, _, _, _, shentsize, shnum, _ = _EHDR.unpack_from(data)
-    shdrs = [_SHDR.unpack_from(data, shoff + i * shentsize) for i in range(shnum)]
-    out = {}
-    for _, stype, _, _, off, size, link, _, _, entsize in shdrs:
-        if stype != SHT_SYMTAB or entsize != _SYM.size:
-            continue
-        stroff = shdrs[link][4]
-        for k in range(size // entsize):
-            st_name, info, _, shndx, value, st_size = _SYM.unpack_from(data, off + k * entsize)
-            if info & 0xF == 2 and shndx != 0:
-                end = data.index(b"\0", stroff + st_name)
-                out[data[stroff + st_name:end].decode("ascii", "replace")] = (value, st_size)
-    if not out:
-        _fail(name, "no .symtab (a stripped binary): cannot find the state functions by name")
-    return out
-
-
-def _status_sites(data: bytes, name: str, function: str) -> tuple[list[int], list[int]]:
-    """File offsets of the status immediates (logged, returned) in ``function``'s catch
-    blocks that hold fmi2Fatal and fmi2Error."""
-    syms = _symbols_with_size(data, name)
-    if function not in syms or f"{function}.cold" not in syms:
-        _fail(name, f"no {function} or {function}.cold in .symtab: not the expected pythonfmu 0.7.0 export library")
-    hot, hot_size = syms[function]
-    cold, cold_size = syms[f"{function}.cold"]
-    base = _file_offset(data, cold, name, cold_size)
-    code = data[base:base + cold_size]
-    logged, returned = {FMI2_FATAL: [], FMI2_ERROR: []}, {FMI2_FATAL: [], FMI2_ERROR: []}
-    for i in range(len(code) - 4):
-        imm = struct.unpack_from("<I", code, i + 1)[0]
-        if imm not in (FMI2_FATAL, FMI2_ERROR):
-            continue
-        if code[i:i + 1] == _LOG_STATUS:
-            logged[imm].append(base + i + 1)
-        elif code[i:i + 1] == _RET_STATUS and code[i + 5:i + 6] == b"\xe9" and i + 10 <= len(code):
-            target = cold + i + 10 + struct.unpack_from("<i", code, i + 6)[0]
-            if hot <= target < hot + hot_size:
-                returned[imm].append(base + i + 1)
-    return logged, returned
-
-
-def errors_not_fatal(data: bytes, name: str = "<bytes>") -> tuple[bytes, bool]:
-    """``data`` with fmi2SetFMUstate and fmi2DeSerializeFMUstate returning (and logging)
-    fmi2Error where pythonfmu 0.7.0 returns fmi2Fatal; (bytes, changed)."""
-    out, changed = bytearray(data), False
-    for function in STATE_FUNCTIONS:
-        logged, returned = _status_sites(data, name, function)
-        if not logged[FMI2_FATAL] and not returned[FMI2_FATAL] and len(logged[FMI2_ERROR]) == 2 \
-                and len(returned[FMI2_ERROR]) == 2:
-            continue  # edited already
-        if [len(logged[FMI2_FATAL]), len(returned[FMI2_FATAL]), len(logged[FMI2_ERROR]), len(returned[FMI2_ERROR])] \
-                != [1, 1, 1, 1]:
-            _fail(name, f"{function}.cold: expected one fmi2Fatal and one fmi2Error catch block (log and return), "
-                        f"found {len(logged[FMI2_FATAL])}/{len(returned[FMI2_FATAL])} and "
-                        f"{len(logged[FMI2_ERROR])}/{len(returned[FMI2_ERROR])}: not pythonfmu 0.7.0's library")
-        for off in logged[FMI2_FATAL] + returned[FMI2_FATAL]:
-            struct.pack_into("<I", out, off, FMI2_ERROR)
-        changed = True
-    return bytes(out), changed
-
-
-def state_errors_edited(data: bytes, name: str = "<bytes>") -> bool:
-    """Whether both state functions return fmi2Error from their fatal_error catch."""
-    for function in STATE_FUNCTIONS:
-        logged, returned = _status_sites(data, name, function)
-        if logged[FMI2_FATAL] or returned[FMI2_FATAL]:
-            return False
-    return True
-
-
 def edit_if_faulty(path: str | Path) -> bool:
     """Edit, in place, an FMU binary that is pythonfmu 0.7.0's export library with its
     exit destructor still live (any pythonfmu 0.7.0 FMU, ours or a user's, unpacked by a
@@ -373,11 +285,8 @@ def export_binary(cache_dir: str | Path | None = None) -> Path:
         return target
     src = registry_binary()
     edited, _ = drop_fini_function(src.read_bytes(), str(src))
-    edited, _ = errors_not_fatal(edited, str(src))  # our slaves keep their instance alive (state_refusal)
     if not is_edited(edited, str(src)):  # re-read what was written: the function is no longer run
         raise ExportBinaryError(f"{src}: the edit did not take (onLibraryUnload still in DT_FINI_ARRAYSZ)")
-    if not state_errors_edited(edited, str(src)):
-        raise ExportBinaryError(f"{src}: the state edit did not take (fmi2Fatal still returned)")
     target.parent.mkdir(parents=True, exist_ok=True)
     staged = temp_name(target)
     staged.write_bytes(edited)

@@ -4,12 +4,12 @@ exact round trip, and every buffer the FMU did not write refused with the reason
 pickle run, the instance left as it was and working.
 
 pythonfmu 0.7.0's binary returns fmi2OK from its state functions whatever the slave
-returns, and fmi2Fatal on an exception; our FMUs' binary is edited to return fmi2Error
-there, and the slave keeps its instance alive through the exception
-(fmus/common/state_refusal.py). So a refused buffer is fmi2Error from
-fmi2DeSerializeFMUstate, a state of another FMU fmi2Error from fmi2SetFMUstate, each with
-the reason logged, and the instance goes on as it was: asserted from fmpy and from a C
-host (tests/host/state_host.c).
+returns, and an exception there (fmi2Fatal; fmi2Error with the binary edited and the
+references it drops given back) made the host process crash at exit in 1 to 2 runs of 8:
+so fmi2DeSerializeFMUstate of a refused buffer gives fmi2OK and a placeholder, and
+fmi2SetFMUstate of it (or of another FMU's state) logs the reason as an [ERROR], changes
+nothing and returns fmi2OK. That is what is asserted, from fmpy and from a C host
+(tests/host/state_host.c); issue 22's fmi2Error is not reached.
 
 Exactness: the state is the Real buffer, the Integer values, the time and the unit's own
 state as float64 arrays; restoring it and stepping again repeats the same floating-point
@@ -92,19 +92,17 @@ def _snapshot(fmu):
     return blob
 
 
-FMI2_ERROR = 3
+FMI2_OK = 0
 
 
 def _refused(fmu, data):
-    """Hand ``data`` to the FMU as a state; returns the messages it logged. Asserts that
-    fmi2DeSerializeFMUstate returns fmi2Error and that nothing changed."""
-    from fmpy.fmi1 import FMICallException
-
+    """Hand ``data`` to the FMU as a state; returns the messages it logged. Asserts the
+    statuses pythonfmu's binary gives (fmi2OK for both calls) and that nothing changed."""
     before = _snapshot(fmu)
     fmu.messages.clear()  # a bounded deque of the unit's last log lines
-    with pytest.raises(FMICallException) as e:  # fmpy raises on any status worse than fmi2Warning
-        fmu.fmu.deSerializeFMUstate(data)
-    assert e.value.status == FMI2_ERROR, e.value
+    state = fmu.fmu.deSerializeFMUstate(data)  # fmpy raises on any status worse than fmi2Warning
+    assert fmu.fmu.fmi2SetFMUstate(fmu.fmu.component, state) == FMI2_OK  # the reason logged
+    fmu.free_state(state)
     log = list(fmu.messages)
     assert _snapshot(fmu) == before  # the instance untouched
     return log
@@ -132,7 +130,7 @@ def test_foreign_truncated_tampered_and_pickle_buffers_are_refused(arm, paper_fm
     for what, (data, reason) in cases.items():
         log = _refused(fmu, data)
         errors = [m for m in log if m.startswith("[ERROR]")]
-        assert len(errors) == 1 and "fmi2DeSerializeFMUstate" in errors[0], (what, log)
+        assert "fmi2SetFMUstate: fmi2DeSerializeFMUstate" in errors[0], (what, log)
         assert reason in errors[0], (what, log)
         assert not [m for m in log if m.startswith("[FATAL]")], (what, log)
     assert not marker.exists()  # no pickle ran
@@ -145,20 +143,16 @@ def test_foreign_truncated_tampered_and_pickle_buffers_are_refused(arm, paper_fm
     assert np.all(np.isfinite(_run(fmu, out, 10 * H, 2)))
 
 
-def test_a_state_of_another_fmu_is_fmi2error_from_set(arm, paper_fmus):
+def test_a_state_of_another_fmu_is_refused_by_set(arm, paper_fmus):
     """fmi2SetFMUstate with the state the vehicle FMU gave (one process, both pythonfmu):
-    fmi2Error, the reason logged, the arm unchanged and still stepping."""
+    the reason logged as an error, the arm unchanged and still stepping."""
     fmu, out, blob = arm
     vehicle = _started("vehicle", paper_fmus["vehicle"])
     try:
         vstate = vehicle.get_state()
         before = _snapshot(fmu)
         fmu.messages.clear()
-        from fmpy.fmi1 import FMICallException
-
-        with pytest.raises(FMICallException) as e:
-            fmu.fmu.fmi2SetFMUstate(fmu.fmu.component, vstate)
-        assert e.value.status == FMI2_ERROR
+        assert fmu.fmu.fmi2SetFMUstate(fmu.fmu.component, vstate) == FMI2_OK
         assert any("not taken from this FMU" in m for m in fmu.messages if m.startswith("[ERROR]")), fmu.messages
         assert _snapshot(fmu) == before
         vehicle.free_state(vstate)
@@ -171,10 +165,10 @@ def test_a_state_of_another_fmu_is_fmi2error_from_set(arm, paper_fmus):
 @pytest.mark.skipif(shutil.which("gcc") is None, reason="no C compiler on this machine")
 @pytest.mark.skipif(not sysconfig.get_config_var("Py_ENABLE_SHARED") or not LIBPYTHON.is_file(),
                     reason="this Python has no shared libpython")
-def test_refused_buffers_are_fmi2error_in_a_c_host(arm, paper_fmus, tmp_path):
+def test_refused_buffers_in_a_c_host(arm, paper_fmus, tmp_path):
     """The same refusals seen by a native host (tests/host/state_host.c): every bad buffer
-    fmi2Error from fmi2DeSerializeFMUstate, then its own state restores (fmi2OK) and it
-    steps on (fmi2OK), exit 0."""
+    refused at fmi2SetFMUstate with the reason logged (status fmi2OK, as from fmpy), then
+    its own state restores and it steps on (fmi2OK), exit 0."""
     import os
     import subprocess
     import sys
@@ -200,9 +194,10 @@ def test_refused_buffers_are_fmi2error_in_a_c_host(arm, paper_fmus, tmp_path):
                          cwd=tmp_path)
     assert res.returncode == 0, res.stdout + res.stderr
     lines = res.stdout.splitlines()
-    assert lines == [f"deserialize {tmp_path / k} {FMI2_ERROR}" for k in bad] + ["restore 0", "step 0"], \
-        res.stdout + res.stderr
-    assert res.stderr.count("fmi2DeSerializeFMUstate: ") >= len(bad) and "status 4]" not in res.stderr, res.stderr
+    want = [line for k in bad for line in (f"deserialize {tmp_path / k} 0", f"set {tmp_path / k} {FMI2_OK}")]
+    assert lines == want + ["restore 0", "step 0"], res.stdout + res.stderr
+    assert res.stderr.count("fmi2SetFMUstate: fmi2DeSerializeFMUstate: ") >= len(bad), res.stderr
+    assert "status 4]" not in res.stderr, res.stderr
 
 
 def test_no_pickle_on_the_state_path():

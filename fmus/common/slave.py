@@ -36,7 +36,7 @@ import numpy as np
 from pythonfmu import Fmi2Causality, Fmi2Slave, Fmi2Variability, Integer, Real
 from pythonfmu.enums import Fmi2Status
 
-from . import fmu_state, state_refusal
+from . import fmu_state
 from .variables import Table
 
 _MODULE_DICT_REFS: list = []
@@ -75,7 +75,6 @@ class BulkSlave(Fmi2Slave):
     license = "MIT"
     version = "0.1.0"
     DEFAULTS: dict = {}  # set by the generated module: the unit's description (system data)
-    REFUSE_BY_RAISING = False  # True in a built FMU: a refused state raises (fmi2Error, state_refusal.py)
     MONITOR_GROUPS: tuple = ()  # output groups computed only when read (compute_monitors)
     STATE_OUTPUTS = False  # True: compute_state_outputs serves a read of state-only outputs after a step
     PARTIAL_GROUPS: tuple = ()  # input groups whose change alone compute_outputs_partial serves
@@ -87,7 +86,6 @@ class BulkSlave(Fmi2Slave):
     def __init__(self, **kwargs):
         super().__init__(**kwargs)
         _balance_module_dict_ref(type(self))
-        state_refusal.track(self)
         doc = self.__class__.__doc__
         self.description = " ".join(doc.strip().split("\n\n")[0].split()) if doc else None  # first paragraph
         self.tab = tab = self.table(self.DEFAULTS)
@@ -225,8 +223,6 @@ class BulkSlave(Fmi2Slave):
             return True
         except Exception as exc:
             self._report(exc)
-            if self.REFUSE_BY_RAISING:
-                state_refusal.refuse(self, f"fmi2SetFMUstate: {exc!r}")
             return False
 
     def _refresh(self):
@@ -368,16 +364,16 @@ class BulkSlave(Fmi2Slave):
                 "time": self._time, "extra": self.extra_state()}
 
     def _set_fmu_state(self, state):
+        # pythonfmu 0.7.0's binary returns fmi2OK here whatever this returns, and an exception
+        # (fmi2Fatal; or fmi2Error with the binary edited and the references it drops given
+        # back) made the host process crash at exit in 1 to 2 runs of 8 (measured): so a
+        # refusal is logged as an error and returned, and the host sees fmi2OK
         if isinstance(state, RejectedState):
             self.log(f"{self.instance_name}: fmi2SetFMUstate: {state.rejected}", Fmi2Status.error)
-            if self.REFUSE_BY_RAISING:  # fmi2Error through our edited binary (state_refusal.py)
-                state_refusal.refuse(self, state.rejected)
             return False
         if not isinstance(state, dict) or state.get("fp") != self._state_layout()[0]:
-            why = "fmi2SetFMUstate: the state was not taken from this FMU (another FMU's?); nothing changed"
-            self.log(f"{self.instance_name} at t = {self._time:.6g} s: {why}", Fmi2Status.error)
-            if self.REFUSE_BY_RAISING:
-                state_refusal.refuse(self, why)
+            self.log(f"{self.instance_name} at t = {self._time:.6g} s: fmi2SetFMUstate: the state was not taken "
+                     "from this FMU (another FMU's?); nothing changed", Fmi2Status.error)
             return False
         try:
             self.r[:] = state["r"]
@@ -389,8 +385,6 @@ class BulkSlave(Fmi2Slave):
             return True
         except Exception as exc:
             self._report(exc)
-            if self.REFUSE_BY_RAISING:
-                state_refusal.refuse(self, f"fmi2SetFMUstate: {exc!r}")
             return False
 
     @staticmethod
@@ -408,9 +402,7 @@ class BulkSlave(Fmi2Slave):
             why = f"fmi2DeSerializeFMUstate: {exc}"
         except Exception as exc:  # never raise through the C layer but as below
             why = f"fmi2DeSerializeFMUstate: {exc!r}"
-        if cls.REFUSE_BY_RAISING:  # fmi2Error through our edited binary (state_refusal.py)
-            state_refusal.refuse_in_class(cls, why)
-        return RejectedState(why)
+        return RejectedState(why)  # returned, never raised (see _set_fmu_state)
 
 
 class PlantSlave(BulkSlave):
