@@ -452,6 +452,16 @@ def cmd_validate(a) -> int:
         if err:
             print(err, file=sys.stderr)
             return 1
+        from uvmms_control.gain_check import check_scenario
+        from uvmms_control.limit_checks import check_limits
+
+        # the sampled loops' stability, and what the scenario asks of the hardware (docs/scenario-file.md)
+        findings = check_limits(sc) + check_scenario(sc)
+        for f in findings:
+            tag = "" if f.severity == "error" else "warning: "
+            print(f"{path}: {tag}{f.field}: {f.message}", file=sys.stderr)
+        if any(f.severity == "error" for f in findings):
+            return 1
         print(f"{path}: valid scenario {sc.name!r} ({sc.stop_time - sc.start_time:g} s, step {sc.step_size:g} s, "
               f"system {sc.system_path.name})")
         return 0
@@ -585,7 +595,8 @@ def cmd_plot(a) -> int:
                 for p in _replot(Path(run), Path(a.out) if a.out else None):
                     print(p)
             return 0
-        path = plot_signals(a.runs, a.signal, a.out or f"plot.{a.format or 'png'}", fmt=a.format)
+        path = plot_signals(a.runs, a.signal, a.out or f"plot.{a.format or 'png'}", fmt=a.format,
+                            t_from=a.t_from, t_to=a.t_to, folder_names=a.folder_names)
     except (ResultsFileError, ValueError) as exc:
         return _err(str(exc))
     except ImportError as exc:
@@ -705,10 +716,14 @@ def cmd_fmu_docs(a) -> int:
     ss, err = _scenario_units(sc, a.scenario)
     if err:
         return err
+    import tempfile
+
     try:
         arms = list(sc.model.arm_names)
-        for p in write_fmu_docs(ss.units, Path(a.out_dir), arm_names=arms, scenario=_docs_scenario(a.scenario)):
-            print(p)
+        with tempfile.TemporaryDirectory(prefix="uvmms-fmu-docs-") as tmp:  # the FMUs with this system's start values
+            for p in write_fmu_docs(ss.standalone_units(tmp), Path(a.out_dir), arm_names=arms,
+                                    scenario=_docs_scenario(a.scenario)):
+                print(p)
     except OSError as exc:
         return _err(f"OUT_DIR {a.out_dir}: cannot write the tables there: {exc.strerror or exc}")
     return 0
@@ -816,6 +831,10 @@ def main(argv=None) -> int:
                          "each run's own paper-style figures again, into --out or the run folder)")
     pl.add_argument("--format", choices=["png", "svg"], help="default: by --out's suffix, else png")
     pl.add_argument("--out", help="the file to write (default: plot.png); without --signal, a folder")
+    pl.add_argument("--from", dest="t_from", type=float, metavar="T", help="draw from this time (s)")
+    pl.add_argument("--to", dest="t_to", type=float, metavar="T", help="draw up to this time (s)")
+    pl.add_argument("--folder-names", action="store_true",
+                    help="legend: the run folders' names (default: scenario and approach)")
     pl.set_defaults(fn=cmd_plot)
     e = sub.add_parser("export-ssp", help="write a scenario's system as an SSP 1.0 package (.ssp)")
     e.add_argument("scenario")
@@ -861,8 +880,16 @@ def main(argv=None) -> int:
     an.add_argument("--frame", type=SECONDS, help="also a PNG of the recorded row nearest this time (s)")
     an.add_argument("--system", help="the system file (default: the one metadata.json names)")
     an.set_defaults(fn=cmd_animate)
+    from .urdf_commands import add_export_arguments, add_import_arguments, run_export, run_import
+
+    iu = sub.add_parser("import-urdf", help="an arm from a URDF or xacro file, as a system-file block (docs/urdf.md)")
+    add_import_arguments(iu)
+    iu.set_defaults(fn=_command(run_import))
+    eu = sub.add_parser("export-urdf", help="a system file as URDF, for RViz and Foxglove (docs/urdf.md)")
+    add_export_arguments(eu)
+    eu.set_defaults(fn=_command(run_export))
     st = sub.add_parser("study", help="run a parameter sweep or Monte Carlo study on Dask (docs/studies.md)")
-    from uvmms_study.command import add_arguments, run as run_study
+    from uvmms.study.command import add_arguments, run as run_study
 
     add_arguments(st)
     st.set_defaults(fn=_command(run_study))

@@ -2,8 +2,10 @@
 
 Units of a scenario: the vehicle and one manipulator per arm (plant, from the system
 file), the references, the vehicle controller (if enabled) and one joint controller per
-controlled arm (from the scenario). The plant FMUs depend on the system file only; the
-initial state and the RK4 substeps are set as parameters.
+controlled arm (from the scenario). The system file is parsed once, with the scenario; each
+unit's FMU is the one of its structure (``fmus.build``: built once, cached), and every
+number of the unit reaches it as a start value set before initialisation
+(``unit_start_values``), as do the initial state and the RK4 substeps.
 """
 from __future__ import annotations
 
@@ -14,7 +16,7 @@ from pathlib import Path
 
 import numpy as np
 
-from fmus.build import UnitSpec, cached_fmu, plant_units, refined_units
+from fmus.build import UnitSpec, cached_fmu, plant_units, refined_units, standalone_fmu
 from fmus.manipulator.slave import NO_LIMIT as BIG  # "no limit" in FMI start values (XML doubles cannot be inf)
 from uvmms_control.allocation import ALLOC_ROWS
 from uvmms_control import signal_names as sn
@@ -77,6 +79,14 @@ class ScenarioSystem:
     n_substeps: int
     units: dict = field(default_factory=dict)  # name -> fmu path
     aliases: dict = field(default_factory=dict)  # recorded variable -> column name (refined approach)
+    specs: dict = field(default_factory=dict)  # name -> UnitSpec of the units built here (not a user's FMU)
+
+    def standalone_units(self, out_dir) -> dict:
+        """name -> FMU carrying this system's numbers as its own start values (for a host
+        that runs it as it is): per-system copies of the cached FMUs written into
+        ``out_dir`` (``fmus.build.standalone_fmu``); a user's FMU as it is."""
+        return {n: standalone_fmu(self.specs[n], p, Path(out_dir) / f"{n}.fmu") if n in self.specs else p
+                for n, p in self.units.items()}
 
 
 _JOINT_VAR = re.compile(r"(q|qd|tau)_(\d+)")
@@ -112,7 +122,7 @@ def scenario_system(scenario, *, step_size: float | None = None, coupling: str =
     if approach not in refined.APPROACHES:
         raise ValueError(f"approach: expected one of {', '.join(refined.APPROACHES)}, got {approach!r}")
     fine = approach == "refined"
-    plant = refined_units(scenario.system_path) if fine else plant_units(scenario.system_path)
+    plant = refined_units(m.spec) if fine else plant_units(m.spec)
     plant = payload_wiring.with_payload(plant, scenario, fine)
     ctrl = controller_units(scenario)
     replace = {**scenario.unit_fmus, **{k: Path(v) for k, v in (units or {}).items()}}
@@ -180,6 +190,10 @@ def scenario_system(scenario, *, step_size: float | None = None, coupling: str =
                  for c in a.control.connections(a, L, measured_to_references=measured)]
     if scenario.payload is not None:  # released on another unit's output
         cons += payload_wiring.release_connection(scenario, comps)
+    specs = {u.name: u for u in plant + ctrl}
+    for c in comps:  # the unit's numbers, then what the wiring set (initial state, substeps)
+        if c.name in specs and c.name not in replace:
+            c.parameters = {**unit_start_values(specs[c.name], paths[c.name]), **c.parameters}
     system = SystemStructure(scenario.name, comps, cons)
     problems = [p for name in replace for p in replacement_problems(system, name)]
     if problems:
@@ -192,7 +206,22 @@ def scenario_system(scenario, *, step_size: float | None = None, coupling: str =
     alias = {}
     if fine:
         signals, alias = refined.refined_signals(m, signals)
-    return ScenarioSystem(system, signals, H, n_sub, paths, alias)
+    return ScenarioSystem(system, signals, H, n_sub, paths, alias,
+                          {n: u for n, u in specs.items() if n not in replace})
+
+
+def unit_start_values(u: UnitSpec, fmu) -> dict:
+    """The start values that give the FMU ``fmu`` of ``u``'s structure ``u``'s numbers: every
+    parameter (so the system's numbers are in the run's parameters and an SSP export's
+    parameter set, whatever system the cached FMU was first built for), and each input whose
+    start value differs from the one the FMU declares (the fluid's velocity...)."""
+    declared = variables(fmu)
+    out = {}
+    for name, value in u.start_values().items():
+        v = declared[name]
+        if v.causality == "parameter" or v.start is None or float(v.start) != float(value):
+            out[name] = value
+    return out
 
 
 def default_signals(scenario, with_vehicle_controller: bool) -> list[str]:
@@ -311,16 +340,22 @@ def export_scenario_ssp(scenario, path, *, step_size: float | None = None, algor
     SSP 1.0 package; the recorded signals and run settings go in the uvmms annotation.
     ``approach``: as for ``scenario_system`` (the refined package records the link units'
     own variable names)."""
+    import tempfile
+
     from orchestrator.ssp import write_ssp
 
     ss = scenario_system(scenario, step_size=step_size, coupling=coupling, cache_dir=cache_dir, units=units,
                          approach=approach)
-    return write_ssp(ss.system, path, step_size=ss.step_size, start_time=scenario.start_time,
-                     stop_time=scenario.stop_time, signals=ss.signals,
-                     record_interval=record_every(scenario.record.interval, ss.step_size), algorithm=algorithm,
-                     corrections=corrections, osp_config=osp_config, parameter_set="initial",
-                     description=scenario.description.strip().splitlines()[0] if scenario.description.strip()
-                     else None)
+    with tempfile.TemporaryDirectory(prefix="uvmms-ssp-fmus-") as tmp:
+        own = ss.standalone_units(tmp)  # the package's FMUs carry this system's numbers, as its parameter set does
+        for c in ss.system.components:
+            c.fmu = str(own[c.name])
+        return write_ssp(ss.system, path, step_size=ss.step_size, start_time=scenario.start_time,
+                         stop_time=scenario.stop_time, signals=ss.signals,
+                         record_interval=record_every(scenario.record.interval, ss.step_size), algorithm=algorithm,
+                         corrections=corrections, osp_config=osp_config, parameter_set="initial",
+                         description=scenario.description.strip().splitlines()[0] if scenario.description.strip()
+                         else None)
 
 
 def monolithic_columns(scenario, res) -> dict[str, np.ndarray]:

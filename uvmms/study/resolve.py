@@ -9,6 +9,7 @@ import tempfile
 from pathlib import Path
 
 from . import paths
+from .output import writing
 
 
 def plain(obj):
@@ -42,7 +43,7 @@ def code_versions() -> dict:
 
         h = hashlib.sha1()
         files = [*sorted((ROOT / "orchestrator").rglob("*.py")), ROOT / "uvmms" / "summary.py",
-                 *(ROOT / "uvmms_study" / f for f in HOST_FILES)]
+                 *(ROOT / "uvmms" / "study" / f for f in HOST_FILES)]
         for f in files:
             h.update(str(f.relative_to(ROOT)).encode() + f.read_bytes())
         out = {"fmu_code": code_digest(), "host_code": h.hexdigest(), "pythonfmu": PYTHONFMU_VERSION}
@@ -77,6 +78,7 @@ def scenario_of(system: dict, scenario: dict, scenario_path: Path, system_name: 
 
     with tempfile.TemporaryDirectory(prefix="uvmms-study-") as tmp:
         sys_path = Path(tmp) / system_name
-        sys_path.write_text(yaml.safe_dump(system, sort_keys=False))
+        with writing(sys_path):  # (a full temporary folder names this file)
+            sys_path.write_text(yaml.safe_dump(system, sort_keys=False))
         sc = dict(scenario, system=str(sys_path))
         yield parse_scenario(sc, str(scenario_path), base_dir=Path(scenario_path).resolve().parent)
