@@ -302,7 +302,7 @@ def parse_system(data: Any, source: str = "<system>") -> SystemSpec:
     )
 
     vehicle = None
-    veh = rd.mapping(top.get("vehicle"), "vehicle", {"body"}, {"fixed", "thrusters"})
+    veh = rd.mapping(top.get("vehicle"), "vehicle", {"body"}, {"fixed", "thrusters", "geometry"})
     if veh is not None:
         body = _body(rd, veh.get("body"), "vehicle.body", env.fluid_density)
         fixed = veh.get("fixed", False)
@@ -341,7 +341,14 @@ def parse_system(data: Any, source: str = "<system>") -> SystemSpec:
                         which = [int(i) + 1 for i in np.flatnonzero(tmin > tmax)]
                         rd.bad("vehicle.thrusters", f"min_force must not exceed max_force (thrusters {which}, counted from 1)")
         if body is not None:
-            vehicle = VehicleSpec(body=body, fixed=fixed, thruster_matrix=T, thruster_min=tmin, thruster_max=tmax)
+            geometry = None
+            if veh.get("geometry") is not None:  # the hull's box, for viewers only
+                gm = rd.mapping(veh["geometry"], "vehicle.geometry", {"size"}, {"center"})
+                if gm is not None and "size" in gm:
+                    geometry = (rd.vector(gm["size"], "vehicle.geometry.size", 3, positive=True),
+                                rd.vector(gm.get("center"), "vehicle.geometry.center", 3, default=[0, 0, 0]))
+            vehicle = VehicleSpec(body=body, fixed=fixed, thruster_matrix=T, thruster_min=tmin, thruster_max=tmax,
+                                  geometry=geometry)
 
     arms: list[ArmSpec] = []
     mans = top.get("manipulators")
@@ -439,8 +446,21 @@ def _unit_name_clash(name: str, earlier: list[str]) -> str | None:
 def load_system_file(path: str | Path) -> SystemSpec:
     """Read and validate a system YAML file, refusing implausible values (unit mistakes,
     see :mod:`~uvmms_physics.plausibility`). Raises :class:`SystemFileError`."""
-    spec = parse_system(read_yaml_file(path, SystemFileError), str(path))
-    plausibility.raise_errors(spec)
+    from .plausibility_written import root_causes, written_findings
+
+    data = read_yaml_file(path, SystemFileError)
+    written = written_findings(data)  # unit mistakes in the fields as written, whether or not the file parses
+    try:
+        spec = parse_system(data, str(path))
+    except SystemFileError as exc:  # every problem of the file in one pass
+        seen = {f for f, _ in exc.problems}
+        extra = [(f.field, f.message) for f in written if f.field not in seen]
+        if extra:
+            raise SystemFileError(str(path), list(exc.problems) + extra) from None
+        raise
+    errors = root_causes(written, [f for f in plausibility.findings(spec) if f.error])
+    if errors:
+        raise SystemFileError(spec.source, [(f.field, f.message) for f in errors])
     return spec
 
 
@@ -470,6 +490,8 @@ def spec_to_dict(spec: SystemSpec) -> dict:
     }
     if spec.accept_warnings:
         out["accept_warnings"] = list(spec.accept_warnings)
+    if veh.geometry is not None:
+        out["vehicle"]["geometry"] = {"size": veh.geometry[0].tolist(), "center": veh.geometry[1].tolist()}
     if veh.thruster_matrix.shape[1]:
         thr = out["vehicle"]["thrusters"] = {"configuration": veh.thruster_matrix.tolist()}
         if np.all(np.isfinite(veh.thruster_min)):
