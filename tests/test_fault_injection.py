@@ -586,7 +586,7 @@ def test_damaged_code_cache_is_copied_again_with_a_message(race_cache, tmp_path)
     again = subprocess.run(run + ["--out", str(tmp_path / "b")], cwd=ROOT, env=env, capture_output=True, text=True,
                            timeout=300)
     assert again.returncode == 0 and "Traceback" not in again.stderr, again.stderr
-    assert "is damaged (uvmms_physics/spatial.py); copying it again" in again.stderr
+    assert "is damaged (uvmms_physics/spatial.py differs from the FMU's own copy); copying it again" in again.stderr
     assert victim.read_bytes() == good
 
 
