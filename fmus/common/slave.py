@@ -129,8 +129,16 @@ class BulkSlave(UnitAdapter, Fmi2Slave):
         return state
 
     def _set_fmu_state(self, state):
+        # pythonfmu 0.7.0's binary returns fmi2OK here whatever this returns, and an exception
+        # (fmi2Fatal; or fmi2Error with the binary edited and the references it drops given
+        # back) made the host process crash at exit in 1 to 2 runs of 8 (measured): so a
+        # refusal is logged as an error and returned, and the host sees fmi2OK
         if isinstance(state, RejectedState):
             self.log(f"{self.instance_name}: fmi2SetFMUstate: {state.rejected}", Fmi2Status.error)
+            return False
+        if not isinstance(state, dict) or state.get("fp") != self._state_layout()[0]:
+            self.log(f"{self.instance_name} at t = {self._time:.6g} s: fmi2SetFMUstate: the state was not taken "
+                     "from this FMU (another FMU's?); nothing changed", Fmi2Status.error)
             return False
         return self.set_state(state)
 
@@ -146,9 +154,10 @@ class BulkSlave(UnitAdapter, Fmi2Slave):
             state["fp"] = fp
             return state
         except fmu_state.StateRejected as exc:
-            return RejectedState(f"fmi2DeSerializeFMUstate: {exc}")
-        except Exception as exc:  # never raise through the C layer
-            return RejectedState(f"fmi2DeSerializeFMUstate: {exc!r}")
+            why = f"fmi2DeSerializeFMUstate: {exc}"
+        except Exception as exc:  # never raise through the C layer but as below
+            why = f"fmi2DeSerializeFMUstate: {exc!r}"
+        return RejectedState(why)  # returned, never raised (see _set_fmu_state)
 
 
 class PlantSlave(PlantAdapter, BulkSlave):
