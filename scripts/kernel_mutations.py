@@ -25,8 +25,11 @@ K = "uvmms_physics/kernels.py"
 # The tests that guard the kernels: the independent rigid-body library (Pinocchio) on the
 # paper system and random systems, the paper's equations transcribed, analytic cases.
 GUARDS = ["tests/test_oracle_pinocchio.py", "tests/test_paper_equations.py", "tests/test_analytic.py"]
+# The joint hardware (stops, friction, armature: kernels.joint_passive_forces) has its own:
+# the force laws point by point and in analytic motions, then the energy and unit tests.
+HW_GUARDS = ["tests/test_joint_hardware_laws.py", "tests/test_joints.py"]
 
-MUTATIONS = {  # name -> (file, original text (exactly once), mutated text, what it models)
+MUTATIONS = {  # name -> (file, original text (exactly once), mutated text, what it models[, guards])
     "buoyancy_sign": (K, "Fb0, Fb1, Fb2 = -m_f * g * zb0, -m_f * g * zb1, -m_f * g * zb2",
                       "Fb0, Fb1, Fb2 = m_f * g * zb0, m_f * g * zb1, m_f * g * zb2",
                       "buoyancy pointing down (sign of eq. 34b)"),
@@ -43,6 +46,19 @@ MUTATIONS = {  # name -> (file, original text (exactly once), mutated text, what
     "attitude_transposed": (K, "zb0, zb1, zb2 = R[2, 0], R[2, 1], R[2, 2]",
                             "zb0, zb1, zb2 = R[0, 2], R[1, 2], R[2, 2]",
                             "world down in body axes taken from R instead of R^T"),
+    # issue 31: the joint hardware (each passed the whole suite before test_joint_hardware_laws.py)
+    "upper_stop_pulls": (K, "t += min(0.0, -k * delta - c * w)", "t += -k * delta - c * w",
+                         "the upper stop's damper pulls while the joint leaves it (clamp removed)", HW_GUARDS),
+    "lower_stop_pulls": (K, "t += max(0.0, k * delta - c * w)", "t += k * delta - c * w",
+                         "the lower stop's damper pulls while the joint leaves it (clamp removed)", HW_GUARDS),
+    "coulomb_width_inverted": (K, "np.tanh(w / hw[j, JH_VS])", "np.tanh(w * hw[j, JH_VS])",
+                               "Coulomb friction smoothed with tanh(qd v_s) instead of tanh(qd / v_s)", HW_GUARDS),
+    "coulomb_sign": (K, "t -= hw[j, JH_TC] * np.tanh", "t += hw[j, JH_TC] * np.tanh",
+                     "Coulomb friction driving the motion instead of opposing it", HW_GUARDS),
+    "stop_damping_sign": (K, "t += min(0.0, -k * delta - c * w)", "t += min(0.0, -k * delta + c * w)",
+                          "the upper stop's damper with the wrong sign (it pushes harder leaving)", HW_GUARDS),
+    "lower_stop_uses_upper_limit": (K, "delta = hw[j, JH_LO] - q[j]", "delta = hw[j, JH_UP] - q[j]",
+                                    "the lower stop measured from the upper limit", HW_GUARDS),
 }
 
 
@@ -57,7 +73,8 @@ def _copy_project(dst: Path) -> None:
 
 def run_one(name: str, python: str = sys.executable) -> tuple[bool, float, str]:
     """(killed, seconds, last line of pytest) for one mutation."""
-    path, old, new, _ = MUTATIONS[name]
+    path, old, new, _, *guards = MUTATIONS[name]
+    guards = guards[0] if guards else GUARDS
     with tempfile.TemporaryDirectory(prefix=f"kmut-{name}-") as tmp:
         tmp = Path(tmp)
         _copy_project(tmp)
@@ -69,7 +86,7 @@ def run_one(name: str, python: str = sys.executable) -> tuple[bool, float, str]:
         env = {**os.environ, "NUMBA_CACHE_DIR": str(tmp / ".numba"), "UVMMS_CACHE_DIR": str(tmp / ".cache"),
                "PYTHONPATH": str(tmp)}
         t = time.perf_counter()
-        r = subprocess.run([python, "-m", "pytest", "-q", "-x", "-p", "no:cacheprovider", *GUARDS],
+        r = subprocess.run([python, "-m", "pytest", "-q", "-x", "-p", "no:cacheprovider", *guards],
                            cwd=tmp, env=env, capture_output=True, text=True)
         lines = [ln for ln in r.stdout.splitlines() if ln.strip()]
         return r.returncode != 0, time.perf_counter() - t, lines[-1] if lines else r.stderr[-200:]
