@@ -1,0 +1,74 @@
+"""The current's sampling contract against an analytic ramp (docs/scenario-file.md,
+``current``; uvmms_physics/current.py): over control step k = [t_k, t_k + h] the plant sees
+v_f = V(t_k) and a_f = (V(t_{k+1}) - V(t_k)) / h, i.e. the current is linear over the step,
+which is exact for a ramp V(t) = V0 + A t. A sampler or a runner that hands the plant a
+sample one step early or late still produces a plausible current; these tests compare
+with the ramp's values written out, and with the same ramp given to the plant as the
+system file's continuous current (``environment.fluid_velocity`` + ``fluid_acceleration``
+t, evaluated at every RK4 node without any sampling)."""
+import numpy as np
+import pytest
+import yaml
+
+from tests.conftest import ROOT
+from uvmms_control import parse_scenario, run_monolithic
+from uvmms_physics.current import CurrentSampler, make_current
+
+V0 = np.array([0.05, -0.02, 0.01])  # m/s
+A = np.array([0.2, -0.1, 0.05])  # m/s^2
+T_END = 20.0  # s, the table's last row: V0 + A T_END
+RAMP = {"type": "table", "times": [0.0, T_END], "velocity": [V0.tolist(), (V0 + A * T_END).tolist()]}
+
+
+@pytest.mark.parametrize("t0,h", [(0.0, 0.01), (0.0, 0.001), (2.5, 0.04)])
+def test_sampler_over_step_k_gives_the_ramp_at_t_k_and_its_slope(t0, h):
+    """inputs(k) = (V(t_k), A) for every k, asked for in order, out of order and again
+    (rollback); velocity(k) = V(t_k). Tolerance 1e-13: np.interp's rounding on the ramp
+    (measured 0 for V; 5.4e-15, 3.3e-14 and 2.9e-15 m/s^2 for the slope at the three grids,
+    a difference quotient that divides a rounding of V by h: the bound grows as 1/h)."""
+    s = CurrentSampler(make_current(RAMP), t0=t0, h=h)
+    n = int(round(1.0 / h))
+    for k in list(range(n)) + [n - 1, 3, 0, n // 2]:
+        t_k = t0 + k * h
+        v_f, a_f = s.inputs(k)
+        assert np.max(np.abs(v_f - (V0 + A * t_k))) <= 1e-13, (k, v_f, V0 + A * t_k)
+        assert np.max(np.abs(a_f - A)) <= 1e-13 * max(1.0, 0.01 / h), (k, a_f)
+        assert np.max(np.abs(s.velocity(k) - (V0 + A * t_k))) <= 1e-13
+
+
+def _paper_6_5(tmp_path, stop, *, current=None, fluid=None):
+    system = yaml.safe_load((ROOT / "systems" / "paper_uvmms.yaml").read_text())
+    if fluid is not None:
+        system["environment"]["fluid_velocity"], system["environment"]["fluid_acceleration"] = fluid
+    sys_path = tmp_path / f"system_{'fluid' if fluid is not None else 'still'}.yaml"
+    sys_path.write_text(yaml.safe_dump(system))
+    d = yaml.safe_load((ROOT / "scenarios" / "paper_6_5.yaml").read_text())
+    d.update(stop_time=stop, system=str(sys_path))
+    if current is not None:
+        d["current"] = current
+    return parse_scenario(d, str(tmp_path / "ramp.yaml"))
+
+
+def test_the_plant_over_step_k_sees_the_ramp_sampled_at_t_k(tmp_path):
+    """Paper 6.5 (vehicle and four arms, all of them with volume and damping) for 0.3 s
+    under the ramp: (1) the monolithic runner hands the plant V(t_k) and A over each
+    control step k (recorded per step; the ramp's values written out, 1e-13 as above);
+    (2) the run equals the same system with the ramp as its continuous current (the
+    coarse simulator evaluates V0 + A t at every RK4 node, no sampler involved): the
+    sampled current is linear over each step, so both plants integrate the same ODE.
+    Measured: every state component equal to 8.7e-18 (rounding of the two ways of
+    forming V0 + A t); bound 1e-15. The sample one step (10 ms) early shifts the current
+    by A h = 2 mm/s and moves the vehicle's position by 1.5e-5 m in 0.3 s, the largest
+    state component by 1.3e-4."""
+    sampled = _paper_6_5(tmp_path, 0.3, current=RAMP)
+    res = run_monolithic(sampled, record_interval=sampled.step_size)
+    t_k = res.t[:-1]
+    v_f, a_f = np.asarray(res.info["current"]["v_f"]), np.asarray(res.info["current"]["a_f"])
+    assert len(v_f) >= len(t_k) == 30
+    assert np.max(np.abs(v_f[:len(t_k)] - (V0 + np.outer(t_k, A)))) <= 1e-13
+    assert np.max(np.abs(a_f[:len(t_k)] - A)) <= 1e-13
+    continuous = run_monolithic(_paper_6_5(tmp_path, 0.3, fluid=(V0.tolist(), A.tolist())),
+                                record_interval=sampled.step_size)
+    assert np.array_equal(res.t, continuous.t)
+    assert np.max(np.abs(res.x - continuous.x)) <= 1e-15, np.max(np.abs(res.x - continuous.x), axis=0)
+    assert np.max(np.abs(res.x[-1, :3])) > 1e-3  # the current moved the vehicle (measured 5 mm)

@@ -1,0 +1,97 @@
+"""The thruster driver's two command maps at their ends, on both sides
+(uvmms_physics/thrusters.py, docs/thrusters.md):
+
+    "inverse": c = F^-1(clip(u_d, f_min, f_max))
+    "linear":  c = u_d / F(1) for u_d >= 0, u_d / |F(-1)| below
+
+A real thruster is asymmetric (the T200 at 16 V: +51.4 N forward, -39.9 N reverse), so a
+map that treats the reverse side with the forward scale still gives a thrust of the right
+sign, and a test that only drives forward or only checks signs cannot see it. Here every
+thruster's full forward and full reverse demand must reach its own two limits, and the
+linear map's reverse side its own scale."""
+import numpy as np
+import pytest
+
+from uvmms_physics.thrusters import CURVES, ThrustCurve, ThrusterBank, ThrusterModel
+
+# a made-up asymmetric curve: reverse reaches -20 N, forward 45 N, a dead band [-0.1, 0.05]
+SKEW = ThrustCurve(np.array([-1.0, -0.5, -0.1, 0.05, 0.6, 1.0]), np.array([-20.0, -8.0, 0.0, 0.0, 30.0, 45.0]),
+                   "skew")
+CURVE_IDS = ["t200_16v", "skew"]
+
+
+def _curve(name):
+    return CURVES["t200_16v"]() if name == "t200_16v" else SKEW
+
+
+@pytest.mark.parametrize("name", CURVE_IDS)
+@pytest.mark.parametrize("command_map", ["inverse", "linear"])
+def test_full_forward_and_full_reverse_demands_reach_the_curve_ends(name, command_map):
+    """Limits at the curve's ends: the demand F(1) gives c = 1 and the steady thrust F(1),
+    the demand F(-1) gives c = -1 and F(-1), and beyond them the command stays at +-1
+    (1e-12: interpolation rounding; measured 0)."""
+    c = _curve(name)
+    assert c.f_max != -c.f_min  # asymmetric
+    m = ThrusterModel(c, np.array([0.1, 0.2]), np.full(2, c.f_min), np.full(2, c.f_max), command_map)
+    for u, want_c, want_f in ((c.f_max, 1.0, c.f_max), (c.f_min, -1.0, c.f_min),
+                              (2 * c.f_max, 1.0, c.f_max), (2 * c.f_min, -1.0, c.f_min)):
+        cmd = m.command(np.full(2, u))
+        assert np.all(np.abs(cmd - want_c) <= 1e-12), (u, cmd)
+        assert np.all(np.abs(m.steady_thrust(cmd) - want_f) <= 1e-12 * abs(want_f)), (u, m.steady_thrust(cmd))
+
+
+@pytest.mark.parametrize("name", CURVE_IDS)
+def test_each_thruster_reaches_its_own_two_limits(name):
+    """Per-thruster limits inside the curve's range, different forward and reverse and
+    different per thruster: with the inverse map, a demand at a thruster's limit (or beyond
+    it) gives that limit as the steady thrust, and the lagged force of the bank settles on
+    it (exp(-h/T) per step: 2000 steps of 10 ms at T <= 0.2 s leave exp(-100) of the step).
+    With the linear map the limits still bound the thrust: a full demand either way gives
+    exactly the limit of that side. Tolerance 1e-12 relative (measured 1.8e-16 for the
+    steady thrust, 2e-15 for the bank after its lag)."""
+    c = _curve(name)
+    lo = np.array([0.9 * c.f_min, 0.5 * c.f_min, 0.25 * c.f_min])
+    hi = np.array([0.3 * c.f_max, 0.95 * c.f_max, 0.6 * c.f_max])
+    tau = np.array([0.05, 0.1, 0.2])
+    inv = ThrusterModel(c, tau, lo, hi, "inverse")
+    for u, want in ((hi, hi), (lo, lo), (hi * 1.5, hi), (lo * 1.5, lo)):
+        f = inv.steady_thrust(inv.command(u))
+        assert np.max(np.abs(f - want) / np.abs(want)) <= 1e-12, (u, f, want)
+        bank = ThrusterBank(inv)
+        for _ in range(2000):
+            bank.advance(u, 0.01)
+        assert np.max(np.abs(bank.f - want) / np.abs(want)) <= 1e-12, (u, bank.f, want)
+    lin = ThrusterModel(c, tau, lo, hi, "linear")
+    for u, want in ((np.full(3, c.f_max), hi), (np.full(3, c.f_min), lo)):
+        assert np.max(np.abs(lin.steady_thrust(lin.command(u)) - want) / np.abs(want)) <= 1e-12
+
+
+def test_linear_map_scales_each_side_by_its_own_full_thrust():
+    """The uncompensated mixer: c = u / F(1) forward, u / |F(-1)| in reverse, so c is odd
+    in u only when the curve is symmetric. On the T200 (F(1) = 51.44 N, F(-1) = -39.90 N) a
+    30 N reverse demand is c = -0.752 and gives 26.7 N of reverse thrust (the curve there);
+    with the forward scale it would be c = -0.583 and 17.9 N. Forward 30 N: c = 0.583.
+    Commands to 1e-15, thrusts to 1e-12 N (measured 0: the same operations)."""
+    c = CURVES["t200_16v"]()
+    m = ThrusterModel(c, np.array([0.1, 0.1]), np.full(2, c.f_min), np.full(2, c.f_max), "linear")
+    cmd = m.command(np.array([30.0, -30.0]))
+    assert abs(cmd[0] - 30.0 / c.f_max) <= 1e-15 and abs(cmd[1] - (-30.0 / -c.f_min)) <= 1e-15
+    assert abs(cmd[1] + 0.752) < 1e-3 and abs(cmd[0] - 0.583) < 1e-3
+    f = m.steady_thrust(cmd)
+    assert abs(f[1] - float(c.force(-30.0 / -c.f_min))) <= 1e-12 and abs(f[1] + 26.7) < 0.05, f
+    assert np.all(np.sign(cmd) == [1, -1]) and m.command(np.zeros(2)).tolist() == [0.0, 0.0]
+
+
+@pytest.mark.parametrize("name", CURVE_IDS)
+def test_inverse_map_is_exact_on_both_sides_of_the_dead_band(name):
+    """The inverse driver gives back every demand within the limits, forward and reverse,
+    including just past the dead band on each side (1e-12 N relative to the largest
+    thrust; measured 1.6e-16), and a zero demand gives c = 0 (inside the dead band)."""
+    c = _curve(name)
+    m = ThrusterModel(c, np.full(1, 0.1), np.full(1, c.f_min), np.full(1, c.f_max), "inverse")
+    f = np.r_[np.linspace(c.f_min, -1e-6, 400), np.linspace(1e-6, c.f_max, 400)]
+    got = np.array([m.steady_thrust(m.command([u]))[0] for u in f])
+    assert np.max(np.abs(got - f)) <= 1e-12 * max(c.f_max, -c.f_min)
+    assert m.command([0.0])[0] == 0.0
+    cmd = np.array([m.command([u])[0] for u in f])
+    assert np.all(cmd[f < 0] <= c.dead_band[0]) and np.all(cmd[f > 0] >= c.dead_band[1])
