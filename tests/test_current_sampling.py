@@ -17,6 +17,8 @@ from uvmms_physics.current import CurrentSampler, make_current
 V0 = np.array([0.05, -0.02, 0.01])  # m/s
 A = np.array([0.2, -0.1, 0.05])  # m/s^2
 T_END = 20.0  # s, the table's last row: V0 + A T_END
+GM = {"type": "gauss_markov", "mean": [0.2, 0.0, 0.0], "std": [0.05, 0.03, 0.01], "mu": [0.5, 1.0, 2.0], "seed": 7,
+      "initial": "stationary"}
 RAMP = {"type": "table", "times": [0.0, T_END], "velocity": [V0.tolist(), (V0 + A * T_END).tolist()]}
 
 
@@ -72,3 +74,64 @@ def test_the_plant_over_step_k_sees_the_ramp_sampled_at_t_k(tmp_path):
     assert np.array_equal(res.t, continuous.t)
     assert np.max(np.abs(res.x - continuous.x)) <= 1e-15, np.max(np.abs(res.x - continuous.x), axis=0)
     assert np.max(np.abs(res.x[-1, :3])) > 1e-3  # the current moved the vehicle (measured 5 mm)
+
+
+# ----------------------------------------------------------- both sides, many samples
+def test_table_is_held_at_both_ends():
+    """Outside [t_0, t_n] the table is held at its first and last rows, with a_f = 0 on a
+    grid that starts before the table and ends after it (not only after its end); the step
+    across t_0 sees the slope of its ends: (V(t_0 + 0.005) - V_0) / h on a 10-ms grid
+    starting at t_0 - 5 ms."""
+    tab = {"type": "table", "times": [1.0, 2.0], "velocity": [[0.1, -0.2, 0.3], [0.5, 0.2, -0.1]]}
+    rows = np.array(tab["velocity"])
+    s = CurrentSampler(make_current(tab), t0=0.0, h=0.01)
+    for k in (0, 50, 99):  # before the table: held at the first row, no acceleration
+        v, a = s.inputs(k)
+        assert np.array_equal(v, rows[0]) and np.array_equal(a, np.zeros(3)), (k, v, a)
+    for k in (200, 250):
+        v, a = s.inputs(k)
+        assert np.array_equal(v, rows[1]) and np.array_equal(a, np.zeros(3)), (k, v, a)
+    late = CurrentSampler(make_current(tab), t0=0.995, h=0.01)  # step 0 straddles t_0
+    v, a = late.inputs(0)
+    assert np.array_equal(v, rows[0])
+    np.testing.assert_allclose(a, (rows[1] - rows[0]) * 0.005 / 0.01, rtol=0, atol=1e-13)
+
+
+def test_gauss_markov_bounds_are_reached_on_both_sides():
+    """Bounds on both sides of two components, every one of them reached (std 0.05 and 0.03
+    against half-widths 0.05 and 0.01 over 5000 steps of 0.1 s) and none passed: a bound
+    that only clipped one side passes a test that looks at one."""
+    s = CurrentSampler(make_current({**GM, "min": [0.15, -0.01, -1], "max": [0.25, 0.01, 1]}), 0.0, 0.1)
+    v = np.array([s.velocity(k) for k in range(5000)])
+    assert v[:, 0].min() == 0.15 and v[:, 0].max() == 0.25
+    assert v[:, 1].min() == -0.01 and v[:, 1].max() == 0.01
+    assert -1 < v[:, 2].min() and v[:, 2].max() < 1  # the third component's wide bounds never act
+
+
+def test_gauss_markov_initial_state_across_seeds():
+    """'stationary' draws X_0 ~ N(0, sigma^2) per component: over 400 seeds the sample mean
+    of V_0 - mean lies within 5 standard errors (5 sigma / 20) of 0 and the sample standard
+    deviation within 25 % of sigma (its relative standard error is 1 / sqrt(2 * 399) = 3.5 %;
+    measured: means 0.03-1.7 standard errors off, deviations 0.94-1.03 sigma); and
+    independent of the seed's process noise: the correlation of X_0 with the first noise
+    step over the 400 seeds is below 5 / sqrt(400) = 0.25 (measured at most 0.016).
+    'mean' starts at the mean exactly for every seed, a given vector at that vector."""
+    n = 400
+    v0, w0 = [], []
+    for seed in range(n):
+        gm = make_current({**GM, "seed": seed})
+        s = CurrentSampler(gm, 0.0, 0.01)
+        a, b = s.velocity(0), s.velocity(1)
+        phi, sd = gm.discretisation(0.01)
+        v0.append(a - gm.mean)
+        w0.append((b - gm.mean - phi * (a - gm.mean)) / sd)
+        assert np.array_equal(CurrentSampler(make_current({**GM, "seed": seed, "initial": "mean"}), 0.0,
+                                             0.01).velocity(0), gm.mean)
+    x, w = np.array(v0), np.array(w0)
+    std = np.array(GM["std"])
+    assert np.all(np.abs(x.mean(axis=0)) <= 5 * std / np.sqrt(n)), x.mean(axis=0) / std
+    assert np.all(np.abs(x.std(axis=0, ddof=1) / std - 1) <= 0.25), x.std(axis=0, ddof=1) / std
+    for i in range(3):
+        assert abs(np.corrcoef(x[:, i], w[:, i])[0, 1]) < 5 / np.sqrt(n)
+    given = CurrentSampler(make_current({**GM, "initial": [0.3, -0.1, 0.0]}), 0.0, 0.01)
+    assert np.array_equal(given.velocity(0), [0.3, -0.1, 0.0])
