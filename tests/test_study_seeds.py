@@ -109,3 +109,27 @@ def test_the_run_seed_mapping_is_pinned():
 
 PINNED_0 = [821328063, 1817441349, 993632896, 465539300]
 PINNED_3 = [1576890651, 457190280, 960329833, 2105776028]
+
+
+def test_each_sampling_method_depends_on_its_seed_and_lhs_stratifies():
+    """For every method the same seed gives the same points and another seed other points
+    (a sampler that dropped its seed would give one design for every study); a Latin
+    hypercube of n points has exactly one point in each of the n strata [i/n, (i+1)/n) of
+    every dimension, a scrambled Sobol sequence of 2^m points likewise in each of its 2^m
+    strata (its balance property); plain random points do not (measured: 23 of 64 strata
+    empty in dimension 0)."""
+    from uvmms_study.samplers import saltelli, unit_samples
+
+    n, d = 64, 3
+    for method in ("random", "lhs", "sobol"):
+        a, b = unit_samples(method, n, d, seed=11), unit_samples(method, n, d, seed=12)
+        assert np.array_equal(a, unit_samples(method, n, d, seed=11))
+        assert not np.any(np.all(a == b, axis=1)), method  # no point in common
+        assert a.shape == (n, d) and np.all((a >= 0) & (a < 1))
+        strata = np.sort(np.floor(a * n).astype(int), axis=0)
+        if method in ("lhs", "sobol"):
+            assert np.array_equal(strata, np.tile(np.arange(n)[:, None], (1, d))), method
+        else:
+            assert len(np.unique(strata[:, 0])) < n
+        s1, s2 = saltelli(method, 8, d, seed=11), saltelli(method, 8, d, seed=12)
+        assert s1.shape == (8 * (d + 2), d) and not np.array_equal(s1, s2)
