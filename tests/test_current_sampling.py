@@ -135,3 +135,31 @@ def test_gauss_markov_initial_state_across_seeds():
         assert abs(np.corrcoef(x[:, i], w[:, i])[0, 1]) < 5 / np.sqrt(n)
     given = CurrentSampler(make_current({**GM, "initial": [0.3, -0.1, 0.0]}), 0.0, 0.01)
     assert np.array_equal(given.velocity(0), [0.3, -0.1, 0.0])
+
+
+def test_the_grid_index_of_a_time_and_off_grid_times():
+    """index(t) is the k of t = t0 + k h for a grid that does not start at 0; a time off the
+    grid by more than 1e-9 relative (to max(1 s, |t|)) is refused with a message naming
+    the time and the step; within that (a sum of steps' rounding) it is accepted, also far
+    from 0 where the relative tolerance is the larger one."""
+    s = CurrentSampler(make_current(RAMP), t0=2.5, h=0.04)
+    for k in (0, 1, 37, 1000):
+        assert s.index(2.5 + k * 0.04) == k
+    with pytest.raises(ValueError, match=r"current sampled at t = 2.52, not on its grid t0 \+ k\*0.04"):
+        s.index(2.52)
+    z = CurrentSampler(make_current(RAMP), t0=0.0, h=0.01)
+    with pytest.raises(ValueError):
+        z.index(0.5 + 1.5e-9)  # 1.5e-9 s off at t < 1 s: refused
+    assert z.index(0.5 + 0.5e-9) == 50
+    assert z.index(1000.0 + 3e-7) == 100_000  # 3e-10 relative at t = 1000 s: accepted
+
+
+def test_a_bad_current_lists_every_problem_in_its_message():
+    """CurrentSpecError's text is every (field, message), 'field: message' joined by '; '."""
+    from uvmms_physics.current import CurrentSpecError
+
+    with pytest.raises(CurrentSpecError) as ei:
+        make_current({**GM, "mu": 0, "seed": -1})
+    fields = [f for f, _ in ei.value.problems]
+    assert set(fields) == {"current.mu", "current.seed"}
+    assert str(ei.value) == "; ".join(f"{f}: {m}" for f, m in ei.value.problems)

@@ -95,3 +95,64 @@ def test_inverse_map_is_exact_on_both_sides_of_the_dead_band(name):
     assert m.command([0.0])[0] == 0.0
     cmd = np.array([m.command([u])[0] for u in f])
     assert np.all(cmd[f < 0] <= c.dead_band[0]) and np.all(cmd[f > 0] >= c.dead_band[1])
+
+
+def test_a_demand_past_a_thrusters_own_limit_is_commanded_as_that_limit():
+    """The inverse driver clips the demand to the thruster's own limits before inverting
+    the curve, on both sides: the command (the ESC's signal, recorded as thrust_command)
+    for a demand beyond a limit is the command of the limit itself, not a larger one that
+    the steady-thrust clip would hide."""
+    c = CURVES["t200_16v"]()
+    lo, hi = np.array([-15.0, -30.0]), np.array([20.0, 35.0])
+    m = ThrusterModel(c, np.array([0.1, 0.1]), lo, hi, "inverse")
+    assert np.array_equal(m.command(hi * 1.8), m.command(hi))
+    assert np.array_equal(m.command(lo * 1.8), m.command(lo))
+    assert np.all(np.abs(c.force(m.command(lo)) - lo) <= 1e-12 * 40)
+
+
+@pytest.mark.parametrize("command_map", ["inverse", "linear"])
+def test_the_model_round_trips_through_its_dict_form(command_map):
+    """to_dict is what the thruster FMU is built from (uvmms_cosim.scenario_run): from_dict
+    of it gives the same curve (name, table), time constants, limits and map, hence the
+    same commands and thrusts; an entry without name or command_map reads as 'table' and
+    'inverse'."""
+    lo, hi = np.array([-18.0, -9.0]), np.array([40.0, 22.0])
+    m = ThrusterModel(SKEW, np.array([0.07, 0.3]), lo, hi, command_map)
+    d = m.to_dict()
+    assert d == {"curve": {"name": "skew", "command": SKEW.command.tolist(), "thrust": SKEW.thrust.tolist()},
+                 "time_constant": [0.07, 0.3], "f_min": [-18.0, -9.0], "f_max": [40.0, 22.0],
+                 "command_map": command_map}
+    back = ThrusterModel.from_dict(d)
+    assert back.to_dict() == d
+    u = np.array([[-30.0, 5.0], [12.0, -4.0], [50.0, 50.0]])
+    for row in u:
+        assert np.array_equal(back.command(row), m.command(row))
+        assert np.array_equal(back.steady_thrust(back.command(row)), m.steady_thrust(m.command(row)))
+    bare = {**d, "curve": {k: v for k, v in d["curve"].items() if k != "name"}}
+    del bare["command_map"]
+    plain = ThrusterModel.from_dict(bare)
+    assert plain.curve.name == "table" and plain.command_map == "inverse"
+
+
+def test_the_bank_state_saves_restores_and_resets():
+    """A rollback: the forces saved after some steps and set again reproduce the same
+    continuation bit for bit; reset makes every thruster idle (0 N); a state of the wrong
+    size is refused with a message naming the expected count."""
+    m = ThrusterModel(SKEW, np.array([0.05, 0.2, 0.1]), np.full(3, -20.0), np.full(3, 45.0))
+    bank = ThrusterBank(m)
+    u = np.array([30.0, -12.0, 8.0])
+    for _ in range(7):
+        bank.advance(u, 0.01)
+    saved = bank.get_state()
+    for _ in range(5):
+        bank.advance(-u, 0.01)
+    after = bank.get_state()
+    bank.set_state(saved)
+    assert np.array_equal(bank.get_state(), saved)
+    for _ in range(5):
+        bank.advance(-u, 0.01)
+    assert np.array_equal(bank.get_state(), after)
+    bank.reset()
+    assert np.array_equal(bank.f, np.zeros(3)) and np.array_equal(bank.outputs(u)[1], np.zeros(3))
+    with pytest.raises(ValueError, match=r"ThrusterBank state: expected 3 values, got shape \(2,\)"):
+        bank.set_state([1.0, 2.0])
