@@ -163,3 +163,31 @@ def test_a_bad_current_lists_every_problem_in_its_message():
     fields = [f for f, _ in ei.value.problems]
     assert set(fields) == {"current.mu", "current.seed"}
     assert str(ei.value) == "; ".join(f"{f}: {m}" for f, m in ei.value.problems)
+
+
+def test_gauss_markov_dict_form_is_plain_finite_and_round_trips():
+    """The current FMU is built from to_dict (a parameter file: plain lists, no NaN or
+    infinity, json.dumps(allow_nan=False)): bounds on some components only are written with
+    -+1e12 for the open sides (the reader's largest magnitude: a bound no current reaches),
+    a given initial velocity as a plain list, and make_current of the dict gives the same
+    samples bit for bit. (The open sides used to be written as +-1e300, which the reader
+    refuses: such a model's dict did not read back.)"""
+    import dataclasses
+    import json
+
+    inf = np.inf
+    base = make_current(GM)
+    for lo, hi, init in (([0.15, -inf, -0.5], [inf] * 3, "stationary"), ([-inf] * 3, [inf, 0.01, 0.2], "mean"),
+                         ([0.1, -inf, -inf], [inf, 0.05, inf], np.array([0.2, 0.01, -0.02]))):
+        m = dataclasses.replace(base, v_min=np.array(lo), v_max=np.array(hi), initial=init)
+        d = m.to_dict()
+        json.dumps(d, allow_nan=False)  # plain and finite
+        for key, bound, sign in (("min", lo, -1.0), ("max", hi, 1.0)):
+            if np.any(np.isfinite(bound)):
+                assert d[key] == [x if np.isfinite(x) else sign * 1e12 for x in bound], (key, d[key])
+            else:
+                assert key not in d
+        assert d["initial"] == (init if isinstance(init, str) else init.tolist())
+        again = make_current(d)
+        a, b = CurrentSampler(m, 0.0, 0.1), CurrentSampler(again, 0.0, 0.1)
+        assert all(np.array_equal(a.velocity(k), b.velocity(k)) for k in range(0, 2000, 13))

@@ -33,7 +33,7 @@ from typing import Any
 
 import numpy as np
 
-from .system_file import FieldReader
+from .system_file import MAX_MAGNITUDE, FieldReader
 
 __all__ = ["ConstantCurrent", "TableCurrent", "GaussMarkovCurrent", "CurrentSampler", "CurrentSpecError",
            "make_current", "CURRENT_TYPES"]
@@ -103,10 +103,12 @@ class GaussMarkovCurrent:
         d = {"type": "gauss_markov", "mean": self.mean.tolist(), "std": self.std.tolist(), "mu": self.mu.tolist(),
              "seed": int(self.seed),
              "initial": self.initial if isinstance(self.initial, str) else np.asarray(self.initial).tolist()}
+        # an open side as the largest number the reader takes (system_file.MAX_MAGNITUDE): a
+        # bound no current reaches, so that the dict reads back (1e300 was refused)
         if np.any(np.isfinite(self.v_min)):
-            d["min"] = [float(x) if math.isfinite(x) else -1e300 for x in self.v_min]
+            d["min"] = [float(x) if math.isfinite(x) else -MAX_MAGNITUDE for x in self.v_min]
         if np.any(np.isfinite(self.v_max)):
-            d["max"] = [float(x) if math.isfinite(x) else 1e300 for x in self.v_max]
+            d["max"] = [float(x) if math.isfinite(x) else MAX_MAGNITUDE for x in self.v_max]
         return d
 
     def discretisation(self, h: float) -> tuple[np.ndarray, np.ndarray]:
