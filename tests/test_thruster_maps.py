@@ -45,7 +45,8 @@ def test_each_thruster_reaches_its_own_two_limits(name):
     """Per-thruster limits inside the curve's range, different forward and reverse and
     different per thruster: with the inverse map, a demand at a thruster's limit (or beyond
     it) gives that limit as the steady thrust, and the lagged force of the bank settles on
-    it (exp(-h/T) per step: 2000 steps of 10 ms at T <= 0.2 s leave exp(-100) of the step).
+    it (exp(-h/T) per step, exact for a held demand: 10 steps of 2 s at T <= 0.2 s leave
+    exp(-100) of the step).
     With the linear map the limits still bound the thrust: a full demand either way gives
     exactly the limit of that side. Tolerance 1e-12 relative (measured 1.8e-16 for the
     steady thrust, 2e-15 for the bank after its lag)."""
@@ -58,8 +59,8 @@ def test_each_thruster_reaches_its_own_two_limits(name):
         f = inv.steady_thrust(inv.command(u))
         assert np.max(np.abs(f - want) / np.abs(want)) <= 1e-12, (u, f, want)
         bank = ThrusterBank(inv)
-        for _ in range(2000):
-            bank.advance(u, 0.01)
+        for _ in range(10):
+            bank.advance(u, 2.0)
         assert np.max(np.abs(bank.f - want) / np.abs(want)) <= 1e-12, (u, bank.f, want)
     lin = ThrusterModel(c, tau, lo, hi, "linear")
     for u, want in ((np.full(3, c.f_max), hi), (np.full(3, c.f_min), lo)):
@@ -156,3 +157,52 @@ def test_the_bank_state_saves_restores_and_resets():
     assert np.array_equal(bank.f, np.zeros(3)) and np.array_equal(bank.outputs(u)[1], np.zeros(3))
     with pytest.raises(ValueError, match=r"ThrusterBank state: expected 3 values, got shape \(2,\)"):
         bank.set_state([1.0, 2.0])
+
+
+CURVE_CASES = [  # (command, thrust, the problems, exactly)
+    ([-1, 1], [-3, 3], []),
+    ([-1, 0, 1], [-2, 0, 3], []),
+    ([-1], [-2], ["command and thrust must be lists of equal length >= 2, got 1 and 1 values"]),
+    ([-1, 0, 1], [-2, 3], ["command and thrust must be lists of equal length >= 2, got 3 and 2 values"]),
+    ([-1, np.nan], [-2, 3], ["every command and thrust must be a finite number"]),
+    ([-1, 0, 0.5], [-2, 0, 3], ["command must run from -1 (full reverse) to 1 (full forward), got -1 .. 0.5"]),
+    ([-0.9, 0, 1], [-2, 0, 3], ["command must run from -1 (full reverse) to 1 (full forward), got -0.9 .. 1"]),
+    ([-1, 0, 0.5, 0.4, 1], [-2, 0, 1, 2, 3], ["command must be strictly increasing"]),
+    ([-1, 0, 1], [-2, 4, 3], ["thrust must not decrease as the command increases"]),
+    ([-1, 0, 1], [0, 0, 3], ["thrust must be negative at command -1 and positive at 1, got 0 N and 3 N"]),
+    ([-1, 0, 1], [-2, 0, 0], ["thrust must be negative at command -1 and positive at 1, got -2 N and 0 N"]),
+    ([-1, -0.5, 0, 1], [-2, -1, -1, 3], ["thrust must be strictly increasing outside its dead band (where it is 0)"]),
+    ([-1, 0.5, 1], [-2, 2, 3], ["thrust at command 0 must be 0 (interpolated: 0.666667 N)"]),
+]
+
+
+@pytest.mark.parametrize("command,thrust,want", CURVE_CASES)
+def test_a_curve_that_is_not_a_thrust_curve_is_refused_with_its_reason(command, thrust, want):
+    from uvmms_physics.thrusters import curve_problems
+
+    assert curve_problems(command, thrust) == want
+    if want:
+        with pytest.raises(ValueError, match=r"^thrust curve 'c': "):
+            ThrustCurve(np.array(command, float), np.array(thrust, float), "c")
+
+
+def test_thruster_model_parameters_are_checked_each_with_its_message():
+    """Time constants positive, limits f_min <= 0 <= f_max within the curve's range, one
+    value per thruster, a known command map: each refused with a message naming it."""
+    c = SKEW  # range -20 .. 45 N
+    ok = dict(curve=c, time_constant=np.array([0.1, 0.2]), f_min=np.array([-20.0, -5.0]), f_max=np.array([45.0, 1.0]))
+    m = ThrusterModel(**ok)
+    assert m.n == 2 and m.command_map == "inverse" and m.time_constant.dtype == float
+    bad = [({"time_constant": np.array([0.1])}, r"thrusters: f_min: expected 1 finite numbers"),
+           ({"f_max": np.array([45.0, np.nan])}, r"thrusters: f_max: expected 2 finite numbers"),
+           ({"time_constant": np.array([0.1, 0.0])}, r"thrusters: time_constant must be positive \(s\)"),
+           ({"f_min": np.array([-20.5, -5.0])}, r"thrusters: limits must satisfy -20 <= min <= 0 <= max <= 45 N "
+                                                r"\(the curve 'skew'\), got min \[-20.5, -5.0\], max \[45.0, 1.0\]"),
+           ({"f_min": np.array([-2.0, 0.5])}, r"limits must satisfy"),
+           ({"f_max": np.array([45.5, 1.0])}, r"limits must satisfy"),
+           ({"f_max": np.array([45.0, -1.0])}, r"limits must satisfy"),
+           ({"command_map": "pwm"}, r"thrusters: command_map 'pwm': expected one of \['inverse', 'linear'\]")]
+    for change, msg in bad:
+        with pytest.raises(ValueError, match=msg):
+            ThrusterModel(**{**ok, **change})
+    assert ThrusterModel(**{**ok, "f_min": np.array([0.0, 0.0]), "f_max": np.array([0.0, 0.0])}).n == 2  # 0 is a limit
