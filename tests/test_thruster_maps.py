@@ -206,3 +206,19 @@ def test_thruster_model_parameters_are_checked_each_with_its_message():
         with pytest.raises(ValueError, match=msg):
             ThrusterModel(**{**ok, **change})
     assert ThrusterModel(**{**ok, "f_min": np.array([0.0, 0.0]), "f_max": np.array([0.0, 0.0])}).n == 2  # 0 is a limit
+
+
+def test_a_curve_keeps_its_own_float_copy_and_names_every_problem():
+    """A curve made from lists of ints holds float arrays of its own: changing the caller's
+    array afterwards does not change the curve. A table with two problems is refused with
+    both, '; '-separated, after the curve's name."""
+    cmd, thr = np.array([-1, 0, 1]), np.array([-4, 0, 6])
+    c = ThrustCurve(cmd, thr, "ints")
+    assert c.command.dtype == float and c.thrust.dtype == float
+    cmd[1], thr[2] = 0, 99
+    assert c.command.tolist() == [-1.0, 0.0, 1.0] and c.thrust.tolist() == [-4.0, 0.0, 6.0] and c.f_max == 6.0
+    assert c.to_dict() == {"name": "ints", "command": [-1.0, 0.0, 1.0], "thrust": [-4.0, 0.0, 6.0]}
+    with pytest.raises(ValueError) as ei:
+        ThrustCurve(np.array([-1.0, 0.0, 0.5]), np.array([-2.0, 0.5, 3.0]), "two")
+    assert str(ei.value) == ("thrust curve 'two': command must run from -1 (full reverse) to 1 (full forward), "
+                             "got -1 .. 0.5; thrust at command 0 must be 0 (interpolated: 0.5 N)")
