@@ -17,11 +17,16 @@ from uvmms_physics.thrusters import CURVES, ThrustCurve, ThrusterBank, ThrusterM
 # a made-up asymmetric curve: reverse reaches -20 N, forward 45 N, a dead band [-0.1, 0.05]
 SKEW = ThrustCurve(np.array([-1.0, -0.5, -0.1, 0.05, 0.6, 1.0]), np.array([-20.0, -8.0, 0.0, 0.0, 30.0, 45.0]),
                    "skew")
-CURVE_IDS = ["t200_16v", "skew"]
+# no dead band: the thrust crosses 0 at c = 0 between two points (F(-0.2) = -1, F(0.3) = 1.5)
+NODEAD = ThrustCurve(np.array([-1.0, -0.2, 0.3, 1.0]), np.array([-5.0, -1.0, 1.5, 8.0]), "nodead")
+# a dead band [-0.1, 0.05] and thrusts below 1 N just past it on both sides
+FINE = ThrustCurve(np.array([-1.0, -0.3, -0.1, 0.05, 0.1, 0.6, 1.0]), np.array([-20.0, -0.6, 0.0, 0.0, 0.5, 30.0, 45.0]),
+                   "fine")
+CURVE_IDS = ["t200_16v", "skew", "nodead", "fine"]
 
 
 def _curve(name):
-    return CURVES["t200_16v"]() if name == "t200_16v" else SKEW
+    return {"t200_16v": CURVES["t200_16v"](), "skew": SKEW, "nodead": NODEAD, "fine": FINE}[name]
 
 
 @pytest.mark.parametrize("name", CURVE_IDS)
@@ -96,6 +101,10 @@ def test_inverse_map_is_exact_on_both_sides_of_the_dead_band(name):
     assert m.command([0.0])[0] == 0.0
     cmd = np.array([m.command([u])[0] for u in f])
     assert np.all(cmd[f < 0] <= c.dead_band[0]) and np.all(cmd[f > 0] >= c.dead_band[1])
+    # the smallest |c|: the dead band's edges, or 0 where the curve has none
+    lo, hi = {"t200_16v": (-0.07, 0.07), "skew": (-0.1, 0.05), "nodead": (0.0, 0.0), "fine": (-0.1, 0.05)}[name]
+    assert c.dead_band == (pytest.approx(lo, abs=1e-15), pytest.approx(hi, abs=1e-15))
+    assert abs(m.command([1e-9])[0] - hi) < 1e-6 and abs(m.command([-1e-9])[0] - lo) < 1e-6
 
 
 def test_a_demand_past_a_thrusters_own_limit_is_commanded_as_that_limit():
