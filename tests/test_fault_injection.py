@@ -606,11 +606,22 @@ def test_unreachable_task_reference_is_reported(cli, tmp_path):
 
 # ------------------------------------------------------------------ signals
 def _start(*args):
+    # SIGINT at its default in the child, so that Python turns it into KeyboardInterrupt even
+    # when this test process was started in the background (which inherits SIGINT ignored)
     return subprocess.Popen([sys.executable, "-m", "uvmms", *map(str, args)], cwd=ROOT,
-                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
+                            preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL))
 
 
-def _wait_for(pred, timeout=240.0):
+# The signal tests wait for the state each needs (rows in the CSV, an FMU library mapped,
+# the step loop running), never for a fixed time: with a cold numba cache every kernel
+# compiles first, in each FMU's process too, which takes minutes on a loaded machine.
+# STATE_TIMEOUT only stops a run that never gets there (a hang), and then says so.
+STATE_TIMEOUT = 1800.0  # s
+END_TIMEOUT = 300.0  # s from the signal to the end of the process (results written)
+
+
+def _wait_for(pred, timeout=STATE_TIMEOUT):
     deadline = time.time() + timeout
     while time.time() < deadline:
         if pred():
@@ -624,9 +635,11 @@ def _rows(out: Path) -> int:
     return max(0, len(found[0].read_bytes().splitlines()) - 2) if found else 0
 
 
-def _ended(proc, out: Path):
-    """(exit code, stderr, metadata, csv data) of an ended run; its rows must be whole."""
-    _, err = proc.communicate(timeout=120)
+def _ended(proc, out: Path, sent: threading.Event):
+    """(exit code, stderr, metadata, csv data) of a run, once it was signalled and ended;
+    its rows must be whole."""
+    assert sent.wait(STATE_TIMEOUT), f"the run never reached the state to be signalled in ({STATE_TIMEOUT:g} s)"
+    _, err = proc.communicate(timeout=END_TIMEOUT)
     (folder,) = out.iterdir()
     meta = json.loads((folder / "metadata.json").read_text())
     cols, _, data = read_csv(folder / "signals.csv")
@@ -641,14 +654,18 @@ def _tiny_ssp(path: Path, fmu: Path) -> Path:
     return _zip(path, {"SystemStructure.ssd": ssd, "resources/c.fmu": fmu.read_bytes()})
 
 
-def _after(proc, ready, sig):
-    """A thread that sends ``sig`` to ``proc`` once ``ready()`` holds."""
+def _after(proc, ready, sig) -> threading.Event:
+    """A thread that sends ``sig`` to ``proc`` once ``ready()`` holds; the event is set
+    when it has (or when the process ended before that: the test then fails on its
+    status, which says why)."""
+    sent = threading.Event()
+
     def drive():
         if _wait_for(lambda: proc.poll() is not None or ready()) and proc.poll() is None:
             proc.send_signal(sig)
-    t = threading.Thread(target=drive, daemon=True)
-    t.start()
-    return t
+        sent.set()
+    threading.Thread(target=drive, daemon=True).start()
+    return sent
 
 
 def _loading_fmus(pid: int) -> bool:
@@ -678,10 +695,10 @@ def signalled(tmp_path_factory, race_cache):
         "fmu": _start("run", SC66, "--out", outs["fmu"], "--quiet", "--no-plots"),
         "ssp": _start("run-ssp", pkg, "--step", "0.001", "--out", outs["ssp"], "--quiet"),
     }
-    _after(procs["init"], lambda: _loading_fmus(procs["init"].pid), signal.SIGINT)
-    _after(procs["fmu"], lambda: _rows(outs["fmu"]) >= 50, signal.SIGTERM)  # rows are flushed every 50
-    _after(procs["ssp"], lambda: _rows(outs["ssp"]) >= 60, signal.SIGINT)
-    yield procs, outs
+    sent = {"init": _after(procs["init"], lambda: _loading_fmus(procs["init"].pid), signal.SIGINT),
+            "fmu": _after(procs["fmu"], lambda: _rows(outs["fmu"]) >= 50, signal.SIGTERM),  # flushed every 50
+            "ssp": _after(procs["ssp"], lambda: _rows(outs["ssp"]) >= 60, signal.SIGINT)}
+    yield procs, outs, sent
     for p in procs.values():
         if p.poll() is None:
             p.kill()
@@ -689,8 +706,8 @@ def signalled(tmp_path_factory, race_cache):
 
 
 def test_sigterm_on_an_fmu_run_writes_metadata(signalled):
-    procs, outs = signalled
-    code, err, meta, data = _ended(procs["fmu"], outs["fmu"])
+    procs, outs, sent = signalled
+    code, err, meta, data = _ended(procs["fmu"], outs["fmu"], sent["fmu"])
     assert code == 130 and "Traceback" not in err, err
     assert meta["status"] == "interrupted" and meta["signal"] == "SIGTERM"
     assert meta["last_time"] == data[-1, 0]  # exactly: both are the CSV's repr of one float
@@ -698,8 +715,9 @@ def test_sigterm_on_an_fmu_run_writes_metadata(signalled):
 
 
 def test_ctrl_c_during_fmu_initialisation(signalled):
-    procs, outs = signalled
-    _, err = procs["init"].communicate(timeout=240)
+    procs, outs, sent = signalled
+    assert sent["init"].wait(STATE_TIMEOUT), "the run never loaded an FMU"
+    _, err = procs["init"].communicate(timeout=END_TIMEOUT)
     assert procs["init"].returncode == 130 and "Traceback" not in err and "FATAL" not in err, err
     (folder,) = outs["init"].iterdir()
     meta = json.loads((folder / "metadata.json").read_text())
@@ -708,28 +726,41 @@ def test_ctrl_c_during_fmu_initialisation(signalled):
 
 
 def test_interrupted_run_ssp_records_how_far_it_got(signalled):
-    procs, outs = signalled
-    code, err, meta, data = _ended(procs["ssp"], outs["ssp"])
+    procs, outs, sent = signalled
+    code, err, meta, data = _ended(procs["ssp"], outs["ssp"], sent["ssp"])
     assert code == 130 and "Traceback" not in err, err
     assert meta["status"] == "interrupted" and meta["last_time"] == data[-1, 0]  # (the CSV's own float)
     assert meta["last_time"] >= 0.049  # at least the 50 flushed rows of 1 ms
 
 
+def _step_loop_records(thread_id: int) -> int:
+    """How many rows the coarse simulator's step loop (uvmms_physics.coarse._run) running
+    in that thread has recorded so far; -1 while the thread is not inside it."""
+    frame = sys._current_frames().get(thread_id)
+    while frame is not None:
+        if frame.f_code.co_name == "_run" and frame.f_code.co_filename.endswith("coarse.py"):
+            return len(frame.f_locals["records"][0])
+        frame = frame.f_back
+    return -1
+
+
 @pytest.mark.parametrize("sig", [signal.SIGINT, signal.SIGTERM])
 def test_signal_on_a_coarse_run_keeps_the_rows(cli, tmp_path, sig):
-    # in this process: the signal comes from a thread 1 s after the run folder appears (the
-    # folder is made just before the step loop; the kernels are loaded by a short run first,
-    # so start-up takes milliseconds), into a coarse run of 100 s simulated (>= 6 s of wall
-    # time on a quiet 2-core machine at the compiled path's RTF <= 15): it lands inside the
-    # step loop, which the rows' last time before the stop time shows
-    assert cli("run", SC66, "--approach", "coarse", "--stop", "0.01", "--out", tmp_path / "warm", "--quiet",
-               "--no-plots")[0] == 0
+    # in this process: the signal comes from a thread once the run's step loop has recorded
+    # two rows (the main thread's stack shows coarse._run and its records), into a coarse
+    # run of 100 s simulated: it lands inside the step loop, which the rows' last time
+    # before the stop time shows. No fixed delay: with a cold numba cache the kernels
+    # compile first (minutes on a loaded machine), and the signal waits for them.
+    # a process started in the background (nohup, `cmd &`) inherits SIGINT ignored, and
+    # Python then installs no KeyboardInterrupt for it: the test needs Python's own
+    previous = signal.signal(signal.SIGINT, signal.default_int_handler)
     out = tmp_path / "run"
     done = threading.Event()
+    main_id = threading.main_thread().ident
 
     def send_during_the_step_loop():
-        if _wait_for(lambda: done.is_set() or (out.is_dir() and any(out.iterdir())), timeout=120.0):
-            if not done.wait(1.0):
+        if _wait_for(lambda: done.is_set() or _step_loop_records(main_id) >= 2):
+            if not done.is_set():
                 os.kill(os.getpid(), sig)
 
     sender = threading.Thread(target=send_during_the_step_loop, daemon=True)
@@ -740,6 +771,7 @@ def test_signal_on_a_coarse_run_keeps_the_rows(cli, tmp_path, sig):
     finally:
         done.set()
         sender.join()
+        signal.signal(signal.SIGINT, previous)
     assert code == 130 and not any("Traceback" in line for line in lines)
     (folder,) = out.iterdir()
     meta = json.loads((folder / "metadata.json").read_text())
