@@ -191,3 +191,44 @@ def test_gauss_markov_dict_form_is_plain_finite_and_round_trips():
         again = make_current(d)
         a, b = CurrentSampler(m, 0.0, 0.1), CurrentSampler(again, 0.0, 0.1)
         assert all(np.array_equal(a.velocity(k), b.velocity(k)) for k in range(0, 2000, 13))
+
+
+def test_a_bad_step_or_index_is_refused():
+    """The sampling step must be positive and finite, a sample index non-negative; each
+    refusal names the value."""
+    m = make_current(GM)
+    for h in (0.0, -0.01, np.inf, np.nan):
+        with pytest.raises(ValueError, match=r"^current sampling step must be a positive number, got "):
+            CurrentSampler(m, 0.0, h)
+    with pytest.raises(ValueError, match=r"^current sample index must be >= 0, got -1$"):
+        CurrentSampler(m, 0.0, 0.01).velocity(-1)
+
+
+def test_the_start_is_held_within_the_bounds_and_its_components_are_independent():
+    """A given initial velocity outside [min, max] starts on the bound (both sides); the
+    'stationary' start's three components are independent draws: over 400 seeds their
+    pairwise correlations are below 5 / sqrt(400) = 0.25 (one draw for all three would
+    correlate them at 1)."""
+    s = CurrentSampler(make_current({**GM, "initial": [0.5, -0.5, 0.0], "min": [0.1, -0.2, -1], "max": [0.3, 0.2, 1]}),
+                       0.0, 0.01)
+    assert s.velocity(0).tolist() == [0.3, -0.2, 0.0]
+    x = np.array([CurrentSampler(make_current({**GM, "seed": k}), 0.0, 0.01).velocity(0) for k in range(400)])
+    r = np.corrcoef(x.T)
+    assert np.max(np.abs(r[~np.eye(3, dtype=bool)])) < 0.25, r
+
+
+def test_each_noise_sample_is_used_once():
+    """X_{k+1} = phi X_k + sigma_d w_k with a new w_k every step: over 5000 steps (five of the
+    generator's 1024-sample blocks) the recovered w_k of each component are all distinct:
+    sorted, no two closer than 1e-12 (a sample used twice comes back equal to rounding,
+    ~1e-15; independent ones have a smallest gap of ~1e-7, one below 1e-12 has a chance of
+    ~1e-5), and N(0, 1): mean within 5 / sqrt(5000) of 0, variance within 10 % of 1 (its
+    relative standard error is 2 %)."""
+    gm = make_current({**GM, "initial": "mean"})
+    s = CurrentSampler(gm, 0.0, 0.01)
+    v = np.array([s.velocity(k) for k in range(5001)])
+    phi, sd = gm.discretisation(0.01)
+    w = (v[1:] - gm.mean - phi * (v[:-1] - gm.mean)) / sd
+    for i in range(3):
+        assert np.min(np.diff(np.sort(w[:, i]))) > 1e-12
+    assert np.all(np.abs(w.mean(axis=0)) < 5 / np.sqrt(5000)) and np.all(np.abs(w.var(axis=0) - 1) < 0.1)

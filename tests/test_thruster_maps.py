@@ -15,18 +15,22 @@ import pytest
 from uvmms_physics.thrusters import CURVES, ThrustCurve, ThrusterBank, ThrusterModel
 
 # a made-up asymmetric curve: reverse reaches -20 N, forward 45 N, a dead band [-0.1, 0.05]
-SKEW = ThrustCurve(np.array([-1.0, -0.5, -0.1, 0.05, 0.6, 1.0]), np.array([-20.0, -8.0, 0.0, 0.0, 30.0, 45.0]),
-                   "skew")
+def _skew():
+    return ThrustCurve(np.array([-1.0, -0.5, -0.1, 0.05, 0.6, 1.0]), np.array([-20.0, -8.0, 0.0, 0.0, 30.0, 45.0]),
+                       "skew")
 # no dead band: the thrust crosses 0 at c = 0 between two points (F(-0.2) = -1, F(0.3) = 1.5)
-NODEAD = ThrustCurve(np.array([-1.0, -0.2, 0.3, 1.0]), np.array([-5.0, -1.0, 1.5, 8.0]), "nodead")
+def _nodead():
+    return ThrustCurve(np.array([-1.0, -0.2, 0.3, 1.0]), np.array([-5.0, -1.0, 1.5, 8.0]), "nodead")
 # a dead band [-0.1, 0.05] and thrusts below 1 N just past it on both sides
-FINE = ThrustCurve(np.array([-1.0, -0.3, -0.1, 0.05, 0.1, 0.6, 1.0]), np.array([-20.0, -0.6, 0.0, 0.0, 0.5, 30.0, 45.0]),
-                   "fine")
+def _fine():
+    return ThrustCurve(np.array([-1.0, -0.3, -0.1, 0.05, 0.1, 0.6, 1.0]),
+                       np.array([-20.0, -0.6, 0.0, 0.0, 0.5, 30.0, 45.0]), "fine")
 CURVE_IDS = ["t200_16v", "skew", "nodead", "fine"]
 
 
 def _curve(name):
-    return {"t200_16v": CURVES["t200_16v"](), "skew": SKEW, "nodead": NODEAD, "fine": FINE}[name]
+    # made inside the test (not at import), so that a mutant of the curve's code is in it
+    return {"t200_16v": CURVES["t200_16v"], "skew": _skew, "nodead": _nodead, "fine": _fine}[name]()
 
 
 @pytest.mark.parametrize("name", CURVE_IDS)
@@ -127,9 +131,9 @@ def test_the_model_round_trips_through_its_dict_form(command_map):
     same commands and thrusts; an entry without name or command_map reads as 'table' and
     'inverse'."""
     lo, hi = np.array([-18.0, -9.0]), np.array([40.0, 22.0])
-    m = ThrusterModel(SKEW, np.array([0.07, 0.3]), lo, hi, command_map)
+    m = ThrusterModel(_skew(), np.array([0.07, 0.3]), lo, hi, command_map)
     d = m.to_dict()
-    assert d == {"curve": {"name": "skew", "command": SKEW.command.tolist(), "thrust": SKEW.thrust.tolist()},
+    assert d == {"curve": {"name": "skew", "command": _skew().command.tolist(), "thrust": _skew().thrust.tolist()},
                  "time_constant": [0.07, 0.3], "f_min": [-18.0, -9.0], "f_max": [40.0, 22.0],
                  "command_map": command_map}
     back = ThrusterModel.from_dict(d)
@@ -148,7 +152,7 @@ def test_the_bank_state_saves_restores_and_resets():
     """A rollback: the forces saved after some steps and set again reproduce the same
     continuation bit for bit; reset makes every thruster idle (0 N); a state of the wrong
     size is refused with a message naming the expected count."""
-    m = ThrusterModel(SKEW, np.array([0.05, 0.2, 0.1]), np.full(3, -20.0), np.full(3, 45.0))
+    m = ThrusterModel(_skew(), np.array([0.05, 0.2, 0.1]), np.full(3, -20.0), np.full(3, 45.0))
     bank = ThrusterBank(m)
     u = np.array([30.0, -12.0, 8.0])
     for _ in range(7):
@@ -177,6 +181,8 @@ CURVE_CASES = [  # (command, thrust, the problems, exactly)
     ([-1, 0, 0.5], [-2, 0, 3], ["command must run from -1 (full reverse) to 1 (full forward), got -1 .. 0.5"]),
     ([-0.9, 0, 1], [-2, 0, 3], ["command must run from -1 (full reverse) to 1 (full forward), got -0.9 .. 1"]),
     ([-1, 0, 0.5, 0.4, 1], [-2, 0, 1, 2, 3], ["command must be strictly increasing"]),
+    ([-1, 0, 0.5, 0.5, 1], [-2, 0, 1, 2, 3], ["command must be strictly increasing"]),
+    ([-1, 0, 0.5, 1], [-2, 0, 1, 1], ["thrust must be strictly increasing outside its dead band (where it is 0)"]),
     ([-1, 0, 1], [-2, 4, 3], ["thrust must not decrease as the command increases"]),
     ([-1, 0, 1], [0, 0, 3], ["thrust must be negative at command -1 and positive at 1, got 0 N and 3 N"]),
     ([-1, 0, 1], [-2, 0, 0], ["thrust must be negative at command -1 and positive at 1, got -2 N and 0 N"]),
@@ -198,11 +204,11 @@ def test_a_curve_that_is_not_a_thrust_curve_is_refused_with_its_reason(command, 
 def test_thruster_model_parameters_are_checked_each_with_its_message():
     """Time constants positive, limits f_min <= 0 <= f_max within the curve's range, one
     value per thruster, a known command map: each refused with a message naming it."""
-    c = SKEW  # range -20 .. 45 N
+    c = _skew()  # range -20 .. 45 N
     ok = dict(curve=c, time_constant=np.array([0.1, 0.2]), f_min=np.array([-20.0, -5.0]), f_max=np.array([45.0, 1.0]))
     m = ThrusterModel(**ok)
     assert m.n == 2 and m.command_map == "inverse" and m.time_constant.dtype == float
-    bad = [({"time_constant": np.array([0.1])}, r"thrusters: f_min: expected 1 finite numbers"),
+    bad = [({"time_constant": np.array([0.1])}, r"^thrusters: f_min: expected 1 finite numbers"),
            ({"f_max": np.array([45.0, np.nan])}, r"thrusters: f_max: expected 2 finite numbers"),
            ({"time_constant": np.array([0.1, 0.0])}, r"thrusters: time_constant must be positive \(s\)"),
            ({"f_min": np.array([-20.5, -5.0])}, r"thrusters: limits must satisfy -20 <= min <= 0 <= max <= 45 N "
@@ -231,3 +237,15 @@ def test_a_curve_keeps_its_own_float_copy_and_names_every_problem():
         ThrustCurve(np.array([-1.0, 0.0, 0.5]), np.array([-2.0, 0.5, 3.0]), "two")
     assert str(ei.value) == ("thrust curve 'two': command must run from -1 (full reverse) to 1 (full forward), "
                              "got -1 .. 0.5; thrust at command 0 must be 0 (interpolated: 0.5 N)")
+
+
+def test_parameters_of_other_types_become_float_arrays_and_small_demands_scale_forward():
+    """Integer lists and a scalar limit for one thruster are read as float arrays of n; the
+    linear map scales a demand below 1 N by the forward full thrust (it is a forward
+    demand), and 0 gives a zero command."""
+    m = ThrusterModel(_skew(), [1, 2], [-5, -5], [10, 10], "linear")
+    assert all(getattr(m, k).dtype == float for k in ("time_constant", "f_min", "f_max"))
+    one = ThrusterModel(_skew(), [0.1], -5.0, 10.0)
+    assert one.f_min.shape == (1,) and one.f_max.tolist() == [10.0]
+    assert m.command([0.5, 0.0]).tolist() == [0.5 / 45.0, 0.0]
+    assert m.command([-0.5, 0.0])[0] == -0.5 / 20.0
