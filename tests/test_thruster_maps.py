@@ -209,18 +209,26 @@ def test_thruster_model_parameters_are_checked_each_with_its_message():
     m = ThrusterModel(**ok)
     assert m.n == 2 and m.command_map == "inverse" and m.time_constant.dtype == float
     bad = [({"time_constant": np.array([0.1])}, r"^thrusters: f_min: expected 1 finite numbers"),
-           ({"f_max": np.array([45.0, np.nan])}, r"thrusters: f_max: expected 2 finite numbers"),
-           ({"time_constant": np.array([0.1, 0.0])}, r"thrusters: time_constant must be positive \(s\)"),
-           ({"f_min": np.array([-20.5, -5.0])}, r"thrusters: limits must satisfy -20 <= min <= 0 <= max <= 45 N "
+           ({"f_max": np.array([45.0, np.nan])}, r"^thrusters: f_max: expected 2 finite numbers"),
+           ({"time_constant": np.array([0.1, 0.0])}, r"^thrusters: time_constant must be positive \(s\)"),
+           ({"f_min": np.array([-20.5, -5.0])}, r"^thrusters: limits must satisfy -20 <= min <= 0 <= max <= 45 N "
                                                 r"\(the curve 'skew'\), got min \[-20.5, -5.0\], max \[45.0, 1.0\]"),
            ({"f_min": np.array([-2.0, 0.5])}, r"limits must satisfy"),
            ({"f_max": np.array([45.5, 1.0])}, r"limits must satisfy"),
            ({"f_max": np.array([45.0, -1.0])}, r"limits must satisfy"),
-           ({"command_map": "pwm"}, r"thrusters: command_map 'pwm': expected one of \['inverse', 'linear'\]")]
+           ({"command_map": "pwm"}, r"^thrusters: command_map 'pwm': expected one of \['inverse', 'linear'\]")]
     for change, msg in bad:
         with pytest.raises(ValueError, match=msg):
             ThrusterModel(**{**ok, **change})
     assert ThrusterModel(**{**ok, "f_min": np.array([0.0, 0.0]), "f_max": np.array([0.0, 0.0])}).n == 2  # 0 is a limit
+
+
+def test_a_curve_without_a_dead_band_through_exactly_one_newton():
+    """Its dead band is the single point c = 0 (found by interpolating the zero crossing,
+    whatever thrust values the table holds, 1 N included)."""
+    c = ThrustCurve(np.array([-1.0, -0.2, 0.2, 1.0]), np.array([-5.0, -1.0, 1.0, 8.0]), "one")
+    assert c.dead_band == (0.0, 0.0)
+    assert c.inverse(np.array([1.0, -1.0])).tolist() == [0.2, -0.2]
 
 
 def test_a_curve_keeps_its_own_float_copy_and_names_every_problem():
