@@ -95,6 +95,52 @@ rules:
       matrices) or Python ints, which numpy keeps integer (intp) without the dtype; the one float
       scratch this makes (a 6 x 6 index matrix) goes into an np.array(..., dtype=np.intp) that
       converts it
+  # --- issue 31 (the current and the thruster model): rules
+  - change: '^-v0 = model\.mean \+ x0 => \+v0 = model\.mean - x0$|^-x = self\._phi \* \(v\[-1\] - m\.mean\) \+ self\._sigma_d .* => \+x = self\._phi \* \(v\[-1\] - m\.mean\) - self\._sigma_d|^-n = len\(v\) - 1 .* => \+n = len\(v\) \+ 1 '
+    modules: "uvmms_physics/current.py"
+    verdict: >-
+      equivalent in distribution: X_0 and -X_0, sigma_d w and -sigma_d w have the same zero-mean
+      Gaussian law, and starting the noise two samples later leaves an i.i.d. N(0, 1) sequence;
+      what the current promises is a realisation reproducible for its seed with the stated
+      statistics (tested: moments, correlations across seeds and runs, each sample used once),
+      not one particular realisation
+  - change: '_next|nxt'
+    modules: "uvmms_physics/current.py"
+    verdict: >-
+      equivalent: _next memoises V_{k+1} of the last inputs(k); a memo that misses or never
+      matches calls velocity(k), which returns the same kept sample (Gauss-Markov: the list of
+      samples; table and constant: the same expression of k)
+  - change: 'np\.asarray\((model\.initial|u_d|s|f|command|thrust), float\).* => .*np\.asarray\(\1, (None)?\)'
+    modules: "uvmms_physics/*"
+    verdict: >-
+      equivalent: the values are float arrays already (make_current's vectors, the allocation's
+      demands, saved states), and where a caller passes ints the next operation promotes them
+      (np.clip against float bounds, a division, assignment into a float array); curve_problems'
+      comparisons and differences are the same on ints
+  - change: 'np\.interp\(np\.clip\(c, (None|-1\.0|-2\.0), (None|1\.0|2\.0)\)'
+    modules: "uvmms_physics/thrusters.py"
+    verdict: >-
+      equivalent: np.interp holds the table's end values beyond its ends (commands -1 and 1), so
+      clipping c first, or to a wider range, gives the same force
+  - change: '^-f = np\.clip\(np\.asarray\(f, float\), self\.f_min, self\.f_max\) => \+f = np\.clip\(np\.asarray\(f, float\), (None, self\.f_max|self\.f_min, None)\)'
+    modules: "uvmms_physics/thrusters.py"
+    verdict: >-
+      equivalent: np.interp holds the branch tables' end commands beyond the curve's range, so a
+      demand past F(1) or F(-1) gets the end command with or without the clip (tested: demands
+      of twice the range give c = +-1)
+  - change: '^-pos, neg = f > 0, f < 0 => \+pos, neg = (f >= 0, f < 0|f > 0, f <= 0|f > 0, f < 1)$'
+    modules: "uvmms_physics/thrusters.py"
+    verdict: >-
+      equivalent: the branch tables then also hold the dead band's zeros (or thrusts below 1 N
+      after the appended edge), but each branch is read only on its own side (np.where on the
+      sign of f), and np.interp between the last negative (first positive) thrust and 0 picks the
+      dead band's edge as before; tested on curves with and without a dead band and with
+      sub-newton thrusts next to it
+  - change: '^-c_hi = c\[f == 0\]\.max\(\) if np\.any\(f == 0\) else .* => \+c_hi = c\[f == 0\]\.max\(\) if (\(np\.any\(f == 0\)\) and False|np\.any\(None\)) else'
+    modules: "uvmms_physics/thrusters.py"
+    verdict: >-
+      equivalent: for a table with zeros, np.interp(0, f, c) returns the command of the last zero
+      (the rightmost point at or below 0 in a non-decreasing table), which is max c[f == 0]
 mutants:
   # post-speed re-run of units.py and vehicle_pd.py (lead): new survivors
   "uvmms_physics/units.py:VehicleUnit.__init__: -self.b_rate = np.zeros((K, 6)) => +self.b_rate = None": >-
@@ -1502,3 +1548,30 @@ mutants:
     equivalent: _ports tests only side == "get"; every other value builds the set transfers
   "orchestrator/master.py:Execution._plan: -for q in self._ports(p.comp, [int(c) for c in p.conns if int(c) in coupled_conns], \"set\")] => +for q in self._ports(p.comp, [int(c) for c in p.conns if int(c) in coupled_conns], \"SET\")]": >-
     equivalent: _ports tests only side == "get"; every other value builds the set transfers
+  # --- issue 31 (the current and the thruster model): single mutants
+  "uvmms_physics/current.py:CurrentSampler.__init__: -self._w, self._w0 = np.zeros((0, 3)), 0  # the current block of noise samples, from w_{_w0} => +self._w, self._w0 = np.zeros((0, 4)), 0  # the current block of noise samples, from w_{_w0}": >-
+    equivalent: the empty block is replaced at the first draw; its shape[0] is 0 either way
+  "uvmms_physics/current.py:CurrentSampler.index: -if abs(t - (self.t0 + k * self.h)) > 1e-9 * max(1.0, abs(t)): => +if abs(t - (self.t0 + k * self.h)) >= 1e-9 * max(1.0, abs(t)):": >-
+    equivalent: an exact-boundary comparison on a 1e-9 relative slack; no grid time lies on it
+  "uvmms_physics/current.py:GaussMarkovCurrent.to_dict: -\"initial\": self.initial if isinstance(self.initial, str) else np.asarray(self.initial).tolist()} => +\"initial\": self.initial if (isinstance(self.initial, str)) and False else np.asarray(self.initial).tolist()}": >-
+    equivalent: np.asarray('mean').tolist() is the string 'mean' again
+  "uvmms_physics/current.py:make_current: -rd = FieldReader(\"<current>\") => +rd = FieldReader(None)": >-
+    equivalent: the FieldReader's file name appears only in the SystemFileError it would raise; make_current raises its own CurrentSpecError from rd.problems (field, message)
+  "uvmms_physics/current.py:make_current: -rd = FieldReader(\"<current>\") => +rd = FieldReader(\"XX<current>XX\")": >-
+    equivalent: the FieldReader's file name appears only in the SystemFileError it would raise; make_current raises its own CurrentSpecError from rd.problems (field, message)
+  "uvmms_physics/current.py:make_current: -rd = FieldReader(\"<current>\") => +rd = FieldReader(\"<CURRENT>\")": >-
+    equivalent: the FieldReader's file name appears only in the SystemFileError it would raise; make_current raises its own CurrentSpecError from rd.problems (field, message)
+  "uvmms_physics/current.py:make_current: -model = None => +model = \"\"": >-
+    equivalent: every branch assigns model before it is returned, or a problem raises first
+  "uvmms_physics/current.py:make_current: -model = TableCurrent(t, v.reshape(-1, 3)) => +model = TableCurrent(t, v.reshape(-2, 3))": >-
+    equivalent: numpy takes any negative size as the unknown dimension
+  "uvmms_physics/current.py:make_current: -seed = 0 => +seed = 1": >-
+    equivalent: the placeholder after a reported bad seed; the reader raises before a model holds it
+  "uvmms_physics/thrusters.py:ThrusterModel.__post_init__: -v = np.array(getattr(self, key), dtype=float).reshape(-1) => +v = np.array(getattr(self, key), dtype=float).reshape(-2)": >-
+    equivalent: numpy takes any negative size as the unknown dimension
+  "uvmms_physics/thrusters.py:ThrusterModel.command: -return np.clip(np.where(u >= 0, u / self.curve.f_max, u / -self.curve.f_min), -1.0, 1.0) => +return np.clip(np.where(u > 0, u / self.curve.f_max, u / -self.curve.f_min), -1.0, 1.0)": >-
+    equivalent: at u = 0 both branches give a zero command (0 / F(1) = 0 / |F(-1)| = 0)
+  "uvmms_physics/thrusters.py:curve_problems: -elif np.any(np.diff(f)[(f[:-1] != 0) & (f[1:] != 0)] <= 0): => +elif np.any(np.diff(f)[(f[:-1] != 0) | (f[1:] != 0)] <= 0):": >-
+    equivalent: the extra segments have one end at 0 and the other not; the table is non-decreasing here (checked just before), so their difference is positive and they never fail the test
+  "uvmms_physics/thrusters.py:curve_problems: -elif np.any(np.diff(f)[(f[:-1] != 0) & (f[1:] != 0)] <= 0): => +elif np.any(np.diff(f)[(f[:+1] != 0) & (f[1:] != 0)] <= 0):": >-
+    equivalent: f[:1] broadcasts f[0], which is negative here (checked just before), so the mask is f[1:] != 0: the extra segments start at 0 and end above it (positive differences)
