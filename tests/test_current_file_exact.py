@@ -12,6 +12,7 @@ from uvmms_physics.current import CurrentSpecError, make_current
 TYPES = "['constant', 'table', 'gauss_markov']"
 GM = {"type": "gauss_markov", "std": 0.05, "mu": 0.5, "seed": 3}
 NUM = "expected a number (or an expression like 'pi/2'), got"
+SEED = "expected a non-negative integer up to 2147483647 (the current FMU's seed is an FMI Integer, 32 bits), got"
 CASES = [
     (5, [("current", f"expected a mapping with 'type' one of {TYPES}, got 5")]),
     ({"type": "wave"}, [("current.type", f"expected a mapping with 'type' one of {TYPES}, got 'wave'")]),
@@ -29,8 +30,9 @@ CASES = [
      [("current.velocity[1]", "expected a list of 3 numbers, got a list of 2")]),
     ({"type": "table", "times": [0, 2, 1], "velocity": [[0, 0, 0]] * 3},
      [("current.times[2]", "times must increase strictly, got 1 s after 2 s")]),
-    ({**GM, "seed": -1}, [("current.seed", "expected a non-negative integer, got -1")]),
-    ({**GM, "seed": True}, [("current.seed", "expected a non-negative integer, got True")]),
+    ({**GM, "seed": -1}, [("current.seed", f"{SEED} -1")]),
+    ({**GM, "seed": True}, [("current.seed", f"{SEED} True")]),
+    ({**GM, "seed": 2 ** 31}, [("current.seed", f"{SEED} 2147483648")]),
     ({**GM, "initial": "zero"},
      [("current.initial", "expected 'mean', 'stationary' or a velocity [vx, vy, vz], got 'zero'")]),
     ({**GM, "initial": [1, 2]}, [("current.initial", "expected a list of 3 numbers, got a list of 2")]),
@@ -46,7 +48,7 @@ CASES = [
     ({**GM, "mu": [0.1, 0, 1]}, [("current.mu[1]", "expected a positive number, got 0.0")]),
     ({**GM, "mu": "fast"}, [("current.mu", f"{NUM} 'fast'")]),
     ({**GM, "seed": -2, "mu": 0, "initial": "x"},
-     [("current.seed", "expected a non-negative integer, got -2"),
+     [("current.seed", f"{SEED} -2"),
       ("current.initial", "expected 'mean', 'stationary' or a velocity [vx, vy, vz], got 'x'"),
       ("current.mu", "expected a positive number, got 0.0")]),
 ]
@@ -83,6 +85,7 @@ def test_the_valid_edges_and_defaults():
     assert make_current({**GM, "mean": [0.4, 0, 0], "max": 0.4}).v_max.tolist() == [0.4] * 3
     assert make_current({**GM, "mean": [-0.4, 0, 0], "min": -0.4}).v_min.tolist() == [-0.4] * 3
     assert make_current({**GM, "std": 0}).std.tolist() == [0.0] * 3
+    assert make_current({**GM, "seed": 2 ** 31 - 1}).seed == 2 ** 31 - 1 and make_current({**GM, "seed": 0}).seed == 0
     one = make_current({"type": "table", "times": [1.0], "velocity": [[0.1, 0.2, 0.3]]})
     assert one.times.tolist() == [1.0] and one.velocities.shape == (1, 3)
     assert one.velocity_at(0.0).tolist() == one.velocity_at(5.0).tolist() == [0.1, 0.2, 0.3]

@@ -17,7 +17,7 @@ def test_the_committed_map_and_mutmut_lists_are_current():
     only, tests = mm.mutmut_lists(gs)
     for path in only + [t.split("::")[0] for t in tests]:
         assert (ROOT / path).is_file(), path  # every module and test file named exists
-    for mod in ("uvmms_physics/current.py", "uvmms_physics/thrusters.py", "uvmms_study/spec.py"):
+    for mod in ("uvmms_physics/current.py", "uvmms_physics/thrusters.py", "uvmms/study/spec.py"):
         assert f"| `{mod}` |" in mm.current_doc()
 
 

@@ -4,7 +4,7 @@ each time the study is read, and realisations that are independent of each other
 study that gave every run the same seed would still run, and report a spread of zero.
 
 The seed of run i is ``SeedSequence([sampling.seed, i]).generate_state(1)[0] mod (2^31 - 1)``
-(``uvmms_study.spec.run_seed``, documented in docs/studies.md): it is pinned here, as a
+(``uvmms.study.spec.run_seed``, documented in docs/studies.md): it is pinned here, as a
 changed mapping silently changes every published Monte Carlo's realisations."""
 import numpy as np
 import yaml
@@ -16,7 +16,7 @@ N_RUNS, N_STEPS = 48, 400
 
 
 def _study(tmp_path, seed, name="mc.yaml"):
-    from uvmms_study import load_study
+    from uvmms.study import load_study
 
     doc = {"format": "uvmms-study/1", "scenario": BR, "stop_time": 0.2,
            "parameters": [{"name": "kp_x", "path": "scenario.vehicle_controller.kp[0]", "scale": True,
@@ -32,7 +32,7 @@ def _study(tmp_path, seed, name="mc.yaml"):
 def _realisations(study):
     """Each run's current as the runner builds it (its payload through scenario_of):
     V_k (N_STEPS, 3) and the standardised noise (V_{k+1} - mean - phi (V_k - mean)) / sigma_d."""
-    from uvmms_study.resolve import scenario_of
+    from uvmms.study.resolve import scenario_of
 
     out = []
     for run in study.runs:
@@ -97,7 +97,7 @@ def test_the_run_seed_mapping_is_pinned():
     docs/studies.md states, and its values for the first runs of seeds 0 and 3 are the
     ones published studies were run with (numpy's SeedSequence is stable across versions
     by its documented contract)."""
-    from uvmms_study.spec import run_seed
+    from uvmms.study.spec import run_seed
 
     for seed in (0, 3, 12345):
         for i in (0, 1, 2, 47, 1000):
@@ -118,7 +118,7 @@ def test_each_sampling_method_depends_on_its_seed_and_lhs_stratifies():
     every dimension, a scrambled Sobol sequence of 2^m points likewise in each of its 2^m
     strata (its balance property); plain random points do not (measured: 23 of 64 strata
     empty in dimension 0)."""
-    from uvmms_study.samplers import saltelli, unit_samples
+    from uvmms.study.samplers import saltelli, unit_samples
 
     n, d = 64, 3
     for method in ("random", "lhs", "sobol"):

@@ -9,8 +9,8 @@ import numpy as np
 import pytest
 from scipy.stats import norm
 
-from uvmms_study.samplers import saltelli, unit_samples
-from uvmms_study.sobol import sobol_indices
+from uvmms.study.samplers import saltelli, unit_samples
+from uvmms.study.sobol import sobol_indices
 
 D, N = 3, 64
 
@@ -113,7 +113,7 @@ def test_the_payload_holds_what_a_worker_needs(tmp_path):
     import yaml
 
     from tests.conftest import ROOT
-    from uvmms_study import load_study
+    from uvmms.study import load_study
 
     p = tmp_path / "s.yaml"
     p.write_text(yaml.safe_dump({
