@@ -131,3 +131,99 @@ def test_the_payload_holds_what_a_worker_needs(tmp_path):
     assert pl["timeout"] == 30 and [m["name"] for m in pl["metrics"]] == ["depth"]
     assert {"approach", "algorithm", "corrections"} <= set(pl) and pl["keep_dir"] is None
     assert st.payload(run, tmp_path / "keep")["keep_dir"] == str(tmp_path / "keep")
+
+
+@pytest.mark.parametrize("method", ["random", "lhs", "sobol"])
+def test_unit_samples_are_the_documented_generators(method):
+    """random: numpy's default_rng(seed).random; lhs: scipy's LatinHypercube(d, seed); sobol:
+    scipy's scrambled Sobol(d, seed), also for a sample count that is not a power of two,
+    without a warning (docs/studies.md says it balances best at 2^m); no dimensions: n
+    empty points."""
+    from scipy.stats import qmc
+
+    n = 10
+    want = {"random": lambda: np.random.default_rng(3).random((n, 2)),
+            "lhs": lambda: qmc.LatinHypercube(2, seed=3).random(n),
+            "sobol": lambda: qmc.Sobol(2, scramble=True, seed=3).random(n)}
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        got = unit_samples(method, n, 2, seed=3)
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        assert np.array_equal(got, want[method]())
+    assert unit_samples(method, 5, 0, seed=3).shape == (5, 0)
+
+
+def test_distributions_map_through_their_inverse_cdf():
+    """ppf is each distribution's inverse CDF (scipy's, to 1e-12 relative), increasing in u,
+    and finite at u = 0 and 1 (a Sobol point can be 0: clipped to 1e-12 from the ends)."""
+    from scipy import stats
+
+    from uvmms.study.samplers import Distribution
+
+    u = np.array([1e-6, 0.1, 0.25, 0.5, 0.8, 0.999])
+    for dist, ref in ((Distribution("uniform", 2.0, 5.0), stats.uniform(2.0, 3.0)),
+                      (Distribution("normal", 1.5, 0.3), stats.norm(1.5, 0.3)),
+                      (Distribution("lognormal", 0.2, 0.4), stats.lognorm(0.4, scale=np.exp(0.2)))):
+        x = dist.ppf(u)
+        assert np.allclose(x, ref.ppf(u), rtol=1e-12, atol=0), dist
+        assert np.all(np.diff(x) > 0)
+        ends = dist.ppf(np.array([0.0, 1.0]))
+        assert np.all(np.isfinite(ends)) and ends[0] < x[0] and ends[1] > x[-1]
+
+
+def _mc(tmp_path, name, **over):
+    import yaml
+
+    from tests.conftest import ROOT
+    from uvmms.study import load_study
+
+    doc = {"format": "uvmms-study/1", "scenario": str(ROOT / "scenarios" / "paper_6_5.yaml"), "stop_time": 0.2,
+           "parameters": [{"name": "m", "path": "system.vehicle.body.mass", "scale": True,
+                           "distribution": {"type": "normal", "mean": 1.0, "std": 0.05}},
+                          {"name": "kd", "path": "scenario.vehicle_controller.kd[2]",
+                           "distribution": {"type": "uniform", "low": 80, "high": 120}}],
+           "sampling": {"method": "random", "samples": 4, "seed": 9},
+           "metrics": {"depth": {"summary": "depth_hold.max_error"}}}
+    doc.update(over)
+    p = tmp_path / name
+    p.write_text(yaml.safe_dump(doc))
+    return load_study(p)
+
+
+@pytest.mark.parametrize("sobol", [False, True])
+def test_a_sampled_designs_points_are_its_methods_points_through_the_ppf(tmp_path, sobol):
+    """Each run's values are the distributions' ppf of the study's own method and seed
+    (Saltelli's design of them with sobol_indices): unit_samples or saltelli with the file's
+    method, samples and seed; a scaled parameter multiplies the base file's number."""
+    from uvmms.study.samplers import Distribution
+
+    st = _mc(tmp_path, f"s{sobol}.yaml", sampling={"method": "random", "samples": 4, "seed": 9,
+                                                     "sobol_indices": sobol})
+    u = saltelli("random", 4, 2, 9) if sobol else unit_samples("random", 4, 2, 9)
+    m = Distribution("normal", 1.0, 0.05).ppf(u[:, 0])
+    kd = Distribution("uniform", 80, 120).ppf(u[:, 1])
+    assert len(st.runs) == len(u)
+    base_mass = 11.5  # systems/paper_uvmms.yaml
+    for r, mi, ki in zip(st.runs, m, kd):
+        assert r.params == {"m": float(mi), "kd": float(ki)}
+        assert r.system["vehicle"]["body"]["mass"] == pytest.approx(base_mass * mi, rel=1e-15)
+        assert r.scenario["vehicle_controller"]["kd"][2] == float(ki)
+
+
+def test_the_run_hashes_follow_the_system_the_scenario_and_the_settings(tmp_path):
+    """Runs that differ only in the system differ in system_sha256 and input_sha256; their
+    scenario_sha256 is the same when only the system differs; another approach (a
+    setting) changes input_sha256 only."""
+    st = _mc(tmp_path, "h.yaml", parameters=[{"name": "m", "path": "system.vehicle.body.mass", "scale": True,
+                                               "values": [0.9, 1.1]}], sampling=None)
+    a, b = st.runs
+    assert a.hashes["system_sha256"] != b.hashes["system_sha256"]
+    assert a.hashes["scenario_sha256"] == b.hashes["scenario_sha256"]
+    assert a.hashes["input_sha256"] != b.hashes["input_sha256"]
+    other = _mc(tmp_path, "h2.yaml", parameters=[{"name": "m", "path": "system.vehicle.body.mass", "scale": True,
+                                                   "values": [0.9, 1.1]}], sampling=None, approach="coarse")
+    c = other.runs[0]
+    assert c.hashes["system_sha256"] == a.hashes["system_sha256"] and c.hashes["scenario_sha256"] == a.hashes[
+        "scenario_sha256"]
+    assert c.hashes["input_sha256"] != a.hashes["input_sha256"]
