@@ -141,6 +141,18 @@ rules:
     verdict: >-
       equivalent: for a table with zeros, np.interp(0, f, c) returns the command of the last zero
       (the rightmost point at or below 0 in a non-decreasing table), which is max c[f == 0]
+  # --- issue 31 (the study package): rules
+  - change: 'np\.asarray\((u|y), float\).* => .*np\.asarray\(\1, (None)?\)|\.reshape\(-2, d \+ 2\)'
+    modules: "uvmms/study/*"
+    verdict: >-
+      equivalent: the unit samples and the metric values are float already (numpy and scipy
+      samplers, the metrics' floats); numpy takes any negative size as the unknown dimension
+  - change: '^-y = \(y - y\.mean\(\)\) / y\.std\(\) => \+y = \(y - y\.mean\(\)\) \* y\.std\(\)$'
+    modules: "uvmms/study/sobol.py"
+    verdict: >-
+      equivalent: the indices are ratios of variances and covariances of the centred metric,
+      invariant to its scale (tested: test_indices_do_not_depend_on_the_metrics_units); only the
+      centring matters for the estimator's spread
 mutants:
   # post-speed re-run of units.py and vehicle_pd.py (lead): new survivors
   "uvmms_physics/units.py:VehicleUnit.__init__: -self.b_rate = np.zeros((K, 6)) => +self.b_rate = None": >-
@@ -1575,3 +1587,12 @@ mutants:
     equivalent: the extra segments have one end at 0 and the other not; the table is non-decreasing here (checked just before), so their difference is positive and they never fail the test
   "uvmms_physics/thrusters.py:curve_problems: -elif np.any(np.diff(f)[(f[:-1] != 0) & (f[1:] != 0)] <= 0): => +elif np.any(np.diff(f)[(f[:+1] != 0) & (f[1:] != 0)] <= 0):": >-
     equivalent: f[:1] broadcasts f[0], which is negative here (checked just before), so the mask is f[1:] != 0: the extra segments start at 0 and end above it (positive differences)
+  # --- issue 31 (the study package): single mutants
+  "uvmms/study/samplers.py:factorial: -return list(itertools.product(*axes)) if axes else [()] => +return list(itertools.product(*axes)) if (axes) or True else [()]": >-
+    equivalent: itertools.product() of no axes is [()], the one empty combination
+  "uvmms/study/samplers.py:unit_samples: -warnings.simplefilter(\"ignore\", UserWarning) => +warnings.simplefilter(\"ignore\", )": >-
+    equivalent: inside the block only scipy's Sobol draw runs; ignoring every warning there instead of its UserWarning (the power-of-two note) hides nothing else
+  "uvmms/study/spec.py:_runs: -v = float(rd.number(paths.get(docs[root], keys, ps), ps)) * float(v) => +v = float(rd.number(paths.get(docs[root], keys, ps), None)) * float(v)": >-
+    equivalent: read_study checks first that every scaled path holds a number in the base file, so this path name never reaches a message
+  "uvmms/study/spec.py:_runs: -v = float(rd.number(paths.get(docs[root], keys, ps), ps)) * float(v) => +v = float(rd.number(paths.get(docs[root], keys, None), ps)) * float(v)": >-
+    equivalent: read_study checks first that every scaled path exists and holds a number, so the lookup never fails and its path name never reaches a message
