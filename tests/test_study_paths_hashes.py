@@ -54,9 +54,10 @@ def test_a_path_that_names_nothing_says_which_part(keys, msg):
 
 
 def test_a_long_mapping_lists_its_first_twelve_keys_and_put_changes_one_place():
-    big = {f"k{i}": i for i in range(14)}
-    with pytest.raises(paths.PathError, match=r"has no key 'z' \(it has: k0, k1, .*, k11, \.\.\.\)$"):
-        paths.get(big, ["z"], "p")
+    for n, tail in ((12, "k11)"), (13, "k11, ...)")):  # twelve keys in full; a thirteenth is '...'
+        with pytest.raises(paths.PathError) as ei:
+            paths.get({f"k{i}": i for i in range(n)}, ["z"], "p")
+        assert str(ei.value).endswith(f"has no key 'z' (it has: k0, k1, k2, k3, k4, k5, k6, k7, k8, k9, k10, {tail}")
     doc = json.loads(json.dumps(DOC))
     paths.put(doc, ["vehicle_controller", "kp", 1], 20, "p")
     paths.put(doc, ["n"], 5, "p")
