@@ -1596,3 +1596,27 @@ mutants:
     equivalent: read_study checks first that every scaled path holds a number in the base file, so this path name never reaches a message
   "uvmms/study/spec.py:_runs: -v = float(rd.number(paths.get(docs[root], keys, ps), ps)) * float(v) => +v = float(rd.number(paths.get(docs[root], keys, None), ps)) * float(v)": >-
     equivalent: read_study checks first that every scaled path exists and holds a number, so the lookup never fails and its path name never reaches a message
+  "uvmms/study/paths.py:_step: -raise PathError(f\"{path!r}: {shown or 'the file'} is not a mapping, so it has no key {key!r}\") => +raise PathError(f\"{path!r}: {shown or 'XXthe fileXX'} is not a mapping, so it has no key {key!r}\")": >-
+    equivalent: shown is empty only at the file's top level, which is always a mapping (the system and scenario readers parsed it), so this branch never names 'the file'
+  "uvmms/study/paths.py:_step: -raise PathError(f\"{path!r}: {shown or 'the file'} is not a mapping, so it has no key {key!r}\") => +raise PathError(f\"{path!r}: {shown or 'THE FILE'} is not a mapping, so it has no key {key!r}\")": >-
+    equivalent: shown is empty only at the file's top level, which is always a mapping (the system and scenario readers parsed it), so this branch never names 'the file'
+  "uvmms/study/paths.py:put: -parent = get(doc, keys[:-1], path) if len(keys) > 1 else doc => +parent = get(doc, keys[:-1], path) if (len(keys) > 1) or True else doc": >-
+    equivalent: read_study looks every path up (paths.get) in the base files before any run is made, so put only writes where a value exists: its checks never fail and their messages are never shown; get(doc, []) is the doc itself
+  "uvmms/study/paths.py:put: -parent = get(doc, keys[:-1], path) if len(keys) > 1 else doc => +parent = get(doc, keys[:-1], None) if len(keys) > 1 else doc": >-
+    equivalent: read_study looks every path up (paths.get) in the base files before any run is made, so put only writes where a value exists: its checks never fail and their messages are never shown; get(doc, []) is the doc itself
+  "uvmms/study/paths.py:put: -parent = get(doc, keys[:-1], path) if len(keys) > 1 else doc => +parent = get(doc, keys[:-1], path) if len(keys) >= 1 else doc": >-
+    equivalent: read_study looks every path up (paths.get) in the base files before any run is made, so put only writes where a value exists: its checks never fail and their messages are never shown; get(doc, []) is the doc itself
+  "uvmms/study/paths.py:put: -_step(parent, keys[-1], _shown(keys[:-1]), path)  # exists => +_step(parent, keys[-1], None, path)  # exists": >-
+    equivalent: read_study looks every path up (paths.get) in the base files before any run is made, so put only writes where a value exists: its checks never fail and their messages are never shown; get(doc, []) is the doc itself
+  "uvmms/study/paths.py:put: -_step(parent, keys[-1], _shown(keys[:-1]), path)  # exists => +_step(parent, keys[-1], _shown(keys[:-1]), None)  # exists": >-
+    equivalent: read_study looks every path up (paths.get) in the base files before any run is made, so put only writes where a value exists: its checks never fail and their messages are never shown; get(doc, []) is the doc itself
+  "uvmms/study/paths.py:put: -_step(parent, keys[-1], _shown(keys[:-1]), path)  # exists => +_step(parent, keys[-1], _shown(keys[:+1]), path)  # exists": >-
+    equivalent: read_study looks every path up (paths.get) in the base files before any run is made, so put only writes where a value exists: its checks never fail and their messages are never shown; get(doc, []) is the doc itself
+  "uvmms/study/paths.py:put: -_step(parent, keys[-1], _shown(keys[:-1]), path)  # exists => +_step(parent, keys[-1], _shown(keys[:-2]), path)  # exists": >-
+    equivalent: read_study looks every path up (paths.get) in the base files before any run is made, so put only writes where a value exists: its checks never fail and their messages are never shown; get(doc, []) is the doc itself
+  "uvmms/study/resolve.py:apply: -paths.put(docs[root], keys, value, path) => +paths.put(docs[root], keys, value, None)": >-
+    equivalent: read_study looks every path up (paths.get) in the base files before any run is made, so put only writes where a value exists: its checks never fail and their messages are never shown; get(doc, []) is the doc itself
+  "uvmms/study/samplers.py:unit_samples: -return qmc.Sobol(d, scramble=True, seed=seed).random(n) => +return qmc.Sobol(d, seed=seed).random(n)": >-
+    equivalent: scipy's qmc.Sobol scrambles by default (scramble=True); the test compares with the scrambled sequence
+  "uvmms/study/spec.py:run_seed: -return int(np.random.SeedSequence([seed, index]).generate_state(1)[0] % (2 ** 31 - 1)) => +return int(np.random.SeedSequence([seed, index]).generate_state(2)[0] % (2 ** 31 - 1))": >-
+    equivalent: SeedSequence.generate_state(n) gives the first n words of one stream, so word 0 of two is word 0 of one (the pinned seeds of test_the_run_seed_mapping_is_pinned hold)
