@@ -40,7 +40,7 @@ bench: $(STAMP)
 	$(PY) bench/bench_approaches.py
 	$(PY) bench/bench_study.py --runs 8 --stop 1.0 --rounds 2
 
-# Mutation testing (not part of `make test`; about two and a half hours on 2 cores): mutmut over the
+# Mutation testing (not part of `make test`; about three hours on 2 cores): mutmut over the
 # core Python modules, then the hand-made kernel mutations; docs/testing.md gets the
 # surviving mutants with their verdicts (tests/mutation_verdicts.yaml).
 mutation: $(STAMP)
