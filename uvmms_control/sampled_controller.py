@@ -6,6 +6,7 @@ import numpy as np
 
 import uvmms_physics as up
 from uvmms_physics import coarse
+from uvmms_physics.disturbance import body_wrench
 from uvmms_physics.thrusters import ThrusterBank
 
 from .scenario_spec import Scenario
@@ -129,6 +130,9 @@ class SampledController:
         for a, pid, ts, ff, sl, const in zip(self.scenario.arms, self.pids, self.tasks, self.feedforwards,
                                              self._slices, self._const_refs):
             if pid is None:
+                tq = a.control.open_loop_torque(a, t)  # an open-loop arm (mode torque): the torques as given
+                if tq is not None:
+                    tau[sl] = tq
                 continue
             if ts is not None:  # task space: IK of the end-effector reference, and the tracking error at t_k
                 smp = ts.evaluate(t)
@@ -147,7 +151,9 @@ class SampledController:
         rec.update(thrust=u, tau=tau, q_ref=q_ref, qd_ref=qd_ref, task=task, v_f=v_f, a_f=a_f)
         self.log.append(rec)
         self._k = k
-        self._last = coarse.Inputs(tau=tau, w_thr=w_thr, fluid_velocity=v_f, fluid_acceleration=a_f)
+        d = self.scenario.disturbance  # the wrench at t_k, held over the step like the FMU's output
+        w_ext = None if d is None else body_wrench(*d.wrench_at(t), d.frame == "world", Q)
+        self._last = coarse.Inputs(tau=tau, w_thr=w_thr, fluid_velocity=v_f, fluid_acceleration=a_f, w_ext=w_ext)
         return self._last
 
 
