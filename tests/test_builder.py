@@ -30,7 +30,7 @@ def test_builder_round_trip_is_the_file(tmp_path):
 
 def test_builder_validate_names_the_field():
     b = (ScenarioBuilder(ROOT / "systems" / "paper_uvmms.yaml", stop_time=1.0)
-         .arm("arm1", "torque").arm("arm2", "joint", reference={"q1": 0}))
+         .arm("arm1", "dance").arm("arm2", "joint", reference={"q1": 0}))
     problems = dict(b.validate())
-    assert "unknown arm mode 'torque'" in problems["arms.arm1.mode"]
+    assert "unknown arm mode 'dance'" in problems["arms.arm1.mode"]
     assert "missing reference for 'q2'" in problems["arms.arm2.reference.q2"]

@@ -383,7 +383,7 @@ BAD_CASES = [
     ("record interval", lambda d: d["record"].update(interval=0.015), "record.interval", "not a multiple"),
     ("bad reference type", lambda d: d["vehicle_reference"].update(z={"type": "square"}), "vehicle_reference.z.type",
      "unknown reference type"),
-    ("bad mode", lambda d: d["arms"]["arm1"].update(mode="torque"), "arms.arm1.mode", "unknown arm mode"),
+    ("bad mode", lambda d: d["arms"]["arm1"].update(mode="dance"), "arms.arm1.mode", "unknown arm mode"),
     ("passive with gains", lambda d: d["arms"].update(arm3={"mode": "passive", "gains": "table5"}), "arms.arm3.gains",
      "passive"),
     ("gains wrong length", lambda d: d["arms"]["arm4"]["gains"].update(kp=[1, 2]), "arms.arm4.gains.kp", "list of 3"),

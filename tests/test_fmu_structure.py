@@ -141,7 +141,7 @@ def test_monte_carlo_over_mass_and_added_mass_builds_each_fmu_once(private_cache
     samples' signals differ (the numbers reached the units). About 80 s from a cold cache
     (the six builds about 15 s, each sample about 0.6 s on a loaded machine)."""
     from uvmms_cosim.scenario_run import run_scenario_cosim
-    from uvmms_study.resolve import apply, scenario_of
+    from uvmms.study.resolve import apply, scenario_of
 
     system, scenario = _system(), yaml.safe_load(SCENARIO.read_text())
     rng = np.random.default_rng(21)
@@ -180,12 +180,13 @@ def _plant_run(paths: dict, params: dict, arm: str) -> np.ndarray:
     from orchestrator.fmu_files import variables
     from orchestrator.run import run_system
     from orchestrator.system import Component, SystemStructure
+    from orchestrator.ports import PortBoard
     from uvmms_cosim.wiring import plant_connections
 
     comps = [Component(n, str(paths[n]), params[n]) for n in ("vehicle", arm)]
     signals = [f"{n}.{v}" for n in ("vehicle", arm) for v, var in variables(paths[n]).items()
                if var.causality == "output"]
-    res = run_system(SystemStructure("plant", comps, plant_connections("vehicle", [arm])), step_size=0.01,
+    res = run_system(SystemStructure("plant", comps, plant_connections(PortBoard({n: paths[n] for n in ("vehicle", arm)}), "vehicle", [arm])), step_size=0.01,
                      stop_time=0.4, signals=signals, algorithm="predictor-corrector")
     return res.data
 
