@@ -266,7 +266,7 @@ def build_fmu(u: UnitSpec, out_dir: str | Path, *, default_experiment: dict | No
             raise RuntimeError(f"pythonfmu build of {u.kind} {u.name!r} failed:\n{res.stdout}\n{res.stderr}")
         built = Path(tmp) / f"{u.class_name}.fmu"
         target = out_dir / f"{u.name}.fmu"
-        _postprocess(built, target, table, default_experiment)
+        _postprocess(built, target, table, default_experiment, start_values=u.start_values())
     BUILDS[u.kind] += 1
     return target
 
@@ -340,10 +340,12 @@ def complete_model_description(xml: bytes, table, default_experiment: dict | Non
     return ET.tostring(root, encoding="UTF-8", xml_declaration=True)
 
 
-def _postprocess(src: Path, dst: Path, table, default_experiment):
+def _postprocess(src: Path, dst: Path, table, default_experiment, start_values: dict | None = None):
     """The built FMU completed: modelDescription.xml, and pythonfmu's Linux binary with its
-    faulty exit destructor dropped (fmus/export_binary.py; the Windows DLL is left as it is).
-    Written under a unique temporary name next to dst and renamed over it when complete:
+    faulty exit destructor dropped (fmus/export_binary.py; the Windows DLL is left as it is),
+    and the unit's start values in ``resources/uvmms_start_values.json``: every instance
+    reads its own FMU's numbers, even where pythonfmu shares one class between FMUs of one
+    structure in a process (their modules have one name). Written under a unique temporary name next to dst and renamed over it when complete:
     builds running at the same time into one folder never see each other's half-written files."""
     from .cache import temp_name
 
@@ -362,6 +364,9 @@ def _postprocess(src: Path, dst: Path, table, default_experiment):
                                            f"({registry_binary()}); cannot drop its exit destructor")
                     data = binary
                 zout.writestr(item, data)
+            if start_values is not None:
+                from .common.params import START_VALUES_FILE
+                zout.writestr(f"resources/{START_VALUES_FILE}", json.dumps(start_values, sort_keys=True))
         os.replace(tmp, dst)
     except BaseException:
         Path(tmp).unlink(missing_ok=True)
