@@ -25,7 +25,7 @@ import dataclasses
 import numpy as np
 
 from . import spatial, unit_kernels
-from .layout import address_table
+from .layout import SL_NU, SL_P, SL_Q, X_VEHICLE, address_table
 from .model import Model, build_model, create_data
 from .system_file import SystemSpec
 
@@ -40,27 +40,46 @@ class _Tabled:
 
     def __setattr__(self, name, value):
         """Setting an array of the address table (the FMU adapter binds views of its
-        buffer) keeps that array itself, which must then be C-contiguous float64 of the
-        same shape (anything else, a list say, is copied into a new array), and makes the
-        next kernel call rebuild the table."""
+        buffer) keeps that array itself, which must then be a C-contiguous float64 array
+        of the shape the unit made it with; a list or tuple is copied into a new array of
+        that shape. Anything else raises ValueError naming the array (another shape; an
+        array of another type or layout, which the kernels could only read as a copy,
+        silently apart from the caller's array). The next kernel call rebuilds the table."""
         if name in type(self)._TABLE:
-            if isinstance(value, np.ndarray) and value.dtype == np.float64:
-                if not value.flags.c_contiguous:
-                    raise ValueError(f"{name}: a view the kernels read in place must be C-contiguous")
+            old = self.__dict__.get(name)
+            if isinstance(value, np.ndarray):
+                if value.dtype != np.float64 or not value.flags.c_contiguous:
+                    got = f"{'' if value.flags.c_contiguous else 'non-contiguous '}{value.dtype}"
+                    raise ValueError(f"{type(self).__name__}.{name}: a view the kernels read in place must be "
+                                     f"C-contiguous float64, got a {got} array")
             else:
                 value = np.array(value, dtype=float)
-            old = self.__dict__.get(name)
             if old is not None and value.shape != old.shape:
-                raise ValueError(f"{name}: expected shape {old.shape}, got {value.shape}")
+                raise ValueError(f"{type(self).__name__}.{name}: expected shape {old.shape}, got {value.shape}")
             self.__dict__["_io"] = None
         object.__setattr__(self, name, value)
 
     def _table(self) -> np.ndarray:
-        """The address table of this unit's arrays, rebuilt after one of them was set."""
+        """The address table of this unit's arrays, rebuilt after one of them was set (and
+        then checked against the shapes of the first table); the table holds references
+        to the arrays it points at, so none can be freed while the kernels may read it."""
         t = self._io
         if t is None:
-            t = self._io = address_table([getattr(self, f) for f in type(self)._TABLE])
+            arrays = tuple(getattr(self, f) for f in type(self)._TABLE)
+            shapes = tuple(a.shape for a in arrays)
+            first = self.__dict__.setdefault("_io_shapes", shapes)
+            if shapes != first:
+                bad = next(f for f, a, b in zip(type(self)._TABLE, shapes, first) if a != b)
+                raise ValueError(f"{type(self).__name__}.{bad}: expected shape {first[type(self)._TABLE.index(bad)]}, "
+                                 f"got {shapes[type(self)._TABLE.index(bad)]}")
+            t = address_table(arrays)
+            self._check_table(t)
+            self.__dict__["_io_arrays"] = arrays
+            self.__dict__["_io"] = t
         return t
+
+    def _check_table(self, t) -> None:  # pragma: no cover - per unit
+        """The kernels' own check of a table this unit built (ValueError if a row does not fit)."""
 
 
 class VehicleUnit(_Tabled):
@@ -86,8 +105,8 @@ class VehicleUnit(_Tabled):
         self.model = vm
         self.mode = COUPLINGS[coupling]
         self.n_substeps = int(n_substeps)
-        self.x = np.zeros(13)
-        self.x[3] = 1.0
+        self.x = np.zeros(X_VEHICLE)
+        self.x[SL_Q.start] = 1.0
         if x0 is not None:
             self.x[:] = x0
         # inputs
@@ -130,7 +149,7 @@ class VehicleUnit(_Tabled):
     # outputs (call evaluate() first for nu_dot / aA)
     @property
     def R(self) -> np.ndarray:
-        return spatial.quat_to_rot(self.x[3:7])
+        return spatial.quat_to_rot(self.x[SL_Q])
 
     def rpy(self) -> np.ndarray:
         return spatial.rpy_from_rot(self.R)
@@ -138,8 +157,8 @@ class VehicleUnit(_Tabled):
     def port_motion(self):
         """(vA (K,6), aA (K,6), QA (K,4), pA (K,3)) of every attachment frame."""
         x = self.x
-        R = spatial.quat_to_rot(x[3:7])
-        vA = self.XA @ x[7:13]
+        R = spatial.quat_to_rot(x[SL_Q])
+        vA = self.XA @ x[SL_NU]
         aA = self.XA @ self.nu_dot
         w, v = x[3], x[4:7]  # QA = Q (x) Q_att (Hamilton product), vectorised over ports
         qa = self._Q_att
@@ -149,19 +168,58 @@ class VehicleUnit(_Tabled):
         QA[:, 1] = w * a1 + qa[:, 0] * v[0] + v[1] * a3 - v[2] * a2
         QA[:, 2] = w * a2 + qa[:, 0] * v[1] + v[2] * a1 - v[0] * a3
         QA[:, 3] = w * a3 + qa[:, 0] * v[2] + v[0] * a2 - v[1] * a1
-        pA = x[0:3] + self._r_att @ R.T
+        pA = x[SL_P] + self._r_att @ R.T
         return vA, aA, QA, pA
 
     def evaluate_outputs(self, out: np.ndarray, pos: np.ndarray) -> bool:
         """``evaluate()`` and ``outputs()`` in one compiled call, also writing p, Q, nu,
         rpy, nu_dot, w_thr and every port's vA, aA, QA, pA into ``out`` at the offsets
         ``pos`` (``unit_kernels.vehicle_io``). False if nu_dot is not finite."""
+        if out is not self._out_checked or pos is not self._pos_checked:
+            self._check_outputs(out, pos)
         return unit_kernels.vehicle_evaluate_io_b(self.model.kernel, self._table(), self.mode, out, pos)
+
+    def bind_outputs(self, out: np.ndarray, pos: np.ndarray) -> None:
+        """Check ``out`` and ``pos`` once (as ``evaluate_outputs`` does) and keep them for
+        ``evaluate_bound`` / ``state_bound`` (the FMU adapter's buffer and offsets)."""
+        self._check_outputs(out, pos)
+        self._bound = (out, pos)
+
+    def evaluate_bound(self) -> bool:
+        """``evaluate_outputs`` into the arrays of ``bind_outputs``."""
+        out, pos = self._bound
+        return unit_kernels.vehicle_evaluate_io_b(self.model.kernel, self._table(), self.mode, out, pos)
+
+    def state_bound(self) -> None:
+        """``state_outputs`` into the arrays of ``bind_outputs``."""
+        out, pos = self._bound
+        unit_kernels.vehicle_io(self.x, self.nu_dot, self.w_thr, self.XA, self._Q_att, self._r_att, self._R,
+                                *self._out, out, pos)
+
+    _out_checked = _pos_checked = None  # the arrays last checked (the adapter passes the same ones)
+
+    def _check_outputs(self, out, pos) -> None:
+        """``pos``: the 6 + 4 K offsets ``unit_kernels.vehicle_io`` writes at, each with
+        its values inside ``out`` (ValueError otherwise, nothing written)."""
+        pos = np.asarray(pos)
+        width = [3, 4, 6, 3, 6, 6] + [6, 6, 4, 3] * self.K
+        if not (isinstance(out, np.ndarray) and out.dtype == np.float64 and out.ndim == 1):
+            raise ValueError("VehicleUnit outputs: expected a float64 vector")
+        if pos.shape != (len(width),) or pos.dtype != np.int64:
+            raise ValueError(f"VehicleUnit outputs: expected {len(width)} int64 output offsets (6 + 4 K)")
+        if np.any(pos < 0) or np.any(pos + np.array(width) > out.shape[0]):
+            raise ValueError(f"VehicleUnit outputs: an output offset does not fit the output array of {out.shape[0]}")
+        self._out_checked, self._pos_checked = out, pos
+
+    def _check_table(self, t) -> None:
+        unit_kernels.check_vehicle_table(t)
 
     def state_outputs(self, out: np.ndarray, pos: np.ndarray) -> None:
         """``out`` as ``evaluate_outputs`` writes it, without the evaluation: the outputs
         of the state (p, Q, nu, rpy, vA, QA, pA) are current; nu_dot, aA and w_thr are
         those of the last evaluation."""
+        if out is not self._out_checked or pos is not self._pos_checked:
+            self._check_outputs(out, pos)
         unit_kernels.vehicle_io(self.x, self.nu_dot, self.w_thr, self.XA, self._Q_att, self._r_att, self._R,
                                 *self._out, out, pos)
 
@@ -261,13 +319,53 @@ class ArmUnit(_Tabled):
         M_a[iu, ju] (its upper triangle), b, w = reaction()] (``unit_kernels.arm_io``).
         Returns ``unit_kernels.ARM_OK``, ``ARM_BAD_QA`` (|QA|^2 <= 0.25: nothing evaluated)
         or ``ARM_NOT_FINITE`` (qdd)."""
+        if out is not self._out_checked or iu is not self._iu_checked or ju is not self._ju_checked:
+            self._check_outputs(out, iu, ju)
         return unit_kernels.arm_evaluate_io_b(self.model.kernel, self.data.kernel, self._table(), self.port_body, iu,
                                               ju, out)
 
-    def forward_outputs(self, out: np.ndarray, iu: np.ndarray, ju: np.ndarray) -> bool:
-        """``evaluate_forward()`` and ``out`` as ``evaluate_outputs`` writes it; False if qdd is not finite."""
+    def bind_outputs(self, out: np.ndarray, iu: np.ndarray, ju: np.ndarray) -> None:
+        """Check ``out``, ``iu``, ``ju`` once (as ``evaluate_outputs`` does) and keep them for
+        ``evaluate_bound`` / ``forward_bound`` (the FMU adapter's outputs: a view of its buffer)."""
+        self._check_outputs(out, iu, ju)
+        self._bound = (out, iu, ju)
+
+    def evaluate_bound(self) -> int:
+        """``evaluate_outputs`` into the arrays of ``bind_outputs``."""
+        out, iu, ju = self._bound
+        return unit_kernels.arm_evaluate_io_b(self.model.kernel, self.data.kernel, self._table(), self.port_body, iu,
+                                              ju, out)
+
+    def forward_bound(self) -> bool:
+        """``forward_outputs`` into the arrays of ``bind_outputs``."""
+        out, iu, ju = self._bound
         return unit_kernels.arm_forward_io_t(self.model.kernel, self.data.kernel, self.x, self.aA, iu, ju, out,
                                              self._memo)
+
+    def forward_outputs(self, out: np.ndarray, iu: np.ndarray, ju: np.ndarray) -> bool:
+        """``evaluate_forward()`` and ``out`` as ``evaluate_outputs`` writes it; False if qdd is not finite."""
+        if out is not self._out_checked or iu is not self._iu_checked or ju is not self._ju_checked:
+            self._check_outputs(out, iu, ju)
+        return unit_kernels.arm_forward_io_t(self.model.kernel, self.data.kernel, self.x, self.aA, iu, ju, out,
+                                             self._memo)
+
+    _out_checked = _iu_checked = _ju_checked = None  # the arrays last checked (the adapter passes the same ones)
+
+    def _check_table(self, t) -> None:
+        unit_kernels.check_arm_table_py(self.model.kernel, t, self.port_body)
+
+    def _check_outputs(self, out, iu, ju) -> None:
+        """``out`` must hold what ``unit_kernels.arm_io`` writes: 3 L + 33 float64 values;
+        iu, ju 21 indices into a 6x6 matrix (ValueError otherwise, nothing written)."""
+        n = 3 * self.L + 33
+        if not (isinstance(out, np.ndarray) and out.dtype == np.float64 and out.shape == (n,)):
+            raise ValueError(f"ArmUnit outputs: expected a float64 array of {n} (q, qd, qdd, M_a, b, w), "
+                             f"got {getattr(out, 'dtype', type(out).__name__)} {np.shape(out)}")
+        for name, a in (("iu", iu), ("ju", ju)):
+            a = np.asarray(a)
+            if a.shape != (21,) or a.dtype != np.int64 or a.min() < 0 or a.max() > 5:
+                raise ValueError(f"ArmUnit outputs: {name} must be 21 int64 indices into a 6x6 matrix")
+        self._out_checked, self._iu_checked, self._ju_checked = out, iu, ju
 
     # outputs (after evaluate())
     @property

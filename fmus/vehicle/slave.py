@@ -5,6 +5,7 @@ from __future__ import annotations
 import numpy as np
 
 from uvmms_physics import spatial, unit_kernels
+from uvmms_physics.layout import SL_NU, SL_P, SL_Q, X_VEHICLE
 from uvmms_physics.units import VehicleUnit
 
 from ..common.params import body_from_params, body_params, parse_with_fmi_names
@@ -109,7 +110,12 @@ class VehicleSlave(PlantSlave):
     """UVMMS vehicle (intermediate approach): 6-DOF rigid body with added mass, hydrostatics
     and damping, coupled to K arms through their articulated inertia and bias wrench."""
 
-    STATE_OUTPUTS = True  # p, Q, rpy, nu and every port's vA, QA, pA
+    STATE_OUTPUTS = True
+
+    @property
+    def STATE_GROUPS(self):  # p, Q, rpy, nu and every port's vA, QA, pA (unit_kernels.vehicle_io)
+        K = len(self.DEFAULTS["ports"])
+        return ("p", "Q", "rpy", "nu") + tuple(f"{g}{k}" for k in range(1, K + 1) for g in ("vA", "QA", "pA"))
 
     @classmethod
     def table(cls, defaults):
@@ -136,10 +142,10 @@ class VehicleSlave(PlantSlave):
             raise UnitError(f"parameter coupling: expected 0 (articulated) or 1 (wrench), got {self.ints['coupling']}")
         if self.ints["n_substeps"] < 1:
             raise UnitError(f"parameter n_substeps: expected >= 1, got {self.ints['n_substeps']}")
-        x0 = np.zeros(13)
-        x0[0:3] = self.g("p0")
-        x0[3:7] = spatial.quat_from_rpy(*self.g("rpy0"))
-        x0[7:13] = self.g("nu0")
+        x0 = np.zeros(X_VEHICLE)
+        x0[SL_P] = self.g("p0")
+        x0[SL_Q] = spatial.quat_from_rpy(*self.g("rpy0"))
+        x0[SL_NU] = self.g("nu0")
         self.unit = VehicleUnit(spec, x0, ports=ports, coupling=("articulated", "wrench")[self.ints["coupling"]],
                                 n_substeps=self.ints["n_substeps"])
         self.T = np.asarray(T, float).reshape(6, n_thr)
@@ -166,6 +172,7 @@ class VehicleSlave(PlantSlave):
         self._out_pos = np.array([grp[g].start for g in ("p", "Q", "nu", "rpy", "nu_dot", "w_thr")]
                                  + [grp[f"{g}{k}"].start for k in range(1, K + 1) for g in ("vA", "aA", "QA", "pA")],
                                  dtype=np.int64)
+        self.unit.bind_outputs(self.r, self._out_pos)
 
     def _load_inputs(self, rates: bool):
         u, r = self.unit, self.r
@@ -184,7 +191,7 @@ class VehicleSlave(PlantSlave):
         """Every output from the state and the inputs, in one compiled call (into the buffer)."""
         self._load_inputs(rates=False)
         try:
-            finite = self.unit.evaluate_outputs(self.r, self._out_pos)
+            finite = self.unit.evaluate_bound()
         except np.linalg.LinAlgError:  # the compiled solve refuses a non-finite or singular system
             finite = False
         if not finite:
@@ -194,7 +201,7 @@ class VehicleSlave(PlantSlave):
         """The outputs of the state alone (p, Q, rpy, nu, vA, QA, pA) in one compiled call,
         without an evaluation (nu_dot, aA and w_thr are written too, from the last
         evaluation: they stay stale and are evaluated when read)."""
-        self.unit.state_outputs(self.r, self._out_pos)
+        self.unit.state_bound()
 
     def compute_outputs_partial(self):
         """After an input change alone: nu_dot, aA and w_thr change (the state-only outputs
