@@ -32,6 +32,12 @@ TOL = 1e-14
 H = 0.01
 SYM6 = [f"{i}{j}" for i in range(1, 7) for j in range(i, 7)]
 
+# the arm's refusal of an attitude that is no unit quaternion: the input, what it is, where it comes from
+BAD_QA_01 = ("input QA_1..QA_4 (the attitude of the attachment frame A) has norm 0.223607, not a unit quaternion: "
+             "[0.1, 0.0, 0.0, 0.2]; it should come from the vehicle's (or the parent link's) QA<k>_* output")
+BAD_QA_05 = ("input QA_1..QA_4 (the attitude of the attachment frame A) has norm 0.5, not a unit quaternion: "
+             "[0.5, 0.0, 0.0, 0.0]; it should come from the vehicle's (or the parent link's) QA<k>_* output")
+
 
 @pytest.fixture(scope="module")
 def units():
@@ -253,7 +259,16 @@ def test_bad_values_are_logged_errors_naming_unit_variable_and_time(units):
     s.initialize()
     s.set(["QA_1", "QA_2", "QA_3", "QA_4"], [0.1, 0.0, 0.0, 0.2])
     assert not s.do_step(0.0, H)
-    assert s.errors() == ["arm1 at t = 0 s: input QA_* is not a unit quaternion: [0.1, 0.0, 0.0, 0.2]"]
+    assert s.errors() == ["arm1 at t = 0 s: " + BAD_QA_01]
+    # an attitude a host never set (every connector started at 0, as fmpy's simulate_ssp does):
+    # named with that cause and what to connect
+    s = InProcessSlave(us["arm1"], "arm1")
+    s.initialize()
+    s.set(["QA_1", "QA_2", "QA_3", "QA_4"], [0.0, 0.0, 0.0, 0.0])
+    assert not s.do_step(0.0, H)
+    (err,) = s.errors()
+    assert err.startswith("arm1 at t = 0 s: input QA_1..QA_4 (the attitude of the attachment frame A) is (0, 0, 0, 0)")
+    assert "the host never set it" in err and "simulate_ssp" in err and "QA<k>_* output" in err
 
     for unit, values, expected in (
             ("arm2", {"m_2": -0.5}, "parameter m_2"),
@@ -524,15 +539,15 @@ def test_failures_are_one_line_errors_and_a_failed_evaluation_is_tried_again(uni
     s.set(["QA_1", "QA_4"], [0.1, 0.2])
     s.get(["qdd_1"])
     s.get(["qdd_1"])
-    assert s.errors() == ["arm1 at t = 0 s: input QA_* is not a unit quaternion: [0.1, 0.0, 0.0, 0.2]"] * 2
+    assert s.errors() == ["arm1 at t = 0 s: " + BAD_QA_01] * 2
     s.set(["QA_1", "QA_4"], [0.5, 0.0])  # |QA|^2 = 0.25 exactly: still refused
     s.get(["qdd_1"])
-    assert s.errors()[-1] == "arm1 at t = 0 s: input QA_* is not a unit quaternion: [0.5, 0.0, 0.0, 0.0]"
+    assert s.errors()[-1] == "arm1 at t = 0 s: " + BAD_QA_05
     q = InProcessSlave(us["arm1"], "arm1")
     q.initialize()
     q.set(["QA_1"], [0.5])
     assert not q.do_step(0.0, H)  # the adapter's own check before a step: |QA|^2 = 0.25 is refused too
-    assert q.errors() == ["arm1 at t = 0 s: input QA_* is not a unit quaternion: [0.5, 0.0, 0.0, 0.0]"]
+    assert q.errors() == ["arm1 at t = 0 s: " + BAD_QA_05]
     s.set(["QA_1", "QA_4"], [1.0, 0.0])
     ref = InProcessSlave(us["arm1"])
     ref.initialize()

@@ -110,3 +110,4 @@ def test_a_torque_arm_reads_only_its_torques(tmp_path):
     b.arm("arm", "torque", reference={"q1": 0.1})
     fields = [f for f, _ in b.validate()]
     assert "arms.arm.reference.q1" in fields
+

@@ -9,22 +9,16 @@ from __future__ import annotations
 
 import numpy as np
 
-UNIT_TOL = 1e-6  # | |Q| - 1 | accepted (hosts pass doubles through; integration keeps |Q| to ~1e-12)
-
-
-def quaternion_problem(group: str, Q, what: str, source: str) -> str | None:
-    """None for a unit quaternion, else the one-line reason: the input's variables
-    (``<group>_1..4``), ``what`` it is, and ``source``, the output it should come from."""
+def bad_quaternion(group: str, Q, what: str, source: str) -> str:
+    """The one-line reason an attitude input ``<group>_1..4`` was refused (the unit's own
+    test decides; this says why): ``what`` it is, and ``source``, the output it should come from."""
     Q = np.asarray(Q, dtype=float)
-    n = float(np.linalg.norm(Q))
     names = f"{group}_1..{group}_4"
     if np.all(Q == 0.0):
         return (f"input {names} ({what}) is (0, 0, 0, 0), not a unit quaternion: the host never set it (an FMU "
                 f"input keeps its start value until written, and some hosts start every connector at 0, e.g. "
                 f"fmpy's simulate_ssp); connect it to {source} and set it before the first doStep")
     if not np.all(np.isfinite(Q)):
-        return f"input {names} ({what}) is not finite: {Q.tolist()}"
-    if abs(n - 1.0) > UNIT_TOL:
-        return (f"input {names} ({what}) has norm {n:.9g}, not a unit quaternion (to {UNIT_TOL:g}): {Q.tolist()}; "
-                f"it should come from {source}")
-    return None
+        return f"input {names} ({what}) is not finite: {Q.tolist()}; it should come from {source}"
+    return (f"input {names} ({what}) has norm {float(np.linalg.norm(Q)):.6g}, not a unit quaternion: {Q.tolist()}; "
+            f"it should come from {source}")

@@ -11,6 +11,7 @@ import numpy as np
 
 from uvmms_physics.disturbance import body_wrench
 
+from ..common.input_checks import bad_quaternion
 from ..common.slave import BulkSlave, UnitError
 from ..common.variables import MA6, SYM6, WRENCH, Table
 
@@ -63,7 +64,8 @@ class DisturbanceSlave(BulkSlave):
         Q = self.g("QA")
         n = float(np.linalg.norm(Q))
         if not (np.isfinite(n) and n > 0):
-            raise UnitError(f"input QA: expected a unit quaternion, got {Q.tolist()}")
+            raise UnitError(bad_quaternion("QA", Q, "the attitude of the vehicle's port at O_0",
+                                           "the vehicle's QA<K+1>_* output"))
         f, m = self.g("force").copy(), self.g("moment").copy()
         if self._profile is not None:
             t = self._time

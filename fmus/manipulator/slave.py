@@ -9,6 +9,7 @@ from uvmms_physics.unit_kernels import ARM_BAD_QA, ARM_OK
 from uvmms_physics.units import ArmUnit
 
 from ..common.params import body_from_params, body_params, parse_with_fmi_names
+from ..common.input_checks import bad_quaternion
 from ..common.slave import PlantSlave, UnitError
 from ..common.variables import MA6, SPATIAL_ACC, SYM6, TWIST, WRENCH, Table, per_second
 
@@ -279,7 +280,8 @@ class ManipulatorSlave(PlantSlave):
         ports' (M_a, b) are gathered from their upper-triangle inputs."""
         u = self.unit
         if not float(u.QA @ u.QA) > 0.25:
-            raise UnitError(f"input QA_* is not a unit quaternion: {u.QA.tolist()}")
+            raise UnitError(bad_quaternion("QA", u.QA, "the attitude of the attachment frame A",
+                                           "the vehicle's (or the parent link's) QA<k>_* output"))
         if u.P:
             u.Ma_c[:], u.b_c[:] = self.r[self._maC_idx], self.r[self._bC_idx]
             if rates:
@@ -291,7 +293,8 @@ class ManipulatorSlave(PlantSlave):
             self._load_inputs(rates=False)
         status = u.evaluate_bound()  # q, qd, qdd, Ma, b, w written in place (self._io)
         if status == ARM_BAD_QA:
-            raise UnitError(f"input QA_* is not a unit quaternion: {u.QA.tolist()}")
+            raise UnitError(bad_quaternion("QA", u.QA, "the attitude of the attachment frame A",
+                                           "the vehicle's (or the parent link's) QA<k>_* output"))
         if status != ARM_OK:
             raise UnitError("joint acceleration is not finite (diverging coupling?)")
         if u.P:

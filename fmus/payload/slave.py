@@ -11,6 +11,7 @@ from uvmms_physics.payload import CARRIED, PayloadUnit, payload_body
 from uvmms_physics.spatial import quat_from_rpy
 from uvmms_physics.system_file import parse_system
 
+from ..common.input_checks import bad_quaternion
 from ..common.slave import PlantSlave, UnitError
 from ..common.variables import MA6, SPATIAL_ACC, SYM6, TWIST, WRENCH, Table
 
@@ -97,7 +98,8 @@ class PayloadSlave(PlantSlave):
         u = self.unit
         u.vA[:], u.aA[:], u.QA[:], u.pA[:] = self.g("vA"), self.g("aA"), self.g("QA"), self.g("pA")
         if not float(u.QA @ u.QA) > 0.25:
-            raise UnitError(f"input QA_* is not a unit quaternion: {u.QA.tolist()}")
+            raise UnitError(bad_quaternion("QA", u.QA, "the attitude of the carrier's grasp frame",
+                                           "the carrying arm's QC_* output"))
         u.release = bool(self.g("release")[0] > 0.5)
         u.v_f[:], u.a_f[:] = self.g("v_f"), self.g("a_f")
 
