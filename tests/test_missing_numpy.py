@@ -1,6 +1,6 @@
 """When the host's Python cannot import numpy, instantiating one of our FMUs fails with a
-message naming numpy and how to install it (fmus/bootstrap.py), in fmpy, libcosim and a
-C host. Ecos is not tested here: ecospy needs libtbb, which this machine lacks.
+message naming numpy and how to install it (fmus/bootstrap.py), in fmpy, libcosim, Ecos
+(ecospy; its libtbb from pip's ``tbb`` on LD_LIBRARY_PATH) and a C host.
 
 numpy is made unimportable for real: a ``sitecustomize`` on the host's PYTHONPATH puts a
 finder first in ``sys.meta_path`` that refuses ``numpy`` (what a venv without numpy, or
@@ -103,3 +103,29 @@ def test_a_c_host_says_numpy_is_missing(probe):
                           "--"], capture_output=True, text=True, env=env, timeout=120, cwd=tmp)
     assert res.returncode == 4, res.stdout + res.stderr  # fmi2Instantiate failed
     assert all(w in res.stderr for w in WANT), res.stderr
+
+
+def test_ecos_says_numpy_is_missing(probe):
+    """Ecos loads the FMU into its own simulation structure; ecospy itself imports no numpy."""
+    fmu, tmp = probe
+    lib = os.path.join(sys.prefix, "lib")  # pip's tbb puts libtbb.so.12 there
+    env = _env(tmp, str(tmp / "block"))
+    env["LD_LIBRARY_PATH"] = os.pathsep.join(filter(None, [lib, os.environ.get("LD_LIBRARY_PATH")]))
+    probe_ok = subprocess.run([sys.executable, "-c", "import ecospy"], env=env, capture_output=True, text=True,
+                              timeout=60)
+    if probe_ok.returncode != 0:
+        pytest.skip(f"ecospy cannot load (pip install ecospy==0.7.2 tbb): {probe_ok.stderr[-200:]}")
+    code = ("import sys\n"
+            "from ecospy import EcosSimulation, EcosSimulationStructure\n"
+            "assert 'numpy' not in sys.modules\n"
+            "ss = EcosSimulationStructure()\n"
+            "try:\n"
+            "    ss.add_model('probe', sys.argv[1])\n"
+            "    with EcosSimulation(structure=ss, step_size=0.01) as sim:\n"
+            "        sim.init()\n"
+            "        sim.step(1)\n"
+            "except Exception as exc:\n"
+            "    print('ecos refused:', exc)\n")
+    res = subprocess.run([sys.executable, "-c", code, str(fmu)], cwd=tmp, env=env, capture_output=True, text=True,
+                         timeout=120)
+    assert all(w in res.stdout + res.stderr for w in WANT), res.stdout + res.stderr

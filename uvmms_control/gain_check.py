@@ -111,10 +111,12 @@ def kd_bound(kp, ki, J, h, K=0.0, c=0.0) -> tuple[float, float] | None:
 
 
 def gain_margin(kp, ki, kd, J, h, K=0.0, c=0.0) -> float:
-    """The factor s by which all three gains can be scaled before the loop turns unstable:
-    > 1 for a stable loop (the first crossing above the given gains), < 1 for an unstable
-    one (the largest stable scaling below them), 0 when no scaling below is stable."""
-    def ok(sc):
+    """The single loop's gain margin: the factor of all three gains at which it turns
+    unstable (> 1 stable, < 1 unstable; see ``_margin``)."""
+    return _margin(lambda s: stable(s * kp, s * ki, s * kd, J, h, K, c))
+
+
+def ok(sc):
         return stable(sc * kp, sc * ki, sc * kd, J, h, K, c)
 
     if ok(1.0):
