@@ -116,23 +116,6 @@ def gain_margin(kp, ki, kd, J, h, K=0.0, c=0.0) -> float:
     return _margin(lambda s: stable(s * kp, s * ki, s * kd, J, h, K, c))
 
 
-def ok(sc):
-        return stable(sc * kp, sc * ki, sc * kd, J, h, K, c)
-
-    if ok(1.0):
-        hi = 2.0
-        while ok(hi):
-            hi *= 2.0
-            if hi > 1e12:
-                return math.inf
-        return _bisect(ok, hi / 2.0, hi)
-    grid = np.geomspace(1e-6, 1.0, 25)[::-1]
-    for lo, hi in zip(grid[1:], grid[:-1]):
-        if ok(lo):
-            return _bisect(ok, lo, hi)
-    return 0.0
-
-
 def _quat_level(rpy):
     from uvmms_physics import spatial
     return spatial.quat_from_rpy(*rpy)
