@@ -111,24 +111,9 @@ def kd_bound(kp, ki, J, h, K=0.0, c=0.0) -> tuple[float, float] | None:
 
 
 def gain_margin(kp, ki, kd, J, h, K=0.0, c=0.0) -> float:
-    """The factor s by which all three gains can be scaled before the loop turns unstable:
-    > 1 for a stable loop (the first crossing above the given gains), < 1 for an unstable
-    one (the largest stable scaling below them), 0 when no scaling below is stable."""
-    def ok(sc):
-        return stable(sc * kp, sc * ki, sc * kd, J, h, K, c)
-
-    if ok(1.0):
-        hi = 2.0
-        while ok(hi):
-            hi *= 2.0
-            if hi > 1e12:
-                return math.inf
-        return _bisect(ok, hi / 2.0, hi)
-    grid = np.geomspace(1e-6, 1.0, 25)[::-1]
-    for lo, hi in zip(grid[1:], grid[:-1]):
-        if ok(lo):
-            return _bisect(ok, lo, hi)
-    return 0.0
+    """The single loop's gain margin: the factor of all three gains at which it turns
+    unstable (> 1 stable, < 1 unstable; see ``_margin``)."""
+    return _margin(lambda s: stable(s * kp, s * ki, s * kd, J, h, K, c))
 
 
 def _quat_level(rpy):
