@@ -314,7 +314,7 @@ REFERENCE_TYPES: dict[str, tuple[type, tuple[str, ...], dict[str, float]]] = {
 
 def _number(obj: Any) -> float | None:
     """A finite float from a YAML number or a small expression such as '3*pi/2'."""
-    from uvmms_physics.system_file import _eval_expr  # same number grammar as system files
+    from uvmms_physics.expressions import eval_expr as _eval_expr  # same number grammar as system files
 
     if isinstance(obj, bool):
         return None

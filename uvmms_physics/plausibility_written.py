@@ -23,7 +23,7 @@ _SHAPE_LENGTHS = ("radius", "length", "size", "center")
 
 
 def _num(x: Any) -> float | None:
-    from .system_file import _eval_expr
+    from .expressions import eval_expr as _eval_expr
     if isinstance(x, bool):
         return None
     if isinstance(x, (int, float)):

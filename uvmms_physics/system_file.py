@@ -6,9 +6,7 @@ was expected, all at once, as a :class:`SystemFileError`.
 """
 from __future__ import annotations
 
-import ast
 import math
-import operator
 from pathlib import Path
 from typing import Any
 
@@ -22,26 +20,8 @@ from .system_spec import (ArmSpec, BodySpec, Environment, FossenHydro, JointSpec
 FORMAT = "uvmms-system/1"
 
 
-# ---------------------------------------------------------------------------------------
-# numbers: plain YAML numbers, or small expressions such as "pi/2" or "-3*pi/4"
-_OPS = {ast.Add: operator.add, ast.Sub: operator.sub, ast.Mult: operator.mul, ast.Div: operator.truediv}
-
-
-def _eval_expr(text: str) -> float:
-    def ev(node):
-        if isinstance(node, ast.Expression):
-            return ev(node.body)
-        if isinstance(node, ast.Constant) and isinstance(node.value, (int, float)) and not isinstance(node.value, bool):
-            return float(node.value)
-        if isinstance(node, ast.Name) and node.id == "pi":
-            return math.pi
-        if isinstance(node, ast.BinOp) and type(node.op) in _OPS:
-            return _OPS[type(node.op)](ev(node.left), ev(node.right))
-        if isinstance(node, ast.UnaryOp) and isinstance(node.op, (ast.USub, ast.UAdd)):
-            v = ev(node.operand)
-            return -v if isinstance(node.op, ast.USub) else v
-        raise ValueError
-    return ev(ast.parse(text.strip(), mode="eval"))
+# numbers: plain YAML numbers, or small expressions such as "pi/2" (expressions.py)
+from .expressions import eval_expr as _eval_expr  # noqa: E402
 
 
 def _short(obj: Any, limit: int = 80) -> str:

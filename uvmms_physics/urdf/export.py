@@ -107,7 +107,7 @@ def shapes_of(data: dict) -> dict:
 
 def _numbers(shape: dict) -> dict:
     """A shape mapping with its expressions ('pi/2') evaluated."""
-    from ..system_file import _eval_expr
+    from ..expressions import eval_expr as _eval_expr
 
     def ev(x):
         if isinstance(x, str) and x not in ("x", "y", "z", "sphere", "cylinder", "box"):
