@@ -155,7 +155,7 @@ def serial_chain(robot, base_link: str, tip_link: str, source: str) -> Chain:
                                         "or fixed joints only")
         if j.type == "fixed":
             T_acc = T_acc @ origin_of(j.origin)
-            body.add(subtree(j.child), T_acc if not joints else T_acc)
+            body.add(subtree(j.child), T_acc)
             continue
         if j.type not in MOVING:
             raise UrdfError(source, el, f"unknown joint type {j.type!r}")

@@ -41,8 +41,8 @@ def expand_xacro(path: Path, args: dict | None = None) -> str:
 
 
 def load_robot(path, args: dict | None = None):
-    """yourdfpy's URDF object of a .urdf or .urdf.xacro / .xacro file (no meshes loaded)."""
-    yourdfpy = _libs()
+    """(yourdfpy's Robot, the URDF text) of a .urdf or .urdf.xacro / .xacro file (no meshes
+    loaded; xacro expanded once)."""
     path = Path(path)
     if not path.is_file():
         raise UrdfError(str(path), "", "no such file")
@@ -55,7 +55,7 @@ def load_robot(path, args: dict | None = None):
             text = path.read_text(encoding="utf-8")
         except (OSError, UnicodeDecodeError) as exc:
             raise UrdfError(str(path), "", f"cannot read the file: {exc}") from None
-    return parse_robot(text, str(path))
+    return parse_robot(text, str(path)), text
 
 
 def parse_robot(text: str, source: str):
@@ -76,33 +76,20 @@ def parse_robot(text: str, source: str):
                                   build_collision_scene_graph=False, load_collision_meshes=False)
     except (ValueError, TypeError, KeyError, AttributeError) as exc:
         raise UrdfError(source, "", f"malformed URDF: {exc}") from None
-    robot = urdf.robot
-    return robot
-
-
-def read_text(text: str, source: str = "<urdf>"):
-    """yourdfpy Robot of URDF text (used by the tests and the round trip)."""
-    return parse_robot(text, source)
-
-
+    return urdf.robot
 
 
 NO_LIMIT = 1e9  # in an exported URDF, stands for "no limit" where URDF requires a number (velocity, effort, stops)
 EXT_NS = "urn:uvmms:urdf:1"  # uvmms's own data in an exported URDF (fluid data, joint hardware)
 
 
-def urdf_text(path, args: dict | None = None) -> str:
-    path = Path(path)
-    return expand_xacro(path, args) if path.suffix == ".xacro" else path.read_text(encoding="utf-8")
-
-
-def raw_extras(path, args: dict | None = None) -> dict:
+def raw_extras(text: str, source: str) -> dict:
     """{("link"|"joint", name): {"body"|"joint": data}} from <uvmms:body>/<uvmms:joint>
     elements (JSON) that ``uvmms export-urdf`` writes; URDF readers ignore them."""
     import json
 
     from lxml import etree
-    root = etree.fromstring(urdf_text(path, args).encode("utf-8"),
+    root = etree.fromstring(text.encode("utf-8"),
                             parser=etree.XMLParser(resolve_entities=False, no_network=True))
     out: dict = {}
     for kind in ("link", "joint"):
@@ -113,5 +100,5 @@ def raw_extras(path, args: dict | None = None) -> dict:
                     try:
                         out.setdefault((kind, el.get("name")), {})[tag] = json.loads(ext.text)
                     except ValueError as exc:
-                        raise UrdfError(str(path), f"{kind} '{el.get('name')}' <uvmms:{tag}>", f"not JSON: {exc}") from None
+                        raise UrdfError(source, f"{kind} '{el.get('name')}' <uvmms:{tag}>", f"not JSON: {exc}") from None
     return out

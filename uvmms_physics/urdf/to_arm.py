@@ -26,6 +26,7 @@ import numpy as np
 from .. import spatial
 from .chain import Chain, serial_chain
 from .read import NO_LIMIT, UrdfError, load_robot, raw_extras
+from .shape_geometry import mesh_context, shape_mapping
 
 EPS = 1e-10  # m: below this two axes intersect
 # rad: axes closer than this to parallel are taken as parallel. URDFs round their angles
@@ -120,12 +121,6 @@ def _clean(x: float) -> float:
     return 0.0 if abs(x) < 1e-15 else float(x)
 
 
-def _shape_of(geom, T, element, rd_notes):
-    """A system-file shape mapping for one collision geometry at pose T in the body frame."""
-    from .shape_geometry import shape_mapping
-    return shape_mapping(geom, T, element, rd_notes)
-
-
 def _body_block(body, X, source, link_el, notes, fluid_density):
     """The system-file body mapping of a merged chain body, moved into its DH frame by X
     (pose of the body's frame in the DH frame)."""
@@ -140,7 +135,7 @@ def _body_block(body, X, source, link_el, notes, fluid_density):
         return out
     shapes = []
     for geom, Tg, el in body.collisions:
-        sh = _shape_of(geom, X @ Tg, el, notes)
+        sh = shape_mapping(geom, X @ Tg, el, notes)
         if sh is not None:
             shapes.append((sh.pop("_volume"), sh, el))
     if not shapes:
@@ -297,10 +292,9 @@ def _axis_angle(u, angle):
 def arm_from_urdf(path, base_link: str, tip_link: str, *, args=None, mount=None, stop_stiffness=None,
                   package_dirs=(), fluid_density=1000.0) -> ImportedArm:
     """Read ``path`` (URDF or xacro), walk base_link -> tip_link, return the arm."""
-    from .shape_geometry import mesh_context
     path = Path(path)
-    robot = load_robot(path, args)
-    extras = raw_extras(path, args)
+    robot, text = load_robot(path, args)
+    extras = raw_extras(text, str(path))
     chain = serial_chain(robot, base_link, tip_link, str(path))
     for cj in chain.joints:
         cj.extras = extras.get(("joint", cj.name), {})
