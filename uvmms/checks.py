@@ -34,7 +34,7 @@ class TaskReach:
     def __init__(self, scenario, columns: list[str]):
         from uvmms_control import signal_names as sn
         from uvmms_control.ik import ArmIK
-        from uvmms.summary_stream import Running
+        from uvmms.running_stats import Running
 
         self.columns = list(columns)
         self.arms = []  # (name, column indices of q_d, ik, position references, running miss, count)

@@ -35,7 +35,7 @@ class TaskSpaceStream:
     the selected samples, running peak of the IK residuals over all samples."""
 
     def __init__(self, rec, scenario, _running=None):
-        from .summary_stream import Running
+        from .running_stats import Running
 
         self.arms = []  # (arm, position error columns, rotation error columns or None, residual, rot residual)
         for a in scenario.arms:
