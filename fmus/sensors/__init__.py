@@ -1,0 +1,1 @@
+"""Sensor and estimator units: thin FMU adapters over :mod:`uvmms_sensors`."""
