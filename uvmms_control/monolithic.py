@@ -62,6 +62,8 @@ def run_monolithic(scenario: Scenario, step_size: float | None = None, integrati
     if probs:
         raise ValueError("; ".join(f"{f}: {m}" for f, m in probs))
     ctrl = SampledController(sc, step_size=h)
+    from uvmms_sensors.feedback import navigation_info, wrap
+    outer = wrap(sc, ctrl, h)  # with sensors: they and the estimator around the controller (docs/sensors.md)
     every = int(round(rec / h))
     run_info = {"peak_thrust": 0.0, "ik_residual_max": 0.0}
     chunks: list[coarse.SimulationResult] = []  # (whole run: its chunks, joined at the end)
@@ -77,7 +79,7 @@ def run_monolithic(scenario: Scenario, step_size: float | None = None, integrati
 
     wall = _time.perf_counter()
     try:
-        res = coarse.simulate(sc.model, sc.x0(), sc.stop_time, dt, ctrl, control_dt=h, record_dt=rec,
+        res = coarse.simulate(sc.model, sc.x0(), sc.stop_time, dt, outer, control_dt=h, record_dt=rec,
                               t0=sc.start_time, on_rows=sink, chunk_rows=chunk_rows)
     except KeyboardInterrupt as exc:
         if on_rows is None:  # the complete rows so far, as coarse.simulate keeps them
@@ -97,7 +99,8 @@ def run_monolithic(scenario: Scenario, step_size: float | None = None, integrati
     if on_rows is None:
         res = _joined(chunks, res)
     res.info.update(run_info)
-    res.info.update(runtime_s=runtime, step_size=h, integration_step=dt, scenario=sc.name)
+    res.info.update(runtime_s=runtime, step_size=h, integration_step=dt, scenario=sc.name,
+                    navigation=navigation_info(outer))
     return res
 
 

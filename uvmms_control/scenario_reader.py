@@ -53,7 +53,7 @@ class _Reader(FieldReader):
 _TOP_REQUIRED = {"format", "system", "stop_time"}
 _TOP_OPTIONAL = {"name", "description", "start_time", "step_size", "integration_step", "initial_state",
                  "vehicle_controller", "vehicle_reference", "arms", "record", "definitions", "units",
-                 "current", "thrusters", "approach", "payload", "disturbance"}
+                 "current", "thrusters", "approach", "payload", "disturbance", "sensors", "estimator"}
 
 
 def parse_scenario(data: Any, source: str = "<scenario>", base_dir: str | Path | None = None) -> Scenario:
@@ -190,6 +190,8 @@ def parse_scenario(data: Any, source: str = "<scenario>", base_dir: str | Path |
         except DisturbanceSpecError as exc:
             for f, msg in exc.problems:
                 rd.bad(f, msg)
+    from uvmms_sensors.config import read_navigation  # sensors, estimator, vehicle_controller.feedback
+    navigation = read_navigation(rd, top, model, h)
     approach = Approach.INTERMEDIATE  # a scenario's co-simulation approach; coarse: run_monolithic
     try:
         approach = Approach.parse(top.get("approach", approach), allowed=COSIM_APPROACHES)
@@ -201,7 +203,8 @@ def parse_scenario(data: Any, source: str = "<scenario>", base_dir: str | Path |
                   start_time=t0, stop_time=t1, step_size=h, integration_step=dt, initial_state=init,
                   vehicle_controller=vc, vehicle_reference=vref, arms=arms,
                   record=RecordSpec(interval=interval, signals=signals), unit_fmus=unit_fmus, current=current,
-                  thrusters=thrusters, approach=approach, payload=payload, disturbance=disturbance)
+                  thrusters=thrusters, approach=approach, payload=payload, disturbance=disturbance,
+                  navigation=navigation)
     grid = sc.timing_problems()
     if grid:
         raise ScenarioFileError(source, grid)
@@ -226,7 +229,7 @@ def _vehicle_controller(rd, obj, model, thrusters=None) -> VehicleControlSpec:
                                   kd=TABLE4_KD.copy(), thrust_min=model.thruster_min.copy(),
                                   thrust_max=model.thruster_max.copy())
     m = rd.mapping(obj, "vehicle_controller", (), ("enabled", "mode", "dof_mask", "kp", "kd", "thrust_limits",
-                                                     "allocation")) or {}
+                                                     "allocation", "feedback")) or {}
     enabled = rd.boolean(m.get("enabled"), "vehicle_controller.enabled", True)
     mode = m.get("mode", "full")
     if mode not in MODES:

@@ -1,0 +1,94 @@
+"""Sensors and the estimator in the monolithic reference: ``EstimatedFeedback`` wraps
+the scenario's ``SampledController`` (``controller(t, x) -> Inputs``). At each control
+tick it makes the true motion the sensors see (x, and nu_dot at t_k from the inputs held
+over the step that ends there, the vehicle unit's nu_dot output; zero inputs at the
+first tick), steps the ``Navigation`` and hands the controller x with the vehicle's pose
+and twist replaced by the estimate when the vehicle controller's feedback is
+``estimated`` (the arms keep reading their joints). ``log`` keeps, per tick, the
+estimate row and the measurements."""
+from __future__ import annotations
+
+import numpy as np
+
+from uvmms_physics import coarse
+from uvmms_physics.layout import SL_NU, SL_P, SL_Q, sl_q
+
+from . import kinematics as kin
+from .models import Motion
+from .navigation import Navigation
+
+
+class EstimatedFeedback:
+    def __init__(self, inner, nav: Navigation, *, feedback: bool):
+        self.inner = inner
+        self.nav = nav
+        self.feedback = feedback
+        sc = inner.scenario
+        self.model = sc.model
+        self.t0, self.h = inner.t0, inner.step_size
+        self._sim = coarse.CoarseSimulator(self.model, sc.x0())
+        self._last_inp = None
+        self._need_w = any(s.model.kind == "force_torque" for s in nav.sensors.values())
+        self.log: list[dict] = []
+
+    def motion(self, x: np.ndarray) -> Motion:
+        """The true Motion (one sample) at state x with the inputs held over the last step."""
+        m = self.model
+        inp = self._last_inp or coarse.Inputs(tau=np.zeros(m.nq), w_thr=np.zeros(6))
+        s = self.h if self._last_inp is not None else 0.0
+        xdot = self._sim.derivative(x, inp, s)
+        w_arm = None
+        if self._need_w:
+            self._sim.x = np.array(x, float)
+            w_arm = self._sim.reactions(inp)[None]
+        return Motion(p=x[SL_P][None], R=kin.rot_from_quat(x[SL_Q][None]), nu=x[SL_NU][None],
+                      nu_dot=xdot[SL_NU][None], q=x[sl_q(m.nq)][None], w_arm=w_arm)
+
+    def __call__(self, t: float, x: np.ndarray) -> coarse.Inputs:
+        k = int(round((t - self.t0) / self.h))
+        if self.nav.k is not None and k == self.nav.k and self.log:
+            return self.inner(t, self._x_fed)
+        x = np.asarray(x, float)
+        self.nav.step(k, self.motion(x))
+        xf = x
+        if self.nav.filter is not None:
+            p, Q, nu = self.nav.estimate()
+            self.log.append({"t": t, "estimate": self.nav.estimate_row(), "measurements": self.nav.measurement_row(),
+                             "true": np.concatenate([x[SL_P], x[SL_Q], x[SL_NU]])})
+            if self.feedback:
+                xf = x.copy()
+                xf[SL_P], xf[SL_Q], xf[SL_NU] = p, Q, nu
+        else:
+            self.log.append({"t": t, "measurements": self.nav.measurement_row()})
+        self._x_fed = xf
+        inp = self.inner(t, xf)
+        self._last_inp = inp
+        return inp
+
+
+def wrap(scenario, controller, step_size: float, *, noise_on: bool = True):
+    """The scenario's controller with its sensors and estimator around it
+    (``EstimatedFeedback``), or the controller itself when the scenario has none."""
+    nav = getattr(scenario, "navigation", None)
+    if nav is None or not nav.sensors:
+        return controller
+    est = nav.estimator
+    return EstimatedFeedback(controller, nav.build(scenario.x0(), step_size, noise_on),
+                             feedback=bool(est is not None and est.feedback))
+
+
+def navigation_info(wrapped) -> dict | None:
+    """What a run's ``info["navigation"]`` holds: t (N,), the measurement names and rows
+    (N, m), and with an estimator the estimate rows (N, 21: ``ESTIMATE_NAMES``), the true
+    [p, Q, nu] rows (N, 13) and the NIS per aiding sensor; None without sensors."""
+    if not isinstance(wrapped, EstimatedFeedback):
+        return None
+    from .navigation import ESTIMATE_NAMES
+
+    log = wrapped.log
+    out = {"t": np.array([r["t"] for r in log]), "measurement_names": wrapped.nav.measurement_names(),
+           "measurements": np.array([r["measurements"] for r in log]), "feedback": wrapped.feedback}
+    if wrapped.nav.filter is not None:
+        out.update(estimate_names=list(ESTIMATE_NAMES), estimate=np.array([r["estimate"] for r in log]),
+                   true=np.array([r["true"] for r in log]), nis={k: np.array(v) for k, v in wrapped.nav.nis.items()})
+    return out

@@ -1,0 +1,133 @@
+"""The navigation system of a scenario: its sensors run on the control grid and the
+error-state filter (``ekf``) fed by them, stepped once per control tick. The same object
+serves the monolithic reference (``feedback.EstimatedFeedback``) and a sensor unit.
+
+At tick k (t_k = t0 + k h): every sensor updates (samples when due, releases what its
+latency lets out); the filter propagates from t_{k-1} with the IMU output of tick k-1
+held over the step, then folds in each aiding sensor's measurement that came out at t_k
+(with its latency), and its estimate is the output at t_k.
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from uvmms_physics import spatial
+
+from . import ekf as ek
+from . import models as sm
+from .ekf import _cross
+
+ESTIMATE_NAMES = (["x_hat", "y_hat", "z_hat", "roll_hat", "pitch_hat", "yaw_hat"]
+                  + [f"nu_hat_{i}" for i in range(1, 7)]
+                  + [f"std_{s}" for s in ("x", "y", "z", "vx", "vy", "vz", "roll", "pitch", "yaw")])
+
+
+@dataclass(frozen=True)
+class EstimatorSpec:
+    """The ``estimator`` section: the IMU and the aiding sensors by name, the process
+    noise scale and the initial standard deviations (15,)."""
+
+    imu: str
+    aiding: tuple[str, ...]
+    tuning: float = 1.0
+    initial_std: np.ndarray | None = None
+    feedback: bool = False  # the vehicle controller reads the estimate (vehicle_controller.feedback: estimated)
+    extra: dict = field(default_factory=dict)
+
+
+def _yaw(R):
+    return math.atan2(R[1, 0], R[0, 0])
+
+
+class Navigation:
+    """Sensors (``config.SensorSpec`` built) and, with an ``EstimatorSpec``, the filter."""
+
+    def __init__(self, sensor_specs, estimator: EstimatorSpec | None, x0: np.ndarray, step_size: float,
+                 noise_on: bool = True):
+        self.specs = {s.name: s for s in sensor_specs}
+        self.sensors = {s.name: s.build(noise_on) for s in sensor_specs}
+        self.estimator = estimator
+        self.h = float(step_size)
+        self.x0 = np.asarray(x0, float)
+        self.reset()
+
+    def reset(self):
+        for s in self.sensors.values():
+            s.reset()
+        self.k = None
+        self.filter = None
+        self._imu_last = None
+        if self.estimator is not None:
+            imu = self.specs[self.estimator.imu].model
+            md = ek.ekf_model_for(imu, self.estimator.initial_std, tuning=self.estimator.tuning)
+            delay = max((self.specs[n].timing.delay for n in self.estimator.aiding), default=0)
+            R0 = spatial.quat_to_rot(self.x0[3:7])
+            self.filter = ek.Eskf(md, self.x0[0:3], self.x0[3:7], R0 @ self.x0[10:13], history=delay)
+        self.nis: dict[str, list] = {n: [] for n in (self.estimator.aiding if self.estimator else ())}
+
+    def step(self, k: int, motion: sm.Motion) -> None:
+        """Advance to tick k (in order) with the true motion at t_k (one sample)."""
+        if self.k is not None and k == self.k:
+            return
+        self.k = k
+        for s in self.sensors.values():
+            s.update(k, motion)
+        f = self.filter
+        if f is None:
+            return
+        imu = self.sensors[self.estimator.imu]
+        if self._imu_last is not None:
+            f.predict(self._imu_last[:3], self._imu_last[3:], self.h)
+        if imu.valid:
+            self._imu_last = imu.y.copy()
+        for name in self.estimator.aiding:
+            s = self.sensors[name]
+            if s.fresh and s.valid > 0:
+                self.nis[name].append(self._update(s))
+
+    def _update(self, s) -> float:
+        m, f, d = s.model, self.filter, s.timing.delay
+        r, Rvs = m.mount.r, m.mount.R_vs
+        if m.kind == "usbl":
+            y = s.y[:3]
+            return f.update(y, lambda p, v, Q, w: p + spatial.quat_to_rot(Q) @ r,
+                            np.eye(3) * float(m.std(y[None])[0]) ** 2, delay=d)
+        if m.kind == "depth":
+            e = m.pressure
+            var = (e.noise_density ** 2 / s.timing.period + e.resolution ** 2 / 12) / (m.env.fluid_density * m.env.gravity) ** 2
+            return f.update(s.y[1:2], lambda p, v, Q, w: [(p + spatial.quat_to_rot(Q) @ r)[2]],
+                            np.array([[var]]), delay=d)
+        if m.kind == "compass":
+            e = m.heading
+            var = e.noise_density ** 2 / s.timing.period + e.resolution ** 2 / 12
+            return f.update(s.y[0:1] - e.bias, lambda p, v, Q, w: [_yaw(spatial.quat_to_rot(Q) @ Rvs)],
+                            np.array([[var]]), delay=d, angle=(0,))
+        if m.kind == "dvl":
+            e = m.beam
+            B = m.beams
+            var = e.noise_density ** 2 / s.timing.period + e.resolution ** 2 / 12
+            Rn = var * np.linalg.inv(B.T @ B)
+            return f.update(s.y[:3], lambda p, v, Q, w: Rvs.T @ (spatial.quat_to_rot(Q).T @ v + _cross(w, r)),
+                            Rn, delay=d)
+        raise ValueError(f"estimator: sensor {s.name!r} of type {m.kind!r} cannot aid the filter; expected a "
+                         "usbl, depth, compass or dvl")
+
+    # -- outputs ---------------------------------------------------------------------------
+    def estimate(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """(p (3,), Q (4,), nu (6,)) the filter's estimate at the present tick."""
+        f = self.filter
+        return f.p.copy(), f.Q.copy(), f.twist()
+
+    def estimate_row(self) -> np.ndarray:
+        """The values of ``ESTIMATE_NAMES``."""
+        p, Q, nu = self.estimate()
+        return np.concatenate([p, spatial.rpy_from_rot(spatial.quat_to_rot(Q)), nu, self.filter.std()[:9]])
+
+    def measurement_names(self) -> list[str]:
+        return [f"{n}.{o}" for n, s in self.sensors.items() for o in s.model.outputs]
+
+    def measurement_row(self) -> np.ndarray:
+        return np.concatenate([s.y for s in self.sensors.values()]) if self.sensors else np.zeros(0)
