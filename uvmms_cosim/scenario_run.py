@@ -28,7 +28,7 @@ from orchestrator.ports import PortBoard
 from orchestrator.run import CosimResult, record_every, run_system
 from orchestrator.system import Component, Connection, ConnectorMismatch, SystemStructure, replacement_problems
 
-from . import disturbance_wiring, payload_wiring, refined
+from . import disturbance_wiring, payload_wiring, refined, sensor_wiring
 from .wiring import current_connections, plant_connections, table_ports, vehicle_controller_connections
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -125,7 +125,7 @@ def scenario_system(scenario, *, step_size: float | None = None, coupling: str =
     fine = approach is Approach.REFINED
     plant = refined_units(m.spec) if fine else plant_units(m.spec)
     plant = disturbance_wiring.with_disturbance(payload_wiring.with_payload(plant, scenario, fine), scenario)
-    ctrl = controller_units(scenario)
+    ctrl = sensor_wiring.with_navigation(controller_units(scenario), scenario)
     replace = {**scenario.unit_fmus, **{k: Path(v) for k, v in (units or {}).items()}}
     known = [u.name for u in ctrl] + ([payload_wiring.NAME] if scenario.payload is not None else [])
     bad = [k for k in replace if k not in known]
@@ -166,6 +166,9 @@ def scenario_system(scenario, *, step_size: float | None = None, coupling: str =
     dist_comps, dist_cons, dist_signals = disturbance_wiring.disturbance_system(scenario, board, coupling=coupling)
     comps += dist_comps
     cons += dist_cons
+    nav_comps, nav_cons, nav_signals = sensor_wiring.navigation_system(scenario, board, paths)
+    comps += nav_comps
+    cons += nav_cons
     if "current" in paths:
         comps.append(Component("current", str(paths["current"]), {"step_size": H}))
         cons += current_connections(board, "current", ["vehicle", *(refined.plant_names(m) if fine else arm_names),
@@ -175,8 +178,10 @@ def scenario_system(scenario, *, step_size: float | None = None, coupling: str =
         comps.append(Component("vehicle_controller", str(paths["vehicle_controller"])))
         if "thrusters" in paths:  # demand -> thrusters -> force on the vehicle
             comps.append(Component("thrusters", str(paths["thrusters"])))
+        state = sensor_wiring.state_source(scenario)
         cons += vehicle_controller_connections(board, references=sn.REFERENCES,
-                                               thrusters="thrusters" if "thrusters" in paths else None)
+                                               thrusters="thrusters" if "thrusters" in paths else None,
+                                               state=None if state == "vehicle" else state)
     for a in scenario.arms:
         comps += [Component(n, str(paths[n])) for n in a.control.unit_names(a)]
         L = m.arm_slice(a.index).stop - m.arm_slice(a.index).start
@@ -196,7 +201,7 @@ def scenario_system(scenario, *, step_size: float | None = None, coupling: str =
     if problems:
         raise ConnectorMismatch(problems)
     if signals is None:
-        signals = default_signals(scenario, "vehicle_controller" in paths) + pl_signals + dist_signals
+        signals = default_signals(scenario, "vehicle_controller" in paths) + pl_signals + dist_signals + nav_signals
         if replace:
             have = {k: variables(p) for k, p in replace.items()}
             signals = [s for s in signals if s.split(".")[0] not in have or s.split(".", 1)[1] in have[s.split(".")[0]]]

@@ -63,13 +63,15 @@ def current_connections(board: PortBoard, current: str, plants: list[str]) -> li
 
 def vehicle_controller_connections(board: PortBoard, *, references: str = "references",
                                    vehicle: str = "vehicle", controller: str = "vehicle_controller",
-                                   thrusters: str | None = None) -> list[Connection]:
+                                   thrusters: str | None = None, state: str | None = None) -> list[Connection]:
     """References -> vehicle PD (pose and its rate), vehicle -> PD (p, Q, nu), and the PD's
-    thruster forces to the vehicle, through the thruster unit if there is one."""
+    thruster forces to the vehicle, through the thruster unit if there is one. ``state``:
+    the unit whose p_hat, Q_hat, nu_hat the PD reads instead (an estimator)."""
     cons = board.connect(references, "eta_d", controller, "eta_d")
     cons += board.connect(references, "eta_d_dot", controller, "eta_d_dot")
     for port in ("p", "Q", "nu"):
-        cons += board.connect(vehicle, port, controller, port)
+        cons += board.connect(vehicle if state is None else state, port if state is None else f"{port}_hat",
+                              controller, port)
     if thrusters is not None:  # demand -> thrusters -> force on the vehicle
         return cons + board.connect(controller, "u", thrusters, "u") + board.connect(thrusters, "f", vehicle, "u")
     return cons + board.connect(controller, "u", vehicle, "u")

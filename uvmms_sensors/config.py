@@ -239,7 +239,7 @@ def sensor_problems(obj, model, step_size: float, source: str = "<scenario>") ->
     return rd.problems
 
 
-_EST_KEYS = ("imu", "aiding", "tuning", "initial_std")
+_EST_KEYS = ("imu", "aiding", "tuning", "initial_std", "seed")
 _STD_KEYS = ("position", "velocity", "attitude", "accel_bias", "gyro_bias")
 AIDING_TYPES = ("dvl", "depth", "compass", "usbl")
 
@@ -251,6 +251,7 @@ class NavigationSpec:
 
     sensors: tuple[SensorSpec, ...] = ()
     estimator: object = None  # navigation.EstimatorSpec
+    data: dict | None = None  # the sections as written ({"sensors": ..., "estimator": ...}; "default" expanded)
 
     def build(self, x0, step_size: float, noise_on: bool = True):
         from .navigation import Navigation
@@ -276,8 +277,10 @@ def read_navigation(rd, top: dict, model, step_size: float) -> NavigationSpec | 
     h = step_size if (isinstance(step_size, float) and math.isfinite(step_size) and step_size > 0) else 0.01
     sensors = read_sensors(rd, top.get("sensors"), model, h)
     est_obj = top.get("estimator")
+    data = {"sensors": DEFAULT_SENSORS if top.get("sensors") == "default" else top.get("sensors"),
+            "estimator": est_obj}
     if est_obj is None and not feedback:
-        return NavigationSpec(sensors, None)
+        return NavigationSpec(sensors, None, data)
     e = rd.mapping({} if est_obj is None else est_obj, "estimator", (), _EST_KEYS) or {}
     by_type = {}
     for s in sensors:
@@ -287,7 +290,7 @@ def read_navigation(rd, top: dict, model, step_size: float) -> NavigationSpec | 
     if imu not in names or names[imu].model.kind != "imu":
         rd.bad("estimator.imu", f"expected the name of an IMU among the sensors, got {imu!r} "
                                 f"(IMUs: {[n for n, s in names.items() if s.model.kind == 'imu']})")
-        return NavigationSpec(sensors, None)
+        return NavigationSpec(sensors, None, data)
     aiding = e.get("aiding", [by_type[t] for t in AIDING_TYPES if t in by_type])
     if not isinstance(aiding, list) or not all(isinstance(a, str) for a in aiding):
         rd.bad("estimator.aiding", f"expected a list of sensor names, got {aiding!r}")
@@ -308,5 +311,6 @@ def read_navigation(rd, top: dict, model, step_size: float) -> NavigationSpec | 
                 "accel_bias": max(imu_m.accel.bias_instability, 1e-4), "gyro_bias": max(imu_m.gyro.bias_instability, 1e-5)}
         std = np.concatenate([np.full(3, rd.number(sm_.get(k), f"estimator.initial_std.{k}", positive=True,
                                                    default=dflt[k])) for k in _STD_KEYS])
+    seed = _int(rd, e.get("seed"), "estimator.seed", 0)
     return NavigationSpec(sensors, EstimatorSpec(imu=imu, aiding=tuple(aiding), tuning=tuning, initial_std=std,
-                                                 feedback=feedback))
+                                                 feedback=feedback, seed=seed), data)

@@ -1,10 +1,11 @@
 """Sensors and the estimator in the monolithic reference: ``EstimatedFeedback`` wraps
 the scenario's ``SampledController`` (``controller(t, x) -> Inputs``). At each control
-tick it makes the true motion the sensors see (x, and nu_dot at t_k from the inputs held
-over the step that ends there, the vehicle unit's nu_dot output; zero inputs at the
-first tick), steps the ``Navigation`` and hands the controller x with the vehicle's pose
-and twist replaced by the estimate when the vehicle controller's feedback is
-``estimated`` (the arms keep reading their joints). ``log`` keeps, per tick, the
+tick t_k it makes the true motion the sensors see from x(t_k), lets the ``Navigation``
+observe it, hands the controller x with the vehicle's pose and twist replaced by the
+estimate when the vehicle controller's feedback is ``estimated`` (the arms keep reading
+their joints), and then lets the IMUs sample the acceleration over the coming step (nu_dot
+at t_k with the controller's new inputs: the vehicle unit's nu_dot output once they are
+set), and the force/torque sensors the arms' reactions with them. ``log`` keeps, per tick, the
 estimate row and the measurements."""
 from __future__ import annotations
 
@@ -27,42 +28,40 @@ class EstimatedFeedback:
         self.model = sc.model
         self.t0, self.h = inner.t0, inner.step_size
         self._sim = coarse.CoarseSimulator(self.model, sc.x0())
-        self._last_inp = None
         self._need_w = any(s.model.kind == "force_torque" for s in nav.sensors.values())
         self.log: list[dict] = []
 
-    def motion(self, x: np.ndarray) -> Motion:
-        """The true Motion (one sample) at state x with the inputs held over the last step."""
+    def motion(self, x: np.ndarray, inp=None) -> Motion:
+        """The true Motion (one sample) at state x; with ``inp`` (the inputs held from t_k on)
+        also nu_dot (the right limit at t_k) and the arms' reaction wrenches."""
         m = self.model
-        inp = self._last_inp or coarse.Inputs(tau=np.zeros(m.nq), w_thr=np.zeros(6))
-        s = self.h if self._last_inp is not None else 0.0
-        xdot = self._sim.derivative(x, inp, s)
-        w_arm = None
-        if self._need_w:
-            self._sim.x = np.array(x, float)
-            w_arm = self._sim.reactions(inp)[None]
+        nu_dot = w_arm = None
+        if inp is not None:
+            nu_dot = self._sim.derivative(x, inp, 0.0)[SL_NU][None]
+            if self._need_w:
+                self._sim.x = np.array(x, float)
+                w_arm = self._sim.reactions(inp)[None]
         return Motion(p=x[SL_P][None], R=kin.rot_from_quat(x[SL_Q][None]), nu=x[SL_NU][None],
-                      nu_dot=xdot[SL_NU][None], q=x[sl_q(m.nq)][None], w_arm=w_arm)
+                      nu_dot=nu_dot, q=x[sl_q(m.nq)][None], w_arm=w_arm)
 
     def __call__(self, t: float, x: np.ndarray) -> coarse.Inputs:
         k = int(round((t - self.t0) / self.h))
         if self.nav.k is not None and k == self.nav.k and self.log:
-            return self.inner(t, self._x_fed)
+            return self._inp
         x = np.asarray(x, float)
-        self.nav.step(k, self.motion(x))
+        self.nav.observe(k, self.motion(x))
         xf = x
-        if self.nav.filter is not None:
+        if self.nav.filter is not None and self.feedback:
             p, Q, nu = self.nav.estimate()
-            self.log.append({"t": t, "estimate": self.nav.estimate_row(), "measurements": self.nav.measurement_row(),
-                             "true": np.concatenate([x[SL_P], x[SL_Q], x[SL_NU]])})
-            if self.feedback:
-                xf = x.copy()
-                xf[SL_P], xf[SL_Q], xf[SL_NU] = p, Q, nu
-        else:
-            self.log.append({"t": t, "measurements": self.nav.measurement_row()})
-        self._x_fed = xf
+            xf = x.copy()
+            xf[SL_P], xf[SL_Q], xf[SL_NU] = p, Q, nu
         inp = self.inner(t, xf)
-        self._last_inp = inp
+        self.nav.sample_inertial(k, self.motion(x, inp))  # the IMU: the acceleration over the coming step
+        rec = {"t": t, "measurements": self.nav.measurement_row()}
+        if self.nav.filter is not None:
+            rec.update(estimate=self.nav.estimate_row(), true=np.concatenate([x[SL_P], x[SL_Q], x[SL_NU]]))
+        self.log.append(rec)
+        self._inp = inp
         return inp
 
 

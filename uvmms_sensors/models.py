@@ -95,7 +95,7 @@ class Depth:
     atmospheric_pressure: float = 101325.0
     kind: str = "depth"
     outputs: tuple = ("pressure", "depth")
-    units: tuple = ("Pa", "m")
+    units: tuple = ("N/m2", "m")
     n_normals: int = 2
 
     def initial_state(self):

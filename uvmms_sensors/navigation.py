@@ -20,6 +20,7 @@ from . import ekf as ek
 from . import models as sm
 from .ekf import _cross
 
+AFTER_INPUTS = ("imu", "force_torque")  # sensors of what the inputs over the coming step make (nu_dot, wrenches)
 ESTIMATE_NAMES = (["x_hat", "y_hat", "z_hat", "roll_hat", "pitch_hat", "yaw_hat"]
                   + [f"nu_hat_{i}" for i in range(1, 7)]
                   + [f"std_{s}" for s in ("x", "y", "z", "vx", "vy", "vz", "roll", "pitch", "yaw")])
@@ -35,6 +36,7 @@ class EstimatorSpec:
     tuning: float = 1.0
     initial_std: np.ndarray | None = None
     feedback: bool = False  # the vehicle controller reads the estimate (vehicle_controller.feedback: estimated)
+    seed: int = 0  # the initial estimate's error: drawn from N(0, initial_std^2) (position, velocity, attitude)
     extra: dict = field(default_factory=dict)
 
 
@@ -65,28 +67,51 @@ class Navigation:
             md = ek.ekf_model_for(imu, self.estimator.initial_std, tuning=self.estimator.tuning)
             delay = max((self.specs[n].timing.delay for n in self.estimator.aiding), default=0)
             R0 = spatial.quat_to_rot(self.x0[3:7])
-            self.filter = ek.Eskf(md, self.x0[0:3], self.x0[3:7], R0 @ self.x0[10:13], history=delay)
+            # the filter starts from the true initial state plus an error drawn from its own P0 (seeded):
+            # it knows the start only as well as it says (a consistent start for the NEES)
+            d0 = md.initial_std[:9] * np.random.Generator(np.random.PCG64(self.estimator.seed)).standard_normal(9)
+            Q0 = ek._quat_mul(self.x0[3:7], ek._quat_exp(d0[6:9]))
+            self.filter = ek.Eskf(md, self.x0[0:3] + d0[0:3], Q0, R0 @ self.x0[10:13] + d0[3:6], history=delay)
         self.nis: dict[str, list] = {n: [] for n in (self.estimator.aiding if self.estimator else ())}
 
-    def step(self, k: int, motion: sm.Motion) -> None:
-        """Advance to tick k (in order) with the true motion at t_k (one sample)."""
+    def observe(self, k: int, motion: sm.Motion) -> None:
+        """Tick k (in order) with the true motion at t_k (p, R, nu; one sample): every sensor
+        but the IMUs updates, the filter propagates over [t_{k-1}, t_k] with the IMU output of
+        tick k-1 and folds in what came out at t_k. Then the estimate at t_k is ready."""
         if self.k is not None and k == self.k:
             return
+        if self.k is not None and k != self.k + 1:
+            raise ValueError(f"navigation: tick {k} after tick {self.k}; ticks must come in order")
         self.k = k
         for s in self.sensors.values():
-            s.update(k, motion)
+            if s.model.kind not in AFTER_INPUTS:
+                s.update(k, motion)
         f = self.filter
         if f is None:
             return
-        imu = self.sensors[self.estimator.imu]
         if self._imu_last is not None:
             f.predict(self._imu_last[:3], self._imu_last[3:], self.h)
-        if imu.valid:
-            self._imu_last = imu.y.copy()
         for name in self.estimator.aiding:
             s = self.sensors[name]
             if s.fresh and s.valid > 0:
                 self.nis[name].append(self._update(s))
+
+    def sample_inertial(self, k: int, motion: sm.Motion) -> None:
+        """Tick k's inertial sample (IMUs, force/torque sensors), after the inputs of the step [t_k, t_k+1] are known:
+        ``motion.nu_dot`` is the acceleration at t_k with them (the right limit, the
+        acceleration over the coming step); the filter propagates with it at tick k+1."""
+        for s in self.sensors.values():
+            if s.model.kind in AFTER_INPUTS:
+                s.update(k, motion)
+        if self.filter is not None:
+            imu = self.sensors[self.estimator.imu]
+            if imu.valid:
+                self._imu_last = imu.y.copy()
+
+    def step(self, k: int, motion: sm.Motion) -> None:
+        """``observe`` and ``sample_inertial`` with one motion (its nu_dot for the IMU)."""
+        self.observe(k, motion)
+        self.sample_inertial(k, motion)
 
     def _update(self, s) -> float:
         m, f, d = s.model, self.filter, s.timing.delay

@@ -1,0 +1,78 @@
+"""The error-state Kalman filter on the BlueROV2 station-keeping scenario with the default
+sensors, closing the vehicle's loop on its estimate (monolithic reference;
+scenarios/bluerov2_station_keeping_estimated.yaml, docs/sensors.md)."""
+from __future__ import annotations
+
+import dataclasses
+from pathlib import Path
+
+import numpy as np
+import pytest
+from scipy.stats import chi2
+
+from uvmms_control.monolithic import run_monolithic
+from uvmms_control.scenario_reader import load_scenario
+
+ROOT = Path(__file__).resolve().parents[1]
+SCENARIO = ROOT / "scenarios" / "bluerov2_station_keeping_estimated.yaml"
+
+
+@pytest.fixture(scope="module")
+def run():
+    sc = load_scenario(SCENARIO)
+    return sc, run_monolithic(sc)
+
+
+def _bounds(dof, n, p=0.95):
+    """Two-sided p interval of the mean of n independent chi-square(dof) values."""
+    lo, hi = chi2.ppf([(1 - p) / 2, (1 + p) / 2], dof * n)
+    return lo / n, hi / n
+
+
+def test_estimation_error_and_consistency(run):
+    """Over the 30 s run (arm moving, Gauss-Markov current): the position error's RMS is below
+    0.1 m per horizontal axis and 0.01 m in depth (the USBL alone: 0.21 m per fix at 20 m).
+    Consistency in one run: each aiding sensor's innovations (white for a consistent filter)
+    have their mean NIS inside the two-sided 95 % chi-square(m n)/n bounds, and the position
+    NEES e^T P^-1 e is below the chi-square(3) 99 % point in at least 90 % of the samples
+    (its samples are correlated in time, so one run's NEES mean has no chi-square bound; the
+    ensemble test over seeds is scripts/check_estimator_nees.py: 12 runs, the ensemble NEES
+    inside its 95 % bounds in every second)."""
+    sc, res = run
+    nav = res.info["navigation"]
+    est, true = nav["estimate"], nav["true"]
+    e = est[:, 0:3] - true[:, 0:3]
+    rms = np.sqrt((e ** 2).mean(axis=0))
+    assert rms[0] < 0.1 and rms[1] < 0.1 and rms[2] < 0.01, rms
+    std = est[:, 12:15]  # std_x, std_y, std_z (the covariance's diagonal)
+    nees = ((e / std) ** 2).sum(axis=1)
+    assert (nees <= chi2.ppf(0.99, 3)).mean() >= 0.90
+    for name, nis in nav["nis"].items():
+        dof = {"dvl": 3, "usbl": 3, "depth": 1, "compass": 1}[name]
+        lo, hi = _bounds(dof, len(nis))
+        assert lo <= nis.mean() <= hi, (name, nis.mean(), lo, hi)
+
+
+def test_holds_station_on_the_estimate(run):
+    """Closing the vehicle PD on the estimate, the vehicle stays within 0.03 m (its excursion
+    on the exact state: 0.019 m horizontal, 0.029 m in depth) plus 3 times the filter's
+    largest position standard deviation of the origin per axis (0.24 m horizontally here),
+    and within 3 deg in attitude."""
+    sc, res = run
+    nav = res.info["navigation"]
+    assert nav["feedback"] is True
+    p = res.x[:, 0:3]
+    bound = 0.03 + 3 * nav["estimate"][10:, 12:15].max(axis=0)  # (after the first 0.1 s)
+    assert np.all(np.abs(p).max(axis=0) < bound), (np.abs(p).max(axis=0), bound)
+    assert np.degrees(np.abs(res.rpy).max()) < 3.0
+
+
+def test_repeated_runs_bit_equal():
+    """Same seeds, same run: the measurements, the estimates and the vehicle's path are bit-equal
+    (3 s of the scenario, twice)."""
+    sc = dataclasses.replace(load_scenario(SCENARIO), stop_time=3.0)
+    a, b = run_monolithic(sc), run_monolithic(sc)
+    na, nb = a.info["navigation"], b.info["navigation"]
+    assert np.array_equal(na["measurements"], nb["measurements"]) and np.array_equal(na["estimate"], nb["estimate"])
+    assert np.array_equal(a.x, b.x)
+    assert np.abs(na["measurements"]).max() > 0  # (the sensors did measure)

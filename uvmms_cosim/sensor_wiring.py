@@ -1,0 +1,56 @@
+"""A scenario's vehicle sensors and estimator as a unit (``fmus/sensors/navigation.py``):
+the wiring rule. The navigation unit reads the vehicle's p, Q, nu and nu_dot (sampled
+data: held over the step, never interpolated); with ``vehicle_controller.feedback:
+estimated`` the vehicle controller reads the unit's p_hat, Q_hat, nu_hat in place of the
+vehicle's p, Q, nu (``state_source``)."""
+from __future__ import annotations
+
+import dataclasses
+
+from fmus.build import UnitSpec
+from uvmms_physics.system_file import spec_to_dict
+
+from orchestrator.ports import PortBoard
+from orchestrator.system import Component, Connection
+
+NAME = "navigation"
+_FMU_KINDS = ("imu", "depth", "compass", "dvl", "usbl")
+
+
+def _has_unit(scenario) -> bool:
+    nav = getattr(scenario, "navigation", None)
+    return nav is not None and any(s.model.kind in _FMU_KINDS for s in nav.sensors)
+
+
+def with_navigation(units: list[UnitSpec], scenario) -> list[UnitSpec]:
+    """The controller units and, with vehicle sensors, the navigation unit."""
+    if not _has_unit(scenario):
+        return units
+    nav = scenario.navigation
+    sensors = {n: s for n, s in nav.data["sensors"].items() if s.get("type") in _FMU_KINDS}
+    estimator = nav.data["estimator"]
+    data = {"system": spec_to_dict(scenario.model.spec), "sensors": sensors, "estimator": estimator,
+            "feedback": bool(nav.estimator is not None and nav.estimator.feedback),
+            "step_size": float(scenario.step_size), "x0": [float(v) for v in scenario.x0()[0:13]]}
+    return units + [UnitSpec("navigation", NAME, data)]
+
+
+def state_source(scenario) -> str:
+    """Where the vehicle controller reads p, Q, nu: "vehicle", or the navigation unit."""
+    nav = getattr(scenario, "navigation", None)
+    return NAME if _has_unit(scenario) and nav.estimator is not None and nav.estimator.feedback else "vehicle"
+
+
+def navigation_system(scenario, board: PortBoard, paths: dict, *, vehicle: str = "vehicle"
+                      ) -> tuple[list[Component], list[Connection], list[str]]:
+    """(components, connections, recorded signals) of the navigation unit; nothing without one."""
+    if NAME not in paths:
+        return [], [], []
+    cons = []
+    for port in ("p", "Q", "nu", "nu_dot"):
+        cons += board.connect(vehicle, port, NAME, port)
+    cons = [dataclasses.replace(c, held=True) for c in cons]  # sampled data: the sensors sample at t_k
+    from orchestrator.fmu_files import variables
+
+    names = [n for n, v in variables(paths[NAME]).items() if v.causality == "output"]
+    return [Component(NAME, str(paths[NAME]))], cons, [f"{NAME}.{n}" for n in names]
