@@ -227,3 +227,24 @@ def test_stepped_equals_vectorised_and_seed_reproduces(bluerov):
     assert np.array_equal(imu.build().measure(x)[0], whole)
     other = SampledSensor("o", imu.model, Timing(100.0, 0.0, 99, 1, 0)).measure(x)[0]
     assert not np.array_equal(other, whole)
+
+
+def test_filter_jacobians_equal_central_differences(bluerov):
+    """The analytic measurement Jacobians of the USBL, depth, DVL and compass (lever arms and
+    tilted mounts, a rotating, moving vehicle) equal the filter's central differences to 1e-7."""
+    from uvmms_sensors import ekf
+    from uvmms_sensors.navigation import measurement
+
+    sensors = {"usbl": {"type": "usbl", "position": [0.1, -0.2, -0.3], "noise": 0.05},
+               "depth": {"type": "depth", "position": [0.2, 0.1, 0.05], "rate": 10, "noise": 20.0},
+               "dvl": {"type": "dvl", "position": [0.3, 0.0, 0.15], "rpy": [0.0, 0.0, 0.785], "rate": 4, "noise": 2e-3},
+               "compass": {"type": "compass", "rpy": [0.1, -0.2, 0.3], "rate": 10, "noise": 0.01}}
+    rd = FieldReader("j")
+    specs = read_sensors(rd, sensors, bluerov, 0.01)
+    assert rd.problems == []
+    imu = _imu()
+    f = ekf.Eskf(ekf.ekf_model_for(imu), [1.0, 2.0, 3.0], spatial.quat_from_rpy(0.3, -0.2, 1.1), [0.3, -0.1, 0.05])
+    f.w = np.array([0.2, -0.1, 0.3])
+    for s in specs:
+        y, h, _, H = measurement(s.model, np.ones(9), s.timing.period, f)
+        assert np.max(np.abs(H - f.jacobian(h))) <= 1e-7, s.name

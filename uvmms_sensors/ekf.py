@@ -177,21 +177,29 @@ class Eskf:
         return (p + dx[SL_DP], v + dx[SL_DV], _quat_mul(Q, _quat_exp(dx[SL_DTH])), b_g + dx[SL_BG],
                 w - dx[SL_BG])
 
-    def update(self, y: np.ndarray, hfun, R_n: np.ndarray, *, delay: int = 0, angle: tuple = ()) -> float:
-        """Fold in y (m,) ~ hfun(p, v, Q, w) + N(0, R_n); ``delay`` ticks of latency;
+    def jacobian(self, hfun, eps: float = 1e-6) -> np.ndarray:
+        """(m, 15) dh/d(dx) at the present state by central differences (the oracle of the
+        analytic Jacobians, and the fallback without one)."""
+        cur = self.nominal(0)
+        cols = []
+        for i in range(N_ERR):
+            d = np.zeros(N_ERR)
+            d[i] = eps
+            xp, xm = self._perturbed(d, cur), self._perturbed(-d, cur)
+            cols.append((np.asarray(hfun(*xp[:3], xp[4]), float) - np.asarray(hfun(*xm[:3], xm[4]), float)) / (2 * eps))
+        return np.column_stack(cols)
+
+    def update(self, y: np.ndarray, hfun, R_n: np.ndarray, *, H: np.ndarray | None = None, delay: int = 0,
+               angle: tuple = ()) -> float:
+        """Fold in y (m,) ~ hfun(p, v, Q, w) + N(0, R_n); H (m, 15) its Jacobian at the
+        present state (None: by central differences); ``delay`` ticks of latency;
         ``angle``: indices of y that are angles (innovation wrapped). Returns the
         innovation's NIS (normalised innovation squared)."""
         y = np.asarray(y, float)
         base = self.nominal(delay)
-        y_hat = np.asarray(hfun(*self._perturbed(np.zeros(N_ERR), base)[:3], base[4]), float)
-        cur = self.nominal(0)
-        H = np.empty((len(y), N_ERR))
-        eps = 1e-6
-        for i in range(N_ERR):  # central differences about the present state
-            d = np.zeros(N_ERR)
-            d[i] = eps
-            xp, xm = self._perturbed(d, cur), self._perturbed(-d, cur)
-            H[:, i] = (np.asarray(hfun(*xp[:3], xp[4])) - np.asarray(hfun(*xm[:3], xm[4]))) / (2 * eps)
+        y_hat = np.asarray(hfun(*base[:3], base[4]), float)
+        if H is None:
+            H = self.jacobian(hfun)
         e = y - y_hat
         for i in angle:
             e[i] = (e[i] + math.pi) % (2 * math.pi) - math.pi

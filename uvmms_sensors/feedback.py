@@ -56,8 +56,8 @@ class EstimatedFeedback:
             xf = x.copy()
             xf[SL_P], xf[SL_Q], xf[SL_NU] = p, Q, nu
         inp = self.inner(t, xf)
+        rec = {"t": t, "measurements": self.nav.measurement_row()}  # (the IMU's: its sample of tick k-1, as the unit's)
         self.nav.sample_inertial(k, self.motion(x, inp))  # the IMU: the acceleration over the coming step
-        rec = {"t": t, "measurements": self.nav.measurement_row()}
         if self.nav.filter is not None:
             rec.update(estimate=self.nav.estimate_row(), true=np.concatenate([x[SL_P], x[SL_Q], x[SL_NU]]))
         self.log.append(rec)

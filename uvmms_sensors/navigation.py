@@ -115,30 +115,8 @@ class Navigation:
 
     def _update(self, s) -> float:
         m, f, d = s.model, self.filter, s.timing.delay
-        r, Rvs = m.mount.r, m.mount.R_vs
-        if m.kind == "usbl":
-            y = s.y[:3]
-            return f.update(y, lambda p, v, Q, w: p + spatial.quat_to_rot(Q) @ r,
-                            np.eye(3) * float(m.std(y[None])[0]) ** 2, delay=d)
-        if m.kind == "depth":
-            e = m.pressure
-            var = (e.noise_density ** 2 / s.timing.period + e.resolution ** 2 / 12) / (m.env.fluid_density * m.env.gravity) ** 2
-            return f.update(s.y[1:2], lambda p, v, Q, w: [(p + spatial.quat_to_rot(Q) @ r)[2]],
-                            np.array([[var]]), delay=d)
-        if m.kind == "compass":
-            e = m.heading
-            var = e.noise_density ** 2 / s.timing.period + e.resolution ** 2 / 12
-            return f.update(s.y[0:1] - e.bias, lambda p, v, Q, w: [_yaw(spatial.quat_to_rot(Q) @ Rvs)],
-                            np.array([[var]]), delay=d, angle=(0,))
-        if m.kind == "dvl":
-            e = m.beam
-            B = m.beams
-            var = e.noise_density ** 2 / s.timing.period + e.resolution ** 2 / 12
-            Rn = var * np.linalg.inv(B.T @ B)
-            return f.update(s.y[:3], lambda p, v, Q, w: Rvs.T @ (spatial.quat_to_rot(Q).T @ v + _cross(w, r)),
-                            Rn, delay=d)
-        raise ValueError(f"estimator: sensor {s.name!r} of type {m.kind!r} cannot aid the filter; expected a "
-                         "usbl, depth, compass or dvl")
+        y, h, R_n, H = measurement(m, s.y, s.timing.period, f)
+        return f.update(y, h, R_n, H=H, delay=d, angle=(0,) if m.kind == "compass" else ())
 
     # -- outputs ---------------------------------------------------------------------------
     def estimate(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
@@ -156,3 +134,52 @@ class Navigation:
 
     def measurement_row(self) -> np.ndarray:
         return np.concatenate([s.y for s in self.sensors.values()]) if self.sensors else np.zeros(0)
+
+
+def _skew(v):
+    return np.array([[0.0, -v[2], v[1]], [v[2], 0.0, -v[0]], [-v[1], v[0], 0.0]])
+
+
+def measurement(m, y: np.ndarray, period: float, f: ek.Eskf):
+    """(y, h(p, v, Q, w), R_n, H) of an aiding sensor's output y for the filter f: what it
+    measures of the state, its noise covariance and the analytic Jacobian at f's present
+    state (the error state [dp, dv, dtheta, db_a, db_g]; R_true = R exp([dtheta]x), w = w_m - b_g):
+
+        USBL   y = p + R r                    H_dp = I, H_dth = -R [r]x
+        depth  y = (p + R r)_z                the third row of those
+        DVL    y = R_vs^T (R^T v + w x r)     H_dv = R_vs^T R^T, H_dth = R_vs^T [R^T v]x, H_dbg = R_vs^T [r]x
+        compass y = atan2(M_10, M_00), M = R R_vs: dy = (M_00 dM_10 - M_10 dM_00) / (M_00^2 + M_10^2),
+               dM/dth_i = R [e_i]x R_vs
+    """
+    r, Rvs = m.mount.r, m.mount.R_vs
+    R = f.R()
+    H = np.zeros((3, ek.N_ERR))
+    if m.kind in ("usbl", "depth"):
+        H[:, ek.SL_DP] = np.eye(3)
+        H[:, ek.SL_DTH] = -R @ _skew(r)
+        if m.kind == "usbl":
+            return (y[:3], lambda p, v, Q, w: p + spatial.quat_to_rot(Q) @ r,
+                    np.eye(3) * float(m.std(y[None, :3])[0]) ** 2, H)
+        e = m.pressure
+        var = (e.noise_density ** 2 / period + e.resolution ** 2 / 12) / (m.env.fluid_density * m.env.gravity) ** 2
+        return y[1:2], lambda p, v, Q, w: [(p + spatial.quat_to_rot(Q) @ r)[2]], np.array([[var]]), H[2:3]
+    if m.kind == "dvl":
+        e = m.beam
+        B = m.beams
+        var = e.noise_density ** 2 / period + e.resolution ** 2 / 12
+        H[:, ek.SL_DV] = Rvs.T @ R.T
+        H[:, ek.SL_DTH] = Rvs.T @ _skew(R.T @ f.v)
+        H[:, ek.SL_BG] = Rvs.T @ _skew(r)
+        return (y[:3], lambda p, v, Q, w: Rvs.T @ (spatial.quat_to_rot(Q).T @ v + _cross(w, r)),
+                var * np.linalg.inv(B.T @ B), H)
+    if m.kind == "compass":
+        e = m.heading
+        var = e.noise_density ** 2 / period + e.resolution ** 2 / 12
+        M = R @ Rvs
+        h1 = np.zeros((1, ek.N_ERR))
+        n2 = M[0, 0] ** 2 + M[1, 0] ** 2
+        for i in range(3):
+            dM = R @ _skew(np.eye(3)[i]) @ Rvs
+            h1[0, 6 + i] = (M[0, 0] * dM[1, 0] - M[1, 0] * dM[0, 0]) / n2
+        return (y[0:1] - e.bias, lambda p, v, Q, w: [_yaw(spatial.quat_to_rot(Q) @ Rvs)], np.array([[var]]), h1)
+    raise ValueError(f"estimator: a {m.kind} cannot aid the filter; expected a usbl, depth, compass or dvl")

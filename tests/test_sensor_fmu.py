@@ -1,0 +1,68 @@
+"""The navigation FMU (fmus/sensors/navigation.py) against the monolithic reference: same
+seeds, same sensor outputs and estimate to the coupling tolerance; two FMU runs bit-equal.
+1 s of the BlueROV2 station-keeping scenario on the estimate (real FMUs, real fmpy)."""
+from __future__ import annotations
+
+import dataclasses
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+pytest.importorskip("fmpy")
+
+from uvmms_control.monolithic import run_monolithic  # noqa: E402
+from uvmms_control.scenario_reader import load_scenario  # noqa: E402
+from uvmms_cosim.scenario_run import run_scenario_cosim  # noqa: E402
+
+pytestmark = [pytest.mark.integration]
+ROOT = Path(__file__).resolve().parents[1]
+
+
+@pytest.fixture(scope="module")
+def runs():
+    sc = dataclasses.replace(load_scenario(ROOT / "scenarios" / "bluerov2_station_keeping_estimated.yaml"),
+                             stop_time=1.0)
+    return sc, run_scenario_cosim(sc), run_scenario_cosim(sc), run_monolithic(sc)
+
+
+def test_fmu_equals_monolithic_to_the_coupling_tolerance(runs):
+    """Every measurement and the estimate through the FMUs equal the monolithic reference's
+    within 1e-5 in their units (the true motion differs by the coupling: the vehicle's
+    position by about 3e-7 m over this second), with the very same noise: the sensors'
+    errors are bit-equal draws, so the outputs differ by the motion's difference only. The
+    IMU within 1e-4 (measured 2.5e-5 over 2 s; its specific force carries the coupled nu_dot: the articulated
+    exchange's acceleration vs the monolithic one's)."""
+    sc, co, _, mono = runs
+    nav = mono.info["navigation"]
+    assert len(co.column("navigation.imu_accel_z")) == len(nav["t"]) == 101
+    for i, name in enumerate(nav["measurement_names"]):
+        a, b = co.column("navigation." + name.replace(".", "_")), nav["measurements"][:, i]
+        tol = 1e-4 if name.startswith("imu.") else 1e-5
+        assert np.abs(a - b).max() <= tol, name
+        assert np.abs(b).max() > 0 or name.startswith("dvl.altitude"), name  # (each measured something)
+    for j, col in enumerate(("p_hat_1", "p_hat_2", "p_hat_3")):
+        assert np.abs(co.column(f"navigation.{col}") - nav["estimate"][:, j]).max() <= 1e-5
+    # the USBL's fix at t = 0.2 s (latency 0.2 s) is out in both, at the same row
+    u = co.column("navigation.usbl_valid")
+    assert u[19] == 0 and u[20] == 1 and np.array_equal(u, nav["measurements"][:, nav["measurement_names"].index(
+        "usbl.valid")])
+
+
+def test_fmu_runs_bit_equal(runs):
+    """Two runs through the FMUs with the same seeds: every navigation column bit-equal."""
+    _, a, b, _ = runs
+    cols = [c for c in a.columns if c.startswith("navigation.")]
+    assert len(cols) > 40
+    for c in cols:
+        assert np.array_equal(a.column(c), b.column(c)), c
+
+
+def test_monolithic_runs_bit_equal(runs):
+    """The monolithic reference again with the same seeds: measurements, estimate and the
+    vehicle's path bit-equal."""
+    sc, _, _, a = runs
+    b = run_monolithic(sc)
+    na, nb = a.info["navigation"], b.info["navigation"]
+    assert np.array_equal(na["measurements"], nb["measurements"]) and np.array_equal(na["estimate"], nb["estimate"])
+    assert np.array_equal(a.x, b.x)
