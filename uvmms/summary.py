@@ -46,6 +46,9 @@ window edges) and from the record, never from the scenario's name:
 ``task_space``         per task-space arm: RMS and max end-effector position (and
                        orientation) error over ``tracking_window``, the IK residuals
                        (``task_summary.py``); empty without task arms.
+``estimation``         with a navigation unit's estimate recorded: per DOF RMS and max
+                       |estimate - true| and the position NEES (``estimation_summary.py``);
+                       else None.
 ``extra``              whatever the caller passed (RTF, wall time ...), printed as is.
 
 Signal groups a record does not have (a scenario's ``record.signals`` may leave some out)
@@ -394,6 +397,9 @@ def format_summary(summary: dict, extra: dict | None = None) -> str:
         L += [rule, f"Vehicle tracking, controlled DOF (t = {tw[0]:g} .. {tw[1]:g} s)",
               f"  {'DOF':<12}{'unit':<6}{'RMS err':>10}{'max err':>10}"]
         L += _pair_rows(s["vehicle_tracking"], "rms", "max")
+
+    from .estimation_summary import format_estimation
+    L += format_estimation(s.get("estimation"), rule)  # beside the tracking errors
 
     if s["joint_tracking"]:
         L += [rule, "Joint tracking, controlled joints",

@@ -305,6 +305,8 @@ class SummaryStream:
         self.depth = Running() if "z" in self.ctrl and head.has_vehicle("z") else None
         self.thrusters = ThrusterStream(self.columns, self.units, sc)
         self.task = TaskSpaceStream(head, sc)
+        from .estimation_summary import EstimationStream
+        self.estimation = EstimationStream(head)  # with a navigation unit's estimate (docs/sensors.md)
 
     def _sel(self, t: np.ndarray) -> np.ndarray:
         if self.tw is None:
@@ -349,6 +351,7 @@ class SummaryStream:
             self.depth.add(np.abs(rec.vehicle("z") - rec.vehicle_reference("z", sc)), t)
         self.thrusters.add(rec)
         self.task.add(rec, sel)
+        self.estimation.add(rec, sel)
 
     def result(self, extra: dict | None = None, control_peaks: dict | None = None,
                warnings: list[str] | None = None) -> dict:
@@ -372,6 +375,7 @@ class SummaryStream:
             "thrusters": self.thrusters.result(),
             "depth_hold": None,
             "task_space": self.task.result(),
+            "estimation": self.estimation.result(),
             "extra": dict(extra or {}),
             "warnings": list(warnings or []),
         }

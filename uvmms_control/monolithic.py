@@ -73,6 +73,7 @@ def run_monolithic(scenario: Scenario, step_size: float | None = None, integrati
         if log:
             run_info["t_last"] = log[-1]["t"]
         _fill_info(sc, chunk, log, every)
+        chunk.info["navigation"] = navigation_info(outer, every, len(chunk.t))  # (None without sensors)
         run_info["peak_thrust"] = max(run_info["peak_thrust"], chunk.info["peak_thrust"])
         run_info["ik_residual_max"] = max(run_info["ik_residual_max"], chunk.info["ik_residual_max"])
         (chunks.append if on_rows is None else on_rows)(chunk)
@@ -99,8 +100,7 @@ def run_monolithic(scenario: Scenario, step_size: float | None = None, integrati
     if on_rows is None:
         res = _joined(chunks, res)
     res.info.update(run_info)
-    res.info.update(runtime_s=runtime, step_size=h, integration_step=dt, scenario=sc.name,
-                    navigation=navigation_info(outer))
+    res.info.update(runtime_s=runtime, step_size=h, integration_step=dt, scenario=sc.name)
     return res
 
 

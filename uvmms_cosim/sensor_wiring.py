@@ -50,7 +50,18 @@ def navigation_system(scenario, board: PortBoard, paths: dict, *, vehicle: str =
     for port in ("p", "Q", "nu", "nu_dot"):
         cons += board.connect(vehicle, port, NAME, port)
     cons = [dataclasses.replace(c, held=True) for c in cons]  # sampled data: the sensors sample at t_k
-    from orchestrator.fmu_files import variables
+    return [Component(NAME, str(paths[NAME]))], cons, navigation_signals(scenario, fmu=True)
 
-    names = [n for n, v in variables(paths[NAME]).items() if v.causality == "output"]
-    return [Component(NAME, str(paths[NAME]))], cons, [f"{NAME}.{n}" for n in names]
+
+def navigation_signals(scenario, *, fmu: bool) -> list[str]:
+    """The recorded columns of the sensors and the estimator: "navigation.<estimate>" and
+    "navigation.<sensor>_<value>" (the unit's variables; ``fmu`` False: also the sensors
+    only the monolithic reference runs, the joint encoders and force/torque sensors)."""
+    from uvmms_sensors.navigation import ESTIMATE_NAMES
+
+    nav = getattr(scenario, "navigation", None)
+    if nav is None:
+        return []
+    out = [f"{NAME}.{n}" for n in ESTIMATE_NAMES] if nav.estimator is not None else []
+    return out + [f"{NAME}.{s.name}_{o}" for s in nav.sensors if not fmu or s.model.kind in _FMU_KINDS
+                  for o in s.model.outputs]

@@ -76,18 +76,43 @@ def wrap(scenario, controller, step_size: float, *, noise_on: bool = True):
                              feedback=bool(est is not None and est.feedback))
 
 
-def navigation_info(wrapped) -> dict | None:
-    """What a run's ``info["navigation"]`` holds: t (N,), the measurement names and rows
-    (N, m), and with an estimator the estimate rows (N, 21: ``ESTIMATE_NAMES``), the true
-    [p, Q, nu] rows (N, 13) and the NIS per aiding sensor; None without sensors."""
+def navigation_info(wrapped, every: int = 1, n_rows: int | None = None) -> dict | None:
+    """What a run's ``info["navigation"]`` holds, from the ticks logged since the last call
+    (then forgotten: a chunk's rows, ``every`` ticks per row, at most ``n_rows``): t (N,),
+    the measurement names, units and rows (N, m), and with an estimator the estimate
+    (N, 21: ``ESTIMATE_NAMES``), the true [p, Q, nu] rows (N, 13) and the NIS per aiding
+    sensor since the last call; None without sensors."""
     if not isinstance(wrapped, EstimatedFeedback):
         return None
-    from .navigation import ESTIMATE_NAMES
+    from .navigation import ESTIMATE_NAMES, ESTIMATE_UNITS
 
-    log = wrapped.log
-    out = {"t": np.array([r["t"] for r in log]), "measurement_names": wrapped.nav.measurement_names(),
-           "measurements": np.array([r["measurements"] for r in log]), "feedback": wrapped.feedback}
-    if wrapped.nav.filter is not None:
-        out.update(estimate_names=list(ESTIMATE_NAMES), estimate=np.array([r["estimate"] for r in log]),
-                   true=np.array([r["true"] for r in log]), nis={k: np.array(v) for k, v in wrapped.nav.nis.items()})
+    log, wrapped.log = wrapped.log, []
+    log = log[::every][:n_rows]
+    nav = wrapped.nav
+    m = len(nav.measurement_names())
+    out = {"t": np.array([r["t"] for r in log]), "measurement_names": nav.measurement_names(),
+           "measurement_units": nav.measurement_units(),
+           "measurements": np.array([r["measurements"] for r in log]).reshape(len(log), m),
+           "feedback": wrapped.feedback}
+    if nav.filter is not None:
+        out.update(estimate_names=list(ESTIMATE_NAMES), estimate_units=list(ESTIMATE_UNITS),
+                   estimate=np.array([r["estimate"] for r in log]).reshape(len(log), len(ESTIMATE_NAMES)),
+                   true=np.array([r["true"] for r in log]).reshape(len(log), 13),
+                   nis={k: np.array(v) for k, v in nav.nis.items()})
+        for v in nav.nis.values():  # (each chunk its own: joined end to end)
+            v.clear()
+    return out
+
+
+def navigation_columns(info: dict | None) -> dict[str, tuple[np.ndarray, str]]:
+    """The record's columns of ``info["navigation"]``: "navigation.<estimate>" and
+    "navigation.<sensor>_<value>" (the navigation unit's variable names) -> (values, unit)."""
+    if not info:
+        return {}
+    out = {}
+    for i, (n, u) in enumerate(zip(info["measurement_names"], info["measurement_units"])):
+        out["navigation." + n.replace(".", "_")] = (info["measurements"][:, i], u)
+    if "estimate" in info:
+        for i, (n, u) in enumerate(zip(info["estimate_names"], info["estimate_units"])):
+            out["navigation." + n] = (info["estimate"][:, i], u)
     return out

@@ -21,9 +21,10 @@ from . import models as sm
 from .ekf import _cross
 
 AFTER_INPUTS = ("imu", "force_torque")  # sensors of what the inputs over the coming step make (nu_dot, wrenches)
-ESTIMATE_NAMES = (["x_hat", "y_hat", "z_hat", "roll_hat", "pitch_hat", "yaw_hat"]
+ESTIMATE_NAMES = (["p_hat_1", "p_hat_2", "p_hat_3", "roll_hat", "pitch_hat", "yaw_hat"]
                   + [f"nu_hat_{i}" for i in range(1, 7)]
                   + [f"std_{s}" for s in ("x", "y", "z", "vx", "vy", "vz", "roll", "pitch", "yaw")])
+ESTIMATE_UNITS = (["m"] * 3 + ["rad"] * 3 + ["rad/s"] * 3 + ["m/s"] * 3 + ["m"] * 3 + ["m/s"] * 3 + ["rad"] * 3)
 
 
 @dataclass(frozen=True)
@@ -131,6 +132,9 @@ class Navigation:
 
     def measurement_names(self) -> list[str]:
         return [f"{n}.{o}" for n, s in self.sensors.items() for o in s.model.outputs]
+
+    def measurement_units(self) -> list[str]:
+        return [u for s in self.sensors.values() for u in s.model.units]
 
     def measurement_row(self) -> np.ndarray:
         return np.concatenate([s.y for s in self.sensors.values()]) if self.sensors else np.zeros(0)
