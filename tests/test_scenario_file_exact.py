@@ -26,9 +26,9 @@ from uvmms_control.vehicle_pd import TABLE4_KD, TABLE4_KP
 SCEN = ROOT / "scenarios"
 SRC = str(SCEN / "bad.yaml")
 BASE = yaml.safe_load((SCEN / "paper_6_5.yaml").read_text())
-TOP_KEYS = ("['approach', 'arms', 'current', 'definitions', 'description', 'disturbance', 'format', 'initial_state', "
-            "'integration_step', 'name', 'payload', 'record', 'start_time', 'step_size', 'stop_time', 'system', "
-            "'thrusters', 'units', 'vehicle_controller', 'vehicle_reference']")
+TOP_KEYS = ("['approach', 'arms', 'current', 'definitions', 'description', 'disturbance', 'estimator', 'format', "
+            "'initial_state', 'integration_step', 'name', 'payload', 'record', 'sensors', 'start_time', 'step_size', "
+            "'stop_time', 'system', 'thrusters', 'units', 'vehicle_controller', 'vehicle_reference']")
 ARMS = "['arm1', 'arm2', 'arm3', 'arm4']"
 NUM = "expected a number (or an expression like 'pi/2'), got "
 SIG = str(list(SIGNALS))
@@ -115,8 +115,8 @@ CASES = [
       ("record.signals[3]", f"unknown signal 'speed'; expected one of {SIG}")]),
     # -- vehicle controller
     ("vehicle_controller a list", _refs(_put(TOP, "vehicle_controller", [1])),
-     [("vehicle_controller", "expected a mapping with keys ['allocation', 'dof_mask', 'enabled', 'kd', 'kp', 'mode', "
-                             "'thrust_limits'], got list")]),
+     [("vehicle_controller", "expected a mapping with keys ['allocation', 'dof_mask', 'enabled', 'feedback', 'kd', "
+                             "'kp', 'mode', 'thrust_limits'], got list")]),
     ("enabled a word", _put(VC, "enabled", "yes"), [("vehicle_controller.enabled", "expected true or false, got 'yes'")]),
     ("unknown mode", _refs(_put(VC, "mode", "hover")),
      [("vehicle_controller.mode", "unknown mode 'hover'; expected one of ['full', 'world_depth']")]),

@@ -46,9 +46,8 @@ window edges) and from the record, never from the scenario's name:
 ``task_space``         per task-space arm: RMS and max end-effector position (and
                        orientation) error over ``tracking_window``, the IK residuals
                        (``task_summary.py``); empty without task arms.
-``estimation``         with a navigation unit's estimate recorded: per DOF RMS and max
-                       |estimate - true| and the position NEES (``estimation_summary.py``);
-                       else None.
+``estimation``         only with a navigation unit's estimate recorded: per DOF RMS and
+                       max |estimate - true| and the position NEES (``estimation_summary.py``).
 ``extra``              whatever the caller passed (RTF, wall time ...), printed as is.
 
 Signal groups a record does not have (a scenario's ``record.signals`` may leave some out)

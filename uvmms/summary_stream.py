@@ -375,7 +375,6 @@ class SummaryStream:
             "thrusters": self.thrusters.result(),
             "depth_hold": None,
             "task_space": self.task.result(),
-            "estimation": self.estimation.result(),
             "extra": dict(extra or {}),
             "warnings": list(warnings or []),
         }
@@ -401,6 +400,9 @@ class SummaryStream:
             s["allocation"] = {"unreachable_share": off[0] / fr.n, "force_peak": fr.max,
                                "force_peak_time": fr.t_max, "moment_peak": nr.max,
                                "moment_peak_time": nr.t_max, "threshold": S.ALLOC_RESIDUAL_TOL}
+        est = self.estimation.result()
+        if est is not None:  # (only with a navigation unit's estimate recorded)
+            s["estimation"] = est
         if self.depth is not None and self.depth.n:
             d = self.depth
             s["depth_hold"] = {"max_error": d.max, "time": d.t_max, "rms": d.rms, "unit": "m"}
