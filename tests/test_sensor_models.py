@@ -248,3 +248,47 @@ def test_filter_jacobians_equal_central_differences(bluerov):
     for s in specs:
         y, h, _, H = measurement(s.model, np.ones(9), s.timing.period, f)
         assert np.max(np.abs(H - f.jacobian(h))) <= 1e-7, s.name
+
+
+def test_dvl_altitude_limit_dropout_and_lever_arm(bluerov):
+    """A DVL 0.1 m below O_0 over a flat seabed at z = 10 m, max altitude 5 m, noise off: at
+    z = 8 m it is valid, reads the altitude 10 - 8.1 = 1.9 m and the velocity of its own point
+    v + omega x r; at z = 3 m (altitude 6.9 m) it drops out (valid 0, velocity 0)."""
+    rd = FieldReader("d")
+    (spec,) = read_sensors(rd, {"d": {"type": "dvl", "position": [0, 0, 0.1], "seabed_depth": 10.0,
+                                      "max_altitude": 5.0, "noise": 1e-3}}, bluerov, 0.01)
+    assert rd.problems == []
+    nu = np.array([[0.0, 0.0, 0.2, 0.3, -0.1, 0.05]])
+    for z, valid in ((8.0, 1.0), (3.0, 0.0)):
+        s = spec.build(noise_on=False)
+        y = s.update(0, Motion(p=np.array([[0.0, 0.0, z]]), R=np.eye(3)[None], nu=nu, nu_dot=np.zeros((1, 6))))
+        assert y[4] == valid and s.valid == valid
+        if valid:
+            assert y[3] == pytest.approx(10.0 - z - 0.1, abs=1e-12)
+            assert np.max(np.abs(y[:3] - (nu[0, 3:] + np.cross(nu[0, :3], [0, 0, 0.1])))) <= 1e-12
+        else:
+            assert np.all(y[:3] == 0.0)
+
+
+def test_encoders_quantise_and_force_torque_moves_the_wrench(bluerov):
+    """Encoders with 4096 counts per revolution read q rounded to 2 pi / 4096; a force/torque
+    sensor at the arm's mounting frame reads the arm's reaction wrench [n; f] at O_0 moved to
+    A_k and turned into A_k axes (the arm unit's w_* convention: f, n - r x f), to 1e-12."""
+    rd = FieldReader("e")
+    res = 2 * math.pi / 4096
+    enc, ft = read_sensors(rd, {"enc": {"type": "encoders", "arm": "alpha", "resolution": res},
+                                "ft": {"type": "force_torque", "frame": "alpha.base"}}, bluerov, 0.01)
+    assert rd.problems == []
+    q = np.array([[0.1234, -0.5, 1.0, 2.0]])
+    w0 = np.array([[[0.3, -0.2, 0.1, 4.0, -1.0, 2.5]]])  # [n; f] at O_0, vehicle axes
+    m = Motion(p=np.zeros((1, 3)), R=np.eye(3)[None], nu=np.zeros((1, 6)), nu_dot=np.zeros((1, 6)), q=q, w_arm=w0)
+    y = enc.build(noise_on=False).update(0, m)
+    assert np.array_equal(y, res * np.round(q[0] / res))
+    y = ft.build(noise_on=False).update(0, m)
+    a = bluerov.spec.arms[0]
+    R_A = spatial.rot_from_rpy(*a.attachment_rpy)
+    r = np.asarray(a.attachment_position, float)
+    f, n = w0[0, 0, 3:], w0[0, 0, :3] - np.cross(r, w0[0, 0, 3:])
+    assert np.max(np.abs(y - np.concatenate([R_A.T @ f, R_A.T @ n]))) <= 1e-12
+    w_A = np.linalg.solve(bluerov.XA[0].T, w0[0, 0])  # the record's arm.w_* (monolithic_record): [n; f] at A_k
+    assert np.max(np.abs(y - np.concatenate([w_A[3:], w_A[:3]]))) <= 1e-12
