@@ -66,23 +66,3 @@ def test_holds_station_on_the_estimate(run):
     assert np.all(np.abs(p).max(axis=0) < bound), (np.abs(p).max(axis=0), bound)
     assert np.degrees(np.abs(res.rpy).max()) < 3.0
 
-
-def test_summary_reports_estimation_beside_tracking(run):
-    """The run's record (the co-simulation's column names) carries the estimate and every
-    measurement; the summary's estimation section equals the error computed from the run's
-    own arrays, and the printed summary shows it after the vehicle tracking."""
-    from uvmms.summary import format_summary, summarize
-    from uvmms_cosim.scenario_run import monolithic_record
-
-    sc, res = run
-    cols, units, data = monolithic_record(sc, res)
-    assert "navigation.p_hat_1" in cols and "navigation.usbl_x" in cols and "navigation.imu_accel_z" in cols
-    assert units[cols.index("navigation.depth_pressure")] == "N/m2"
-    s = summarize(cols, units, data, sc)
-    est = s["estimation"]
-    nav = res.info["navigation"]
-    e = nav["estimate"][:, 0] - res.x[:, 0]
-    assert est["error"]["x"]["rms"] == pytest.approx(np.sqrt(np.mean(e ** 2)), rel=1e-12)
-    assert est["error"]["x"]["max"] == pytest.approx(np.abs(e).max(), rel=1e-12)
-    text = format_summary(s)
-    assert text.index("Vehicle tracking") < text.index("Estimation error") < text.index("Joint tracking")

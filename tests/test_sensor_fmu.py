@@ -66,3 +66,26 @@ def test_monolithic_runs_bit_equal(runs):
     na, nb = a.info["navigation"], b.info["navigation"]
     assert np.array_equal(na["measurements"], nb["measurements"]) and np.array_equal(na["estimate"], nb["estimate"])
     assert np.array_equal(a.x, b.x)
+
+
+def test_summary_reports_estimation_beside_tracking(runs):
+    """The monolithic record (the co-simulation's column names) carries the estimate and every
+    measurement, as the FMU run's record does; the summary's estimation section equals the
+    error computed from the run's own arrays (both approaches), and the printed summary
+    shows it between the vehicle and the joint tracking."""
+    from uvmms.summary import format_summary, summarize
+    from uvmms_cosim.scenario_run import monolithic_record
+
+    sc, co, _, mono = runs
+    cols, units, data = monolithic_record(sc, mono)
+    nav_cols = [c for c in cols if c.startswith("navigation.")]
+    assert nav_cols == [c for c in co.columns if c.startswith("navigation.")]
+    assert units[cols.index("navigation.depth_pressure")] == "N/m2"
+    for record, x in (((cols, units, data), mono.info["navigation"]["estimate"][:, 0] - mono.x[:, 0]),
+                      ((co.columns, co.units, co.data),
+                       co.column("navigation.p_hat_1") - co.column("vehicle.p_1"))):
+        est = summarize(*record, sc)["estimation"]
+        assert est["error"]["x"]["rms"] == pytest.approx(np.sqrt(np.mean(x ** 2)), rel=1e-12)
+        assert est["error"]["x"]["max"] == pytest.approx(np.abs(x).max(), rel=1e-12)
+    text = format_summary(summarize(cols, units, data, sc))
+    assert text.index("Vehicle tracking") < text.index("Estimation error") < text.index("Joint tracking")
