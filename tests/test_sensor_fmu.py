@@ -89,3 +89,58 @@ def test_summary_reports_estimation_beside_tracking(runs):
         assert est["error"]["x"]["max"] == pytest.approx(np.abs(x).max(), rel=1e-12)
     text = format_summary(summarize(cols, units, data, sc))
     assert text.index("Vehicle tracking") < text.index("Estimation error") < text.index("Joint tracking")
+
+
+# -- the adapter in this process (no build) ------------------------------------------------------
+@pytest.fixture(scope="module")
+def nav_spec():
+    from uvmms_cosim.sensor_wiring import with_navigation
+
+    sc = load_scenario(ROOT / "scenarios" / "bluerov2_station_keeping_estimated.yaml")
+    return with_navigation([], sc)[0]
+
+
+def _slave(spec, **start):
+    from tests.inprocess_slave import InProcessSlave
+
+    s = InProcessSlave(spec)
+    s.set_start_values(start)
+    s.initialize(0.0)
+    return s
+
+
+def test_adapter_bad_parameters_and_inputs_name_unit_field_and_time(nav_spec):
+    """A negative seed, a communication step other than the sensors' grid and a zero
+    quaternion input each fail with one line naming the unit, the time and the variable."""
+    s = _slave(nav_spec, seed_usbl=-2)
+    assert s.errors() == ["navigation at t = 0 s: parameter seed_usbl: expected a non-negative integer, got -2"]
+    s = _slave(nav_spec)
+    assert not s.do_step(0.0, 0.02)
+    assert s.errors()[-1].startswith("navigation at t = 0 s: communication step 0.02 s differs from parameter "
+                                     "step_size 0.01 s")
+    s = _slave(nav_spec)
+    s.set([f"Q_{i}" for i in range(1, 5)], [0, 0, 0, 0])
+    assert not s.do_step(0.0, 0.01)
+    assert "navigation at t = 0 s: " in s.errors()[-1] and "Q" in s.errors()[-1]
+
+
+def test_adapter_state_roundtrip(nav_spec):
+    """FMU state saved, stepped on, restored: the same steps again give bit-equal outputs (the
+    random streams, the latency queues and the filter are in the state)."""
+    s = _slave(nav_spec)
+    names = ["p_hat_1", "p_hat_2", "usbl_x", "imu_accel_z", "dvl_v_x", "std_x"]
+
+    def run(k0, n):
+        out = []
+        for k in range(k0, k0 + n):
+            s.set(["p_1", "nu_4", "nu_dot_4"], [0.01 * k, 0.1, 0.2])
+            out.append(s.get(names))
+            assert s.do_step(0.01 * k, 0.01)
+        return np.array(out)
+
+    run(0, 10)
+    st = s.slave._get_fmu_state()
+    a = run(10, 130)
+    assert s.slave._set_fmu_state(st) is not False
+    b = run(10, 130)
+    assert np.array_equal(a, b) and np.abs(a[:, 2]).max() > 0
