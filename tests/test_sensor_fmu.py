@@ -19,10 +19,25 @@ pytestmark = [pytest.mark.integration]
 ROOT = Path(__file__).resolve().parents[1]
 
 
+def _scenario(stop: float):
+    """The estimated station keeping with joint encoders and a wrist force/torque sensor added."""
+    import yaml
+
+    from uvmms_control.scenario_reader import parse_scenario
+    from uvmms_sensors.defaults import DEFAULT_SENSORS
+
+    d = yaml.safe_load((ROOT / "scenarios" / "bluerov2_station_keeping_estimated.yaml").read_text())
+    d["stop_time"] = stop
+    d["sensors"] = {**DEFAULT_SENSORS,
+                    "enc": {"type": "encoders", "arm": "alpha", "noise": 1e-4, "resolution": "2*pi/4096", "seed": 11},
+                    "ft": {"type": "force_torque", "frame": "alpha.base", "position": [0.0, 0.0, 0.02], "seed": 12,
+                           "force": {"noise_density": 0.05, "bias": 0.1}, "torque": {"noise_density": 5e-3}}}
+    return parse_scenario(d, str(ROOT / "scenarios" / "bluerov2_station_keeping_estimated.yaml"))
+
+
 @pytest.fixture(scope="module")
 def runs():
-    sc = dataclasses.replace(load_scenario(ROOT / "scenarios" / "bluerov2_station_keeping_estimated.yaml"),
-                             stop_time=1.0)
+    sc = _scenario(1.0)
     return sc, run_scenario_cosim(sc), run_scenario_cosim(sc), run_monolithic(sc)
 
 
@@ -32,13 +47,19 @@ def test_fmu_equals_monolithic_to_the_coupling_tolerance(runs):
     position by about 3e-7 m over this second), with the very same noise: the sensors'
     errors are bit-equal draws, so the outputs differ by the motion's difference only. The
     IMU within 1e-4 (measured 2.5e-5 over 2 s; its specific force carries the coupled nu_dot: the articulated
-    exchange's acceleration vs the monolithic one's)."""
+    exchange's acceleration vs the monolithic one's), the wrist force/torque sensor within 1e-3 N
+    (N m) (measured 7e-4 N on 6.5 N over 2 s: the arm's reaction is the coupled quantity itself). The joint encoders' quantised
+    readings are equal but where the true q lies within the coupling error of a step edge."""
     sc, co, _, mono = runs
     nav = mono.info["navigation"]
     assert len(co.column("navigation.imu_accel_z")) == len(nav["t"]) == 101
     for i, name in enumerate(nav["measurement_names"]):
         a, b = co.column("navigation." + name.replace(".", "_")), nav["measurements"][:, i]
-        tol = 1e-4 if name.startswith("imu.") else 1e-5
+        if name.startswith("enc."):  # at most a count off, in at most 2 of the 101 samples (measured: 1 in 201 over 2 s)
+            off = a != b
+            assert off.sum() <= 2 and np.all(np.abs(a - b)[off] <= 2 * np.pi / 4096 * (1 + 1e-9)), name
+            continue
+        tol = {"imu": 1e-4, "ft": 1e-3}.get(name.split(".")[0], 1e-5)
         assert np.abs(a - b).max() <= tol, name
         assert np.abs(b).max() > 0 or name.startswith("dvl.altitude"), name  # (each measured something)
     for j, col in enumerate(("p_hat_1", "p_hat_2", "p_hat_3")):

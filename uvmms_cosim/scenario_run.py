@@ -166,7 +166,7 @@ def scenario_system(scenario, *, step_size: float | None = None, coupling: str =
     dist_comps, dist_cons, dist_signals = disturbance_wiring.disturbance_system(scenario, board, coupling=coupling)
     comps += dist_comps
     cons += dist_cons
-    nav_comps, nav_cons, nav_signals = sensor_wiring.navigation_system(scenario, board, paths)
+    nav_comps, nav_cons, nav_signals = sensor_wiring.navigation_system(scenario, board, paths, refined=fine)
     comps += nav_comps
     cons += nav_cons
     if "current" in paths:

@@ -14,7 +14,8 @@ from orchestrator.ports import PortBoard
 from orchestrator.system import Component, Connection
 
 NAME = "navigation"
-_FMU_KINDS = ("imu", "depth", "compass", "dvl", "usbl")
+_FMU_KINDS = ("imu", "depth", "compass", "dvl", "usbl", "encoders", "force_torque")
+_ARM_KINDS = ("encoders", "force_torque")  # read an arm unit's outputs (the intermediate approach's)
 
 
 def _has_unit(scenario) -> bool:
@@ -41,22 +42,35 @@ def state_source(scenario) -> str:
     return NAME if _has_unit(scenario) and nav.estimator is not None and nav.estimator.feedback else "vehicle"
 
 
-def navigation_system(scenario, board: PortBoard, paths: dict, *, vehicle: str = "vehicle"
+def navigation_system(scenario, board: PortBoard, paths: dict, *, vehicle: str = "vehicle", refined: bool = False
                       ) -> tuple[list[Component], list[Connection], list[str]]:
-    """(components, connections, recorded signals) of the navigation unit; nothing without one."""
+    """(components, connections, recorded signals) of the navigation unit; nothing without one.
+    Joint encoders read their arm unit's q, a force/torque sensor its w (the intermediate
+    approach's arm units; with ``refined`` such sensors are refused)."""
     if NAME not in paths:
         return [], [], []
     cons = []
     for port in ("p", "Q", "nu", "nu_dot"):
         cons += board.connect(vehicle, port, NAME, port)
+    arms = [a.name for a in scenario.model.spec.arms]
+    for s in scenario.navigation.sensors:
+        if s.model.kind not in _ARM_KINDS:
+            continue
+        if refined:
+            raise ValueError(f"{scenario.source}: sensors.{s.name}: a {s.model.kind} sensor reads an arm unit; the "
+                             "refined approach (one unit per link) does not wire it yet (use the intermediate approach "
+                             "or the monolithic reference)")
+        arm = s.model.arm if s.model.kind == "encoders" else arms[s.model.arm_index]
+        port = ("q" if s.model.kind == "encoders" else "w")
+        if not any(c.dst_var.startswith(f"{port}_{arm}_") for c in cons):
+            cons += board.connect(arm, port, NAME, f"{port}_{arm}")
     cons = [dataclasses.replace(c, held=True) for c in cons]  # sampled data: the sensors sample at t_k
     return [Component(NAME, str(paths[NAME]))], cons, navigation_signals(scenario, fmu=True)
 
 
 def navigation_signals(scenario, *, fmu: bool) -> list[str]:
     """The recorded columns of the sensors and the estimator: "navigation.<estimate>" and
-    "navigation.<sensor>_<value>" (the unit's variables; ``fmu`` False: also the sensors
-    only the monolithic reference runs, the joint encoders and force/torque sensors)."""
+    "navigation.<sensor>_<value>" (the unit's variables)."""
     from uvmms_sensors.navigation import ESTIMATE_NAMES
 
     nav = getattr(scenario, "navigation", None)

@@ -185,19 +185,18 @@ class Dvl:
 
     def measure(self, x, w, state, period, noise_on=True):
         yb, state["b"] = self.beam.apply(x[:, :4], w, state["b"], period, noise_on)
-        rng = x[:, 4:]
+        rng = x[:, 4:]  # slant ranges (inf: no seabed known)
         cos_a = math.cos(self.beam_angle)
-        alt = np.where(np.isfinite(rng).all(axis=1), rng.min(axis=1) * cos_a, np.inf)
         if self.env.seabed_depth is None:
-            valid = np.ones(len(x), bool)
-            alt = np.full(len(x), np.nan)
+            valid, alt = np.ones(len(x), bool), np.zeros(len(x))
         else:
-            valid = (rng.min(axis=1) * cos_a >= self.min_altitude) & (rng.max(axis=1) * cos_a <= self.max_altitude)
+            lo, hi = rng.min(axis=1) * cos_a, rng.max(axis=1) * cos_a  # (a beam that misses the seabed: -inf)
+            valid = (lo >= self.min_altitude) & (hi <= self.max_altitude)
+            alt = np.where(valid, lo, 0.0)
         v = yb @ np.linalg.pinv(self.beams).T
         v[~valid] = 0.0
         yb = np.where(valid[:, None], yb, 0.0)
-        return np.hstack([v, np.nan_to_num(alt, nan=0.0, posinf=0.0, neginf=0.0)[:, None],
-                          valid[:, None].astype(float), yb]), state
+        return np.hstack([v, alt[:, None], valid[:, None].astype(float), yb]), state
 
 
 @dataclass(frozen=True)

@@ -10,7 +10,7 @@ held over the step, then folds in each aiding sensor's measurement that came out
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 
 import numpy as np
 
@@ -38,7 +38,6 @@ class EstimatorSpec:
     initial_std: np.ndarray | None = None
     feedback: bool = False  # the vehicle controller reads the estimate (vehicle_controller.feedback: estimated)
     seed: int = 0  # the initial estimate's error: drawn from N(0, initial_std^2) (position, velocity, attitude)
-    extra: dict = field(default_factory=dict)
 
 
 def _yaw(R):

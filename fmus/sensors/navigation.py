@@ -4,7 +4,9 @@ error-state Kalman filter fed by them; the same ``uvmms_sensors.navigation.Navig
 the monolithic reference runs.
 
 Inputs: the vehicle's p, Q, nu (the true state at t_k) and nu_dot (its acceleration with
-the inputs of the coming step). Outputs at t_k: the estimate p_hat, Q_hat, nu_hat (ports
+the inputs of the coming step); with joint encoders on an arm its joint positions
+``q_<arm>_*``, with a force/torque sensor its reaction wrench ``w_<arm>_*`` (at A_k, A_k
+axes, as the arm unit outputs it, with the coming step's inputs). Outputs at t_k: the estimate p_hat, Q_hat, nu_hat (ports
 of the vehicle's kinds: a controller reads them in place of the vehicle's), rpy_hat, the
 standard deviations std_*, and every measurement ``<sensor>_<value>`` as it is out at t_k.
 The estimate depends on p, Q, nu only: the IMU's sample of tick k is taken in the step
@@ -17,9 +19,17 @@ import numpy as np
 
 from ..common.input_checks import bad_quaternion
 from ..common.slave import BulkSlave, UnitError
-from ..common.variables import SPATIAL_ACC, TWIST, Table
+from ..common.variables import SPATIAL_ACC, TWIST, WRENCH, Table
 
-FMU_KINDS = ("imu", "depth", "compass", "dvl", "usbl")  # what this unit measures from the vehicle's motion
+FMU_KINDS = ("imu", "depth", "compass", "dvl", "usbl", "encoders", "force_torque")
+
+
+def _arms_measured(spec, model) -> tuple[list[str], list[str]]:
+    """(arms whose joints an encoder reads, arms whose wrench a force/torque sensor reads)."""
+    names = [a.name for a in model.spec.arms]
+    enc = sorted({s.model.arm for s in spec.sensors if s.model.kind == "encoders"}, key=names.index)
+    ft = sorted({names[s.model.arm_index] for s in spec.sensors if s.model.kind == "force_torque"}, key=names.index)
+    return enc, ft
 
 
 def _suite(d: dict):
@@ -42,7 +52,7 @@ def _suite(d: dict):
 
 
 def navigation_table(d: dict) -> Table:
-    _, spec = _suite(d)
+    model, spec = _suite(d)
     t = Table()
     t.add("step_size", "step_size", "parameter", "s", "control step: the sensors' clock", d["step_size"])
     for s in spec.sensors:
@@ -61,7 +71,17 @@ def navigation_table(d: dict) -> Table:
     t.add("nu_dot", [f"nu_dot_{i}" for i in range(1, 7)], "input", SPATIAL_ACC,
           "time derivative of the body twist with the coming step's inputs (the IMU's acceleration)",
           kind="spatial_acceleration", frame="body")
-    deps = tuple(t.group_names("p", "Q", "nu"))
+    enc, ft = _arms_measured(spec, model)
+    for a in enc:
+        arm = model.spec.arms[[x.name for x in model.spec.arms].index(a)]
+        qu = ["rad" if j.type == "revolute" else "m" for j in arm.joints]
+        t.add(f"q_{a}", [f"q_{a}_{l}" for l in range(1, len(qu) + 1)], "input", qu,
+              f"true joint positions of arm {a}", kind="joint_position", frame="none")
+    for a in ft:
+        t.add(f"w_{a}", [f"w_{a}_{i}" for i in range(1, 7)], "input", WRENCH,
+              f"reaction wrench of arm {a} on the vehicle at A, A axes [n; f] (the arm unit's w)", kind="wrench",
+              frame="attachment")
+    deps = tuple(t.group_names("p", "Q", "nu", *[f"q_{a}" for a in enc]))
     if spec.estimator is not None:
         t.add("p_hat", ["p_hat_1", "p_hat_2", "p_hat_3"], "output", "m", "estimated position of O_0, world NED",
               x0[0:3], depends_on=deps, kind="position", frame="body")
@@ -110,6 +130,11 @@ class NavigationSlave(BulkSlave):
         if est is not None:
             est = dataclasses.replace(est, seed=self.ints["seed_estimator"])
         self.h = h
+        self._enc, self._ft = _arms_measured(spec, self.model)
+        names = [a.name for a in self.model.spec.arms]
+        self._q = np.zeros(self.model.nq)
+        self._w = np.zeros((1, len(names), 6))
+        self._arm_index = {a: names.index(a) for a in self._enc + self._ft}
         self.nav = dataclasses.replace(spec, sensors=tuple(sensors), estimator=est).build(
             np.asarray(d["x0"], float), h)
 
@@ -121,8 +146,16 @@ class NavigationSlave(BulkSlave):
         n = float(np.linalg.norm(Q))
         if not (np.isfinite(n) and n > 0):
             raise UnitError(bad_quaternion("Q", Q, "the vehicle's attitude", "the vehicle's Q_* output"))
+        for a in self._enc:
+            self._q[self.model.arm_slice(self._arm_index[a])] = self.g(f"q_{a}")
+        w_arm = None
+        if with_acc and self._ft:
+            for a in self._ft:  # at A_k in A_k axes -> at O_0 in vehicle axes: w_0 = XA^T w_A
+                k = self._arm_index[a]
+                self._w[0, k] = self.model.XA[k].T @ self.g(f"w_{a}")
+            w_arm = self._w.copy()
         return Motion(p=self.g("p").copy()[None], R=rot_from_quat((Q / n)[None]), nu=self.g("nu").copy()[None],
-                      nu_dot=self.g("nu_dot").copy()[None] if with_acc else None)
+                      nu_dot=self.g("nu_dot").copy()[None] if with_acc else None, q=self._q.copy()[None], w_arm=w_arm)
 
     def _k(self, t):
         return int(round((t - self._t_start) / self.h))
