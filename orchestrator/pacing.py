@@ -2,10 +2,12 @@
 
 Communication point k (simulated time t_k = t0 + k H) has the wall-clock deadline
 
-    d_k = w0 + (t_k - t0) / factor
+    d_k = w0 + (t_k - t1) / factor
 
-where w0 is the wall time at the start point (after the units loaded and initialised:
-start-up is not paced) and ``factor`` the real-time factor asked for (1: real time; 2:
+where t1 = t0 + H is the end of the first step and w0 the wall time at which it was
+reached: start-up (loading and initialising the units) and the first step (where
+compiled kernels are first called and compile or load from their cache) are not paced,
+``warmup_steps`` (default 1) says how many steps. ``factor`` is the real-time factor asked for (1: real time; 2:
 twice as fast as real time; 0.5: half as fast). After each step the pacer reads the wall
 clock w_k:
 
@@ -19,10 +21,11 @@ The *lateness* of point k is the wall time at which it was released (after any s
 minus d_k: the sleep's overshoot when the step was early, the overrun when it was late;
 never negative. The run keeps every lateness (one float per step) and reports p50, p99
 and max, the number of overruns, and the wall time of the paced span against the
-simulated span. A run *cannot keep pace* when overruns are more than
-``CANNOT_KEEP_PACE_SHARE`` of the steps or the worst lateness is more than
-``CANNOT_KEEP_PACE_LATENESS_STEPS`` steps: the report says so in one line
-(``Pacer.warning``).
+simulated span. A run *cannot keep pace* when a point was released more than
+``CANNOT_KEEP_PACE_LATENESS_STEPS`` steps (of wall time) after its deadline, i.e. the
+master fell a whole step behind the wall clock: the report says so in one line
+(``Pacer.warning``). Overruns that were caught up within the step are counted, not
+warned about (on a loaded machine a few are usual).
 """
 from __future__ import annotations
 
@@ -32,8 +35,7 @@ import numpy as np
 
 from .observer import Observer
 
-CANNOT_KEEP_PACE_SHARE = 0.01  # overruns in more than 1 % of the steps
-CANNOT_KEEP_PACE_LATENESS_STEPS = 1.0  # or a point released more than one (wall) step late
+CANNOT_KEEP_PACE_LATENESS_STEPS = 1.0  # a point released more than one (wall) step late
 
 
 def parse_factor(text) -> float:
@@ -52,10 +54,11 @@ class Pacer(Observer):
     """Paces an Execution against the wall clock (module docstring). ``clock`` and
     ``sleep`` (s): ``time.perf_counter`` and ``time.sleep`` unless a caller gives its own."""
 
-    def __init__(self, factor: float = 1.0, *, clock=time.perf_counter, sleep=time.sleep):
+    def __init__(self, factor: float = 1.0, *, warmup_steps: int = 1, clock=time.perf_counter, sleep=time.sleep):
         if not (factor > 0 and np.isfinite(factor)):
             raise ValueError(f"real-time factor must be positive and finite, got {factor!r}")
         self.factor = float(factor)
+        self.warmup_steps = int(warmup_steps)
         self._clock, self._sleep = clock, sleep
         self.lateness: list[float] = []
         self.overruns = 0
@@ -65,14 +68,15 @@ class Pacer(Observer):
     def start(self, ex) -> None:
         self.t0 = ex.time
         self.H = ex.H
-        self.w0 = None  # set at the first observe (the start point)
+        self.w0 = None  # set when the warm-up steps are done
 
     def observe(self, ex) -> None:
         now = self._clock()
-        if self.w0 is None:  # the start point: the paced span begins here
+        if ex.k <= self.warmup_steps:  # start point and warm-up: the paced span begins after them
             self.w0 = self.wall_end = now
+            self.t1 = ex.time
             return
-        deadline = self.w0 + (ex.time - self.t0) / self.factor
+        deadline = self.w0 + (ex.time - self.t1) / self.factor
         if now < deadline:
             self._sleep(deadline - now)
             now = self._clock()
@@ -108,8 +112,7 @@ class Pacer(Observer):
         step_wall = self.H / self.factor
         if not s["steps"]:
             return None
-        if s["overruns"] > CANNOT_KEEP_PACE_SHARE * s["steps"] or \
-                s["lateness_max_s"] > CANNOT_KEEP_PACE_LATENESS_STEPS * step_wall:
+        if s["lateness_max_s"] > CANNOT_KEEP_PACE_LATENESS_STEPS * step_wall:
             return (f"real time x{self.factor:g}: could not keep pace: {s['overruns']} of {s['steps']} steps "
                     f"overran their deadline (max lateness {s['lateness_max_s'] * 1e3:.3g} ms, step "
                     f"{step_wall * 1e3:.3g} ms of wall time); {s['paced_sim_s']:.6g} s simulated in "

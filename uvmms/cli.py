@@ -36,6 +36,8 @@ import uvmms_cosim  # noqa: F401  (registers the application's unpack hook with 
 from orchestrator import ALGORITHMS
 from uvmms_physics.approach import APPROACHES, COSIM_APPROACHES, Approach
 
+from .live import Live, add_arguments as add_live_arguments
+
 ROOT = Path(__file__).resolve().parents[1]
 PAPER = ("paper_6_4", "paper_6_5", "paper_6_6")
 
@@ -159,10 +161,12 @@ def cmd_run(a) -> int:
         return _err(f"{a.scenario}: " + "; ".join(f"{f}: {m}" for f, m in probs))
     try:
         units = _unit_args(a.unit)
+        live = Live.from_args(a)  # --realtime, --external (uvmms/live.py)
     except ValueError as exc:
         return _err(str(exc))
     return run_one(sc, a.scenario, approach=a.approach or sc.approach, algorithm=a.algorithm, out=Path(a.out),
-                   quiet=a.quiet, corrections=a.corrections, units=units, plots=not a.no_plots, animation=a.animate)
+                   quiet=a.quiet, corrections=a.corrections, units=units, plots=not a.no_plots, animation=a.animate,
+                   live=live)
 
 
 def _unit_args(items) -> dict:
@@ -176,7 +180,7 @@ def _unit_args(items) -> dict:
 
 
 def run_one(sc, scenario_path, *, approach=Approach.INTERMEDIATE, algorithm="predictor-corrector", out=Path("results"),
-            quiet=False, corrections=1, units=None, plots=True, animation=False) -> int:
+            quiet=False, corrections=1, units=None, plots=True, animation=False, live=None) -> int:
     from orchestrator.master import SimulationError
     from uvmms_cosim.scenario_run import run_scenario_cosim
 
@@ -191,6 +195,9 @@ def run_one(sc, scenario_path, *, approach=Approach.INTERMEDIATE, algorithm="pre
     ss = None
     approach = Approach.parse(approach)
     cosim = approach.cosim
+    live = live or Live()
+    if live.active and not cosim:
+        return _err(f"{scenario_path}: --realtime and --external run through the FMUs, not --approach {approach}")
     if cosim:
         from uvmms_cosim.scenario_run import scenario_system
         from orchestrator.system import ConnectorMismatch
@@ -200,6 +207,7 @@ def run_one(sc, scenario_path, *, approach=Approach.INTERMEDIATE, algorithm="pre
             meta["replaced_units"] = {k: str(v) for k, v in {**sc.unit_fmus, **(units or {})}.items()}
         try:  # build the units and check a user's replacements before a run folder is made
             ss = scenario_system(sc, units=units, approach=approach)
+            live.prepare(ss.system)  # external units bound before a folder is made (an address in use: refused)
         except (ConnectorMismatch, ValueError) as exc:
             return _err(_problems(exc, scenario_path))
         except KeyboardInterrupt:
@@ -223,7 +231,8 @@ def run_one(sc, scenario_path, *, approach=Approach.INTERMEDIATE, algorithm="pre
             prog = None if quiet or not sys.stderr.isatty() else Progress(sc.stop_time)
             try:
                 res = run_scenario_cosim(sc, algorithm=algorithm, corrections=corrections, csv_path=csv_path,
-                                         progress=prog, system=ss, keep_rows=False)  # (read back from the file)
+                                         progress=prog, system=ss, keep_rows=False,  # (read back from the file)
+                                         observers=live.observers())
                 meta["rtf"] = res.info["rtf"]
                 meta["startup_s"], meta["step_loop_s"] = res.info.get("startup_s"), res.info.get("step_loop_s")
                 meta["levels"] = res.info.get("levels")
@@ -240,6 +249,7 @@ def run_one(sc, scenario_path, *, approach=Approach.INTERMEDIATE, algorithm="pre
     except OSError as exc:  # the results cannot be written (a full disk, a folder taken away)
         status, code = f"failed: cannot write {csv_path.name}: {exc.strerror or exc}", 1
     wall = time.perf_counter() - t0
+    live.record(meta)
     res = None  # (the co-simulation's rows in memory) the rows are read back from the file, a chunk at a time
     if status != "completed":
         _keep_whole_rows(csv_path)  # a torn last row is cut off: the rows are exactly what the file holds
@@ -251,16 +261,19 @@ def run_one(sc, scenario_path, *, approach=Approach.INTERMEDIATE, algorithm="pre
 
     if scan:
         meta["warnings"] = (scan["reach"].warnings() + saturation_warnings(meta.get("control_peaks", {}))
-                            + algorithm_warnings(sc, approach, meta.get("algorithm")))
+                            + algorithm_warnings(sc, approach, meta.get("algorithm")) + live.warnings())
     code = run.save_metadata(code)
     for w in meta.get("warnings", []):
         print(f"{sc.name}: warning: {w}", file=sys.stderr)
+    if not quiet:
+        for line in live.lines():
+            print(f"{sc.name}: {line}")
     if status != "completed":
         print(f"{sc.name}: {status}; results up to t = {t_last:g} s kept in {folder}", file=sys.stderr)
     summary_text = ""
     if scan and scan["rows"] > 1:
         try:
-            summary_text, ok = _plots_and_summary(sc, scan, csv_path, folder, meta, plots=plots)
+            summary_text, ok = _plots_and_summary(sc, scan, csv_path, folder, meta, plots=plots, live=live)
         finally:
             if scan["store"] is not None:
                 scan["store"].close()
@@ -416,7 +429,7 @@ def _load_rows(csv_path):
         return np.loadtxt(csv_path, delimiter=",", skiprows=2, ndmin=2)
 
 
-def _plots_and_summary(sc, scan, csv_path, folder, meta, *, plots=True):
+def _plots_and_summary(sc, scan, csv_path, folder, meta, *, plots=True, live=None):
     """Plots (PNG), summary.txt and meta["summary"] of a run (``scan``: _scan_rows' pass over
     its rows): (summary text, all written)."""
     columns, units = scan["columns"], scan["units"]
@@ -441,7 +454,8 @@ def _plots_and_summary(sc, scan, csv_path, folder, meta, *, plots=True):
         text = format_summary(summ, extra={"RTF": meta.get("rtf"), "wall time (s)": meta["wall_time_s"],
                                            "start-up, compile (s)": timing.get("startup_s"),
                                            "RTF of the step loop": timing.get("rtf_step_loop"),
-                                           "status": meta["status"]})
+                                           "status": meta["status"],
+                                           **({"live": "; ".join(live.lines())} if live and live.lines() else {})})
         if getattr(sc, "payload", None) is not None:  # its state; the vehicle's reaction to the release
             from .release_summary import payload_summary
 
@@ -884,6 +898,7 @@ def main(argv=None) -> int:
     r.add_argument("--no-plots", action="store_true", help="write no PNG plots (the summary is still written)")
     r.add_argument("--animate", action="store_true", help="also write the 3-D animation (as uvmms animate)")
     _unit_option(r)
+    add_live_arguments(r)
     r.set_defaults(fn=cmd_run)
     p = sub.add_parser("run-paper", help="the paper's scenarios 6.4, 6.5, 6.6 through the FMUs")
     p.add_argument("--out", default="results")

@@ -264,7 +264,7 @@ def run_scenario_cosim(scenario, *, algorithm: str = "predictor-corrector", step
                        record_interval: float | None = None, csv_path=None, cache_dir=None,
                        progress=None, units: dict | None = None,
                        system: ScenarioSystem | None = None, approach: str | None = None,
-                       keep_rows: bool = True) -> CosimResult:
+                       keep_rows: bool = True, observers=()) -> CosimResult:
     """Run a scenario through the FMUs. A failure raises SimulationError after the rows
     recorded so far were written (csv_path) and kept (``exc.partial``). ``units``: a user's
     FMU for any controller unit (name -> path), besides the scenario file's own.
@@ -285,7 +285,7 @@ def run_scenario_cosim(scenario, *, algorithm: str = "predictor-corrector", step
     return run_system(ss.system, step_size=ss.step_size, stop_time=t_end, start_time=scenario.start_time,
                       signals=ss.signals, algorithm=algorithm, corrections=corrections, record_interval=rec_dt,
                       csv_path=csv_path, progress=progress, info=info, peaks=peaks, rename=ss.aliases,
-                      keep_rows=keep_rows)
+                      keep_rows=keep_rows, observers=observers)
 
 
 def control_peak_signals(scenario) -> dict:
