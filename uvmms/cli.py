@@ -8,6 +8,7 @@
     uvmms signals SCENARIO.yaml          what a run records (name, unit, description)
     uvmms compare A B [--tol GROUP=V] [--rtol GROUP=V] [--strict]   error per signal and group
     uvmms plot RUN... --signal PATTERN... [--format png|svg] [--out FILE]   (no --signal: the run's figures)
+    uvmms export RUN --format mcap|rosbag2 [--out PATH]   a run for Foxglove, PlotJuggler, ros2 bag
     uvmms export-ssp SCENARIO.yaml OUT.ssp [--step H] [--approach ...] [--unit NAME=FMU ...] [--no-osp]
     uvmms run-ssp FILE.ssp [--engine uvmms|libcosim] [--config ssp|osp] [--algorithm ...]
                            [--step H] [--stop T] [--parameter-set NAME] [--record PATTERN ...]
@@ -480,6 +481,17 @@ def _interrupted_before_start(name: str) -> int:
 
 
 @_command
+def cmd_export(a) -> int:
+    from .export import ExportError, export_run
+
+    try:
+        print(export_run(a.run, a.format, a.out))
+    except ExportError as exc:
+        return _err(str(exc))
+    return 0
+
+
+@_command
 def cmd_run_paper(a) -> int:
     code = 0
     for name in PAPER:
@@ -941,6 +953,11 @@ def main(argv=None) -> int:
     pl.add_argument("--folder-names", action="store_true",
                     help="legend: the run folders' names (default: scenario and approach)")
     pl.set_defaults(fn=cmd_plot)
+    ex = sub.add_parser("export", help="a run folder as MCAP or a ROS 2 bag (docs/viewers.md)")
+    ex.add_argument("run", help="a run folder (signals.csv, metadata.json)")
+    ex.add_argument("--format", required=True, choices=["mcap", "rosbag2"])
+    ex.add_argument("--out", help="the file (mcap) or bag folder (rosbag2) to write (default: in the run folder)")
+    ex.set_defaults(fn=cmd_export)
     e = sub.add_parser("export-ssp", help="write a scenario's system as an SSP 1.0 package (.ssp)")
     e.add_argument("scenario")
     e.add_argument("out", help="the .ssp file to write")

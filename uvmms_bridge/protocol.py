@@ -90,7 +90,7 @@ def check_reply(head: dict, values: np.ndarray, *, kind: str, seq: int, t: float
     bad = np.where(~np.isfinite(values))[0]
     if bad.size:
         i = int(bad[0])
-        raise ProtocolError(f"values[{i}]", f"{names[i]} is {values[i]!r}, expected a finite number")
+        raise ProtocolError(f"values[{i}]", f"{names[i]} is {float(values[i])!r}, expected a finite number")
 
 
 def hello_text(unit: str, mode: str, parameters: list[tuple[str, str]], inputs: list[tuple[str, str]],

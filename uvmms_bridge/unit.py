@@ -14,8 +14,9 @@ master sends each request and never waits: the outputs are those of the newest r
 received so far, and the *staleness* (the request time of the master's current sample
 minus the time of the request that reply answered, simulated s) is recorded per sample.
 
-Timeouts (wall-clock s): ``connect_timeout`` for the client to connect and answer HELLO;
-``timeout`` for any later reply (lock-step) or between any two replies (free-running). A
+Timeouts (wall-clock s): ``connect_timeout`` for the client to connect and answer HELLO
+and its first OUTPUTS (a client may load or compile its code then); ``timeout`` for any
+later reply (lock-step) or between any two replies (free-running). A
 timeout, a reply that breaks the protocol or a client's ERROR raises ``ExternalFailure``
 (a UnitFailure: the run ends ``failed: external controller ...`` and keeps its rows).
 """
@@ -55,7 +56,8 @@ class ExternalSpec:
         ``ipc:///tmp/arm1.sock``.
     mode: ``lock-step`` or ``free-running``.
     timeout: wall-clock s to wait for a reply (free-running: between two replies).
-    connect_timeout: wall-clock s for the client to connect and answer HELLO."""
+    connect_timeout: wall-clock s for the client to connect and answer HELLO and its first
+        OUTPUTS."""
 
     endpoint: str
     mode: str = "lock-step"
@@ -221,7 +223,8 @@ class ExternalUnit:
         t = self.time
         self._send("OUTPUTS", t, 0.0, self.u)
         if self.spec.mode == "lock-step" or self._answered_t is None:  # free-running: the first one waits
-            self.y[:] = self._wait("OUTPUTS", t, self.outputs, self.spec.timeout)
+            first = self._answered_t is None
+            self.y[:] = self._wait("OUTPUTS", t, self.outputs, self.spec.connect_timeout if first else self.spec.timeout)
             self._answered_t = t
         else:
             self._drain(t)
@@ -345,7 +348,7 @@ class ExternalUnit:
     def report(self) -> dict:
         """The metadata's ``external[name]``: mode, endpoint, requests, and the round trip
         (lock-step) or staleness (free-running) p50 / p99 / max."""
-        out = {"endpoint": self.spec.endpoint, "mode": self.spec.mode, "requests": self.requests}
+        out = {"endpoint": self.spec.endpoint, "mode": self.spec.mode, "requests": self.requests}  # END not counted
         for key, xs in (("round_trip", self.round_trips), ("staleness", self.staleness)):
             if xs:
                 a = np.asarray(xs)
