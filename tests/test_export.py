@@ -1,0 +1,195 @@
+"""``uvmms export RUN --format mcap|rosbag2`` (uvmms/export/).
+
+A run of scenario 6.6 (the monolithic reference, 0.1 s, 11 rows: the export reads any run folder;
+its four arms and 2 ms steps are what matter) is exported both ways and read back with
+the ``mcap`` reader and ``rosbags``' rosbag2 reader, the messages deserialised by
+``rosbags``' typestore: every field equals the CSV's value exactly (every field of these
+message types is float64), the stamps are the rows' times, and the TF tree composed from
+world_ned to each end effector equals the forward kinematics and the run's own recorded
+end-effector positions to 1e-9 m.
+"""
+from __future__ import annotations
+
+import json
+import shutil
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+pytest.importorskip("mcap")
+pytest.importorskip("rosbags")
+
+ROOT = Path(__file__).resolve().parents[1]
+
+
+@pytest.fixture(scope="module")
+def run66(tmp_path_factory):
+    from uvmms.cli import main
+
+    out = tmp_path_factory.mktemp("run66")
+    assert main(["run", str(ROOT / "scenarios" / "paper_6_6.yaml"), "--approach", "coarse", "--stop", "0.1",
+                 "--out", str(out), "--no-plots", "--quiet"]) == 0
+    folder = next(out.iterdir())
+    cols = (folder / "signals.csv").read_text().splitlines()[0].split(",")
+    rows = np.loadtxt(folder / "signals.csv", delimiter=",", skiprows=2)
+    return folder, cols, rows
+
+
+def _typestore():
+    from rosbags.typesys import Stores, get_typestore
+
+    return get_typestore(Stores.ROS2_HUMBLE)
+
+
+def read_mcap(path):
+    from mcap.reader import make_reader
+
+    ts = _typestore()
+    out = {}
+    with open(path, "rb") as fh:
+        for schema, channel, message in make_reader(fh).iter_messages():
+            assert schema.encoding == "ros2msg" and channel.message_encoding == "cdr"
+            out.setdefault(channel.topic, []).append((message.log_time, ts.deserialize_cdr(message.data, schema.name)))
+    return out
+
+
+def read_bag(path):
+    from rosbags.rosbag2 import Reader
+
+    ts = _typestore()
+    out = {}
+    with Reader(path) as r:
+        for conn, stamp, raw in r.messages():
+            out.setdefault(conn.topic, []).append((stamp, ts.deserialize_cdr(raw, conn.msgtype)))
+    return out
+
+
+@pytest.fixture(scope="module")
+def exported(run66):
+    from uvmms.export import export_run
+
+    folder, _, _ = run66
+    return {"mcap": read_mcap(export_run(folder, "mcap")), "rosbag2": read_bag(export_run(folder, "rosbag2"))}
+
+
+def _quat_matrix(q):
+    x, y, z, w = q.x, q.y, q.z, q.w
+    return np.array([[1 - 2 * (y * y + z * z), 2 * (x * y - z * w), 2 * (x * z + y * w)],
+                     [2 * (x * y + z * w), 1 - 2 * (x * x + z * z), 2 * (y * z - x * w)],
+                     [2 * (x * z - y * w), 2 * (y * z + x * w), 1 - 2 * (x * x + y * y)]])
+
+
+@pytest.mark.parametrize("fmt", ["mcap", "rosbag2"])
+def test_messages_equal_the_csv(fmt, run66, exported, paper_model):
+    folder, cols, rows = run66
+    msgs = exported[fmt]
+    c = {n: i for i, n in enumerate(cols)}
+    n = len(rows)
+    assert n == 11  # 0 .. 0.1 s, recorded every 10 ms
+    expected_topics = {"/tf_static", "/tf", "/vehicle/pose", "/vehicle/twist", "/vehicle/imu", "/vehicle/pressure",
+                       "/vehicle/thrust_wrench"} | {f"/arm{k}/{s}" for k in range(1, 5) for s in ("joint_states", "wrench")}
+    assert set(msgs) == expected_topics
+    assert len(msgs["/tf_static"]) == 1 and all(len(msgs[t]) == n for t in expected_topics - {"/tf_static"})
+    col = lambda name: rows[:, c[name]]  # noqa: E731
+    for i, (stamp, pose) in enumerate(msgs["/vehicle/pose"]):
+        t = rows[i, 0]
+        assert stamp == round(t * 1e9) and pose.header.stamp.sec * 10**9 + pose.header.stamp.nanosec == stamp
+        assert pose.header.frame_id == "world_ned"
+        assert [pose.pose.position.x, pose.pose.position.y, pose.pose.position.z] == \
+            [col(f"vehicle.p_{j}")[i] for j in (1, 2, 3)]
+        from uvmms_physics import spatial
+
+        R = _quat_matrix(pose.pose.orientation)
+        np.testing.assert_allclose(R, spatial.rot_from_rpy(*[col(f"vehicle.{a}")[i] for a in ("roll", "pitch", "yaw")]),
+                                   rtol=0, atol=1e-12)
+    for i, (_, tw) in enumerate(msgs["/vehicle/twist"]):
+        got = [tw.twist.angular.x, tw.twist.angular.y, tw.twist.angular.z, tw.twist.linear.x, tw.twist.linear.y,
+               tw.twist.linear.z]
+        assert got == [col(f"vehicle.nu_{j}")[i] for j in range(1, 7)]
+        imu = msgs["/vehicle/imu"][i][1]
+        assert [imu.angular_velocity.x, imu.angular_velocity.y, imu.angular_velocity.z] == got[:3]
+        assert imu.linear_acceleration_covariance[0] == -1.0  # not given (the run records no acceleration)
+        pr = msgs["/vehicle/pressure"][i][1]
+        assert pr.fluid_pressure == 101325.0 + paper_model.rho * paper_model.gravity * col("vehicle.p_3")[i]
+    for k in range(1, 5):
+        for i, (_, js) in enumerate(msgs[f"/arm{k}/joint_states"]):
+            assert list(js.name) == [f"arm{k}_joint_{l}" for l in (1, 2, 3)]
+            for field, var in (("position", "q"), ("velocity", "qd"), ("effort", "tau")):
+                assert list(getattr(js, field)) == [col(f"arm{k}.{var}_{l}")[i] for l in (1, 2, 3)]
+            w = msgs[f"/arm{k}/wrench"][i][1]
+            assert w.header.frame_id == f"arm{k}_A"
+            assert [w.wrench.torque.x, w.wrench.torque.y, w.wrench.torque.z, w.wrench.force.x, w.wrench.force.y,
+                    w.wrench.force.z] == [col(f"arm{k}.w_{j}")[i] for j in range(1, 7)]
+    for i, (_, w) in enumerate(msgs["/vehicle/thrust_wrench"]):
+        assert [w.wrench.torque.x, w.wrench.torque.y, w.wrench.torque.z, w.wrench.force.x, w.wrench.force.y,
+                w.wrench.force.z] == [col(f"vehicle.w_thr_{j}")[i] for j in range(1, 7)]
+
+
+@pytest.mark.parametrize("fmt", ["mcap", "rosbag2"])
+def test_tf_tree_equals_the_forward_kinematics(fmt, run66, exported, paper_model):
+    import uvmms_physics as up
+    from uvmms_physics import spatial
+
+    _, cols, rows = run66
+    c = {n: i for i, n in enumerate(cols)}
+    m, data = paper_model, up.create_data(paper_model)
+    static = exported[fmt]["/tf_static"][0][1].transforms[0]
+    assert (static.header.frame_id, static.child_frame_id) == ("world", "world_ned")
+    np.testing.assert_allclose(_quat_matrix(static.transform.rotation), [[0, 1, 0], [1, 0, 0], [0, 0, -1]], atol=1e-15)
+    worst = 0.0
+    for i, (_, tf) in enumerate(exported[fmt]["/tf"]):
+        row = rows[i]
+        pose = {"world_ned": (np.eye(3), np.zeros(3))}
+        for tr in tf.transforms:  # parents come before children
+            Rp, pp = pose[tr.header.frame_id]
+            v = tr.transform.translation
+            pose[tr.child_frame_id] = (Rp @ _quat_matrix(tr.transform.rotation), pp + Rp @ np.array([v.x, v.y, v.z]))
+        q = np.array([row[c[f"arm{k}.q_{l}"]] for k in range(1, 5) for l in (1, 2, 3)])
+        Q = spatial.quat_from_rpy(*[row[c[f"vehicle.{a}"]] for a in ("roll", "pitch", "yaw")])
+        kin = up.forward_kinematics(m, data, row[[c[f"vehicle.p_{j}"] for j in (1, 2, 3)]], Q, np.zeros(6), q,
+                                    np.zeros(m.nq))
+        frames = ["base_link"] + [f"arm{k}_link_{l}" for k in range(1, 5) for l in (1, 2, 3)]
+        for b, name in enumerate(frames):
+            R, p = pose[name]
+            worst = max(worst, np.abs(R - kin.R[b]).max(), np.abs(p - kin.p[b]).max())
+        for k in range(1, 5):
+            p_ee = pose[f"arm{k}_ee"][1]
+            worst = max(worst, np.abs(p_ee - kin.p_ee[k - 1]).max())
+            np.testing.assert_allclose(p_ee, [row[c[f"arm{k}.p_ee_{j}"]] for j in (1, 2, 3)], rtol=0, atol=1e-9)
+    assert worst < 1e-9
+
+
+def test_cli_export_writes_both_and_refuses_what_it_cannot_do(run66, tmp_path, cli):
+    folder, _, _ = run66
+    run = tmp_path / "run"
+    shutil.copytree(folder, run, ignore=shutil.ignore_patterns("run.mcap", "rosbag2"))
+    code, err, out = cli("export", run, "--format", "mcap")
+    assert code == 0 and out.strip() == str(run / "run.mcap") and (run / "run.mcap").stat().st_size > 0
+    code, err, out = cli("export", run, "--format", "rosbag2", "--out", tmp_path / "bag")
+    assert code == 0 and (tmp_path / "bag" / "metadata.yaml").is_file()
+    code, err, _ = cli("export", run, "--format", "mcap")
+    assert code == 2 and err == [f"uvmms: {run / 'run.mcap'}: exists (remove it or give another --out)"]
+    code, err, _ = cli("export", tmp_path / "nothing", "--format", "mcap")
+    assert code == 2 and err == [f"uvmms: {tmp_path / 'nothing'}: not a run folder (no metadata.json)"]
+    code, err, _ = cli("export", run, "--format", "bag")
+    assert code == 2 and "invalid choice: 'bag'" in err[-1]
+
+
+def test_bad_run_folders_are_named(run66, tmp_path, cli):
+    folder, cols, _ = run66
+    run = tmp_path / "run"
+    shutil.copytree(folder, run, ignore=shutil.ignore_patterns("run.mcap", "rosbag2"))
+    meta = json.loads((run / "metadata.json").read_text())
+    (run / "metadata.json").write_text(json.dumps({k: v for k, v in meta.items() if k != "system"}))
+    code, err, _ = cli("export", run, "--format", "mcap")
+    assert code == 2 and err == [f"uvmms: {run / 'metadata.json'}: field 'system': missing (the system file of the run)"]
+    (run / "metadata.json").write_text(json.dumps(meta))
+    lines = (run / "signals.csv").read_text().splitlines()
+    drop = cols.index("arm2.q_3")
+    (run / "signals.csv").write_text("\n".join(",".join(v for j, v in enumerate(ln.split(",")) if j != drop)
+                                               for ln in lines) + "\n")
+    code, err, _ = cli("export", run, "--format", "rosbag2")
+    assert code == 2 and err == [f"uvmms: {run / 'signals.csv'}: signals.csv has no column 'arm2.q_3' (an export "
+                                 "needs the vehicle's position and roll, pitch, yaw and every joint position)"]
+    assert not (run / "rosbag2").exists()
