@@ -114,11 +114,11 @@ def test_messages_equal_the_csv(fmt, run66, exported, paper_model):
         assert pr.fluid_pressure == 101325.0 + paper_model.rho * paper_model.gravity * col("vehicle.p_3")[i]
     for k in range(1, 5):
         for i, (_, js) in enumerate(msgs[f"/arm{k}/joint_states"]):
-            assert list(js.name) == [f"arm{k}_joint_{l}" for l in (1, 2, 3)]
+            assert list(js.name) == [f"arm{k}_joint{l}" for l in (1, 2, 3)]
             for field, var in (("position", "q"), ("velocity", "qd"), ("effort", "tau")):
                 assert list(getattr(js, field)) == [col(f"arm{k}.{var}_{l}")[i] for l in (1, 2, 3)]
             w = msgs[f"/arm{k}/wrench"][i][1]
-            assert w.header.frame_id == f"arm{k}_A"
+            assert w.header.frame_id == f"arm{k}_attachment"
             assert [w.wrench.torque.x, w.wrench.torque.y, w.wrench.torque.z, w.wrench.force.x, w.wrench.force.y,
                     w.wrench.force.z] == [col(f"arm{k}.w_{j}")[i] for j in range(1, 7)]
     for i, (_, w) in enumerate(msgs["/vehicle/thrust_wrench"]):
@@ -149,12 +149,12 @@ def test_tf_tree_equals_the_forward_kinematics(fmt, run66, exported, paper_model
         Q = spatial.quat_from_rpy(*[row[c[f"vehicle.{a}"]] for a in ("roll", "pitch", "yaw")])
         kin = up.forward_kinematics(m, data, row[[c[f"vehicle.p_{j}"] for j in (1, 2, 3)]], Q, np.zeros(6), q,
                                     np.zeros(m.nq))
-        frames = ["base_link"] + [f"arm{k}_link_{l}" for k in range(1, 5) for l in (1, 2, 3)]
+        frames = ["vehicle"] + [f"arm{k}_link{l}" for k in range(1, 5) for l in (1, 2, 3)]
         for b, name in enumerate(frames):
             R, p = pose[name]
             worst = max(worst, np.abs(R - kin.R[b]).max(), np.abs(p - kin.p[b]).max())
         for k in range(1, 5):
-            p_ee = pose[f"arm{k}_ee"][1]
+            p_ee = pose[f"arm{k}_end_effector"][1]
             worst = max(worst, np.abs(p_ee - kin.p_ee[k - 1]).max())
             np.testing.assert_allclose(p_ee, [row[c[f"arm{k}.p_ee_{j}"]] for j in (1, 2, 3)], rtol=0, atol=1e-9)
     assert worst < 1e-9
@@ -193,3 +193,35 @@ def test_bad_run_folders_are_named(run66, tmp_path, cli):
     assert code == 2 and err == [f"uvmms: {run / 'signals.csv'}: signals.csv has no column 'arm2.q_3' (an export "
                                  "needs the vehicle's position and roll, pitch, yaw and every joint position)"]
     assert not (run / "rosbag2").exists()
+
+
+def test_tf_frames_are_the_exported_urdfs_link_frames(run66, exported, paper_model, tmp_path):
+    """A viewer draws ``uvmms export-urdf``'s model with this TF: at a recorded row, every
+    arm frame relative to ``vehicle`` from the TF equals the URDF's (yourdfpy, the row's
+    joint positions on the URDF's joints) to 1e-9."""
+    yourdfpy = pytest.importorskip("yourdfpy")
+    from uvmms_physics.urdf.export import system_to_urdf
+
+    path = tmp_path / "paper.urdf"
+    path.write_text(system_to_urdf(paper_model.spec))
+    robot = yourdfpy.URDF.load(str(path), load_meshes=False, build_scene_graph=True)
+    _, cols, rows = run66
+    c = {n: i for i, n in enumerate(cols)}
+    i = len(rows) - 1
+    js = {}
+    for k in range(1, 5):
+        _, msg = exported["mcap"][f"/arm{k}/joint_states"][i]
+        js.update(zip(msg.name, msg.position))
+    robot.update_cfg(js)
+    pose = {"vehicle": (np.eye(3), np.zeros(3))}
+    for tr in exported["mcap"]["/tf"][i][1].transforms[1:]:  # from the vehicle on
+        Rp, pp = pose[tr.header.frame_id]
+        v = tr.transform.translation
+        pose[tr.child_frame_id] = (Rp @ _quat_matrix(tr.transform.rotation), pp + Rp @ np.array([v.x, v.y, v.z]))
+    names = [f"arm{k}_{f}" for k in range(1, 5) for f in ("attachment", "link1", "link2", "link3", "end_effector")]
+    assert set(names) <= set(pose)
+    for name in names:
+        T = robot.get_transform(name, "vehicle")
+        np.testing.assert_allclose(pose[name][0], T[:3, :3], rtol=0, atol=1e-9, err_msg=name)
+        np.testing.assert_allclose(pose[name][1], T[:3, 3], rtol=0, atol=1e-9, err_msg=name)
+    assert js["arm1_joint1"] == rows[i, c["arm1.q_1"]]

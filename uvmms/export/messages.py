@@ -2,21 +2,23 @@
 
 Frames (frame_id): ``world_ned`` the world frame (NED, z down, as the run); ``world`` the
 same origin with ROS's ENU axes (a static transform world -> world_ned, so z-up viewers
-draw it upright); ``base_link`` the vehicle frame at O_0 (forward, starboard, down);
-``<arm>_link_<l>`` link l of an arm (the frame of its joint l, modified DH);
-``<arm>_ee`` its end effector (``r_ee`` in the last link, link axes); ``<arm>_A`` the
-arm's attachment frame A_k (the reaction wrench's frame).
+draw it upright); ``vehicle`` the vehicle frame at O_0 (forward, starboard, down);
+``<arm>_attachment`` the arm's attachment frame A_k (the reaction wrench's frame);
+``<arm>_link<l>`` link l (the frame of its joint l, modified DH); ``<arm>_end_effector``
+(``r_ee`` in the last link, link axes). These are the link names of ``uvmms export-urdf``
+(its link frames are these frames), so a viewer draws the exported URDF with this TF;
+the tree is the URDF's: vehicle -> attachment -> link1 -> ... -> end effector.
 
 Topics (message types from ROS 2 Humble, through ``rosbags``' typestore):
   /tf_static                 tf2_msgs/msg/TFMessage  world -> world_ned (once)
-  /tf                        tf2_msgs/msg/TFMessage  world_ned -> base_link -> links, ee, A_k
+  /tf                        tf2_msgs/msg/TFMessage  world_ned -> vehicle -> every arm's frames
   /vehicle/pose              geometry_msgs/msg/PoseStamped   p, Q (from roll, pitch, yaw: ZYX) in world_ned
-  /vehicle/twist             geometry_msgs/msg/TwistStamped  body twist [omega; v] in base_link
+  /vehicle/twist             geometry_msgs/msg/TwistStamped  body twist [omega; v] in vehicle
   /vehicle/imu               sensor_msgs/msg/Imu   orientation and angular velocity of the true state
                              (linear acceleration not recorded: covariance[0] = -1, ROS's "not given")
   /vehicle/pressure          sensor_msgs/msg/FluidPressure   p_atm + rho g z of the true depth (Pa)
-  /vehicle/thrust_wrench     geometry_msgs/msg/WrenchStamped  w_thr in base_link (when recorded)
-  /<arm>/joint_states        sensor_msgs/msg/JointState  q, qd, tau of the arm's joints
+  /vehicle/thrust_wrench     geometry_msgs/msg/WrenchStamped  w_thr in vehicle (when recorded)
+  /<arm>/joint_states        sensor_msgs/msg/JointState  q, qd, tau of the joints <arm>_joint<l> (the URDF's)
   /<arm>/wrench              geometry_msgs/msg/WrenchStamped  reaction w at A_k in A_k axes (when recorded)
 Every field is float64 in these types: the values are the CSV's, bit for bit.
 """
@@ -27,7 +29,7 @@ from dataclasses import dataclass
 import numpy as np
 
 P_ATM = 101325.0  # Pa, the surface pressure added to rho g z
-WORLD, WORLD_NED, BASE = "world", "world_ned", "base_link"
+WORLD, WORLD_NED, BASE = "world", "world_ned", "vehicle"
 # world (ENU) -> world_ned: x_enu = y_ned, y_enu = x_ned, z_enu = -z_ned; (x, y, z, w)
 ENU_TO_NED = (0.7071067811865476, 0.7071067811865476, 0.0, 0.0)
 
@@ -65,7 +67,7 @@ def layout(columns: list[str], model) -> Layout:
         L = range(1, len(arm.joints) + 1)
         arms.append((arm.name, cols([f"{arm.name}.q_{l}" for l in L], True), cols([f"{arm.name}.qd_{l}" for l in L]),
                      cols([f"{arm.name}.tau_{l}" for l in L]), cols([f"{arm.name}.w_{i}" for i in range(1, 7)]),
-                     [f"{arm.name}_joint_{l}" for l in L]))
+                     [f"{arm.name}_joint{l}" for l in L]))
     return Layout(p=cols([f"vehicle.p_{i}" for i in (1, 2, 3)], True),
                   rpy=cols(["vehicle.roll", "vehicle.pitch", "vehicle.yaw"], True),
                   nu=cols([f"vehicle.nu_{i}" for i in range(1, 7)]),
@@ -93,7 +95,8 @@ def link_frames(model) -> list[tuple[str, str]]:
     for k, arm in enumerate(model.spec.arms):
         lo, hi = int(model.arm_lo[k]), int(model.arm_hi[k])
         for b in range(lo, hi):
-            out.append((f"{arm.name}_link_{b - lo + 1}", BASE if b == lo else f"{arm.name}_link_{b - lo}"))
+            out.append((f"{arm.name}_link{b - lo + 1}", f"{arm.name}_attachment" if b == lo else
+                        f"{arm.name}_link{b - lo}"))
     return out
 
 
@@ -159,14 +162,21 @@ class RowMessages:
         kin = up.forward_kinematics(m, self.data, p, Q, np.zeros(6), q, np.zeros(m.nq))
         R, P = kin.R, kin.p
         tfs = [self.transform(t, WORLD_NED, BASE, R[0], P[0])]
+        for k, (name, *_rest) in enumerate(lay.arms):  # A_k, fixed on the vehicle
+            tfs.append(self.transform(t, BASE, f"{name}_attachment", m.oTA[k, :3, :3], m.oTA[k, :3, 3]))
         for b, (frame, parent) in enumerate(self.frames, start=1):
-            pb = int(m.parent[b])
-            tfs.append(self.transform(t, parent, frame, R[pb].T @ R[b], R[pb].T @ (P[b] - P[pb])))
+            if parent.endswith("_attachment"):  # link 1 in A_k: (oTA)^-1 times the link in the vehicle frame
+                k = int(m.arm_of[b])
+                RA, pA = m.oTA[k, :3, :3], m.oTA[k, :3, 3]
+                Rv, pv = R[0].T @ R[b], R[0].T @ (P[b] - P[0])
+                tfs.append(self.transform(t, parent, frame, RA.T @ Rv, RA.T @ (pv - pA)))
+            else:
+                pb = int(m.parent[b])
+                tfs.append(self.transform(t, parent, frame, R[pb].T @ R[b], R[pb].T @ (P[b] - P[pb])))
         for k, (name, *_rest) in enumerate(lay.arms):
             last = int(m.arm_hi[k]) - 1
-            tfs.append(self.transform(t, f"{name}_link_{last - int(m.arm_lo[k]) + 1}", f"{name}_ee", np.eye(3),
-                                      m.r_ee[k]))
-            tfs.append(self.transform(t, BASE, f"{name}_A", m.oTA[k, :3, :3], m.oTA[k, :3, 3]))
+            tfs.append(self.transform(t, f"{name}_link{last - int(m.arm_lo[k]) + 1}", f"{name}_end_effector",
+                                      np.eye(3), m.r_ee[k]))
         pose = T["geometry_msgs/msg/Pose"](position=T["geometry_msgs/msg/Point"](x=float(p[0]), y=float(p[1]),
                                                                                z=float(p[2])), orientation=self.quat(R[0]))
         out = [("/tf", T["tf2_msgs/msg/TFMessage"](transforms=tfs)),
@@ -192,5 +202,5 @@ class RowMessages:
                 header=self.header(t, BASE), name=list(joints), position=row[qc].astype(float),
                 velocity=row[qdc].astype(float) if qdc else empty, effort=row[tauc].astype(float) if tauc else empty)))
             if wc is not None:
-                out.append((f"/{name}/wrench", self.wrench(t, f"{name}_A", row[wc])))
+                out.append((f"/{name}/wrench", self.wrench(t, f"{name}_attachment", row[wc])))
         return out
