@@ -38,12 +38,25 @@ RUN = {
     ("scenario-file.md", "import tempfile"): None,
 }
 ELSEWHERE = {
+    ("external-control.md", "python -m uvmms_bridge.paper_clients joint-pid tcp://127.0.0.1:5601 tcp://127.0.0.1:5602 "
+     "tcp://127.0.0.1:5603 tcp://127.0.0.1:5604"):
+        "tests/test_bridge.py::test_python_and_c_clients_each_in_its_own_process_equal_the_in_process_controllers",
+    ("external-control.md", "uvmms run scenarios/paper_6_5.yaml --external arm1_controller=tcp://127.0.0.1:5601 \\"):
+        "tests/test_bridge.py::test_cli_run_with_a_killed_client_says_failed_and_keeps_the_rows",
+    ("external-control.md", "cd clients/c && make        # gcc -std=c11 -O2 -ffp-contract=off joint_pid_client.c -lzmq"):
+        "tests/test_bridge.py::c_client (the fixture builds it with these flags)",
     ("master.md", "import numpy as np"): "tests/test_unit_interface.py::test_the_example_of_docs_master_md_runs_as_written",
     ("one-fmu.md", "import numpy as np"): "tests/test_tools.py::test_one_fmu_examples_in_the_docs_run_and_match_the_library",
     ("one-fmu.md", "from libcosimpy.CosimExecution import CosimExecution"):
         "tests/test_tools.py::test_one_fmu_examples_in_the_docs_run_and_match_the_library",
 }
 NOT_RUN = {
+    ("external-control.md", "import numpy as np"):
+        "needs a master waiting at the endpoint; tests/test_bridge.py serves 6.5 with uvmms_bridge/paper_clients.py, "
+        "which is this class",
+    ("viewers.md", "uvmms run scenarios/paper_6_6.yaml --stop 5 --out results"):
+        "the run folder's name carries its time stamp (<stamp>); tests/test_export.py exports a 6.6 run both ways",
+    ("viewers.md", "ros2 bag info results/paper_6_6-intermediate-<stamp>/rosbag2"): "needs a ROS 2 install",
     ("scenario-file.md", "from uvmms_control import load_scenario, run_monolithic, SampledController"):
         "the whole 55 s monolithic run of scenario 6.5 (2 min here; tests/test_scenarios_monolithic.py runs the "
         "paper scenarios monolithically)",
