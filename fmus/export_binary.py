@@ -1,4 +1,6 @@
-"""The Linux binary of our FMUs: pythonfmu's own export library, its faulty exit destructor dropped.
+"""The Linux binary of our FMUs: pythonfmu's own export library, its faulty exit destructor dropped
+(and two faults on its exception path mended: see ``keep_instance_on_exception`` and
+``errors_not_fatal`` below).
 
 Every pythonfmu FMU carries ``libpythonfmu-export.so`` from the pythonfmu package
 (``pythonfmu/resources/binaries/linux64/``). In 0.7.0 that library has, besides the C++
@@ -33,6 +35,7 @@ from __future__ import annotations
 import functools
 import hashlib
 import os
+import re
 import struct
 from dataclasses import dataclass
 from pathlib import Path
@@ -41,7 +44,7 @@ import pythonfmu
 
 PLATFORM = "linux64"  # the FMI binaries folder the edited library goes into
 NAME = "libpythonfmu-export.so"
-EDIT_VERSION = 1  # part of library_key(): bump when the edit changes
+EDIT_VERSION = 3  # part of library_key(): bump when the edits change (3: state refusals are fmi2Error)
 DROPPED = "_ZN12_GLOBAL__N_115onLibraryUnloadEv"  # (anonymous namespace)::onLibraryUnload()
 
 # ELF constants (System V gABI; x86-64 psABI)
@@ -212,6 +215,153 @@ def drop_fini_function(data: bytes, name: str = "<bytes>", symbol: str = DROPPED
     return bytes(out), True
 
 
+# -- handle_py_exception: the instance is not destroyed by an exception ------------------------
+# pythonfmu 0.7.0's ``PySlaveInstance::handle_py_exception`` (PySlaveInstance.cpp), called
+# whenever a Python call of the slave raised, starts with ``cleanPyObject()``: it flushes the
+# log, empties the string buffers and drops one reference each to the slave's class
+# (``pClass_``), instance (``pInstance_``) and message list (``pMessages_``) without setting
+# the pointers to null. The instance's destructor calls ``cleanPyObject()`` again at
+# fmi2FreeInstance: the same three references are dropped twice, freed objects are
+# touched, and the host crashes, at once or at exit (measured: 1 to 2 runs in 8). The edit
+# keeps the log flush (``clearLogBuffer()``, a call) and jumps over the rest of the inlined
+# cleanPyObject, to where the exception is fetched (``PyErr_Fetch``): the instance lives
+# on with its references intact and is released once, by its destructor. Found by bytes in
+# the function (``.symtab``): the call ``mov %r13,%rdi; call clearLogBuffer`` right after
+# ``PyErr_Occurred``'s test, and the three ``lea`` that load PyErr_Fetch's arguments; the
+# edit writes ``jmp rel32`` after the call, nothing else.
+HANDLER = "_ZNK15PySlaveInstance19handle_py_exceptionERKNSt7__cxx1112basic_stringIcSt11char_traitsIcESaIcEEE16PyGILState_STATE"
+_FLUSH = b"\x4c\x89\xef\xe8"  # mov %r13,%rdi; call rel32 (clearLogBuffer)
+_FETCH_ARGS = bytes.fromhex("488d742430" "488d542438" "488d7c2428")  # lea 0x30/0x38/0x28(%rsp) -> rsi/rdx/rdi
+
+
+def _handler_sites(data: bytes, name: str) -> tuple[int, int, bytes]:
+    """(file offset after the log flush's call, file offset of PyErr_Fetch's arguments, the
+    bytes between) in handle_py_exception."""
+    syms = _symbols_with_size(data, name)
+    if HANDLER not in syms:
+        _fail(name, "no PySlaveInstance::handle_py_exception in .symtab: not pythonfmu 0.7.0's export library")
+    addr, size = syms[HANDLER]
+    base = _file_offset(data, addr, name, size)
+    code = data[base:base + size]
+    flush = [m.start() for m in re.finditer(re.escape(_FLUSH), code)]
+    fetch = [m.start() for m in re.finditer(re.escape(_FETCH_ARGS), code)]
+    if not flush or len(fetch) != 1 or flush[0] > fetch[0]:
+        _fail(name, f"handle_py_exception: expected the log flush call before one PyErr_Fetch argument load, "
+                    f"found {len(flush)} and {len(fetch)}: not pythonfmu 0.7.0's library")
+    after_call = flush[0] + len(_FLUSH) + 4
+    return base + after_call, base + fetch[0], code[after_call:fetch[0]]
+
+
+def _jump(src: int, dst: int) -> bytes:
+    return b"\xe9" + struct.pack("<i", dst - (src + 5))
+
+
+def keep_instance_on_exception(data: bytes, name: str = "<bytes>") -> tuple[bytes, bool]:
+    """``data`` with handle_py_exception no longer dropping the slave's references;
+    (bytes, changed)."""
+    start, fetch, between = _handler_sites(data, name)
+    jump = _jump(start, fetch)
+    if between.startswith(jump):
+        return data, False  # edited already
+    if len(between) < len(jump) or b"\xe8" not in between:  # the inlined cleanPyObject has its calls
+        _fail(name, "handle_py_exception: the code between the log flush and PyErr_Fetch is not the inlined "
+                    "cleanPyObject of pythonfmu 0.7.0")
+    out = bytearray(data)
+    out[start:start + len(jump)] = jump
+    return bytes(out), True
+
+
+def instance_kept(data: bytes, name: str = "<bytes>") -> bool:
+    """Whether handle_py_exception jumps over the reference drops."""
+    start, fetch, between = _handler_sites(data, name)
+    return between.startswith(_jump(start, fetch))
+
+
+# -- fmi2SetFMUstate / fmi2DeSerializeFMUstate: a refused state is fmi2Error, not fmi2Fatal ----
+# pythonfmu 0.7.0 returns fmi2OK from both whatever the slave's Python returns; only an
+# exception reaches the host, and that as fmi2Fatal (fmi2.cpp: the catch of
+# pythonfmu::fatal_error does ``logger->log(fmi2Fatal, what); return fmi2Fatal;``). With the
+# instance kept alive (above), a refused buffer leaves the FMU usable, which is fmi2Error's
+# meaning (FMI 2.0.4, 2.1.3). The edit makes that catch log and return fmi2Error (3) in
+# these two functions only: in each one's cold part (``<function>.cold``, where GCC put the
+# catch blocks) the one ``mov $4,%esi`` (the status logged) and the one ``mov $4,%eax``
+# followed by a jump back into the function (the status returned) become ``$3``.
+STATE_FUNCTIONS = ("fmi2SetFMUstate", "fmi2DeSerializeFMUstate")
+_LOG_STATUS = b"\xbe"  # mov imm32,%esi
+_RET_STATUS = b"\xb8"  # mov imm32,%eax (followed by e9 rel32: jmp back)
+FMI2_ERROR, FMI2_FATAL = 3, 4
+
+
+def _symbols_with_size(data: bytes, name: str) -> dict[str, tuple[int, int]]:
+    """name -> (address, size) of the defined functions of the .symtab."""
+    _, _, _, _, _, _, shoff, _, _, _, _, shentsize, shnum, _ = _EHDR.unpack_from(data)
+    shdrs = [_SHDR.unpack_from(data, shoff + i * shentsize) for i in range(shnum)]
+    out = {}
+    for _, stype, _, _, off, size, link, _, _, entsize in shdrs:
+        if stype != SHT_SYMTAB or entsize != _SYM.size:
+            continue
+        stroff = shdrs[link][4]
+        for k in range(size // entsize):
+            st_name, info, _, shndx, value, st_size = _SYM.unpack_from(data, off + k * entsize)
+            if info & 0xF == 2 and shndx != 0:
+                end = data.index(b"\0", stroff + st_name)
+                out[data[stroff + st_name:end].decode("ascii", "replace")] = (value, st_size)
+    if not out:
+        _fail(name, "no .symtab (a stripped binary): cannot find the functions to edit by name")
+    return out
+
+
+def _status_sites(data: bytes, name: str, function: str) -> tuple[dict, dict]:
+    """File offsets of the status immediates (logged, returned) in ``function``'s catch
+    blocks that hold fmi2Fatal and fmi2Error."""
+    syms = _symbols_with_size(data, name)
+    if function not in syms or f"{function}.cold" not in syms:
+        _fail(name, f"no {function} or {function}.cold in .symtab: not the expected pythonfmu 0.7.0 export library")
+    hot, hot_size = syms[function]
+    cold, cold_size = syms[f"{function}.cold"]
+    base = _file_offset(data, cold, name, cold_size)
+    code = data[base:base + cold_size]
+    logged, returned = {FMI2_FATAL: [], FMI2_ERROR: []}, {FMI2_FATAL: [], FMI2_ERROR: []}
+    for i in range(len(code) - 4):
+        imm = struct.unpack_from("<I", code, i + 1)[0]
+        if imm not in (FMI2_FATAL, FMI2_ERROR):
+            continue
+        if code[i:i + 1] == _LOG_STATUS:
+            logged[imm].append(base + i + 1)
+        elif code[i:i + 1] == _RET_STATUS and code[i + 5:i + 6] == b"\xe9" and i + 10 <= len(code):
+            target = cold + i + 10 + struct.unpack_from("<i", code, i + 6)[0]
+            if hot <= target < hot + hot_size:
+                returned[imm].append(base + i + 1)
+    return logged, returned
+
+
+def errors_not_fatal(data: bytes, name: str = "<bytes>") -> tuple[bytes, bool]:
+    """``data`` with fmi2SetFMUstate and fmi2DeSerializeFMUstate returning (and logging)
+    fmi2Error where pythonfmu 0.7.0 returns fmi2Fatal; (bytes, changed)."""
+    out, changed = bytearray(data), False
+    for function in STATE_FUNCTIONS:
+        logged, returned = _status_sites(data, name, function)
+        counts = [len(logged[FMI2_FATAL]), len(returned[FMI2_FATAL]), len(logged[FMI2_ERROR]), len(returned[FMI2_ERROR])]
+        if counts == [0, 0, 2, 2]:
+            continue  # edited already
+        if counts != [1, 1, 1, 1]:
+            _fail(name, f"{function}.cold: expected one fmi2Fatal and one fmi2Error catch block (log and return), "
+                        f"found {counts[0]}/{counts[1]} and {counts[2]}/{counts[3]}: not pythonfmu 0.7.0's library")
+        for off in logged[FMI2_FATAL] + returned[FMI2_FATAL]:
+            struct.pack_into("<I", out, off, FMI2_ERROR)
+        changed = True
+    return bytes(out), changed
+
+
+def state_errors_edited(data: bytes, name: str = "<bytes>") -> bool:
+    """Whether both state functions return fmi2Error from their fatal_error catch."""
+    for function in STATE_FUNCTIONS:
+        logged, returned = _status_sites(data, name, function)
+        if logged[FMI2_FATAL] or returned[FMI2_FATAL]:
+            return False
+    return True
+
+
 def edit_if_faulty(path: str | Path) -> bool:
     """Edit, in place, an FMU binary that is pythonfmu 0.7.0's export library with its
     exit destructor still live (any pythonfmu 0.7.0 FMU, ours or a user's, unpacked by a
@@ -285,8 +435,12 @@ def export_binary(cache_dir: str | Path | None = None) -> Path:
         return target
     src = registry_binary()
     edited, _ = drop_fini_function(src.read_bytes(), str(src))
+    edited, _ = keep_instance_on_exception(edited, str(src))
+    edited, _ = errors_not_fatal(edited, str(src))
     if not is_edited(edited, str(src)):  # re-read what was written: the function is no longer run
         raise ExportBinaryError(f"{src}: the edit did not take (onLibraryUnload still in DT_FINI_ARRAYSZ)")
+    if not instance_kept(edited, str(src)) or not state_errors_edited(edited, str(src)):
+        raise ExportBinaryError(f"{src}: the state edits did not take (references dropped or fmi2Fatal returned)")
     target.parent.mkdir(parents=True, exist_ok=True)
     staged = temp_name(target)
     staged.write_bytes(edited)

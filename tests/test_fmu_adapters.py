@@ -22,7 +22,6 @@ import pytest
 
 import uvmms_physics as up
 from fmus.build import plant_units
-from fmus.common.slave import RejectedState
 from tests.conftest import PAPER_SYSTEM
 from tests.inprocess_slave import InProcessSlave
 from uvmms_physics import spatial
@@ -221,14 +220,16 @@ def test_state_saved_restored_and_serialised_exactly(units):
         assert np.array_equal(runs[0], runs[1]) and np.array_equal(runs[0], runs[2]), name
         bad = bytearray(blob)
         bad[len(bad) // 2] ^= 0xFF
-        rejected = s.slave._fmu_state_from_bytes(bytes(bad))
-        assert isinstance(rejected, RejectedState)
+        with pytest.raises(ValueError, match="fmi2DeSerializeFMUstate: .*checksum"):
+            s.slave._fmu_state_from_bytes(bytes(bad))
         before = s.get(outs)
-        assert not s.slave._set_fmu_state(rejected)
+        with pytest.raises(ValueError, match="not taken from this FMU"):
+            s.slave._set_fmu_state({"fp": "another", "time": 0.0})
         assert np.array_equal(s.get(outs), before)
-        assert s.errors() and "fmi2SetFMUstate" in s.errors()[-1] and "fmi2DeSerializeFMUstate" in s.errors()[-1]
+        assert s.errors() and "fmi2SetFMUstate" in s.errors()[-1] and "not taken from this FMU" in s.errors()[-1]
     other = InProcessSlave(units[1]["arm2"])
-    assert isinstance(other.slave._fmu_state_from_bytes(blob), RejectedState)  # arm1's state
+    with pytest.raises(ValueError, match="another FMU"):  # arm1's state
+        other.slave._fmu_state_from_bytes(blob)
 
 
 def test_bad_values_are_logged_errors_naming_unit_variable_and_time(units):
@@ -604,7 +605,8 @@ def test_a_state_of_another_unit_is_refused_and_a_restored_state_keeps_its_time(
     blob = arm.slave._fmu_state_to_bytes(saved)
     assert arm.slave._fmu_state_to_bytes(arm.slave._fmu_state_from_bytes(blob)) == blob
     before = arm.get(["q_1", "qd_1", "qdd_1"])
-    assert not arm.slave._set_fmu_state(veh.slave._get_fmu_state())
+    with pytest.raises(ValueError, match="not taken from this FMU"):  # fmi2Error through the binary
+        arm.slave._set_fmu_state(veh.slave._get_fmu_state())
     (msg,) = arm.errors()
     assert msg.startswith("arm1 at t = 0.01 s: ") and "\n" not in msg, msg
     assert np.array_equal(arm.get(["q_1", "qd_1", "qdd_1"]), before)
@@ -612,8 +614,8 @@ def test_a_state_of_another_unit_is_refused_and_a_restored_state_keeps_its_time(
     arm2.initialize()
     assert arm2.do_step(0.0, H) and arm2.do_step(H, H)
     assert arm2.slave._set_fmu_state(saved) and arm2.slave._time == H
-    rejected = arm2.slave._fmu_state_from_bytes("not bytes")
-    assert rejected.rejected.startswith("fmi2DeSerializeFMUstate: ") and len(rejected.rejected) > 26
+    with pytest.raises(ValueError, match=r"^\w+: fmi2DeSerializeFMUstate: .{10,}"):
+        arm2.slave._fmu_state_from_bytes("not bytes")
 
 
 def test_variable_step_sizes_keep_the_first_steps_grid(units):

@@ -3,13 +3,13 @@ through the real fmpy and the real FMU binary (pythonfmu's, exit destructor drop
 exact round trip, and every buffer the FMU did not write refused with the reason, no
 pickle run, the instance left as it was and working.
 
-pythonfmu 0.7.0's binary returns fmi2OK from its state functions whatever the slave
-returns, and an exception there (fmi2Fatal; fmi2Error with the binary edited and the
-references it drops given back) made the host process crash at exit in 1 to 2 runs of 8:
-so fmi2DeSerializeFMUstate of a refused buffer gives fmi2OK and a placeholder, and
-fmi2SetFMUstate of it (or of another FMU's state) logs the reason as an [ERROR], changes
-nothing and returns fmi2OK. That is what is asserted, from fmpy and from a C host
-(tests/host/state_host.c); issue 22's fmi2Error is not reached.
+A refused buffer is fmi2Error: fmi2DeSerializeFMUstate returns fmi2Error and gives no
+state, fmi2SetFMUstate of a state another FMU gave (or of NULL, a host that ignored the
+refusal) returns fmi2Error, each with the reason logged, and the instance goes on as it
+was. That rests on our edit of pythonfmu 0.7.0's binary (fmus/export_binary.py: the
+exception no longer drops the instance's references, the two state functions' catch
+returns fmi2Error, not fmi2Fatal); asserted from fmpy and from a C host
+(tests/host/state_host.c), and over repeated processes (no crash at exit).
 
 Exactness: the state is the Real buffer, the Integer values, the time and the unit's own
 state as float64 arrays; restoring it and stepping again repeats the same floating-point
@@ -92,17 +92,19 @@ def _snapshot(fmu):
     return blob
 
 
-FMI2_OK = 0
+FMI2_OK, FMI2_ERROR = 0, 3
 
 
 def _refused(fmu, data):
-    """Hand ``data`` to the FMU as a state; returns the messages it logged. Asserts the
-    statuses pythonfmu's binary gives (fmi2OK for both calls) and that nothing changed."""
+    """Hand ``data`` to the FMU as a state; returns the messages it logged. Asserts that
+    fmi2DeSerializeFMUstate returns fmi2Error and that nothing changed."""
+    from fmpy.fmi1 import FMICallException
+
     before = _snapshot(fmu)
     fmu.messages.clear()  # a bounded deque of the unit's last log lines
-    state = fmu.fmu.deSerializeFMUstate(data)  # fmpy raises on any status worse than fmi2Warning
-    assert fmu.fmu.fmi2SetFMUstate(fmu.fmu.component, state) == FMI2_OK  # the reason logged
-    fmu.free_state(state)
+    with pytest.raises(FMICallException) as exc:  # fmpy raises on any status worse than fmi2Warning
+        fmu.fmu.deSerializeFMUstate(data)
+    assert exc.value.status == FMI2_ERROR, exc.value
     log = list(fmu.messages)
     assert _snapshot(fmu) == before  # the instance untouched
     return log
@@ -130,8 +132,8 @@ def test_foreign_truncated_tampered_and_pickle_buffers_are_refused(arm, paper_fm
     for what, (data, reason) in cases.items():
         log = _refused(fmu, data)
         errors = [m for m in log if m.startswith("[ERROR]")]
-        assert "fmi2SetFMUstate: fmi2DeSerializeFMUstate" in errors[0], (what, log)
-        assert reason in errors[0], (what, log)
+        assert errors and "fmi2DeSerializeFMUstate" in errors[-1], (what, log)
+        assert reason in errors[-1], (what, log)
         assert not [m for m in log if m.startswith("[FATAL]")], (what, log)
     assert not marker.exists()  # no pickle ran
     # the instance is intact: the saved state still restores and steps (the refusals'
@@ -145,14 +147,18 @@ def test_foreign_truncated_tampered_and_pickle_buffers_are_refused(arm, paper_fm
 
 def test_a_state_of_another_fmu_is_refused_by_set(arm, paper_fmus):
     """fmi2SetFMUstate with the state the vehicle FMU gave (one process, both pythonfmu):
-    the reason logged as an error, the arm unchanged and still stepping."""
+    fmi2Error, the reason logged as an error, the arm unchanged and still stepping."""
     fmu, out, blob = arm
     vehicle = _started("vehicle", paper_fmus["vehicle"])
     try:
         vstate = vehicle.get_state()
         before = _snapshot(fmu)
         fmu.messages.clear()
-        assert fmu.fmu.fmi2SetFMUstate(fmu.fmu.component, vstate) == FMI2_OK
+        from fmpy.fmi1 import FMICallException
+
+        with pytest.raises(FMICallException) as exc:
+            fmu.fmu.fmi2SetFMUstate(fmu.fmu.component, vstate)
+        assert exc.value.status == FMI2_ERROR, exc.value
         assert any("not taken from this FMU" in m for m in fmu.messages if m.startswith("[ERROR]")), fmu.messages
         assert _snapshot(fmu) == before
         vehicle.free_state(vstate)
@@ -167,8 +173,9 @@ def test_a_state_of_another_fmu_is_refused_by_set(arm, paper_fmus):
                     reason="this Python has no shared libpython")
 def test_refused_buffers_in_a_c_host(arm, paper_fmus, tmp_path):
     """The same refusals seen by a native host (tests/host/state_host.c): every bad buffer
-    refused at fmi2SetFMUstate with the reason logged (status fmi2OK, as from fmpy), then
-    its own state restores and it steps on (fmi2OK), exit 0."""
+    refused by fmi2DeSerializeFMUstate with fmi2Error and the reason logged, fmi2SetFMUstate
+    of the NULL it gave fmi2Error too; then its own state restores and it steps on (fmi2OK),
+    exit 0, never fmi2Fatal."""
     import os
     import subprocess
     import sys
@@ -194,10 +201,25 @@ def test_refused_buffers_in_a_c_host(arm, paper_fmus, tmp_path):
                          cwd=tmp_path)
     assert res.returncode == 0, res.stdout + res.stderr
     lines = res.stdout.splitlines()
-    want = [line for k in bad for line in (f"deserialize {tmp_path / k} 0", f"set {tmp_path / k} {FMI2_OK}")]
+    want = [line for k in bad for line in (f"deserialize {tmp_path / k} {FMI2_ERROR}", f"set {tmp_path / k} {FMI2_ERROR}")]
     assert lines == want + ["restore 0", "step 0"], res.stdout + res.stderr
-    assert res.stderr.count("fmi2SetFMUstate: fmi2DeSerializeFMUstate: ") >= len(bad), res.stderr
+    assert res.stderr.count("fmi2DeSerializeFMUstate: ") >= len(bad), res.stderr
     assert "status 4]" not in res.stderr, res.stderr
+
+
+def test_refusals_repeated_then_the_process_exits_normally(paper_fmus):
+    """Two host processes, each refusing 40 buffers and states (fmi2Error every time),
+    restoring its own state and stepping on, exit 0. With the binary edited as before
+    (fmi2Error, but handle_py_exception still dropping the instance's references) every
+    such process crashed (rc 139, 12 of 12 measured); with the edit, 0 of 50."""
+    import subprocess
+    import sys
+
+    script = ROOT / "tests" / "host" / "refuse_states.py"
+    for _ in range(2):
+        res = subprocess.run([sys.executable, str(script), str(paper_fmus["arm1"]), str(paper_fmus["vehicle"]), "10"],
+                             capture_output=True, text=True, timeout=300, cwd=ROOT)
+        assert res.returncode == 0 and res.stdout.split() == ["ok", "0"], (res.returncode, res.stdout, res.stderr[-2000:])
 
 
 def test_no_pickle_on_the_state_path():

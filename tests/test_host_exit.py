@@ -45,6 +45,43 @@ def test_edit_drops_only_the_exit_destructor():
     assert by_demangled == edited
 
 
+def test_state_edits_keep_the_instance_and_return_fmi2error():
+    """The two further edits of the registry binary: handle_py_exception jumps from after
+    its log flush to PyErr_Fetch (5 bytes: jmp rel32), so an exception no longer drops the
+    slave's class, instance and message-list references that the destructor drops again;
+    fmi2SetFMUstate's and fmi2DeSerializeFMUstate's fatal_error catch logs and returns
+    fmi2Error (4 immediates: 4 -> 3). Nothing else changes; each edit is idempotent."""
+    src = eb.drop_fini_function(_registry(), "registry")[0]
+    assert not eb.instance_kept(src) and not eb.state_errors_edited(src)
+    kept, changed = eb.keep_instance_on_exception(src, "registry")
+    assert changed and eb.instance_kept(kept) and not eb.state_errors_edited(kept)
+    assert sum(a != b for a, b in zip(src, kept)) <= 5 and len(kept) == len(src)
+    assert eb.keep_instance_on_exception(kept, "kept") == (kept, False)
+    both, changed = eb.errors_not_fatal(kept, "kept")
+    assert changed and eb.state_errors_edited(both) and eb.instance_kept(both)
+    assert [i for i, (a, b) in enumerate(zip(kept, both)) if a != b].__len__() == 4
+    assert eb.errors_not_fatal(both, "both") == (both, False)
+    assert eb.export_binary().read_bytes() == both  # what our FMUs carry
+
+
+def test_state_edits_refuse_binaries_of_another_shape():
+    """A binary whose handle_py_exception or state catch blocks are not pythonfmu 0.7.0's
+    (here: the log-flush call or the fmi2Fatal immediates altered) is refused by name."""
+    src = eb.drop_fini_function(_registry(), "registry")[0]
+    addr, size = eb._symbols_with_size(src, "x")[eb.HANDLER]
+    off = eb._file_offset(src, addr, "x", size)
+    broken = bytearray(src)
+    at = src.index(eb._FLUSH, off, off + size)
+    broken[at] = 0x90
+    with pytest.raises(eb.ExportBinaryError, match="handle_py_exception: expected the log flush"):
+        eb.keep_instance_on_exception(bytes(broken), "broken.so")
+    logged, returned = eb._status_sites(src, "x", "fmi2SetFMUstate")
+    broken = bytearray(src)
+    struct.pack_into("<I", broken, logged[eb.FMI2_FATAL][0], 2)
+    with pytest.raises(eb.ExportBinaryError, match="broken.so.*fmi2SetFMUstate.cold: expected one fmi2Fatal"):
+        eb.errors_not_fatal(bytes(broken), "broken.so")
+
+
 def test_edit_moves_later_slots_down():
     """The same binary with its two fini slots swapped (onLibraryUnload first): the edit
     moves __do_global_dtors_aux down into slot 0 and yields exactly the bytes of the

@@ -8,11 +8,12 @@ state), turns the adapter's errors into log messages with status error, and hold
 two workarounds the pythonfmu 0.7.0 binary needs:
 
 * the reference-count guard (``_balance_module_dict_ref``);
-* nothing may raise into the binary (an exception there is fmi2Fatal and pythonfmu then
-  destroys the instance): serialised state is plain arrays with a header and checks
-  (fmu_state.py), never pickle; a buffer this FMU did not write is refused as a
-  ``RejectedState``, and fmi2SetFMUstate of that state logs an error with the reason and
-  leaves the instance as it was.
+* a refused FMU state raises, and only there: serialised state is plain arrays with a
+  header and checks (fmu_state.py), never pickle; a buffer this FMU did not write, or a
+  state another FMU gave, is refused with the reason (logged, then raised); our edit of
+  the binary (fmus/export_binary.py) keeps the instance alive through the exception and
+  returns fmi2Error from fmi2DeSerializeFMUstate and fmi2SetFMUstate. Everywhere else
+  nothing raises into the binary (doStep reports through its status).
 
 Everything else (the buffer, the lazy evaluation's state machine, the lifecycle, the
 grid, the error reports) is the adapter's and knows nothing of pythonfmu.
@@ -44,15 +45,6 @@ def _balance_module_dict_ref(cls) -> None:
     mod = sys.modules.get(cls.__module__)
     if mod is not None:
         _MODULE_DICT_REFS.append(mod.__dict__)
-
-
-class RejectedState:
-    """What _fmu_state_from_bytes returns for a buffer it refuses (pythonfmu's binary makes
-    any exception there fmi2Fatal): fmi2SetFMUstate of this object logs the reason as an
-    error and changes nothing."""
-
-    def __init__(self, reason: str):
-        self.rejected = reason
 
 
 _CAUSALITY = {"parameter": Fmi2Causality.parameter, "input": Fmi2Causality.input, "output": Fmi2Causality.output}
@@ -129,17 +121,14 @@ class BulkSlave(UnitAdapter, Fmi2Slave):
         return state
 
     def _set_fmu_state(self, state):
-        # pythonfmu 0.7.0's binary returns fmi2OK here whatever this returns, and an exception
-        # (fmi2Fatal; or fmi2Error with the binary edited and the references it drops given
-        # back) made the host process crash at exit in 1 to 2 runs of 8 (measured): so a
-        # refusal is logged as an error and returned, and the host sees fmi2OK
-        if isinstance(state, RejectedState):
-            self.log(f"{self.instance_name}: fmi2SetFMUstate: {state.rejected}", Fmi2Status.error)
-            return False
+        # a refusal raises: our edit of pythonfmu's binary (fmus/export_binary.py) keeps the
+        # instance alive through the exception and makes fmi2SetFMUstate return fmi2Error;
+        # the reason is logged first, as an [ERROR] line of its own
         if not isinstance(state, dict) or state.get("fp") != self._state_layout()[0]:
-            self.log(f"{self.instance_name} at t = {self._time:.6g} s: fmi2SetFMUstate: the state was not taken "
-                     "from this FMU (another FMU's?); nothing changed", Fmi2Status.error)
-            return False
+            why = (f"{self.instance_name} at t = {self._time:.6g} s: fmi2SetFMUstate: the state was not taken "
+                   "from this FMU (another FMU's?); nothing changed")
+            self.log(why, Fmi2Status.error)
+            raise ValueError(why)
         return self.set_state(state)
 
     @staticmethod
@@ -148,16 +137,17 @@ class BulkSlave(UnitAdapter, Fmi2Slave):
 
     @classmethod
     def _fmu_state_from_bytes(cls, data: bytes):
+        # a refused buffer raises: fmi2DeSerializeFMUstate returns fmi2Error with the reason
+        # (the binary's edit, as in _set_fmu_state); nothing in the buffer is executed
+        fp, n_real, n_int = cls._state_layout()
         try:
-            fp, n_real, n_int = cls._state_layout()
             state = fmu_state.decode(data, fp, n_real, n_int)
-            state["fp"] = fp
-            return state
         except fmu_state.StateRejected as exc:
-            why = f"fmi2DeSerializeFMUstate: {exc}"
-        except Exception as exc:  # never raise through the C layer but as below
-            why = f"fmi2DeSerializeFMUstate: {exc!r}"
-        return RejectedState(why)  # returned, never raised (see _set_fmu_state)
+            raise ValueError(f"{cls.__name__}: fmi2DeSerializeFMUstate: {exc}") from None
+        except Exception as exc:  # noqa: BLE001 - any other fault of a buffer is a refusal too
+            raise ValueError(f"{cls.__name__}: fmi2DeSerializeFMUstate: {exc!r}") from None
+        state["fp"] = fp
+        return state
 
 
 class PlantSlave(PlantAdapter, BulkSlave):

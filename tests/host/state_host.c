@@ -3,7 +3,8 @@
  *
  * usage: state_host LIBPYTHON FMU_SO RESOURCES_URI GUID H FILE...
  * Instantiates and initialises the FMU, steps once, serialises its state; then for each
- * FILE prints "deserialize FILE <status>" (and, if that was fmi2OK, "set FILE <status>");
+ * FILE prints "deserialize FILE <status>" and "set FILE <status>" (fmi2SetFMUstate of what
+ * deserialising gave, NULL when it was refused: a host that did not check the status);
  * then "restore <status of deserialising and setting its own state>" and "step <status>". */
 #include <dlfcn.h>
 #include <stdio.h>
@@ -84,10 +85,8 @@ int main(int argc, char **argv) {
         fmi2FMUstate s = NULL;
         fmi2Status st = deserialize(c, buf, m, &s);
         printf("deserialize %s %d\n", argv[i], st);
-        if (st == 0) {
-            printf("set %s %d\n", argv[i], setState(c, s));
-            freeState(c, &s);
-        }
+        printf("set %s %d\n", argv[i], setState(c, s));
+        if (st == 0) freeState(c, &s);
         free(buf);
     }
     fmi2FMUstate s = NULL;
