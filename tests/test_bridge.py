@@ -1,9 +1,10 @@
 """The external controller over ZeroMQ (uvmms_bridge, docs/external-control.md).
 
 Scenario 6.5 (its first joint motion, 9.8..10.4 s: arm joints 1 start their sine at 10 s)
-with all four joint controllers served lock-step by another process, once by the Python
-client (uvmms_bridge.paper_clients) and once by the C example client (clients/c, built
-here with gcc), equals the in-process run bit for bit: the clients compute the joint PID
+with every controller served lock-step from outside, the vehicle controller and two arms'
+by the Python client (uvmms_bridge.paper_clients) in one process, the other two arms' by
+the C example client (clients/c, built here with gcc) in another, equals the in-process
+run bit for bit: the clients compute the joint PID
 with the same operations in the same order (the C one without FMA contraction). Killing
 the client mid-run ends the run `failed: external controller ... timed out after ...`
 with the rows before it intact.
@@ -77,7 +78,7 @@ def in_process(scenario):
     return run_scenario_cosim(scenario)
 
 
-PYTHON_CLIENT = [sys.executable, "-m", "uvmms_bridge.paper_clients", "joint-pid"]
+PYTHON_CLIENT = [sys.executable, "-m", "uvmms_bridge.paper_clients"]
 
 
 @pytest.fixture(scope="module")
@@ -94,23 +95,24 @@ def c_client(tmp_path_factory):
     return exe
 
 
-def _external_system(scenario, timeout):
+def _external_system(scenario, timeout, units=ARMS):
     from uvmms_cosim.scenario_run import scenario_system
 
     ss = scenario_system(scenario)
-    specs = {n: ExternalSpec(f"tcp://127.0.0.1:{free_port()}", timeout=timeout, connect_timeout=20.0) for n in ARMS}
+    specs = {n: ExternalSpec(f"tcp://127.0.0.1:{free_port()}", timeout=timeout, connect_timeout=20.0) for n in units}
     externalize(ss.system, specs)
     return ss, [s.endpoint for s in specs.values()]
 
 
 def test_python_and_c_clients_each_in_its_own_process_equal_the_in_process_controllers(
         scenario, in_process, c_client, tmp_path):
-    """arm1, arm2: the Python client's process; arm3, arm4: the C client's (all four Python
-    where the C client cannot be built): the run equals the in-process one bit for bit."""
+    """Every controller of 6.5 served from outside: the vehicle controller, arm1 and arm2 by
+    the Python client's process, arm3 and arm4 by the C client's (all five by the Python
+    client where the C client cannot be built): the run equals the in-process one bit for bit."""
     from uvmms_cosim.scenario_run import run_scenario_cosim
 
-    ss, ends = _external_system(scenario, 2.0)
-    split = 2 if c_client is not None else 4
+    ss, ends = _external_system(scenario, 2.0, ["vehicle_controller"] + ARMS)
+    split = 3 if c_client is not None else 5
     clients = [subprocess.Popen(PYTHON_CLIENT + ends[:split])]
     if c_client is not None:
         clients.append(subprocess.Popen([str(c_client)] + ends[split:]))
@@ -124,6 +126,8 @@ def test_python_and_c_clients_each_in_its_own_process_equal_the_in_process_contr
     assert res.columns == in_process.columns
     tau = in_process.data[:, [in_process.columns.index(f"arm{k}.tau_1") for k in range(1, 5)]]
     assert np.abs(tau).max() > 1e-4  # the controllers act (q1's sine starts at 10 s)
+    u = in_process.data[:, [i for i, c in enumerate(in_process.columns) if c.startswith("vehicle.u_")]]
+    assert u.shape[1] == 8 and np.abs(u).max() > 1e-3  # the depth controller acts
     np.testing.assert_array_equal(res.data, in_process.data)  # bit for bit
     rep = ss.system.components[[c.name for c in ss.system.components].index("arm4_controller")].unit.unit.report()
     assert rep["mode"] == "lock-step" and rep["requests"] >= 2 * 60 and rep["round_trip_max_s"] < 2.0

@@ -38,10 +38,10 @@ RUN = {
     ("scenario-file.md", "import tempfile"): None,
 }
 ELSEWHERE = {
-    ("external-control.md", "python -m uvmms_bridge.paper_clients joint-pid tcp://127.0.0.1:5601 tcp://127.0.0.1:5602 "
-     "tcp://127.0.0.1:5603 tcp://127.0.0.1:5604"):
+    ("external-control.md", "python -m uvmms_bridge.paper_clients tcp://127.0.0.1:5600 tcp://127.0.0.1:5601 "
+     "tcp://127.0.0.1:5602 tcp://127.0.0.1:5603 tcp://127.0.0.1:5604"):
         "tests/test_bridge.py::test_python_and_c_clients_each_in_its_own_process_equal_the_in_process_controllers",
-    ("external-control.md", "uvmms run scenarios/paper_6_5.yaml --external arm1_controller=tcp://127.0.0.1:5601 \\"):
+    ("external-control.md", "uvmms run scenarios/paper_6_5.yaml --external vehicle_controller=tcp://127.0.0.1:5600 \\"):
         "tests/test_bridge.py::test_cli_run_with_a_killed_client_says_failed_and_keeps_the_rows",
     ("external-control.md", "cd clients/c && make        # gcc -std=c11 -O2 -ffp-contract=off joint_pid_client.c -lzmq"):
         "tests/test_bridge.py::c_client (the fixture builds it with these flags)",

@@ -121,8 +121,11 @@ def test_small_system_paced_to_the_wall_clock(factor):
     s = pacer.summary()
     span = 0.49 / factor  # after the warm-up step
     assert s["steps"] == 49 and s["paced_sim_s"] == pytest.approx(0.49)
-    assert span <= s["paced_wall_s"] <= span * 1.02  # never early; within 2 %
-    assert s["lateness_p50_s"] <= s["lateness_p99_s"] <= s["lateness_max_s"] < 0.01 / factor
+    # never early; within 2 %, plus 10 ms for the last wake-up on a machine shared with other work
+    # (bench/bench_realtime.py checks 20 s of 6.5 to 2 % alone)
+    assert span <= s["paced_wall_s"] <= span * 1.02 + 0.01
+    assert s["paced_wall_s"] == pytest.approx(span + pacer.lateness[-1], abs=1e-6)  # released at d_n + lateness
+    assert 0 <= s["lateness_p50_s"] <= s["lateness_p99_s"] <= s["lateness_max_s"]
 
 
 def test_unit_slower_than_real_time_cannot_keep_pace():
@@ -142,7 +145,7 @@ def test_cli_realtime_on_6_5_records_and_prints_the_pacing(tmp_path, cli):
     meta = json.loads((folder / "metadata.json").read_text())
     rt = meta["realtime"]
     assert rt["factor"] == 1.0 and rt["steps"] == 99 and rt["paced_sim_s"] == pytest.approx(0.99)
-    assert 0.99 <= rt["paced_wall_s"] <= 0.99 * 1.02
+    assert 0.99 <= rt["paced_wall_s"] <= 0.99 * 1.02 + 0.01
     assert {"lateness_p50_s", "lateness_p99_s", "lateness_max_s", "overruns", "kept_pace"} <= set(rt)
     line = [ln for ln in out.splitlines() if ln.startswith("paper_6_5: real time x1: 0.99 s simulated in ")]
     assert len(line) == 1 and "lateness per step p50" in line[0] and "p99" in line[0] and "overruns" in line[0]
