@@ -261,7 +261,7 @@ def expected_x(n):
     return np.array(out)
 
 
-def run_small(endpoint, client_fn, tmp_path, *, mode="lock-step", timeout=1.0, stop=0.1, observers=()):
+def run_small(endpoint, client_fn, tmp_path, *, mode="lock-step", timeout=1.0, stop=0.1, observers=(), join=5.0):
     system = small_system()
     fac = externalize(system, {"gain": ExternalSpec(endpoint, mode, timeout, 5.0)})["gain"]
     th = threading.Thread(target=client_fn, args=(endpoint,), daemon=True)
@@ -270,7 +270,7 @@ def run_small(endpoint, client_fn, tmp_path, *, mode="lock-step", timeout=1.0, s
         res = run_system(system, step_size=H, stop_time=stop, signals=["plant.x", "gain.u"],
                          csv_path=tmp_path / "s.csv", observers=observers)
     finally:
-        th.join(5)
+        th.join(join)
     return res, fac
 
 
@@ -432,3 +432,24 @@ def test_spec_problems_name_the_field():
         "timeout 0: expected a positive number of seconds"]
     with pytest.raises(BridgeError, match="connect_timeout inf"):
         externalize(small_system(), {"gain": ExternalSpec("tcp://127.0.0.1:1", connect_timeout=float("inf"))})
+
+
+def test_ctrl_c_while_waiting_for_a_reply_interrupts_the_run_with_the_rows_kept(ipc, tmp_path):
+    """A client that stops answering (a reply 3 s late, the timeout 5 s): SIGINT during the
+    wait ends the run as interrupted within the poll slice (0.1 s), not after the timeout."""
+    import time as _time
+
+    from orchestrator.master import Interrupted
+
+    def late(head, reply):
+        _time.sleep(3.0)
+        return reply
+
+    timer = threading.Timer(0.3, os.kill, (os.getpid(), signal.SIGINT))
+    timer.start()
+    t0 = _time.perf_counter()
+    with pytest.raises(Interrupted) as err:
+        run_small(ipc("gain"), bad_client(late), tmp_path, timeout=5.0, join=0.0)
+    assert _time.perf_counter() - t0 < 2.0 and err.value.signal_name == "SIGINT"
+    rows = np.loadtxt(tmp_path / "s.csv", delimiter=",", skiprows=2, ndmin=2)
+    np.testing.assert_array_equal(rows[:, 1], expected_x(5))

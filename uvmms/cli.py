@@ -456,7 +456,7 @@ def _plots_and_summary(sc, scan, csv_path, folder, meta, *, plots=True, live=Non
                                            "start-up, compile (s)": timing.get("startup_s"),
                                            "RTF of the step loop": timing.get("rtf_step_loop"),
                                            "status": meta["status"],
-                                           **({"live": "; ".join(live.lines())} if live and live.lines() else {})})
+                                           **(live.summary_extra() if live else {})})
         if getattr(sc, "payload", None) is not None:  # its state; the vehicle's reaction to the release
             from .release_summary import payload_summary
 

@@ -110,6 +110,17 @@ class Live:
             out.append(f"external controller {n} ({r['mode']}, {r['endpoint']}): {r['requests']} requests{stat}")
         return out
 
+    def summary_extra(self) -> dict:
+        """The summary's entries: "real time" (the pacing line), "external <unit>" (each
+        external unit's line)."""
+        out = {}
+        if self.pacer is not None:
+            out["real time"] = self.pacer.lines()[0]
+        for line in self.lines()[1 if self.pacer is not None else 0:]:
+            name = line.split(" ")[2]
+            out[f"external {name}"] = line
+        return out
+
     def close(self) -> None:
         for f in self.factories.values():
             f.close()

@@ -33,6 +33,7 @@ from orchestrator.values import start_value_problem
 from . import protocol as P
 
 MODES = ("lock-step", "free-running")
+POLL_SLICE_S = 0.1  # a wait for a reply looks at the deferred signals this often (s)
 NUMERIC = ("Real", "Integer", "Enumeration", "Boolean")
 
 
@@ -257,9 +258,17 @@ class ExternalUnit:
             self.sock.send_multipart(frames)
 
     def _receive(self, wait_s: float, kind, t):
-        """One reply as (head, values), or None if none came within wait_s."""
-        if not self.sock.poll(int(max(0.0, wait_s) * 1000)):
-            return None
+        """One reply as (head, values), or None if none came within wait_s. Waits in slices
+        of ``POLL_SLICE_S``: a SIGINT or SIGTERM noted meanwhile (the master defers them to
+        step boundaries, ``orchestrator.master.deferred_signals``) interrupts the wait."""
+        from orchestrator.master import Interrupted, deferred_signals
+
+        end = time.perf_counter() + max(0.0, wait_s)
+        while not self.sock.poll(int(1000 * min(POLL_SLICE_S, max(0.0, end - time.perf_counter())))):
+            if deferred_signals.received:
+                raise Interrupted(deferred_signals.received[0], t)
+            if time.perf_counter() >= end:
+                return None
         frames = self.sock.recv_multipart()
         self._last_reply_wall = time.perf_counter()
         try:
