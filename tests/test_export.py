@@ -225,3 +225,15 @@ def test_tf_frames_are_the_exported_urdfs_link_frames(run66, exported, paper_mod
         np.testing.assert_allclose(pose[name][0], T[:3, :3], rtol=0, atol=1e-9, err_msg=name)
         np.testing.assert_allclose(pose[name][1], T[:3, 3], rtol=0, atol=1e-9, err_msg=name)
     assert js["arm1_joint1"] == rows[i, c["arm1.q_1"]]
+
+
+def test_a_bad_row_leaves_nothing_half_written(run66, tmp_path, cli):
+    folder, _, _ = run66
+    run = tmp_path / "run"
+    shutil.copytree(folder, run, ignore=shutil.ignore_patterns("run.mcap", "rosbag2"))
+    with open(run / "signals.csv", "a") as fh:
+        fh.write("0.11," + ",".join(["oops"] * 123) + "\n")
+    for fmt, made in (("mcap", run / "run.mcap"), ("rosbag2", run / "rosbag2")):
+        code, err, _ = cli("export", run, "--format", fmt)
+        assert code == 2 and err == [f"uvmms: {run / 'signals.csv'}: line 14: expected numbers"]
+        assert not made.exists()

@@ -19,7 +19,7 @@ import pytest
 from orchestrator.inprocess import PythonUnit
 from orchestrator.pacing import Pacer, parse_factor
 from orchestrator.run import run_system
-from orchestrator.system import Component, Connection, SystemStructure
+from orchestrator.system import Component, SystemStructure
 from orchestrator.unit import Variable
 
 ROOT = Path(__file__).resolve().parents[1]

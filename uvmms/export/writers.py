@@ -9,6 +9,7 @@ play`` and the same viewers read. Log time = header stamp = the row's time (ns).
 from __future__ import annotations
 
 import json
+import shutil
 from pathlib import Path
 
 from .messages import MissingSignal, RowMessages, layout, topics
@@ -78,9 +79,14 @@ def export_run(run, fmt: str, out=None) -> Path:
                     first = False
                 for topic, msg in build.messages(row):
                     writer.write(topic, msg, float(row[0]))
-    except ValueError as exc:
-        writer.close()
-        raise ExportError(str(exc)) from None
+    except BaseException as exc:  # nothing half-written is left behind (a torn file would block the next try)
+        try:
+            writer.close()
+        finally:
+            shutil.rmtree(out, ignore_errors=True) if out.is_dir() else out.unlink(missing_ok=True)
+        if isinstance(exc, ValueError):
+            raise ExportError(str(exc) if str(exc).startswith(str(csv_path)) else f"{csv_path}: {exc}") from None
+        raise
     writer.close()
     return out
 
