@@ -149,7 +149,10 @@ def test_cli_realtime_on_6_5_records_and_prints_the_pacing(tmp_path, cli):
     assert {"lateness_p50_s", "lateness_p99_s", "lateness_max_s", "overruns", "kept_pace"} <= set(rt)
     line = [ln for ln in out.splitlines() if ln.startswith("paper_6_5: real time x1: 0.99 s simulated in ")]
     assert len(line) == 1 and "lateness per step p50" in line[0] and "p99" in line[0] and "overruns" in line[0]
-    assert "real time x1: 0.99 s simulated" in (folder / "summary.txt").read_text()
+    import re
+
+    assert re.search(r"\n  real time +x1: 0\.99 s simulated in [0-9.]+ s of wall time; lateness per step p50 [0-9.]+ ms, "
+                     r"p99 [0-9.]+ ms, max [0-9.]+ ms; overruns \d+ of 99 steps\n", (folder / "summary.txt").read_text())
 
 
 @pytest.mark.parametrize("args, expected", [

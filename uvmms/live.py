@@ -111,14 +111,14 @@ class Live:
         return out
 
     def summary_extra(self) -> dict:
-        """The summary's entries: "real time" (the pacing line), "external <unit>" (each
-        external unit's line)."""
+        """The summary's entries: "real time" (the pacing line), "external controllers"
+        (each external unit's line, joined)."""
+        lines = self.lines()
         out = {}
         if self.pacer is not None:
-            out["real time"] = self.pacer.lines()[0]
-        for line in self.lines()[1 if self.pacer is not None else 0:]:
-            name = line.split(" ")[2]
-            out[f"external {name}"] = line
+            out["real time"] = lines.pop(0).removeprefix("real time ")
+        if lines:
+            out["external controllers"] = "; ".join(ln.removeprefix("external controller ") for ln in lines)
         return out
 
     def close(self) -> None:

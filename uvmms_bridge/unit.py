@@ -225,7 +225,8 @@ class ExternalUnit:
         self._send("OUTPUTS", t, 0.0, self.u)
         if self.spec.mode == "lock-step" or self._answered_t is None:  # free-running: the first one waits
             first = self._answered_t is None
-            self.y[:] = self._wait("OUTPUTS", t, self.outputs, self.spec.connect_timeout if first else self.spec.timeout)
+            self.y[:] = self._wait("OUTPUTS", t, self.outputs, self.spec.connect_timeout if first else self.spec.timeout,
+                                   timed=not first)  # the first: the client's warm-up, not a round trip
             self._answered_t = t
         else:
             self._drain(t)
@@ -285,7 +286,7 @@ class ExternalUnit:
             raise self._fail(f"sent a malformed reply to {kind} at t = {t:.6g} s: {exc}", kind, t) from None
         return head, values
 
-    def _wait(self, kind, t, names, timeout, connecting=False):
+    def _wait(self, kind, t, names, timeout, connecting=False, timed=True):
         """The values of the reply to the request just sent (lock-step)."""
         seq = self.seq
         got = self._receive(timeout, kind, t)
@@ -297,7 +298,7 @@ class ExternalUnit:
             P.check_reply(head, values, kind=kind, seq=seq, t=t, names=names)
         except P.ProtocolError as exc:
             raise self._fail(f"sent a malformed reply to {kind} at t = {t:.6g} s: {exc}", kind, t) from None
-        if not connecting:
+        if timed and not connecting:
             self.round_trips.append(time.perf_counter() - self._sent_wall)
         return values
 
@@ -356,7 +357,8 @@ class ExternalUnit:
 
     def report(self) -> dict:
         """The metadata's ``external[name]``: mode, endpoint, requests, and the round trip
-        (lock-step) or staleness (free-running) p50 / p99 / max."""
+        (lock-step; HELLO and the first OUTPUTS, the client's warm-up, left out) or the
+        staleness (free-running) p50 / p99 / max."""
         out = {"endpoint": self.spec.endpoint, "mode": self.spec.mode, "requests": self.requests}  # END not counted
         for key, xs in (("round_trip", self.round_trips), ("staleness", self.staleness)):
             if xs:
