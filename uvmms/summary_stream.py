@@ -35,7 +35,7 @@ import numpy as np
 
 from uvmms_control.allocation import ALLOC_ROWS
 
-from . import summary as S
+from . import summary_record as S
 from .running_stats import Running, _later_max, _smaller
 from .task_summary import TaskSpaceStream
 
