@@ -43,6 +43,12 @@ CASES = [
      [("current.min", "a lower bound exceeds its upper bound (min [0.2, 0.2, 0.2], max [0.1, 0.1, 0.1])")]),
     ({**GM, "mean": [0.5, 0, 0], "max": 0.4}, [("current.mean", "the mean [0.5, 0.0, 0.0] lies outside [min, max]")]),
     ({**GM, "mean": [-0.5, 0, 0], "min": -0.4}, [("current.mean", "the mean [-0.5, 0.0, 0.0] lies outside [min, max]")]),
+    ({**GM, "initial": [0.5, 0, 0], "max": 0.4},
+     [("current.initial", "the initial velocity [0.5, 0.0, 0.0] lies outside [min, max] "
+                          "(min [-inf, -inf, -inf], max [0.4, 0.4, 0.4])")]),
+    ({**GM, "initial": [0, 0, -0.3], "min": [-1, -1, -0.2]},
+     [("current.initial", "the initial velocity [0.0, 0.0, -0.3] lies outside [min, max] "
+                          "(min [-1.0, -1.0, -0.2], max [inf, inf, inf])")]),
     ({**GM, "std": -0.1}, [("current.std", "expected a non-negative number, got -0.1")]),
     ({**GM, "std": [0.1, -0.1, 0]}, [("current.std[1]", "expected a non-negative number, got -0.1")]),
     ({**GM, "mu": [0.1, 0, 1]}, [("current.mu[1]", "expected a positive number, got 0.0")]),

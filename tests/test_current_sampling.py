@@ -205,13 +205,17 @@ def test_a_bad_step_or_index_is_refused():
 
 
 def test_the_start_is_held_within_the_bounds_and_its_components_are_independent():
-    """A given initial velocity outside [min, max] starts on the bound (both sides); the
-    'stationary' start's three components are independent draws: over 400 seeds their
+    """A 'stationary' start drawn outside [min, max] starts on the bound (both sides; a
+    given initial velocity outside them is refused by the reader, test_current_file_exact);
+    the 'stationary' start's three components are independent draws: over 400 seeds their
     pairwise correlations are below 5 / sqrt(400) = 0.25 (one draw for all three would
     correlate them at 1)."""
-    s = CurrentSampler(make_current({**GM, "initial": [0.5, -0.5, 0.0], "min": [0.1, -0.2, -1], "max": [0.3, 0.2, 1]}),
-                       0.0, 0.01)
-    assert s.velocity(0).tolist() == [0.3, -0.2, 0.0]
+    lo, hi = [-0.01, -0.2, -1e3], [0.01, 0.2, 1e3]
+    v0 = np.array([CurrentSampler(make_current({**GM, "mean": [0, 0, 0], "std": 0.5, "seed": k, "min": lo,
+                                                "max": hi}), 0.0, 0.01).velocity(0) for k in range(40)])
+    assert np.all(v0 >= lo) and np.all(v0 <= hi)
+    assert {0.01, -0.01} <= set(v0[:, 0].tolist())  # std 0.5 against +-0.01: nearly every draw is held
+    assert len(set(v0[:, 2].tolist())) == 40  # far bounds: the draws themselves
     x = np.array([CurrentSampler(make_current({**GM, "seed": k}), 0.0, 0.01).velocity(0) for k in range(400)])
     r = np.corrcoef(x.T)
     assert np.max(np.abs(r[~np.eye(3, dtype=bool)])) < 0.25, r

@@ -237,6 +237,9 @@ def make_current(obj: Any, path: str = "current"):
             rd.bad(f"{path}.min", f"a lower bound exceeds its upper bound (min {lo.tolist()}, max {hi.tolist()})")
         elif np.any((mean < lo) | (mean > hi)):
             rd.bad(f"{path}.mean", f"the mean {mean.tolist()} lies outside [min, max]")
+        elif not isinstance(init, str) and np.any((init < lo) | (init > hi)):  # would be clipped silently
+            rd.bad(f"{path}.initial", f"the initial velocity {init.tolist()} lies outside [min, max] "
+                                      f"(min {lo.tolist()}, max {hi.tolist()})")
         model = GaussMarkovCurrent(mean=mean, std=_per_component(rd, obj.get("std"), f"{path}.std", nonneg=True),
                                    mu=_per_component(rd, obj.get("mu"), f"{path}.mu", positive=True),
                                    seed=int(seed), initial=init, v_min=lo, v_max=hi)
