@@ -2,12 +2,16 @@
 # arm moves: the vehicle PD holds all six DOF at the origin, the arm's four joints track
 # sines one after another, and a slowly varying current (first-order Gauss-Markov) pushes
 # the vehicle. What the vehicle feels is the arm's reaction and the current.
+# As scenarios/bluerov2_station_keeping.yaml, but the vehicle PD closes its loop on the
+# estimate of an error-state Kalman filter over the default sensors (IMU, depth, compass,
+# DVL, USBL; docs/sensors.md) instead of the exact state.
 format: uvmms-scenario/1
 name: bluerov2_station_keeping_estimated
 description: >
   BlueROV2 Heavy holds its pose (full PD, T200 limits +-40 N) while the arm rolls (q1),
   lifts its upper arm (q2), bends the elbow (q3) and turns the wrist (q4), in a 0.1 m/s
-  Gauss-Markov current.
+  Gauss-Markov current, on the estimate of an error-state Kalman filter over noisy sensors
+  (IMU, depth, compass, DVL at 4 Hz, USBL at 1 Hz with 0.2 s latency).
 system: ../systems/bluerov2_heavy.yaml
 start_time: 0.0
 stop_time: 30.0
@@ -21,10 +25,10 @@ initial_state:                   # at rest at the origin, level; upper arm forwa
   arms:
     alpha: {q: [0, 0, 0, 0]}
 
-sensors: default
+sensors: default                 # the default suite of uvmms_sensors/defaults.py (docs/sensors.md)
 
 vehicle_controller:
-  feedback: estimated
+  feedback: estimated            # the PD reads the estimator's pose and twist
   enabled: true
   mode: full
   # Chosen for this vehicle (no published gains): position omega ~ 3 rad/s, damping ~ 0.9
