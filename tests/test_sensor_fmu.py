@@ -3,7 +3,6 @@ seeds, same sensor outputs and estimate to the coupling tolerance; two FMU runs 
 1 s of the BlueROV2 station-keeping scenario on the estimate (real FMUs, real fmpy)."""
 from __future__ import annotations
 
-import dataclasses
 from pathlib import Path
 
 import numpy as np

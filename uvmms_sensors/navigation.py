@@ -108,11 +108,6 @@ class Navigation:
             if imu.valid:
                 self._imu_last = imu.y.copy()
 
-    def step(self, k: int, motion: sm.Motion) -> None:
-        """``observe`` and ``sample_inertial`` with one motion (its nu_dot for the IMU)."""
-        self.observe(k, motion)
-        self.sample_inertial(k, motion)
-
     def _update(self, s) -> float:
         m, f, d = s.model, self.filter, s.timing.delay
         y, h, R_n, H = measurement(m, s.y, s.timing.period, f)
