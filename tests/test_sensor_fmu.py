@@ -164,3 +164,35 @@ def test_adapter_state_roundtrip(nav_spec):
     assert s.slave._set_fmu_state(st) is not False
     b = run(10, 130)
     assert np.array_equal(a, b) and np.abs(a[:, 2]).max() > 0
+
+
+DOCS_SCENARIO = ("scenarios/bluerov2_station_keeping_estimated.yaml with joint encoders and a wrist force/torque "
+                 "sensor added (tests/test_sensor_fmu.py)")
+
+
+def _nav_fmu():
+    from fmus.build import cached_fmu
+    from uvmms_cosim.sensor_wiring import with_navigation
+
+    return cached_fmu(with_navigation([], _scenario(1.0))[0])  # (the fixture's: the stop time is no build data)
+
+
+def test_navigation_fmu_validates_and_its_table_is_current(runs, tmp_path):
+    """The navigation FMU validates in fmpy, and docs/fmus/navigation/ is what ``write_fmu_docs``
+    writes for it (generated, never edited by hand)."""
+    from fmpy.validation import validate_fmu
+
+    from uvmms.fmu_docs import write_fmu_docs
+
+    fmu = _nav_fmu()
+    assert validate_fmu(str(fmu)) == []
+    for p in write_fmu_docs({"navigation": fmu}, tmp_path, scenario=DOCS_SCENARIO):
+        assert (ROOT / "docs" / "fmus" / "navigation" / p.name).read_text() == p.read_text(), (
+            f"docs/fmus/navigation/{p.name} is stale: regenerate it (tests/test_sensor_fmu.py, write_docs)")
+
+
+def write_docs():
+    """Regenerate docs/fmus/navigation/ (``python -c "from tests.test_sensor_fmu import write_docs; write_docs()"``)."""
+    from uvmms.fmu_docs import write_fmu_docs
+
+    write_fmu_docs({"navigation": _nav_fmu()}, ROOT / "docs" / "fmus" / "navigation", scenario=DOCS_SCENARIO)
