@@ -30,6 +30,7 @@ class EstimatedFeedback:
         self._sim = coarse.CoarseSimulator(self.model, sc.x0())
         self._need_w = any(s.model.kind == "force_torque" for s in nav.sensors.values())
         self.log: list[dict] = []
+        self._k_done = None
 
     def motion(self, x: np.ndarray, inp=None) -> Motion:
         """The true Motion (one sample) at state x; with ``inp`` (the inputs held from t_k on)
@@ -46,7 +47,7 @@ class EstimatedFeedback:
 
     def __call__(self, t: float, x: np.ndarray) -> coarse.Inputs:
         k = int(round((t - self.t0) / self.h))
-        if self.nav.k is not None and k == self.nav.k and self.log:
+        if k == self._k_done:  # the same sample again: the same inputs (as SampledController)
             return self._inp
         x = np.asarray(x, float)
         self.nav.observe(k, self.motion(x))
@@ -61,7 +62,7 @@ class EstimatedFeedback:
         if self.nav.filter is not None:
             rec.update(estimate=self.nav.estimate_row(), true=np.concatenate([x[SL_P], x[SL_Q], x[SL_NU]]))
         self.log.append(rec)
-        self._inp = inp
+        self._inp, self._k_done = inp, k
         return inp
 
 
