@@ -236,6 +236,7 @@ def test_filter_jacobians_equal_central_differences(bluerov):
     from uvmms_sensors.navigation import measurement
 
     sensors = {"usbl": {"type": "usbl", "position": [0.1, -0.2, -0.3], "noise": 0.05},
+               "gnss": {"type": "gnss", "position": [0.0, 0.1, -0.4], "noise": 1.0, "noise_vertical": 2.0},
                "depth": {"type": "depth", "position": [0.2, 0.1, 0.05], "rate": 10, "noise": 20.0},
                "dvl": {"type": "dvl", "position": [0.3, 0.0, 0.15], "rpy": [0.0, 0.0, 0.785], "rate": 4, "noise": 2e-3},
                "compass": {"type": "compass", "rpy": [0.1, -0.2, 0.3], "rate": 10, "noise": 0.01}}
@@ -292,3 +293,20 @@ def test_encoders_quantise_and_force_torque_moves_the_wrench(bluerov):
     assert np.max(np.abs(y - np.concatenate([R_A.T @ f, R_A.T @ n]))) <= 1e-12
     w_A = np.linalg.solve(bluerov.XA[0].T, w0[0, 0])  # the record's arm.w_* (monolithic_record): [n; f] at A_k
     assert np.max(np.abs(y - np.concatenate([w_A[3:], w_A[:3]]))) <= 1e-12
+
+
+def test_gnss_fix_only_at_the_surface(bluerov):
+    """A GNSS antenna 0.4 m above O_0 (max_depth 0): a fix while the antenna is at or above the
+    surface (O_0 at z = 0.3 m: antenna at -0.1 m), none once it is under (O_0 at 1 m); with
+    noise, per-axis std noise, noise, noise_vertical (1-hour record, 5 %)."""
+    rd = FieldReader("g")
+    (spec,) = read_sensors(rd, {"g": {"type": "gnss", "position": [0, 0, -0.4], "noise": 1.5, "noise_vertical": 3.0,
+                                      "rate": 10}}, bluerov, 0.01)
+    assert rd.problems == []
+    for z, valid in ((0.3, 1.0), (1.0, 0.0)):
+        y = spec.build(noise_on=False).update(0, _at_rest(p=(5.0, 6.0, z)))
+        assert y[3] == valid and (np.array_equal(y[:3], [5.0, 6.0, z - 0.4]) if valid else not y[:3].any())
+    s = spec.build()
+    x = np.repeat(spec.model.truth(_at_rest(p=(0.0, 0.0, 0.0))), 36000, axis=0)
+    y, _ = s.measure(x)
+    assert (y[:, :3] - x).std(axis=0) == pytest.approx([1.5, 1.5, 3.0], rel=0.05)

@@ -486,7 +486,6 @@ def monolithic_record(scenario, res) -> tuple[list[str], list[str], np.ndarray]:
     from uvmms_sensors.feedback import navigation_columns
     for name, (values, unit) in navigation_columns(res.info.get("navigation")).items():
         put(name, values, unit)
-    wanted = default_signals(scenario, scenario.vehicle_controller.enabled) + sensor_wiring.navigation_signals(
-        scenario, fmu=False)
+    wanted = default_signals(scenario, scenario.vehicle_controller.enabled) + sensor_wiring.navigation_signals(scenario)
     names = ["time"] + [n for n in wanted if n in cols]
     return names, [units[n] for n in names], np.column_stack([cols[n] for n in names])

@@ -14,13 +14,12 @@ from orchestrator.ports import PortBoard
 from orchestrator.system import Component, Connection
 
 NAME = "navigation"
-_FMU_KINDS = ("imu", "depth", "compass", "dvl", "usbl", "encoders", "force_torque")
 _ARM_KINDS = ("encoders", "force_torque")  # read an arm unit's outputs (the intermediate approach's)
 
 
 def _has_unit(scenario) -> bool:
     nav = getattr(scenario, "navigation", None)
-    return nav is not None and any(s.model.kind in _FMU_KINDS for s in nav.sensors)
+    return nav is not None and bool(nav.sensors)
 
 
 def with_navigation(units: list[UnitSpec], scenario) -> list[UnitSpec]:
@@ -28,8 +27,7 @@ def with_navigation(units: list[UnitSpec], scenario) -> list[UnitSpec]:
     if not _has_unit(scenario):
         return units
     nav = scenario.navigation
-    sensors = {n: s for n, s in nav.data["sensors"].items() if s.get("type") in _FMU_KINDS}
-    estimator = nav.data["estimator"]
+    sensors, estimator = nav.data["sensors"], nav.data["estimator"]
     data = {"system": spec_to_dict(scenario.model.spec), "sensors": sensors, "estimator": estimator,
             "feedback": bool(nav.estimator is not None and nav.estimator.feedback),
             "step_size": float(scenario.step_size), "x0": [float(v) for v in scenario.x0()[0:13]]}
@@ -65,10 +63,10 @@ def navigation_system(scenario, board: PortBoard, paths: dict, *, vehicle: str =
         if not any(c.dst_var.startswith(f"{port}_{arm}_") for c in cons):
             cons += board.connect(arm, port, NAME, f"{port}_{arm}")
     cons = [dataclasses.replace(c, held=True) for c in cons]  # sampled data: the sensors sample at t_k
-    return [Component(NAME, str(paths[NAME]))], cons, navigation_signals(scenario, fmu=True)
+    return [Component(NAME, str(paths[NAME]))], cons, navigation_signals(scenario)
 
 
-def navigation_signals(scenario, *, fmu: bool) -> list[str]:
+def navigation_signals(scenario) -> list[str]:
     """The recorded columns of the sensors and the estimator: "navigation.<estimate>" and
     "navigation.<sensor>_<value>" (the unit's variables)."""
     from uvmms_sensors.navigation import ESTIMATE_NAMES
@@ -77,5 +75,4 @@ def navigation_signals(scenario, *, fmu: bool) -> list[str]:
     if nav is None:
         return []
     out = [f"{NAME}.{n}" for n in ESTIMATE_NAMES] if nav.estimator is not None else []
-    return out + [f"{NAME}.{s.name}_{o}" for s in nav.sensors if not fmu or s.model.kind in _FMU_KINDS
-                  for o in s.model.outputs]
+    return out + [f"{NAME}.{s.name}_{o}" for s in nav.sensors for o in s.model.outputs]

@@ -3,7 +3,7 @@ problem as (field, message), reported by the scenario reader as ``file: field: m
 
     sensors:
       <name>:
-        type: imu | depth | compass | dvl | usbl | encoders | force_torque
+        type: imu | depth | compass | dvl | usbl | gnss | encoders | force_torque
         frame: vehicle | <arm>.base        # a frame of the system file (the arm's mounting frame A_k)
         position: [x, y, z]                # m, in that frame (default 0)
         rpy: [roll, pitch, yaw]            # rad, sensor axes in that frame (default 0)
@@ -28,7 +28,7 @@ from .defaults import DEFAULT_SENSORS
 from .errors import BIAS_KINDS, AxisErrors
 from .sampling import SampledSensor, Timing
 
-TYPES = ("imu", "depth", "compass", "dvl", "usbl", "encoders", "force_torque")
+TYPES = ("imu", "depth", "compass", "dvl", "usbl", "gnss", "encoders", "force_torque")  # (the unit carries every one)
 _COMMON = ("type", "frame", "position", "rpy", "rate", "latency", "seed")
 _AXIS_KEYS = ("noise_density", "bias", "bias_model", "bias_random_walk", "bias_instability", "correlation_time",
               "scale_factor", "range", "resolution")
@@ -40,6 +40,7 @@ _TYPE_KEYS = {
     "compass": _SIMPLE_KEYS,
     "dvl": _SIMPLE_KEYS + ("beam_angle", "min_altitude", "max_altitude", "seabed_depth"),
     "usbl": ("noise", "range_noise", "transceiver", "max_range"),
+    "gnss": ("noise", "noise_vertical", "max_depth"),
     "encoders": ("arm",) + _SIMPLE_KEYS,
     "force_torque": ("force", "torque"),
 }
@@ -207,6 +208,11 @@ def read_sensors(rd, obj, model, step_size: float, path: str = "sensors") -> tup
                         transceiver=np.nan_to_num(rd.vector(s.get("transceiver"), f"{p}.transceiver", 3,
                                                             default=[0.0, 0.0, 0.0])),
                         max_range=rd.number(s.get("max_range"), f"{p}.max_range", positive=True, default=1e6))
+        elif typ == "gnss":
+            m = sm.Gnss(mount, env, noise=rd.number(s.get("noise"), f"{p}.noise", nonneg=True, default=0.0),
+                        noise_vertical=rd.number(s.get("noise_vertical"), f"{p}.noise_vertical", nonneg=True,
+                                                 default=0.0),
+                        max_depth=rd.number(s.get("max_depth"), f"{p}.max_depth", default=0.0))
         elif typ == "encoders":
             arm = s.get("arm")
             names = [a.name for a in model.spec.arms]
@@ -241,7 +247,7 @@ def sensor_problems(obj, model, step_size: float, source: str = "<scenario>") ->
 
 _EST_KEYS = ("imu", "aiding", "tuning", "initial_std", "seed")
 _STD_KEYS = ("position", "velocity", "attitude", "accel_bias", "gyro_bias")
-AIDING_TYPES = ("dvl", "depth", "compass", "usbl")
+AIDING_TYPES = ("dvl", "depth", "compass", "usbl", "gnss")
 
 
 @dataclass(frozen=True)

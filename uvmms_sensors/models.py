@@ -235,6 +235,40 @@ class Usbl:
 
 
 @dataclass(frozen=True)
+class Gnss:
+    """GNSS at the surface: the world position (m, NED) of its antenna (the sensor's point)
+    with white noise of std ``noise`` per horizontal axis and ``noise_vertical`` down; a
+    fix (valid 1) only while the antenna is at most ``max_depth`` below the surface
+    (z <= max_depth; default 0: at or above it), else valid 0 and position 0."""
+
+    mount: Mount
+    env: Environment
+    noise: float = 0.0  # m
+    noise_vertical: float = 0.0  # m
+    max_depth: float = 0.0  # m
+    kind: str = "gnss"
+    outputs: tuple = ("x", "y", "z", "valid")
+    units: tuple = ("m", "m", "m", "1")
+    n_normals: int = 3
+
+    def initial_state(self):
+        return {}
+
+    def truth(self, m: Motion) -> np.ndarray:
+        return kin.point_position(m.p, m.R, self.mount.r)
+
+    def std(self) -> np.ndarray:
+        """(3,) m the noise's std per axis (north, east, down)."""
+        return np.array([self.noise, self.noise, self.noise_vertical])
+
+    def measure(self, x, w, state, period, noise_on=True):
+        y = x + (self.std() * w if noise_on else 0.0)
+        valid = x[:, 2] <= self.max_depth
+        y[~valid] = 0.0
+        return np.hstack([y, valid[:, None].astype(float)]), state
+
+
+@dataclass(frozen=True)
 class Encoders:
     """Joint encoders of one arm: q (rad or m) with white noise and quantisation to the
     ``resolution`` (2 pi / counts per revolution)."""

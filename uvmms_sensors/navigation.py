@@ -143,7 +143,7 @@ def measurement(m, y: np.ndarray, period: float, f: ek.Eskf):
     measures of the state, its noise covariance and the analytic Jacobian at f's present
     state (the error state [dp, dv, dtheta, db_a, db_g]; R_true = R exp([dtheta]x), w = w_m - b_g):
 
-        USBL   y = p + R r                    H_dp = I, H_dth = -R [r]x
+        USBL, GNSS  y = p + R r               H_dp = I, H_dth = -R [r]x
         depth  y = (p + R r)_z                the third row of those
         DVL    y = R_vs^T (R^T v + w x r)     H_dv = R_vs^T R^T, H_dth = R_vs^T [R^T v]x, H_dbg = R_vs^T [r]x
         compass y = atan2(M_10, M_00), M = R R_vs: dy = (M_00 dM_10 - M_10 dM_00) / (M_00^2 + M_10^2),
@@ -152,12 +152,12 @@ def measurement(m, y: np.ndarray, period: float, f: ek.Eskf):
     r, Rvs = m.mount.r, m.mount.R_vs
     R = f.R()
     H = np.zeros((3, ek.N_ERR))
-    if m.kind in ("usbl", "depth"):
+    if m.kind in ("usbl", "gnss", "depth"):
         H[:, ek.SL_DP] = np.eye(3)
         H[:, ek.SL_DTH] = -R @ _skew(r)
-        if m.kind == "usbl":
-            return (y[:3], lambda p, v, Q, w: p + spatial.quat_to_rot(Q) @ r,
-                    np.eye(3) * float(m.std(y[None, :3])[0]) ** 2, H)
+        if m.kind in ("usbl", "gnss"):
+            var = np.diag(m.std() ** 2) if m.kind == "gnss" else np.eye(3) * float(m.std(y[None, :3])[0]) ** 2
+            return y[:3], lambda p, v, Q, w: p + spatial.quat_to_rot(Q) @ r, var, H
         e = m.pressure
         var = (e.noise_density ** 2 / period + e.resolution ** 2 / 12) / (m.env.fluid_density * m.env.gravity) ** 2
         return y[1:2], lambda p, v, Q, w: [(p + spatial.quat_to_rot(Q) @ r)[2]], np.array([[var]]), H[2:3]
@@ -180,4 +180,4 @@ def measurement(m, y: np.ndarray, period: float, f: ek.Eskf):
             dM = R @ _skew(np.eye(3)[i]) @ Rvs
             h1[0, 6 + i] = (M[0, 0] * dM[1, 0] - M[1, 0] * dM[0, 0]) / n2
         return (y[0:1] - e.bias, lambda p, v, Q, w: [_yaw(spatial.quat_to_rot(Q) @ Rvs)], np.array([[var]]), h1)
-    raise ValueError(f"estimator: a {m.kind} cannot aid the filter; expected a usbl, depth, compass or dvl")
+    raise ValueError(f"estimator: a {m.kind} cannot aid the filter; expected a usbl, gnss, depth, compass or dvl")

@@ -1,5 +1,5 @@
-"""Navigation FMU: the scenario's vehicle sensors (IMU, depth, compass, DVL, USBL;
-``uvmms_sensors``) on the control grid with their rates, latencies and seeds, and the
+"""Navigation FMU: the scenario's sensors (IMU, depth, compass, DVL, USBL, GNSS, joint
+encoders, wrist force/torque; ``uvmms_sensors``) on the control grid with their rates, latencies and seeds, and the
 error-state Kalman filter fed by them; the same ``uvmms_sensors.navigation.Navigation``
 the monolithic reference runs.
 
@@ -21,7 +21,6 @@ from ..common.input_checks import bad_quaternion
 from ..common.slave import BulkSlave, UnitError
 from ..common.variables import SPATIAL_ACC, TWIST, WRENCH, Table
 
-FMU_KINDS = ("imu", "depth", "compass", "dvl", "usbl", "encoders", "force_torque")
 
 
 def _arms_measured(spec, model) -> tuple[list[str], list[str]]:
@@ -34,8 +33,6 @@ def _arms_measured(spec, model) -> tuple[list[str], list[str]]:
 
 def _suite(d: dict):
     """(model, NavigationSpec) of the unit's build data, validated (problems -> UnitError)."""
-    import dataclasses
-
     from uvmms_physics import build_model, parse_system
     from uvmms_physics.system_file import FieldReader
     from uvmms_sensors.config import read_navigation
@@ -48,7 +45,7 @@ def _suite(d: dict):
     spec = read_navigation(rd, top, model, float(d["step_size"]))
     if rd.problems:
         raise UnitError("; ".join(f"{f}: {m}" for f, m in rd.problems))
-    return model, dataclasses.replace(spec, sensors=tuple(s for s in spec.sensors if s.model.kind in FMU_KINDS))
+    return model, spec
 
 
 def navigation_table(d: dict) -> Table:
