@@ -12,6 +12,7 @@ from scipy.stats import chi2
 from uvmms_control.monolithic import run_monolithic
 from uvmms_control.scenario_reader import load_scenario
 
+pytestmark = pytest.mark.slow  # (a 30 s closed-loop run: about 4 s)
 ROOT = Path(__file__).resolve().parents[1]
 SCENARIO = ROOT / "scenarios" / "bluerov2_station_keeping_estimated.yaml"
 
