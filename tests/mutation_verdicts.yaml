@@ -417,79 +417,79 @@ mutants:
   "fmus/manipulator/slave.py:ManipulatorSlave.initialize: -raise UnitError(\"internal: the plant outputs q .. w are not consecutive in the variable table\") => +raise UnitError(\"INTERNAL: THE PLANT OUTPUTS Q .. W ARE NOT CONSECUTIVE IN THE VARIABLE TABLE\")": >-
     equivalent: an internal check that never fires: manipulator_table adds q, qd, qdd, Ma, b and w one after another (the order the committed pages show, test_fmu_tables.py), so the message is never built
   # --- uvmms/summary.py (mut-files)
-  "uvmms/summary_record.py:Record.__init__: -self.data = d.reshape(1, -1) if d.ndim == 1 else d => +self.data = d.reshape(1, -2) if d.ndim == 1 else d": >-
+  "uvmms/summary.py:Record.__init__: -self.data = d.reshape(1, -1) if d.ndim == 1 else d => +self.data = d.reshape(1, -2) if d.ndim == 1 else d": >-
     equivalent: numpy takes any negative size in reshape as the one inferred dimension (measured: np.zeros(6).reshape(1, -2).shape == (1, 6))
-  "uvmms/summary_record.py:Record.joint_reference: -if not arm_spec.control.task_space and arm_spec.joint_reference is not None: => +if not arm_spec.control.task_space or arm_spec.joint_reference is not None:": >-
+  "uvmms/summary.py:Record.joint_reference: -if not arm_spec.control.task_space and arm_spec.joint_reference is not None: => +if not arm_spec.control.task_space or arm_spec.joint_reference is not None:": >-
     equivalent: only a task arm has control.task_space, and the reader never gives a task arm a joint_reference (joint and hold arms have one), so 'and' and 'or' agree for every arm a scenario can hold
-  "uvmms/summary_record.py:Record.mask: -return (self.t >= a - 1e-12) & (self.t <= b + 1e-12) => +return (self.t > a - 1e-12) & (self.t <= b + 1e-12)": >-
+  "uvmms/summary.py:Record.mask: -return (self.t >= a - 1e-12) & (self.t <= b + 1e-12) => +return (self.t > a - 1e-12) & (self.t <= b + 1e-12)": >-
     equivalent: the comparison has a 1e-12 s slack, so > and >= (< and <=) differ only for a sample exactly 1e-12 s from the edge, which no recorded grid (steps of 1e-6 s or more) holds
-  "uvmms/summary_record.py:Record.mask: -return (self.t >= a - 1e-12) & (self.t <= b + 1e-12) => +return (self.t >= a - 1e-12) & (self.t < b + 1e-12)": >-
+  "uvmms/summary.py:Record.mask: -return (self.t >= a - 1e-12) & (self.t <= b + 1e-12) => +return (self.t >= a - 1e-12) & (self.t < b + 1e-12)": >-
     equivalent: the comparison has a 1e-12 s slack, so > and >= (< and <=) differ only for a sample exactly 1e-12 s from the edge, which no recorded grid (steps of 1e-6 s or more) holds
-  "uvmms/summary_record.py:_arm_label: -parts.append(f\"{j} ({who})\" if j != \"task\" else f\"task ({who})\") => +parts.append(f\"{j} ({who})\" if (j != \"task\") or True else f\"task ({who})\")": >-
+  "uvmms/summary.py:_arm_label: -parts.append(f\"{j} ({who})\" if j != \"task\" else f\"task ({who})\") => +parts.append(f\"{j} ({who})\" if (j != \"task\") or True else f\"task ({who})\")": >-
     equivalent: for j == 'task' both branches give the same text, 'task (<arms>)'
-  "uvmms/summary_record.py:_arm_label: -parts.append(f\"{j} ({who})\" if j != \"task\" else f\"task ({who})\") => +parts.append(f\"{j} ({who})\" if j != \"XXtaskXX\" else f\"task ({who})\")": >-
+  "uvmms/summary.py:_arm_label: -parts.append(f\"{j} ({who})\" if j != \"task\" else f\"task ({who})\") => +parts.append(f\"{j} ({who})\" if j != \"XXtaskXX\" else f\"task ({who})\")": >-
     equivalent: for j == 'task' both branches give the same text, 'task (<arms>)'
-  "uvmms/summary_record.py:_arm_label: -parts.append(f\"{j} ({who})\" if j != \"task\" else f\"task ({who})\") => +parts.append(f\"{j} ({who})\" if j != \"TASK\" else f\"task ({who})\")": >-
+  "uvmms/summary.py:_arm_label: -parts.append(f\"{j} ({who})\" if j != \"task\" else f\"task ({who})\") => +parts.append(f\"{j} ({who})\" if j != \"TASK\" else f\"task ({who})\")": >-
     equivalent: for j == 'task' both branches give the same text, 'task (<arms>)'
-  "uvmms/summary_record.py:_controlled_dofs: -return [d for d, on in zip(VEHICLE_DOFS, np.asarray(vc.dof_mask, bool)) if on] => +return [d for d, on in zip(VEHICLE_DOFS, np.asarray(vc.dof_mask, None)) if on]": >-
+  "uvmms/summary.py:_controlled_dofs: -return [d for d, on in zip(VEHICLE_DOFS, np.asarray(vc.dof_mask, bool)) if on] => +return [d for d, on in zip(VEHICLE_DOFS, np.asarray(vc.dof_mask, None)) if on]": >-
     equivalent: dof_mask is already a bool array (VehicleControlSpec from the reader); asarray without a dtype keeps its truth values
-  "uvmms/summary_record.py:_controlled_dofs: -return [d for d, on in zip(VEHICLE_DOFS, np.asarray(vc.dof_mask, bool)) if on] => +return [d for d, on in zip(VEHICLE_DOFS, np.asarray(vc.dof_mask, )) if on]": >-
+  "uvmms/summary.py:_controlled_dofs: -return [d for d, on in zip(VEHICLE_DOFS, np.asarray(vc.dof_mask, bool)) if on] => +return [d for d, on in zip(VEHICLE_DOFS, np.asarray(vc.dof_mask, )) if on]": >-
     equivalent: dof_mask is already a bool array (VehicleControlSpec from the reader); asarray without a dtype keeps its truth values
-  "uvmms/summary_record.py:active_windows: -if not t1 > t0: => +if not t1 >= t0:": >-
+  "uvmms/summary.py:active_windows: -if not t1 > t0: => +if not t1 >= t0:": >-
     equivalent: with t1 == t0 the edges are {t0} and the loop over consecutive edges runs zero times: [] either way
-  "uvmms/summary_record.py:active_windows: -edges = sorted({t0, t1, *(float(b) for b in ref.breakpoints() if t0 < b < t1)}) => +edges = sorted({t0, t1, *(float(b) for b in ref.breakpoints() if t0 <= b < t1)})": >-
+  "uvmms/summary.py:active_windows: -edges = sorted({t0, t1, *(float(b) for b in ref.breakpoints() if t0 < b < t1)}) => +edges = sorted({t0, t1, *(float(b) for b in ref.breakpoints() if t0 <= b < t1)})": >-
     equivalent: t0 and t1 are in the set of edges already; a breakpoint equal to either adds nothing
-  "uvmms/summary_record.py:active_windows: -edges = sorted({t0, t1, *(float(b) for b in ref.breakpoints() if t0 < b < t1)}) => +edges = sorted({t0, t1, *(float(b) for b in ref.breakpoints() if t0 < b <= t1)})": >-
+  "uvmms/summary.py:active_windows: -edges = sorted({t0, t1, *(float(b) for b in ref.breakpoints() if t0 < b < t1)}) => +edges = sorted({t0, t1, *(float(b) for b in ref.breakpoints() if t0 < b <= t1)})": >-
     equivalent: t0 and t1 are in the set of edges already; a breakpoint equal to either adds nothing
-  "uvmms/summary_record.py:active_windows: -ts = np.linspace(a, b, _PROBES + 2)[1:-1] => +ts = np.linspace(a, b, )[1:-1]": >-
+  "uvmms/summary.py:active_windows: -ts = np.linspace(a, b, _PROBES + 2)[1:-1] => +ts = np.linspace(a, b, )[1:-1]": >-
     equivalent: the probes are a resolution; between breakpoints every reference type (sine, cosine, ramp, wrapped ramp, constant, sequences and tables of them) is analytic on the piece, so one that varies varies at any 60-odd interior probes and has a non-zero rate there
-  "uvmms/summary_record.py:active_windows: -ts = np.linspace(a, b, _PROBES + 2)[1:-1] => +ts = np.linspace(a, b, _PROBES - 2)[1:-1]": >-
+  "uvmms/summary.py:active_windows: -ts = np.linspace(a, b, _PROBES + 2)[1:-1] => +ts = np.linspace(a, b, _PROBES - 2)[1:-1]": >-
     equivalent: the probes are a resolution; between breakpoints every reference type (sine, cosine, ramp, wrapped ramp, constant, sequences and tables of them) is analytic on the piece, so one that varies varies at any 60-odd interior probes and has a non-zero rate there
-  "uvmms/summary_record.py:active_windows: -ts = np.linspace(a, b, _PROBES + 2)[1:-1] => +ts = np.linspace(a, b, _PROBES + 3)[1:-1]": >-
+  "uvmms/summary.py:active_windows: -ts = np.linspace(a, b, _PROBES + 2)[1:-1] => +ts = np.linspace(a, b, _PROBES + 3)[1:-1]": >-
     equivalent: the probes are a resolution; between breakpoints every reference type (sine, cosine, ramp, wrapped ramp, constant, sequences and tables of them) is analytic on the piece, so one that varies varies at any 60-odd interior probes and has a non-zero rate there
-  "uvmms/summary_record.py:active_windows: -ts = np.linspace(a, b, _PROBES + 2)[1:-1] => +ts = np.linspace(a, b, _PROBES + 2)[2:-1]": >-
+  "uvmms/summary.py:active_windows: -ts = np.linspace(a, b, _PROBES + 2)[1:-1] => +ts = np.linspace(a, b, _PROBES + 2)[2:-1]": >-
     equivalent: the probes are a resolution; between breakpoints every reference type (sine, cosine, ramp, wrapped ramp, constant, sequences and tables of them) is analytic on the piece, so one that varies varies at any 60-odd interior probes and has a non-zero rate there
-  "uvmms/summary_record.py:active_windows: -ts = np.linspace(a, b, _PROBES + 2)[1:-1] => +ts = np.linspace(a, b, _PROBES + 2)[1:-2]": >-
+  "uvmms/summary.py:active_windows: -ts = np.linspace(a, b, _PROBES + 2)[1:-1] => +ts = np.linspace(a, b, _PROBES + 2)[1:-2]": >-
     equivalent: the probes are a resolution; between breakpoints every reference type (sine, cosine, ramp, wrapped ramp, constant, sequences and tables of them) is analytic on the piece, so one that varies varies at any 60-odd interior probes and has a non-zero rate there
-  "uvmms/summary_record.py:active_windows: -if np.ptp(vals) > 0.0 or np.any(rates != 0.0): => +if np.ptp(vals) > 0.0 and np.any(rates != 0.0):": >-
+  "uvmms/summary.py:active_windows: -if np.ptp(vals) > 0.0 or np.any(rates != 0.0): => +if np.ptp(vals) > 0.0 and np.any(rates != 0.0):": >-
     equivalent: within a piece each reference type varies exactly where its rate is non-zero (the rate is the value's derivative; test_references.py checks it numerically), so the value test and the rate test agree and either alone decides
-  "uvmms/summary_record.py:active_windows: -if np.ptp(vals) > 0.0 or np.any(rates != 0.0): => +if np.ptp(vals) > 1.0 or np.any(rates != 0.0):": >-
+  "uvmms/summary.py:active_windows: -if np.ptp(vals) > 0.0 or np.any(rates != 0.0): => +if np.ptp(vals) > 1.0 or np.any(rates != 0.0):": >-
     equivalent: within a piece each reference type varies exactly where its rate is non-zero (the rate is the value's derivative; test_references.py checks it numerically), so the value test and the rate test agree and either alone decides
-  "uvmms/summary_record.py:active_windows: -if np.ptp(vals) > 0.0 or np.any(rates != 0.0): => +if np.ptp(vals) > 0.0 or np.any(None):": >-
+  "uvmms/summary.py:active_windows: -if np.ptp(vals) > 0.0 or np.any(rates != 0.0): => +if np.ptp(vals) > 0.0 or np.any(None):": >-
     equivalent: within a piece each reference type varies exactly where its rate is non-zero (the rate is the value's derivative; test_references.py checks it numerically), so the value test and the rate test agree and either alone decides
-  "uvmms/summary_record.py:active_windows: -if out and abs(out[-1][1] - a) <= 1e-12: => +if out and abs(out[-1][1] - a) < 1e-12:": >-
+  "uvmms/summary.py:active_windows: -if out and abs(out[-1][1] - a) <= 1e-12: => +if out and abs(out[-1][1] - a) < 1e-12:": >-
     equivalent: adjacent pieces share the very same edge value (one float from the sorted edge list), so the difference is exactly 0
-  "uvmms/summary_record.py:arm_motion_windows: -moving = sorted({who for s, e, who in spans if s <= mid <= e}) => +moving = sorted({who for s, e, who in spans if s < mid <= e})": >-
+  "uvmms/summary.py:arm_motion_windows: -moving = sorted({who for s, e, who in spans if s <= mid <= e}) => +moving = sorted({who for s, e, who in spans if s < mid <= e})": >-
     equivalent: mid is the midpoint of two consecutive distinct edges and every span's ends are edges, so mid never equals a span's start or end
-  "uvmms/summary_record.py:arm_motion_windows: -moving = sorted({who for s, e, who in spans if s <= mid <= e}) => +moving = sorted({who for s, e, who in spans if s <= mid < e})": >-
+  "uvmms/summary.py:arm_motion_windows: -moving = sorted({who for s, e, who in spans if s <= mid <= e}) => +moving = sorted({who for s, e, who in spans if s <= mid < e})": >-
     equivalent: mid is the midpoint of two consecutive distinct edges and every span's ends are edges, so mid never equals a span's start or end
-  "uvmms/summary_record.py:arm_motion_windows: -if out and out[-1][\"moving\"] == moving and abs(out[-1][\"end\"] - a) <= 1e-12: => +if out and out[-1][\"moving\"] != moving and abs(out[-1][\"end\"] - a) <= 1e-12:": >-
+  "uvmms/summary.py:arm_motion_windows: -if out and out[-1][\"moving\"] == moving and abs(out[-1][\"end\"] - a) <= 1e-12: => +if out and out[-1][\"moving\"] != moving and abs(out[-1][\"end\"] - a) <= 1e-12:": >-
     killed by test_summary_sections.py::test_adjacent_arm_windows_with_different_joints_stay_apart (written after this run: two touching windows of different joints stay apart)
-  "uvmms/summary_record.py:arm_motion_windows: -if out and out[-1][\"moving\"] == moving and abs(out[-1][\"end\"] - a) <= 1e-12: => +if out and out[-1][\"moving\"] == moving and abs(None) <= 1e-12:": >-
+  "uvmms/summary.py:arm_motion_windows: -if out and out[-1][\"moving\"] == moving and abs(out[-1][\"end\"] - a) <= 1e-12: => +if out and out[-1][\"moving\"] == moving and abs(None) <= 1e-12:": >-
     equivalent (the merge is never reached): two consecutive elementary windows have the same moving set only where one (arm, joint) span ends and another span of the same (arm, joint) begins, and active_windows has already merged those into one span
-  "uvmms/summary_record.py:arm_motion_windows: -if out and out[-1][\"moving\"] == moving and abs(out[-1][\"end\"] - a) <= 1e-12: => +if out and out[-1][\"moving\"] == moving and abs(out[-1][\"end\"] + a) <= 1e-12:": >-
+  "uvmms/summary.py:arm_motion_windows: -if out and out[-1][\"moving\"] == moving and abs(out[-1][\"end\"] - a) <= 1e-12: => +if out and out[-1][\"moving\"] == moving and abs(out[-1][\"end\"] + a) <= 1e-12:": >-
     equivalent (the merge is never reached): two consecutive elementary windows have the same moving set only where one (arm, joint) span ends and another span of the same (arm, joint) begins, and active_windows has already merged those into one span
-  "uvmms/summary_record.py:arm_motion_windows: -if out and out[-1][\"moving\"] == moving and abs(out[-1][\"end\"] - a) <= 1e-12: => +if out and out[-1][\"moving\"] == moving and abs(out[+1][\"end\"] - a) <= 1e-12:": >-
+  "uvmms/summary.py:arm_motion_windows: -if out and out[-1][\"moving\"] == moving and abs(out[-1][\"end\"] - a) <= 1e-12: => +if out and out[-1][\"moving\"] == moving and abs(out[+1][\"end\"] - a) <= 1e-12:": >-
     equivalent (the merge is never reached): two consecutive elementary windows have the same moving set only where one (arm, joint) span ends and another span of the same (arm, joint) begins, and active_windows has already merged those into one span
-  "uvmms/summary_record.py:arm_motion_windows: -if out and out[-1][\"moving\"] == moving and abs(out[-1][\"end\"] - a) <= 1e-12: => +if out and out[-1][\"moving\"] == moving and abs(out[-2][\"end\"] - a) <= 1e-12:": >-
+  "uvmms/summary.py:arm_motion_windows: -if out and out[-1][\"moving\"] == moving and abs(out[-1][\"end\"] - a) <= 1e-12: => +if out and out[-1][\"moving\"] == moving and abs(out[-2][\"end\"] - a) <= 1e-12:": >-
     equivalent (the merge is never reached): two consecutive elementary windows have the same moving set only where one (arm, joint) span ends and another span of the same (arm, joint) begins, and active_windows has already merged those into one span
-  "uvmms/summary_record.py:arm_motion_windows: -if out and out[-1][\"moving\"] == moving and abs(out[-1][\"end\"] - a) <= 1e-12: => +if out and out[-1][\"moving\"] == moving and abs(out[-1][\"XXendXX\"] - a) <= 1e-12:": >-
+  "uvmms/summary.py:arm_motion_windows: -if out and out[-1][\"moving\"] == moving and abs(out[-1][\"end\"] - a) <= 1e-12: => +if out and out[-1][\"moving\"] == moving and abs(out[-1][\"XXendXX\"] - a) <= 1e-12:": >-
     equivalent (the merge is never reached): two consecutive elementary windows have the same moving set only where one (arm, joint) span ends and another span of the same (arm, joint) begins, and active_windows has already merged those into one span
-  "uvmms/summary_record.py:arm_motion_windows: -if out and out[-1][\"moving\"] == moving and abs(out[-1][\"end\"] - a) <= 1e-12: => +if out and out[-1][\"moving\"] == moving and abs(out[-1][\"END\"] - a) <= 1e-12:": >-
+  "uvmms/summary.py:arm_motion_windows: -if out and out[-1][\"moving\"] == moving and abs(out[-1][\"end\"] - a) <= 1e-12: => +if out and out[-1][\"moving\"] == moving and abs(out[-1][\"END\"] - a) <= 1e-12:": >-
     equivalent (the merge is never reached): two consecutive elementary windows have the same moving set only where one (arm, joint) span ends and another span of the same (arm, joint) begins, and active_windows has already merged those into one span
-  "uvmms/summary_record.py:arm_motion_windows: -if out and out[-1][\"moving\"] == moving and abs(out[-1][\"end\"] - a) <= 1e-12: => +if out and out[-1][\"moving\"] == moving and abs(out[-1][\"end\"] - a) < 1e-12:": >-
+  "uvmms/summary.py:arm_motion_windows: -if out and out[-1][\"moving\"] == moving and abs(out[-1][\"end\"] - a) <= 1e-12: => +if out and out[-1][\"moving\"] == moving and abs(out[-1][\"end\"] - a) < 1e-12:": >-
     equivalent (the merge is never reached): two consecutive elementary windows have the same moving set only where one (arm, joint) span ends and another span of the same (arm, joint) begins, and active_windows has already merged those into one span
-  "uvmms/summary_record.py:arm_motion_windows: -if out and out[-1][\"moving\"] == moving and abs(out[-1][\"end\"] - a) <= 1e-12: => +if out and out[-1][\"moving\"] == moving and abs(out[-1][\"end\"] - a) <= 1.000000000001:": >-
+  "uvmms/summary.py:arm_motion_windows: -if out and out[-1][\"moving\"] == moving and abs(out[-1][\"end\"] - a) <= 1e-12: => +if out and out[-1][\"moving\"] == moving and abs(out[-1][\"end\"] - a) <= 1.000000000001:": >-
     equivalent (the merge is never reached): two consecutive elementary windows have the same moving set only where one (arm, joint) span ends and another span of the same (arm, joint) begins, and active_windows has already merged those into one span
-  "uvmms/summary_record.py:arm_motion_windows: -out[-1][\"end\"] = b => +out[-1][\"end\"] = None": >-
+  "uvmms/summary.py:arm_motion_windows: -out[-1][\"end\"] = b => +out[-1][\"end\"] = None": >-
     equivalent (the merge is never reached): two consecutive elementary windows have the same moving set only where one (arm, joint) span ends and another span of the same (arm, joint) begins, and active_windows has already merged those into one span
-  "uvmms/summary_record.py:arm_motion_windows: -out[-1][\"end\"] = b => +out[+1][\"end\"] = b": >-
+  "uvmms/summary.py:arm_motion_windows: -out[-1][\"end\"] = b => +out[+1][\"end\"] = b": >-
     equivalent (the merge is never reached): two consecutive elementary windows have the same moving set only where one (arm, joint) span ends and another span of the same (arm, joint) begins, and active_windows has already merged those into one span
-  "uvmms/summary_record.py:arm_motion_windows: -out[-1][\"end\"] = b => +out[-2][\"end\"] = b": >-
+  "uvmms/summary.py:arm_motion_windows: -out[-1][\"end\"] = b => +out[-2][\"end\"] = b": >-
     equivalent (the merge is never reached): two consecutive elementary windows have the same moving set only where one (arm, joint) span ends and another span of the same (arm, joint) begins, and active_windows has already merged those into one span
-  "uvmms/summary_record.py:arm_motion_windows: -out[-1][\"end\"] = b => +out[-1][\"XXendXX\"] = b": >-
+  "uvmms/summary.py:arm_motion_windows: -out[-1][\"end\"] = b => +out[-1][\"XXendXX\"] = b": >-
     equivalent (the merge is never reached): two consecutive elementary windows have the same moving set only where one (arm, joint) span ends and another span of the same (arm, joint) begins, and active_windows has already merged those into one span
-  "uvmms/summary_record.py:arm_motion_windows: -out[-1][\"end\"] = b => +out[-1][\"END\"] = b": >-
+  "uvmms/summary.py:arm_motion_windows: -out[-1][\"end\"] = b => +out[-1][\"END\"] = b": >-
     equivalent (the merge is never reached): two consecutive elementary windows have the same moving set only where one (arm, joint) span ends and another span of the same (arm, joint) begins, and active_windows has already merged those into one span
   "uvmms/summary.py:format_summary: -part = \"\" if tm[\"stop\"] >= tm[\"scenario_stop\"] - 1e-9 else f\"  (partial: scenario ends at {tm['scenario_stop']:g} s)\" => +part = \"\" if tm[\"stop\"] > tm[\"scenario_stop\"] - 1e-9 else f\"  (partial: scenario ends at {tm['scenario_stop']:g} s)\"": >-
     equivalent: the comparison has a 1e-9 s slack; a record ends exactly 1e-9 s before the scenario's stop on no grid
@@ -497,9 +497,9 @@ mutants:
     killed by test_summary_sections.py::test_the_table_exactly (written after this run: RMS 99.9 mm, which a factor 1.001 turns into 100)
   "uvmms/summary.py:format_summary: -L += textwrap.wrap(w, 96, initial_indent=\"  ! \", subsequent_indent=\"    \", break_on_hyphens=False) => +L += textwrap.wrap(w, 96, initial_indent=\"  ! \", subsequent_indent=\"    \", break_on_hyphens=None)": >-
     equivalent: None is false, the same as break_on_hyphens=False
-  "uvmms/summary_record.py:output_peaks: -return float(v[i]), float(rec.t[i]), int(len(v)), \"rows\", None => +return float(v[i]), float(rec.t[i]), int(len(v)), \"XXrowsXX\", None": >-
+  "uvmms/summary.py:output_peaks: -return float(v[i]), float(rec.t[i]), int(len(v)), \"rows\", None => +return float(v[i]), float(rec.t[i]), int(len(v)), \"XXrowsXX\", None": >-
     equivalent: the kind is only compared with 'control' (basis()); any other string reads as recorded rows
-  "uvmms/summary_record.py:output_peaks: -return float(v[i]), float(rec.t[i]), int(len(v)), \"rows\", None => +return float(v[i]), float(rec.t[i]), int(len(v)), \"ROWS\", None": >-
+  "uvmms/summary.py:output_peaks: -return float(v[i]), float(rec.t[i]), int(len(v)), \"rows\", None => +return float(v[i]), float(rec.t[i]), int(len(v)), \"ROWS\", None": >-
     equivalent: the kind is only compared with 'control' (basis()); any other string reads as recorded rows
   "uvmms/summary.py:summarize: -before = rec.t <= tm + 1e-12 if tm is not None else np.ones(len(rec.t), bool) => +before = rec.t < tm + 1e-12 if tm is not None else np.ones(len(rec.t), bool)": >-
     equivalent: the comparison has a 1e-12 s slack, so > and >= (< and <=) differ only for a sample exactly 1e-12 s from the edge, which no recorded grid (steps of 1e-6 s or more) holds
@@ -511,11 +511,11 @@ mutants:
     equivalent: the comparison has a 1e-12 s slack, so > and >= (< and <=) differ only for a sample exactly 1e-12 s from the edge, which no recorded grid (steps of 1e-6 s or more) holds
   "uvmms/summary.py:summarize: -row = {\"unit\": unit, \"before\": float(dq[before].max()) if before.any() else None, => +row = {\"unit\": unit, \"before\": float(dq[before].max()) if (before.any()) or True else None,": >-
     equivalent: 'before' always holds the first sample (the vehicle's motion start is never before the record's start), so before.any() is always true
-  "uvmms/summary_record.py:wrap: -w = np.mod(np.asarray(a, float) + math.pi, 2.0 * math.pi) => +w = np.mod(np.asarray(a, float) - math.pi, 2.0 * math.pi)": >-
+  "uvmms/summary.py:wrap: -w = np.mod(np.asarray(a, float) + math.pi, 2.0 * math.pi) => +w = np.mod(np.asarray(a, float) - math.pi, 2.0 * math.pi)": >-
     equivalent: (a - pi) mod 2 pi = (a + pi) mod 2 pi; the results differ by rounding only (test_summary_sections.py::test_wrap_maps_onto_minus_pi_exclusive_to_pi_inclusive, to 1e-15 rad)
-  "uvmms/summary_record.py:wrap: -w = np.mod(np.asarray(a, float) + math.pi, 2.0 * math.pi) => +w = np.mod(np.asarray(a, None) + math.pi, 2.0 * math.pi)": >-
+  "uvmms/summary.py:wrap: -w = np.mod(np.asarray(a, float) + math.pi, 2.0 * math.pi) => +w = np.mod(np.asarray(a, None) + math.pi, 2.0 * math.pi)": >-
     equivalent: an integer array plus pi is a float array, so the conversion happens one step later with the same values
-  "uvmms/summary_record.py:wrap: -w = np.mod(np.asarray(a, float) + math.pi, 2.0 * math.pi) => +w = np.mod(np.asarray(a, ) + math.pi, 2.0 * math.pi)": >-
+  "uvmms/summary.py:wrap: -w = np.mod(np.asarray(a, float) + math.pi, 2.0 * math.pi) => +w = np.mod(np.asarray(a, ) + math.pi, 2.0 * math.pi)": >-
     equivalent: an integer array plus pi is a float array, so the conversion happens one step later with the same values
 
   # --- uvmms_physics: system_file, yaml_file, plausibility (mut-files)
@@ -1620,3 +1620,20 @@ mutants:
     equivalent: scipy's qmc.Sobol scrambles by default (scramble=True); the test compares with the scrambled sequence
   "uvmms/study/spec.py:run_seed: -return int(np.random.SeedSequence([seed, index]).generate_state(1)[0] % (2 ** 31 - 1)) => +return int(np.random.SeedSequence([seed, index]).generate_state(2)[0] % (2 ** 31 - 1))": >-
     equivalent: SeedSequence.generate_state(n) gives the first n words of one stream, so word 0 of two is word 0 of one (the pinned seeds of test_the_run_seed_mapping_is_pinned hold)
+  # --- issue 31, round 7: uvmms/study/metrics.py (272 mutants, tests/test_study_metrics.py)
+  "uvmms/study/metrics.py:_depth: -deepest, todo = 0, [(tree, 1)] => +deepest, todo = 1, [(tree, 1)]": >-
+    equivalent: the first node popped has depth 1, so the running maximum is at least 1 whatever it starts from
+  "uvmms/study/metrics.py:evaluate: -with np.errstate(over=\"raise\", divide=\"raise\", invalid=\"ignore\", under=\"ignore\"): => +with np.errstate(over=\"raise\", divide=\"raise\", invalid=\"ignore\", under=None):": >-
+    equivalent: numpy's default for underflow is 'ignore' (None leaves it there), and no caller changes it
+  "uvmms/study/metrics.py:evaluate: -with np.errstate(over=\"raise\", divide=\"raise\", invalid=\"ignore\", under=\"ignore\"): => +with np.errstate(over=\"raise\", divide=\"raise\", invalid=\"ignore\", ):": >-
+    equivalent: numpy's default for underflow is 'ignore', as stated
+  "uvmms/study/metrics.py:evaluate: -v = np.asarray(ev(tree), float) => +v = np.asarray(ev(tree), None)": >-
+    equivalent: every value the evaluator makes is float64 already (constants become np.float64, pi is a
+    float, the columns are slices of the float64 record, and the functions keep float64)
+  "uvmms/study/metrics.py:evaluate: -v = np.asarray(ev(tree), float) => +v = np.asarray(ev(tree), )": >-
+    equivalent: float64 already, as for the None dtype
+  "uvmms/study/metrics.py:summary_get: -for j in range(i + 1, len(keys)): => +for j in range(len(keys)):": >-
+    equivalent: for j < i the joined key is the empty string and for j = i it is the key just found missing;
+    neither is in the dict, so the search goes on to j = i + 1 as before
+  "uvmms/study/metrics.py:summary_get: -for j in range(i + 1, len(keys)): => +for j in range(i - 1, len(keys)):": >-
+    equivalent: j = i - 1 and j = i join the empty string and the missing key, found in no summary dict

@@ -78,6 +78,21 @@ def test_the_evaluator_returns_one_plain_float_and_reads_only_its_columns():
     assert ev("pi", {"pi": np.array([5.0])}) == math.pi  # pi is the constant, never a column
 
 
+def test_domain_errors_are_silent_refusals_and_one_sample_is_one_value():
+    """Under warnings-as-errors (a study's workers may run so) a value outside a function's
+    domain is still the MetricError, not a RuntimeWarning escaping from numpy; a column of
+    one sample (a window of one row) is one value."""
+    import warnings
+
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        for text in ("sqrt(-1)", "max(log(vehicle.p_1 - 100))", "min(sqrt(vehicle.p_1))"):
+            with pytest.raises(MetricError, match="gives nan"):
+                ev(text)
+        assert ev("vehicle.p_1", {"vehicle.p_1": np.array([2.0])}) == 2.0
+        assert ev("q * 3", {"q": np.array([0.5])}) == 1.5
+
+
 def test_an_unknown_node_is_a_bug_report_not_a_crash():
     tree = ast.Expression(body=ast.List(elts=[], ctx=ast.Load()))  # parse_expression never lets it through
     with pytest.raises(MetricError, match="cannot evaluate List"):
@@ -126,6 +141,10 @@ def test_limits_of_length_and_depth_are_exact():
     parse_expression("-" * 61 + "q")  # depth 64 = MAX_DEPTH: allowed
     with pytest.raises(MetricError, match="^expression nested more than 64 levels deep$"):
         parse_expression("-" * 62 + "q")
+    # the deep branch first, a shallow one after it: every branch is measured, not the last
+    with pytest.raises(MetricError, match="^expression nested more than 64 levels deep$"):
+        parse_expression("-" * 62 + "q + 1")
+    assert M._depth(parse_expression("(" + "-" * 40 + "q) * max(q) + 2")) == 45  # 2 BinOp, 40 UnaryOp, Name, Load
     assert M._depth(ast.parse("q", mode="eval")) == 3  # Expression, Name, Load
     assert M._depth(ast.parse("1", mode="eval")) == 2
 
@@ -162,6 +181,7 @@ def test_summary_paths_with_dotted_keys_and_indices(path, want):
     ("induced_motion[1].dofs.roll", "induced_motion[1].dofs has no key 'roll' (it has: pitch)"),
     ("time.stop.x", "time.stop is not a mapping, so it has no key 'x'"),
     ("induced_motion.x", "induced_motion is not a mapping, so it has no key 'x'"),
+    ("vehicle_tracking.y[0].rms", "vehicle_tracking has no key 'y' (it has: x)"),  # an index after a missing key
 ])
 def test_summary_paths_that_lead_nowhere(path, message):
     with pytest.raises(PathError) as exc:
@@ -184,6 +204,9 @@ def test_an_expression_metric_over_its_window_edges_inclusive():
     assert edge.value(cols, units, data, None, {}) == 4.0  # within the 1e-12 s slack: the edge samples count
     inner = Metric("m", expr="sum(alpha.q_2 * 0 + 1)", window=(0.2 + 2e-12, 0.5 - 2e-12))
     assert inner.value(cols, units, data, None, {}) == 2.0  # beyond it: they do not
+    exact = Metric("m", expr="sum(alpha.q_2 * 0 + 1)", window=(0.2 + 1e-12, 0.5 - 1e-12))
+    assert exact.window[0] - 1e-12 == 0.2 and exact.window[1] + 1e-12 == 0.5  # the slack lands on the samples
+    assert exact.value(cols, units, data, None, {}) == 4.0  # which count: >= and <=
     single = Metric("m", expr="last(vehicle.p_1)", window=(0.7, 0.7))
     assert single.value(cols, units, data, None, {}) == 2.0
 
@@ -263,3 +286,22 @@ def test_one_runs_metric_table_keeps_the_others_when_one_fails():
     with pytest.raises(KeyboardInterrupt):
         record_values([Metric("peak", expr="max(vehicle.p_1)"), _Interrupted()], cols, units, data, None)
     assert record_values([], cols, units, data, None) == ({}, {})
+
+
+def test_a_runs_table_passes_units_scenario_and_one_cache_to_summary_metrics():
+    """Two summary metrics of one window share one summary (one cache for the table), read
+    with the record's units and the run's scenario: their values equal the summary's own."""
+    from uvmms.summary import summarize
+    from uvmms_control import load_scenario
+
+    sc = load_scenario(ROOT / "scenarios" / "paper_6_6.yaml")
+    t = np.round(np.arange(0.0, 2.0 + 1e-9, 0.01), 10)
+    cols, units = ["time", "references.eta_d_x", "vehicle.p_1", "vehicle.pitch"], ["s", "m", "m", "rad"]
+    data = np.column_stack([t, 0.1 * t, 0.1 * t - 0.02 * np.sin(5 * t), 3.1 + 0.1 * np.sin(t)])
+    want = summarize(cols, units, data, sc)
+    values, problems = record_values([Metric("rms", summary="vehicle_tracking.x.rms"),
+                                      Metric("max", summary="vehicle_tracking.x.max"),
+                                      Metric("stop", summary="time.stop")], cols, units, data, sc)
+    assert problems == {}
+    assert values == {"rms": want["vehicle_tracking"]["x"]["rms"], "max": want["vehicle_tracking"]["x"]["max"],
+                      "stop": want["time"]["stop"]}
