@@ -171,7 +171,7 @@ def merged_last_link(spec: SystemSpec, arm: int, body: BodySpec, port) -> System
                       linear_damping=D_l[np.ix_(fossen_order, fossen_order)], quadratic_damping=np.zeros(6),
                       reference_point=np.zeros(3), reference_rpy=np.zeros(3))
     assert np.allclose(to_spatial_order(hyd.added_mass), M_A)
-    merged = BodySpec(mass=m, inertia=0.5 * (I_c + I_c.T), center_of_gravity=r_g, volume=mf / rho,
+    merged = BodySpec(mass=m, inertia=0.5 * (I_c + I_c.T), center_of_gravity=r_g, volume=link.volume + body.volume,
                       center_of_buoyancy=r_b, added_inertia=np.zeros((3, 3)), linear_damping=np.zeros((3, 3)),
                       angular_damping=np.zeros((3, 3)), hydrodynamics=hyd)
     joints = a.joints[:-1] + (dataclasses.replace(a.joints[-1], link=merged),)
