@@ -13,7 +13,7 @@ from uvmms_physics.system_file import parse_system
 
 from ..common.input_checks import bad_quaternion
 from ..common.slave import PlantSlave, UnitError
-from ..common.variables import MA6, SPATIAL_ACC, SYM6, TWIST, WRENCH, Table
+from ..common.variables import MA6, SPATIAL_ACC, SYM6, TWIST, WRENCH, Table, per_second
 
 _IU = np.array([int(ij[0]) - 1 for ij in SYM6])
 _JU = np.array([int(ij[1]) - 1 for ij in SYM6])
@@ -50,6 +50,15 @@ def payload_table(d: dict) -> Table:
           kind="linear_velocity", frame="world")
     t.add("a_f", ["a_f_1", "a_f_2", "a_f_3"], "input", "m/s2", "fluid acceleration, world frame",
           list(env["fluid_acceleration"]), kind="linear_acceleration", frame="world")
+    # the rates make the port's motion an interpolated (coupled) input: the corrector's
+    # exchange at t+H then brings this unit's (Ma, b) at t+H to the carrier (second order;
+    # without them the carrier interpolated a b evaluated at the port's motion of t)
+    t.add("vA_rate", [f"vA_{i}_rate" for i in range(1, 7)], "input", per_second(TWIST),
+          "time rate of vA_* over the coming step", kind="twist_rate", frame="attachment")
+    t.add("aA_rate", [f"aA_{i}_rate" for i in range(1, 7)], "input", per_second(SPATIAL_ACC),
+          "time rate of aA_* over the coming step", kind="spatial_acceleration_rate", frame="attachment")
+    t.add("QA_rate", [f"QA_{i}_rate" for i in range(1, 5)], "input", "1/s", "time rate of QA_* over the coming step",
+          kind="attitude_rate", frame="attachment")
     motion = tuple(t.group_names("vA", "QA", "pA"))
     t.add("Ma", [f"Ma_{ij}" for ij in SYM6], "output", MA6,
           "articulated inertia at C: I_RB + M_A while carried, 0 once free (upper triangle)", depends_on=(),
