@@ -59,6 +59,10 @@ class Algorithm:
     def initialize(self) -> None:
         pass
 
+    def restart(self) -> None:
+        """After an event at a communication point (``orchestrator.events``): forget
+        whatever was remembered from before it."""
+
     def step(self, t: float, H: float) -> None:  # pragma: no cover - abstract
         raise NotImplementedError
 
@@ -112,6 +116,9 @@ class PredictorCorrector(Algorithm):
         self.cv_prev = None
         self.cv_t = np.empty_like(plan.cv)
         self.rates = np.zeros_like(plan.cv)
+
+    def restart(self):
+        self.cv_prev = None  # no extrapolation across an event: the predictor starts again
 
     def step(self, t, H):
         plan, coupled, corrections = self.plan, self.coupled, self.corrections

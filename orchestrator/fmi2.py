@@ -224,6 +224,10 @@ class FmuInstance:
         self.time = start_time
         self._call("setupExperiment", lambda: self.fmu.setupExperiment(startTime=start_time, stopTime=stop_time))
 
+    def reset(self) -> None:
+        """fmi2Reset: back to the state after instantiation (an event re-initialises it)."""
+        self._call("fmi2Reset", self.fmu.reset)
+
     def enter_init(self) -> None:
         self._call("enterInitializationMode", self.fmu.enterInitializationMode)
 

@@ -52,6 +52,7 @@ import threading
 import numpy as np
 
 from .algorithms import ALGORITHM_CLASSES
+from .events import reinitialise
 from .fmu import open_fmu
 from .plan import ExchangePlan
 from .recording import SignalRecorder  # noqa: F401  (an observer; its home was this module)
@@ -123,7 +124,7 @@ class Execution:
 
     def __init__(self, system: SystemStructure, *, step_size: float, start_time: float = 0.0,
                  algorithm: str = "predictor-corrector", corrections: int = 1, observers=(),
-                 options: dict | None = None):
+                 options: dict | None = None, events=()):
         if algorithm not in ALGORITHM_CLASSES:
             raise ValueError(f"Unknown algorithm {algorithm!r}. Must be one of {', '.join(ALGORITHM_CLASSES)}.")
         if not step_size > 0:
@@ -138,6 +139,8 @@ class Execution:
         self.corrections = int(corrections)
         self.options = dict(options or {})
         self.observers = list(observers)
+        self.events = list(events)  # orchestrator.events.EventSource: checked at every communication point
+        self.stop_time: float | None = None
         self.units: list = []
         self.k = 0
         self.loops: list[str] = []
@@ -178,6 +181,7 @@ class Execution:
 
     def _initialize(self, stop_time: float | None) -> None:
         sysm = self.system
+        self.stop_time = stop_time
         for c in sysm.components:
             self.units.append(c.unit(c.name) if c.unit is not None else open_fmu(c.name, c.fmu))
         self.index = {c.name: i for i, c in enumerate(sysm.components)}
@@ -229,6 +233,10 @@ class Execution:
     def step(self) -> None:
         """One step of the algorithm (``orchestrator.algorithms``), then the checks and observers."""
         try:
+            for ev in self.events:  # orchestrator.events: at the communication point, before the step
+                changes = ev.check(self, self.time)
+                if changes is not None:
+                    reinitialise(self, changes, self.time)
             self.algo.step(self.time, self.H)
         except UnitFailure as exc:
             raise SimulationError(str(exc), exc.unit, exc.time) from None

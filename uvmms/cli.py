@@ -330,7 +330,7 @@ def _coarse_run(sc, csv_path, meta):
         if getattr(sc, "payload", None) is not None:  # merged into the last link while carried
             from uvmms_control.payload_reference import payload_record, run_monolithic_payload
 
-            res, *pl = run_monolithic_payload(sc, with_impulse=True)
+            res, *pl = run_monolithic_payload(sc, with_impulse=True, with_events=True)
             peaks = monolithic_control_peaks(sc, res)
             columns, units, data = monolithic_record(sc, res)
             names, pu, cols = payload_record(sc, res, *pl)  # the payload's columns, as the co-simulation names them

@@ -20,8 +20,8 @@ import numpy as np
 
 import uvmms_physics as up
 from uvmms_physics import coarse
-from uvmms_physics.layout import SL_NU
-from uvmms_physics.payload import PayloadUnit, end_effector_frame, merged_last_link
+from uvmms_physics.impulse import capture, port_pose, release_state
+from uvmms_physics.payload import PayloadUnit, merged_last_link
 
 from .scenario import SampledController
 
@@ -60,12 +60,73 @@ def _joined(a, b):
         tau=np.vstack([a.tau, b.tau[1:]]), w_thr=np.vstack([a.w_thr, b.w_thr[1:]]), info=a.info)
 
 
-def run_monolithic_payload(sc, step_size: float | None = None, with_impulse: bool = False):
+class _Snapshot:
+    """The sampled controller, its state kept just before its sample at t_event: a
+    segment ending at an impact samples the state before it there (its record's last
+    row); ``rewind`` takes that sample back so that the next segment samples the state
+    after the impact (in co-simulation the controllers sample after the event's sweep)."""
+
+    def __init__(self, ctrl, t_event: float):
+        self.ctrl, self.t_event, self.state = ctrl, t_event, None
+
+    def __call__(self, t, x):
+        if abs(t - self.t_event) < 1e-9 * max(1.0, abs(t)) and self.state is None:
+            self.state, self.n_log = self.ctrl.get_state(), len(self.ctrl.log)
+        return self.ctrl(t, x)
+
+    def rewind(self) -> None:
+        if self.state is not None:
+            self.ctrl.set_state(self.state)
+            del self.ctrl.log[self.n_log:]
+
+
+def _free_path(sc, x0, t_from, t_to, h, n_sub):
+    """(unit, (N, 13) states on the control grid) of the free (or held) payload from x0."""
+    p = sc.payload
+    fb = PayloadUnit(sc.model.spec, p.body, carried=False, n_substeps=n_sub, x0=x0,
+                     fixed=p.fixture == "world" and t_from <= sc.start_time)
+    out = [fb.x.copy()]
+    for _ in range(int(round((t_to - t_from) / h))):
+        fb.step(h)
+        out.append(fb.x.copy())
+    return fb, np.array(out)
+
+
+def _pickup_time(sc, h, dt, n_sub, x_free0, t_end):
+    """(capture time on the control grid or None, (distance, angle, t) at it or the closest
+    one): the bare system and the free payload from the start to the last candidate
+    time (t1; with ``pickup_after``: up to t_end), every control step."""
+    p = sc.payload
+    t1 = p.pickup_time
+    t_last = t1 if not p.pickup_after else t_end
+    if not t1 < t_end + 1e-12:
+        return None, None
+    seg = coarse.simulate(sc.model, sc.x0(), t_last, dt, SampledController(sc, step_size=h), control_dt=h,
+                          record_dt=h, t0=sc.start_time)
+    _, free = _free_path(sc, x_free0, sc.start_time, t_last, h, n_sub)
+    closest = None
+    for i, (t, x) in enumerate(zip(seg.t, seg.x)):
+        if t < t1 - 1e-9 * h or t > t_end - 1e-9 * h:
+            continue
+        d, a = p.grasp_offset(sc.model, x, free[i])
+        if closest is None or d < closest[0]:
+            closest = (d, a, float(t))
+        if p.within(d, a):
+            return float(t), (d, a, float(t))
+    return None, closest
+
+
+def run_monolithic_payload(sc, step_size: float | None = None, with_impulse: bool = False,
+                           with_events: bool = False):
     """(SimulationResult of the system on the record grid, payload states (N, 13) on the
-    same grid [p, Q, nu]: the end-effector frame while carried, the free body otherwise).
-    ``with_impulse``: also the pick-up's impulse I (v_C - v_p) (6,) (zeros without one).
-    The co-simulation's convention at a switch: the row at t1 is still free, at t2 still
-    carried."""
+    same grid [p, Q, nu]: the port frame while carried, the free body otherwise).
+    ``with_impulse``: also the pick-up's impulse P (6,) on the system at the port (zeros
+    without one); ``with_events``: also the events' log (as the co-simulation's
+    ``info["events"]``). The pick-up is an inelastic impact (``uvmms_physics.impulse``)
+    at the communication point where it happens (t1 if the jaw is within the grasp
+    tolerance then; with ``pickup_after`` the first point from t1 on where it is); the
+    release at t2 keeps every velocity. The co-simulation's convention at a switch: the
+    row at the pick-up is still free (its left limit), at t2 still carried."""
     p = sc.payload
     problem = monolithic_problem(sc)
     if problem:
@@ -74,18 +135,45 @@ def run_monolithic_payload(sc, step_size: float | None = None, with_impulse: boo
     dt = min(sc.integration_step, h)
     rec = h * max(1, round(sc.record.interval / h))
     n_rec, n_sub = int(round(rec / h)), int(round(h / dt))
-    t1 = sc.start_time if p.carried_at_start else min(p.pickup_time, sc.stop_time)
     t2 = min(p.release_time, sc.stop_time)
-    k, pos, rpy = p.port(sc.model)
-    merged = up.build_model(merged_last_link(sc.model.spec, p.arm, p.body, (pos, rpy)))
+    port = p.port(sc.model)[1:]
+    merged = up.build_model(merged_last_link(sc.model.spec, p.arm, p.body, port))
+    I_p = PayloadUnit(sc.model.spec, p.body).I
+    events, impulse = [], np.zeros(6)
+    x_free0 = None
+    if p.carried_at_start:
+        t1 = sc.start_time
+    else:
+        x_free0 = p.free_start(sc.model, sc.x0())
+        t1, seen = _pickup_time(sc, h, dt, n_sub, x_free0, min(t2, sc.stop_time))
+        if t1 is None:
+            if seen is not None:
+                events.append({"event": "missed pick-up", "time": seen[2], "distance": seen[0], "angle": seen[1]})
+            t1 = t2 = sc.stop_time  # never carried
     ctrl = SampledController(sc, step_size=h)
+    snap = _Snapshot(ctrl, t1)
     on_grid = lambda t: abs((t - sc.start_time) / rec - round((t - sc.start_time) / rec)) < 1e-6  # noqa: E731
     seg_rec = rec if all(on_grid(t) for t in (t1, t2)) else h  # a switch between rows: record every step
     res, x, t = None, sc.x0(), sc.start_time
-    at = {t: x}  # the whole-system state at each switch
+    at = {t: x}  # the whole-system state at each switch (the right limit)
+    before = None
     for model, t_end in ((sc.model, t1), (merged, t2), (sc.model, sc.stop_time)):  # free, carried, free
         if t_end > t + 1e-12:
-            seg = coarse.simulate(model, x, t_end, dt, ctrl, control_dt=h, record_dt=seg_rec, t0=t)
+            if model is merged and not p.carried_at_start:  # the capture: an impact at t
+                fb, before = _free_path(sc, x_free0, sc.start_time, t, h, n_sub)
+                c = capture(sc.model, x, p.arm, port, I_p, before[-1])
+                d, a = p.grasp_offset(sc.model, x, before[-1])
+                nq = sc.model.nq
+                events.append({"event": "pick-up", "time": t, "distance": d, "angle": a,
+                               "impulse": (-c.impulse).tolist(),  # the payload's momentum change, at C "energy_before": c.energy_before,
+                               "energy_lost": c.energy_lost, "vehicle_jump": c.du[:6].tolist(),
+                               "joint_jump": c.du[6:6 + nq].tolist()})
+                impulse = -c.impulse
+                x = c.x
+                snap.rewind()  # the controllers sample the state after the impact at t, as the units' do
+            elif model is sc.model and t > t1 + 1e-12 and t_end > t:  # the release at t2
+                events.append({"event": "release", "time": t, "energy_lost": 0.0, "impulse": [0.0] * 6})
+            seg = coarse.simulate(model, x, t_end, dt, snap, control_dt=h, record_dt=seg_rec, t0=t)
             res, x, t = _joined(res, seg), seg.x[-1], t_end
             at[t_end] = x
     if seg_rec != rec:  # back on the record grid
@@ -93,22 +181,11 @@ def run_monolithic_payload(sc, step_size: float | None = None, with_impulse: boo
         res = dataclasses.replace(res, t=res.t[keep], x=res.x[keep], rpy=res.rpy[keep],
                                   w_arm_on_vehicle=res.w_arm_on_vehicle[keep], tau=res.tau[keep],
                                   w_thr=res.w_thr[keep])
-
-    def free_path(x0, t_from, t_to):  # the free body on the control grid, from x0 at t_from
-        fb = PayloadUnit(sc.model.spec, p.body, carried=False, n_substeps=n_sub, x0=x0)
-        out = [fb.x.copy()]
-        for _ in range(int(round((t_to - t_from) / h))):
-            fb.step(h)
-            out.append(fb.x.copy())
-        return fb, np.array(out)
-
-    impulse, before, after = np.zeros(6), None, None
-    if not p.carried_at_start:
-        fb, before = free_path(p.free_start(sc.model, sc.x0()), sc.start_time, t1)
-        if t1 < sc.stop_time:  # picked up: the end effector's twist at once
-            impulse = fb.I @ (end_effector_frame(sc.model, at[t1], p.arm)[SL_NU] - before[-1, SL_NU])
-    if t2 < sc.stop_time:  # released: a free body from the end-effector frame at t2
-        after = free_path(end_effector_frame(sc.model, at[t2], p.arm), t2, sc.stop_time)[1]
+    if x_free0 is not None and before is None:  # never picked up: free (or held) throughout
+        before = _free_path(sc, x_free0, sc.start_time, sc.stop_time, h, n_sub)[1]
+    after = None
+    if t2 < sc.stop_time:  # released: a free body from the port frame at t2
+        after = _free_path(sc, release_state(sc.model, at[t2], p.arm, port), t2, sc.stop_time, h, n_sub)[1]
     states = []
     for t, x in zip(res.t, res.x):
         if before is not None and t <= t1 + 1e-9:
@@ -116,12 +193,14 @@ def run_monolithic_payload(sc, step_size: float | None = None, with_impulse: boo
         elif after is not None and t > t2 + 1e-9:
             states.append(after[int(round((t - t2) / h))])
         else:
-            states.append(end_effector_frame(sc.model, x, p.arm))
+            pC, RC, vC = port_pose(sc.model, x, p.arm, port)
+            states.append(np.r_[pC, up.spatial.rot_to_quat(RC), vC])
     states = np.array(states)
-    return (res, states, impulse) if with_impulse else (res, states)
+    out = (res, states) + ((impulse,) if with_impulse else ()) + ((events,) if with_events else ())
+    return out
 
 
-def payload_record(sc, res, states, impulse=None) -> tuple[list[str], list[str], np.ndarray]:
+def payload_record(sc, res, states, impulse=None, events=None) -> tuple[list[str], list[str], np.ndarray]:
     """The payload's columns of a monolithic record, named as the co-simulation records
     them: ``payload.p_*`` (m), ``payload.nu_*``, ``payload.carried`` (1 while carried; the
     row at t1 still free, at t2 still carried) and, with a pick-up, ``payload.impulse_*``
@@ -129,6 +208,8 @@ def payload_record(sc, res, states, impulse=None) -> tuple[list[str], list[str],
     p = sc.payload
     t = np.asarray(res.t)
     t1 = -np.inf if p.carried_at_start else p.pickup_time
+    if events is not None and not p.carried_at_start:  # when it happened (never: inf)
+        t1 = next((e["time"] for e in events if e["event"] == "pick-up"), np.inf)
     carried = ((t > t1 + 1e-9) & (t <= p.release_time + 1e-9)).astype(float)
     names = [f"payload.p_{i}" for i in (1, 2, 3)] + [f"payload.nu_{i}" for i in range(1, 7)] + ["payload.carried"]
     units = ["m"] * 3 + ["rad/s"] * 3 + ["m/s"] * 3 + ["1"]

@@ -4,11 +4,15 @@ payload receives that port's motion and sends its (M_a, b) = (I, b) up, as a lin
 from __future__ import annotations
 
 import dataclasses
+import math
+
+import numpy as np
 
 from fmus.build import UnitSpec, link_name
 
 from fmus.payload.slave import NEVER
 from orchestrator.fmu_files import variables
+from orchestrator.master import SimulationError
 from orchestrator.ports import PortBoard
 from orchestrator.system import Component, Connection
 from uvmms_physics.spatial import quat_to_rot, rpy_from_rot
@@ -30,17 +34,19 @@ def with_payload(plant: list[UnitSpec], scenario, refined: bool) -> list[UnitSpe
         return plant
     name = carrier(scenario, refined)
     out = []
+    _, pos, rpy = p.port(scenario.model)  # the payload's body frame while carried (its grasp frame at the jaw)
     for u in plant:
         if u.name == name:
             d = dict(u.defaults)
-            d["ports"] = [{"link": len(d["arm"]["joints"]), "position": list(d["arm"]["end_effector"]),
-                           "rpy": [0.0, 0.0, 0.0]}]
+            d["ports"] = [{"link": len(d["arm"]["joints"]), "position": [float(v) for v in pos],
+                           "rpy": [float(v) for v in rpy]}]
             u = dataclasses.replace(u, defaults=d)
         out.append(u)
     env = plant[0].defaults["environment"]
     d = {"environment": env, "body": p.body_dict, "release_time": min(p.release_time, NEVER)}
-    if not p.carried_at_start:  # free from the start, picked up at t1 (its start pose: a parameter)
-        d.update(carried=False, attach_time=p.pickup_time)
+    if not p.carried_at_start:  # free (or held) from the start (its start pose: a parameter); the master
+        d.update(carried=False, fixture=int(p.fixture == "world"))  # picks it up (PayloadEvents), not the
+        # unit: attach_time stays "never"
     out.append(UnitSpec("payload", NAME, d))
     return out
 
@@ -53,7 +59,7 @@ def _start_parameters(scenario) -> dict:
     x = p.free_start(scenario.model, scenario.x0())
     rpy = rpy_from_rot(quat_to_rot(x[3:7]))
     return {**{f"p0_{i + 1}": float(x[i]) for i in range(3)}, **{f"rpy0_{i + 1}": float(rpy[i]) for i in range(3)},
-            **{f"nu0_{i + 1}": float(x[7 + i]) for i in range(6)}}
+            **{f"Q0_{i + 1}": float(x[3 + i]) for i in range(4)}, **{f"nu0_{i + 1}": float(x[7 + i]) for i in range(6)}}
 
 
 def release_connection(scenario, components: list[Component]) -> list[Connection]:
@@ -91,3 +97,174 @@ def payload_system(scenario, board: PortBoard, refined: bool, n_sub: int, replac
     signals += [f"{NAME}.impulse_{i}" for i in range(1, 7)] if not scenario.payload.carried_at_start else []
     params = {} if replaced else {"n_substeps": n_sub, **_start_parameters(scenario)}
     return [Component(NAME, str(board.path(NAME)), params)], cons, signals
+
+
+class PayloadEvents:
+    """The payload's events for the master (``orchestrator.events``): the pick-up (at t1,
+    or from t1 on with ``pickup: {after: ...}``, when the jaw's frame is within the grasp
+    tolerance of the payload's grasp frame) as an inelastic impact of the whole system
+    (``uvmms_physics.impulse.capture``: the vehicle's and every joint's velocity jump, the
+    payload takes the port's twist), and the release at t2 (the payload leaves as a free
+    body with the port's pose and twist, no jump). Each re-initialises the units it changes
+    at that communication point. ``log``: one entry per event (time, jaw distance and
+    angle, impulse, energy lost, the vehicle's and the joints' jumps); ``notes``: what
+    the run says once (a pick-up that did not happen and why)."""
+
+    def __init__(self, scenario, refined: bool, H: float):
+        from uvmms_physics.payload import PayloadUnit
+
+        self.sc, self.refined, self.H = scenario, refined, float(H)
+        self.p = p = scenario.payload
+        self.model = scenario.model
+        self.port = p.port(self.model)[1:]
+        self.I_p = PayloadUnit(self.model.spec, p.body).I
+        self.carried = p.carried_at_start
+        self.picked = p.carried_at_start
+        self.released = False
+        self.closest = None  # (distance, angle, t) before a pick-up
+        self.log: list[dict] = []
+        self.notes: list[str] = []
+        self._tr = None
+
+    # -- reading the units --------------------------------------------------------------
+    def _plant_names(self):
+        from fmus.build import link_name
+
+        out = []
+        for a in self.model.spec.arms:
+            L = len(a.joints)
+            out.append([(link_name(a.name, l), 1) for l in range(1, L + 1)] if self.refined
+                       else [(a.name, l) for l in range(1, L + 1)])
+        return out
+
+    def _transfers(self, ex):
+        if self._tr is None:
+            u = ex.units
+            veh = u[ex.index["vehicle"]]
+            tv = veh.transfer([f"p_{i}" for i in (1, 2, 3)] + [f"Q_{i}" for i in (1, 2, 3, 4)]
+                              + [f"nu_{i}" for i in range(1, 7)])
+            joints = []
+            for arm in self._plant_names():
+                for unit, l in arm:
+                    joints.append((unit, l, u[ex.index[unit]].transfer([f"q_{l}", f"qd_{l}"])))
+            pl = u[ex.index[NAME]].transfer([f"p_{i}" for i in (1, 2, 3)] + [f"Q_{i}" for i in (1, 2, 3, 4)]
+                                           + [f"nu_{i}" for i in range(1, 7)])
+            self._tr = (tv, joints, pl)
+        return self._tr
+
+    def _state(self, ex):
+        """(whole-system state x (13 + 2nq), payload state (13)) from the units at their time."""
+        tv, joints, pl = self._transfers(ex)
+        xv = ex.units[ex.index["vehicle"]].get(tv).copy()
+        qq = np.array([ex.units[ex.index[unit]].get(t).copy() for unit, _, t in joints]).reshape(-1, 2)
+        xp = ex.units[ex.index[NAME]].get(pl).copy()
+        return np.r_[xv, qq[:, 0], qq[:, 1]], xp
+
+    def _reinit_plant(self, x) -> dict:
+        """Start values of the vehicle and every joint unit for whole-system state x."""
+        from uvmms_physics.spatial import quat_to_rot, rpy_from_rot
+
+        rpy = rpy_from_rot(quat_to_rot(x[3:7] / np.linalg.norm(x[3:7])))
+        out = {"vehicle": {**{f"p0_{i + 1}": float(x[i]) for i in range(3)},
+                           **{f"rpy0_{i + 1}": float(rpy[i]) for i in range(3)},
+                           **{f"nu0_{i + 1}": float(x[7 + i]) for i in range(6)}}}
+        nq = self.model.nq
+        j = 0
+        for arm in self._plant_names():
+            for unit, l in arm:
+                out.setdefault(unit, {}).update({f"q0_{l}": float(x[13 + j]), f"qd0_{l}": float(x[13 + nq + j])})
+                j += 1
+        return out
+
+    @staticmethod
+    def _free_values(xp, *, carried: bool) -> dict:
+        from uvmms_physics.spatial import quat_to_rot, rpy_from_rot
+
+        rpy = rpy_from_rot(quat_to_rot(xp[3:7] / np.linalg.norm(xp[3:7])))
+        return {"carried0": int(carried), **{f"p0_{i + 1}": float(xp[i]) for i in range(3)},
+                **{f"rpy0_{i + 1}": float(rpy[i]) for i in range(3)},
+                **{f"Q0_{i + 1}": float(xp[3 + i]) for i in range(4)},
+                **{f"nu0_{i + 1}": float(xp[7 + i]) for i in range(6)}}
+
+    # -- the event source -----------------------------------------------------------------
+    def check(self, ex, t: float):
+        p, eps = self.p, 1e-9 * self.H
+        if not self.picked and t >= p.pickup_time - eps and t < p.release_time - eps:
+            x, xp = self._state(ex)
+            dist, ang = p.grasp_offset(self.model, x, xp)
+            if self.closest is None or dist < self.closest[0]:
+                self.closest = (dist, ang, t)
+            if p.within(dist, ang):
+                return self._capture(t, x, xp, dist, ang)
+            if not p.pickup_after:  # at t1 only: said once, not picked up
+                self.picked = True  # no further attempt
+                self._missed(t, dist, ang)
+            return None
+        if self.carried and not self.released and t >= p.release_time - eps:
+            x, xp = self._state(ex)  # carried: the payload's outputs are the port's pose and twist
+            self.carried, self.released = False, True
+            self.log.append({"event": "release", "time": t, "energy_lost": 0.0, "impulse": [0.0] * 6})
+            return {NAME: {**self._free_values(xp, carried=False), "fixture0": 0}}
+        return None
+
+    def _missed(self, t, dist, ang):
+        p = self.p
+        msg = (f"payload: not picked up at t = {t:g} s: the jaw ({p.arm_name}'s end effector) is {dist:.4g} m and "
+               f"{math.degrees(ang):.3g} deg from the payload's grasp frame (tolerance {p.tolerance[0]:g} m, "
+               f"{math.degrees(p.tolerance[1]):g} deg)")
+        self.log.append({"event": "missed pick-up", "time": t, "distance": dist, "angle": ang})
+        if p.strict:
+            raise PickupMissed(msg, t)
+        self.notes.append(msg)
+
+    def finish(self, t_end: float) -> None:
+        """At the end of a run: a pick-up ``after`` t1 that never happened is said (or raised)."""
+        p = self.p
+        if not self.picked and p.pickup_after and self.closest is not None:
+            self.picked = True
+            d, a, t = self.closest
+            self._missed(t, d, a)
+
+    def _capture(self, t, x, xp, dist, ang):
+        from uvmms_physics.impulse import capture
+
+        c = capture(self.model, x, self.p.arm, self.port, self.I_p, xp)
+        self.picked = self.carried = True
+        nq = self.model.nq
+        self.log.append({"event": "pick-up", "time": t, "distance": dist, "angle": ang,
+                         "impulse": (-c.impulse).tolist(),  # the payload's momentum change, at C "energy_before": c.energy_before,
+                         "energy_lost": c.energy_lost, "vehicle_jump": c.du[:6].tolist(),
+                         "joint_jump": c.du[6:6 + nq].tolist()})
+        out = self._reinit_plant(c.x)
+        out[NAME] = {"carried0": 1, **{f"J0_{i + 1}": float(-c.impulse[i]) for i in range(6)}}
+        return out
+
+
+class PickupMissed(SimulationError):
+    """A pick-up with ``strict`` that did not happen (the jaw too far from the grasp frame)."""
+
+    def __init__(self, message: str, time: float | None = None):
+        super().__init__(message, NAME, time)
+
+
+def events(scenario, ss, info: dict) -> list:
+    """The event sources of a run of ``scenario`` (system ``ss``): [PayloadEvents] with our
+    payload unit, else none (a user's tool FMU keeps its own switching). ``info`` gets the
+    events' log (``info["events"]``) and the notes."""
+    p = scenario.payload
+    if p is None or NAME not in ss.specs:
+        return []
+    ev = PayloadEvents(scenario, bool(ss.aliases), ss.step_size)
+    info["events"] = ev.log
+    info.setdefault("notes", [])
+    return [ev]
+
+
+def finished(sources: list, result, t_end: float):
+    """The run's result, with what the event sources say at the end in its notes."""
+    for ev in sources:
+        ev.finish(t_end)
+        notes = result.info.setdefault("notes", [])
+        notes += [n for n in ev.notes if n not in notes]
+        result.info["events"] = ev.log
+    return result

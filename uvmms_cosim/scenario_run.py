@@ -282,10 +282,11 @@ def run_scenario_cosim(scenario, *, algorithm: str = "predictor-corrector", step
     if ss.aliases:  # the refined approach's units carry the joints: their names for the plant inputs
         fwd = {v: k for k, v in ss.aliases.items()}
         peaks = {fwd.get(s, s): b for s, b in peaks.items()}
-    return run_system(ss.system, step_size=ss.step_size, stop_time=t_end, start_time=scenario.start_time,
-                      signals=ss.signals, algorithm=algorithm, corrections=corrections, record_interval=rec_dt,
-                      csv_path=csv_path, progress=progress, info=info, peaks=peaks, rename=ss.aliases,
-                      keep_rows=keep_rows)
+    events = payload_wiring.events(scenario, ss, info)  # the pick-up and the release, at communication points
+    return payload_wiring.finished(events, run_system(
+        ss.system, step_size=ss.step_size, stop_time=t_end, start_time=scenario.start_time, signals=ss.signals,
+        algorithm=algorithm, corrections=corrections, record_interval=rec_dt, csv_path=csv_path, progress=progress,
+        info=info, peaks=peaks, rename=ss.aliases, keep_rows=keep_rows, events=events), t_end)
 
 
 def control_peak_signals(scenario) -> dict:

@@ -50,9 +50,10 @@ class PayloadUnit:
     (True: released at the next step). Outputs: Ma, b (zero once free), x."""
 
     def __init__(self, spec: SystemSpec, body: BodySpec, *, carried: bool = True, release_time: float = math.inf,
-                 attach_time: float = math.inf, n_substeps: int = 1, x0=None):
+                 attach_time: float = math.inf, n_substeps: int = 1, x0=None, fixed: bool = False):
         """``x0``: the free body's initial state [p, Q, nu] (a payload free from the start,
-        to be picked up at ``attach_time``); default at the origin, at rest."""
+        to be picked up at ``attach_time``); default at the origin, at rest. ``fixed``: not
+        carried, it is held where x0 puts it (a fixture in the world), at rest."""
         veh = VehicleSpec(body=body, fixed=False, thruster_matrix=np.zeros((6, 0)), thruster_min=np.zeros(0),
                           thruster_max=np.zeros(0))
         self.free_body = VehicleUnit(dataclasses.replace(spec, vehicle=veh, arms=()), x0, ports=[],
@@ -60,6 +61,9 @@ class PayloadUnit:
         self.model = self.free_body.model
         self.P = 0  # no ports of its own: a leaf of the port tree
         self.mode = CARRIED if carried else FREE
+        self.fixed = bool(fixed)
+        if self.fixed:
+            self.free_body.x[SL_NU] = 0.0
         self.release_time, self.attach_time = float(release_time), float(attach_time)
         self.t = 0.0
         self.release = False
@@ -106,12 +110,12 @@ class PayloadUnit:
         eps = 1e-9 * max(H, 1e-300)
         if self.mode == CARRIED and (self.release or self.t >= self.release_time - eps):
             self._follow_port()  # leaves with the port's pose and twist: no impulse
-            self.mode, self.t_released = FREE, self.t
+            self.mode, self.t_released, self.fixed = FREE, self.t, False
         elif (self.mode == FREE and self.t_released < self.attach_time - eps <= self.t
               and self.t < self.release_time - eps):
             self.impulse[:] = self.I @ (self.vA - self.x[SL_NU])  # inelastic: momentum change of the payload
             self.mode = CARRIED
-        if self.mode == FREE:
+        if self.mode == FREE and not self.fixed:
             fb = self.free_body
             fb.v_f[:], fb.a_f[:] = self.v_f, self.a_f
             fb.step(H)
@@ -201,14 +205,23 @@ class PayloadSpecError(ValueError):
         super().__init__("; ".join(f"{f}: {m}" for f, m in problems))
 
 
+DEFAULT_TOLERANCE = (0.005, math.radians(5.0))  # m, rad: the jaw's grasp frame vs the payload's
+FIXTURES = ("none", "world")  # before the pick-up: a free body, or held fixed in the world
+
+
 @dataclasses.dataclass(frozen=True)
 class PayloadSpec:
-    """A scenario's payload: ``body`` at the end effector of arm ``arm`` (its frame = the
-    end-effector frame, axes of the last link). Carried from the start, or, with
-    ``pickup_time`` t1, a free body from ``initial_state`` (what it does not give: the
-    end-effector frame's pose at the scenario's initial state, at rest) picked up at t1 (inelastic). Released at
-    ``release_time`` t2 (inf: never) or when the unit output ``release_signal``
-    ("unit.variable", co-simulation only) exceeds 0.5, whichever comes first."""
+    """A scenario's payload: ``body`` at the end effector of arm ``arm``: carried, the
+    jaw's frame E (the end-effector frame, last-link axes) coincides with the payload's
+    grasp frame G (``grasp`` = (position, rpy) of G in the payload's body frame; default
+    its origin and axes). Carried from the start, or, with ``pickup_time`` t1, a free body
+    (or one held by a world ``fixture``) from ``initial_state`` (what it does not give:
+    the carried pose at the scenario's initial state, at rest) picked up (an inelastic
+    impact, ``uvmms_physics.impulse``) at t1 if E is within ``tolerance`` = (m, rad) of G
+    then, or (``pickup_after``) at the first communication point from t1 on where it is;
+    otherwise not, said once (``strict``: an error). Released at ``release_time`` t2
+    (inf: never) or when the unit output ``release_signal`` ("unit.variable",
+    co-simulation only) exceeds 0.5, whichever comes first."""
 
     arm: int
     arm_name: str
@@ -218,21 +231,48 @@ class PayloadSpec:
     pickup_time: float = math.inf
     release_signal: tuple[str, str] | None = None  # (unit, output variable)
     initial_state: dict | None = None  # any of position (3,) m, rpy (3,) rad, twist (6,) body axes; before a pick-up
+    grasp: tuple = ((0.0, 0.0, 0.0), (0.0, 0.0, 0.0))  # G in the body frame: position (m), rpy (rad)
+    tolerance: tuple = DEFAULT_TOLERANCE  # (position m, angle rad)
+    pickup_after: bool = False  # True: the first point from pickup_time on within tolerance
+    strict: bool = False  # a pick-up that does not happen is an error
+    fixture: str = "none"  # before the pick-up: "none" (a free body) or "world" (held where it starts)
 
     @property
     def carried_at_start(self) -> bool:
         return not math.isfinite(self.pickup_time)
 
     def port(self, model) -> tuple:
-        """(link l, position, rpy) of the port frame on the arm's last link."""
+        """(link l, position, rpy) of the port frame C on the arm's last link: the
+        payload's body frame while carried, T_C = T_E T_G^-1 (E: the end effector)."""
         a = model.spec.arms[self.arm]
-        return len(a.joints), np.asarray(a.end_effector, float), np.zeros(3)
+        T_G = spatial.homogeneous(spatial.rot_from_rpy(*self.grasp[1]), np.asarray(self.grasp[0], float))
+        T_E = spatial.homogeneous(np.eye(3), np.asarray(a.end_effector, float))
+        T = T_E @ np.linalg.inv(T_G)
+        return len(a.joints), T[:3, 3].copy(), spatial.rpy_from_rot(T[:3, :3])
+
+    def grasp_offset(self, model, x, x_p) -> tuple[float, float]:
+        """(distance m, angle rad) between the jaw's frame E at whole-system state x and the
+        payload's grasp frame G at its state x_p = [p, Q, ...]."""
+        from .impulse import port_pose
+
+        a = model.spec.arms[self.arm]
+        pE, RE, _ = port_pose(model, x, self.arm, (np.asarray(a.end_effector, float), np.zeros(3)))
+        R_p = spatial.quat_to_rot(np.asarray(x_p[SL_Q]) / np.linalg.norm(x_p[SL_Q]))
+        pG = x_p[SL_P] + R_p @ np.asarray(self.grasp[0], float)
+        RG = R_p @ spatial.rot_from_rpy(*self.grasp[1])
+        c = (np.trace(RE.T @ RG) - 1.0) / 2.0
+        return float(np.linalg.norm(pE - pG)), float(math.acos(min(1.0, max(-1.0, c))))
+
+    def within(self, dist: float, angle: float) -> bool:
+        return dist <= self.tolerance[0] and angle <= self.tolerance[1]
 
     def free_start(self, model, x0) -> np.ndarray:
         """(13,) [p, Q, nu] of the payload free from the start (before its pick-up), at the
         whole-system initial state x0."""
-        x = end_effector_frame(model, x0, self.arm)  # what is not given: there, at rest
-        x[SL_NU] = 0.0
+        from .impulse import port_pose
+
+        pC, RC, _ = port_pose(model, x0, self.arm, self.port(model)[1:])  # what is not given: there, at rest
+        x = np.r_[pC, spatial.rot_to_quat(RC), np.zeros(6)]
         s = self.initial_state or {}
         if "position" in s:
             x[SL_P] = s["position"]
@@ -243,7 +283,9 @@ class PayloadSpec:
         return x
 
 
-PAYLOAD_KEYS = ("arm", "body", "release_time", "pickup_time", "release_signal", "initial_state")
+PAYLOAD_KEYS = ("arm", "body", "release_time", "pickup_time", "pickup", "grasp", "fixture", "release_signal",
+                "initial_state")
+PICKUP_KEYS = ("at", "after", "tolerance", "strict")
 
 
 def _time(d, key, path, problems):
@@ -292,6 +334,15 @@ def parse_payload(d, model, path: str = "payload") -> PayloadSpec:
         problems.append((f"{path}.arm", f"expected one of the system's arms {names}, got {arm!r}"))
     t2 = _time(d, "release_time", path, problems)
     t1 = _time(d, "pickup_time", path, problems)
+    after, tol, strict = False, DEFAULT_TOLERANCE, False
+    pk = d.get("pickup")
+    if pk is not None:
+        t1, after, tol, strict = _pickup(pk, d, f"{path}.pickup", problems)
+    grasp = _pose(d.get("grasp"), f"{path}.grasp", problems)
+    fixture = d.get("fixture", "none")
+    if fixture not in FIXTURES:
+        problems.append((f"{path}.fixture", f"expected one of {', '.join(FIXTURES)}, got {fixture!r}"))
+        fixture = "none"
     if math.isfinite(t1) and not t1 < t2:
         problems.append((f"{path}.release_time", f"expected a time after pickup_time {t1:g} s, got {t2:g} s"))
     signal = d.get("release_signal")
@@ -303,6 +354,9 @@ def parse_payload(d, model, path: str = "payload") -> PayloadSpec:
             signal = None
         else:
             signal = tuple(parts)
+    if fixture != "none" and not math.isfinite(t1):
+        problems.append((f"{path}.fixture", "given, but the payload is carried from the start; expected a pickup "
+                                            "with it"))
     init = d.get("initial_state")
     if init is not None and not math.isfinite(t1):
         problems.append((f"{path}.initial_state", "given, but the payload is carried from the start; "
@@ -317,4 +371,49 @@ def parse_payload(d, model, path: str = "payload") -> PayloadSpec:
     if problems:
         raise PayloadSpecError(problems)
     return PayloadSpec(arm=names.index(arm), arm_name=arm, body=body, body_dict=d["body"], release_time=t2,
-                       pickup_time=t1, release_signal=signal, initial_state=init)
+                       pickup_time=t1, release_signal=signal, initial_state=init, grasp=grasp, tolerance=tol,
+                       pickup_after=after, strict=strict, fixture=fixture)
+
+
+def _pose(d, path, problems) -> tuple:
+    """A frame {position (3) m, rpy (3) rad} (absent parts zero)."""
+    if d is None:
+        return ((0.0, 0.0, 0.0), (0.0, 0.0, 0.0))
+    s = _initial_state(d, path, problems) if isinstance(d, dict) and "twist" not in d else None
+    if s is None:
+        if not any(f == path or f.startswith(path + ".") for f, _ in problems):
+            problems.append((path, f"expected a mapping with position (3, m) and rpy (3, rad), got {d!r}"))
+        return ((0.0, 0.0, 0.0), (0.0, 0.0, 0.0))
+    return (tuple(s.get("position", np.zeros(3)).tolist()), tuple(s.get("rpy", np.zeros(3)).tolist()))
+
+
+def _pickup(pk, d, path, problems):
+    """``pickup: {at: s | after: s, tolerance: {position: m, angle: rad}, strict: bool}``:
+    (t1, after, (position, angle) tolerance, strict)."""
+    if not isinstance(pk, dict) or set(pk) - set(PICKUP_KEYS) or ("at" in pk) == ("after" in pk):
+        problems.append((path, f"expected a mapping with one of at / after (s) and optional tolerance "
+                               f"{{position: m, angle: rad}} and strict (true: a pick-up that does not happen is an "
+                               f"error), got {pk!r}"))
+        return math.inf, False, DEFAULT_TOLERANCE, False
+    if "pickup_time" in d:
+        problems.append((path, "given with pickup_time; expected one of them"))
+    key = "at" if "at" in pk else "after"
+    t1 = _time(pk, key, path, problems)
+    tol = list(DEFAULT_TOLERANCE)
+    tv = pk.get("tolerance", {})
+    if not isinstance(tv, dict) or set(tv) - {"position", "angle"}:
+        problems.append((f"{path}.tolerance", f"expected a mapping with position (m) and angle (rad), got {tv!r}"))
+        tv = {}
+    for i, k in enumerate(("position", "angle")):
+        if k in tv:
+            v = tv[k]
+            if not isinstance(v, (int, float)) or isinstance(v, bool) or not v >= 0 or not math.isfinite(v):
+                problems.append((f"{path}.tolerance.{k}", f"expected a finite number >= 0 ({'m' if i == 0 else 'rad'}), "
+                                                          f"got {v!r}"))
+            else:
+                tol[i] = float(v)
+    strict = pk.get("strict", False)
+    if not isinstance(strict, bool):
+        problems.append((f"{path}.strict", f"expected true or false, got {strict!r}"))
+        strict = False
+    return t1, key == "after", tuple(tol), strict

@@ -31,11 +31,19 @@ def payload_table(d: dict) -> Table:
           f"picked up (inelastic attachment) at this time if free ({NEVER:g}: never)", d.get("attach_time", NEVER))
     t.add("carried0", "carried0", "parameter", "1", "1: carried at the port from the start; 0: free",
           int(d.get("carried", True)), type="Integer")
+    t.add("fixture0", "fixture0", "parameter", "1", "0: free when not carried; 1: held fixed in the world (a fixture) "
+          "until picked up", int(d.get("fixture", 0)), type="Integer")
     t.add("n_substeps", "n_substeps", "parameter", "1", "RK4 steps per communication step (free)", 1,
           type="Integer")
     t.add("p0", ["p0_1", "p0_2", "p0_3"], "parameter", "m", "initial position if free (carried0 = 0), world NED")
     t.add("rpy0", ["rpy0_1", "rpy0_2", "rpy0_3"], "parameter", "rad", "initial roll, pitch, yaw if free")
+    t.add("Q0", [f"Q0_{i}" for i in range(1, 5)], "parameter", "1",
+          "initial attitude quaternion (w, x, y, z) if free; all 0: from rpy0 (which cannot give every "
+          "attitude at pitch +-90 deg)", [0, 0, 0, 0])
     t.add("nu0", [f"nu0_{i}" for i in range(1, 7)], "parameter", TWIST, "initial twist if free, body axes")
+    t.add("J0", [f"J0_{i}" for i in range(1, 7)], "parameter", ["N.m.s"] * 3 + ["N.s"] * 3,
+          "the impulse output from the start: the momentum change of the pick-up that started this carry (the "
+          "master sets it when it re-initialises the unit at the pick-up)")
     t.add("vA", [f"vA_{i}" for i in range(1, 7)], "input", TWIST, "twist of the port frame C in C axes",
           kind="twist", frame="attachment")
     t.add("aA", [f"aA_{i}" for i in range(1, 7)], "input", SPATIAL_ACC, "spatial acceleration of C in C axes",
@@ -75,7 +83,7 @@ def payload_table(d: dict) -> Table:
     t.add("carried", "carried", "output", "1", "1 while carried at the port, 0 once free", depends_on=(),
           kind="signal", frame="none")
     t.add("impulse", [f"impulse_{i}" for i in range(1, 7)], "output", ["N.m.s"] * 3 + ["N.s"] * 3,
-          "momentum change I (v_C - v_p) at the last pick-up [N.m.s; N.s]", depends_on=())
+          "momentum change of the payload at the last pick-up, port axes [N.m.s; N.s]", depends_on=())
     return t
 
 
@@ -97,10 +105,13 @@ class PayloadSlave(PlantSlave):
         spec = parse_system(system, f"{self.instance_name} parameters")
         body = payload_body(d["body"], f"{self.instance_name} body")
         never = lambda x: math.inf if x >= NEVER else x  # noqa: E731
-        x0 = np.r_[self.g("p0"), quat_from_rpy(*self.g("rpy0")), self.g("nu0")]
+        Q0 = self.g("Q0")
+        Q0 = Q0 / np.linalg.norm(Q0) if np.any(Q0) else quat_from_rpy(*self.g("rpy0"))
+        x0 = np.r_[self.g("p0"), Q0, self.g("nu0")]
         self.unit = PayloadUnit(spec, body, carried=bool(self.ints["carried0"]),
                                 release_time=never(p["release_time"]), attach_time=never(p["attach_time"]),
-                                n_substeps=max(1, self.ints["n_substeps"]), x0=x0)
+                                n_substeps=max(1, self.ints["n_substeps"]), x0=x0, fixed=bool(self.ints["fixture0"]))
+        self.unit.impulse[:] = self.g("J0")
         self._load_inputs(rates=False)
 
     def _load_inputs(self, rates: bool):
