@@ -66,18 +66,21 @@ class _Snapshot:
     row); ``rewind`` takes that sample back so that the next segment samples the state
     after the impact (in co-simulation the controllers sample after the event's sweep)."""
 
-    def __init__(self, ctrl, t_event: float):
-        self.ctrl, self.t_event, self.state = ctrl, t_event, None
+    def __init__(self, ctrl, t_events):
+        self.ctrl, self.t_events, self.state = ctrl, tuple(t_events), {}
 
     def __call__(self, t, x):
-        if abs(t - self.t_event) < 1e-9 * max(1.0, abs(t)) and self.state is None:
-            self.state, self.n_log = self.ctrl.get_state(), len(self.ctrl.log)
+        for te in self.t_events:
+            if abs(t - te) < 1e-9 * max(1.0, abs(t)) and te not in self.state:
+                self.state[te] = (self.ctrl.get_state(), len(self.ctrl.log))
         return self.ctrl(t, x)
 
-    def rewind(self) -> None:
-        if self.state is not None:
-            self.ctrl.set_state(self.state)
-            del self.ctrl.log[self.n_log:]
+    def rewind(self, t_event: float) -> None:
+        te = next((te for te in self.state if abs(te - t_event) < 1e-9 * max(1.0, abs(te))), None)
+        if te is not None:
+            s, n = self.state[te]
+            self.ctrl.set_state(s)
+            del self.ctrl.log[n:]
 
 
 def _free_path(sc, x0, t_from, t_to, h, n_sub):
@@ -151,7 +154,12 @@ def run_monolithic_payload(sc, step_size: float | None = None, with_impulse: boo
                 events.append({"event": "missed pick-up", "time": seen[2], "distance": seen[0], "angle": seen[1]})
             t1 = t2 = sc.stop_time  # never carried
     ctrl = SampledController(sc, step_size=h)
-    snap = _Snapshot(ctrl, t1)
+    i_ff = next((i for i, a in enumerate(sc.arms) if a.index == p.arm), None)
+    ff = ctrl.feedforwards[i_ff] if p.feedforward and i_ff is not None else None
+    if ff is not None:  # the carrying arm's feed-forward holds the payload while carried
+        ff.carrying, ff._data_c = merged, up.create_data(merged)
+        ff.carried = p.carried_at_start
+    snap = _Snapshot(ctrl, (t1, t2))
     on_grid = lambda t: abs((t - sc.start_time) / rec - round((t - sc.start_time) / rec)) < 1e-6  # noqa: E731
     seg_rec = rec if all(on_grid(t) for t in (t1, t2)) else h  # a switch between rows: record every step
     res, x, t = None, sc.x0(), sc.start_time
@@ -170,9 +178,14 @@ def run_monolithic_payload(sc, step_size: float | None = None, with_impulse: boo
                                "joint_jump": c.du[6:6 + nq].tolist()})
                 impulse = -c.impulse
                 x = c.x
-                snap.rewind()  # the controllers sample the state after the impact at t, as the units' do
+                snap.rewind(t)  # the controllers sample the state after the impact at t, as the units' do
+                if ff is not None:
+                    ff.carried = True
             elif model is sc.model and t > t1 + 1e-12 and t_end > t:  # the release at t2
                 events.append({"event": "release", "time": t, "energy_lost": 0.0, "impulse": [0.0] * 6})
+                if ff is not None:  # the controllers sample again after the release (feed-forward without it)
+                    ff.carried = False
+                    snap.rewind(t)
             seg = coarse.simulate(model, x, t_end, dt, snap, control_dt=h, record_dt=seg_rec, t0=t)
             res, x, t = _joined(res, seg), seg.x[-1], t_end
             at[t_end] = x

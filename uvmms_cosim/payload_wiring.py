@@ -268,3 +268,47 @@ def finished(sources: list, result, t_end: float):
         notes += [n for n in ev.notes if n not in notes]
         result.info["events"] = ev.log
     return result
+
+
+def _feedforward_arm(scenario):
+    """The carrying arm's spec if its controller's gravity feed-forward is to include the
+    payload (``feedforward: gravity`` and the payload's ``feedforward`` not false), else None."""
+    p = scenario.payload
+    if p is None or not p.feedforward:
+        return None
+    a = next((a for a in scenario.arms if a.index == p.arm), None)
+    return a if a is not None and getattr(a, "feedforward", "none") == "gravity" else None
+
+
+def with_payload_feedforward(ctrl: list[UnitSpec], scenario) -> list[UnitSpec]:
+    """The controller units, the carrying arm's joint controller told of the payload (its
+    body and port: the feed-forward holds it while its ``carried`` input is 1)."""
+    a = _feedforward_arm(scenario)
+    if a is None:
+        return ctrl
+    from uvmms_control.arm_modes import controller_name
+
+    p = scenario.payload
+    _, pos, rpy = p.port(scenario.model)
+    out = []
+    for u in ctrl:
+        if u.name == controller_name(a.name) and u.defaults.get("feedforward") == "gravity":
+            d = dict(u.defaults)
+            d["payload"] = {"body": p.body_dict, "position": [float(v) for v in pos], "rpy": [float(v) for v in rpy],
+                            "carried_at_start": bool(p.carried_at_start)}
+            u = dataclasses.replace(u, defaults=d)
+        out.append(u)
+    return out
+
+
+def feedforward_connection(scenario, ctrl: list[UnitSpec]) -> list[Connection]:
+    """payload.carried -> the carrying arm's joint controller's ``carried`` input."""
+    a = _feedforward_arm(scenario)
+    if a is None:
+        return []
+    from uvmms_control.arm_modes import controller_name
+
+    name = controller_name(a.name)
+    if not any(u.name == name and "payload" in u.defaults for u in ctrl):
+        return []
+    return [Connection(NAME, "carried", name, "carried")]

@@ -125,7 +125,7 @@ def scenario_system(scenario, *, step_size: float | None = None, coupling: str =
     fine = approach is Approach.REFINED
     plant = refined_units(m.spec) if fine else plant_units(m.spec)
     plant = disturbance_wiring.with_disturbance(payload_wiring.with_payload(plant, scenario, fine), scenario)
-    ctrl = controller_units(scenario)
+    ctrl = payload_wiring.with_payload_feedforward(controller_units(scenario), scenario)
     replace = {**scenario.unit_fmus, **{k: Path(v) for k, v in (units or {}).items()}}
     known = [u.name for u in ctrl] + ([payload_wiring.NAME] if scenario.payload is not None else [])
     bad = [k for k in replace if k not in known]
@@ -186,7 +186,7 @@ def scenario_system(scenario, *, step_size: float | None = None, coupling: str =
         cons += [Connection(*(_on_links(a.name, c) if fine else c))
                  for c in a.control.connections(a, L, measured_to_references=measured)]
     if scenario.payload is not None:  # released on another unit's output
-        cons += payload_wiring.release_connection(scenario, comps)
+        cons += payload_wiring.release_connection(scenario, comps) + payload_wiring.feedforward_connection(scenario, ctrl)
     specs = {u.name: u for u in plant + ctrl}
     for c in comps:  # the unit's numbers, then what the wiring set (initial state, substeps)
         if c.name in specs and c.name not in replace:

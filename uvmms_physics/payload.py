@@ -119,7 +119,7 @@ class PayloadUnit:
             fb = self.free_body
             fb.v_f[:], fb.a_f[:] = self.v_f, self.a_f
             fb.step(H)
-        else:
+        elif self.mode == CARRIED:
             self._follow_port()
         self.t += H
 
@@ -236,6 +236,7 @@ class PayloadSpec:
     pickup_after: bool = False  # True: the first point from pickup_time on within tolerance
     strict: bool = False  # a pick-up that does not happen is an error
     fixture: str = "none"  # before the pick-up: "none" (a free body) or "world" (held where it starts)
+    feedforward: bool = True  # the carrying arm's gravity feed-forward includes it while carried
 
     @property
     def carried_at_start(self) -> bool:
@@ -284,7 +285,7 @@ class PayloadSpec:
 
 
 PAYLOAD_KEYS = ("arm", "body", "release_time", "pickup_time", "pickup", "grasp", "fixture", "release_signal",
-                "initial_state")
+                "initial_state", "feedforward")
 PICKUP_KEYS = ("at", "after", "tolerance", "strict")
 
 
@@ -354,6 +355,11 @@ def parse_payload(d, model, path: str = "payload") -> PayloadSpec:
             signal = None
         else:
             signal = tuple(parts)
+    ff = d.get("feedforward", True)
+    if not isinstance(ff, bool):
+        problems.append((f"{path}.feedforward", f"expected true (the carrying arm's gravity feed-forward includes the "
+                                                f"payload while carried) or false, got {ff!r}"))
+        ff = True
     if fixture != "none" and not math.isfinite(t1):
         problems.append((f"{path}.fixture", "given, but the payload is carried from the start; expected a pickup "
                                             "with it"))
@@ -372,7 +378,7 @@ def parse_payload(d, model, path: str = "payload") -> PayloadSpec:
         raise PayloadSpecError(problems)
     return PayloadSpec(arm=names.index(arm), arm_name=arm, body=body, body_dict=d["body"], release_time=t2,
                        pickup_time=t1, release_signal=signal, initial_state=init, grasp=grasp, tolerance=tol,
-                       pickup_after=after, strict=strict, fixture=fixture)
+                       pickup_after=after, strict=strict, fixture=fixture, feedforward=ff)
 
 
 def _pose(d, path, problems) -> tuple:

@@ -42,6 +42,11 @@ def joint_controller_table(d: dict) -> Table:
               "vehicle attitude quaternion (w, x, y, z), vehicle to world (gravity feed-forward)", [1.0, 0, 0, 0],
               kind="attitude", frame="body")
         groups += ("Q",)
+        if "payload" in d:  # a payload this arm carries: its weight and buoyancy too, while carried
+            t.add("carried", "carried", "input", "1", "1 while this arm carries the payload (the payload unit's "
+                  "carried output): the feed-forward includes it", float(d["payload"]["carried_at_start"]),
+                  kind="signal", frame="none")
+            groups += ("carried",)
     deps = tuple(t.group_names(*groups))
     t.add("tau", names("tau"), "output", tu, "joint torque/force command (saturated)", depends_on=deps,
           kind="joint_effort", frame="none")
@@ -63,7 +68,14 @@ class JointControllerSlave(BulkSlave):
         self.ff = None
         if d.get("feedforward") == "gravity":
             model = build_model(parse_system(d["system"], f"{self.instance_name} system"))
-            self.ff = GravityFeedforward(model, d["arm_index"])
+            carrying = None
+            if "payload" in d:
+                from uvmms_physics.payload import merged_last_link, payload_body
+
+                pl = d["payload"]
+                carrying = build_model(merged_last_link(model.spec, d["arm_index"], payload_body(pl["body"]),
+                                                        (pl["position"], pl["rpy"])))
+            self.ff = GravityFeedforward(model, d["arm_index"], carrying)
 
     def step(self, t, dt):
         # the torque held over this step was computed from the integral before it (ZOH);
@@ -71,6 +83,8 @@ class JointControllerSlave(BulkSlave):
         self.pid.advance(self.g("q"), self.g("q_d"), dt)
 
     def compute_outputs(self):
+        if self.ff is not None and self.ff.carrying is not None:
+            self.ff.carried = bool(self.g("carried")[0] > 0.5)
         tau_ff = None if self.ff is None else self.ff.torque(self.g("Q"), self.g("q"))
         self.g("tau")[:] = self.pid.torque(self.g("q"), self.g("qd"), self.g("q_d"), self.g("qd_d"), tau_ff)
 
