@@ -144,19 +144,19 @@ payload:
     position:
     - 0
     - 0
-    - -0.1
+    - -0.05
   body:
     mass: 2.0
     inertia:
-    - - 0.0067
+    - - 0.00333
       - 0
       - 0
     - - 0
-      - 0.0067
+      - 0.00333
       - 0
     - - 0
       - 0
-      - 0.0067
+      - 0.00333
     center_of_gravity:
     - 0
     - 0
@@ -164,9 +164,9 @@ payload:
     shape:
       type: box
       size:
-      - 0.2
-      - 0.2
-      - 0.2
+      - 0.1
+      - 0.1
+      - 0.1
       drag_coefficients:
       - 0
       - 0

@@ -62,17 +62,20 @@ def test_pickup_scenario_fmus_match_monolithic(pickup):
 
 
 def test_pickup_impulse_is_the_momentum_bookkeeping(pickup):
-    """The payload FMU's ``impulse`` after the pick-up is I (v_C - v_p) at t1: v_p the
-    recorded free twist at t1, v_C the end effector's twist at t1 from the recorded
-    vehicle twist and joints (forward kinematics), I the sample's wet inertia: equal to
-    rounding of the recorded values (measured exactly 0; bound 1e-12 relative). It also
-    matches the monolithic reference's impulse (measured 1.8e-9 relative: the two runs'
-    end-effector twists at t1 differ by their coupling error, ~1e-7 on the motions; bound
-    1e-6). The linear part is the sinking sample's momentum stopped, -(m + m_A) 0.05 m/s
-    along its x (down): measured 0.94 of that, the end effector moving down a little
-    itself; bound 10 %."""
+    """The recorded impulse (the payload's momentum change at the pick-up, port axes) is
+    the inelastic impact of the whole system (``uvmms_physics.impulse.capture``) at the
+    state recorded at t1 (the row at t1 is the left limit: before the event): the
+    vehicle's and the joints' velocities jump too. From the record's values (the vehicle's
+    attitude through its recorded roll, pitch, yaw: 1e-15): measured 2e-10 relative,
+    bound 1e-8. It matches the monolithic reference's impulse (measured ~1e-8 relative:
+    the two runs' states at t1 differ by their coupling error; bound 1e-6). The linear
+    part is a part of the sinking sample's momentum, -(m + m_A) 0.05 m/s along its x
+    (down): measured 0.89 of it, the arm and the vehicle recoiling (the impact's share
+    taken by the system) and the end effector moving down itself; bound 0.8..1.
+    The run's event log says the same (impulse, energy lost > 0)."""
     from uvmms_physics import spatial
-    from uvmms_physics.payload import PayloadUnit, end_effector_frame
+    from uvmms_physics.impulse import capture
+    from uvmms_physics.payload import PayloadUnit
 
     sc, co, _, _, J_mono = pickup
     t = co.column("time")
@@ -85,13 +88,19 @@ def test_pickup_impulse_is_the_momentum_bookkeeping(pickup):
     qd = np.array([row(f"{a.name}.qd_{l}") for a in m.spec.arms for l in range(1, len(a.joints) + 1)])
     Q = spatial.quat_from_rpy(row("vehicle.roll"), row("vehicle.pitch"), row("vehicle.yaw"))
     x = np.r_[[row(f"vehicle.p_{i}") for i in (1, 2, 3)], Q, [row(f"vehicle.nu_{i}") for i in range(1, 7)], q, qd]
-    v_C = end_effector_frame(m, x, sc.payload.arm)[7:13]
-    v_p = np.array([row(f"payload.nu_{i}") for i in range(1, 7)])
+    x_p = sc.payload.free_start(m, sc.x0())  # its attitude (not recorded): the start's, it does not turn
+    x_p[0:3] = [row(f"payload.p_{i}") for i in (1, 2, 3)]
+    x_p[7:13] = [row(f"payload.nu_{i}") for i in range(1, 7)]
     I = PayloadUnit(m.spec, sc.payload.body).I
-    assert np.max(np.abs(J - I @ (v_C - v_p))) <= 1e-12 * np.max(np.abs(J)), (J, I @ (v_C - v_p))
+    c = capture(m, x, sc.payload.arm, sc.payload.port(m)[1:], I, x_p)
+    print(J, -c.impulse, J_mono)
+    assert np.max(np.abs(J + c.impulse)) <= 1e-8 * np.max(np.abs(J)), (J, -c.impulse)
     assert np.max(np.abs(J - J_mono)) <= 1e-6 * np.max(np.abs(J)), (J, J_mono)
     m_wet = I[3, 3]  # m + added mass along the sample's x (down at t1)
-    assert J[3] == pytest.approx(-m_wet * 0.05, rel=0.1)
+    assert 0.8 < J[3] / (-m_wet * 0.05) < 1.0  # measured 0.89: the arm and vehicle recoil, the jaw moves
+    ev = [e for e in co.info["events"] if e["event"] == "pick-up"]
+    assert len(ev) == 1 and ev[0]["time"] == pytest.approx(T1) and ev[0]["energy_lost"] > 0
+    np.testing.assert_allclose(ev[0]["impulse"], J, rtol=0, atol=1e-15)
 
 
 def test_pickup_in_the_summary_plot_and_animation(pickup, tmp_path):
@@ -150,8 +159,11 @@ def test_pickup_in_the_summary_plot_and_animation(pickup, tmp_path):
 def test_refined_payload_ssp_runs_like_the_direct_run(pickup, tmp_path):
     """The refined approach with a payload exported as an SSP package and run by our
     orchestrator from the package equals the direct run (same FMUs, parameters,
-    connections: the same computation; measured exactly 0, bound 1e-12) over the first
-    0.06 s (through the pick-up at 0.04 s)."""
+    connections: the same computation; measured exactly 0, bound 1e-12) up to the pick-up
+    at 0.04 s. The pick-up is an event of our master (``orchestrator.events``: the
+    impact re-initialises the vehicle, the links and the payload), which an SSP package
+    does not carry: run from the package, the sample stays free (a known limit, in
+    docs/approaches.md)."""
     from orchestrator.run import run_ssp
     from uvmms_cosim.scenario_run import export_scenario_ssp
 
@@ -164,14 +176,15 @@ def test_refined_payload_ssp_runs_like_the_direct_run(pickup, tmp_path):
 
     names = aliases(sc.model)
     worst, n = 0.0, 0
+    k = int(np.searchsorted(res.column("time"), T1 + 1e-9))  # the rows up to t1 (its left limit)
     for c in res.columns[1:]:
         name = names.get(c, c)
         if name in co.columns:
-            worst = max(worst, float(np.max(np.abs(res.column(c) - co.column(name)[: len(res.column(c))]))))
+            worst = max(worst, float(np.max(np.abs(res.column(c)[:k] - co.column(name)[:k]))))
             n += 1
     print("ssp vs direct", worst, n)
     assert n >= len(co.columns) - 1 and worst <= 1e-12
-    assert res.column("payload.carried")[-1] == 1.0
+    assert res.column("payload.carried")[-1] == 0.0  # no master event in a package: not picked up
 
 
 def test_release_on_a_unit_output():
@@ -182,8 +195,10 @@ def test_release_on_a_unit_output():
     on the sample; bound 1e-6 rad / m (10x; a release one step later, at 0.044 s, moves
     the sample by 2.1e-6 m in the reference: measured, so the bound tells them apart). Having taken the end effector's
     twist (and pose: it snaps 2 mm up to the port at t1), the released sample no longer
-    sinks at 5 cm/s: measured 3.0 mm/s over 0.05-0.06 s (the end effector's own motion);
-    bound 5 mm/s. The monolithic reference refuses the signal in one line naming the field."""
+    sinks at 5 cm/s: measured 5.4 mm/s over 0.05-0.06 s (the end effector's own motion:
+    the arm recoiled down with the impact); bound 1 cm/s. Measured 1.6e-8 rad joints
+    against the reference (the release is the master's event at 0.042 s, read from the
+    signal after the sweep). The monolithic reference refuses the signal in one line naming the field."""
     from uvmms_control.payload_reference import PayloadReferenceError, run_monolithic_payload
     from uvmms_cosim.scenario_run import compare, monolithic_columns, run_scenario_cosim
 
@@ -203,7 +218,7 @@ def test_release_on_a_unit_output():
     assert not co.column("payload.carried").any()  # carried over 0.040-0.042 s only: between the rows
     t = co.column("time")
     sink = np.diff(P[:, 2]) / np.diff(t)
-    assert sink[t[1:] <= T1 + 1e-9] == pytest.approx(0.05, rel=1e-3) and np.all(np.abs(sink[t[1:] > 0.05]) < 5e-3)
+    assert sink[t[1:] <= T1 + 1e-9] == pytest.approx(0.05, rel=1e-3) and np.all(np.abs(sink[t[1:] > 0.05]) < 1e-2)
 
 
 def _write(tmp_path, edit, base=PICKUP):
@@ -251,7 +266,8 @@ def test_release_signal_of_no_unit_is_named(tmp_path, cli):
     assert "payload.release_signal: the monolithic reference cannot release" in err[0]
     drag = _write(tmp_path, lambda d: d["payload"]["body"]["shape"].pop("drag_coefficient"))  # the sphere's 0.5
     code, err, out = cli("run", str(drag), "--approach", "coarse", "--out", str(tmp_path / "out"), "--quiet")
-    assert code == 2 and len(err) == 1 and f"{drag}: payload.body: the monolithic reference cannot merge" in err[0], err
+    assert code == 2 and len(err) == 1 and f"{drag}: payload.body.shape.drag_coefficient: the monolithic reference " \
+        "cannot merge" in err[0], err
 
 
 def test_builder_mirrors_the_pickup_file(tmp_path):

@@ -295,6 +295,11 @@ def _run_info(meta: dict, info: dict) -> None:
     step loop) into the metadata."""
     if "control_peaks" in info:
         meta["control_peaks"] = info["control_peaks"]
+    if info.get("events"):  # a payload's pick-up and release (uvmms_cosim.payload_wiring)
+        meta["events"] = info["events"]
+        for n in info.get("notes", []):
+            if n.startswith("payload:"):
+                print(f"warning: {n}", file=sys.stderr)
     timing = {k: info[k] for k in ("startup_s", "first_step_s", "step_loop_s", "rtf_step_loop") if k in info}
     if timing:
         meta["timing"] = timing
@@ -334,6 +339,7 @@ def _coarse_run(sc, csv_path, meta):
             peaks = monolithic_control_peaks(sc, res)
             columns, units, data = monolithic_record(sc, res)
             names, pu, cols = payload_record(sc, res, *pl)  # the payload's columns, as the co-simulation names them
+            meta["events"] = pl[-1]
             write_csv(csv_path, list(columns) + names, list(units) + pu, np.hstack([data, cols]))
         else:
             run_monolithic(sc, on_rows=on_rows, chunk_rows=100)  # (1 s of 6.6's 10 ms rows)
@@ -445,7 +451,7 @@ def _plots_and_summary(sc, scan, csv_path, folder, meta, *, plots=True):
         if getattr(sc, "payload", None) is not None:  # its state; the vehicle's reaction to the release
             from .release_summary import payload_summary
 
-            entries, lines = payload_summary(columns, _load_rows(csv_path), sc.payload)
+            entries, lines = payload_summary(columns, _load_rows(csv_path), sc.payload, meta.get("events"))
             summ.update(entries)
             text += "\n" + "\n".join(lines)
         meta["summary"] = summ

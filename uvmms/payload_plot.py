@@ -1,7 +1,8 @@
 """``payload_path.png``: a payload's position against time and its path in the vertical
 plane (north, depth), the stretches where it is free (before a pick-up, after a release)
 drawn apart from those where the arm carries it, from the recorded signals
-(``payload.p_1..3``, ``payload.carried``). Part of the
+(``payload.p_1..3``, ``payload.carried``); each event (pick-up, release) marked at its
+time. Part of the
 paper-style figures of ``plots.make_plots`` for a scenario with a payload."""
 from __future__ import annotations
 
@@ -47,6 +48,12 @@ def payload_figure(rec: Record, title: str) -> Figure | None:
         ax_t.plot(t, 1e3 * (P[:, i] - P[0, i]), color=col, linewidth=1.4, label=f"{axis}")
     for k, sl in enumerate(_runs(free)):
         ax_t.axvspan(t[sl][0], t[sl][-1], color="0.85", zorder=0, label="free" if k == 0 else None)
+    c = rec["payload.carried"] > 0.5  # the events: a pick-up (free -> carried), a release (carried -> free)
+    for i in np.flatnonzero(c[1:] != c[:-1]):
+        kind = "pick-up" if c[i + 1] else "release"
+        ax_t.axvline(t[i], color="k" if c[i + 1] else "tab:purple", linestyle="--", linewidth=1.0,
+                     label=f"{kind} at {t[i]:g} s")
+        ax_s.plot([P[i, 0]], [P[i, 2]], "x" if c[i + 1] else "s", color="k", ms=7, label=f"{kind} at {t[i]:g} s")
     ax_t.set_xlabel("time [s]")
     ax_t.set_ylabel(f"payload displacement from t = {t[0]:g} s [mm] (world, NED)")
     ax_t.grid(True, alpha=0.3)

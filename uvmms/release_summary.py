@@ -92,7 +92,7 @@ def format_payload(s: dict) -> list[str]:
     lines = [f"  payload      at {s['arm']}'s end effector; at t = {s['t_end']:g} s {state}"]
     for t1 in s["picked_up"]:
         lines.append(f"    picked up  at t = {t1:g} s" + (
-            f"; impulse I (v_C - v_p): |momentum| {np.linalg.norm(s['impulse'][3:]):.3e} N.s, "
+            f"; impulse (payload's momentum change): |momentum| {np.linalg.norm(s['impulse'][3:]):.3e} N.s, "
             f"|angular| {np.linalg.norm(s['impulse'][:3]):.3e} N.m.s" if "impulse" in s else ""))
     for t2 in s["released"]:
         lines.append(f"    released   at t = {t2:g} s")
@@ -105,11 +105,43 @@ def format_payload(s: dict) -> list[str]:
     return lines
 
 
-def payload_summary(columns, data, payload) -> tuple[dict, list[str]]:
-    """(summary entries, text lines) of a run with a payload: its state and, with a
-    release time inside the record, the vehicle's reaction to the release."""
+def format_events(events: list[dict]) -> list[str]:
+    """One block per event of the run (``info["events"]``, metadata ``events``): time,
+    jaw-to-grasp distance and angle, impulse, energy lost, the vehicle's and the joints'
+    velocity jumps."""
+    lines = []
+    for e in events:
+        kind, t = e["event"], e["time"]
+        if kind == "missed pick-up":
+            lines.append(f"  event {kind:14s} at t = {t:g} s: jaw {e['distance']:.4g} m, "
+                         f"{np.degrees(e['angle']):.3g} deg from the grasp frame: NOT picked up")
+            continue
+        line = f"  event {kind:14s} at t = {t:g} s"
+        if "distance" in e:
+            line += f": jaw {e['distance']:.3g} m, {np.degrees(e['angle']):.3g} deg from the grasp frame"
+        lines.append(line)
+        J = np.asarray(e.get("impulse", np.zeros(6)), float)
+        lines.append(f"    impulse (payload's momentum change) |linear| {np.linalg.norm(J[3:]):.3e} N.s, "
+                     f"|angular| {np.linalg.norm(J[:3]):.3e} N.m.s; energy lost {e.get('energy_lost', 0.0):.3e} J"
+                     + (f" ({100 * e['energy_lost'] / e['energy_before']:.3g} % of {e['energy_before']:.3e} J)"
+                        if e.get("energy_before") else ""))
+        if "vehicle_jump" in e:
+            v, q = np.asarray(e["vehicle_jump"]), np.asarray(e["joint_jump"])
+            lines.append(f"    jumps: vehicle |d omega| {np.linalg.norm(v[:3]):.3e} rad/s, |d v| "
+                         f"{np.linalg.norm(v[3:]):.3e} m/s; joints max |d qd| {np.max(np.abs(q)):.3e} "
+                         f"(joint {int(np.argmax(np.abs(q))) + 1} of {q.size})")
+    return lines
+
+
+def payload_summary(columns, data, payload, events: list[dict] | None = None) -> tuple[dict, list[str]]:
+    """(summary entries, text lines) of a run with a payload: its state, its events
+    (``events``: the run's log, when known) and, with a release time inside the record,
+    the vehicle's reaction to the release."""
     state = payload_state(columns, data, payload)
     out, lines = {"payload": state}, format_payload(state)
+    if events:
+        out["events"] = list(events)
+        lines += format_events(events)
     t2 = state["released"][-1] if state.get("released") else payload.release_time
     if np.isfinite(t2):
         out["release"] = release_reaction(columns, data, t2, payload.arm_name)

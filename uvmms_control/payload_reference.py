@@ -21,7 +21,7 @@ import numpy as np
 import uvmms_physics as up
 from uvmms_physics import coarse
 from uvmms_physics.impulse import capture, port_pose, release_state
-from uvmms_physics.payload import PayloadUnit, merged_last_link
+from uvmms_physics.payload import MergeRefused, PayloadUnit, merged_last_link, missed_pickup_message
 
 from .scenario import SampledController
 
@@ -30,8 +30,30 @@ class PayloadReferenceError(ValueError):
     """A payload the monolithic reference cannot represent (one line: file, field, why)."""
 
 
+def _damping_field(d: dict | None, path: str) -> str:
+    """The field that gives a body's quadratic damping: its shape's drag coefficients or its
+    hydrodynamics block's quadratic_damping (``d``: the body's mapping as written)."""
+    if isinstance(d, dict) and isinstance(d.get("shape"), dict):
+        kind = d["shape"].get("type")
+        keys = {"box": "drag_coefficients", "cylinder": "drag_coefficient / axial_drag_coefficient"}
+        return f"{path}.shape.{keys.get(kind, 'drag_coefficient')}"
+    return f"{path}.hydrodynamics.quadratic_damping"
+
+
+def _link_dict(sc, arm: int) -> dict | None:
+    """The carrying arm's last link as the system file writes it (None if unreadable)."""
+    try:
+        import yaml
+
+        d = yaml.safe_load(open(sc.system_path).read())
+        return d["manipulators"][arm]["joints"][-1]["link"]
+    except Exception:
+        return None
+
+
 def monolithic_problem(sc) -> str | None:
-    """Why the monolithic reference cannot run scenario ``sc``'s payload (one line), or None."""
+    """Why the monolithic reference cannot run scenario ``sc``'s payload (one line naming
+    the field that causes it), or None."""
     p = sc.payload
     if p is None:
         return None
@@ -43,10 +65,18 @@ def monolithic_problem(sc) -> str | None:
                 "which is exact only without a current; run it through the FMUs")
     try:
         merged_last_link(sc.model.spec, p.arm, p.body, p.port(sc.model)[1:])
-    except ValueError as exc:  # a current in the system file, or the payload's quadratic damping (drag)
-        field = "payload.body" if "quadratic" in str(exc) else "system environment"
-        return (f"{sc.source}: {field}: the monolithic reference cannot merge the carried payload into the last "
-                f"link ({str(exc).split(': ', 1)[-1]}; e.g. drag_coefficient: 0 in its shape); run it through the FMUs")
+    except MergeRefused as exc:
+        a = sc.model.spec.arms[p.arm]
+        if exc.part == "environment":
+            where = f"{sc.system_path}: environment.fluid_velocity / fluid_acceleration"
+        elif exc.part == "link":
+            where = f"{sc.system_path}: " + _damping_field(
+                _link_dict(sc, p.arm), f"manipulators[{p.arm}].joints[{len(a.joints) - 1}].link")
+            where += f" (arm {a.name}'s last link)"
+        else:
+            where = f"{sc.source}: " + _damping_field(p.body_dict, "payload.body")
+        return (f"{where}: the monolithic reference cannot merge the carried payload into the last link "
+                f"({exc.why}); set it to 0, or run it through the FMUs")
     return None
 
 
@@ -152,6 +182,8 @@ def run_monolithic_payload(sc, step_size: float | None = None, with_impulse: boo
         if t1 is None:
             if seen is not None:
                 events.append({"event": "missed pick-up", "time": seen[2], "distance": seen[0], "angle": seen[1]})
+                if p.strict:
+                    raise PayloadReferenceError(f"{sc.source}: " + missed_pickup_message(p, seen[2], *seen[:2]))
             t1 = t2 = sc.stop_time  # never carried
     ctrl = SampledController(sc, step_size=h)
     i_ff = next((i for i, a in enumerate(sc.arms) if a.index == p.arm), None)

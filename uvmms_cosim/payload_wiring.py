@@ -62,9 +62,11 @@ def _start_parameters(scenario) -> dict:
             **{f"Q0_{i + 1}": float(x[3 + i]) for i in range(4)}, **{f"nu0_{i + 1}": float(x[7 + i]) for i in range(6)}}
 
 
-def release_connection(scenario, components: list[Component]) -> list[Connection]:
+def release_connection(scenario, components: list[Component], by_master: bool = False) -> list[Connection]:
     """The ``release_signal`` output -> the payload's ``release`` input; ValueError naming the
-    scenario's field when no unit of the run has that output."""
+    scenario's field when no unit of the run has that output. ``by_master``: our payload
+    unit, released by the master's event (``PayloadEvents`` reads the signal): checked,
+    not connected."""
     sig = scenario.payload.release_signal
     if sig is None:
         return []
@@ -82,7 +84,7 @@ def release_connection(scenario, components: list[Component]) -> list[Connection
     if u not in (None, "", "1"):
         raise ValueError(f"{where}: {unit}.{var} is in {u!r}; expected a dimensionless command (unit '1'; "
                          f"> 0.5 releases)")
-    return [Connection(unit, var, NAME, "release")]
+    return [] if by_master else [Connection(unit, var, NAME, "release")]
 
 
 def payload_system(scenario, board: PortBoard, refined: bool, n_sub: int, replaced: bool = False
@@ -200,18 +202,27 @@ class PayloadEvents:
                 self.picked = True  # no further attempt
                 self._missed(t, dist, ang)
             return None
-        if self.carried and not self.released and t >= p.release_time - eps:
+        if self.carried and not self.released and (t >= p.release_time - eps or self._signalled(ex)):
             x, xp = self._state(ex)  # carried: the payload's outputs are the port's pose and twist
             self.carried, self.released = False, True
             self.log.append({"event": "release", "time": t, "energy_lost": 0.0, "impulse": [0.0] * 6})
             return {NAME: {**self._free_values(xp, carried=False), "fixture0": 0}}
         return None
 
+    def _signalled(self, ex) -> bool:
+        """The ``release_signal`` output (after the sweep at this point) above 0.5."""
+        sig = self.p.release_signal
+        if sig is None:
+            return False
+        if getattr(self, "_sig", None) is None:
+            self._sig = ex.units[ex.index[sig[0]]].transfer([sig[1]])
+        return bool(ex.units[ex.index[sig[0]]].get(self._sig)[0] > 0.5)
+
     def _missed(self, t, dist, ang):
         p = self.p
-        msg = (f"payload: not picked up at t = {t:g} s: the jaw ({p.arm_name}'s end effector) is {dist:.4g} m and "
-               f"{math.degrees(ang):.3g} deg from the payload's grasp frame (tolerance {p.tolerance[0]:g} m, "
-               f"{math.degrees(p.tolerance[1]):g} deg)")
+        from uvmms_physics.payload import missed_pickup_message
+
+        msg = missed_pickup_message(p, t, dist, ang)
         self.log.append({"event": "missed pick-up", "time": t, "distance": dist, "angle": ang})
         if p.strict:
             raise PickupMissed(msg, t)

@@ -186,7 +186,8 @@ def scenario_system(scenario, *, step_size: float | None = None, coupling: str =
         cons += [Connection(*(_on_links(a.name, c) if fine else c))
                  for c in a.control.connections(a, L, measured_to_references=measured)]
     if scenario.payload is not None:  # released on another unit's output
-        cons += payload_wiring.release_connection(scenario, comps) + payload_wiring.feedforward_connection(scenario, ctrl)
+        cons += payload_wiring.release_connection(scenario, comps, by_master=payload_wiring.NAME not in replace) \
+            + payload_wiring.feedforward_connection(scenario, ctrl)
     specs = {u.name: u for u in plant + ctrl}
     for c in comps:  # the unit's numbers, then what the wiring set (initial state, substeps)
         if c.name in specs and c.name not in replace:

@@ -133,6 +133,15 @@ class PayloadUnit:
         self.t_released, self.impulse[:] = float(s[n + 2]), s[n + 3:n + 9]
 
 
+class MergeRefused(ValueError):
+    """``merged_last_link`` cannot merge exactly: ``part`` is what causes it ("link": the
+    arm's last link, "payload": the payload's body, "environment": the system's current)."""
+
+    def __init__(self, part: str, why: str):
+        self.part, self.why = part, why
+        super().__init__(f"merged_last_link: {part}: {why}")
+
+
 def merged_last_link(spec: SystemSpec, arm: int, body: BodySpec, port) -> SystemSpec:
     """The system with ``body`` rigidly merged into the last link of ``arm`` at port frame
     ``port`` = (position, rpy) in that link's frame: the monolithic reference of a carried
@@ -147,9 +156,9 @@ def merged_last_link(spec: SystemSpec, arm: int, body: BodySpec, port) -> System
     X = spatial.motion_transform(T)  # link -> C
     rho = spec.environment.fluid_density
     if np.any(spec.environment.fluid_velocity) or np.any(spec.environment.fluid_acceleration):
-        raise ValueError("merged_last_link: exact only without a current (fluid_velocity, fluid_acceleration 0)")
+        raise MergeRefused("environment", "exact only without a current (fluid_velocity, fluid_acceleration 0)")
     parts = []  # (I_RB, M_A, D_l at own origin, mass, m_f, r_g, r_b, X to own frame)
-    for b, Xb, Tb in ((link, np.eye(6), np.eye(4)), (body, X, T)):
+    for part, b, Xb, Tb in (("link", link, np.eye(6), np.eye(4)), ("payload", body, X, T)):
         I_RB = spatial.spatial_inertia(b.mass, b.center_of_gravity, b.inertia)
         if b.hydrodynamics is None:
             M_A = spatial.spatial_inertia(rho * b.volume, b.center_of_gravity, b.added_inertia)
@@ -160,7 +169,8 @@ def merged_last_link(spec: SystemSpec, arm: int, body: BodySpec, port) -> System
         else:
             M_A, D_l, _, d_q = fossen_at_origin(b.hydrodynamics)
             if np.any(d_q):
-                raise ValueError("merged_last_link: exact only without quadratic damping (quadratic_damping 0)")
+                raise MergeRefused(part, "exact only without quadratic damping (a sum of two bodies' quadratic "
+                                         "damping is not one body's)")
         parts.append((Xb.T @ I_RB @ Xb, Xb.T @ M_A @ Xb, Xb.T @ D_l @ Xb, b.mass, rho * b.volume,
                       Tb[:3, :3] @ b.center_of_gravity + Tb[:3, 3], Tb[:3, :3] @ b.center_of_buoyancy + Tb[:3, 3]))
     I_RB, M_A, D_l = (sum(p[i] for p in parts) for i in range(3))
@@ -379,6 +389,14 @@ def parse_payload(d, model, path: str = "payload") -> PayloadSpec:
     return PayloadSpec(arm=names.index(arm), arm_name=arm, body=body, body_dict=d["body"], release_time=t2,
                        pickup_time=t1, release_signal=signal, initial_state=init, grasp=grasp, tolerance=tol,
                        pickup_after=after, strict=strict, fixture=fixture, feedforward=ff)
+
+
+def missed_pickup_message(p: PayloadSpec, t: float, dist: float, angle: float) -> str:
+    """The one line a run says when a pick-up does not happen (the jaw out of tolerance)."""
+    return (f"payload: not picked up at t = {t:g} s: the jaw ({p.arm_name}'s end effector) is {dist:.4g} m and "
+            f"{math.degrees(angle):.3g} deg from the payload's grasp frame (tolerance {p.tolerance[0]:g} m, "
+            f"{math.degrees(p.tolerance[1]):g} deg)" + (" (the closest it came from pickup.after on)"
+                                                         if p.pickup_after else ""))
 
 
 def _pose(d, path, problems) -> tuple:
