@@ -106,6 +106,10 @@ class PythonUnit:
     def setup(self, start_time: float, stop_time: float | None) -> None:
         self.time = start_time
 
+    def reset(self) -> None:
+        """As after construction (an event re-initialises the unit: ``orchestrator.events``)."""
+        PythonUnit.__init__(self, self.name)
+
     def enter_init(self) -> None:
         pass
 

@@ -51,7 +51,8 @@ arms:
 # last link of the monolithic reference (docs/approaches.md, Payloads).
 payload:
   arm: arm1
-  pickup: {at: 0.2, tolerance: {position: 0.015}}   # by 0.2 s it has sunk 10 mm from the jaw
+  pickup_time: 0.2
+  pickup: {tolerance: {position: 0.015}}   # by 0.2 s it has sunk 10 mm from the jaw
   release_time: 1.2
   initial_state: {twist: [0, 0, 0, 0.05, 0, 0]}
   body:

@@ -6,8 +6,8 @@ arms; the left one picks a 2 kg box from a world fixture and releases it; the ri
 holds), shortened to 0.12 s with the pick-up at 0.04 s and the release at 0.08 s, so that
 both events and the carried stretch are inside a few seconds of FMU time. The full case
 (1 s and 3 s, 5 s) is ``scripts/payload_events_check.py`` (measured, predictor-corrector:
-8.7e-8 rad joints, 1.8e-9 m vehicle; Gauss-Seidel 7.4e-5 rad, 3.1e-7 m; Jacobi 1.3e-3
-rad, 2.0e-5 m).
+1.4e-8 rad joints, 1.8e-9 m vehicle; Gauss-Seidel 3.4e-6 rad, 3.1e-7 m; Jacobi 4.2e-4
+rad, 1.6e-5 m).
 """
 import dataclasses
 

@@ -281,9 +281,10 @@ def test_builder_mirrors_the_pickup_file(tmp_path):
     b = ScenarioBuilder.from_file(PICKUP)
     pl = d["payload"]
     b.payload(pl["arm"], pl["body"], pickup_time=pl["pickup_time"], release_time=pl["release_time"],
-              initial_state=pl["initial_state"])
+              initial_state=pl["initial_state"], pickup=pl["pickup"])
     a, built = load_scenario(PICKUP).payload, b.build().payload
-    assert (a.pickup_time, a.release_time, a.arm) == (built.pickup_time, built.release_time, built.arm)
+    assert (a.pickup_time, a.release_time, a.arm, a.tolerance) == (built.pickup_time, built.release_time, built.arm,
+                                                                   built.tolerance)
     np.testing.assert_array_equal(a.initial_state["twist"], built.initial_state["twist"])
     back = load_scenario(b.save(tmp_path / "again.yaml")).payload
     assert back.pickup_time == 0.2 and back.release_time == 1.2 and not back.carried_at_start

@@ -313,3 +313,39 @@ def test_an_fmu_and_its_in_process_unit_are_interchangeable(paper_6_5_short, nam
     assert len(peaks) >= 16 and swapped.info["control_peaks"] == peaks
     moving = [c for j, c in enumerate(fmu_run.columns) if np.ptp(fmu_run.data[:, j]) > 0]
     assert len(moving) > 60  # the run moves: joints, torques, the vehicle
+
+
+def test_an_event_reinitialises_a_unit_at_a_communication_point():
+    """``orchestrator.events``: an event source returning {unit: start values} at t = 0.3 s
+    has the master reset that unit, start it at t from those values, sweep, and restart the
+    algorithm (the predictor-corrector forgets its history: no extrapolation across the
+    event). The integrator jumps to 5 at exactly t = 0.3 and then follows x' = k x again
+    (explicit Euler, exact float recurrence); a source returning None changes nothing."""
+    from orchestrator.master import Execution
+
+    class Jump:
+        def __init__(self):
+            self.seen = []
+
+        def check(self, ex, t):
+            self.seen.append(t)
+            return {"int": {"x0": 5.0}} if abs(t - 0.3) < 1e-12 else None
+
+    H, k = 0.1, -2.0
+    for algorithm in ("jacobi", "gauss-seidel", "predictor-corrector"):
+        src = Jump()
+        with Execution(_loop(1.0, k), step_size=H, algorithm=algorithm, events=[src]) as ex:
+            ex.initialize(1.0)
+            restarts, restart = [], ex.algo.restart
+            ex.algo.restart = lambda: (restarts.append(ex.time), restart())
+            xs = [ex.units[0]["x"]]
+            while ex.k < 10:
+                ex.step()
+                xs.append(ex.units[0]["x"])
+        assert restarts == pytest.approx([0.3])
+        if algorithm == "predictor-corrector":
+            assert ex.algo.cv_prev is not None
+        assert src.seen[:4] == pytest.approx([0.0, 0.1, 0.2, 0.3])
+        assert xs[3] != 5.0 and xs[4] != xs[3] + H * k * xs[3]  # the event acted between the steps
+        if algorithm != "jacobi":  # the sweep after the event feeds u = k * 5 to the step from 0.3
+            assert xs[4] == 5.0 + H * k * 5.0, (algorithm, xs)

@@ -414,15 +414,17 @@ def _pose(d, path, problems) -> tuple:
 def _pickup(pk, d, path, problems):
     """``pickup: {at: s | after: s, tolerance: {position: m, angle: rad}, strict: bool}``:
     (t1, after, (position, angle) tolerance, strict)."""
-    if not isinstance(pk, dict) or set(pk) - set(PICKUP_KEYS) or ("at" in pk) == ("after" in pk):
-        problems.append((path, f"expected a mapping with one of at / after (s) and optional tolerance "
-                               f"{{position: m, angle: rad}} and strict (true: a pick-up that does not happen is an "
-                               f"error), got {pk!r}"))
+    timed = ("at" in pk or "after" in pk) if isinstance(pk, dict) else False
+    if not isinstance(pk, dict) or set(pk) - set(PICKUP_KEYS) or ("at" in pk and "after" in pk) \
+            or (not timed and "pickup_time" not in d):
+        problems.append((path, f"expected a mapping with one of at / after (s; or a pickup_time beside it) and "
+                               f"optional tolerance {{position: m, angle: rad}} and strict (true: a pick-up that "
+                               f"does not happen is an error), got {pk!r}"))
         return math.inf, False, DEFAULT_TOLERANCE, False
-    if "pickup_time" in d:
-        problems.append((path, "given with pickup_time; expected one of them"))
+    if "pickup_time" in d and timed:
+        problems.append((path, "at / after given with pickup_time; expected one of them"))
     key = "at" if "at" in pk else "after"
-    t1 = _time(pk, key, path, problems)
+    t1 = _time(pk, key, path, problems) if timed else _time(d, "pickup_time", "payload", [])
     tol = list(DEFAULT_TOLERANCE)
     tv = pk.get("tolerance", {})
     if not isinstance(tv, dict) or set(tv) - {"position", "angle"}:
