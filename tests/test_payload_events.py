@@ -214,3 +214,21 @@ def test_bad_pickup_is_named(tmp_path, pickup, field):
     with pytest.raises(ScenarioFileError) as exc:
         load_scenario(path)
     assert any(line.startswith(f"{path}: {field}:") for line in str(exc.value).splitlines()), str(exc.value)
+
+
+@pytest.mark.integration
+def test_carried_payload_free_motion_is_coupled_to_second_order(tmp_path):
+    """The paper system without gravity or damping, a 1 kg tool carried at arm 1, every
+    body moving, 0.2 s at 2 ms through the FMUs (predictor-corrector): the total momentum
+    and kinetic energy drift by at most 1e-7 relative (the issue's bound over 5 s; the same
+    system without the tool drifts the same: 2.4e-8 over 0.5 s against 2.1e-8 with it).
+    Without the payload unit's rate inputs (its coupling first order) the drift was 4.2e-6
+    over 0.5 s. The 5 s run and the step-halving ratio: scripts/payload_free_motion.py
+    (6.6e-8 momentum, 1.1e-7 energy; error ratio 4.0 from 2 to 1 ms)."""
+    from scripts.payload_free_motion import drift, free_motion_scenario
+    from uvmms_cosim.scenario_run import run_scenario_cosim
+
+    sc = free_motion_scenario(tmp_path, 0.2, 0.002, True)
+    dh, dE = drift(sc, run_scenario_cosim(sc))
+    print(dh, dE)
+    assert dh < 1e-7 and dE < 1e-7
