@@ -340,6 +340,12 @@ def _coarse_run(sc, csv_path, meta):
             columns, units, data = monolithic_record(sc, res)
             names, pu, cols = payload_record(sc, res, *pl)  # the payload's columns, as the co-simulation names them
             meta["events"] = pl[-1]
+            from uvmms_physics.payload import missed_pickup_message
+
+            for e in pl[-1]:  # said once, as the co-simulation's note
+                if e["event"] == "missed pick-up":
+                    print("warning: " + missed_pickup_message(sc.payload, e["time"], e["distance"], e["angle"]),
+                          file=sys.stderr)
             write_csv(csv_path, list(columns) + names, list(units) + pu, np.hstack([data, cols]))
         else:
             run_monolithic(sc, on_rows=on_rows, chunk_rows=100)  # (1 s of 6.6's 10 ms rows)
