@@ -221,3 +221,47 @@ def test_bad_approach_or_payload_is_named(tmp_path, edit, field):
         load_scenario(path)
     lines = str(exc.value).splitlines()
     assert any(line.startswith(f"{path}: {field}:") for line in lines), lines
+
+
+@pytest.mark.parametrize("paper_links", [True, False])
+def test_carried_payload_with_drag_equals_merged_last_link(paper_links):
+    """A payload with quadratic damping (a shape's default drag, about its shape's centre)
+    on an arm whose last link has none: the merged link keeps that damping about the
+    payload's reference frame (its M_A and D_l expressed there), which is exact. The
+    units' sweep (arm with the payload at its port) equals the merged model's forward
+    dynamics to 1e-10 relative at random states with large velocities (the drag matters:
+    without it the accelerations differ by far more). ``paper_links`` False: the links
+    are Fossen bodies without quadratic damping."""
+    from random_systems import with_fossen
+
+    rng = np.random.default_rng(7 + paper_links)
+    spec = up.parse_system(random_system(rng, 1, fluid=False))
+    if not paper_links:
+        spec = with_fossen(spec, rng, damping=False)
+    d = {k: v for k, v in TOOL.items()}
+    d["shape"] = {k: v for k, v in TOOL["shape"].items() if "drag" not in k}  # the shape's default drag
+    tool = payload_body(d)
+    assert np.any(tool.hydrodynamics.quadratic_damping)
+    port = (spec.arms[0].end_effector, rng.uniform(-np.pi, np.pi, 3))
+    model = up.build_model(merged_last_link(spec, 0, tool, port))
+    data = up.create_data(model)
+    notool = up.build_model(merged_last_link(spec, 0, dataclasses.replace(
+        tool, hydrodynamics=dataclasses.replace(tool.hydrodynamics, quadratic_damping=np.zeros(6))), port))
+    worst, least = 0.0, np.inf
+    for _ in range(6):
+        s = random_state(rng, model)
+        s["nu"], s["qd"] = s["nu"] * 4, s["qd"] * 4
+        veh = VehicleUnit(spec, np.concatenate([s["p"], s["Q"], s["nu"]]))
+        veh.w_thr[:] = s["w_thr"]
+        arm = ArmUnit(spec, 0, np.concatenate([s["q"], s["qd"]]), ports=[(len(spec.arms[0].joints), *port)])
+        arm.tau[:] = s["tau"]
+        sweep(veh, [[arm, PayloadUnit(spec, tool)]])
+        f_ee = np.zeros((1, 6))
+        args = (s["p"], s["Q"], s["nu"], s["q"], s["qd"], s["tau"], s["w_thr"], f_ee)
+        a0, qdd = up.forward_dynamics(model, data, *args)
+        worst = max(worst, _rel(veh.nu_dot, a0), _rel(arm.qdd, qdd))
+        _, qdd0 = up.forward_dynamics(notool, up.create_data(notool), *args)
+        least = min(least, _rel(qdd0, qdd))
+    print(worst, least)
+    assert worst < 1e-10, worst
+    assert least > 1e-6, least

@@ -161,39 +161,50 @@ def test_feedforward_holds_the_wrist_with_the_payload():
 
 
 @pytest.mark.parametrize("edit,field", [
-    ("link", "manipulators[0].joints[5].link.shape.drag_coefficient"),
-    ("payload", "payload.body.shape.drag_coefficients"),
+    ("both", "payload.body.shape.drag_coefficients"),
     ("environment", "environment.fluid_velocity"),
     ("signal", "payload.release_signal"),
+    ("current", "current"),
+    ("link", None),
+    ("payload", None),
 ])
 def test_monolithic_refusals_name_the_field(tmp_path, edit, field):
-    """Each refusal of the monolithic reference names the field that causes it: the arm's
-    last link's drag (not the payload's), the payload's drag, the system's current, a
-    release on a unit's output."""
+    """Each refusal of the monolithic reference names the field that causes it: drag on
+    both the payload and the arm's last link (the link's field told too), the system's
+    current, the scenario's current, a release on a unit's output. Drag on one of them
+    alone is merged exactly (``test_carried_payload_with_drag_equals_merged_last_link``):
+    no refusal."""
     import yaml
 
     from uvmms_control.payload_reference import monolithic_problem
 
     sysd = yaml.safe_load((ROOT / "systems" / "workclass_two_arms.yaml").read_text())
     scd = yaml.safe_load(WORKCLASS.read_text())
-    if edit == "link":
+    if edit in ("link", "both"):
         link = sysd["manipulators"][0]["joints"][5]["link"]
         for k in ("added_inertia", "linear_damping", "angular_damping"):
             link.pop(k)
         link["shape"] = {"type": "cylinder", "radius": 0.04, "length": 0.1, "axis": "z"}
         link.pop("volume")
-    elif edit == "payload":
+    if edit in ("payload", "both"):
         scd["payload"]["body"]["shape"]["drag_coefficients"] = [1.0, 1.0, 1.0]
-    elif edit == "environment":
+    if edit == "environment":
         sysd["environment"]["fluid_velocity"] = [0.1, 0.0, 0.0]
-    else:
+    elif edit == "signal":
         scd["payload"]["release_signal"] = "references.some_output"
+    elif edit == "current":
+        scd["current"] = {"type": "constant", "velocity": [0.1, 0.0, 0.0]}
     (tmp_path / "sys.yaml").write_text(yaml.safe_dump(sysd))
     scd["system"] = str(tmp_path / "sys.yaml")
     (tmp_path / "sc.yaml").write_text(yaml.safe_dump(scd))
     msg = monolithic_problem(load_scenario(tmp_path / "sc.yaml"))
     print(msg)
+    if field is None:
+        assert msg is None, msg
+        return
     assert msg is not None and f": {field}" in msg.split(": the monolithic")[0] + ": the monolithic", msg
+    if edit == "both":
+        assert "manipulators[0].joints[5].link.shape.drag_coefficient" in msg, msg
 
 
 @pytest.mark.parametrize("pickup,field", [

@@ -249,8 +249,9 @@ def test_release_signal_of_no_unit_is_named(tmp_path, cli):
     """A release_signal naming no unit's output, or one with a unit (the release input is
     a dimensionless command): refused before the run, naming the file, the field and what
     was expected; ``uvmms run --approach coarse`` refuses a signal release (the monolithic
-    reference has no units) and a payload with drag (quadratic damping does not merge into
-    the last link) in one line each."""
+    reference has no units) in one line; a payload with drag on the paper's links (no
+    quadratic damping of their own) it runs (the drag kept about the payload's reference
+    frame in the merged link: exact, ``tests/test_payload.py``)."""
     from uvmms_cosim.scenario_run import scenario_system
 
     path = _write(tmp_path, lambda d: d["payload"].update(release_signal="gripper.open"),
@@ -264,10 +265,10 @@ def test_release_signal_of_no_unit_is_named(tmp_path, cli):
     code, err, out = cli("run", str(path), "--approach", "coarse", "--out", str(tmp_path / "out"), "--quiet")
     assert code == 2 and len(err) == 1, err  # 2: refused before a run (the CLI's usage errors)
     assert "payload.release_signal: the monolithic reference cannot release" in err[0]
+    from uvmms_control.payload_reference import monolithic_problem
+
     drag = _write(tmp_path, lambda d: d["payload"]["body"]["shape"].pop("drag_coefficient"))  # the sphere's 0.5
-    code, err, out = cli("run", str(drag), "--approach", "coarse", "--out", str(tmp_path / "out"), "--quiet")
-    assert code == 2 and len(err) == 1 and f"{drag}: payload.body.shape.drag_coefficient: the monolithic reference " \
-        "cannot merge" in err[0], err
+    assert monolithic_problem(load_scenario(drag)) is None  # drag on the payload alone merges exactly (issue 24)
 
 
 def test_builder_mirrors_the_pickup_file(tmp_path):

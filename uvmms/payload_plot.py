@@ -34,6 +34,15 @@ def _runs(mask: np.ndarray) -> list[slice]:
     return out
 
 
+def payload_events(rec: Record) -> list[tuple[float, str]]:
+    """[(time, "pick-up" | "release")] from ``payload.carried`` (the row at a switch is
+    its left limit: the event's time); none without that column."""
+    if not rec.has("payload.carried"):
+        return []
+    t, c = rec.t, rec["payload.carried"] > 0.5
+    return [(float(t[i]), "pick-up" if c[i + 1] else "release") for i in np.flatnonzero(c[1:] != c[:-1])]
+
+
 def payload_figure(rec: Record, title: str) -> Figure | None:
     """The figure, or None when the record has no payload position and state."""
     names = [f"payload.p_{i}" for i in (1, 2, 3)]
@@ -48,12 +57,12 @@ def payload_figure(rec: Record, title: str) -> Figure | None:
         ax_t.plot(t, 1e3 * (P[:, i] - P[0, i]), color=col, linewidth=1.4, label=f"{axis}")
     for k, sl in enumerate(_runs(free)):
         ax_t.axvspan(t[sl][0], t[sl][-1], color="0.85", zorder=0, label="free" if k == 0 else None)
-    c = rec["payload.carried"] > 0.5  # the events: a pick-up (free -> carried), a release (carried -> free)
-    for i in np.flatnonzero(c[1:] != c[:-1]):
-        kind = "pick-up" if c[i + 1] else "release"
-        ax_t.axvline(t[i], color="k" if c[i + 1] else "tab:purple", linestyle="--", linewidth=1.0,
-                     label=f"{kind} at {t[i]:g} s")
-        ax_s.plot([P[i, 0]], [P[i, 2]], "x" if c[i + 1] else "s", color="k", ms=7, label=f"{kind} at {t[i]:g} s")
+    for te, kind in payload_events(rec):  # the events: a pick-up (free -> carried), a release (carried -> free)
+        i = int(np.searchsorted(t, te - 1e-12))
+        ax_t.axvline(te, color="k" if kind == "pick-up" else "tab:purple", linestyle="--", linewidth=1.0,
+                     label=f"{kind} at {te:g} s")
+        ax_s.plot([P[i, 0]], [P[i, 2]], "x" if kind == "pick-up" else "s", color="k", ms=7,
+                  label=f"{kind} at {te:g} s")
     ax_t.set_xlabel("time [s]")
     ax_t.set_ylabel(f"payload displacement from t = {t[0]:g} s [mm] (world, NED)")
     ax_t.grid(True, alpha=0.3)

@@ -126,6 +126,9 @@ def _bands(rec: Record, scenario):
         for (a, b), dofs in sorted(wins.items()):
             if keep(a, b):
                 out.append((a, b, _VEH_BAND, "vehicle: " + ", ".join(dofs)))
+    from .payload_plot import payload_events
+
+    out += [(te, te, "k", label) for te, label in payload_events(rec)]  # a pick-up, a release: a line
     return out
 
 

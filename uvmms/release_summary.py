@@ -129,7 +129,8 @@ def format_events(events: list[dict]) -> list[str]:
             v, q = np.asarray(e["vehicle_jump"]), np.asarray(e["joint_jump"])
             lines.append(f"    jumps: vehicle |d omega| {np.linalg.norm(v[:3]):.3e} rad/s, |d v| "
                          f"{np.linalg.norm(v[3:]):.3e} m/s; joints max |d qd| {np.max(np.abs(q)):.3e} "
-                         f"(joint {int(np.argmax(np.abs(q))) + 1} of {q.size})")
+                         + (f"({e['joints'][int(np.argmax(np.abs(q)))]})" if "joints" in e
+                            else f"(joint {int(np.argmax(np.abs(q))) + 1} of {q.size})"))
     return lines
 
 

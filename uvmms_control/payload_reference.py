@@ -20,7 +20,7 @@ import numpy as np
 
 import uvmms_physics as up
 from uvmms_physics import coarse
-from uvmms_physics.impulse import capture, port_pose, release_state
+from uvmms_physics.impulse import capture, joint_names, port_pose, release_state
 from uvmms_physics.payload import MergeRefused, PayloadUnit, merged_last_link, missed_pickup_message
 
 from .scenario import SampledController
@@ -73,10 +73,14 @@ def monolithic_problem(sc) -> str | None:
             where = f"{sc.system_path}: " + _damping_field(
                 _link_dict(sc, p.arm), f"manipulators[{p.arm}].joints[{len(a.joints) - 1}].link")
             where += f" (arm {a.name}'s last link)"
+        elif exc.part == "both":  # the payload's drag and the last link's: the payload's named, the link's told
+            link = _damping_field(_link_dict(sc, p.arm), f"manipulators[{p.arm}].joints[{len(a.joints) - 1}].link")
+            where = (f"{sc.source}: " + _damping_field(p.body_dict, "payload.body")
+                     + f" (and {sc.system_path}: {link}, arm {a.name}'s last link)")
         else:
             where = f"{sc.source}: " + _damping_field(p.body_dict, "payload.body")
         return (f"{where}: the monolithic reference cannot merge the carried payload into the last link "
-                f"({exc.why}); set it to 0, or run it through the FMUs")
+                f"({exc.why}); set one to 0, or run it through the FMUs")
     return None
 
 
@@ -207,7 +211,7 @@ def run_monolithic_payload(sc, step_size: float | None = None, with_impulse: boo
                 events.append({"event": "pick-up", "time": t, "distance": d, "angle": a,
                                "impulse": (-c.impulse).tolist(),  # the payload's momentum change, at C "energy_before": c.energy_before,
                                "energy_lost": c.energy_lost, "vehicle_jump": c.du[:6].tolist(),
-                               "joint_jump": c.du[6:6 + nq].tolist()})
+                               "joint_jump": c.du[6:6 + nq].tolist(), "joints": joint_names(sc.model)})
                 impulse = -c.impulse
                 x = c.x
                 snap.rewind(t)  # the controllers sample the state after the impact at t, as the units' do

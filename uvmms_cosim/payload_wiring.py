@@ -237,7 +237,7 @@ class PayloadEvents:
             self._missed(t, d, a)
 
     def _capture(self, t, x, xp, dist, ang):
-        from uvmms_physics.impulse import capture
+        from uvmms_physics.impulse import capture, joint_names
 
         c = capture(self.model, x, self.p.arm, self.port, self.I_p, xp)
         self.picked = self.carried = True
@@ -245,7 +245,7 @@ class PayloadEvents:
         self.log.append({"event": "pick-up", "time": t, "distance": dist, "angle": ang,
                          "impulse": (-c.impulse).tolist(),  # the payload's momentum change, at C "energy_before": c.energy_before,
                          "energy_lost": c.energy_lost, "vehicle_jump": c.du[:6].tolist(),
-                         "joint_jump": c.du[6:6 + nq].tolist()})
+                         "joint_jump": c.du[6:6 + nq].tolist(), "joints": joint_names(self.model)})
         out = self._reinit_plant(c.x)
         out[NAME] = {"carried0": 1, **{f"J0_{i + 1}": float(-c.impulse[i]) for i in range(6)}}
         return out

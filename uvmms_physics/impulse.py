@@ -149,3 +149,8 @@ def release_state(model, x, arm: int, port) -> np.ndarray:
     pose and twist (no impulse; the system's velocities are continuous)."""
     pC, RC, vC = port_pose(model, x, arm, port)
     return np.r_[pC, spatial.rot_to_quat(RC), vC]
+
+
+def joint_names(model) -> list[str]:
+    """``<arm>.q_<l>`` of every joint, in the order of qd in the state."""
+    return [f"{a.name}.q_{l}" for a in model.spec.arms for l in range(1, len(a.joints) + 1)]

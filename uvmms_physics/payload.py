@@ -146,10 +146,12 @@ def merged_last_link(spec: SystemSpec, arm: int, body: BodySpec, port) -> System
     """The system with ``body`` rigidly merged into the last link of ``arm`` at port frame
     ``port`` = (position, rpy) in that link's frame: the monolithic reference of a carried
     payload. The merged link is a Fossen body (I_RB, M_A and linear damping are 6x6 at the
-    link origin and add exactly; gravity and buoyancy add as point forces). Exact for the
-    paper's and Fossen's fluid models without a current and without quadratic damping
-    (the paper's wet-inertia velocity product equals Fossen's -v x* (M_A v) then); raises
-    ValueError otherwise."""
+    link origin and add exactly; gravity and buoyancy add as point forces). The quadratic
+    damping of one of the two (a shape's drag) is kept about that part's own reference
+    frame, which becomes the merged body's (its M_A and D_l expressed there). Exact for the
+    paper's and Fossen's fluid models without a current and with quadratic damping on at
+    most one part (the paper's wet-inertia velocity product equals Fossen's -v x* (M_A v));
+    raises MergeRefused naming the part otherwise."""
     a = spec.arms[arm]
     link = a.joints[-1].link
     T = spatial.homogeneous(spatial.rot_from_rpy(*port[1]), np.asarray(port[0], float))
@@ -158,6 +160,7 @@ def merged_last_link(spec: SystemSpec, arm: int, body: BodySpec, port) -> System
     if np.any(spec.environment.fluid_velocity) or np.any(spec.environment.fluid_acceleration):
         raise MergeRefused("environment", "exact only without a current (fluid_velocity, fluid_acceleration 0)")
     parts = []  # (I_RB, M_A, D_l at own origin, mass, m_f, r_g, r_b, X to own frame)
+    quad = []  # (part, d_q (spatial order, at its R), T_link_R): the parts with quadratic damping
     for part, b, Xb, Tb in (("link", link, np.eye(6), np.eye(4)), ("payload", body, X, T)):
         I_RB = spatial.spatial_inertia(b.mass, b.center_of_gravity, b.inertia)
         if b.hydrodynamics is None:
@@ -168,9 +171,10 @@ def merged_last_link(spec: SystemSpec, arm: int, body: BodySpec, port) -> System
             D_l = Xg.T @ D @ Xg
         else:
             M_A, D_l, _, d_q = fossen_at_origin(b.hydrodynamics)
-            if np.any(d_q):
-                raise MergeRefused(part, "exact only without quadratic damping (a sum of two bodies' quadratic "
-                                         "damping is not one body's)")
+            if np.any(d_q):  # about the part's own reference frame R: the merged body's R then
+                h = b.hydrodynamics
+                quad.append((part, d_q, Tb @ spatial.homogeneous(spatial.rot_from_rpy(*h.reference_rpy),
+                                                                 np.asarray(h.reference_point, float))))
         parts.append((Xb.T @ I_RB @ Xb, Xb.T @ M_A @ Xb, Xb.T @ D_l @ Xb, b.mass, rho * b.volume,
                       Tb[:3, :3] @ b.center_of_gravity + Tb[:3, 3], Tb[:3, :3] @ b.center_of_buoyancy + Tb[:3, 3]))
     I_RB, M_A, D_l = (sum(p[i] for p in parts) for i in range(3))
@@ -180,11 +184,18 @@ def merged_last_link(spec: SystemSpec, arm: int, body: BodySpec, port) -> System
     r_b = sum(p[4] * p[6] for p in parts) / mf if mf > 0 else r_g
     C = spatial.skew(r_g)
     I_c = I_RB[:3, :3] - m * C @ C.T
+    if len(quad) > 1:
+        raise MergeRefused("both", "exact only with quadratic damping on one of the two (the merged body has one "
+                                   "quadratic damping term, about one reference frame)")
     fossen_order = np.array([3, 4, 5, 0, 1, 2])  # spatial -> Fossen's [linear; angular]
-    hyd = FossenHydro(added_mass=M_A[np.ix_(fossen_order, fossen_order)],
-                      linear_damping=D_l[np.ix_(fossen_order, fossen_order)], quadratic_damping=np.zeros(6),
-                      reference_point=np.zeros(3), reference_rpy=np.zeros(3))
-    assert np.allclose(to_spatial_order(hyd.added_mass), M_A)
+    d_q, T_R = (np.zeros(6), np.eye(4)) if not quad else quad[0][1:]
+    Xi = np.linalg.inv(spatial.motion_transform(T_R))  # R -> link origin; M_A0 = X^T M_R X
+    M_R, D_R = Xi.T @ M_A @ Xi, Xi.T @ D_l @ Xi
+    hyd = FossenHydro(added_mass=0.5 * (M_R + M_R.T)[np.ix_(fossen_order, fossen_order)],
+                      linear_damping=D_R[np.ix_(fossen_order, fossen_order)],
+                      quadratic_damping=np.asarray(d_q)[fossen_order], reference_point=T_R[:3, 3].copy(),
+                      reference_rpy=spatial.rpy_from_rot(T_R[:3, :3]))
+    assert np.allclose(fossen_at_origin(hyd)[0], 0.5 * (M_A + M_A.T), atol=1e-12 * max(1.0, np.abs(M_A).max()))
     merged = BodySpec(mass=m, inertia=0.5 * (I_c + I_c.T), center_of_gravity=r_g, volume=link.volume + body.volume,
                       center_of_buoyancy=r_b, added_inertia=np.zeros((3, 3)), linear_damping=np.zeros((3, 3)),
                       angular_damping=np.zeros((3, 3)), hydrodynamics=hyd)
