@@ -148,7 +148,8 @@ def _shade(ax, bands, annotate: bool = False) -> None:
 
 def _band_handles(bands) -> list:
     """One legend entry per window: its number, what moves, its time span."""
-    return [Patch(facecolor=c, alpha=0.4, label=f"{i + 1}: {label} ({a:g}-{b:g} s)")
+    return [Patch(facecolor=c, alpha=0.4, label=f"{i + 1}: {label} ({a:g}-{b:g} s)" if b > a
+                  else f"{i + 1}: {label} (t = {a:g} s)")  # an event (a payload's pick-up, release): an instant
             for i, (a, b, c, label) in enumerate(bands)]
 
 
