@@ -162,8 +162,8 @@ def test_refined_payload_ssp_runs_like_the_direct_run(pickup, tmp_path):
     connections: the same computation; measured exactly 0, bound 1e-12) up to the pick-up
     at 0.04 s. The pick-up is an event of our master (``orchestrator.events``: the
     impact re-initialises the vehicle, the links and the payload), which an SSP package
-    does not carry: run from the package, the sample stays free (a known limit, in
-    docs/approaches.md)."""
+    does not carry: run from the package, the payload unit picks the sample up by itself
+    at t1 (no impulse on the system; a known limit, in docs/approaches.md)."""
     from orchestrator.run import run_ssp
     from uvmms_cosim.scenario_run import export_scenario_ssp
 
@@ -184,7 +184,7 @@ def test_refined_payload_ssp_runs_like_the_direct_run(pickup, tmp_path):
             n += 1
     print("ssp vs direct", worst, n)
     assert n >= len(co.columns) - 1 and worst <= 1e-12
-    assert res.column("payload.carried")[-1] == 0.0  # no master event in a package: not picked up
+    assert res.column("payload.carried")[-1] == 1.0  # picked up by the unit itself (no master event)
 
 
 def test_release_on_a_unit_output():

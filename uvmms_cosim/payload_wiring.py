@@ -27,8 +27,11 @@ def carrier(scenario, refined: bool) -> str:
     return link_name(p.arm_name, L) if refined else p.arm_name
 
 
-def with_payload(plant: list[UnitSpec], scenario, refined: bool) -> list[UnitSpec]:
-    """The plant units with the carrier's end-effector port and the payload unit."""
+def with_payload(plant: list[UnitSpec], scenario, refined: bool, master_events: bool = True) -> list[UnitSpec]:
+    """The plant units with the carrier's end-effector port and the payload unit.
+    ``master_events`` False (a system for another host: an SSP package): the unit picks
+    the payload up by itself at t1 (``attach_time``: no tolerance check, no impulse on
+    the system), as it did before the master's events."""
     p = scenario.payload
     if p is None:
         return plant
@@ -47,6 +50,8 @@ def with_payload(plant: list[UnitSpec], scenario, refined: bool) -> list[UnitSpe
     if not p.carried_at_start:  # free (or held) from the start (its start pose: a parameter); the master
         d.update(carried=False, fixture=int(p.fixture == "world"))  # picks it up (PayloadEvents), not the
         # unit: attach_time stays "never"
+        if not master_events:
+            d.update(attach_time=p.pickup_time)
     out.append(UnitSpec("payload", NAME, d))
     return out
 

@@ -106,7 +106,8 @@ def _on_links(arm: str, con: tuple) -> tuple:
 
 def scenario_system(scenario, *, step_size: float | None = None, coupling: str = "articulated",
                     cache_dir: Path | None = None, signals: list[str] | None = None,
-                    units: dict | None = None, approach: str | None = None) -> ScenarioSystem:
+                    units: dict | None = None, approach: str | None = None,
+                    master_events: bool = True) -> ScenarioSystem:
     """The SystemStructure of a scenario at a macro step (default: the scenario's step).
 
     ``units`` (and the scenario file's ``units``): a user's FMU in place of any controller
@@ -124,7 +125,8 @@ def scenario_system(scenario, *, step_size: float | None = None, coupling: str =
                               allowed=COSIM_APPROACHES)
     fine = approach is Approach.REFINED
     plant = refined_units(m.spec) if fine else plant_units(m.spec)
-    plant = disturbance_wiring.with_disturbance(payload_wiring.with_payload(plant, scenario, fine), scenario)
+    plant = disturbance_wiring.with_disturbance(payload_wiring.with_payload(plant, scenario, fine, master_events),
+                                                scenario)
     ctrl = payload_wiring.with_payload_feedforward(controller_units(scenario), scenario)
     replace = {**scenario.unit_fmus, **{k: Path(v) for k, v in (units or {}).items()}}
     known = [u.name for u in ctrl] + ([payload_wiring.NAME] if scenario.payload is not None else [])
@@ -186,7 +188,8 @@ def scenario_system(scenario, *, step_size: float | None = None, coupling: str =
         cons += [Connection(*(_on_links(a.name, c) if fine else c))
                  for c in a.control.connections(a, L, measured_to_references=measured)]
     if scenario.payload is not None:  # released on another unit's output
-        cons += payload_wiring.release_connection(scenario, comps, by_master=payload_wiring.NAME not in replace) \
+        cons += payload_wiring.release_connection(scenario, comps,
+                                                  by_master=master_events and payload_wiring.NAME not in replace) \
             + payload_wiring.feedforward_connection(scenario, ctrl)
     specs = {u.name: u for u in plant + ctrl}
     for c in comps:  # the unit's numbers, then what the wiring set (initial state, substeps)
@@ -341,13 +344,16 @@ def export_scenario_ssp(scenario, path, *, step_size: float | None = None, algor
     """Write a scenario's whole system (FMUs, parameters, connections, experiment) as an
     SSP 1.0 package; the recorded signals and run settings go in the uvmms annotation.
     ``approach``: as for ``scenario_system`` (the refined package records the link units'
-    own variable names)."""
+    own variable names). A payload's pick-up and release are the master's events
+    (``orchestrator.events``), which a package does not carry: its payload unit switches
+    by itself at the stated times (a pick-up without the system's impulse and without the
+    tolerance check; a release on the signal connected to its input)."""
     import tempfile
 
     from orchestrator.ssp import write_ssp
 
     ss = scenario_system(scenario, step_size=step_size, coupling=coupling, cache_dir=cache_dir, units=units,
-                         approach=approach)
+                         approach=approach, master_events=False)  # a package has no master's events
     with tempfile.TemporaryDirectory(prefix="uvmms-ssp-fmus-") as tmp:
         own = ss.standalone_units(tmp)  # the package's FMUs carry this system's numbers, as its parameter set does
         for c in ss.system.components:
