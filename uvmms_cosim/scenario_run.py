@@ -106,7 +106,8 @@ def _on_links(arm: str, con: tuple) -> tuple:
 
 def scenario_system(scenario, *, step_size: float | None = None, coupling: str = "articulated",
                     cache_dir: Path | None = None, signals: list[str] | None = None,
-                    units: dict | None = None, approach: str | None = None) -> ScenarioSystem:
+                    units: dict | None = None, approach: str | None = None,
+                    master_events: bool = True) -> ScenarioSystem:
     """The SystemStructure of a scenario at a macro step (default: the scenario's step).
 
     ``units`` (and the scenario file's ``units``): a user's FMU in place of any controller
@@ -124,8 +125,9 @@ def scenario_system(scenario, *, step_size: float | None = None, coupling: str =
                               allowed=COSIM_APPROACHES)
     fine = approach is Approach.REFINED
     plant = refined_units(m.spec) if fine else plant_units(m.spec)
-    plant = disturbance_wiring.with_disturbance(payload_wiring.with_payload(plant, scenario, fine), scenario)
-    ctrl = controller_units(scenario)
+    plant = disturbance_wiring.with_disturbance(payload_wiring.with_payload(plant, scenario, fine, master_events),
+                                                scenario)
+    ctrl = payload_wiring.with_payload_feedforward(controller_units(scenario), scenario)
     replace = {**scenario.unit_fmus, **{k: Path(v) for k, v in (units or {}).items()}}
     known = [u.name for u in ctrl] + ([payload_wiring.NAME] if scenario.payload is not None else [])
     bad = [k for k in replace if k not in known]
@@ -186,7 +188,9 @@ def scenario_system(scenario, *, step_size: float | None = None, coupling: str =
         cons += [Connection(*(_on_links(a.name, c) if fine else c))
                  for c in a.control.connections(a, L, measured_to_references=measured)]
     if scenario.payload is not None:  # released on another unit's output
-        cons += payload_wiring.release_connection(scenario, comps)
+        cons += payload_wiring.release_connection(scenario, comps,
+                                                  by_master=master_events and payload_wiring.NAME not in replace) \
+            + payload_wiring.feedforward_connection(scenario, ctrl)
     specs = {u.name: u for u in plant + ctrl}
     for c in comps:  # the unit's numbers, then what the wiring set (initial state, substeps)
         if c.name in specs and c.name not in replace:
@@ -282,10 +286,11 @@ def run_scenario_cosim(scenario, *, algorithm: str = "predictor-corrector", step
     if ss.aliases:  # the refined approach's units carry the joints: their names for the plant inputs
         fwd = {v: k for k, v in ss.aliases.items()}
         peaks = {fwd.get(s, s): b for s, b in peaks.items()}
-    return run_system(ss.system, step_size=ss.step_size, stop_time=t_end, start_time=scenario.start_time,
-                      signals=ss.signals, algorithm=algorithm, corrections=corrections, record_interval=rec_dt,
-                      csv_path=csv_path, progress=progress, info=info, peaks=peaks, rename=ss.aliases,
-                      keep_rows=keep_rows, observers=observers)
+    events = payload_wiring.events(scenario, ss, info)  # the pick-up and the release, at communication points
+    return payload_wiring.finished(events, run_system(
+        ss.system, step_size=ss.step_size, stop_time=t_end, start_time=scenario.start_time, signals=ss.signals,
+        algorithm=algorithm, corrections=corrections, record_interval=rec_dt, csv_path=csv_path, progress=progress,
+        info=info, peaks=peaks, rename=ss.aliases, keep_rows=keep_rows, observers=observers, events=events), t_end)
 
 
 def control_peak_signals(scenario) -> dict:
@@ -339,13 +344,16 @@ def export_scenario_ssp(scenario, path, *, step_size: float | None = None, algor
     """Write a scenario's whole system (FMUs, parameters, connections, experiment) as an
     SSP 1.0 package; the recorded signals and run settings go in the uvmms annotation.
     ``approach``: as for ``scenario_system`` (the refined package records the link units'
-    own variable names)."""
+    own variable names). A payload's pick-up and release are the master's events
+    (``orchestrator.events``), which a package does not carry: its payload unit switches
+    by itself at the stated times (a pick-up without the system's impulse and without the
+    tolerance check; a release on the signal connected to its input)."""
     import tempfile
 
     from orchestrator.ssp import write_ssp
 
     ss = scenario_system(scenario, step_size=step_size, coupling=coupling, cache_dir=cache_dir, units=units,
-                         approach=approach)
+                         approach=approach, master_events=False)  # a package has no master's events
     with tempfile.TemporaryDirectory(prefix="uvmms-ssp-fmus-") as tmp:
         own = ss.standalone_units(tmp)  # the package's FMUs carry this system's numbers, as its parameter set does
         for c in ss.system.components:
