@@ -154,8 +154,8 @@ class StepsTimer(Timer):
                     m.fluid_velocity, m.fluid_acceleration, *dargs)
             rk4 = self.legacy.rk4_steps
         else:
-            args = (m.kernel, c.data.kernel, c.x, DT, int(n_steps), c.tau, c.w_thr, c.fee, m.fluid_velocity,
-                    m.fluid_acceleration)
+            args = (m.kernel, c.data.kernel, c.x, DT, int(n_steps), c.tau, c.w_thr, c.fee,
+                    *up.dynamics._fluid(m, None, None))  # (nb,3): the flow per body
             rk4 = kernels.rk4_steps_t
         return lambda: rk4(*args)
 
@@ -264,7 +264,7 @@ class Case:
         self.fee = np.zeros((m.n_arms, 6))
         self.data = up.create_data(m)
         self.aba_args = (m.kernel, self.data.kernel, self.p, self.Q, self.nu, self.q, self.qd, self.tau,
-                         self.w_thr, self.fee, m.fluid_velocity, m.fluid_acceleration)
+                         self.w_thr, self.fee, *up.dynamics._fluid(m, None, None))
         self.x0 = np.concatenate([self.p, self.Q, self.nu, self.q, self.qd])
         self.x = self.x0.copy()
         if not pinocchio:  # (Fossen's added mass is not a rigid-body inertia)

@@ -162,15 +162,19 @@ class FossenBody:
     def terms(self, R, nu, v_c, a_c, rho, g):
         """(M, f) with M nu_dot = tau + f for this body alone at body rotation R (body to
         NED), twist nu at CO (Fossen order), current v_c, a_c (NED):
-        f = -C_RB(nu) nu - g(eta) + T_R^T [M_A T_R nu_c_dot + hydro(nu_r)], where
-        nu_c = [R^T v_c; 0], nu_c_dot = [-S(nu2) R^T v_c + R^T a_c; 0]."""
+        f = -C_RB(nu) nu - g(eta) + T_R^T [M_A T_R nu_c_dot + hydro(nu_r)] + f_FK, where
+        nu_c = [R^T v_c; 0], nu_c_dot = [-S(nu2) R^T v_c + R^T a_c; 0] and f_FK =
+        [rho V R^T a_c; r_b x rho V R^T a_c] (beyond the book: Froude-Krylov)."""
         T = self.T_R
         nu_c = np.concatenate([R.T @ v_c, np.zeros(3)])
         nu_c_dot = np.concatenate([-S(nu[3:]) @ R.T @ v_c + R.T @ a_c, np.zeros(3)])
         nu_r_R = T @ (nu - nu_c)
         f_R = self.hydro_wrench_R(nu_r_R) + self.M_A @ (T @ nu_c_dot)
         f = -coriolis(self.Mrb, nu) @ nu - restoring(R, self.m * g, rho * self.V * g, self.r_g, self.r_b) + T.T @ f_R
-        return self.M, f
+        # not in the book: the Froude-Krylov force of the accelerating fluid, rho V R^T a_c at
+        # the CoB (Morison's inertia term; the library adds it, docs/hydrodynamics.md)
+        f_fk = rho * self.V * (R.T @ a_c)
+        return self.M, f + np.concatenate([f_fk, S(self.r_b) @ f_fk])
 
     def nu_dot(self, R, nu, tau, v_c, a_c, rho, g):
         M, f = self.terms(R, nu, v_c, a_c, rho, g)

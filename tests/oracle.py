@@ -59,10 +59,12 @@ def _ext_force(spec, b, R, v, v_f, a_f):
     f_b = -m_f * g * zb  # (34b)
     f_d = -b.linear_damping @ (v_g - R.T @ v_f)  # (36b)
     n_d = -b.angular_damping @ w  # (36a)
-    f_a = m_f * (R.T @ a_f)  # fluid-acceleration part of (35b)
+    f_a = m_f * (R.T @ a_f)  # fluid-acceleration part of (35b): the added-mass reaction, at the CoG
+    f_fk = rho * b.volume * (R.T @ a_f)  # Froude-Krylov rho V a_f at the CoB (beyond the paper; docs/hydrodynamics.md)
     f_at_g = f_w + f_d + f_a
-    n = np.cross(r_g, f_at_g) + np.cross(r_b, f_b) + n_d
-    return n, f_at_g + f_b
+    f_at_b = f_b + f_fk
+    n = np.cross(r_g, f_at_g) + np.cross(r_b, f_at_b) + n_d
+    return n, f_at_g + f_at_b
 
 
 def pin_state(spec, p, Q, nu, q, qd):
@@ -80,7 +82,8 @@ def external_forces(spec, model, data, bodies, qp, vp, w_thr, f_ee, v_f, a_f):
     for idx, (jid, b, ee) in enumerate(bodies):
         R = data.oMi[jid].rotation
         v = data.v[jid].vector
-        n, f = _ext_force(spec, b, R, v, v_f, a_f)
+        vf_i, af_i = (np.asarray(v_f)[idx], np.asarray(a_f)[idx]) if np.ndim(v_f) == 2 else (v_f, a_f)  # per body
+        n, f = _ext_force(spec, b, R, v, vf_i, af_i)
         if idx == 0:
             n = n + w_thr[:3]
             f = f + w_thr[3:]

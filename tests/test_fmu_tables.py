@@ -102,11 +102,12 @@ def test_start_values_are_the_units_initial_state_and_a_vehicle_may_have_no_thru
     d["environment"]["fluid_velocity"], d["environment"]["fluid_acceleration"] = [0.2, -0.1, 0.05], [0.01, 0.0, -0.02]
     (tmp_path / "bare.yaml").write_text(yaml.safe_dump(d))
     bare = plant_units(tmp_path / "bare.yaml")
-    for u in bare[:2]:  # the fluid's start values, in the vehicle and in an arm
+    for u, tags in zip(bare[:2], ([""], ["1_", "2_", "3_"])):  # the fluid's start values: vehicle; each link of an arm
         s = InProcessSlave(u)
-        got = [s.slave.tab.vars[[v.name for v in s.slave.tab.vars].index(n)].start
-               for n in ("v_f_1", "v_f_2", "v_f_3", "a_f_1", "a_f_2", "a_f_3")]
-        assert got == [0.2, -0.1, 0.05, 0.01, 0.0, -0.02], (u.name, got)
+        for tag in tags:
+            got = [s.slave.tab.vars[[v.name for v in s.slave.tab.vars].index(n)].start
+                   for n in (f"{f}_{tag}{i}" for f in ("v_f", "a_f") for i in (1, 2, 3))]
+            assert got == [0.2, -0.1, 0.05, 0.01, 0.0, -0.02], (u.name, tag, got)
     s = InProcessSlave(bare[0])
     names = list(s.vr)
     assert not [n for n in names if n.startswith(("u_", "T_"))], names

@@ -57,10 +57,12 @@ def expected_unit(name: str, joint_types: list[str]) -> str:
         return "1"  # normalised thruster command
     if m := re.fullmatch(r"alloc_residual_(F|M)[xyz]", name):
         return "N" if m[1] == "F" else "N.m"
-    if re.fullmatch(r"v_f_[1-3]", name):
-        return "m/s"
-    if re.fullmatch(r"a_f_[1-3]", name):
+    if re.fullmatch(r"v_f(_\d+)?_[1-3]", name):
+        return "m/s"  # the fluid at a body's CoB (vehicle; link l: v_f_<l>_i)
+    if re.fullmatch(r"a_f(_\d+)?_[1-3]", name):
         return "m/s2"
+    if re.fullmatch(r"p_b(_\d+)?_[1-3]", name):
+        return "m"  # a body's CoB in the world
     if name in ("carried", "release"):
         return "1"  # the payload's state flag and release command
     if m := re.fullmatch(r"impulse_([1-6])", name):

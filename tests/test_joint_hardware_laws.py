@@ -105,7 +105,7 @@ def test_a_joint_rebounds_from_a_stop_with_a_stiff_damper(side):
     model, data = _one_joint("prismatic", limits={"lower": -q_stop, "upper": q_stop, "stiffness": k, "damping": c})
     s = 1.0 if side == "upper" else -1.0
     x = coarse.initial_state(model, q=[s * q_stop], qd=[s * v0])  # at the stop, moving into it
-    w0, fee, z3 = np.zeros(6), np.zeros((1, 6)), np.zeros(3)
+    w0, fee, z3 = np.zeros(6), np.zeros((1, 6)), np.zeros((model.nb, 3))
     kernels.rk4_steps_t(model.kernel, data.kernel, x, 1e-4, 3000, np.zeros(1), w0, fee, z3, z3)  # 0.3 s
     want, t_clamp = _rebound_speed(J, k, c, v0)
     assert abs(want - 0.01188) < 1e-5 and abs(t_clamp - 0.0394) < 1e-4
@@ -152,7 +152,7 @@ def test_a_braked_joint_stops_in_the_coulomb_time():
     tc, vs, qd0 = 0.9, 0.05, 4.0
     model, data = _one_joint("revolute", friction={"coulomb": tc, "smoothing_velocity": vs})
     x = coarse.initial_state(model, qd=[qd0])
-    w0, fee, z3 = np.zeros(6), np.zeros((1, 6)), np.zeros(3)
+    w0, fee, z3 = np.zeros(6), np.zeros((1, 6)), np.zeros((model.nb, 3))
     kernels.rk4_steps_t(model.kernel, data.kernel, x, 1e-3, 200, np.zeros(1), w0, fee, z3, z3)
     assert abs(x[14] - (qd0 - tc * 0.2 / J_REV)) <= 1e-10, x[14]
     kernels.rk4_steps_t(model.kernel, data.kernel, x, 1e-3, 800, np.zeros(1), w0, fee, z3, z3)

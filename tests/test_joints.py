@@ -31,7 +31,7 @@ def _model(d):
 
 def _run(model, data, x, dt, n, tau, every=1):
     """RK4 steps of the whole system (kernels.rk4_steps_t); the state every `every` steps."""
-    w0, fee, z3 = np.zeros(6), np.zeros((model.n_arms, 6)), np.zeros(3)
+    w0, fee, z3 = np.zeros(6), np.zeros((model.n_arms, 6)), np.zeros((model.nb, 3))
     out = [x.copy()]
     for _ in range(n // every):
         kernels.rk4_steps_t(model.kernel, data.kernel, x, dt, every, tau, w0, fee, z3, z3)

@@ -1,5 +1,9 @@
 """Forward dynamics, inverse dynamics and the mass matrix against Pinocchio (oracle).
 
+The fluid's velocity and acceleration are uniform in half the states and differ from
+body to body in the other half (the per-body flow of ``uvmms_physics.flow``); the oracle
+adds the Froude-Krylov force rho V a_f at each CoB as its own transcription.
+
 Tolerances relative (infinity norm of the difference over that of the reference): both
 sides are exact algorithms in double precision, so they agree to rounding. Measured, worst
 over the 500 states (paper system and random systems of 0-4 arms): forward dynamics
@@ -22,10 +26,12 @@ def _rel(a, b):
 
 def _check_states(spec, model, rng, n_states):
     data = up.create_data(model)
-    for _ in range(n_states):
+    for n in range(n_states):
         s = random_state(rng, model)
-        v_f = rng.normal(size=3) * 0.3
-        a_f = rng.normal(size=3) * 0.3
+        # uniform, or (every other state) a flow of its own at every body (row i: body i)
+        shape = (model.nb, 3) if n % 2 else (3,)
+        v_f = rng.normal(size=shape) * 0.3
+        a_f = rng.normal(size=shape) * 0.3
         a0, qdd = up.forward_dynamics(model, data, s["p"], s["Q"], s["nu"], s["q"], s["qd"], s["tau"],
                                       s["w_thr"], s["f_ee"], v_f, a_f)
         a0_ref, qdd_ref = oracle.forward_dynamics(spec, s["p"], s["Q"], s["nu"], s["q"], s["qd"], s["tau"],

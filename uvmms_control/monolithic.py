@@ -16,11 +16,13 @@ from .scenario_spec import VEHICLE_DOFS, Scenario, _is_multiple
 
 def run_monolithic(scenario: Scenario, step_size: float | None = None, integration_step: float | None = None,
                    *, method: str = "rk4", record_interval: float | None = None,
-                   on_rows=None, chunk_rows: int = 1000) -> coarse.SimulationResult:
+                   on_rows=None, chunk_rows: int = 1000, flow=None) -> coarse.SimulationResult:
     """Simulate the scenario with the coarse (monolithic) simulator and the SampledController.
 
     step_size / integration_step / record_interval override the file's (they must still fit
-    the grid rules). Returns ``coarse.SimulationResult``; ``info`` adds:
+    the grid rules). ``flow(t, p) -> (v_f, a_f)``: a flow field evaluated at every body's
+    CoB once per control step (``uvmms_physics.flow``, ``coarse.simulate``), in place of
+    the scenario's uniform current. Returns ``coarse.SimulationResult``; ``info`` adds:
       references: {name: (N,)} values at the record times ("vehicle.x" ... "vehicle.yaw",
           "<arm>.q<j>" joint references (from IK for task arms), "<arm>.ee_x|y|z" task refs,
           and "<arm>.ee_roll|pitch|yaw" with an orientation)
@@ -78,7 +80,7 @@ def run_monolithic(scenario: Scenario, step_size: float | None = None, integrati
     wall = _time.perf_counter()
     try:
         res = coarse.simulate(sc.model, sc.x0(), sc.stop_time, dt, ctrl, control_dt=h, record_dt=rec,
-                              t0=sc.start_time, on_rows=sink, chunk_rows=chunk_rows)
+                              t0=sc.start_time, on_rows=sink, chunk_rows=chunk_rows, flow=flow)
     except KeyboardInterrupt as exc:
         if on_rows is None:  # the complete rows so far, as coarse.simulate keeps them
             exc.partial = _rows_of(chunks, exc.partial)

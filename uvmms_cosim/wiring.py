@@ -57,8 +57,11 @@ def plant_connections(board: PortBoard, vehicle: str, arms: list[str], *, coupli
 
 def current_connections(board: PortBoard, current: str, plants: list[str]) -> list[Connection]:
     """The current unit's fluid velocity and acceleration (world frame) to every plant unit
-    (the vehicle and each arm): the same current for all, linear over each step."""
-    return [c for plant in plants for port in ("v_f", "a_f") for c in board.connect(current, port, plant, port)]
+    (the vehicle and each arm, to each of its bodies: ``flow_wiring``): the same current
+    for all, linear over each step."""
+    from .flow_wiring import uniform_flow_connections
+
+    return uniform_flow_connections(board, current, plants)
 
 
 def vehicle_controller_connections(board: PortBoard, *, references: str = "references",

@@ -13,6 +13,7 @@ from typing import Callable
 
 import numpy as np
 
+from . import flow as _flow
 from . import kernels, spatial
 from .dynamics import _fee, _fluid, thrust_wrench
 from .model import Model, create_data
@@ -25,8 +26,9 @@ class Inputs:
     tau: np.ndarray  # (nq,) N m or N
     w_thr: np.ndarray  # (6,) thruster wrench [n; f] at O_0, vehicle axes
     f_ee: np.ndarray | None = None  # (K,6)
-    fluid_velocity: np.ndarray | None = None  # (3,) m/s, world, at the interval's start (None: the model's)
-    fluid_acceleration: np.ndarray | None = None  # (3,) m/s^2, world; the velocity's slope over the interval
+    # (3,) uniform or (nb,3) per body (row i: body i at its CoB), world axes (``flow``):
+    fluid_velocity: np.ndarray | None = None  # m/s, at the interval's start (None: the model's)
+    fluid_acceleration: np.ndarray | None = None  # m/s^2; the velocity's slope over the interval
     w_ext: np.ndarray | None = None  # (6,) another wrench [n; f] at O_0, vehicle axes (a disturbance), or None
 
     def vehicle_wrench(self) -> np.ndarray:
@@ -126,7 +128,7 @@ class CoarseSimulator:
 def simulate(model: Model, x0: np.ndarray, t_end: float, dt: float, controller: Controller | None = None,
              *, method: str = "rk4", control_dt: float | None = None, record_dt: float | None = None,
              t0: float = 0.0, on_rows: Callable[[SimulationResult], None] | None = None,
-             chunk_rows: int = 1000) -> SimulationResult:
+             chunk_rows: int = 1000, flow: _flow.BodyFlow | None = None) -> SimulationResult:
     """Simulate from t0 to t_end.
 
     dt: integration step (s; RK4) — for method='scipy' the adaptive integrator runs over
@@ -134,6 +136,11 @@ def simulate(model: Model, x0: np.ndarray, t_end: float, dt: float, controller: 
     (default dt) and held (zero-order hold). Records every record_dt (default control_dt).
     Unless the Inputs give a fluid velocity, the current is the model's, v_f at t0 with
     the constant acceleration a_f: v_f + a_f (t - t0), also within each step.
+
+    ``flow(t, p) -> (v_f, a_f)`` (``flow.BodyFlow``): a flow field instead. At every control
+    time it is evaluated at the bodies' CoBs (``flow.body_points``) and each body gets its
+    own v_f + a_f s over the interval (replacing the Inputs' fluid fields), as the fluid
+    unit of the co-simulation feeds the plant FMUs once per communication step.
 
     ``on_rows(chunk)``: the records are handed over as they come, in SimulationResults of
     about ``chunk_rows`` rows (each chunk's first row is a record time, handed over just
@@ -170,7 +177,7 @@ def simulate(model: Model, x0: np.ndarray, t_end: float, dt: float, controller: 
                 on_rows(chunk)
     try:
         _run(sim, controller, zero, drift, t0, control_dt, dt, sub, every, n_ctrl, method, records,
-             flush, max(1, int(chunk_rows)))
+             flush, max(1, int(chunk_rows)), flow)
     except KeyboardInterrupt as exc:  # Ctrl-C or SIGTERM: keep the complete records so far
         n = min(map(len, records))
         if flush is not None:
@@ -189,18 +196,22 @@ def simulate(model: Model, x0: np.ndarray, t_end: float, dt: float, controller: 
 
 
 def _run(sim, controller, zero, drift, t0, control_dt, dt, sub, every, n_ctrl, method, records, flush=None,
-         chunk_rows=1000):
+         chunk_rows=1000, flow=None):
     """The control loop of simulate(), appending to its record lists (handed to flush()
     every chunk_rows records, before the controller's call at a record time). drift: the
     model's own current accelerates (its fluid velocity is then advanced to each control time)."""
     ts, xs, rpys, wrs, taus, wts = records
     model = sim.model
+    kin = create_data(model) if flow is not None else None  # the flow's kinematics: apart from the simulator's
     for k in range(n_ctrl + 1):
         t = t0 + k * control_dt  # time as an integer count of steps
         if flush is not None and k % every == 0 and len(ts) >= chunk_rows and n_ctrl - k >= every:
             flush()  # (not before the last row: a chunk of one row would be the only one of its size)
         inp = controller(t, sim.x.copy()) if controller is not None else zero
-        if inp.fluid_velocity is None and drift:  # the model's current: v_f(t0) + a_f (t - t0)
+        if flow is not None:  # the field at every body's CoB, linear over the interval
+            v_f, a_f = _flow.sample(flow, t, _flow.body_points(model, kin, sim.x))
+            inp = dataclasses.replace(inp, fluid_velocity=v_f, fluid_acceleration=a_f)
+        elif inp.fluid_velocity is None and drift:  # the model's current: v_f(t0) + a_f (t - t0)
             inp = dataclasses.replace(inp, fluid_velocity=model.fluid_velocity + model.fluid_acceleration * (t - t0))
         if k % every == 0:
             ts.append(t)

@@ -8,7 +8,9 @@ State of the whole system (see ``docs/conventions.md``):
   qd  (nq,)              joint rates
 Inputs: tau (nq,) joint torques/forces; w_thr (6,) thruster wrench [n; f] at O_0 in
 vehicle axes (``thrust_wrench`` maps thruster forces to it, eq. 38); f_ee (K,6) wrench
-[n_ee; f_ee] that each end effector exerts on the environment, last-link axes.
+[n_ee; f_ee] that each end effector exerts on the environment, last-link axes;
+fluid_velocity, fluid_acceleration: (3,) uniform or (nb,3) per body (row i: body i at its
+CoB, world axes; ``flow``), None for the system file's current.
 """
 from __future__ import annotations
 
@@ -17,6 +19,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from . import kernels
+from .flow import per_body
 from .model import Data, Model, create_data
 
 
@@ -37,8 +40,10 @@ def _fee(model: Model, f_ee):
 
 
 def _fluid(model: Model, v_f, a_f):
-    v_f = model.fluid_velocity if v_f is None else _vec(v_f, 3, "fluid_velocity")
-    a_f = model.fluid_acceleration if a_f is None else _vec(a_f, 3, "fluid_acceleration")
+    """(nb,3) fluid velocity and acceleration per body (``flow.per_body``): None is the
+    model's uniform current, (3,) the same for every body, (nb,3) one row per body."""
+    v_f = per_body(model, model.fluid_velocity if v_f is None else v_f, "fluid_velocity")
+    a_f = per_body(model, model.fluid_acceleration if a_f is None else a_f, "fluid_acceleration")
     return v_f, a_f
 
 
@@ -104,11 +109,11 @@ def mass_matrix(model: Model, data: Data, Q, q) -> np.ndarray:
     M = np.zeros((n, n))
     zero6, zq = np.zeros(6), np.zeros(model.nq)
     fee = np.zeros((model.n_arms, 6))
-    z3 = np.zeros(3)
+    z3, zf = np.zeros(3), np.zeros((model.nb, 3))
     for j in range(n):
         e = np.zeros(n)
         e[j] = 1.0
-        _rnea(model, data, z3, Q, zero6, q, zq, e[:6], e[6:], fee, z3, z3, False)
+        _rnea(model, data, z3, Q, zero6, q, zq, e[:6], e[6:], fee, zf, zf, False)
         M[:6, j] = data.w0
         M[6:, j] = data.tau
     return M
@@ -185,8 +190,8 @@ def forward_kinematics(model: Model, data: Data, p, Q, nu, q, qd, a0=None, qdd=N
     m = model
     a0 = np.zeros(6) if a0 is None else a0
     qdd = np.zeros(m.nq) if qdd is None else qdd
-    z3 = np.zeros(3)
-    _rnea(m, data, p, Q, nu, q, qd, a0, qdd, np.zeros((m.n_arms, 6)), z3, z3, False)
+    zf = np.zeros((m.nb, 3))
+    _rnea(m, data, p, Q, nu, q, qd, a0, qdd, np.zeros((m.n_arms, 6)), zf, zf, False)
     w, v = data.v[:, :3], data.v[:, 3:]
     alpha, a_sp = data.a[:, :3], data.a[:, 3:]
     a_cl = a_sp + np.cross(w, v)  # eq. (45)
@@ -230,6 +235,6 @@ def static_joint_torques(model: Model, data: Data, Q, q) -> np.ndarray:
     buoyancy, the vehicle at rest with attitude Q (4,), in still water: the inverse
     dynamics (eqs. 22-32) with every velocity and acceleration zero. At a joint pressed
     into its stop the stop's spring force is included (it helps hold the pose)."""
-    z3, z6, zq = np.zeros(3), np.zeros(6), np.zeros(model.nq)
-    _rnea(model, data, z3, Q, z6, q, zq, z6, zq, np.zeros((model.n_arms, 6)), z3, z3, True)
+    z3, z6, zq, zf = np.zeros(3), np.zeros(6), np.zeros(model.nq), np.zeros((model.nb, 3))
+    _rnea(model, data, z3, Q, z6, q, zq, z6, zq, np.zeros((model.n_arms, 6)), zf, zf, True)
     return data.tau.copy()

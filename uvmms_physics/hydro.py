@@ -16,10 +16,16 @@ with the relative twist v_r = v - v_c, v_c = [0; R^T v_f] (irrotational current)
                                    [0; -omega x (R^T v_f) + R^T a_f] (Fossen 8.2)
     - D_l0 v_r - X^T (d_q .* |X v_r| .* X v_r)     D(nu_r) nu_r (Fossen 7.19, 6.63-6.64)
     + gravity m g at the CoG and buoyancy -rho V g at the CoB   g(eta) (Fossen 4.6)
+    + rho V R^T a_f at the CoB     the Froude-Krylov force of the fluid's acceleration
+                                   (the pressure gradient rho Dv_f/Dt over the displaced
+                                   volume; Newman 1977, ch. 4; Morison et al. 1950), not
+                                   part of Fossen's equations of motion; added only where
+                                   a_f != 0, so a constant current runs the same bits
 The accelerations see I_RB + M_A0; the rigid body's own velocity product v x* (I_RB v)
-is the generic bias term of the kernels. There is no Froude-Krylov term: Fossen's model
-has none (the fluid's pressure-gradient force rho V a_f of an accelerating current is
-not part of his equations of motion), so none is added here.
+is the generic bias term of the kernels. A neutrally buoyant body (m = rho V, CoG = CoB)
+released at the fluid's velocity then follows a uniformly accelerating fluid exactly:
+(I_RB + M_A0) [0; R^T a_f] = M_A0 a_c + rho V [r_b x; 1] R^T a_f at omega = 0
+(docs/hydrodynamics.md, "Fluid acceleration").
 """
 from __future__ import annotations
 
@@ -65,6 +71,23 @@ def restoring_wrench(R, mass, m_f, r_g, r_b, g, out):
     out[3] = Fg0 + Fb0
     out[4] = Fg1 + Fb1
     out[5] = Fg2 + Fb2
+
+
+@njit(inline="always")
+def froude_krylov_add(R, m_f, r_b, a_f, out):
+    """out += the Froude-Krylov wrench of a uniform fluid acceleration a_f (3,, world axes)
+    on a body of displaced mass m_f = rho V: the force F = m_f R^T a_f at the CoB r_b, in
+    body axes at the body origin, [r_b x F; F] (the pressure gradient -grad p = rho
+    (Dv_f/Dt - g) over the volume, whose -rho g part is the buoyancy; Newman 1977, ch. 4)."""
+    F0 = m_f * (R[0, 0] * a_f[0] + R[1, 0] * a_f[1] + R[2, 0] * a_f[2])
+    F1 = m_f * (R[0, 1] * a_f[0] + R[1, 1] * a_f[1] + R[2, 1] * a_f[2])
+    F2 = m_f * (R[0, 2] * a_f[0] + R[1, 2] * a_f[1] + R[2, 2] * a_f[2])
+    out[0] += r_b[1] * F2 - r_b[2] * F1
+    out[1] += r_b[2] * F0 - r_b[0] * F2
+    out[2] += r_b[0] * F1 - r_b[1] * F0
+    out[3] += F0
+    out[4] += F1
+    out[5] += F2
 
 
 @njit
@@ -120,3 +143,5 @@ def fossen_wrench(M_A, D_l, X_R, d_q, R, v, mass, m_f, r_g, r_b, g, v_f, a_f, ou
     q3, q4, q5 = -d_q[3] * abs(n3) * n3, -d_q[4] * abs(n4) * n4, -d_q[5] * abs(n5) * n5
     for c in range(6):
         out[c] += _col6(X_R, c, q0, q1, q2, q3, q4, q5)
+    if a_f[0] != 0.0 or a_f[1] != 0.0 or a_f[2] != 0.0:
+        froude_krylov_add(R, m_f, r_b, a_f, out)  # rho V R^T a_f at the CoB

@@ -13,6 +13,11 @@ length nq, joint j belonging to body j + 1. Python calls the ``*_t`` variants, w
 ``Model.kernel`` / ``Data.kernel`` (the packed buffers, see ``layout``) and rebuild the
 named tuples over them. Without numba everything runs as ordinary Python.
 
+Fluid motion is per body: v_f, a_f (nb, 3) hold each body's own fluid velocity and
+acceleration (world axes) at its CoB, row i for body i (an arm unit's kernels take only
+its links' rows: the row of body i is i - fo, fo the first link's body index); a uniform
+current is the same row everywhere. See docs/hydrodynamics.md.
+
 A body's fluid model is chosen per body by ``m.hydro[i]``: the paper's (``fluid_wrench``,
 wet inertia) or Fossen's (``hydro.fossen_wrench``, I_RB + M_A; the velocity product uses
 ``m.I_vp``, which is I for the paper's bodies); the paper's bodies run exactly the
@@ -23,7 +28,7 @@ from __future__ import annotations
 import numpy as np
 
 from ._jit import njit
-from .hydro import fossen_wrench
+from .hydro import fossen_wrench, froude_krylov_add
 from .layout import (HYDRO_FOSSEN, JH_ARM, JH_B, JH_C, JH_K, JH_LO, JH_TC, JH_UP, JH_VS, X_JOINTS, X_NU, X_P, X_Q,
                      unpack_data, unpack_model)
 
@@ -181,9 +186,12 @@ def fluid_wrench(R, v, mass, m_f, r_g, r_b, d_lin, D_ang, g, v_f, a_f, out):
     """Gravity, buoyancy, damping and fluid-acceleration wrench at the body origin (eqs. 33-37).
 
     Added mass is part of the body's wet inertia (the notes' reading of eq. 35); what is
-    left of eq. (35b) is the fluid-acceleration force m_f R^T a_f at the CoG. Damping acts
-    on the CoG velocity relative to the fluid (eq. 36b), n_d = -D omega (eq. 36a).
-    R: (3,3) world-from-body; v: (6,) body twist; v_f, a_f: (3,) world fluid motion.
+    left of eq. (35b) is the added-mass reaction m_f R^T a_f at the CoG. Damping acts
+    on the CoG velocity relative to the fluid (eq. 36b), n_d = -D omega (eq. 36a). Beyond
+    the paper: the Froude-Krylov force m_f R^T a_f at the CoB (the pressure gradient of an
+    accelerating fluid, rho V Dv_f/Dt; docs/hydrodynamics.md), skipped when a_f = 0 (the
+    paper's constant current: its arithmetic unchanged, bit for bit).
+    R: (3,3) world-from-body; v: (6,) body twist; v_f, a_f: (3,) the body's fluid motion, world axes.
     """
     w0, w1, w2 = v[0], v[1], v[2]
     zb0, zb1, zb2 = R[2, 0], R[2, 1], R[2, 2]  # world z (down) in body axes = R^T e_z
@@ -203,18 +211,20 @@ def fluid_wrench(R, v, mass, m_f, r_g, r_b, d_lin, D_ang, g, v_f, a_f, out):
     out[3] = Fg0 + Fb0
     out[4] = Fg1 + Fb1
     out[5] = Fg2 + Fb2
+    if a_f[0] != 0.0 or a_f[1] != 0.0 or a_f[2] != 0.0:
+        froude_krylov_add(R, m_f, r_b, a_f, out)
 
 
 @njit
-def fossen_wrenches(m, lo, hi, Rw, v, v_f, a_f, fext):
+def fossen_wrenches(m, lo, hi, Rw, v, v_f, a_f, fo, fext):
     """fext[i] of the Fossen bodies lo..hi-1 (``hydro.fossen_wrench``). Kept out of the
     body loops, which run the paper's ``fluid_wrench`` only: the paper's bodies then run
-    the loop they always ran, at the same speed."""
+    the loop they always ran, at the same speed. v_f, a_f (n, 3): body i's row i - fo."""
     hydro = m.hydro
     for i in range(lo, hi):
         if hydro[i] == HYDRO_FOSSEN:
             fossen_wrench(m.M_A[i], m.D_l[i], m.X_R[i], m.d_q[i], Rw[i], v[i], m.mass[i], m.m_f[i], m.r_g[i],
-                          m.r_b[i], m.gravity, v_f, a_f, fext[i])
+                          m.r_b[i], m.gravity, v_f[i - fo], a_f[i - fo], fext[i])
 
 
 # ----------------------------------------------------------------------------- joint hardware
@@ -260,12 +270,14 @@ def joint_passive_forces(hw, lo, hi, q, qd, with_ext, tau_p):
 
 
 @njit(inline="always")
-def arm_forward_kinematics(m, d, k, q, qd, RA, pA_w, vA, fee, v_f, a_f, with_ext):
+def arm_forward_kinematics(m, d, k, q, qd, RA, pA_w, vA, fee, v_f, a_f, fo, with_ext):
     """Forward recursion of arm k (eqs. 15, 22, 25) from its attachment frame A.
 
     q, qd (nq,); RA (3,3) world-from-A; pA_w (3,) A's origin in the world; vA (6,) twist
     of A in A axes; fee (6,) [n_ee, f_ee] the end effector exerts on the environment,
-    last-link axes, at the end-effector point. Writes d.Xup, Rw, pw, v, c, fext of the arm.
+    last-link axes, at the end-effector point; v_f, a_f (n, 3) fluid velocity and
+    acceleration per body, world axes, body i's in row i - fo. Writes d.Xup, Rw, pw, v, c,
+    fext of the arm.
     """
     lo, hi = m.arm_lo[k], m.arm_hi[k]
     Xup, Rw, pw, v, c, fext = d.Xup, d.Rw, d.pw, d.v, d.c, d.fext
@@ -317,10 +329,11 @@ def arm_forward_kinematics(m, d, k, q, qd, RA, pA_w, vA, fee, v_f, a_f, with_ext
             for a in range(6):
                 fext[i, a] = 0.0
         elif hydro[i] != HYDRO_FOSSEN:
-            fluid_wrench(Rw[i], v[i], mass[i], m_f[i], r_g[i], r_b[i], d_lin[i], D_ang[i], g, v_f, a_f, fext[i])
+            fluid_wrench(Rw[i], v[i], mass[i], m_f[i], r_g[i], r_b[i], d_lin[i], D_ang[i], g, v_f[i - fo],
+                         a_f[i - fo], fext[i])
     if with_ext:
         if m.any_fossen:
-            fossen_wrenches(m, lo, hi, Rw, v, v_f, a_f, fext)
+            fossen_wrenches(m, lo, hi, Rw, v, v_f, a_f, fo, fext)
         # the environment acts on the last link with -f_ee at r_ee and -n_ee (eq. 30 at l = L)
         L = hi - 1
         r_ee = m.r_ee[k]
@@ -467,7 +480,7 @@ def arm_on_base_t(mt, dt, k, q, qd, tau, RA, pA_w, vA, fee, v_f, a_f, aA, with_a
     """Arm k on a moving base (Algorithm 4), from Python: forward kinematics and the
     backward pass (d.Ma[k], d.b[k]); with_aA also the forward pass for aA."""
     m, d = unpack_model(mt), unpack_data(dt)
-    arm_forward_kinematics(m, d, k, q, qd, RA, pA_w, vA, fee, v_f, a_f, True)
+    arm_forward_kinematics(m, d, k, q, qd, RA, pA_w, vA, fee, v_f, a_f, 0, True)
     if m.joint_passive:
         joint_passive_forces(m.joint_hw, m.arm_lo[k], m.arm_hi[k], q, qd, True, d.tau_p)
     arm_backward(m, d, k, tau)
@@ -496,10 +509,10 @@ def _vehicle_and_arms_kinematics(m, d, p0, Q, nu, q, qd, fee, v_f, a_f, with_ext
         for r in range(6):
             fext[0, r] = 0.0
     elif m.hydro[0] == HYDRO_FOSSEN:
-        fossen_wrenches(m, 0, 1, Rw, v, v_f, a_f, fext)
+        fossen_wrenches(m, 0, 1, Rw, v, v_f, a_f, 0, fext)
     else:
         fluid_wrench(Rw[0], v[0], m.mass[0], m.m_f[0], m.r_g[0], m.r_b[0], m.d_lin[0], m.D_ang[0], m.gravity,
-                     v_f, a_f, fext[0])
+                     v_f[0], a_f[0], fext[0])
     RA = np.empty((3, 3))
     pAw = np.empty(3)
     oTA, XA = m.oTA, m.XA
@@ -509,7 +522,7 @@ def _vehicle_and_arms_kinematics(m, d, p0, Q, nu, q, qd, fee, v_f, a_f, with_ext
             for b_ in range(3):
                 RA[a, b_] = Rw[0, a, 0] * oTA[k, 0, b_] + Rw[0, a, 1] * oTA[k, 1, b_] + Rw[0, a, 2] * oTA[k, 2, b_]
             pAw[a] = p0[a] + Rw[0, a, 0] * oTA[k, 0, 3] + Rw[0, a, 1] * oTA[k, 1, 3] + Rw[0, a, 2] * oTA[k, 2, 3]
-        arm_forward_kinematics(m, d, k, q, qd, RA, pAw, vA[k], fee[k], v_f, a_f, with_ext)
+        arm_forward_kinematics(m, d, k, q, qd, RA, pAw, vA[k], fee[k], v_f, a_f, 0, with_ext)
         if m.joint_passive:
             joint_passive_forces(m.joint_hw, m.arm_lo[k], m.arm_hi[k], q, qd, with_ext, d.tau_p)
 
@@ -519,9 +532,9 @@ def aba(m, d, p0, Q, nu, q, qd, tau, w_thr, fee, v_f, a_f):
     """Whole-system forward dynamics (articulated-body algorithm, floating vehicle).
 
     p0 (3,) m, Q (4,) unit quaternion, nu (6,) body twist; q, qd, tau (nq,); w_thr (6,)
-    thruster wrench at O_0, vehicle axes; fee (K,6) end-effector wrenches; v_f, a_f (3,)
-    fluid velocity and acceleration, world axes. Writes the vehicle's spatial acceleration
-    d.a0 = d(nu)/dt, d.qdd, and the coupling quantities (d.Ma, d.b, d.wA, d.aA).
+    thruster wrench at O_0, vehicle axes; fee (K,6) end-effector wrenches; v_f, a_f (nb,3)
+    fluid velocity and acceleration of every body (row i: body i, at its CoB), world axes.
+    Writes the vehicle's spatial acceleration d.a0 = d(nu)/dt, d.qdd, and the coupling quantities (d.Ma, d.b, d.wA, d.aA).
     """
     _vehicle_and_arms_kinematics(m, d, p0, Q, nu, q, qd, fee, v_f, a_f, True)
     XA, I0 = m.XA, m.I[0]
@@ -659,20 +672,22 @@ RK4_NODE = np.array([0.0, 0.5, 0.5, 1.0])
 @njit(inline="always")
 def fluid_at(v_f, a_f, s, out):
     """Fluid velocity s seconds after the step start: v_f + a_f s (a current linear over
-    each step; a_f = 0 holds it)."""
-    for i in range(3):
-        out[i] = v_f[i] + a_f[i] * s
+    each step; a_f = 0 holds it), elementwise over arrays of one shape ((3,) or (n, 3),
+    C-contiguous)."""
+    o, v, a = out.reshape(-1), v_f.reshape(-1), a_f.reshape(-1)
+    for i in range(o.shape[0]):
+        o[i] = v[i] + a[i] * s
 
 
 @njit
 def rk4_steps(m, d, x, dt, n_steps, tau, w_thr, fee, v_f, a_f):
     """n_steps classical RK4 steps of size dt with the inputs held and the fluid velocity
-    v_f + a_f s (s from the call's start); x is updated in place and the unit quaternion
+    v_f + a_f s (s from the call's start; v_f, a_f (nb,3) per body); x is updated in place and the unit quaternion
     renormalised after every step."""
     n = x.shape[0]
     kk = np.empty((4, n))  # the four RK4 slopes
     xs = np.empty(n)
-    vfs = np.empty(3)
+    vfs = np.empty_like(v_f)
     for j in range(n_steps):
         for stage in range(4):
             fluid_at(v_f, a_f, j * dt + RK4_NODE[stage] * dt, vfs)

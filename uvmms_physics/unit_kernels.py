@@ -311,7 +311,7 @@ def _memo_put(memo, key, n_key, slope):
 
 def arm_memo_size(L: int, P: int) -> int:
     """Length of an arm unit's slope memo (L joints, P ports): the key of ``_arm_key`` and the slope (2L)."""
-    return 1 + (2 * L + 6 + 6 + 4 + 3 + L + 6 + 3 + 3 + 42 * P) + 2 * L
+    return 1 + (2 * L + 6 + 6 + 4 + 3 + L + 6 + 6 * L + 42 * P) + 2 * L
 
 
 def vehicle_memo_size(K: int) -> int:
@@ -392,7 +392,8 @@ def arm_derivative(m, d, x, vA, aA, QA, pAw, tau, fee, v_f, a_f, pbody, pX, pMa,
     """xdot (2L) of the arm unit on its moving base (Algorithm 4, solved for qdd by the
     articulated-body passes); also writes d.Ma[0], d.b[0], d.qdd and the joint wrenches d.f.
     Ports: children with articulated inertia pMa[p] and bias pb[p] at frame X = pX[p] of
-    body pbody[p] (none: zero-length arrays)."""
+    body pbody[p] (none: zero-length arrays). v_f, a_f (L,3): each link's fluid velocity
+    and acceleration at its CoB, world axes (row l - 1: link l)."""
     L = x.shape[0] // 2
     RA = np.empty((3, 3))
     Qn = np.empty(4)
@@ -402,7 +403,7 @@ def arm_derivative(m, d, x, vA, aA, QA, pAw, tau, fee, v_f, a_f, pbody, pX, pMa,
     quat_to_rot(Qn, RA)
     q = x[0:L]
     qd = x[L:2 * L]
-    arm_forward_kinematics(m, d, 0, q, qd, RA, pAw, vA, fee, v_f, a_f, True)
+    arm_forward_kinematics(m, d, 0, q, qd, RA, pAw, vA, fee, v_f, a_f, m.arm_lo[0], True)
     if m.joint_passive:
         joint_passive_forces(m.joint_hw, m.arm_lo[0], m.arm_hi[0], q, qd, True, d.tau_p)
     arm_backward_init(m, d, 0)
@@ -450,14 +451,15 @@ def check_arm_table(m, t, pbody):
         bad += (t[j, 1] != 6) + (t[j, 2] != 1) + (t[j, 3] != 1)
     for j in (5, 6):  # QA, QA_rate
         bad += (t[j, 1] != 4) + (t[j, 2] != 1) + (t[j, 3] != 1)
-    for j in (7, 10, 11):  # pA, v_f, a_f
-        bad += (t[j, 1] != 3) + (t[j, 2] != 1) + (t[j, 3] != 1)
+    bad += (t[7, 1] != 3) + (t[7, 2] != 1) + (t[7, 3] != 1)  # pA
+    for j in (10, 11):  # v_f, a_f: one row per link
+        bad += (t[j, 1] != L) + (t[j, 2] != 3) + (t[j, 3] != 1)
     bad += (t[8, 1] != L) + (t[8, 2] != 1) + (t[8, 3] != 1)  # tau
     for j in (12, 13, 14):  # XC, Ma_c, Ma_c_rate
         bad += (t[j, 1] != P) + (t[j, 2] != 6) + (t[j, 3] != 6)
     for j in (15, 16):  # b_c, b_c_rate
         bad += (t[j, 1] != P) + (t[j, 2] != 6) + (t[j, 3] != 1)
-    bad += (t[17, 1] != 1 + (2 * L + 6 + 6 + 4 + 3 + L + 6 + 3 + 3 + 42 * P) + 2 * L) + (t[17, 2] != 1) + (t[17, 3] != 1)
+    bad += (t[17, 1] != 1 + (2 * L + 6 + 6 + 4 + 3 + L + 6 + 6 * L + 42 * P) + 2 * L) + (t[17, 2] != 1) + (t[17, 3] != 1)
     for k in range(P):
         bad += (pbody[k] < 1) + (pbody[k] > L)
     if bad:
@@ -482,7 +484,7 @@ def arm_rk4_b(mt, dt, io, pbody, H, n_sub):
     return _arm_rk4(unpack_model(mt), unpack_data(dt), table_field1(t, 0), H, n_sub, table_field1(t, 1),
                     table_field1(t, 2), table_field1(t, 3), table_field1(t, 4), table_field1(t, 5),
                     table_field1(t, 6), table_field1(t, 7), table_field1(t, 8), table_field1(t, 9),
-                    table_field1(t, 10), table_field1(t, 11), pbody, table_field3(t, 12), table_field3(t, 13),
+                    table_field2(t, 10), table_field2(t, 11), pbody, table_field3(t, 12), table_field3(t, 13),
                     table_field3(t, 14), table_field2(t, 15), table_field2(t, 16), table_field1(t, 17))
 
 
@@ -496,7 +498,7 @@ def _arm_rk4(m, d, x, H, n_sub, vA0, vA_rate, aA0, aA_rate, QA0, QA_rate, pAw, t
     vA = np.empty(6)
     aA = np.empty(6)
     QA = np.empty(4)
-    vfs = np.empty(3)
+    vfs = np.empty_like(v_f)
     pMa = np.empty((P, 6, 6))
     pb = np.empty((P, 6))
     kk = np.empty((4, n))  # the four RK4 slopes
@@ -579,7 +581,7 @@ def arm_evaluate_io_b(mt, dt, io, pbody, iu, ju, out):
     m = unpack_model(mt)
     return _arm_evaluate_io(m, unpack_data(dt), table_field1(t, 0), table_field1(t, 1),
                             table_field1(t, 3), table_field1(t, 5), table_field1(t, 7), table_field1(t, 8),
-                            table_field1(t, 9), table_field1(t, 10), table_field1(t, 11), pbody, table_field3(t, 12),
+                            table_field1(t, 9), table_field2(t, 10), table_field2(t, 11), pbody, table_field3(t, 12),
                             table_field3(t, 13), table_field2(t, 15), table_field1(t, 18), iu, ju, out,
                             table_field1(t, 17))
 

@@ -83,7 +83,10 @@ class _Tabled:
 
 
 class VehicleUnit(_Tabled):
-    """The 6-DOF vehicle with K attachment ports. State x = [p (3), Q (4), nu (6)]."""
+    """The 6-DOF vehicle with K attachment ports. State x = [p (3), Q (4), nu (6)].
+
+    Fluid inputs: ``v_f``, ``a_f`` (3,), m/s and m/s^2, world axes, the fluid at the
+    vehicle's CoB (``cob_position()``), linear over a step: v_f + a_f s."""
 
     _TABLE = tuple(f if f in ("XA", "x", "w_thr", "v_f", "a_f", "Ma", "Ma_rate", "b", "b_rate", "w", "w_rate",
                               "nu_dot") else "_" + f for f in unit_kernels.VEHICLE_IO)
@@ -130,6 +133,11 @@ class VehicleUnit(_Tabled):
         self._rpy, self._vA, self._aA, self._QA, self._pA = (np.empty(3), np.empty((K, 6)), np.empty((K, 6)),
                                                              np.empty((K, 4)), np.empty((K, 3)))
         self._out = (self._rpy, self._vA, self._aA, self._QA, self._pA)
+
+    def cob_position(self) -> np.ndarray:
+        """(3,) m: the vehicle's CoB in the world (NED), p + R r_b: where its fluid inputs
+        v_f, a_f are meant."""
+        return self.x[SL_P] + self.R @ self.model.r_b[0]
 
     def step(self, H: float) -> None:
         """Advance over H; the fluid velocity is v_f + a_f s, s the time since the step's start."""
@@ -239,7 +247,11 @@ class VehicleUnit(_Tabled):
 
 
 class ArmUnit(_Tabled):
-    """One manipulator on its moving base (Algorithm 4). State x = [q (L), qd (L)]."""
+    """One manipulator on its moving base (Algorithm 4). State x = [q (L), qd (L)].
+
+    Fluid inputs per link: ``v_f``, ``a_f`` (L,3), m/s and m/s^2, world axes, row l - 1 the
+    fluid at link l's CoB (``cob_positions()`` gives those points); linear over a step,
+    v_f + a_f s, like the vehicle's (3,) ``v_f``, ``a_f`` at its CoB."""
 
     _TABLE = tuple("_" + f if f in ("memo", "xdot") else f for f in unit_kernels.ARM_IO)
 
@@ -271,8 +283,9 @@ class ArmUnit(_Tabled):
         self.QA_rate = np.zeros(4)
         self.tau = np.zeros(L)
         self.f_ee = np.zeros(6)
-        self.v_f = m.fluid_velocity.copy()
-        self.a_f = m.fluid_acceleration.copy()
+        # per link l (row l - 1): the fluid's velocity and acceleration at its CoB, world axes
+        self.v_f = np.tile(m.fluid_velocity, (L, 1))
+        self.a_f = np.tile(m.fluid_acceleration, (L, 1))
         # outputs (views of the workspace the kernels write)
         self.qdd = self.data.qdd
         self.Ma = self.data.Ma[0]
@@ -396,6 +409,13 @@ class ArmUnit(_Tabled):
         unit_kernels.port_motion_t(self.XC, self._r_port, self.port_body, self.lo, self._Q_tree, self._Q_port,
                                    self.model.jtype, self.QA, self.x, d.v, d.a, d.Rw, d.pw, *out)
         return out
+
+    def cob_positions(self) -> np.ndarray:
+        """(L,3) m: each link's CoB in the world (NED) at the last evaluation: the points
+        at which its fluid inputs v_f, a_f are meant (``flow.body_points``)."""
+        d, m = self.data, self.model
+        lo, hi = self.lo, self.hi
+        return d.pw[lo:hi] + np.einsum("lij,lj->li", d.Rw[lo:hi], m.r_b[lo:hi])
 
     def end_effector(self):
         """(p_ee (3) world, R_ee (3,3) world-from-last-link) at the current state."""

@@ -112,10 +112,7 @@ def manipulator_table(d: dict) -> Table:
     t.add("f_ee", [f"f_ee_{i}" for i in range(1, 7)], "input", WRENCH,
           "wrench the end effector exerts on the environment [n (N.m); f (N)], last-link axes (paper's f_ee, n_ee)",
           kind="wrench", frame="end_effector")
-    t.add("v_f", ["v_f_1", "v_f_2", "v_f_3"], "input", "m/s", "fluid velocity, world frame", list(env["fluid_velocity"]),
-          kind="linear_velocity", frame="world")
-    t.add("a_f", ["a_f_1", "a_f_2", "a_f_3"], "input", "m/s2", "fluid acceleration, world frame",
-          list(env["fluid_acceleration"]), kind="linear_acceleration", frame="world")
+    body_flow_inputs(t, L, env)
     t.add("vA_rate", [f"vA_{i}_rate" for i in range(1, 7)], "input", per_second(TWIST), "time rate of vA_* over the coming step",
           kind="twist_rate", frame="attachment")
     t.add("aA_rate", [f"aA_{i}_rate" for i in range(1, 7)], "input", per_second(SPATIAL_ACC), "time rate of aA_* over the coming step",
@@ -125,7 +122,7 @@ def manipulator_table(d: dict) -> Table:
     ports = d.get("ports") or []
     port_inputs(t, ports)
     Ma_deps = tuple(t.group_names(*[f"MaC{p}" for p in range(1, len(ports) + 1)]))
-    b_deps = tuple(t.group_names("vA", "QA", "tau", "f_ee", "v_f", "a_f")) + tuple(
+    b_deps = tuple(t.group_names("vA", "QA", "tau", "f_ee", *FLOW_GROUPS(L))) + tuple(
         t.group_names(*[g for p in range(1, len(ports) + 1) for g in (f"MaC{p}", f"bC{p}")]))
     all_deps = b_deps + tuple(t.names("aA"))
     # ---- outputs
@@ -150,11 +147,35 @@ def manipulator_table(d: dict) -> Table:
           "end-effector (last link) attitude quaternion (w, x, y, z)", [1, 0, 0, 0], depends_on=tuple(t.names("QA")),
           kind="attitude", frame="end_effector")
     for l in range(1, L + 1):
+        t.add(f"p_b{l}", [f"p_b_{l}_{i}" for i in (1, 2, 3)], "output", "m",
+              f"centre of buoyancy of link {l}, world NED: where its fluid inputs v_f_{l}_*, a_f_{l}_* are meant",
+              depends_on=tuple(t.group_names("pA", "QA")), kind="position", frame="body")
+    for l in range(1, L + 1):
         t.add(f"F{l}", [f"F_{l}_{i}" for i in range(1, 7)], "output", WRENCH,
               f"wrench through joint {l} on link {l} [n (N.m); f (N)], link axes (eq. 30)", depends_on=all_deps,
               kind="wrench", frame="link")
     port_outputs(t, ports, all_deps)
     return t
+
+
+def FLOW_GROUPS(L: int) -> tuple[str, ...]:
+    """The per-link fluid input groups: v_f1 .. v_fL, then a_f1 .. a_fL (consecutive in the buffer)."""
+    return tuple(f"v_f{l}" for l in range(1, L + 1)) + tuple(f"a_f{l}" for l in range(1, L + 1))
+
+
+def body_flow_inputs(t: Table, L: int, env: dict) -> None:
+    """The fluid at each link's CoB (its output p_b_<l>_*), world frame: v_f_<l>_1..3
+    (m/s) and a_f_<l>_1..3 (m/s2), linear over a step (v_f + a_f s); start values the
+    system file's uniform current (docs/hydrodynamics.md, "Fluid acceleration")."""
+    for l in range(1, L + 1):
+        t.add(f"v_f{l}", [f"v_f_{l}_{i}" for i in (1, 2, 3)], "input", "m/s",
+              f"fluid velocity at the CoB of link {l}, world frame", list(env["fluid_velocity"]),
+              kind="linear_velocity", frame="world")
+    for l in range(1, L + 1):
+        t.add(f"a_f{l}", [f"a_f_{l}_{i}" for i in (1, 2, 3)], "input", "m/s2",
+              f"fluid acceleration at the CoB of link {l}, world frame "
+              f"(also the rate of v_f_{l}_* over the coming step)",
+              list(env["fluid_acceleration"]), kind="linear_acceleration", frame="world")
 
 
 def port_inputs(t: Table, ports: list[dict]) -> None:
@@ -210,7 +231,8 @@ class ManipulatorSlave(PlantSlave):
 
     @property
     def MONITOR_GROUPS(self):
-        return ("p_ee", "Q_ee") + tuple(f"F{l}" for l in range(1, len(self.DEFAULTS["arm"]["joints"]) + 1))
+        L = len(self.DEFAULTS["arm"]["joints"])
+        return ("p_ee", "Q_ee") + tuple(f"F{l}" for l in range(1, L + 1)) + tuple(f"p_b{l}" for l in range(1, L + 1))
 
     def initialize(self):
         d = self.DEFAULTS
@@ -246,8 +268,16 @@ class ManipulatorSlave(PlantSlave):
                  for p, pt in enumerate(d.get("ports") or [], 1)]
         self.unit = u = ArmUnit(spec, 0, x0, n_substeps=self.ints["n_substeps"], ports=ports)
         # the unit's base inputs are views of this FMU's buffer: loading them costs nothing
-        for name in ("vA", "aA", "QA", "pA", "tau", "f_ee", "v_f", "a_f", "vA_rate", "aA_rate", "QA_rate"):
+        for name in ("vA", "aA", "QA", "pA", "tau", "f_ee", "vA_rate", "aA_rate", "QA_rate"):
             setattr(u, name, self.g(name))
+        grp = self.tab.groups  # the per-link fluid inputs: (L,3) views of consecutive groups
+        for name in ("v_f", "a_f"):
+            lo, hi = grp[f"{name}1"].start, grp[f"{name}{L}"].stop
+            if hi - lo != 3 * L:
+                raise UnitError(f"internal: the {name}_<l>_* inputs are not consecutive in the variable table")
+            setattr(u, name, self.r[lo:hi].reshape(L, 3))
+        self._pb_idx = np.array([np.arange(grp[f"p_b{l}"].start, grp[f"p_b{l}"].stop) for l in range(1, L + 1)],
+                                dtype=np.intp).reshape(L, 3)
         self._F_idx = np.array([np.arange(self.tab.groups[f"F{l}"].start, self.tab.groups[f"F{l}"].stop)
                                 for l in range(1, L + 1)], dtype=np.intp).reshape(L, 6)
         P = len(ports)
@@ -323,6 +353,7 @@ class ManipulatorSlave(PlantSlave):
         self.g("p_ee")[:] = p_ee
         self.g("Q_ee")[:] = spatial.rot_to_quat(R_ee)
         self.r[self._F_idx] = u.joint_wrenches()  # (L, 6)
+        self.r[self._pb_idx] = u.cob_positions()  # (L, 3)
 
 
 class LinkSlave(ManipulatorSlave):

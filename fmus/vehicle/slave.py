@@ -51,9 +51,11 @@ def vehicle_table(d: dict) -> Table:
     # ---- inputs
     t.add("u", [f"u_{j + 1}" for j in range(n_thr)], "input", "N", "thruster force", 0.0,
           kind="thruster_force", frame="thruster")
-    t.add("v_f", ["v_f_1", "v_f_2", "v_f_3"], "input", "m/s", "fluid velocity, world frame", list(env["fluid_velocity"]),
+    t.add("v_f", ["v_f_1", "v_f_2", "v_f_3"], "input", "m/s",
+          "fluid velocity at the vehicle's CoB (p_b_*), world frame", list(env["fluid_velocity"]),
           kind="linear_velocity", frame="world")
-    t.add("a_f", ["a_f_1", "a_f_2", "a_f_3"], "input", "m/s2", "fluid acceleration, world frame",
+    t.add("a_f", ["a_f_1", "a_f_2", "a_f_3"], "input", "m/s2",
+          "fluid acceleration at the vehicle's CoB, world frame (also the rate of v_f_* over the coming step)",
           list(env["fluid_acceleration"]), kind="linear_acceleration", frame="world")
     coupling_in = []
     for k, port in enumerate(ports, 1):
@@ -91,6 +93,9 @@ def vehicle_table(d: dict) -> Table:
     t.add("w_thr", [f"w_thr_{i}" for i in range(1, 7)], "output", WRENCH,
           "thruster wrench T(alpha) u at O_0 [n (N.m); f (N)]", depends_on=tuple(t.names("u")),
           kind="wrench", frame="body")
+    t.add("p_b", ["p_b_1", "p_b_2", "p_b_3"], "output", "m",
+          "centre of buoyancy of the vehicle, world NED: where its fluid inputs v_f_*, a_f_* are meant",
+          depends_on=(), kind="position", frame="body")
     for k, port in enumerate(ports, 1):
         t.add(f"vA{k}", [f"vA_{k}_{i}" for i in range(1, 7)], "output", TWIST,
               f"twist of attachment frame A_{k} in its axes [rad/s; m/s]", depends_on=(),
@@ -111,6 +116,7 @@ class VehicleSlave(PlantSlave):
     and damping, coupled to K arms through their articulated inertia and bias wrench."""
 
     STATE_OUTPUTS = True
+    MONITOR_GROUPS = ("p_b",)  # computed when read: the flow field's input, free without one
 
     @property
     def STATE_GROUPS(self):  # p, Q, rpy, nu and every port's vA, QA, pA (unit_kernels.vehicle_io)
@@ -196,6 +202,9 @@ class VehicleSlave(PlantSlave):
             finite = False
         if not finite:
             raise UnitError("vehicle acceleration is not finite (diverging coupling?)")
+
+    def compute_monitors(self):
+        self.g("p_b")[:] = self.unit.cob_position()
 
     def compute_state_outputs(self):
         """The outputs of the state alone (p, Q, rpy, nu, vA, QA, pA) in one compiled call,
