@@ -251,3 +251,21 @@ def test_ssd_connectors_carry_the_ports(tmp_path):
         if a is not None and b is not None:
             assert (a["kind"], a["frame"], a["size"], a["index"]) == (b["kind"], b["frame"], b["size"], b["index"]), c
     assert len(read_ssp(path)[0].connections) == len(ss.system.connections)
+
+
+def test_the_uniform_current_feeds_every_body_of_every_plant(board):
+    """``body_flow_ports``: the vehicle's own body (v_f, a_f, p_b) and every link l of an
+    arm (v_f<l>, a_f<l>, p_b<l>); the current unit's v_f_i, a_f_i go to each of them."""
+    from uvmms_cosim.flow_wiring import body_flow_ports
+
+    b, _ = board
+    veh, arm = body_flow_ports(b, "vehicle"), body_flow_ports(b, "arm1")
+    assert [(p.link, p.v_f, p.a_f, p.p_b) for p in veh] == [(0, "v_f", "a_f", "p_b")]
+    L = b.ports("arm1")["tau"].size  # links of arm1
+    assert [(p.link, p.v_f, p.a_f, p.p_b) for p in arm] == [(l, f"v_f{l}", f"a_f{l}", f"p_b{l}") for l in range(1, L + 1)]
+    for p in arm:
+        assert (b.port("arm1", p.p_b).kind, b.port("arm1", p.p_b).frame) == ("position", "body")
+        assert (b.port("arm1", p.v_f).kind, b.port("arm1", p.a_f).frame) == ("linear_velocity", "world")
+    cons = current_connections(b, "current", ["arm1"])
+    assert [(c.src_var, c.dst_var) for c in cons] == [(f"{v}_{i}", f"{v}_{l}_{i}") for l in range(1, L + 1)
+                                                      for v in ("v_f", "a_f") for i in (1, 2, 3)]
