@@ -134,18 +134,19 @@ def test_vehicle_adapter_is_the_vehicle_unit(units, coupling):
 ARM_OUT = (["q_1", "q_2", "q_3", "qd_1", "qd_2", "qd_3", "qdd_1", "qdd_2", "qdd_3"]
            + [f"Ma_{ij}" for ij in SYM6] + [f"b_{i}" for i in range(1, 7)] + [f"w_{i}" for i in range(1, 7)])
 ARM_MON = ["p_ee_1", "p_ee_2", "p_ee_3", "Q_ee_1", "Q_ee_2", "Q_ee_3", "Q_ee_4"] + \
-    [f"F_{l}_{i}" for l in range(1, 4) for i in range(1, 7)]
+    [f"F_{l}_{i}" for l in range(1, 4) for i in range(1, 7)] + [f"p_b_{l}_{i}" for l in range(1, 4) for i in (1, 2, 3)]
+ARM_FLOW = [f"{f}_{l}_{i}" for f in ("v_f", "a_f") for l in (1, 2, 3) for i in (1, 2, 3)]  # per link
 ARM_IN = ([f"vA_{i}" for i in range(1, 7)] + [f"aA_{i}" for i in range(1, 7)] + [f"QA_{i}" for i in range(1, 5)]
           + [f"pA_{i}" for i in range(1, 4)] + ["tau_1", "tau_2", "tau_3"] + [f"f_ee_{i}" for i in range(1, 7)]
-          + ["v_f_1", "v_f_2", "v_f_3", "a_f_1", "a_f_2", "a_f_3"]
-          + [f"vA_{i}_rate" for i in range(1, 7)] + [f"aA_{i}_rate" for i in range(1, 7)]
+          + ARM_FLOW + [f"vA_{i}_rate" for i in range(1, 7)] + [f"aA_{i}_rate" for i in range(1, 7)]
           + [f"QA_{i}_rate" for i in range(1, 5)])
 
 
 def _arm_want(ref):
     p_ee, R_ee = ref.end_effector()
     out = np.concatenate([ref.q, ref.qd, ref.qdd, ref.Ma[np.triu_indices(6)], ref.b, ref.reaction()])
-    return out, np.concatenate([p_ee, spatial.rot_to_quat(R_ee), ref.joint_wrenches().ravel()])
+    return out, np.concatenate([p_ee, spatial.rot_to_quat(R_ee), ref.joint_wrenches().ravel(),
+                                ref.cob_positions().ravel()])
 
 
 def _arm_pair(units, name="arm3"):
@@ -161,7 +162,7 @@ def test_manipulator_adapter_is_the_arm_unit(units):
     """Every output of the manipulator adapter (joint state and acceleration, M_a's upper
     triangle, b, the reaction w, and the monitors: end effector and joint wrenches) equals
     the library's ArmUnit with the same base motion (and its rates over the step), joint
-    torques, end-effector wrench and fluid motion, over 12 steps; after a change of aA
+    torques, end-effector wrench and fluid motion (each link its own), over 12 steps; after a change of aA
     alone (the partial evaluation: the forward pass only) as well."""
     ref, s = _arm_pair(units)
     w = 2 * np.pi / 3
@@ -173,9 +174,10 @@ def test_manipulator_adapter_is_the_arm_unit(units):
         pA = np.array([0.1, -0.2 * t, 0.3])
         tau = np.array([0.01 * np.sin(t), 0.05, -0.02 * t])
         f_ee = np.array([0.01, -0.02, 0.0, 0.5 * np.cos(t), 0.2, -0.3])
-        v_f, a_f = np.array([0.1, 0.0, -0.05 * t]), np.array([0.0, 0.02, 0.0])
+        v_f = np.array([[0.1, 0.0, -0.05 * t], [0.0, 0.1 * t, 0.02], [-0.1, 0.03, 0.0]])  # (link, xyz)
+        a_f = np.array([[0.0, 0.02, 0.0], [0.01, 0.0, -0.03], [0.0, -0.02, 0.04 * np.cos(t)]])
         vA_r, aA_r, QA_r = np.linspace(-0.3, 0.3, 6), np.linspace(0.2, -0.4, 6), np.array([0.0, 0.05, -0.02, 0.01])
-        s.set(ARM_IN, np.concatenate([vA, aA, QA, pA, tau, f_ee, v_f, a_f, vA_r, aA_r, QA_r]))
+        s.set(ARM_IN, np.concatenate([vA, aA, QA, pA, tau, f_ee, v_f.ravel(), a_f.ravel(), vA_r, aA_r, QA_r]))
         ref.vA[:], ref.aA[:], ref.QA[:], ref.pA[:], ref.tau[:], ref.f_ee[:] = vA, aA, QA, pA, tau, f_ee
         ref.v_f[:], ref.a_f[:] = v_f, a_f
         ref.evaluate()
@@ -441,7 +443,7 @@ def test_outputs_are_evaluated_once_per_change_and_only_what_is_read(units):
 
 ARM_INPUTS = ([f"vA_{i}" for i in range(1, 7)] + [f"aA_{i}" for i in range(1, 7)] + [f"QA_{i}" for i in range(1, 5)]
               + [f"pA_{i}" for i in range(1, 4)] + ["tau_1", "tau_2", "tau_3"] + [f"f_ee_{i}" for i in range(1, 7)]
-              + ["v_f_1", "v_f_2", "v_f_3", "a_f_1", "a_f_2", "a_f_3"])
+              + ARM_FLOW)
 
 
 def test_vehicle_state_outputs_after_a_step_need_no_evaluation(units):
