@@ -1,5 +1,5 @@
 """Fossen's 6-DOF hydrodynamics of one body (Fossen, Handbook of Marine Craft
-Hydrodynamics and Motion Control, 2011, eqs. 6.3, 6.43-6.46, 7.19 and ch. 8.2 for the
+Hydrodynamics and Motion Control, 2011, eqs. 6.3, 6.43-6.46, 7.19 and Sec. 8.3 for the
 current).
 
 Build time (``fossen_at_origin``): the spec's matrices, given in Fossen's DOF order
@@ -13,7 +13,7 @@ with the relative twist v_r = v - v_c, v_c = [0; R^T v_f] (irrotational current)
     - v_r x* (M_A0 v_r)            C_A(nu_r) nu_r (Fossen 6.43; the spatial force cross
                                    product is Kirchhoff's [w x h + v x p; w x p])
     + M_A0 a_c                     from M_A nu_r_dot = M_A (nu_dot - nu_c_dot), a_c =
-                                   [0; -omega x (R^T v_f) + R^T a_f] (Fossen 8.2)
+                                   [0; -omega x (R^T v_f) + R^T a_f] (Fossen 8.3)
     - D_l0 v_r - X^T (d_q .* |X v_r| .* X v_r)     D(nu_r) nu_r (Fossen 7.19, 6.63-6.64)
     + gravity m g at the CoG and buoyancy -rho V g at the CoB   g(eta) (Fossen 4.6)
     + rho V R^T a_f at the CoB     the Froude-Krylov force of the fluid's acceleration
