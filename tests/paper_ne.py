@@ -1,7 +1,8 @@
 """A literal numpy transcription of the paper's Newton-Euler recursions (eqs. 22-37),
 vector by vector, used only in tests to check the compiled spatial-algebra kernels
 against the paper's own equations. Added mass read as in the notes: a_r is the CoG
-acceleration relative to the fluid (eq. 35b), damping acts on the CoG velocity (36b).
+acceleration relative to the fluid (eq. 35b), damping acts on the CoG velocity (36b);
+plus the Froude-Krylov force rho V a_f at the CoB, which the paper leaves out.
 """
 from __future__ import annotations
 
@@ -33,7 +34,10 @@ def _external(spec, b, Rn, w, v, a_g, alpha):
     v_r = (v + np.cross(w, r_g)) - Rn.T @ env.fluid_velocity
     n_d = -b.angular_damping @ w  # (36a)
     f_d = -b.linear_damping @ v_r  # (36b)
-    return f_w + f_b + f_a + f_d, n_b + n_a + n_d  # (37), with the erratum n_d
+    # beyond the paper: the Froude-Krylov force rho V a_f at the CoB (docs/hydrodynamics.md)
+    f_fk = m_f * (Rn.T @ env.fluid_acceleration)
+    n_fk = np.cross(np.asarray(b.center_of_buoyancy) - r_g, f_fk)
+    return f_w + f_b + f_a + f_d + f_fk, n_b + n_a + n_d + n_fk  # (37), with the erratum n_d
 
 
 def inverse_dynamics(spec, R0n, nu, nu_dot, q, qd, qdd, f_ee):
