@@ -126,6 +126,9 @@ def _bands(rec: Record, scenario):
         for (a, b), dofs in sorted(wins.items()):
             if keep(a, b):
                 out.append((a, b, _VEH_BAND, "vehicle: " + ", ".join(dofs)))
+    from .payload_plot import payload_events
+
+    out += [(te, te, "k", label) for te, label in payload_events(rec)]  # a pick-up, a release: a line
     return out
 
 
@@ -145,7 +148,8 @@ def _shade(ax, bands, annotate: bool = False) -> None:
 
 def _band_handles(bands) -> list:
     """One legend entry per window: its number, what moves, its time span."""
-    return [Patch(facecolor=c, alpha=0.4, label=f"{i + 1}: {label} ({a:g}-{b:g} s)")
+    return [Patch(facecolor=c, alpha=0.4, label=f"{i + 1}: {label} ({a:g}-{b:g} s)" if b > a
+                  else f"{i + 1}: {label} (t = {a:g} s)")  # an event (a payload's pick-up, release): an instant
             for i, (a, b, c, label) in enumerate(bands)]
 
 

@@ -314,7 +314,8 @@ def read_navigation(rd, top: dict, model, step_size: float) -> NavigationSpec | 
         sm_ = rd.mapping(e["initial_std"], "estimator.initial_std", (), _STD_KEYS) or {}
         imu_m = names[imu].model
         dflt = {"position": 0.1, "velocity": 0.02, "attitude": math.radians(1.0),
-                "accel_bias": max(imu_m.accel.bias_instability, 1e-4), "gyro_bias": max(imu_m.gyro.bias_instability, 1e-5)}
+                "accel_bias": max(imu_m.accel.bias_instability, 1e-4),
+                "gyro_bias": max(imu_m.gyro.bias_instability, 1e-5)}
         std = np.concatenate([np.full(3, rd.number(sm_.get(k), f"estimator.initial_std.{k}", positive=True,
                                                    default=dflt[k])) for k in _STD_KEYS])
     seed = _int(rd, e.get("seed"), "estimator.seed", 0)

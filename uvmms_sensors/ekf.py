@@ -101,7 +101,8 @@ def ekf_model_for(imu_model, initial_std=None, *, tuning: float = 1.0) -> EkfMod
     qa, ta = _bias_psd(a)
     if initial_std is None:
         initial_std = np.concatenate([np.full(3, 0.1), np.full(3, 0.02), np.full(3, math.radians(1.0)),
-                                      np.full(3, max(a.bias_instability, 1e-4)), np.full(3, max(g.bias_instability, 1e-5))])
+                                      np.full(3, max(a.bias_instability, 1e-4)),
+                                      np.full(3, max(g.bias_instability, 1e-5))])
     return EkfModel(gravity=imu_model.env.gravity, r_imu=imu_model.mount.r, R_vi=imu_model.mount.R_vs,
                     arw=g.noise_density * tuning, vrw=a.noise_density * tuning, gyro_bias_psd=qg * tuning ** 2,
                     accel_bias_psd=qa * tuning ** 2, gyro_bias_tau=tg, accel_bias_tau=ta,

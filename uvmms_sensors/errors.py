@@ -57,7 +57,8 @@ class AxisErrors:
             out.append((f"{path}.range", f"expected a number > 0 (the full scale, +-range), got {self.range!r}"))
         if self.bias_model not in BIAS_KINDS:
             out.append((f"{path}.bias_model", f"unknown value {self.bias_model!r}; expected one of {list(BIAS_KINDS)}"))
-        if self.bias_model == "gauss_markov" and not (self.correlation_time > 0 and math.isfinite(self.correlation_time)):
+        tau = self.correlation_time
+        if self.bias_model == "gauss_markov" and not (tau > 0 and math.isfinite(tau)):
             out.append((f"{path}.correlation_time", "a Gauss-Markov bias needs a finite correlation_time > 0 (s), "
                                                     f"got {self.correlation_time!r}"))
         return out

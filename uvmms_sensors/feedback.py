@@ -9,6 +9,8 @@ set), and the force/torque sensors the arms' reactions with them. ``log`` keeps,
 estimate row and the measurements."""
 from __future__ import annotations
 
+import dataclasses
+
 import numpy as np
 
 from uvmms_physics import coarse
@@ -20,7 +22,7 @@ from .navigation import Navigation
 
 
 class EstimatedFeedback:
-    def __init__(self, inner, nav: Navigation, *, feedback: bool):
+    def __init__(self, inner, nav: Navigation, *, feedback: bool, flow=None):
         self.inner = inner
         self.nav = nav
         self.feedback = feedback
@@ -28,9 +30,27 @@ class EstimatedFeedback:
         self.model = sc.model
         self.t0, self.h = inner.t0, inner.step_size
         self._sim = coarse.CoarseSimulator(self.model, sc.x0())
+        self.flow = flow  # a flow field the simulator samples (coarse.simulate's flow), or None
+        self._kin = None
         self._need_w = any(s.model.kind == "force_torque" for s in nav.sensors.values())
         self.log: list[dict] = []
         self._k_done = None
+
+    def applied(self, t: float, x: np.ndarray, inp: coarse.Inputs) -> coarse.Inputs:
+        """The inputs the simulator applies over the step from t (coarse._run): with a flow
+        field its velocity at every body's CoB, with the model's own accelerating current
+        that current at t; else the controller's."""
+        m = self.model
+        if self.flow is not None:
+            from uvmms_physics import flow as _flow
+            from uvmms_physics.model import create_data
+
+            self._kin = self._kin or create_data(m)
+            v_f, a_f = _flow.sample(self.flow, t, _flow.body_points(m, self._kin, x))
+            return dataclasses.replace(inp, fluid_velocity=v_f, fluid_acceleration=a_f)
+        if inp.fluid_velocity is None and np.any(m.fluid_acceleration):
+            return dataclasses.replace(inp, fluid_velocity=m.fluid_velocity + m.fluid_acceleration * (t - self.t0))
+        return inp
 
     def motion(self, x: np.ndarray, inp=None) -> Motion:
         """The true Motion (one sample) at state x; with ``inp`` (the inputs held from t_k on)
@@ -58,7 +78,8 @@ class EstimatedFeedback:
             xf[SL_P], xf[SL_Q], xf[SL_NU] = p, Q, nu
         inp = self.inner(t, xf)
         rec = {"t": t, "measurements": self.nav.measurement_row()}  # (the IMU's: its sample of tick k-1, as the unit's)
-        self.nav.sample_inertial(k, self.motion(x, inp))  # the IMU: the acceleration over the coming step
+        # the IMU: the acceleration over the coming step, with the inputs the simulator applies
+        self.nav.sample_inertial(k, self.motion(x, self.applied(t, x, inp)))
         if self.nav.filter is not None:
             rec.update(estimate=self.nav.estimate_row(), true=np.concatenate([x[SL_P], x[SL_Q], x[SL_NU]]))
         self.log.append(rec)
@@ -66,15 +87,16 @@ class EstimatedFeedback:
         return inp
 
 
-def wrap(scenario, controller, step_size: float, *, noise_on: bool = True):
+def wrap(scenario, controller, step_size: float, *, noise_on: bool = True, flow=None):
     """The scenario's controller with its sensors and estimator around it
-    (``EstimatedFeedback``), or the controller itself when the scenario has none."""
+    (``EstimatedFeedback``), or the controller itself when the scenario has none. ``flow``:
+    the flow field the run's simulator samples (its velocity is in the IMU's acceleration)."""
     nav = getattr(scenario, "navigation", None)
     if nav is None or not nav.sensors:
         return controller
     est = nav.estimator
     return EstimatedFeedback(controller, nav.build(scenario.x0(), step_size, noise_on),
-                             feedback=bool(est is not None and est.feedback))
+                             feedback=bool(est is not None and est.feedback), flow=flow)
 
 
 def navigation_info(wrapped, every: int = 1, n_rows: int | None = None) -> dict | None:
