@@ -67,3 +67,41 @@ def test_holds_station_on_the_estimate(run):
     assert np.all(np.abs(p).max(axis=0) < bound), (np.abs(p).max(axis=0), bound)
     assert np.degrees(np.abs(res.rpy).max()) < 3.0
 
+
+
+def test_imu_sees_the_flow_field_the_simulator_applies():
+    """With a flow field (a uniform 0.3 m/s current accelerating at 0.05 m/s^2: it drags the
+    vehicle) and an ideal IMU at O_0, the accelerometer's sample of tick k is the specific force
+    of the dynamics' nu_dot at x(t_k) with the inputs applied over [t_k, t_k+1]: the recorded
+    tau and thruster wrench, and the field's velocity at t_k (built here from the field, apart
+    from the wrapper), to 1e-9 m/s^2; without the field's velocity it would be off by the drag
+    (more than 0.05 m/s^2 here)."""
+    import yaml
+
+    from uvmms_control.scenario_reader import parse_scenario
+    from uvmms_physics import coarse
+    from uvmms_physics.flow import UniformFlow
+    from uvmms_sensors.kinematics import rot_from_quat, specific_force
+
+    d = yaml.safe_load(SCENARIO.read_text())
+    d["stop_time"] = 0.5
+    d.pop("current")
+    d["sensors"] = {"imu": {"type": "imu", "seed": 1}, "dvl": {"type": "dvl", "rate": 10, "noise": 2e-3, "seed": 2}}
+    d["vehicle_controller"]["feedback"] = "true"
+    sc = parse_scenario(d, str(SCENARIO))
+    v0, a = np.array([0.3, 0.0, 0.0]), np.array([0.05, 0.0, 0.0])
+    res = run_monolithic(sc, flow=UniformFlow(v0=v0, a=a))
+    nav = res.info["navigation"]
+    acc = nav["measurements"][1:, [nav["measurement_names"].index(f"imu.accel_{c}") for c in "xyz"]]  # ticks 0..
+    sim = coarse.CoarseSimulator(sc.model, sc.x0())
+    g = sc.model.spec.environment.gravity
+    errs, drag = [], []
+    for k in range(len(acc)):
+        x, t = res.x[k], res.t[k]
+        for with_field, out in ((True, errs), (False, drag)):
+            inp = coarse.Inputs(tau=res.tau[k], w_thr=res.w_thr[k], fluid_velocity=v0 + a * t if with_field else None,
+                                fluid_acceleration=a if with_field else None)
+            nu_dot = sim.derivative(x, inp)[7:13]
+            f = specific_force(rot_from_quat(x[None, 3:7]), x[None, 7:13], nu_dot[None], np.zeros(3), g)[0]
+            out.append(np.abs(acc[k] - f).max())
+    assert max(errs) <= 1e-9 and min(drag) > 0.05, (max(errs), min(drag))
