@@ -53,7 +53,7 @@ class _Reader(FieldReader):
 _TOP_REQUIRED = {"format", "system", "stop_time"}
 _TOP_OPTIONAL = {"name", "description", "start_time", "step_size", "integration_step", "initial_state",
                  "vehicle_controller", "vehicle_reference", "arms", "record", "definitions", "units",
-                 "current", "thrusters", "approach", "payload", "disturbance"}
+                 "current", "thrusters", "approach", "payload", "disturbance", "flow"}
 
 
 def parse_scenario(data: Any, source: str = "<scenario>", base_dir: str | Path | None = None) -> Scenario:
@@ -139,6 +139,8 @@ def parse_scenario(data: Any, source: str = "<scenario>", base_dir: str | Path |
         except CurrentSpecError as exc:
             for f, msg in exc.problems:
                 rd.bad(f, msg)
+    from uvmms_environment.flow_spec import read_flow
+    flow = read_flow(rd, top, model.gravity)  # docs/environment.md
 
     replaceable = ["references"] + (["vehicle_controller"] if vc.enabled else []) + \
         (["thrusters"] if thrusters is not None else []) + \
@@ -201,7 +203,7 @@ def parse_scenario(data: Any, source: str = "<scenario>", base_dir: str | Path |
                   start_time=t0, stop_time=t1, step_size=h, integration_step=dt, initial_state=init,
                   vehicle_controller=vc, vehicle_reference=vref, arms=arms,
                   record=RecordSpec(interval=interval, signals=signals), unit_fmus=unit_fmus, current=current,
-                  thrusters=thrusters, approach=approach, payload=payload, disturbance=disturbance)
+                  thrusters=thrusters, approach=approach, payload=payload, disturbance=disturbance, flow=flow)
     grid = sc.timing_problems()
     if grid:
         raise ScenarioFileError(source, grid)

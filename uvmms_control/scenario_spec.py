@@ -156,6 +156,7 @@ class Scenario:
     approach: Approach = Approach.INTERMEDIATE  # co-simulation: one unit per arm, or REFINED: one per link
     payload: Any = None  # uvmms_physics.payload.PayloadSpec carried at an arm's end effector, or None
     disturbance: Any = None  # uvmms_physics.disturbance.DisturbanceSpec: a constant wrench on the vehicle, or None
+    flow: Any = None  # uvmms_environment.flow.FlowField (waves, profiles, currents), or None
 
     def current_sampler(self, step_size: float | None = None) -> CurrentSampler | None:
         """The current on the control grid (None when the scenario has no ``current``)."""
@@ -189,6 +190,9 @@ class Scenario:
                         for b in r.breakpoints()]
         if self.current is not None:
             out += [(f"current.times[{i}]", b) for i, b in enumerate(self.current.breakpoints())]
+        if self.flow is not None:
+            from uvmms_environment.flow_spec import flow_breakpoints
+            out += flow_breakpoints(self.flow)
         if self.payload is not None:  # the pick-up and the release take effect at a step's start
             out += [(f"payload.{k}", getattr(self.payload, k)) for k in ("pickup_time", "release_time")]
         return out
