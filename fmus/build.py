@@ -53,7 +53,7 @@ from .export_binary import export_binary, library_key, registry_binary, source_s
 
 ROOT = Path(__file__).resolve().parents[1]
 PYTHONFMU_VERSION = "0.7.0"  # FMUs built with different pythonfmu versions cannot share a process
-PACKAGES = ("fmus", "uvmms_physics", "uvmms_control")
+PACKAGES = ("fmus", "uvmms_physics", "uvmms_control", "uvmms_environment")
 
 SLAVES = {
     "vehicle": ("fmus.vehicle.slave", "VehicleSlave"),
@@ -64,6 +64,7 @@ SLAVES = {
     "joint_controller": ("fmus.controllers.joint_controller", "JointControllerSlave"),
     "references": ("fmus.controllers.references", "ReferencesSlave"),
     "current": ("fmus.environment.current", "CurrentSlave"),
+    "fluid": ("fmus.environment.fluid", "FluidSlave"),
     "thrusters": ("fmus.actuators.thrusters", "ThrustersSlave"),
     "disturbance": ("fmus.environment.disturbance", "DisturbanceSlave"),
     "torque_profile": ("fmus.controllers.torque_profile", "TorqueProfileSlave"),

@@ -28,7 +28,7 @@ from orchestrator.ports import PortBoard
 from orchestrator.run import CosimResult, record_every, run_system
 from orchestrator.system import Component, Connection, ConnectorMismatch, SystemStructure, replacement_problems
 
-from . import disturbance_wiring, payload_wiring, refined
+from . import disturbance_wiring, flow_field_wiring, payload_wiring, refined
 from .wiring import current_connections, plant_connections, table_ports, vehicle_controller_connections
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -60,6 +60,7 @@ def controller_units(scenario) -> list[UnitSpec]:
     if scenario.current is not None:
         units.append(UnitSpec("current", "current", {"current": scenario.current.to_dict(),
                                                      "step_size": scenario.step_size}))
+    units += [u for u in (flow_field_wiring.fluid_unit(scenario),) if u is not None]  # a flow field's unit
     vc = scenario.vehicle_controller
     if vc.enabled:
         units.insert(1, UnitSpec("vehicle_controller", "vehicle_controller", {
@@ -170,6 +171,10 @@ def scenario_system(scenario, *, step_size: float | None = None, coupling: str =
         comps.append(Component("current", str(paths["current"]), {"step_size": H}))
         cons += current_connections(board, "current", ["vehicle", *(refined.plant_names(m) if fine else arm_names),
                                                 *(c.name for c in pl_comps)])
+    fl_comps, fl_cons, fl_signals = flow_field_wiring.fluid_system(
+        scenario, board, ["vehicle", *(refined.plant_names(m) if fine else arm_names), *(c.name for c in pl_comps)], H)
+    comps += fl_comps
+    cons += fl_cons
     comps.append(Component("references", str(paths["references"])))
     if "vehicle_controller" in paths:
         comps.append(Component("vehicle_controller", str(paths["vehicle_controller"])))
@@ -196,7 +201,7 @@ def scenario_system(scenario, *, step_size: float | None = None, coupling: str =
     if problems:
         raise ConnectorMismatch(problems)
     if signals is None:
-        signals = default_signals(scenario, "vehicle_controller" in paths) + pl_signals + dist_signals
+        signals = default_signals(scenario, "vehicle_controller" in paths) + pl_signals + dist_signals + fl_signals
         if replace:
             have = {k: variables(p) for k, p in replace.items()}
             signals = [s for s in signals if s.split(".")[0] not in have or s.split(".", 1)[1] in have[s.split(".")[0]]]
@@ -403,6 +408,13 @@ def compare(scenario, cosim: CosimResult, mono: dict[str, np.ndarray], t_max: fl
     return {"joints_rad": err(joints), "attitude_rad": err(att, wrap=True), "position_m": err(pos)}
 
 
+def _fluid_order(name: str):
+    """fluid.eta_i, then fluid.v_f_i_c, then fluid.a_f_i_c (flow_field_wiring's order)."""
+    kind = name.split(".", 1)[1]
+    rank = 0 if kind.startswith("eta") else (1 if kind.startswith("v_f") else 2)
+    return (rank, *(int(x) for x in kind.split("_") if x.isdigit()))
+
+
 def monolithic_record(scenario, res) -> tuple[list[str], list[str], np.ndarray]:
     """A monolithic (coarse) result as a record with the co-simulation's column names and
     units: (columns, units, data) with column 0 = time. Reaction wrenches are given at the
@@ -478,6 +490,14 @@ def monolithic_record(scenario, res) -> tuple[list[str], list[str], np.ndarray]:
         for v, unit in (("v_f", "m/s"), ("a_f", "m/s2")):
             for i in range(3):
                 put(f"current.{v}_{i + 1}", cur[v][:, i], unit)
-    wanted = default_signals(scenario, scenario.vehicle_controller.enabled)
+    fl = res.info.get("flow")  # the flow field at every body (flow_field_wiring's columns)
+    if fl is not None:
+        for i in range(fl["eta"].shape[1]):
+            put(f"{flow_field_wiring.NAME}.eta_{i + 1}", fl["eta"][:, i], "m")
+            for v, unit in (("v_f", "m/s"), ("a_f", "m/s2")):
+                for c in range(3):
+                    put(f"{flow_field_wiring.NAME}.{v}_{i + 1}_{c + 1}", fl[v][:, i, c], unit)
+    wanted = default_signals(scenario, scenario.vehicle_controller.enabled) + sorted(
+        (n for n in cols if n.startswith(f"{flow_field_wiring.NAME}.")), key=_fluid_order)
     names = ["time"] + [n for n in wanted if n in cols]
     return names, [units[n] for n in names], np.column_stack([cols[n] for n in names])

@@ -31,7 +31,7 @@ from uvmms_physics.current import CurrentSampler
 
 from .waves import WaveComponents, wave_kinematics
 
-__all__ = ["FlowField", "FlowSampler", "FlowSample"]
+__all__ = ["FlowField", "FlowSampler", "FlowSample", "BodyFlowSampler"]
 
 
 @dataclass(frozen=True, eq=False)
@@ -121,3 +121,27 @@ class FlowSampler:
         if abs(t - (self.t0 + k * self.h)) > 1e-9 * max(1.0, abs(t)):
             raise ValueError(f"flow sampled at t = {t!r}, not on its grid t0 + k*{self.h:g}")
         return k
+
+
+class BodyFlowSampler:
+    """The flow as a per-body flow callable ``flow(t, p) -> (v_f, a_f)`` (``uvmms_physics.flow``'s
+    BodyFlow) for the monolithic reference: t on the grid t0 + k h, p (n, 3) m the bodies' CoBs.
+    Every call is kept (``log``: t, eta (n,), v_f (n, 3), a_f (n, 3)) for plots and summaries."""
+
+    __name__ = "flow field"
+
+    def __init__(self, flow: FlowField, t0: float, h: float):
+        self.sampler = FlowSampler(flow, t0, h)
+        self.log: list[tuple[float, np.ndarray, np.ndarray, np.ndarray]] = []
+
+    def __call__(self, t: float, points: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        v, a, eta = self.sampler.inputs(points, self.sampler.index(t))
+        self.log.append((float(t), eta, v, a))
+        return v, a
+
+    def at(self, times: np.ndarray) -> dict:
+        """{"t", "eta" (m, n), "v_f" (m, n, 3), "a_f" (m, n, 3)} at the logged times closest to ``times``."""
+        ts = np.array([r[0] for r in self.log])
+        idx = [int(np.argmin(np.abs(ts - t))) for t in times]
+        return {"t": ts[idx], "eta": np.array([self.log[i][1] for i in idx]),
+                "v_f": np.array([self.log[i][2] for i in idx]), "a_f": np.array([self.log[i][3] for i in idx])}
