@@ -408,13 +408,6 @@ def compare(scenario, cosim: CosimResult, mono: dict[str, np.ndarray], t_max: fl
     return {"joints_rad": err(joints), "attitude_rad": err(att, wrap=True), "position_m": err(pos)}
 
 
-def _fluid_order(name: str):
-    """fluid.eta_i, then fluid.v_f_i_c, then fluid.a_f_i_c (flow_field_wiring's order)."""
-    kind = name.split(".", 1)[1]
-    rank = 0 if kind.startswith("eta") else (1 if kind.startswith("v_f") else 2)
-    return (rank, *(int(x) for x in kind.split("_") if x.isdigit()))
-
-
 def monolithic_record(scenario, res) -> tuple[list[str], list[str], np.ndarray]:
     """A monolithic (coarse) result as a record with the co-simulation's column names and
     units: (columns, units, data) with column 0 = time. Reaction wrenches are given at the
@@ -490,14 +483,11 @@ def monolithic_record(scenario, res) -> tuple[list[str], list[str], np.ndarray]:
         for v, unit in (("v_f", "m/s"), ("a_f", "m/s2")):
             for i in range(3):
                 put(f"current.{v}_{i + 1}", cur[v][:, i], unit)
-    fl = res.info.get("flow")  # the flow field at every body (flow_field_wiring's columns)
+    fl = res.info.get("flow")  # the flow field at every body and end effector (flow_field_wiring's columns)
     if fl is not None:
-        for i in range(fl["eta"].shape[1]):
-            put(f"{flow_field_wiring.NAME}.eta_{i + 1}", fl["eta"][:, i], "m")
-            for v, unit in (("v_f", "m/s"), ("a_f", "m/s2")):
-                for c in range(3):
-                    put(f"{flow_field_wiring.NAME}.{v}_{i + 1}_{c + 1}", fl[v][:, i, c], unit)
-    wanted = default_signals(scenario, scenario.vehicle_controller.enabled) + sorted(
-        (n for n in cols if n.startswith(f"{flow_field_wiring.NAME}.")), key=_fluid_order)
+        for name, values, unit in flow_field_wiring.monolithic_flow_columns(scenario, fl, p_ee):
+            put(name, values, unit)
+    wanted = default_signals(scenario, scenario.vehicle_controller.enabled) + ([] if fl is None else [
+        c for c in cols if c.startswith(f"{flow_field_wiring.NAME}.")])
     names = ["time"] + [n for n in wanted if n in cols]
     return names, [units[n] for n in names], np.column_stack([cols[n] for n in names])

@@ -3,8 +3,9 @@ evaluated at the bodies it serves. Inputs: each body's centre of buoyancy p_<i>_
 NED; the plant units' ``p_b`` outputs). Outputs, over the step [t_k, t_k + h]: the fluid velocity
 v_f_<i>_1..3 and acceleration a_f_<i>_1..3 there (world frame; a_f the material acceleration
 dv/dt + (v . grad) v), and the wave elevation eta_<i> above the body (m, up). Body i is
-``bodies[i - 1]`` of the build data (the vehicle, then every arm link). The same
-``FlowSampler`` serves the monolithic reference, so both see the same field."""
+``bodies[i - 1]`` of the build data (the vehicle, then every arm link). Probes (``probes``:
+each arm's end effector) only watch the flow: inputs p_ee_<j>_1..3, outputs v_f_ee_<j>_1..3 and
+eta_ee_<j>. The same ``FlowSampler`` serves the monolithic reference, so both see the same field."""
 from __future__ import annotations
 
 import numpy as np
@@ -43,6 +44,15 @@ def fluid_table(d: dict) -> Table:
               kind="linear_acceleration", frame="world")
         t.add(f"eta{i}", f"eta_{i}", "output", "m", f"wave elevation above the still-water level at {body}",
               depends_on=dep[:2])
+    for j, probe in enumerate(d.get("probes", ()), 1):
+        t.add(f"p_ee{j}", [f"p_ee_{j}_{c}" for c in (1, 2, 3)], "input", "m", f"position of {probe}, world NED",
+              0.0, kind="position", frame="end_effector")
+    for j, probe in enumerate(d.get("probes", ()), 1):
+        dep = tuple(f"p_ee_{j}_{c}" for c in (1, 2, 3))
+        t.add(f"v_f_ee{j}", [f"v_f_ee_{j}_{c}" for c in (1, 2, 3)], "output", "m/s",
+              f"fluid velocity at {probe} (a probe: no body is fed from it), world frame", depends_on=dep)
+        t.add(f"eta_ee{j}", f"eta_ee_{j}", "output", "m", f"wave elevation above the still-water level at {probe}",
+              depends_on=dep[:2])
     return t
 
 
@@ -67,12 +77,17 @@ class FluidSlave(BulkSlave):
         if not h > 0:
             raise UnitError(f"parameter step_size: expected a positive number (s), got {h!r}")
         self.sampler = FlowSampler(flow, self._t_start, h)
-        n = len(d["bodies"])
+        n, m = len(d["bodies"]), len(d.get("probes", ()))
         grp = self.tab.groups
-        self._p = np.array([np.arange(grp[f"p{i}"].start, grp[f"p{i}"].stop) for i in range(1, n + 1)])
-        self._v = np.array([np.arange(grp[f"v_f{i}"].start, grp[f"v_f{i}"].stop) for i in range(1, n + 1)])
-        self._a = np.array([np.arange(grp[f"a_f{i}"].start, grp[f"a_f{i}"].stop) for i in range(1, n + 1)])
-        self._e = np.array([grp[f"eta{i}"].start for i in range(1, n + 1)])
+
+        def rows(fmt, k):
+            return [np.arange(grp[fmt.format(i)].start, grp[fmt.format(i)].stop) for i in range(1, k + 1)]
+        self._n = n
+        self._p = np.array(rows("p{}", n) + rows("p_ee{}", m), dtype=np.intp).reshape(n + m, 3)
+        self._v = np.array(rows("v_f{}", n) + rows("v_f_ee{}", m), dtype=np.intp).reshape(n + m, 3)
+        self._a = np.array(rows("a_f{}", n), dtype=np.intp).reshape(n, 3)
+        self._e = np.array([grp[f"eta{i}"].start for i in range(1, n + 1)] +
+                           [grp[f"eta_ee{j}"].start for j in range(1, m + 1)], dtype=np.intp)
 
     def step(self, t, dt):
         h = self.sampler.h
@@ -83,5 +98,5 @@ class FluidSlave(BulkSlave):
     def compute_outputs(self):
         v_f, a_f, eta = self.sampler.inputs(self.r[self._p], self.sampler.index(self._time))
         self.r[self._v] = v_f
-        self.r[self._a] = a_f
+        self.r[self._a] = a_f[:self._n]
         self.r[self._e] = eta
