@@ -448,6 +448,12 @@ def _plots_and_summary(sc, scan, csv_path, folder, meta, *, plots=True):
             entries, lines = payload_summary(columns, _load_rows(csv_path), sc.payload)
             summ.update(entries)
             text += "\n" + "\n".join(lines)
+        if getattr(sc, "flow", None) is not None:  # elevation and peak flow speed per body
+            from .flow_summary import flow_summary
+
+            entries, lines = flow_summary(columns, units, _load_rows(csv_path), sc)
+            summ.update(entries)
+            text += "\n" + "\n".join(lines) if lines else ""
         meta["summary"] = summ
         (folder / "summary.txt").write_text(text + "\n")
         return text, True
