@@ -162,6 +162,21 @@ class WaveComponents:
         cat = lambda name: np.concatenate([getattr(p, name) for p in parts]) if parts else np.zeros(0)  # noqa: E731
         return WaveComponents(*(cat(n) for n in ("amplitude", "omega", "k", "direction", "phase")))
 
+    @functools.cached_property
+    def coefficients(self) -> dict:
+        """Per-component products the kinematics multiply by, stacked so that each of
+        cos chi, sin chi, Ch cos chi ... meets one matrix (computed once per sea)."""
+        a, w, k, b = self.amplitude, self.omega, self.k, self.direction
+        cb, sb = np.cos(b), np.sin(b)
+        aw, awk = a * w, a * w * k
+        st = lambda *cols: np.ascontiguousarray(np.column_stack(cols))  # noqa: E731
+        return {"kx": k * cb, "ky": k * sb,
+                "cos": st(a), "sin": st(a * w, -a * k * cb, -a * k * sb),  # eta; eta_t, eta_x, eta_y
+                "C_cos": st(aw * cb, aw * sb),  # u_x, u_y
+                "S_sin": st(aw),  # w (up)
+                "C_sin": st(aw * w * cb, aw * w * sb, -awk * cb * cb, -awk * cb * sb, -awk * sb * sb, -awk),
+                "S_cos": st(aw * w, -awk * cb, -awk * sb, awk * cb, awk * sb)}
+
     def variance(self) -> float:
         """sum a_i^2 / 2 (m^2): the elevation's variance over a long time."""
         return float(0.5 * np.sum(self.amplitude ** 2))
@@ -207,13 +222,12 @@ def irregular_components(kind: str, hs: float, tp: float, *, gamma: float = 3.3,
 # ------------------------------------------------------------------------------ kinematics
 def _depth_functions(kz: np.ndarray, kh: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """Ch = cosh k(zeta+h) / sinh kh and Sh = sinh k(zeta+h) / sinh kh, from kz = k zeta (<= 0)
-    and kh = k h (inf: deep water), in exponentials that neither overflow nor cancel."""
+    and kh = k h (N,) (inf: deep water), in exponentials that neither overflow nor cancel."""
     e = np.exp(kz)
-    if np.all(np.isinf(kh)):
+    if math.isinf(kh[0]):  # deep water (one depth for every component)
         return e, e
-    with np.errstate(invalid="ignore"):
-        r = np.where(np.isinf(kh), 0.0, np.exp(-kz - 2.0 * kh))  # e^{-k(zeta + 2h)}
-        den = 1.0 - np.exp(-2.0 * kh)
+    r = np.exp(-kz - 2.0 * kh)  # e^{-k(zeta + 2h)}
+    den = 1.0 - np.exp(-2.0 * kh)
     return (e + r) / den, (e - r) / den
 
 
@@ -229,43 +243,43 @@ def wave_kinematics(waves: WaveComponents, points: np.ndarray, t: float, *, surf
     n, N = p.shape[0], len(waves)
     if N == 0:
         return np.zeros(n), np.zeros((n, 3)), np.zeros((n, 3)), np.zeros((n, 3, 3))
-    a, w, k, b = waves.amplitude, waves.omega, waves.k, waves.direction
-    cb, sb = np.cos(b), np.sin(b)
-    chi = np.outer(p[:, 0], k * cb) + np.outer(p[:, 1], k * sb) + (waves.phase - w * t)  # (n, N)
+    co = waves.coefficients
+    k = waves.k
+    chi = np.outer(p[:, 0], co["kx"]) + np.outer(p[:, 1], co["ky"]) + (waves.phase - waves.omega * t)  # (n, N)
     cos_c, sin_c = np.cos(chi), np.sin(chi)
-    eta = cos_c @ a
+    eta = (cos_c @ co["cos"])[:, 0]
     zeta = surface - p[:, 2]
     if stretching == "wheeler":
-        eta_t = sin_c @ (a * w)  # d eta / dt
-        eta_x, eta_y = -(sin_c @ (a * k * cb)), -(sin_c @ (a * k * sb))
+        e_t, e_x, e_y = (sin_c @ co["sin"]).T  # d eta / dt, dx, dy
         if math.isinf(h):
             zs, dzs_dzeta, dzs_deta = zeta - eta, np.ones(n), -np.ones(n)
         else:
             zs = h * (zeta - eta) / (h + eta)
             dzs_dzeta, dzs_deta = h / (h + eta), -h * (h + zeta) / (h + eta) ** 2
     else:
-        eta_t = eta_x = eta_y = np.zeros(n)
+        e_t = e_x = e_y = np.zeros(n)
         zs, dzs_dzeta, dzs_deta = zeta.copy(), np.ones(n), np.zeros(n)
     held = (zs > 0.0) | (zs < -h)  # above the (stretched) surface, below the seabed: held there
     zs = np.clip(zs, -h, 0.0)
     dzs_dzeta, dzs_deta = np.where(held, 0.0, dzs_dzeta), np.where(held, 0.0, dzs_deta)
-    Ch, Sh = _depth_functions(np.outer(zs, k), np.broadcast_to(k * h, (n, N)))
-    aw, awk = a * w, a * w * k
-    C_cos, C_sin, S_cos, S_sin = Ch * cos_c, Ch * sin_c, Sh * cos_c, Sh * sin_c
-    u_x, u_y, w_up = C_cos @ (aw * cb), C_cos @ (aw * sb), S_sin @ aw  # u_i cos b, u_i sin b, w
-    v = np.stack([u_x, u_y, -w_up], axis=1)
-    dv_dt = np.stack([C_sin @ (aw * w * cb), C_sin @ (aw * w * sb), S_cos @ (aw * w)], axis=1)
-    # partials at fixed zeta': d/dx (chi_x = k cos b), d/dy, d/dzeta'
+    Ch, Sh = _depth_functions(np.outer(zs, k), k * h)
+    u_x, u_y = (Ch * cos_c @ co["C_cos"]).T
+    w_up = (Sh * sin_c @ co["S_sin"])[:, 0]
+    cs = Ch * sin_c @ co["C_sin"]  # (n, 6)
+    sc = Sh * cos_c @ co["S_cos"]  # (n, 5)
+    v = np.column_stack([u_x, u_y, -w_up])
+    dv_dt = np.column_stack([cs[:, 0], cs[:, 1], sc[:, 0]])
+    # partials at fixed zeta': d/dx (chi_x = k cos b), d/dy; and d/dzeta'
     J = np.empty((n, 3, 3))
-    J[:, 0, 0], J[:, 0, 1] = -(C_sin @ (awk * cb * cb)), -(C_sin @ (awk * cb * sb))
-    J[:, 1, 0], J[:, 1, 1] = J[:, 0, 1], -(C_sin @ (awk * sb * sb))
-    J[:, 2, 0], J[:, 2, 1] = -(S_cos @ (awk * cb)), -(S_cos @ (awk * sb))  # v_z = -w: d/dx of -w
-    dv_dzs = np.stack([S_cos @ (awk * cb), S_cos @ (awk * sb), -(C_sin @ awk)], axis=1)  # d v / d zeta'
+    J[:, 0, 0], J[:, 0, 1], J[:, 1, 1] = cs[:, 2], cs[:, 3], cs[:, 4]
+    J[:, 1, 0] = cs[:, 3]
+    J[:, 2, 0], J[:, 2, 1] = sc[:, 1], sc[:, 2]  # v_z = -w: d/dx of -w
+    dv_dzs = np.column_stack([sc[:, 3], sc[:, 4], cs[:, 5]])  # d v / d zeta'
     # zeta' = zeta'(zeta, eta(x, y, t)), zeta = surface - z
-    J[:, :, 0] += dv_dzs * (dzs_deta * eta_x)[:, None]
-    J[:, :, 1] += dv_dzs * (dzs_deta * eta_y)[:, None]
+    J[:, :, 0] += dv_dzs * (dzs_deta * e_x)[:, None]
+    J[:, :, 1] += dv_dzs * (dzs_deta * e_y)[:, None]
     J[:, :, 2] = -dv_dzs * dzs_dzeta[:, None]
-    dv_dt += dv_dzs * (dzs_deta * eta_t)[:, None]
+    dv_dt += dv_dzs * (dzs_deta * e_t)[:, None]
     return eta, v, dv_dt, J
 
 
