@@ -26,7 +26,7 @@ def main(argv=None) -> int:
     ap.add_argument("--stop", type=float, default=20.0)
     a = ap.parse_args(argv)
     from uvmms_control import load_scenario, run_monolithic
-    from uvmms_cosim.scenario_run import compare, monolithic_columns, run_scenario_cosim
+    from uvmms_cosim.scenario_run import compare, monolithic_columns, monolithic_record, run_scenario_cosim
 
     sc = load_scenario(ROOT / "scenarios" / "bluerov2_waves.yaml")
     sc = dataclasses.replace(sc, stop_time=sc.start_time + a.stop)
@@ -36,8 +36,10 @@ def main(argv=None) -> int:
     co = run_scenario_cosim(sc)
     mono = monolithic_columns(sc, res)
     err = compare(sc, co, mono)
-    fl = [c for c in mono if c.startswith("fluid.") and c in co.columns]
-    d_flow = max(float(np.max(np.abs(co.column(c) - mono[c]))) for c in fl)
+    names, _, data = monolithic_record(sc, res)
+    rec = dict(zip(names, data.T))
+    fl = [c for c in rec if c.startswith("fluid.") and c in co.columns]
+    d_flow = max(float(np.max(np.abs(co.column(c) - rec[c]))) for c in fl)
     rtf = co.info.get("rtf_step_loop")
     print(f"bluerov2_waves, {a.stop:g} s, FMUs vs monolithic: joints {err['joints_rad']:.3g} rad, "
           f"attitude {err['attitude_rad']:.3g} rad, position {err['position_m']:.3g} m (bound 1e-3)")

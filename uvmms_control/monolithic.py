@@ -64,6 +64,9 @@ def run_monolithic(scenario: Scenario, step_size: float | None = None, integrati
     if probs:
         raise ValueError("; ".join(f"{f}: {m}" for f, m in probs))
     ctrl = SampledController(sc, step_size=h)
+    if flow is None and getattr(sc, "flow", None) is not None:  # the scenario's flow field (docs/environment.md)
+        from uvmms_environment.flow import BodyFlowSampler
+        flow = BodyFlowSampler(sc.flow, sc.start_time, h)
     every = int(round(rec / h))
     run_info = {"peak_thrust": 0.0, "ik_residual_max": 0.0}
     chunks: list[coarse.SimulationResult] = []  # (whole run: its chunks, joined at the end)
@@ -73,6 +76,8 @@ def run_monolithic(scenario: Scenario, step_size: float | None = None, integrati
         if log:
             run_info["t_last"] = log[-1]["t"]
         _fill_info(sc, chunk, log, every)
+        if hasattr(flow, "take"):  # the field at the bodies at the record times
+            chunk.info["flow"] = flow.take(chunk.t)
         run_info["peak_thrust"] = max(run_info["peak_thrust"], chunk.info["peak_thrust"])
         run_info["ik_residual_max"] = max(run_info["ik_residual_max"], chunk.info["ik_residual_max"])
         (chunks.append if on_rows is None else on_rows)(chunk)

@@ -126,22 +126,28 @@ class FlowSampler:
 class BodyFlowSampler:
     """The flow as a per-body flow callable ``flow(t, p) -> (v_f, a_f)`` (``uvmms_physics.flow``'s
     BodyFlow) for the monolithic reference: t on the grid t0 + k h, p (n, 3) m the bodies' CoBs.
-    Every call is kept (``log``: t, eta (n,), v_f (n, 3), a_f (n, 3)) for plots and summaries."""
+    The samples are kept until ``take`` hands them over (for the record's fluid columns)."""
 
     __name__ = "flow field"
 
     def __init__(self, flow: FlowField, t0: float, h: float):
         self.sampler = FlowSampler(flow, t0, h)
-        self.log: list[tuple[float, np.ndarray, np.ndarray, np.ndarray]] = []
+        self._log: dict[int, tuple[np.ndarray, np.ndarray, np.ndarray]] = {}
 
     def __call__(self, t: float, points: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-        v, a, eta = self.sampler.inputs(points, self.sampler.index(t))
-        self.log.append((float(t), eta, v, a))
+        k = self.sampler.index(t)
+        v, a, eta = self.sampler.inputs(points, k)
+        self._log[k] = (eta, v, a)
         return v, a
 
-    def at(self, times: np.ndarray) -> dict:
-        """{"t", "eta" (m, n), "v_f" (m, n, 3), "a_f" (m, n, 3)} at the logged times closest to ``times``."""
-        ts = np.array([r[0] for r in self.log])
-        idx = [int(np.argmin(np.abs(ts - t))) for t in times]
-        return {"t": ts[idx], "eta": np.array([self.log[i][1] for i in idx]),
-                "v_f": np.array([self.log[i][2] for i in idx]), "a_f": np.array([self.log[i][3] for i in idx])}
+    def take(self, times: np.ndarray) -> dict:
+        """{"t" (m,), "eta" (m, n), "v_f" (m, n, 3), "a_f" (m, n, 3)} of the samples at ``times``
+        (grid times already sampled); the samples up to the last of them are then forgotten."""
+        ks = [self.sampler.index(float(t)) for t in times]
+        rows = [self._log[k] for k in ks]
+        out = {"t": np.asarray(times, float).copy(), "eta": np.array([r[0] for r in rows]),
+               "v_f": np.array([r[1] for r in rows]), "a_f": np.array([r[2] for r in rows])}
+        if ks:
+            for k in [k for k in self._log if k <= max(ks)]:
+                del self._log[k]
+        return out
