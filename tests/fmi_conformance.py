@@ -66,7 +66,8 @@ def unit_specs() -> dict:
     from fmus.build import UnitSpec  # the disturbance: a constant wrench in the world frame (turned by QA)
     out["disturbance"] = UnitSpec("disturbance", "disturbance",
                                   {"force": [3.0, -2.0, 1.0], "moment": [0.1, 0.2, -0.3], "frame": "world"})
-    for kind, scen in (("current", "bluerov2_station_keeping.yaml"), ("thrusters", "bluerov2_t200_steps.yaml")):
+    for kind, scen in (("current", "bluerov2_station_keeping.yaml"), ("thrusters", "bluerov2_t200_steps.yaml"),
+                       ("fluid", "bluerov2_waves.yaml")):
         out[kind] = next(u for u in controller_units(load_scenario(ROOT / "scenarios" / scen)) if u.kind == kind)
     return out
 

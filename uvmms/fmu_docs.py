@@ -15,6 +15,7 @@ KINDS = (  # kind of unit -> (page, title); a kind with {arm} is one unit per ar
     ("vehicle_controller", "vehicle_controller", "Vehicle controller FMU"),
     ("{arm}_controller", "joint_controller", "Joint controller FMU (one per controlled arm; shown: {arm})"),
     ("current", "current", "Current FMU (time-varying fluid velocity)"),
+    ("fluid", "fluid", "Fluid FMU (the flow field: currents, profiles, waves at every body)"),
     ("thrusters", "thrusters", "Thrusters FMU (thrust curve, limits and lag per thruster)"),
     ("disturbance", "disturbance", "Disturbance FMU (a constant wrench on the vehicle)"),
 )
