@@ -10,6 +10,9 @@ import numpy as np
 from fmus.build import UnitSpec, link_name
 from orchestrator.ports import PortBoard
 from orchestrator.system import Component, Connection
+from uvmms_physics.flow import body_names
+
+from .flow_wiring import body_flow_ports
 
 NAME = "fluid"
 
@@ -18,8 +21,6 @@ def fluid_unit(scenario) -> UnitSpec | None:
     """The fluid unit's build data (None without a ``flow``)."""
     if scenario.flow is None:
         return None
-    from uvmms_physics.flow import body_names  # the per-body flow interface
-
     return UnitSpec("fluid", NAME, {"flow": scenario.flow.to_dict(), "gravity": float(scenario.model.gravity),
                                     "step_size": float(scenario.step_size),
                                     "bodies": body_names(scenario.model),
@@ -31,10 +32,6 @@ def fluid_system(scenario, board: PortBoard, plants: list[str], step_size: float
     vehicle first, then the arm or link units in model order)."""
     if scenario.flow is None:
         return [], [], []
-    from uvmms_physics.flow import body_names
-
-    from .flow_wiring import body_flow_ports
-
     bodies = [b for plant in plants for b in body_flow_ports(board, plant)]
     blind = [f"{b.unit}.{b.v_f}" for b in bodies if b.p_b is None]
     if blind:

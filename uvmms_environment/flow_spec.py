@@ -78,7 +78,8 @@ def _wave_limits(rd: FieldReader, path: str, H: float, T: float, h: float, g: fl
 def _depths_in_water(rd: FieldReader, path: str, d: np.ndarray, h: float) -> None:
     for i, di in enumerate(d):
         if di < 0:
-            rd.bad(f"{path}[{i}]", f"depth {di:g} m is above the surface (depths are below the still-water level, >= 0)")
+            rd.bad(f"{path}[{i}]",
+                   f"depth {di:g} m is above the surface (depths are below the still-water level, >= 0)")
         elif di > h:
             rd.bad(f"{path}[{i}]", f"depth {di:g} m is below the seabed (water_depth {h:g} m)")
 
@@ -131,8 +132,9 @@ def make_flow(obj: Any, path: str = "flow", *, gravity: float = 9.81) -> FlowFie
         pp = f"{path}.parts[{i}]"
         kind = part.get("type") if isinstance(part, dict) else None
         if kind not in PART_TYPES:
+            got = kind if isinstance(part, dict) else part
             rd.bad(f"{pp}.type" if isinstance(part, dict) else pp,
-                   f"expected a mapping with 'type' one of {list(PART_TYPES)}, got {kind if isinstance(part, dict) else part!r}")
+                   f"expected a mapping with 'type' one of {list(PART_TYPES)}, got {got!r}")
             continue
         req, opt = _KEYS[kind]
         rd.mapping(part, pp, req, opt)
@@ -146,7 +148,8 @@ def make_flow(obj: Any, path: str = "flow", *, gravity: float = 9.81) -> FlowFie
         elif kind == "profile":
             dep, vel = part.get("depths"), part.get("velocity")
             if not isinstance(dep, list) or not dep:
-                rd.bad(f"{pp}.depths", f"expected a list of one or more depths (m, below the still-water level), got {dep!r}")
+                rd.bad(f"{pp}.depths",
+                       f"expected a list of one or more depths (m, below the still-water level), got {dep!r}")
             elif not isinstance(vel, list) or len(vel) != len(dep):
                 rd.bad(f"{pp}.velocity", f"expected a list of {len(dep)} velocities [v_north, v_east] (one per depth), "
                                          f"got {len(vel) if isinstance(vel, list) else vel!r}")
@@ -157,11 +160,13 @@ def make_flow(obj: Any, path: str = "flow", *, gravity: float = 9.81) -> FlowFie
                     _depths_in_water(rd, f"{pp}.depths", d, h)
                     if np.any(np.diff(d) <= 0):
                         j = int(np.argmax(np.diff(d) <= 0)) + 1
-                        rd.bad(f"{pp}.depths[{j}]", f"depths must increase strictly, got {d[j]:g} m after {d[j - 1]:g} m")
+                        rd.bad(f"{pp}.depths[{j}]",
+                               f"depths must increase strictly, got {d[j]:g} m after {d[j - 1]:g} m")
                     profiles.append(TableProfile(d, v.reshape(-1, 2)))
         elif kind == "power_law":
             if not math.isfinite(h):
-                rd.bad(f"{pp}.type", "the power law is measured from the seabed: it needs a finite water_depth, got 'deep'")
+                rd.bad(f"{pp}.type",
+                       "the power law is measured from the seabed: it needs a finite water_depth, got 'deep'")
                 continue
             v = _horizontal(rd, part.get("velocity"), f"{pp}.velocity")
             dr = rd.number(part.get("reference_depth", 0.0), f"{pp}.reference_depth")
@@ -209,7 +214,8 @@ def _irregular(rd: FieldReader, part: dict, pp: str, h: float, g: float):
         else:
             gamma = rd.number(part["gamma"], f"{pp}.gamma")
             if math.isfinite(gamma) and not 1.0 <= gamma <= 7.0:
-                rd.bad(f"{pp}.gamma", f"expected a peak enhancement factor in [1, 7] (DNV-RP-C205 3.5.5), got {gamma:g}")
+                rd.bad(f"{pp}.gamma",
+                       f"expected a peak enhancement factor in [1, 7] (DNV-RP-C205 3.5.5), got {gamma:g}")
     b = rd.number(part.get("direction", 0.0), f"{pp}.direction")
     spreading = None
     if part.get("spreading") is not None:
