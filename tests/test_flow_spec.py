@@ -3,6 +3,7 @@ field and what was expected (read through the real scenario reader)."""
 import copy
 from pathlib import Path
 
+import numpy as np
 import pytest
 import yaml
 
@@ -110,3 +111,19 @@ def test_a_good_flow_reads_and_writes_back(base):
     from uvmms_environment.flow_spec import make_flow
     again = make_flow(spec, gravity=sc.model.gravity)
     assert (again.waves.phase == sc.flow.waves.phase).all() and len(again.waves) == 200
+
+
+def test_a_flow_of_one_uniform_current_runs_as_the_current_bit_for_bit():
+    """bluerov2_station_keeping's Gauss-Markov current written as flow.parts[0] (uniform): the
+    monolithic run (the flow evaluated per body at every control step) equals the run with
+    ``current`` exactly (measured: 0 over 0.5 s)."""
+    from uvmms_control import run_monolithic
+
+    d = yaml.safe_load((ROOT / "scenarios" / "bluerov2_station_keeping.yaml").read_text())
+    d["stop_time"] = 0.5
+    a = parse_scenario(copy.deepcopy(d), SRC)
+    d["flow"] = {"water_depth": "deep", "parts": [{"type": "uniform", "current": d.pop("current")}]}
+    b = parse_scenario(d, SRC)
+    assert b.current is None and b.flow is not None
+    ra, rb = run_monolithic(a), run_monolithic(b)
+    assert np.array_equal(ra.x, rb.x) and np.max(np.abs(ra.x[-1, :3] - ra.x[0, :3])) > 1e-5
