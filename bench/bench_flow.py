@@ -5,7 +5,8 @@ table of a whole run, the fluid unit's row among them).
 
     python bench/bench_flow.py [--scenario bluerov2_waves] [--repeats 2000]
 
-Prints microseconds per macro step (best of 5 rounds of ``--repeats`` calls) for the
+Prints microseconds per macro step (the process's CPU time, as ``profile_cosim.py``: other
+processes on a shared machine hardly move it; best of 5 rounds of ``--repeats`` calls) for the
 scenario's flow at its bodies and end effectors, and for the same flow with 60 / 120 / 240 /
 480 wave components, so the cost's growth with the sea's resolution shows."""
 from __future__ import annotations
@@ -29,10 +30,10 @@ def per_step_us(flow, points: np.ndarray, h: float, repeats: int) -> float:
     s.inputs(points, 0)
     best = np.inf
     for _ in range(5):
-        t0 = time.perf_counter()
+        t0 = time.process_time()
         for k in range(repeats):
             s.inputs(points, k)
-        best = min(best, (time.perf_counter() - t0) / repeats)
+        best = min(best, (time.process_time() - t0) / repeats)
     return 1e6 * best
 
 
