@@ -78,6 +78,16 @@ CASES = [  # (flow keys, field, words the message must hold)
 ]
 
 
+@pytest.mark.parametrize("z,words", [(-1.0, "1 m above the still-water level"), (31.0, "below the seabed")])
+def test_the_vehicle_starts_in_the_water(base, z, words):
+    d = copy.deepcopy(base)
+    d["initial_state"]["vehicle"]["position"] = [0, 0, z]
+    with pytest.raises(ScenarioFileError) as exc:
+        parse_scenario(d, SRC)
+    hit = [ln for ln in str(exc.value).splitlines() if ln.startswith(f"{SRC}: initial_state.vehicle.position: ")]
+    assert hit and words in hit[0], str(exc.value)
+
+
 @pytest.mark.parametrize("keys,field,words", CASES, ids=[f"{c[1]}:{c[2][:18]}" for c in CASES])
 def test_bad_flow_is_one_line_naming_file_and_field(base, keys, field, words):
     with pytest.raises(ScenarioFileError) as exc:

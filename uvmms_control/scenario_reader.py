@@ -140,7 +140,7 @@ def parse_scenario(data: Any, source: str = "<scenario>", base_dir: str | Path |
             for f, msg in exc.problems:
                 rd.bad(f, msg)
     from uvmms_environment.flow_spec import read_flow
-    flow = read_flow(rd, top, model.gravity)  # docs/environment.md
+    flow = read_flow(rd, top, model.gravity, init.position)  # docs/environment.md
 
     replaceable = ["references"] + (["vehicle_controller"] if vc.enabled else []) + \
         (["thrusters"] if thrusters is not None else []) + \

@@ -269,10 +269,11 @@ def _part_dict(p: dict) -> dict:
     return out
 
 
-def read_flow(rd: FieldReader, top: dict, gravity: float) -> FlowField | None:
+def read_flow(rd: FieldReader, top: dict, gravity: float, start_position=None) -> FlowField | None:
     """The scenario file's ``flow`` (None when absent), its problems added to ``rd``: the one
     call the scenario reader makes. A scenario states its current either as ``current`` or as a
-    ``uniform`` part of ``flow``, not both."""
+    ``uniform`` part of ``flow``, not both. start_position (3,) m: the vehicle's initial position
+    (world NED), which must lie in the water (between the still-water level and the seabed)."""
     if top.get("flow") is None:
         return None
     if top.get("current") is not None:
@@ -280,11 +281,20 @@ def read_flow(rd: FieldReader, top: dict, gravity: float) -> FlowField | None:
                        "{type: uniform, current: {...}}")
         return None
     try:
-        return make_flow(top["flow"], "flow", gravity=gravity)
+        flow = make_flow(top["flow"], "flow", gravity=gravity)
     except FlowSpecError as exc:
         for f, msg in exc.problems:
             rd.bad(f, msg)
-    return None
+        return None
+    if start_position is not None and np.all(np.isfinite(start_position)):
+        d = float(start_position[2]) - flow.surface
+        if d < 0:
+            rd.bad("initial_state.vehicle.position", f"the vehicle starts {-d:g} m above the still-water level "
+                                                     f"(flow.surface z = {flow.surface:g} m, NED: z down)")
+        elif d > flow.water_depth:
+            rd.bad("initial_state.vehicle.position", f"the vehicle starts {d:g} m deep, below the seabed "
+                                                     f"(flow.water_depth {flow.water_depth:g} m)")
+    return flow
 
 
 def flow_breakpoints(flow: FlowField | None) -> list[tuple[str, float]]:
