@@ -49,6 +49,7 @@ from pythonfmu.fmi2slave import FMI2_MODEL_OPTIONS
 
 from .common.ports import port_annotations
 from .export_binary import PLATFORM as EXPORT_PLATFORM
+from .build3 import PYTHONFMU3_VERSION
 from .export_binary import export_binary, library_key, registry_binary, source_sha256
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -122,6 +123,7 @@ class UnitSpec:
     kind: str
     name: str  # instance-friendly name, e.g. "vehicle", "arm1"
     defaults: dict
+    fmi: int = 2  # the FMI version of the build: 2 (pythonfmu) or 3 (pythonfmu3, fmus/build3.py)
 
     def table(self):
         """The unit's variable table (names, causalities, units, start values); made once."""
@@ -148,8 +150,10 @@ class UnitSpec:
         values changes). Computed once per spec."""
         d = self.__dict__.get("_digest")
         if d is None:
-            blob = json.dumps({"s": self.structure(), "v": PYTHONFMU_VERSION, "code": code_digest(),
-                               "binary": library_key()}, sort_keys=True)
+            ident = {"s": self.structure(), "v": PYTHONFMU_VERSION, "code": code_digest(), "binary": library_key()}
+            if self.fmi == 3:  # (a 2.0 build's identity is as before; 3.0 gets its own module name)
+                ident.update(fmi=3, v3=PYTHONFMU3_VERSION)
+            blob = json.dumps(ident, sort_keys=True)
             d = hashlib.sha1(blob.encode()).hexdigest()[:10]
             object.__setattr__(self, "_digest", d)
         return d
@@ -242,7 +246,9 @@ def build_fmu(u: UnitSpec, out_dir: str | Path, *, default_experiment: dict | No
     """Build one FMU into out_dir; returns its path (``<name>.fmu``). ``default_experiment``
     ({"startTime", "stepSize", ...}): written as the DefaultExperiment if given (none by
     default: the communication step is the scenario's, and a cached FMU serves every one)."""
-    if pythonfmu.__version__ != PYTHONFMU_VERSION:
+    if u.fmi not in (2, 3):
+        raise ValueError(f"unit {u.name!r}: FMI version {u.fmi!r}: expected 2 or 3")
+    if u.fmi == 2 and pythonfmu.__version__ != PYTHONFMU_VERSION:
         raise RuntimeError(f"pythonfmu {PYTHONFMU_VERSION} is required (found {pythonfmu.__version__}); FMUs built "
                            "with different pythonfmu versions cannot share one process")
     out_dir = Path(out_dir)
@@ -259,6 +265,12 @@ def build_fmu(u: UnitSpec, out_dir: str | Path, *, default_experiment: dict | No
         # modelDescription, so it runs the original code (the instrumentation would look for
         # mutmut's configuration in the build's temporary folder and fail).
         env.pop("MUTANT_UNDER_TEST", None)
+        if u.fmi == 3:
+            from .build3 import build_fmu3
+
+            target = build_fmu3(u, out_dir, table, _script(u), pkgs, env, default_experiment)
+            BUILDS[u.kind] += 1
+            return target
         flags = [f"--{o.cli}" for o in FMI2_MODEL_OPTIONS if MODEL_OPTIONS.get(o.name)]  # MODEL_OPTIONS
         cmd = [sys.executable, "-m", "pythonfmu", "build", "-f", str(script), *pkgs, "-d", tmp, *flags]
         res = subprocess.run(cmd, cwd=tmp, env=env, capture_output=True, text=True)
@@ -499,7 +511,8 @@ def standalone_fmu(u: UnitSpec, fmu: str | Path, out: str | Path) -> Path:
                     continue
                 data = zin.read(item.filename)
                 if item.filename == "modelDescription.xml":
-                    data = _with_start_attributes(data, values, f"{fmu}")
+                    data = (_with_start_attributes(data, values, f"{fmu}") if u.fmi == 2 else
+                            _with_start_attributes3(data, values, f"{fmu}"))
                 zout.writestr(item, data)
             zout.writestr(f"resources/{START_VALUES_FILE}", json.dumps(values, sort_keys=True))
         os.replace(tmp, out)
@@ -507,6 +520,12 @@ def standalone_fmu(u: UnitSpec, fmu: str | Path, out: str | Path) -> Path:
         Path(tmp).unlink(missing_ok=True)
         raise
     return out
+
+
+def _with_start_attributes3(xml, values, what):
+    from .build3 import with_start_attributes3
+
+    return with_start_attributes3(xml, values, what)
 
 
 def _with_start_attributes(xml: bytes, values: dict, what: str) -> bytes:

@@ -5,10 +5,11 @@ names, kept here for the code that imports them from this module."""
 from __future__ import annotations
 
 from .fmi2 import LOG_LINES, FmuInstance, Transfer  # noqa: F401  (the FMI 2.0 unit and its transfer)
+from .fmi3 import Fmu3Instance
 from .fmu_files import model_description
 from .unit import UnitFailure  # noqa: F401
 
-_BY_VERSION = {"2.0": FmuInstance}  # fmiVersion -> the Unit class that runs it
+_BY_VERSION = {"2.0": FmuInstance, "3.0": Fmu3Instance}  # fmiVersion -> the Unit class that runs it
 
 
 def open_fmu(name: str, path: str):
