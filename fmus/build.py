@@ -598,12 +598,16 @@ def refined_units(system, *, n_substeps: int = 1) -> list[UnitSpec]:
     return units
 
 
-def build_system_fmus(system_file: str | Path, out_dir: str | Path, *, n_substeps: int = 1) -> dict[str, Path]:
+def build_system_fmus(system_file: str | Path, out_dir: str | Path, *, n_substeps: int = 1,
+                      fmi: int = 2) -> dict[str, Path]:
     """The vehicle FMU and the manipulator FMUs of a system file, carrying its numbers as
     their start values (per-system copies of the cached FMUs of its structure: built only
-    when the structure is new); returns name -> path."""
+    when the structure is new); returns name -> path. ``fmi``: 2 or 3 (FMI 3.0, build3.py)."""
+    import dataclasses
+
     out = {}
     for u in plant_units(system_file, n_substeps=n_substeps):
+        u = dataclasses.replace(u, fmi=fmi) if fmi != 2 else u
         try:
             fmu = cached_fmu(u)
         except OSError:  # no writable cache: a build of its own, straight into out_dir

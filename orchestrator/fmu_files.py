@@ -38,8 +38,15 @@ def _model_description(path: str, size: int, mtime_ns: int):
 
 
 def variables(path) -> dict:
-    """name -> fmpy ModelVariable of an FMU."""
-    return {v.name: v for v in model_description(path).modelVariables}
+    """name -> fmpy ModelVariable of an FMI 2.0 FMU; of an FMI 3.0 FMU, name -> the
+    ``orchestrator.unit.Variable`` of each array element as the master sees it
+    (``orchestrator.fmi3``: scalars, and uvmms's arrays under their FMI 2.0 names)."""
+    md = model_description(path)
+    if md.fmiVersion.startswith("3"):
+        from .fmi3 import describe3
+
+        return dict(describe3(md, str(path))[0])
+    return {v.name: v for v in md.modelVariables}
 
 
 def content_hash(path) -> str:

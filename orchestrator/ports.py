@@ -52,9 +52,9 @@ def parse_ports(xml: bytes | str, where: str = "modelDescription.xml") -> dict[s
     ValueError naming ``where`` and the port for a malformed declaration."""
     root = ET.fromstring(xml)
     out: dict[str, Port] = {}
-    for tool in root.findall("VendorAnnotations/Tool"):
-        if tool.get("name") != TOOL:
-            continue
+    tools = [t for t in root.findall("VendorAnnotations/Tool") if t.get("name") == TOOL]
+    tools += [a for a in root.findall("Annotations/Annotation") if a.get("type") == "org.uvmms"]  # FMI 3.0
+    for tool in tools:
         for pe in tool.findall("Ports"):
             if pe.get("format") != FORMAT:
                 raise ValueError(f"{where}: port annotation format {pe.get('format')!r}; expected {FORMAT!r}")

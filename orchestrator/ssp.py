@@ -94,7 +94,7 @@ class SspExperiment:
                              + "; give one")
         sig = list(signals or self.signals or sorted({f"{c.src}.{c.src_var}" for c in system.connections})
                    or [f"{c.name}.{v.name}" for c in system.components
-                       for v in model_description(c.fmu).modelVariables if v.causality == "output"])
+                       for v in variables(c.fmu).values() if v.causality == "output"])
         return H, t_end, sig, record_interval or self.record_interval or H
 
 
@@ -217,7 +217,7 @@ def write_ssp(system: SystemStructure, path, *, step_size: float, start_time: fl
         cons = ET.SubElement(comp, _q(SSD, "Connectors"))
         by_name = {}
         in_port = {n: (p, i) for p in fmu_ports(c.fmu).values() for i, n in enumerate(p.variables, 1)}
-        for v in md.modelVariables:
+        for v in variables(c.fmu).values():  # (an FMI 3.0 FMU's array elements as the master's scalars)
             by_name[v.name] = v
             kind = v.causality
             if kind not in ("input", "output", "parameter"):
@@ -447,7 +447,7 @@ def read_ssp(path, *, parameter_set: str | None = None, ssd_name: str = "SystemS
         except Exception as exc:  # fmpy's own message names what is wrong
             problems.append(f"{where}: {src} is not a readable FMU ({exc})")
             continue
-        vars_ = {v.name: v for v in md.modelVariables}
+        vars_ = {**{v.name: v for v in md.modelVariables}, **variables(fmu)}  # (3.0: arrays and their elements)
         cons = el.find(_q(SSD, "Connectors"))
         for ce in (cons if cons is not None else []):
             problems += _check_connector(name, ce, vars_)
@@ -537,6 +537,11 @@ def _chosen_values(sets: list[tuple[str, dict]], where: str, parameter_set: str 
     return params
 
 
+# SSP 2.0 and FMI 3.0 name the types by size; a connector of either is one of the master's types
+_TYPE_FAMILY = {"Float64": "Real", "Float32": "Real", "Int8": "Integer", "Int16": "Integer", "Int32": "Integer",
+                "UInt8": "Integer", "UInt16": "Integer"}
+
+
 def _check_connector(comp: str, ce: ET.Element, vars_: dict) -> list[str]:
     """A declared connector against the FMU's variable of the same name."""
     name = ce.get("name")
@@ -555,9 +560,10 @@ def _check_connector(comp: str, ce: ET.Element, vars_: dict) -> list[str]:
     typed = [k for k in ce if k.tag.startswith(f"{{{SSC}}}")]
     if typed:
         t = typed[0].tag.split("}")[-1]
+        t, vt = _TYPE_FAMILY.get(t, t), _TYPE_FAMILY.get(v.type, v.type)  # FMI 3.0 / SSP 2.0 type names
         if t in ("Enumeration", "Binary"):
             out.append(f"{where}: type ssc:{t} is not supported")
-        elif t != v.type:
+        elif t != vt:
             out.append(f"{where}: type {t} in the SSD, {v.type} in the FMU")
         u = typed[0].get("unit")
         if u and v.unit and u != v.unit:

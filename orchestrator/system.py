@@ -149,8 +149,9 @@ def _fmu_kind_problem(c: Component) -> str | None:
         md = model_description(c.fmu)
     except Exception as exc:  # fmpy's message names what is wrong
         return f"component {c.name!r}: {c.fmu} is not a readable FMU ({exc})"
-    if md.fmiVersion != "2.0":
-        return f"component {c.name!r}: {Path(c.fmu).name} is an FMI {md.fmiVersion} FMU; only FMI 2.0 is supported"
+    if md.fmiVersion not in ("2.0", "3.0"):
+        return (f"component {c.name!r}: {Path(c.fmu).name} is an FMI {md.fmiVersion} FMU; FMI 2.0 and 3.0 are "
+                "supported")
     if md.coSimulation is None:
         return (f"component {c.name!r}: {Path(c.fmu).name} is a model-exchange FMU without a co-simulation "
                 "interface (no <CoSimulation> in its modelDescription.xml); the orchestrator runs co-simulation FMUs")
@@ -160,7 +161,8 @@ def _fmu_kind_problem(c: Component) -> str | None:
 def _pythonfmu_problems(components: list[Component]) -> list[str]:
     """pythonfmu FMUs in one process: two different FMUs whose slave scripts have the same
     module name silently share one class (the first one loaded), and FMUs built with
-    different pythonfmu versions cannot be loaded together."""
+    different versions of one of pythonfmu or pythonfmu3 cannot be loaded together (a
+    pythonfmu FMU beside a pythonfmu3 one can: measured, fmus/common/slave3.py)."""
     import zipfile
 
     problems: list[str] = []
@@ -171,7 +173,7 @@ def _pythonfmu_problems(components: list[Component]) -> list[str]:
         tool = md.generationTool or ""
         if not tool.startswith("PythonFMU"):
             continue
-        versions.setdefault(tool.split()[-1], []).append(c.name)
+        versions.setdefault((tool.split()[0].lower(), tool.split()[-1]), []).append(c.name)
         try:
             with zipfile.ZipFile(c.fmu) as z:
                 module = z.read("resources/slavemodule.txt").decode().strip()
@@ -183,9 +185,11 @@ def _pythonfmu_problems(components: list[Component]) -> list[str]:
                             f"slave module name {module!r}: in one process both would run {seen[0]!r}'s class; "
                             "rename one script")
         modules.setdefault(module, (c.name, md.guid))
-    if len(versions) > 1:
-        detail = "; ".join(f"PythonFMU {v}: {', '.join(n)}" for v, n in sorted(versions.items()))
-        problems.append(f"FMUs built with different pythonfmu versions cannot share one process ({detail})")
+    for pkg in sorted({p for p, _ in versions}):
+        mine = {v: n for (p, v), n in versions.items() if p == pkg}
+        if len(mine) > 1:
+            detail = "; ".join(f"{pkg} {v}: {', '.join(n)}" for v, n in sorted(mine.items()))
+            problems.append(f"FMUs built with different {pkg} versions cannot share one process ({detail})")
     return problems
 
 

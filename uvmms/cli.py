@@ -159,6 +159,7 @@ def cmd_run(a) -> int:
         return _err(f"{a.scenario}: " + "; ".join(f"{f}: {m}" for f, m in probs))
     try:
         units = _unit_args(a.unit)
+        sc = _with_fmi(sc, a)
     except ValueError as exc:
         return _err(str(exc))
     return run_one(sc, a.scenario, approach=a.approach or sc.approach, algorithm=a.algorithm, out=Path(a.out),
@@ -489,7 +490,7 @@ def cmd_build(a) -> int:
     if out.exists() and not out.is_dir():
         return _err(f"OUT_DIR {out}: exists and is not a folder")
     try:
-        for name, path in build_system_fmus(a.system, out, n_substeps=a.substeps).items():
+        for name, path in build_system_fmus(a.system, out, n_substeps=a.substeps, fmi=a.fmi).items():
             print(f"{name}: {path}")
     except SystemFileError as exc:
         return _err(str(exc))
@@ -705,6 +706,7 @@ def cmd_export_ssp(a) -> int:
 
     try:
         units = _unit_args(a.unit)
+        sc = _with_fmi(sc, a)
         if a.step is not None:
             sc = dataclasses.replace(sc, step_size=a.step)
         path = export_scenario_ssp(sc, a.out, algorithm=a.algorithm, units=units, osp_config=not a.no_osp,
@@ -865,6 +867,16 @@ CORRECTIONS = _number("a whole number >= 0", integer=True, minimum=0)
 def _unit_option(parser) -> None:
     parser.add_argument("--unit", action="append", metavar="NAME=FMU",
                         help="a user's FMU in place of one of our controller units (repeatable)")
+    parser.add_argument("--fmi", action="append", metavar="2|3|NAME=3",
+                        help="FMI version of the units: 2 (default) or 3 for all, NAME=3 for one (repeatable)")
+
+
+def _with_fmi(sc, a):
+    """The scenario with the --fmi choice (uvmms_cosim/fmi_version.py) in place of its own."""
+    from uvmms_cosim.fmi_version import parse_fmi_args
+
+    choice = parse_fmi_args(getattr(a, "fmi", None))
+    return sc if choice is None else dataclasses.replace(sc, fmi=choice)
 
 
 def main(argv=None) -> int:
@@ -893,6 +905,7 @@ def main(argv=None) -> int:
     b.add_argument("system")
     b.add_argument("out_dir")
     b.add_argument("--substeps", type=COUNT, default=1, help="RK4 substeps per macro step (>= 1)")
+    b.add_argument("--fmi", type=int, choices=(2, 3), default=2, help="FMI version of the FMUs (default 2)")
     b.set_defaults(fn=cmd_build)
     v = sub.add_parser("validate", help="check a system or scenario file, or an SSP package")
     v.add_argument("file")

@@ -53,7 +53,7 @@ class _Reader(FieldReader):
 _TOP_REQUIRED = {"format", "system", "stop_time"}
 _TOP_OPTIONAL = {"name", "description", "start_time", "step_size", "integration_step", "initial_state",
                  "vehicle_controller", "vehicle_reference", "arms", "record", "definitions", "units",
-                 "current", "thrusters", "approach", "payload", "disturbance"}
+                 "current", "thrusters", "approach", "payload", "disturbance", "fmi"}
 
 
 def parse_scenario(data: Any, source: str = "<scenario>", base_dir: str | Path | None = None) -> Scenario:
@@ -195,13 +195,21 @@ def parse_scenario(data: Any, source: str = "<scenario>", base_dir: str | Path |
         approach = Approach.parse(top.get("approach", approach), allowed=COSIM_APPROACHES)
     except ValueError as exc:
         rd.bad("approach", str(exc).split(": ", 1)[1])
+    fmi = None
+    if "fmi" in top:  # the FMI version of the units (uvmms_cosim/fmi_version.py)
+        from uvmms_cosim.fmi_version import parse_fmi
+        try:
+            fmi = parse_fmi(top["fmi"])
+        except ValueError as exc:
+            rd.bad("fmi", str(exc).split(": ", 1)[1])
     if rd.problems:
         raise ScenarioFileError(source, rd.problems)
     sc = Scenario(name=str(name), description=str(description), source=source, system_path=sys_path, model=model,
                   start_time=t0, stop_time=t1, step_size=h, integration_step=dt, initial_state=init,
                   vehicle_controller=vc, vehicle_reference=vref, arms=arms,
                   record=RecordSpec(interval=interval, signals=signals), unit_fmus=unit_fmus, current=current,
-                  thrusters=thrusters, approach=approach, payload=payload, disturbance=disturbance)
+                  thrusters=thrusters, approach=approach, payload=payload, disturbance=disturbance,
+                  fmi=fmi)
     grid = sc.timing_problems()
     if grid:
         raise ScenarioFileError(source, grid)

@@ -156,6 +156,7 @@ class Scenario:
     approach: Approach = Approach.INTERMEDIATE  # co-simulation: one unit per arm, or REFINED: one per link
     payload: Any = None  # uvmms_physics.payload.PayloadSpec carried at an arm's end effector, or None
     disturbance: Any = None  # uvmms_physics.disturbance.DisturbanceSpec: a constant wrench on the vehicle, or None
+    fmi: Any = None  # uvmms_cosim.fmi_version.FmiChoice: the FMI version of each unit (None: 2.0 for all)
 
     def current_sampler(self, step_size: float | None = None) -> CurrentSampler | None:
         """The current on the control grid (None when the scenario has no ``current``)."""
