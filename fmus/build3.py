@@ -224,8 +224,13 @@ def with_start_attributes3(xml: bytes, values: dict, what: str) -> bytes:
             x = got[None]
             sv.set("start", f"{float(x):.16g}" if sv.tag == "Float64" else str(int(x)))
         else:
-            old = sv.get("start", "").split()
-            vals = [got.get(k, float(old[k]) if k < len(old) else 0.0) for k in range(max(len(old), max(got) + 1))]
+            size = 1
+            for d in sv.findall("Dimension"):
+                size *= int(d.get("start"))
+            old = sv.get("start", "").split()  # (pythonfmu3 cuts a start text over 1000 characters to one)
+            if len(old) != size:
+                old = ["0"] * size
+            vals = [got.get(k, float(old[k])) for k in range(size)]
             sv.set("start", " ".join(f"{float(x):.16g}" for x in vals))
         seen.add(sv.get("name"))
     if seen != set(by_var):

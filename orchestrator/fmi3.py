@@ -52,8 +52,9 @@ def _element_names(name: str, dims: tuple[int, ...]) -> list[str]:
     return [f"{name}[{','.join(map(str, i))}]" for i in idx]
 
 
-def _annotated_arrays(path: str) -> dict[str, list[str]]:
-    """array name -> its elements' names, from the FMU's org.uvmms annotation (or {})."""
+def _annotated_arrays(path: str, what: str = "variables") -> dict[str, list[str]]:
+    """array name -> its elements' names (``what="units"``: their units), from the FMU's
+    org.uvmms annotation (or {})."""
     import xml.etree.ElementTree as ET
     import zipfile
 
@@ -64,7 +65,7 @@ def _annotated_arrays(path: str) -> dict[str, list[str]]:
     for a in (an if an is not None else ()):
         if a.get("type") == ANNOTATION:
             for arr in a.iter("Array"):
-                out[arr.get("name")] = arr.get("variables").split()
+                out[arr.get("name")] = (arr.get(what) or "").split()
     return out
 
 
@@ -100,7 +101,7 @@ def describe3(md, path: str):
     ``variables`` element name -> ``Variable``; ``elements`` element name -> (fmpy
     variable, offset in it)."""
     by_vr = {v.valueReference: v for v in md.modelVariables}
-    names = _annotated_arrays(path)
+    names, units = _annotated_arrays(path), _annotated_arrays(path, "units")
     variables, elements, of_var = {}, {}, {}
     for v in md.modelVariables:
         if v.causality == "independent" or v.type not in _MASTER_TYPE:
@@ -112,8 +113,10 @@ def describe3(md, path: str):
             el = _element_names(v.name, dims)
         starts = _start_list(v, size)
         of_var[v.name] = el
+        el_units = units.get(v.name) if dims else None
         for k, n in enumerate(el):
-            variables[n] = Variable(n, _MASTER_TYPE[v.type], v.causality, getattr(v, "unit", None) or None,
+            unit = el_units[k] if el_units and len(el_units) == size else (getattr(v, "unit", None) or None)
+            variables[n] = Variable(n, _MASTER_TYPE[v.type], v.causality, unit,
                                     _convert(v.type, starts[k]), v.description or "")
             elements[n] = _Element(v, k, size)
     dependencies = {}
