@@ -25,6 +25,10 @@ RUN = {
         None,
     ("urdf.md", "uvmms export-urdf systems/bluerov2_heavy.yaml --out bluerov2.urdf"): None,
     ("fmi-tools.md", ".venv/bin/uvmms export-ssp scenarios/paper_6_5.yaml paper_6_5.ssp"): None,
+    ("fmi-tools.md", ".venv/bin/uvmms build-fmus systems/paper_uvmms.yaml build/fmus3 --fmi 3   # vehicle.fmu, arm1.fmu ..."):
+        None,
+    ("fmi-tools.md", "import fmpy"): None,
+    ("fmi-tools.md", ".venv/bin/uvmms run scenarios/paper_6_5.yaml --fmi 3 --stop 0.5 --out results/fmi3"): None,
     ("fmi-tools.md", ".venv/bin/uvmms run-ssp paper_6_5.ssp --stop 5               # the package's settings, to 5 s"):
         None,
     ("fmi-tools.md", ".venv/bin/uvmms run-ssp paper_6_5.ssp --engine libcosim --stop 5               # SystemStructure.ssd"):
