@@ -188,7 +188,8 @@ def _pythonfmu_problems(components: list[Component]) -> list[str]:
     for pkg in sorted({p for p, _ in versions}):
         mine = {v: n for (p, v), n in versions.items() if p == pkg}
         if len(mine) > 1:
-            detail = "; ".join(f"{pkg} {v}: {', '.join(n)}" for v, n in sorted(mine.items()))
+            shown = {"pythonfmu": "PythonFMU", "pythonfmu3": "PythonFMU3"}.get(pkg, pkg)
+            detail = "; ".join(f"{shown} {v}: {', '.join(n)}" for v, n in sorted(mine.items()))
             problems.append(f"FMUs built with different {pkg} versions cannot share one process ({detail})")
     return problems
 

@@ -39,7 +39,15 @@ from . import fmu_state
 from .adapter import PlantAdapter, UnitAdapter
 from .arrays import arrays
 from .params import with_start_values
-from .slave import BulkSlave, PlantSlave, RejectedState
+from .slave import BulkSlave, PlantSlave
+
+
+class RejectedState:
+    """What _fmu_state_from_bytes returns for a buffer it refuses (an exception there is
+    fmi3Fatal): fmi3SetFMUState of this object logs the reason as an error, changes nothing."""
+
+    def __init__(self, reason: str):
+        self.rejected = reason
 
 _CAUSALITY = {"parameter": Fmi3Causality.parameter, "input": Fmi3Causality.input,
               "output": Fmi3Causality.output}
