@@ -49,7 +49,7 @@ from pythonfmu.fmi2slave import FMI2_MODEL_OPTIONS
 
 from .common.ports import port_annotations
 from .export_binary import PLATFORM as EXPORT_PLATFORM
-from .build3 import PYTHONFMU3_VERSION
+from .build3 import BINARY_EDIT, PYTHONFMU3_VERSION
 from .export_binary import export_binary, library_key, registry_binary, source_sha256
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -152,7 +152,7 @@ class UnitSpec:
         if d is None:
             ident = {"s": self.structure(), "v": PYTHONFMU_VERSION, "code": code_digest(), "binary": library_key()}
             if self.fmi == 3:  # (a 2.0 build's identity is as before; 3.0 gets its own module name)
-                ident.update(fmi=3, v3=PYTHONFMU3_VERSION)
+                ident.update(fmi=3, v3=PYTHONFMU3_VERSION, binary3=BINARY_EDIT)
             blob = json.dumps(ident, sort_keys=True)
             d = hashlib.sha1(blob.encode()).hexdigest()[:10]
             object.__setattr__(self, "_digest", d)

@@ -13,8 +13,10 @@ module); this module holds what differs for FMI 3.0:
   size) and each array's element names (its FMI 2.0 scalars), which a master uses to
   run a 3.0 unit in place of a 2.0 one (``orchestrator/fmi3.py``);
 * ``terminalsAndIcons/terminalsAndIcons.xml``: one terminal per port;
-* the binary is pythonfmu3's export library as it ships (its exit path is measured clean:
-  ``tests/test_fmi3_units.py``, ``scripts/fmi3_abort_check.py``).
+* the Linux binary is pythonfmu3's export library with its faulty exit destructor dropped
+  (``linux_binary``; the Windows DLL as it ships). The binary's other fault that the 2.0
+  build mends (``handle_py_exception`` releasing the instance's references twice) is on
+  the path of an exception raised into it, which the adapters never do.
 
 The controllers' sampling stays a fixed communication step, not an FMI 3.0 clock:
 pythonfmu3 0.3.4 has no Clock variable type and its binary answers fmi3GetClock /
@@ -90,6 +92,8 @@ def _postprocess3(src: Path, dst: Path, table, default_experiment, start_values:
                 if item.filename == TERMINALS:
                     continue
                 data = zin.read(item.filename)
+                if item.filename.startswith("binaries/x86_64-linux/") and item.filename.endswith(".so"):
+                    data = linux_binary(data, item.filename)
                 if item.filename == "modelDescription.xml":  # (start values exact: pythonfmu3 cuts long ones)
                     data = with_start_attributes3(complete_model_description3(data, table, default_experiment),
                                                   start_values, str(src))
@@ -102,6 +106,21 @@ def _postprocess3(src: Path, dst: Path, table, default_experiment, start_values:
     except BaseException:
         Path(tmp).unlink(missing_ok=True)
         raise
+
+
+BINARY_EDIT = "drop-onLibraryUnload/1"  # part of a 3.0 FMU's identity (build.py's digest)
+
+
+def linux_binary(data: bytes, name: str) -> bytes:
+    """pythonfmu3 0.3.4's Linux export library with its exit destructor dropped from the
+    fini array, as pythonfmu 0.7.0's (fmus/export_binary.py): its
+    ``(anonymous namespace)::onLibraryUnload()`` resets a static ``std::shared_ptr`` that
+    exit() has already destroyed, and a plain fmpy host then aborted at exit with
+    "corrupted double-linked list" in 5 of 8 runs of the arm FMU (measured). A binary
+    without that function in its fini array is refused (ExportBinaryError)."""
+    from .export_binary import drop_fini_function
+
+    return drop_fini_function(data, name)[0]
 
 
 def complete_model_description3(xml: bytes, table, default_experiment: dict | None) -> bytes:

@@ -84,13 +84,16 @@ def check_kind(name, spec, runs: int, tmp: Path) -> tuple[bool, str]:
     problems = validate_fmu(str(f3)) + terminals_problems(f3)
     r2, r3 = flat_outputs(simulate(f2), f2), flat_outputs(simulate(f3), f3)
     diff = max((float(np.max(np.abs(r2[k] - r3[k]))) for k in r2), default=0.0) if set(r2) == set(r3) else np.inf
-    aborts = 0
+    aborts, why = 0, []
     for _ in range(runs):
-        p = subprocess.run([sys.executable, "-c", HOST, str(f3)], capture_output=True)
-        aborts += p.returncode != 0
+        p = subprocess.run([sys.executable, "-c", HOST, str(f3)], capture_output=True, text=True)
+        if p.returncode != 0:
+            aborts += 1
+            why.append(f"exit {p.returncode}: {p.stderr.strip().splitlines()[-1:] if p.stderr.strip() else ''}")
     ok = not problems and diff <= TOL and aborts == 0
     text = (f"{name:18s} validation: {len(problems)} problems  outputs {len(r3)}  max |3.0 - 2.0| = {diff:.3g}"
-            f"  runs {runs}: {aborts} aborts" + ("" if not problems else f"  ({problems[:2]})"))
+            f"  runs {runs}: {aborts} aborts" + ("" if not problems else f"  ({problems[:2]})")
+            + ("" if not why else f"  ({why[:2]})"))
     return ok, text
 
 

@@ -192,3 +192,14 @@ def test_reference_fmus_in_our_master_equal_fmpy(reference_fmus, model, signals)
         np.testing.assert_allclose(res.column(f"m.{s}"), want, rtol=0, atol=1e-12, err_msg=s)
     if model == "StateSpace":
         assert np.ptp(res.column("m.y[1]")) > 0  # an array output that moves
+
+
+# -- the conformance harness for FMI 3.0 (tests/fmi3_conformance.py) ------------------------
+@pytest.mark.parametrize("kind", ["vehicle", "manipulator", "joint_controller", "references"])
+def test_a_strict_fmi3_host_reads_what_a_bulk_read_gives(kind):
+    from fmus.build import cached_fmu
+    from tests.fmi3_conformance import check_unit3
+    from tests.fmi_conformance import unit_specs
+
+    spec = dataclasses.replace(unit_specs()[kind], fmi=3)
+    assert check_unit3(kind, cached_fmu(spec), steps=4) == []
