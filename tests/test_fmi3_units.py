@@ -203,3 +203,29 @@ def test_a_strict_fmi3_host_reads_what_a_bulk_read_gives(kind):
 
     spec = dataclasses.replace(unit_specs()[kind], fmi=3)
     assert check_unit3(kind, cached_fmu(spec), steps=4) == []
+
+
+# -- a mixed 2.0/3.0 system in our master ---------------------------------------------------
+def test_a_mixed_fmi2_fmi3_scenario_equals_the_fmi2_run():
+    from uvmms_control.scenario_reader import load_scenario
+    from uvmms_cosim.fmi_version import FmiChoice
+    from uvmms_cosim.scenario_run import run_scenario_cosim
+
+    sc = load_scenario(ROOT / "scenarios" / "paper_6_5.yaml")
+    r2 = run_scenario_cosim(sc, stop_time=0.05)
+    mixed = dataclasses.replace(sc, fmi=FmiChoice(2, (("arm1", 3), ("references", 3))))
+    rm = run_scenario_cosim(mixed, stop_time=0.05)
+    versions = {n: fmpy.read_model_description(p).fmiVersion for n, p in rm.info["units"].items()}
+    assert versions["arm1"] == "3.0" and versions["references"] == "3.0" and versions["arm2"] == "2.0"
+    assert rm.columns == r2.columns and rm.data.shape == r2.data.shape
+    np.testing.assert_allclose(rm.data, r2.data, rtol=0, atol=1e-12)
+    assert np.max(np.abs(np.diff(r2.column("arm1.q_1")))) > 0  # the arm moves
+
+
+def test_fmi_choice_names_a_bad_entry():
+    from uvmms_cosim.fmi_version import parse_fmi, parse_fmi_args
+
+    assert parse_fmi({"default": 3, "arm1": 2}).of("arm1") == 2
+    assert parse_fmi_args(["2", "arm1=3"]).of("arm1") == 3
+    with pytest.raises(ValueError, match=r"fmi.arm1: expected an FMI version 2 or 3, got 4"):
+        parse_fmi({"arm1": 4})
