@@ -222,6 +222,26 @@ def test_a_mixed_fmi2_fmi3_scenario_equals_the_fmi2_run():
     assert np.max(np.abs(np.diff(r2.column("arm1.q_1")))) > 0  # the arm moves
 
 
+def test_a_mixed_system_exports_to_ssp_and_runs_equal_to_the_fmi2_run(tmp_path):
+    from orchestrator.run import run_system
+    from orchestrator.ssp import read_ssp
+    from uvmms_control.scenario_reader import load_scenario
+    from uvmms_cosim.fmi_version import FmiChoice
+    from uvmms_cosim.scenario_run import export_scenario_ssp
+
+    sc = load_scenario(ROOT / "scenarios" / "paper_6_5.yaml")
+    runs = []
+    for choice in (None, FmiChoice(2, (("arm1", 3), ("references", 3)))):
+        path = export_scenario_ssp(dataclasses.replace(sc, fmi=choice), tmp_path / f"{choice is None}.ssp",
+                                   osp_config=False)
+        system, exp = read_ssp(path)  # (an FMI 3.0 component's connectors are its elements, ssc:Real)
+        step, _, signals, rec = exp.settings(path, system, stop_time=0.03)
+        runs.append(run_system(system, step_size=step, stop_time=0.03, signals=signals, algorithm=exp.algorithm,
+                               record_interval=rec))
+    assert runs[0].columns == runs[1].columns
+    np.testing.assert_allclose(runs[1].data, runs[0].data, rtol=0, atol=1e-12)
+
+
 def test_fmi_choice_names_a_bad_entry():
     from uvmms_cosim.fmi_version import parse_fmi, parse_fmi_args
 
