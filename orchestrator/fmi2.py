@@ -1,6 +1,6 @@
 """The FMI 2.0 implementation of the ``Unit`` protocol (``orchestrator.unit``): one FMU
 instance driven through fmpy, with bulk value transfers. Everything specific to FMI 2.0
-(and to fmpy's FMI 2.0 binding) is in this module; an FMI 3.0 one would sit beside it.
+(and to fmpy's FMI 2.0 binding) is in this module; the FMI 3.0 one sits beside it (``fmi3.py``).
 
 fmpy's high-level getReal/setReal build ctypes arrays on every call (about 10-15 us);
 here every transfer group (variables of one type: Real, Integer, Enumeration, Boolean

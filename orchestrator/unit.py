@@ -6,8 +6,7 @@ A unit is anything that implements this protocol: an FMI 2.0 FMU loaded with fmp
 proxy to another process. The master (``orchestrator.master``) and its algorithms
 (``orchestrator.algorithms``) see units only through it: they never look at a
 modelDescription or an FMI call. Everything version specific lives in one module per
-version (``fmi2.py``; an FMI 3.0 implementation would be ``fmi3.py`` beside it, chosen by
-``fmu.open_fmu``).
+version (``fmi2.py``, ``fmi3.py`` beside it, chosen by ``fmu.open_fmu``).
 
 Values move in *transfers*: a fixed list of variables of one type, made once by
 ``unit.transfer(names)`` and then moved as a whole by ``unit.get(t)`` (the unit fills
