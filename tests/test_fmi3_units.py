@@ -195,7 +195,7 @@ def test_reference_fmus_in_our_master_equal_fmpy(reference_fmus, model, signals)
 
 
 # -- the conformance harness for FMI 3.0 (tests/fmi3_conformance.py) ------------------------
-@pytest.mark.parametrize("kind", ["vehicle", "manipulator", "joint_controller", "references"])
+@pytest.mark.parametrize("kind", ["vehicle", "manipulator", "references"])  # every kind: python -m tests.fmi3_conformance
 def test_a_strict_fmi3_host_reads_what_a_bulk_read_gives(kind):
     from fmus.build import cached_fmu
     from tests.fmi3_conformance import check_unit3
