@@ -249,3 +249,44 @@ def test_fmi_choice_names_a_bad_entry():
     assert parse_fmi_args(["2", "arm1=3"]).of("arm1") == 3
     with pytest.raises(ValueError, match=r"fmi.arm1: expected an FMI version 2 or 3, got 4"):
         parse_fmi({"arm1": 4})
+
+
+# -- a foreign FMI 3.0 FMU in C with arrays (built here with gcc; beside the Reference FMUs) -------
+@pytest.fixture(scope="module")
+def c_array_fmu(tmp_path_factory):
+    import shutil
+
+    if shutil.which("gcc") is None:
+        pytest.skip("no gcc")
+    d = tmp_path_factory.mktemp("c3")
+    (d / "binaries" / "x86_64-linux").mkdir(parents=True)
+    subprocess.run(["gcc", "-shared", "-fPIC", "-O2", "-Wall", "-Werror", "-o",
+                    str(d / "binaries" / "x86_64-linux" / "fmi3_arrays.so"), str(ROOT / "tests/host/fmi3_arrays.c")],
+                   check=True)
+    fmu = d / "fmi3_arrays.fmu"
+    with zipfile.ZipFile(fmu, "w") as z:
+        z.write(ROOT / "tests/host/fmi3_arrays.xml", "modelDescription.xml")
+        z.write(d / "binaries" / "x86_64-linux" / "fmi3_arrays.so", "binaries/x86_64-linux/fmi3_arrays.so")
+    return fmu
+
+
+def test_a_c_fmi3_fmu_with_arrays_in_our_master_equals_fmpy_and_the_recurrence(c_array_fmu):
+    from orchestrator.run import run_system
+    from orchestrator.system import Component, SystemStructure
+
+    h, stop = 0.1, 1.0
+    A = np.array([[-1.0, 0.7], [-0.25, -2.0]])
+    u = np.array([0.2, 0.1])
+    ref = fmpy.simulate_fmu(str(c_array_fmu), stop_time=stop, step_size=h, output_interval=h,
+                            start_values={"u": list(u), "A": list(A.ravel())})
+    comp = Component("c", str(c_array_fmu), {"u[1]": u[0], "u[2]": u[1], "A[1,2]": 0.7})  # elements by FMI 3.0 names
+    res = run_system(SystemStructure("c3", [comp], []), step_size=h, stop_time=stop,
+                     signals=["c.y[1]", "c.y[2]", "c.s"], algorithm="jacobi")
+    x, want = np.array([1.0, -1.0]), []
+    for _ in range(len(res.data)):
+        want.append(x.copy())
+        x = x + h * (A @ x + u)
+    for k in (0, 1):
+        np.testing.assert_allclose(res.column(f"c.y[{k + 1}]"), ref["y"][:, k], rtol=0, atol=1e-12)
+        np.testing.assert_allclose(res.column(f"c.y[{k + 1}]"), np.array(want)[:, k], rtol=0, atol=1e-12)
+    assert np.all(res.column("c.s") == -3.0)
