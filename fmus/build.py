@@ -27,6 +27,10 @@ pythonfmu's own export library with the destructor that corrupted the heap at pr
 dropped from its fini array (fmus/export_binary.py); other platforms' binaries are kept as
 pythonfmu ships them.
 
+A ``UnitSpec`` with ``fmi=3`` is built as FMI 3.0 with pythonfmu3 (``fmus/build3.py``: arrays,
+terminals, the same adapters); its identity includes the FMI version, so its module name
+differs from the FMI 2.0 build's (the two can then share a process).
+
 Each build runs pythonfmu in its own process (its builder caches slave modules by name).
 The build cache is bounded (``cache_bound``): least recently used FMUs are evicted.
 """

@@ -125,7 +125,6 @@ def linux_binary(data: bytes, name: str) -> bytes:
 
 def complete_model_description3(xml: bytes, table, default_experiment: dict | None) -> bytes:
     """pythonfmu3's modelDescription completed (see the module docstring)."""
-    from .build import _insert_ordered
     from .common.variables import base_units
 
     root = ET.fromstring(xml)

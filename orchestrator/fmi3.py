@@ -22,11 +22,10 @@ from __future__ import annotations
 
 import collections
 import ctypes
-from pathlib import Path
 
 import numpy as np
 from fmpy.fmi1 import FMICallException
-from fmpy.fmi3 import FMU3Slave, fmi3LogMessageCallback
+from fmpy.fmi3 import FMU3Slave
 
 from .fmi2 import LOG_LINES, _extract_once
 from .fmu_files import model_description
@@ -334,4 +333,4 @@ class Fmu3Instance:
 
 
 Fmi3Unit = Fmu3Instance
-__all__ = ["Fmu3Instance", "Fmi3Unit", "describe3", "Path"]
+__all__ = ["Fmu3Instance", "Fmi3Unit", "describe3"]
