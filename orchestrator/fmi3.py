@@ -290,6 +290,10 @@ class Fmu3Instance:
     def setup(self, start_time: float, stop_time: float | None) -> None:
         self.time, self._stop = start_time, stop_time
 
+    def reset(self) -> None:
+        """fmi3Reset: back to the state after instantiation (an event re-initialises it)."""
+        self._call("fmi3Reset", self.fmu.reset)
+
     def enter_init(self) -> None:
         self._call("fmi3EnterInitializationMode",
                    lambda: self.fmu.enterInitializationMode(startTime=self.time, stopTime=self._stop))
