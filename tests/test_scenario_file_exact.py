@@ -26,7 +26,7 @@ from uvmms_control.vehicle_pd import TABLE4_KD, TABLE4_KP
 SCEN = ROOT / "scenarios"
 SRC = str(SCEN / "bad.yaml")
 BASE = yaml.safe_load((SCEN / "paper_6_5.yaml").read_text())
-TOP_KEYS = ("['approach', 'arms', 'current', 'definitions', 'description', 'disturbance', 'estimator', 'fmi', 'flow', "
+TOP_KEYS = ("['approach', 'arms', 'current', 'definitions', 'description', 'disturbance', 'estimator', 'flow', 'fmi', "
             "'format', 'initial_state', 'integration_step', 'name', 'payload', 'record', 'sensors', 'start_time', "
             "'step_size', 'stop_time', 'system', 'thrusters', 'units', 'vehicle_controller', 'vehicle_reference']")
 ARMS = "['arm1', 'arm2', 'arm3', 'arm4']"
