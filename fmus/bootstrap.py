@@ -40,9 +40,30 @@ import tempfile
 SEAL = ".pycache-seal.json"
 COMPLETE = ".complete"
 LOCK = ".in-use"  # flock: shared while a process imports from the copy, exclusive to clean it
-_HOMES: dict = {}  # FMU resources folder -> the folder its packages are imported from
-_SEALING: set = set()
-_LOCKS: dict = {}  # target -> open descriptor of its lock file, held for the life of the process
+
+
+def _process_state():
+    """The state of the code cache in this process, one for every FMU in it: each FMU runs
+    its own copy of this file as a module of its own (fmus/build.py keys it by the FMU's
+    folder), so module globals would be per FMU. Per FMU, a second FMU of the same code
+    found the copy's lock held (by the first FMU's descriptor, which flock counts as
+    another holder), saw the compiled files the first one had just written (unsealed until
+    exit) and ran its own unpacked code, compiling its kernels on every run."""
+    import types
+
+    st = sys.modules.get(STATE)
+    if st is None:
+        st = types.ModuleType(STATE)
+        st.homes, st.sealing, st.locks = {}, set(), {}
+        st = sys.modules.setdefault(STATE, st)
+    return st
+
+
+STATE = "uvmms-bootstrap-state-1"  # bump when the meaning of the shared state changes
+_S = _process_state()
+_HOMES: dict = _S.homes  # FMU resources folder -> the folder its packages are imported from
+_SEALING: set = _S.sealing  # copies whose seal is written at exit
+_LOCKS: dict = _S.locks  # copy -> open descriptor of its lock file, held for the life of the process
 
 
 def say(msg: str) -> None:
@@ -300,7 +321,13 @@ def start(here: str, packages, module: str):
         if not os.path.exists(getattr(sys.modules[name], "__file__", None) or "/"):
             del sys.modules[name]
     home = code_home(here, packages)
-    if home not in sys.path:
+    # First on sys.path, even if there already: the host (pythonfmu's binary) puts each FMU's
+    # resources folder, which holds the same packages, in front of it, and a package first
+    # imported by a later FMU (uvmms_control by the controllers) would come from that
+    # unpacked folder, whose compiled files are not kept (numba compiled on every run).
+    if sys.path[:1] != [home]:
+        while home in sys.path:
+            sys.path.remove(home)
         sys.path.insert(0, home)
     import importlib
 

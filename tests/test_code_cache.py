@@ -113,3 +113,40 @@ def test_a_cache_other_users_can_write_is_not_used(fmu, tmp_path):
     assert "not using the code cache" in err and "writable by group or others" in err
     assert not [p for p in (shared / "code").iterdir()]  # nothing copied there
     assert not marker.exists()
+
+
+TWO = r"""
+import json, sys
+from fmpy import extract, instantiate_fmu, read_model_description
+fmu = sys.argv[1]
+md = read_model_description(fmu)
+first = instantiate_fmu(extract(fmu), md, fmi_type="CoSimulation")
+# a package the first FMU did not import (as the vehicle FMU does not import uvmms_control,
+# which the controller FMUs after it do): imported by the second FMU, from its own folder
+for name in [n for n in sys.modules if n.split(".")[0] == "uvmms_control" or n.startswith("fmus.controllers")]:
+    del sys.modules[name]
+second = instantiate_fmu(extract(fmu), md, fmi_type="CoSimulation")
+homes = sorted({v for n, m in sys.modules.items() if n.startswith("uvmms-bootstrap") for v in
+                (getattr(m, "homes", None) or getattr(m, "_HOMES", {})).values()})
+print(json.dumps({"homes": homes, "late": sys.modules["uvmms_control"].__file__}))
+"""
+
+
+def test_fmus_of_one_code_in_one_process_share_the_verified_copy(fmu, tmp_path):
+    """Two FMUs of the same code in one process (two unpacked folders, as an SSP run has
+    one per unit) both import from the one verified copy, also a package that only the
+    second one imports: before, the second found the first one's compiled files unsealed
+    and ran its unpacked code, and the host put each FMU's folder first on sys.path, so
+    numba compiled the controllers' kernels again on every run of an SSP package."""
+    import json
+
+    cache = tmp_path / "cache"
+    env = {k: v for k, v in os.environ.items() if k not in ("PYTHONPATH", "UVMMS_CODE_CACHE", "PYTHONDONTWRITEBYTECODE")}
+    env.update(UVMMS_CACHE_DIR=str(cache), UVMMS_NO_JIT="1")
+    res = subprocess.run([sys.executable, "-c", TWO, str(fmu)], cwd=tmp_path, env=env, capture_output=True,
+                         text=True, timeout=120)
+    assert res.returncode == 0, res.stderr
+    out = json.loads(res.stdout.strip().splitlines()[-1])
+    copy = str(_copy(cache))
+    assert out["homes"] == [copy]
+    assert out["late"].startswith(copy + os.sep), out
