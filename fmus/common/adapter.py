@@ -210,17 +210,20 @@ class UnitAdapter:
             self._slots[key] = s
         return s
 
+    # (set_reals, get_reals and step_to run for every unit at every exchange: the state
+    # machine's checks are written out in them rather than called)
     def set_reals(self, vrs, values) -> None:
-        s = self._slot(vrs)
+        s = self._slots.get(tuple(vrs)) or self._slot(vrs)
         self.r[s.sel] = values
-        self._lower(s.lower_to)
+        if s.lower_to < self.fresh:  # _lower
+            self.fresh = s.lower_to
         if s.touches_par and self._ready:
             self._params_changed = True
 
     def get_reals(self, vrs) -> list:
-        s = self._slot(vrs)
-        if s.need:
-            if self._init_mode and (not self._ready or self._params_changed) and self._error is None:
+        s = self._slots.get(tuple(vrs)) or self._slot(vrs)
+        if s.need > self.fresh or self._init_mode:
+            if self._init_mode and s.need and (not self._ready or self._params_changed) and self._error is None:
                 self._build()
             if self._ready:
                 self._raise_to(s.need)

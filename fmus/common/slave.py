@@ -92,11 +92,12 @@ class BulkSlave(UnitAdapter, Fmi2Slave):
         self.log(msg, Fmi2Status.error)
 
     # -- FMI calls the binary makes ------------------------------------------------------
-    def set_real(self, vrs, values):
-        self.set_reals(vrs, values)
-
-    def get_real(self, vrs):
-        return self.get_reals(vrs)
+    # The three per-step calls are the adapter's own methods under pythonfmu's names (a
+    # forwarding method would be one more Python call per unit and exchange: 5 % of the
+    # trivial-FMU floor)
+    set_real = UnitAdapter.set_reals
+    get_real = UnitAdapter.get_reals
+    do_step = UnitAdapter.step_to
 
     def setup_experiment(self, start_time, stop_time=None, tolerance=None):
         self.setup(start_time)
@@ -106,9 +107,6 @@ class BulkSlave(UnitAdapter, Fmi2Slave):
 
     def exit_initialization_mode(self):
         self.exit_init()
-
-    def do_step(self, current_time, step_size):
-        return self.step_to(current_time, step_size)
 
     # -- FMU state: none of these may raise (fmi2Fatal) ----------------------------------
     @classmethod
@@ -125,7 +123,7 @@ class BulkSlave(UnitAdapter, Fmi2Slave):
 
     def _get_fmu_state(self):
         state = self.get_state()
-        state["fp"] = self._state_layout()[0]
+        state["fp"] = self._STATE_LAYOUT[0] if "_STATE_LAYOUT" in type(self).__dict__ else self._state_layout()[0]
         return state
 
     def _set_fmu_state(self, state):
