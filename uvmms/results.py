@@ -237,6 +237,9 @@ class RunFolder:
 
     def save_metadata(self, code: int) -> int:
         """Write the metadata; on failure say so and return a failing exit code."""
+        from uvmms_physics._jit import kernel_report
+
+        self.meta["kernels"] = kernel_report()  # which numba kernels this run compiled, which it loaded
         try:
             write_metadata(self.path, self.meta, reserve=METADATA_RESERVE)
             return code
