@@ -6,7 +6,7 @@ our orchestrator's Jacobi (the same exchange) and its default predictor-correcto
 Every engine runs in its own process pinned to one core (pythonfmu units share one
 interpreter lock; libcosim's thread pool gains nothing), one after the other on the
 same core, after one untimed warm-up run of each so that FMU unpacking and numba's
-cache are out of the timings. The wall time is the run's own (from after loading to
+cache are out of the timings (``measure``). The wall time is the run's own (from after loading to
 the end), as each engine reports it. RTF = simulated time / wall time.
 """
 from __future__ import annotations
@@ -57,10 +57,39 @@ def run(engine: str, ssp: Path, stop: float, cpu: int) -> dict:
     return res
 
 
-def stepping(long: dict, short: dict) -> tuple[float, float]:
-    """(wall s, CPU s) of the steps between two runs' stop times: ``long`` minus ``short``
-    (start-up, loading and initialisation cancel; the CPU time is robust to other load)."""
-    return long["total"] - short["total"], long["cpu"] - short["cpu"]
+def stepping(longs: list[dict], shorts: list[dict]) -> tuple[float | None, float | None]:
+    """(wall s, CPU s) of the steps between two stop times: the best (least) of the runs to
+    the later one minus the best of those to the earlier one, start-up, loading and
+    initialisation cancelled; the runs are taken after a warm-up (unpacking, numba's
+    cache), alternating, so that a burst of load spoils one run, not the difference. A
+    difference that is not positive (the load swamped the steps) is None, never printed
+    as a negative time."""
+    w = min(x["total"] for x in longs) - min(x["total"] for x in shorts)
+    c = min(x["cpu"] for x in longs) - min(x["cpu"] for x in shorts)
+    return (w if w > 0 else None), (c if c > 0 else None)
+
+
+def measure(engines, ssp: Path, short_stop: float, stop: float, cpu: int, rounds: int = 2) -> dict:
+    """engine -> {"wall": best run's own wall time to ``stop``, "steps_wall", "steps_cpu"
+    (stepping), "runs": the runs to ``stop``}: one untimed warm-up run of each engine, then
+    ``rounds`` rounds of a run to ``short_stop`` and one to ``stop`` of every engine in turn."""
+    for e in engines:
+        run(e, ssp, short_stop, cpu)  # warm-up: unpack, numba cache
+    shorts, longs = {e: [] for e in engines}, {e: [] for e in engines}
+    for _ in range(rounds):
+        for e in engines:
+            shorts[e].append(run(e, ssp, short_stop, cpu))
+            longs[e].append(run(e, ssp, stop, cpu))
+    out = {}
+    for e in engines:
+        sw, sc = stepping(longs[e], shorts[e])
+        out[e] = {"wall": min(x["wall"] for x in longs[e]), "steps_wall": sw, "steps_cpu": sc, "runs": longs[e]}
+    return out
+
+
+def ratio(a: float | None, b: float | None) -> str:
+    """a / b to two decimals, or "n/a" where either is missing (see stepping)."""
+    return "n/a" if a is None or b is None else f"{a / b:.2f}"
 
 
 def main():
@@ -77,10 +106,8 @@ def main():
     ssp = export_scenario_ssp(sc, tmp / f"{a.scenario}.ssp")
     cpu = min(os.sched_getaffinity(0))
     engines = ["libcosim", "jacobi", "predictor-corrector"]
-    for e in engines:  # warm-up: unpack, numba cache
-        run(e, ssp, min(1.0, sc.stop_time), cpu)
+    res = measure(engines, ssp, min(1.0, sc.stop_time), sc.stop_time, cpu, rounds=1)
     sim = sc.stop_time - sc.start_time
-    res = {e: run(e, ssp, sc.stop_time, cpu) for e in engines}
     print(f"{a.scenario}: {sim:g} s simulated at a {sc.step_size * 1e3:g} ms step, each engine on cpu {cpu}")
     print(f"{'engine':28s} {'wall s':>8s} {'RTF':>6s} {'vs libcosim':>12s}")
     base = res["libcosim"]["wall"]
@@ -88,7 +115,8 @@ def main():
         w = res[e]["wall"]
         label = {"libcosim": "libcosim fixed-step", "jacobi": "uvmms jacobi",
                  "predictor-corrector": "uvmms predictor-corrector"}[e]
-        print(f"{label:28s} {w:8.2f} {sim / w:6.2f} {w / base:11.2f}x")
+        print(f"{label:28s} {w:8.2f} {sim / w:6.2f} {w / base:11.2f}x  steps (CPU) "
+              f"{ratio(res[e]['steps_cpu'], res['libcosim']['steps_cpu'])}x")
 
 
 if __name__ == "__main__":
