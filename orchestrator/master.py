@@ -121,6 +121,8 @@ class Execution:
     on to the algorithm (``self.options`` there, besides ``corrections``); ``observers``:
     ``orchestrator.observer.Observer``s."""
 
+    _frozen = False  # gc.freeze() called by this run (undone by close)
+
     def __init__(self, system: SystemStructure, *, step_size: float, start_time: float = 0.0,
                  algorithm: str = "predictor-corrector", corrections: int = 1, observers=(),
                  options: dict | None = None):
@@ -158,8 +160,13 @@ class Execution:
         self.units = []
         # The freed slaves are reference cycles inside the FMUs' Python; collect them now,
         # while their libraries are loaded (left to interpreter shutdown, about one run in
-        # three ended in "corrupted double-linked list").
+        # three ended in "corrupted double-linked list"). Everything older than this run is
+        # frozen (_initialize): the collection looks at what the run made, not at the whole
+        # process (in a test or study process a full collection was most of a short run's time).
         gc.collect()
+        if self._frozen:
+            self._frozen = False
+            gc.unfreeze()
         for o in self.observers:
             close = getattr(o, "close", None)
             if close:
@@ -178,6 +185,9 @@ class Execution:
 
     def _initialize(self, stop_time: float | None) -> None:
         sysm = self.system
+        if not gc.get_freeze_count():  # (a host that freezes objects itself is left alone)
+            self._frozen = True  # until close: the objects made before the run kept out of its collections
+            gc.freeze()
         for c in sysm.components:
             self.units.append(c.unit(c.name) if c.unit is not None else open_fmu(c.name, c.fmu))
         self.index = {c.name: i for i, c in enumerate(sysm.components)}
