@@ -66,6 +66,9 @@ class Freshness(enum.IntEnum):
     ALL = 4
 
 
+_STATE, _PARTIAL, _OUTPUTS, _ALL = Freshness.STATE, Freshness.PARTIAL, Freshness.OUTPUTS, Freshness.ALL
+
+
 class _Slot:
     """What a bulk access to one tuple of value references touches (cached per tuple)."""
 
@@ -180,21 +183,23 @@ class UnitAdapter:
         f = self.fresh
         if need <= f:
             return
-        if need == Freshness.STATE and self.STATE_OUTPUTS:
-            if self._guarded(self.compute_state_outputs):
-                self.fresh = Freshness.STATE
-            return
-        if f < Freshness.OUTPUTS:
-            if f == Freshness.PARTIAL:
-                ok = self._guarded(self.compute_outputs_partial)
-            else:
-                ok = self._guarded(self.compute_outputs)
-            if not ok:
+        # (each hook guarded as _guarded does, written out: this runs at every exchange)
+        try:
+            if need == _STATE and self.STATE_OUTPUTS:
+                self.compute_state_outputs()
+                self.fresh = _STATE
                 return
-            self.fresh = f = Freshness.OUTPUTS
-        if need == Freshness.ALL and f < Freshness.ALL:
-            if self._guarded(self.compute_monitors):
-                self.fresh = Freshness.ALL
+            if f < _OUTPUTS:
+                if f == _PARTIAL:
+                    self.compute_outputs_partial()
+                else:
+                    self.compute_outputs()
+                self.fresh = f = _OUTPUTS
+            if need == _ALL and f < _ALL:
+                self.compute_monitors()
+                self.fresh = _ALL
+        except Exception as exc:  # never raised through the C layer; the level stays where it got
+            self._report(exc)
 
     # -- bulk access by value reference ------------------------------------------------
     def _slot(self, vrs) -> _Slot:
