@@ -475,6 +475,9 @@ def cached_fmu(u: UnitSpec, cache_dir: str | Path | None = None) -> Path:
         pass
     if built:
         evict(root, keep=got)
+    from .code_seed import seed_code_copy
+
+    seed_code_copy()  # (once per process) the FMUs' code copy gets the kernels compiled here
     return got / fmu_name
 
 

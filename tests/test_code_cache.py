@@ -150,3 +150,39 @@ def test_fmus_of_one_code_in_one_process_share_the_verified_copy(fmu, tmp_path):
     copy = str(_copy(cache))
     assert out["homes"] == [copy]
     assert out["late"].startswith(copy + os.sep), out
+
+
+def test_a_new_fmu_process_loads_the_kernels_this_installation_compiled(tmp_path, monkeypatch):
+    """The master's process seeds the FMUs' code copy with the numba cache of its own
+    packages (fmus/code_seed.py): an FMU then run by fmpy in a new process (as libcosim,
+    Ecos or a C host run one) loads its kernels instead of compiling them again, and what
+    was seeded is sealed (so the bootstrap's checks keep it)."""
+    pytest.importorskip("numba")
+    import json
+
+    from fmus import code_seed
+    from fmus.build import UnitSpec, cached_fmu, slave_type
+
+    u = UnitSpec(*UNIT)
+    s = slave_type(u)(instance_name="warm")  # this tree's kernels of the unit, compiled or loaded here
+    s.setup(0.0)
+    s.enter_init()
+    s.exit_init()
+    assert s.step_to(0.0, 0.01) and s.get_reals([0])
+    cache = tmp_path / "cache"
+    monkeypatch.setenv("UVMMS_CACHE_DIR", str(cache))
+    monkeypatch.delenv("UVMMS_CODE_CACHE", raising=False)
+    monkeypatch.setattr(code_seed, "_DONE", [])
+    fmu = cached_fmu(u, tmp_path / "build")  # seeds the (new) copy
+    copy = _copy(cache)
+    seeded = sorted(p.name for p in copy.rglob("__pycache__/*.nb*"))
+    assert any(n.endswith(".nbi") for n in seeded) and any(n.endswith(".nbc") for n in seeded)
+    seal = json.loads((copy / ".pycache-seal.json").read_text())
+    assert all(rel.rsplit("/", 1)[-1] in seeded for rel in seal) and len(seal) == len(seeded)
+    env = {k: v for k, v in os.environ.items() if k not in ("PYTHONPATH", "UVMMS_CODE_CACHE", "UVMMS_NO_JIT")}
+    env.update(UVMMS_CACHE_DIR=str(cache), NUMBA_DEBUG_CACHE="1")
+    res = subprocess.run([sys.executable, "-c", SIM, str(fmu)], cwd=tmp_path, env=env, capture_output=True,
+                         text=True, timeout=300)
+    assert res.returncode == 0 and "rows" in res.stdout, res.stderr[-3000:]
+    assert "compiling the numba kernels" not in res.stderr, res.stderr[-3000:]
+    assert "data saved" not in res.stdout + res.stderr and "data loaded" in res.stdout + res.stderr
