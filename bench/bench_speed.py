@@ -210,7 +210,7 @@ def main(argv=None) -> int:
     base, base_w, base_c = eng["libcosim"][0], eng["libcosim"][2], eng["libcosim"][3]
     lines += ["", f"Exported 6.5 package ({sim:g} s simulated), each engine in its own process on cpu {cpu}. "
               f"*wall s*: the run's own time (ours includes loading and initialising the units, libcosim's "
-              f"not); *steps*: the steps after {short_stop:g} s alone (the best of {a.engine_rounds} runs to "
+              f"not); *steps*: the steps after {short_stop:g} s alone (the best of {a.engine_rounds} run(s) to "
               f"{sim:g} s minus the best of as many to {short_stop:g} s, after a warm-up, alternating: start-up "
               "cancelled), on the wall clock and on the child's CPU time; n/a where the load swamped the "
               "difference:", "",
