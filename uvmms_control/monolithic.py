@@ -16,11 +16,13 @@ from .scenario_spec import VEHICLE_DOFS, Scenario, _is_multiple
 
 def run_monolithic(scenario: Scenario, step_size: float | None = None, integration_step: float | None = None,
                    *, method: str = "rk4", record_interval: float | None = None,
-                   on_rows=None, chunk_rows: int = 1000) -> coarse.SimulationResult:
+                   on_rows=None, chunk_rows: int = 1000, flow=None) -> coarse.SimulationResult:
     """Simulate the scenario with the coarse (monolithic) simulator and the SampledController.
 
     step_size / integration_step / record_interval override the file's (they must still fit
-    the grid rules). Returns ``coarse.SimulationResult``; ``info`` adds:
+    the grid rules). ``flow(t, p) -> (v_f, a_f)``: a flow field evaluated at every body's
+    CoB once per control step (``uvmms_physics.flow``, ``coarse.simulate``), in place of
+    the scenario's uniform current. Returns ``coarse.SimulationResult``; ``info`` adds:
       references: {name: (N,)} values at the record times ("vehicle.x" ... "vehicle.yaw",
           "<arm>.q<j>" joint references (from IK for task arms), "<arm>.ee_x|y|z" task refs,
           and "<arm>.ee_roll|pitch|yaw" with an orientation)
@@ -62,6 +64,9 @@ def run_monolithic(scenario: Scenario, step_size: float | None = None, integrati
     if probs:
         raise ValueError("; ".join(f"{f}: {m}" for f, m in probs))
     ctrl = SampledController(sc, step_size=h)
+    if flow is None and getattr(sc, "flow", None) is not None:  # the scenario's flow field (docs/environment.md)
+        from uvmms_environment.flow import BodyFlowSampler
+        flow = BodyFlowSampler(sc.flow, sc.start_time, h)
     every = int(round(rec / h))
     run_info = {"peak_thrust": 0.0, "ik_residual_max": 0.0}
     chunks: list[coarse.SimulationResult] = []  # (whole run: its chunks, joined at the end)
@@ -71,6 +76,8 @@ def run_monolithic(scenario: Scenario, step_size: float | None = None, integrati
         if log:
             run_info["t_last"] = log[-1]["t"]
         _fill_info(sc, chunk, log, every)
+        if hasattr(flow, "take"):  # the field at the bodies at the record times
+            chunk.info["flow"] = flow.take(chunk.t)
         run_info["peak_thrust"] = max(run_info["peak_thrust"], chunk.info["peak_thrust"])
         run_info["ik_residual_max"] = max(run_info["ik_residual_max"], chunk.info["ik_residual_max"])
         (chunks.append if on_rows is None else on_rows)(chunk)
@@ -78,7 +85,7 @@ def run_monolithic(scenario: Scenario, step_size: float | None = None, integrati
     wall = _time.perf_counter()
     try:
         res = coarse.simulate(sc.model, sc.x0(), sc.stop_time, dt, ctrl, control_dt=h, record_dt=rec,
-                              t0=sc.start_time, on_rows=sink, chunk_rows=chunk_rows)
+                              t0=sc.start_time, on_rows=sink, chunk_rows=chunk_rows, flow=flow)
     except KeyboardInterrupt as exc:
         if on_rows is None:  # the complete rows so far, as coarse.simulate keeps them
             exc.partial = _rows_of(chunks, exc.partial)
