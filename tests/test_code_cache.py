@@ -152,7 +152,7 @@ def test_fmus_of_one_code_in_one_process_share_the_verified_copy(fmu, tmp_path):
     assert out["late"].startswith(copy + os.sep), out
 
 
-def test_a_new_fmu_process_loads_the_kernels_this_installation_compiled(tmp_path, monkeypatch):
+def test_a_new_fmu_process_loads_the_kernels_this_installation_compiled(fmu, tmp_path, monkeypatch):
     """The master's process seeds the FMUs' code copy with the numba cache of its own
     packages (fmus/code_seed.py): an FMU then run by fmpy in a new process (as libcosim,
     Ecos or a C host run one) loads its kernels instead of compiling them again, and what
@@ -173,7 +173,7 @@ def test_a_new_fmu_process_loads_the_kernels_this_installation_compiled(tmp_path
     monkeypatch.setenv("UVMMS_CACHE_DIR", str(cache))
     monkeypatch.delenv("UVMMS_CODE_CACHE", raising=False)
     monkeypatch.setattr(code_seed, "_DONE", [])
-    fmu = cached_fmu(u, tmp_path / "build")  # seeds the (new) copy
+    assert cached_fmu(u, fmu.parent.parent) == fmu  # from the build cache (no build); seeds the (new) copy
     copy = _copy(cache)
     seeded = sorted(p.name for p in copy.rglob("__pycache__/*.nb*"))
     assert any(n.endswith(".nbi") for n in seeded) and any(n.endswith(".nbc") for n in seeded)
