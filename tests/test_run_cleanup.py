@@ -22,12 +22,14 @@ def test_a_run_collects_its_slaves_and_unfreezes_the_collector():
 
     sc = load_scenario(ROOT / "scenarios" / "bluerov2_station_keeping.yaml")
     gc.unfreeze()  # (left frozen by a test that initialises an Execution by hand and never closes it)
+    gc.collect()
+    alive = _slaves()  # slaves other tests keep (made in this process without an FMU)
     for host_freezes in (False, True, False):
         if host_freezes:
             gc.freeze()
         res = run_scenario_cosim(sc, stop_time=sc.start_time + 3 * sc.step_size)
         assert len(res.data) == 4
-        assert _slaves() == 0
+        assert _slaves() == alive
         # nothing left frozen by the run; the host's own freeze kept (its objects still frozen)
         assert (gc.get_freeze_count() > 0) == host_freezes
         gc.unfreeze()
