@@ -122,6 +122,8 @@ class Execution:
     on to the algorithm (``self.options`` there, besides ``corrections``); ``observers``:
     ``orchestrator.observer.Observer``s."""
 
+    events: tuple = ()  # no event sources unless given (an Execution made without __init__ has none)
+
     _frozen = False  # gc.freeze() called by this run (undone by close)
 
     def __init__(self, system: SystemStructure, *, step_size: float, start_time: float = 0.0,
