@@ -51,7 +51,18 @@ def navigation_system(scenario, board: PortBoard, paths: dict, *, vehicle: str =
     for port in ("p", "Q", "nu", "nu_dot"):
         cons += board.connect(vehicle, port, NAME, port)
     arms = [a.name for a in scenario.model.spec.arms]
+    m = scenario.model
     for s in scenario.navigation.sensors:
+        body = getattr(getattr(s.model, "mount", None), "body", 0)
+        if body != 0:  # on a link: its arm's q, qd, qdd (the links' motion)
+            if refined:
+                raise ValueError(f"{scenario.source}: sensors.{s.name}: a sensor on a link reads its arm unit; the "
+                                 "refined approach (one unit per link) does not wire it yet (use the intermediate "
+                                 "approach or the monolithic reference)")
+            arm = arms[int(m.arm_of[body])]
+            for port in ("q", "qd", "qdd"):
+                if not any(c.dst_var.startswith(f"{port}_{arm}_") for c in cons):
+                    cons += board.connect(arm, port, NAME, f"{port}_{arm}")
         if s.model.kind not in _ARM_KINDS:
             continue
         if refined:

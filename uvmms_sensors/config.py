@@ -4,7 +4,7 @@ problem as (field, message), reported by the scenario reader as ``file: field: m
     sensors:
       <name>:
         type: imu | depth | compass | dvl | usbl | gnss | encoders | force_torque
-        frame: vehicle | <arm>.base        # a frame of the system file (the arm's mounting frame A_k)
+        frame: vehicle | <arm>.base | <arm>.link<l> | <arm>.end_effector   # a frame of the system file
         position: [x, y, z]                # m, in that frame (default 0)
         rpy: [roll, pitch, yaw]            # rad, sensor axes in that frame (default 0)
         rate: 10 | control                 # Hz; 1 / (rate step_size) must be an integer >= 1
@@ -58,13 +58,20 @@ class SensorSpec:
         return SampledSensor(self.name, self.model, self.timing, noise_on)
 
 
-def frames(model) -> dict[str, tuple[np.ndarray, np.ndarray]]:
-    """The system's frames a sensor may sit in: name -> (origin (3,) m from O_0 in vehicle
-    axes, axes (3,3) to vehicle axes): "vehicle" (O_0) and each arm's mounting frame A_k
-    ("<arm>.base")."""
-    out = {"vehicle": (np.zeros(3), np.eye(3))}
-    for a in model.spec.arms:
-        out[f"{a.name}.base"] = (np.asarray(a.attachment_position, float), spatial.rot_from_rpy(*a.attachment_rpy))
+def frames(model) -> dict[str, tuple[int, np.ndarray, np.ndarray]]:
+    """The system's frames a sensor may sit in: name -> (body it is fixed on, origin (3,) m
+    from that body's origin in its axes, axes (3,3) to that body's axes): "vehicle" (O_0),
+    each arm's mounting frame A_k ("<arm>.base", on the vehicle), each link's frame O_l
+    ("<arm>.link<l>", l = 1..L: the frame of joint l, modified DH; the link names of
+    ``uvmms export-urdf`` and of the TF tree) and the end effector ("<arm>.end_effector":
+    r_ee in the last link, its axes)."""
+    out = {"vehicle": (0, np.zeros(3), np.eye(3))}
+    for k, a in enumerate(model.spec.arms):
+        out[f"{a.name}.base"] = (0, np.asarray(a.attachment_position, float), spatial.rot_from_rpy(*a.attachment_rpy))
+        lo, hi = int(model.arm_lo[k]), int(model.arm_hi[k])
+        for b in range(lo, hi):
+            out[f"{a.name}.link{b - lo + 1}"] = (b, np.zeros(3), np.eye(3))
+        out[f"{a.name}.end_effector"] = (hi - 1, np.asarray(model.r_ee[k], float).copy(), np.eye(3))
     return out
 
 
@@ -144,11 +151,11 @@ def _mount(rd, s, path, fr) -> sm.Mount:
     if frame not in fr:
         rd.bad(f"{path}.frame", f"unknown frame {frame!r}; the system file's frames are {sorted(fr)}")
         frame = "vehicle"
-    r0, R0 = fr[frame]
+    body, r0, R0 = fr[frame]
     pos = rd.vector(s.get("position"), f"{path}.position", 3, default=[0.0, 0.0, 0.0])
     rpy = rd.vector(s.get("rpy"), f"{path}.rpy", 3, default=[0.0, 0.0, 0.0])
     pos, rpy = np.nan_to_num(pos), np.nan_to_num(rpy)
-    return sm.Mount(frame=frame, r=r0 + R0 @ pos, R_vs=R0 @ spatial.rot_from_rpy(*rpy))
+    return sm.Mount(frame=frame, r=r0 + R0 @ pos, R_vs=R0 @ spatial.rot_from_rpy(*rpy), body=body)
 
 
 def read_sensors(rd, obj, model, step_size: float, path: str = "sensors") -> tuple[SensorSpec, ...]:
@@ -258,11 +265,12 @@ class NavigationSpec:
     sensors: tuple[SensorSpec, ...] = ()
     estimator: object = None  # navigation.EstimatorSpec
     data: dict | None = None  # the sections as written ({"sensors": ..., "estimator": ...}; "default" expanded)
+    model: object = None  # the system's model (the links' kinematics of sensors on links)
 
     def build(self, x0, step_size: float, noise_on: bool = True):
         from .navigation import Navigation
 
-        return Navigation(self.sensors, self.estimator, x0, step_size, noise_on)
+        return Navigation(self.sensors, self.estimator, x0, step_size, noise_on, model=self.model)
 
 
 def read_navigation(rd, top: dict, model, step_size: float) -> NavigationSpec | None:
@@ -286,17 +294,21 @@ def read_navigation(rd, top: dict, model, step_size: float) -> NavigationSpec | 
     data = {"sensors": DEFAULT_SENSORS if top.get("sensors") == "default" else top.get("sensors"),
             "estimator": est_obj}
     if est_obj is None and not feedback:
-        return NavigationSpec(sensors, None, data)
+        return NavigationSpec(sensors, None, data, model)
     e = rd.mapping({} if est_obj is None else est_obj, "estimator", (), _EST_KEYS) or {}
     by_type = {}
-    for s in sensors:
-        by_type.setdefault(s.model.kind, s.name)
+    for s in sensors:  # (the defaults: the first of each type fixed on the vehicle)
+        if getattr(getattr(s.model, "mount", None), "body", 0) == 0:
+            by_type.setdefault(s.model.kind, s.name)
     names = {s.name: s for s in sensors}
     imu = e.get("imu", by_type.get("imu"))
     if imu not in names or names[imu].model.kind != "imu":
         rd.bad("estimator.imu", f"expected the name of an IMU among the sensors, got {imu!r} "
                                 f"(IMUs: {[n for n, s in names.items() if s.model.kind == 'imu']})")
-        return NavigationSpec(sensors, None, data)
+        return NavigationSpec(sensors, None, data, model)
+    if names[imu].model.mount.body != 0:
+        rd.bad("estimator.imu", f"the filter's IMU {imu!r} sits on {names[imu].model.mount.frame!r}, a moving link; "
+                                "the filter's IMU must be fixed on the vehicle (frame vehicle or <arm>.base)")
     aiding = e.get("aiding", [by_type[t] for t in AIDING_TYPES if t in by_type])
     if not isinstance(aiding, list) or not all(isinstance(a, str) for a in aiding):
         rd.bad("estimator.aiding", f"expected a list of sensor names, got {aiding!r}")
@@ -307,6 +319,9 @@ def read_navigation(rd, top: dict, model, step_size: float) -> NavigationSpec | 
         elif names[a].model.kind not in AIDING_TYPES:
             rd.bad(f"estimator.aiding[{i}]", f"sensor {a!r} is a {names[a].model.kind}; the filter is aided by "
                                              f"{list(AIDING_TYPES)}")
+        elif names[a].model.mount.body != 0:
+            rd.bad(f"estimator.aiding[{i}]", f"sensor {a!r} sits on {names[a].model.mount.frame!r}, a moving link; "
+                                             "an aiding sensor must be fixed on the vehicle (frame vehicle or <arm>.base)")
     aiding = [a for a in aiding if a in names and names[a].model.kind in AIDING_TYPES]
     tuning = rd.number(e.get("tuning"), "estimator.tuning", positive=True, default=1.0)
     std = None
@@ -320,4 +335,4 @@ def read_navigation(rd, top: dict, model, step_size: float) -> NavigationSpec | 
                                                    default=dflt[k])) for k in _STD_KEYS])
     seed = _int(rd, e.get("seed"), "estimator.seed", 0)
     return NavigationSpec(sensors, EstimatorSpec(imu=imu, aiding=tuple(aiding), tuning=tuning, initial_std=std,
-                                                 feedback=feedback, seed=seed), data)
+                                                 feedback=feedback, seed=seed), data, model)

@@ -14,7 +14,7 @@ import dataclasses
 import numpy as np
 
 from uvmms_physics import coarse
-from uvmms_physics.layout import SL_NU, SL_P, SL_Q, sl_q
+from uvmms_physics.layout import SL_NU, SL_P, SL_Q, sl_q, sl_qd
 
 from . import kinematics as kin
 from .models import Motion
@@ -56,14 +56,15 @@ class EstimatedFeedback:
         """The true Motion (one sample) at state x; with ``inp`` (the inputs held from t_k on)
         also nu_dot (the right limit at t_k) and the arms' reaction wrenches."""
         m = self.model
-        nu_dot = w_arm = None
+        nu_dot = w_arm = qdd = None
         if inp is not None:
-            nu_dot = self._sim.derivative(x, inp, 0.0)[SL_NU][None]
+            dx = self._sim.derivative(x, inp, 0.0)
+            nu_dot, qdd = dx[SL_NU][None], dx[sl_qd(m.nq)][None]
             if self._need_w:
                 self._sim.x = np.array(x, float)
                 w_arm = self._sim.reactions(inp)[None]
         return Motion(p=x[SL_P][None], R=kin.rot_from_quat(x[SL_Q][None]), nu=x[SL_NU][None],
-                      nu_dot=nu_dot, q=x[sl_q(m.nq)][None], w_arm=w_arm)
+                      nu_dot=nu_dot, q=x[sl_q(m.nq)][None], w_arm=w_arm, qd=x[sl_qd(m.nq)][None], qdd=qdd)
 
     def __call__(self, t: float, x: np.ndarray) -> coarse.Inputs:
         k = int(round((t - self.t0) / self.h))

@@ -68,3 +68,33 @@ def rot_from_quat(Q: np.ndarray) -> np.ndarray:
     R[:, 2, 1] = 2 * (y * z + w * x)
     R[:, 2, 2] = 1 - 2 * (x * x + y * y)
     return R
+
+
+def link_motion(model, data, m) -> dict:
+    """Every body's motion from the vehicle's and the joints' (``models.Motion`` m with q, qd
+    and, when m.nu_dot is given, qdd): the forward recursion (eqs. 15, 22-26;
+    ``dynamics.forward_kinematics``) per sample. Returns arrays over (N, nb): "p" (m, world)
+    and "R" (world-from-body) of each O_l, "twist" [omega_l; v_l] (body axes, at O_l) and
+    "nu_dot" [alpha_l; a_l - omega_l x v_l] (None without m.nu_dot), a_l the classical
+    acceleration of O_l, so that ``specific_force`` of a body's motion is right at its points
+    (the joints' motion, qdd included, in it)."""
+    from uvmms_physics.dynamics import forward_kinematics
+    from uvmms_physics import spatial
+
+    N, nb, nq = len(m.p), model.nb, model.nq
+    if m.q is None or m.qd is None or (m.nu_dot is not None and m.qdd is None):
+        raise ValueError("a sensor on a link needs the joints' q, qd (and qdd for an IMU)")
+    out = {"p": np.empty((N, nb, 3)), "R": np.empty((N, nb, 3, 3)), "twist": np.empty((N, nb, 6)),
+           "nu_dot": None if m.nu_dot is None else np.empty((N, nb, 6))}
+    zq = np.zeros(nq)
+    for n in range(N):
+        Q = spatial.rot_to_quat(m.R[n])
+        acc = m.nu_dot is not None
+        k = forward_kinematics(model, data, m.p[n], Q, m.nu[n], m.q[n], m.qd[n], m.nu_dot[n] if acc else None,
+                               m.qdd[n] if acc else zq)
+        out["p"][n], out["R"][n], out["twist"][n] = k.p, k.R, k.twist
+        if acc:
+            w, v = k.twist[:, :3], k.twist[:, 3:]
+            out["nu_dot"][n, :, :3] = k.acceleration[:, :3]
+            out["nu_dot"][n, :, 3:] = k.acceleration[:, 3:] - cross(w, v)
+    return out

@@ -32,16 +32,34 @@ class Motion:
     nu_dot: np.ndarray
     q: np.ndarray | None = None
     w_arm: np.ndarray | None = None
+    qd: np.ndarray | None = None  # (N,nq) joint velocities (sensors on links)
+    qdd: np.ndarray | None = None  # (N,nq) joint accelerations with the coming step's inputs (IMUs on links)
+    links: dict | None = None  # kinematics.link_motion's arrays of every body (sensors on links), else None
+    f_joint: np.ndarray | None = None  # (N,nb,6) wrench [n; f] on each body through its joint, body axes (eq. 30)
+
+    def at(self, body: int) -> "Motion":
+        """The motion of body ``body`` (0: the vehicle, this one) as a vehicle's: its origin's
+        p, world-from-body R, twist [omega; v] in body axes and nu_dot with
+        v_dot + omega x v its classical acceleration (what ``kinematics`` takes)."""
+        if body == 0:
+            return self
+        if self.links is None:
+            raise ValueError(f"a sensor on body {body} needs the links' motion (Motion.links)")
+        L = self.links
+        return Motion(p=L["p"][:, body], R=L["R"][:, body], nu=L["twist"][:, body],
+                      nu_dot=None if L["nu_dot"] is None else L["nu_dot"][:, body])
 
 
 @dataclass(frozen=True)
 class Mount:
-    """Where a sensor sits: ``frame`` (the system file's frame it is given in), ``r`` (3,)
-    m its origin from O_0 in vehicle axes, ``R_vs`` (3,3) its axes to vehicle axes."""
+    """Where a sensor sits: ``frame`` (the system file's frame it is given in), ``body`` the
+    body it is fixed on (0: the vehicle; l > 0: a link), ``r`` (3,) m its origin from that
+    body's origin O_l in its axes, ``R_vs`` (3,3) its axes to that body's axes."""
 
     frame: str = "vehicle"
     r: np.ndarray = field(default_factory=lambda: np.zeros(3))
     R_vs: np.ndarray = field(default_factory=lambda: np.eye(3))
+    body: int = 0  # the body it is fixed on (0: the vehicle; r and R_vs then in that body's frame O_l, axes)
 
 
 @dataclass(frozen=True)
@@ -74,6 +92,7 @@ class Imu:
         return {"b_gyro": _bias0(self.gyro, 3), "b_accel": _bias0(self.accel, 3)}
 
     def truth(self, m: Motion) -> np.ndarray:
+        m = m.at(self.mount.body)
         w = kin.to_sensor(self.mount.R_vs, m.nu[:, :3])
         f = kin.to_sensor(self.mount.R_vs, kin.specific_force(m.R, m.nu, m.nu_dot, self.mount.r, self.env.gravity))
         return np.hstack([w, f])
@@ -102,6 +121,7 @@ class Depth:
         return {"b": _bias0(self.pressure, 1)}
 
     def truth(self, m: Motion) -> np.ndarray:
+        m = m.at(self.mount.body)
         z = kin.point_position(m.p, m.R, self.mount.r)[:, 2:3]
         return self.atmospheric_pressure + self.env.fluid_density * self.env.gravity * z
 
@@ -131,6 +151,7 @@ class Compass:
         return {"b": _bias0(self.heading, 1)}
 
     def truth(self, m: Motion) -> np.ndarray:
+        m = m.at(self.mount.body)
         Rs = m.R @ self.mount.R_vs
         return np.arctan2(Rs[:, 1, 0], Rs[:, 0, 0])[:, None]
 
@@ -172,6 +193,7 @@ class Dvl:
     def truth(self, m: Motion) -> np.ndarray:
         """(N, 8): beam velocities (4) and, per beam, its slant range to the seabed (m; inf
         without a seabed, negative or inf when the beam does not reach it)."""
+        m = m.at(self.mount.body)
         v_s = kin.to_sensor(self.mount.R_vs, kin.point_velocity(m.nu, self.mount.r))
         vb = v_s @ self.beams.T
         if self.env.seabed_depth is None:
@@ -221,6 +243,7 @@ class Usbl:
         return {}
 
     def truth(self, m: Motion) -> np.ndarray:
+        m = m.at(self.mount.body)
         return kin.point_position(m.p, m.R, self.mount.r)
 
     def std(self, x: np.ndarray) -> np.ndarray:
@@ -255,6 +278,7 @@ class Gnss:
         return {}
 
     def truth(self, m: Motion) -> np.ndarray:
+        m = m.at(self.mount.body)
         return kin.point_position(m.p, m.R, self.mount.r)
 
     def std(self) -> np.ndarray:

@@ -9,6 +9,7 @@ held over the step, then folds in each aiding sensor's measurement that came out
 """
 from __future__ import annotations
 
+import dataclasses
 import math
 from dataclasses import dataclass
 
@@ -48,8 +49,13 @@ class Navigation:
     """Sensors (``config.SensorSpec`` built) and, with an ``EstimatorSpec``, the filter."""
 
     def __init__(self, sensor_specs, estimator: EstimatorSpec | None, x0: np.ndarray, step_size: float,
-                 noise_on: bool = True):
+                 noise_on: bool = True, model=None):
         self.specs = {s.name: s for s in sensor_specs}
+        self.model = model  # the system's (the links' motion of sensors fixed on links)
+        self._on_links = any(getattr(getattr(s.model, "mount", None), "body", 0) != 0 for s in sensor_specs)
+        if self._on_links and model is None:
+            raise ValueError("navigation: sensors on links need the system's model")
+        self._kin_data = None
         self.sensors = {s.name: s.build(noise_on) for s in sensor_specs}
         self.estimator = estimator
         self.h = float(step_size)
@@ -83,6 +89,7 @@ class Navigation:
         if self.k is not None and k != self.k + 1:
             raise ValueError(f"navigation: tick {k} after tick {self.k}; ticks must come in order")
         self.k = k
+        motion = self._with_links(motion)
         for s in self.sensors.values():
             if s.model.kind not in AFTER_INPUTS:
                 s.update(k, motion)
@@ -100,6 +107,7 @@ class Navigation:
         """Tick k's inertial sample (IMUs, force/torque sensors), after the inputs of the step [t_k, t_k+1] are known:
         ``motion.nu_dot`` is the acceleration at t_k with them (the right limit, the
         acceleration over the coming step); the filter propagates with it at tick k+1."""
+        motion = self._with_links(motion)
         for s in self.sensors.values():
             if s.model.kind in AFTER_INPUTS:
                 s.update(k, motion)
@@ -107,6 +115,17 @@ class Navigation:
             imu = self.sensors[self.estimator.imu]
             if imu.valid:
                 self._imu_last = imu.y.copy()
+
+    def _with_links(self, motion: sm.Motion) -> sm.Motion:
+        """``motion`` with every link's motion (``kinematics.link_motion``) when a sensor sits on a link."""
+        if not self._on_links or motion.links is not None:
+            return motion
+        from uvmms_physics.model import create_data
+
+        from .kinematics import link_motion
+
+        self._kin_data = self._kin_data or create_data(self.model)
+        return dataclasses.replace(motion, links=link_motion(self.model, self._kin_data, motion))
 
     def _update(self, s) -> float:
         m, f, d = s.model, self.filter, s.timing.delay

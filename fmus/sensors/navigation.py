@@ -23,12 +23,15 @@ from ..common.variables import SPATIAL_ACC, TWIST, WRENCH, Table
 
 
 
-def _arms_measured(spec, model) -> tuple[list[str], list[str]]:
-    """(arms whose joints an encoder reads, arms whose wrench a force/torque sensor reads)."""
+def _arms_measured(spec, model) -> tuple[list[str], list[str], list[str]]:
+    """(arms whose joints q the unit reads: an encoder's or a sensor's on a link, arms whose wrench a
+    force/torque sensor reads, arms whose links carry a sensor: their qd and qdd too)."""
     names = [a.name for a in model.spec.arms]
-    enc = sorted({s.model.arm for s in spec.sensors if s.model.kind == "encoders"}, key=names.index)
+    on = sorted({names[int(model.arm_of[s.model.mount.body])] for s in spec.sensors
+                 if getattr(getattr(s.model, "mount", None), "body", 0) != 0}, key=names.index)
+    enc = sorted({s.model.arm for s in spec.sensors if s.model.kind == "encoders"} | set(on), key=names.index)
     ft = sorted({names[s.model.arm_index] for s in spec.sensors if s.model.kind == "force_torque"}, key=names.index)
-    return enc, ft
+    return enc, ft, on
 
 
 def _suite(d: dict):
@@ -68,17 +71,23 @@ def navigation_table(d: dict) -> Table:
     t.add("nu_dot", [f"nu_dot_{i}" for i in range(1, 7)], "input", SPATIAL_ACC,
           "time derivative of the body twist with the coming step's inputs (the IMU's acceleration)",
           kind="spatial_acceleration", frame="body")
-    enc, ft = _arms_measured(spec, model)
+    enc, ft, on = _arms_measured(spec, model)
     for a in enc:
         arm = model.spec.arms[[x.name for x in model.spec.arms].index(a)]
         qu = ["rad" if j.type == "revolute" else "m" for j in arm.joints]
         t.add(f"q_{a}", [f"q_{a}_{l}" for l in range(1, len(qu) + 1)], "input", qu,
               f"true joint positions of arm {a}", kind="joint_position", frame="none")
+        if a in on:  # sensors on its links: the links' velocities and accelerations
+            t.add(f"qd_{a}", [f"qd_{a}_{l}" for l in range(1, len(qu) + 1)], "input", [u + "/s" for u in qu],
+                  f"true joint velocities of arm {a}", kind="joint_velocity", frame="none")
+            t.add(f"qdd_{a}", [f"qdd_{a}_{l}" for l in range(1, len(qu) + 1)], "input", [u + "/s2" for u in qu],
+                  f"joint accelerations of arm {a} with the coming step's inputs (IMUs on its links)",
+                  kind="joint_acceleration", frame="none")
     for a in ft:
         t.add(f"w_{a}", [f"w_{a}_{i}" for i in range(1, 7)], "input", WRENCH,
               f"reaction wrench of arm {a} on the vehicle at A, A axes [n; f] (the arm unit's w)", kind="wrench",
               frame="attachment")
-    deps = tuple(t.group_names("p", "Q", "nu", *[f"q_{a}" for a in enc]))
+    deps = tuple(t.group_names("p", "Q", "nu", *[f"q_{a}" for a in enc], *[f"qd_{a}" for a in on]))
     if spec.estimator is not None:
         t.add("p_hat", ["p_hat_1", "p_hat_2", "p_hat_3"], "output", "m", "estimated position of O_0, world NED",
               x0[0:3], depends_on=deps, kind="position", frame="body")
@@ -127,9 +136,10 @@ class NavigationSlave(BulkSlave):
         if est is not None:
             est = dataclasses.replace(est, seed=self.ints["seed_estimator"])
         self.h = h
-        self._enc, self._ft = _arms_measured(spec, self.model)
+        self._enc, self._ft, self._on = _arms_measured(spec, self.model)
         names = [a.name for a in self.model.spec.arms]
         self._q = np.zeros(self.model.nq)
+        self._qd, self._qdd = np.zeros(self.model.nq), np.zeros(self.model.nq)
         self._w = np.zeros((1, len(names), 6))
         self._arm_index = {a: names.index(a) for a in self._enc + self._ft}
         self.nav = dataclasses.replace(spec, sensors=tuple(sensors), estimator=est).build(
@@ -145,6 +155,11 @@ class NavigationSlave(BulkSlave):
             raise UnitError(bad_quaternion("Q", Q, "the vehicle's attitude", "the vehicle's Q_* output"))
         for a in self._enc:
             self._q[self.model.arm_slice(self._arm_index[a])] = self.g(f"q_{a}")
+        for a in self._on:
+            sl = self.model.arm_slice(self._arm_index[a])
+            self._qd[sl] = self.g(f"qd_{a}")
+            if with_acc:
+                self._qdd[sl] = self.g(f"qdd_{a}")
         w_arm = None
         if with_acc and self._ft:
             for a in self._ft:  # at A_k in A_k axes -> at O_0 in vehicle axes: w_0 = XA^T w_A
@@ -152,7 +167,8 @@ class NavigationSlave(BulkSlave):
                 self._w[0, k] = self.model.XA[k].T @ self.g(f"w_{a}")
             w_arm = self._w.copy()
         return Motion(p=self.g("p").copy()[None], R=rot_from_quat((Q / n)[None]), nu=self.g("nu").copy()[None],
-                      nu_dot=self.g("nu_dot").copy()[None] if with_acc else None, q=self._q.copy()[None], w_arm=w_arm)
+                      nu_dot=self.g("nu_dot").copy()[None] if with_acc else None, q=self._q.copy()[None], w_arm=w_arm,
+                      qd=self._qd.copy()[None], qdd=self._qdd.copy()[None] if with_acc else None)
 
     def _k(self, t):
         return int(round((t - self._t_start) / self.h))
