@@ -30,7 +30,11 @@ def _scenario(stop: float):
     d["sensors"] = {**DEFAULT_SENSORS,
                     "enc": {"type": "encoders", "arm": "alpha", "noise": 1e-4, "resolution": "2*pi/4096", "seed": 11},
                     "ft": {"type": "force_torque", "frame": "alpha.base", "position": [0.0, 0.0, 0.02], "seed": 12,
-                           "force": {"noise_density": 0.05, "bias": 0.1}, "torque": {"noise_density": 5e-3}}}
+                           "force": {"noise_density": 0.05, "bias": 0.1}, "torque": {"noise_density": 5e-3}},
+                    "imu_l3": {"type": "imu", "frame": "alpha.link3", "position": [0.05, 0.01, 0.0], "seed": 13,
+                               "gyro": {"noise_density": 7e-5}, "accel": {"noise_density": 9.8e-4}},
+                    "dvl_ee": {"type": "dvl", "frame": "alpha.end_effector", "rate": 10, "seed": 14,
+                               "noise": 2e-3}}
     return parse_scenario(d, str(ROOT / "scenarios" / "bluerov2_station_keeping_estimated.yaml"))
 
 
@@ -58,15 +62,51 @@ def test_fmu_equals_monolithic_to_the_coupling_tolerance(runs):
             off = a != b
             assert off.sum() <= 2 and np.all(np.abs(a - b)[off] <= 2 * np.pi / 4096 * (1 + 1e-9)), name
             continue
-        tol = {"imu": 1e-4, "ft": 1e-3}.get(name.split(".")[0], 1e-5)
+        # the link's IMU and the end effector's DVL carry the coupled joint motion (qd differs by 1.2e-4 rad/s between
+        # the approaches over this second): measured 1.4e-4 rad/s, 1.0e-3 m/s2 and 2.5e-5 m/s
+        tol = {"imu": 1e-4, "ft": 1e-3, "imu_l3": 3e-3, "dvl_ee": 1e-4}.get(name.split(".")[0], 1e-5)
         assert np.abs(a - b).max() <= tol, name
-        assert np.abs(b).max() > 0 or name.startswith("dvl.altitude"), name  # (each measured something)
+        assert np.abs(b).max() > 0 or name.endswith(".altitude"), name  # (each measured something)
     for j, col in enumerate(("p_hat_1", "p_hat_2", "p_hat_3")):
         assert np.abs(co.column(f"navigation.{col}") - nav["estimate"][:, j]).max() <= 1e-5
     # the USBL's fix at t = 0.2 s (latency 0.2 s) is out in both, at the same row
     u = co.column("navigation.usbl_valid")
     assert u[19] == 0 and u[20] == 1 and np.array_equal(u, nav["measurements"][:, nav["measurement_names"].index(
         "usbl.valid")])
+
+
+def test_link_sensor_differs_by_the_coupling_only(runs):
+    """The end effector's DVL through the FMUs minus the monolithic one's equals the
+    difference of its true beam velocities computed from each run's own recorded state
+    (vehicle pose and twist, the arm's q and qd; ``kinematics.link_motion``) to 1e-9 m/s:
+    same noise draws, and the FMU run's link sensor sees its own run's joints (the arm
+    unit's q, qd wired to the navigation unit)."""
+    from uvmms_physics import spatial
+    from uvmms_physics.layout import SL_NU, SL_P, SL_Q, sl_q, sl_qd
+    from uvmms_physics.model import create_data
+    from uvmms_sensors import kinematics as kin
+    from uvmms_sensors.models import Motion
+
+    sc, co, _, mono = runs
+    nav, m = mono.info["navigation"], sc.model
+    dvl = next(s.model for s in sc.navigation.sensors if s.name == "dvl_ee")
+    data = create_data(m)
+    rows = np.arange(0, 101, 10)  # its samples (10 Hz, latency 0)
+    x = mono.x[rows]
+    R_co = np.array([spatial.rot_from_rpy(*(co.column(f"vehicle.{a}")[i] for a in ("roll", "pitch", "yaw")))
+                     for i in rows])
+    col = lambda pre, n: np.column_stack([co.column(f"{pre}_{j}")[rows] for j in range(1, n + 1)])  # noqa: E731
+    truth = []
+    for R, p, nu, q, qd in ((kin.rot_from_quat(x[:, SL_Q]), x[:, SL_P], x[:, SL_NU], x[:, sl_q(m.nq)],
+                             x[:, sl_qd(m.nq)]),
+                            (R_co, col("vehicle.p", 3), col("vehicle.nu", 6), col("alpha.q", 4), col("alpha.qd", 4))):
+        mo = Motion(p=p, R=R, nu=nu, nu_dot=None, q=q, qd=qd)
+        truth.append(dvl.truth(Motion(**{**mo.__dict__, "links": kin.link_motion(m, data, mo)}))[:, :4])
+    i0 = nav["measurement_names"].index("dvl_ee.beam_1")
+    y_mono = nav["measurements"][rows, i0:i0 + 4]
+    y_co = np.column_stack([co.column(f"navigation.dvl_ee_beam_{b}")[rows] for b in range(1, 5)])
+    assert np.abs((truth[1] - truth[0]).max()) > 1e-6  # (the coupling moved it)
+    assert np.abs((y_co - y_mono) - (truth[1] - truth[0])).max() <= 1e-9
 
 
 def test_fmu_runs_bit_equal(runs):
