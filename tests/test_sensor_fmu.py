@@ -34,7 +34,9 @@ def _scenario(stop: float):
                     "imu_l3": {"type": "imu", "frame": "alpha.link3", "position": [0.05, 0.01, 0.0], "seed": 13,
                                "gyro": {"noise_density": 7e-5}, "accel": {"noise_density": 9.8e-4}},
                     "dvl_ee": {"type": "dvl", "frame": "alpha.end_effector", "rate": 10, "seed": 14,
-                               "noise": 2e-3}}
+                               "noise": 2e-3},
+                    "ft_j2": {"type": "force_torque", "frame": "alpha.link2", "seed": 15,
+                              "force": {"noise_density": 0.05}, "torque": {"noise_density": 5e-3}}}
     return parse_scenario(d, str(ROOT / "scenarios" / "bluerov2_station_keeping_estimated.yaml"))
 
 
@@ -63,8 +65,10 @@ def test_fmu_equals_monolithic_to_the_coupling_tolerance(runs):
             assert off.sum() <= 2 and np.all(np.abs(a - b)[off] <= 2 * np.pi / 4096 * (1 + 1e-9)), name
             continue
         # the link's IMU and the end effector's DVL carry the coupled joint motion (qd differs by 1.2e-4 rad/s between
-        # the approaches over this second): measured 1.4e-4 rad/s, 1.0e-3 m/s2 and 2.5e-5 m/s
-        tol = {"imu": 1e-4, "ft": 1e-3, "imu_l3": 3e-3, "dvl_ee": 1e-4}.get(name.split(".")[0], 1e-5)
+        # the approaches over this second): measured 1.4e-4 rad/s, 1.0e-3 m/s2 and 2.5e-5 m/s; the force/torque sensor
+        # at joint 2 the coupled wrench through it (the arm unit's F_2 vs the monolithic inverse dynamics with the
+        # applied inputs): measured 7.7e-4 N on 4.6 N, 5.4e-5 N m
+        tol = {"imu": 1e-4, "ft": 1e-3, "imu_l3": 3e-3, "dvl_ee": 1e-4, "ft_j2": 1e-3}.get(name.split(".")[0], 1e-5)
         assert np.abs(a - b).max() <= tol, name
         assert np.abs(b).max() > 0 or name.endswith(".altitude"), name  # (each measured something)
     for j, col in enumerate(("p_hat_1", "p_hat_2", "p_hat_3")):

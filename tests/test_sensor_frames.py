@@ -141,3 +141,62 @@ def test_vehicle_frames_keep_their_sensors_bit_for_bit(model):
     w = kin.to_sensor(imu.mount.R_vs, nu[None, :3])
     f = kin.to_sensor(imu.mount.R_vs, kin.specific_force(R[None], nu[None], nu_dot[None], imu.mount.r, G))
     assert np.array_equal(imu.truth(m), np.hstack([w, f]))
+
+
+@pytest.mark.parametrize("joint", [1, 2, 3, 4])
+def test_joint_force_torque_static_is_the_weight_beyond_and_the_load(model, joint):
+    """Vehicle and arm at rest, a load f_ee = [n_ee; f_ee] the end effector exerts on the
+    environment (last-link axes, eq. 30): a force/torque sensor at joint l (frame
+    alpha.link<l>, at r with axes R_vs in it) reads what links l..L exert on link l-1, the
+    weight minus buoyancy of those links (at their CoG and CoB) and the environment's
+    reaction -f_ee at the end effector, about its point, in its axes: to 1e-12 N (N m),
+    computed from the bodies' masses, volumes and poses alone."""
+    data = create_data(model)
+    pos, rpy = np.array([0.01, -0.02, 0.03]), [0.2, 0.4, -0.3]
+    ft = _sensor(model, {"type": "force_torque", "frame": f"alpha.link{joint}", "position": pos.tolist(),
+                         "rpy": rpy})
+    b = ft.mount.body
+    assert b == joint
+    q = np.array([0.3, 1.1, -0.4, 0.8])
+    p, R = np.array([1.0, -2.0, 5.0]), spatial.rot_from_rpy(0.1, -0.2, 0.4)
+    f_ee = np.array([[0.3, -0.1, 0.2, 1.5, -2.0, 4.0]])
+    m = Motion(p=p[None], R=R[None], nu=np.zeros((1, 6)), nu_dot=np.zeros((1, 6)), q=q[None], qd=np.zeros((1, 4)),
+               qdd=np.zeros((1, 4)))
+    m = Motion(**{**m.__dict__, "f_joint": kin.joint_wrenches(model, data, m, f_ee)})
+    y = ft.truth(m)[0]
+    k = forward_kinematics(model, data, p, spatial.rot_to_quat(R), np.zeros(6), q, np.zeros(4))
+    ez, o = np.array([0.0, 0.0, G]), k.p[b]
+    F, N = np.zeros(3), np.zeros(3)
+    for i in range(b, int(model.arm_hi[0])):
+        W, B = model.mass[i] * ez, -model.m_f[i] * ez  # weight at the CoG, buoyancy at the CoB (world)
+        F += W + B
+        N += np.cross(k.p[i] + k.R[i] @ model.r_g[i] - o, W) + np.cross(k.p[i] + k.R[i] @ model.r_b[i] - o, B)
+    L = int(model.arm_hi[0]) - 1
+    f_env = -k.R[L] @ f_ee[0, 3:]  # the environment's reaction on the end effector, world
+    F += f_env
+    N += np.cross(k.p[L] + k.R[L] @ model.r_ee[0] - o, f_env) - k.R[L] @ f_ee[0, :3]
+    Rs = k.R[b] @ ft.mount.R_vs
+    r_w = k.R[b] @ ft.mount.r
+    expect = np.concatenate([Rs.T @ F, Rs.T @ (N - np.cross(r_w, F))])
+    assert np.abs(y - expect).max() <= 1e-12
+    assert np.abs(F).max() > 0.1
+
+
+def test_joint_force_torque_of_the_end_joint_changes_by_the_load(model):
+    """At the last joint, the reading with a load minus the reading without is the
+    environment's reaction -f_ee carried from the end effector to the sensor (1e-12), and a
+    moving arm's reading differs from the static one (the links' inertia is in it)."""
+    data = create_data(model)
+    ft = _sensor(model, {"type": "force_torque", "frame": "alpha.link4"})
+    p, R, nu, nu_dot, q, qd, qdd = _trajectory(model, 0.3)
+    f_ee = np.array([[0.3, -0.1, 0.2, 1.5, -2.0, 4.0]])
+    base = Motion(p=p[None], R=R[None], nu=nu[None], nu_dot=nu_dot[None], q=q[None], qd=qd[None], qdd=qdd[None])
+    y = [ft.truth(Motion(**{**base.__dict__, "f_joint": kin.joint_wrenches(model, data, base, fe)}))[0]
+         for fe in (None, f_ee)]
+    r_ee = model.r_ee[0]
+    expect = np.concatenate([-f_ee[0, 3:], -f_ee[0, :3] - np.cross(r_ee, f_ee[0, 3:])])
+    assert np.abs((y[1] - y[0]) - expect).max() <= 1e-12
+    still = Motion(p=p[None], R=R[None], nu=np.zeros((1, 6)), nu_dot=np.zeros((1, 6)), q=q[None], qd=0 * qd[None],
+                   qdd=0 * qdd[None])
+    y_still = ft.truth(Motion(**{**still.__dict__, "f_joint": kin.joint_wrenches(model, data, still)}))[0]
+    assert np.abs(y[0] - y_still).max() > 1e-3

@@ -63,7 +63,11 @@ def navigation_system(scenario, board: PortBoard, paths: dict, *, vehicle: str =
             for port in ("q", "qd", "qdd"):
                 if not any(c.dst_var.startswith(f"{port}_{arm}_") for c in cons):
                     cons += board.connect(arm, port, NAME, f"{port}_{arm}")
-        if s.model.kind not in _ARM_KINDS:
+            if s.model.kind == "force_torque":  # at joint l: the arm unit's wrench through it (eq. 30)
+                l = body - int(m.arm_lo[int(m.arm_of[body])]) + 1
+                if not any(c.dst_var.startswith(f"F_{arm}_{l}_") for c in cons):
+                    cons += board.connect(arm, f"F{l}", NAME, f"F{l}_{arm}")
+        if s.model.kind not in _ARM_KINDS or body != 0:
             continue
         if refined:
             raise ValueError(f"{scenario.source}: sensors.{s.name}: a {s.model.kind} sensor reads an arm unit; the "

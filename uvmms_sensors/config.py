@@ -230,13 +230,14 @@ def read_sensors(rd, obj, model, step_size: float, path: str = "sensors") -> tup
             L = sl.stop - sl.start
             m = sm.Encoders(arm, sl, _axis(rd, simple, p, simple=True, period=T),
                             outputs=tuple(f"q_{j}" for j in range(1, L + 1)), units=("rad",) * L)
-        else:  # force_torque: at an arm's mounting frame
+        else:  # force_torque: at an arm's mounting frame, or at a joint (its link's frame)
             fname = mount.frame
-            if not fname.endswith(".base"):
-                rd.bad(f"{p}.frame", f"a force/torque sensor sits at an arm's mounting frame; expected one of "
-                                     f"{sorted(f for f in fr if f != 'vehicle')}, got {fname!r}")
+            ok = sorted(f for f in fr if f != "vehicle" and not f.endswith(".end_effector"))
+            if fname not in ok:
+                rd.bad(f"{p}.frame", f"a force/torque sensor sits at an arm's mounting frame or at a joint (its link's "
+                                     f"frame); expected one of {ok}, got {fname!r}")
                 continue
-            k = [a.name for a in model.spec.arms].index(fname[:-5])
+            k = [a.name for a in model.spec.arms].index(fname.rsplit(".", 1)[0])
             m = sm.ForceTorque(mount, k, _axis(rd, s.get("force"), f"{p}.force"),
                                _axis(rd, s.get("torque"), f"{p}.torque"))
         out.append(SensorSpec(name, m, timing))

@@ -33,6 +33,7 @@ class EstimatedFeedback:
         self.flow = flow  # a flow field the simulator samples (coarse.simulate's flow), or None
         self._kin = None
         self._need_w = any(s.model.kind == "force_torque" for s in nav.sensors.values())
+        self._need_f = any(s.model.kind == "force_torque" and s.model.mount.body != 0 for s in nav.sensors.values())
         self.log: list[dict] = []
         self._k_done = None
 
@@ -63,8 +64,15 @@ class EstimatedFeedback:
             if self._need_w:
                 self._sim.x = np.array(x, float)
                 w_arm = self._sim.reactions(inp)[None]
-        return Motion(p=x[SL_P][None], R=kin.rot_from_quat(x[SL_Q][None]), nu=x[SL_NU][None],
-                      nu_dot=nu_dot, q=x[sl_q(m.nq)][None], w_arm=w_arm, qd=x[sl_qd(m.nq)][None], qdd=qdd)
+        mo = Motion(p=x[SL_P][None], R=kin.rot_from_quat(x[SL_Q][None]), nu=x[SL_NU][None],
+                    nu_dot=nu_dot, q=x[sl_q(m.nq)][None], w_arm=w_arm, qd=x[sl_qd(m.nq)][None], qdd=qdd)
+        if inp is not None and self._need_f:  # the joints' wrenches with the inputs the simulator applies
+            from uvmms_physics.model import create_data
+
+            self._kin = self._kin or create_data(m)
+            mo = dataclasses.replace(mo, f_joint=kin.joint_wrenches(m, self._kin, mo, inp.f_ee, inp.fluid_velocity,
+                                                                    inp.fluid_acceleration))
+        return mo
 
     def __call__(self, t: float, x: np.ndarray) -> coarse.Inputs:
         k = int(round((t - self.t0) / self.h))

@@ -98,3 +98,21 @@ def link_motion(model, data, m) -> dict:
             out["nu_dot"][n, :, :3] = k.acceleration[:, :3]
             out["nu_dot"][n, :, 3:] = k.acceleration[:, 3:] - cross(w, v)
     return out
+
+
+def joint_wrenches(model, data, m, f_ee=None, fluid_velocity=None, fluid_acceleration=None) -> np.ndarray:
+    """(N, nb, 6) the wrench [n; f] through every joint onto its body, at O_l in body axes
+    (eq. 30, the Newton-Euler backward recursion; ``dynamics.inverse_dynamics``) of the
+    motion m (vehicle p, R, nu, nu_dot; the joints' q, qd, qdd), with the end-effector loads
+    f_ee (K, 6) and the fluid's velocity and acceleration (the model's current when None)."""
+    from uvmms_physics.dynamics import inverse_dynamics
+    from uvmms_physics import spatial
+
+    if m.q is None or m.qd is None or m.qdd is None or m.nu_dot is None:
+        raise ValueError("a joint's force/torque sensor needs the joints' q, qd, qdd and the vehicle's nu_dot")
+    out = np.empty((len(m.p), model.nb, 6))
+    for n in range(len(m.p)):
+        r = inverse_dynamics(model, data, m.p[n], spatial.rot_to_quat(m.R[n]), m.nu[n], m.q[n], m.qd[n],
+                             m.nu_dot[n], m.qdd[n], f_ee, fluid_velocity, fluid_acceleration)
+        out[n] = r.f
+    return out

@@ -321,9 +321,11 @@ class Encoders:
 
 @dataclass(frozen=True)
 class ForceTorque:
-    """Wrist force/torque sensor at an arm's mounting frame: the wrench the arm exerts on
-    the vehicle there, [f (N); n (N m)] in the sensor's axes, with noise and bias per
-    component (force and torque apart)."""
+    """Wrist force/torque sensor: at an arm's mounting frame (``mount.body`` 0) the wrench
+    the arm exerts on the vehicle there; at a link's frame O_l (``<arm>.link<l>``, body l)
+    the wrench transmitted at joint l, what the links l..L (and their load) exert on link
+    l-1: minus the Newton-Euler backward pass's f_l (eq. 30). [f (N); n (N m)] about the
+    sensor's point, in its axes, with noise and bias per component (force and torque apart)."""
 
     mount: Mount
     arm_index: int
@@ -338,7 +340,10 @@ class ForceTorque:
         return {"b_f": _bias0(self.force, 3), "b_n": _bias0(self.torque, 3)}
 
     def truth(self, m: Motion) -> np.ndarray:
-        w = m.w_arm[:, self.arm_index]  # [n; f] at O_0, vehicle axes
+        if self.mount.body != 0:  # at joint l: what links l..L exert on link l-1 (minus eq. 30's f_l), O_l, link axes
+            w = -m.f_joint[:, self.mount.body]
+        else:
+            w = m.w_arm[:, self.arm_index]  # [n; f] at O_0, vehicle axes
         n0, f0 = w[:, :3], w[:, 3:]
         n_r = n0 - kin.cross(np.broadcast_to(self.mount.r, f0.shape), f0)  # the moment about the sensor's origin
         return np.hstack([kin.to_sensor(self.mount.R_vs, f0), kin.to_sensor(self.mount.R_vs, n_r)])

@@ -56,6 +56,7 @@ class Navigation:
         if self._on_links and model is None:
             raise ValueError("navigation: sensors on links need the system's model")
         self._kin_data = None
+        self._joint_ft = any(s.model.kind == "force_torque" and s.model.mount.body != 0 for s in sensor_specs)
         self.sensors = {s.name: s.build(noise_on) for s in sensor_specs}
         self.estimator = estimator
         self.h = float(step_size)
@@ -118,14 +119,18 @@ class Navigation:
 
     def _with_links(self, motion: sm.Motion) -> sm.Motion:
         """``motion`` with every link's motion (``kinematics.link_motion``) when a sensor sits on a link."""
-        if not self._on_links or motion.links is not None:
+        if not self._on_links:
             return motion
         from uvmms_physics.model import create_data
 
-        from .kinematics import link_motion
+        from .kinematics import joint_wrenches, link_motion
 
         self._kin_data = self._kin_data or create_data(self.model)
-        return dataclasses.replace(motion, links=link_motion(self.model, self._kin_data, motion))
+        if motion.links is None:
+            motion = dataclasses.replace(motion, links=link_motion(self.model, self._kin_data, motion))
+        if self._joint_ft and motion.nu_dot is not None and motion.f_joint is None:  # (the model's current, no load)
+            motion = dataclasses.replace(motion, f_joint=joint_wrenches(self.model, self._kin_data, motion))
+        return motion
 
     def _update(self, s) -> float:
         m, f, d = s.model, self.filter, s.timing.delay

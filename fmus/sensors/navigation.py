@@ -6,7 +6,9 @@ the monolithic reference runs.
 Inputs: the vehicle's p, Q, nu (the true state at t_k) and nu_dot (its acceleration with
 the inputs of the coming step); with joint encoders on an arm its joint positions
 ``q_<arm>_*``, with a force/torque sensor its reaction wrench ``w_<arm>_*`` (at A_k, A_k
-axes, as the arm unit outputs it, with the coming step's inputs). Outputs at t_k: the estimate p_hat, Q_hat, nu_hat (ports
+axes, as the arm unit outputs it, with the coming step's inputs) or, at joint l, the wrench
+through that joint ``F_<arm>_<l>_*`` (the arm unit's F_<l>); with sensors on its links its
+``qd_<arm>_*`` and ``qdd_<arm>_*`` too. Outputs at t_k: the estimate p_hat, Q_hat, nu_hat (ports
 of the vehicle's kinds: a controller reads them in place of the vehicle's), rpy_hat, the
 standard deviations std_*, and every measurement ``<sensor>_<value>`` as it is out at t_k.
 The estimate depends on p, Q, nu only: the IMU's sample of tick k is taken in the step
@@ -30,8 +32,22 @@ def _arms_measured(spec, model) -> tuple[list[str], list[str], list[str]]:
     on = sorted({names[int(model.arm_of[s.model.mount.body])] for s in spec.sensors
                  if getattr(getattr(s.model, "mount", None), "body", 0) != 0}, key=names.index)
     enc = sorted({s.model.arm for s in spec.sensors if s.model.kind == "encoders"} | set(on), key=names.index)
-    ft = sorted({names[s.model.arm_index] for s in spec.sensors if s.model.kind == "force_torque"}, key=names.index)
+    ft = sorted({names[s.model.arm_index] for s in spec.sensors if s.model.kind == "force_torque"
+                 and s.model.mount.body == 0}, key=names.index)  # (at a joint: from the arm's q, qd, qdd)
     return enc, ft, on
+
+
+def _joints_measured(spec, model) -> list[tuple[str, int]]:
+    """(arm, joint l) of every force/torque sensor at a joint (its link's frame): the arm unit's F<l> in."""
+    names = [a.name for a in model.spec.arms]
+    out = []
+    for s in spec.sensors:
+        b = s.model.mount.body if s.model.kind == "force_torque" else 0
+        if b:
+            k = int(model.arm_of[b])
+            if (names[k], b - int(model.arm_lo[k]) + 1) not in out:
+                out.append((names[k], b - int(model.arm_lo[k]) + 1))
+    return out
 
 
 def _suite(d: dict):
@@ -83,6 +99,10 @@ def navigation_table(d: dict) -> Table:
             t.add(f"qdd_{a}", [f"qdd_{a}_{l}" for l in range(1, len(qu) + 1)], "input", [u + "/s2" for u in qu],
                   f"joint accelerations of arm {a} with the coming step's inputs (IMUs on its links)",
                   kind="joint_acceleration", frame="none")
+    for a, l in _joints_measured(spec, model):
+        t.add(f"F{l}_{a}", [f"F_{a}_{l}_{i}" for i in range(1, 7)], "input", WRENCH,
+              f"wrench through joint {l} of arm {a} on link {l} [n; f], link axes (eq. 30; the arm unit's F_{l})",
+              kind="wrench", frame="link")
     for a in ft:
         t.add(f"w_{a}", [f"w_{a}_{i}" for i in range(1, 7)], "input", WRENCH,
               f"reaction wrench of arm {a} on the vehicle at A, A axes [n; f] (the arm unit's w)", kind="wrench",
@@ -142,6 +162,9 @@ class NavigationSlave(BulkSlave):
         self._qd, self._qdd = np.zeros(self.model.nq), np.zeros(self.model.nq)
         self._w = np.zeros((1, len(names), 6))
         self._arm_index = {a: names.index(a) for a in self._enc + self._ft}
+        self._joints = [(a, l, int(self.model.arm_lo[names.index(a)]) + l - 1) for a, l in
+                        _joints_measured(spec, self.model)]
+        self._fj = np.zeros((1, self.model.nb, 6))
         self.nav = dataclasses.replace(spec, sensors=tuple(sensors), estimator=est).build(
             np.asarray(d["x0"], float), h)
 
@@ -166,7 +189,12 @@ class NavigationSlave(BulkSlave):
                 k = self._arm_index[a]
                 self._w[0, k] = self.model.XA[k].T @ self.g(f"w_{a}")
             w_arm = self._w.copy()
-        return Motion(p=self.g("p").copy()[None], R=rot_from_quat((Q / n)[None]), nu=self.g("nu").copy()[None],
+        f_joint = None
+        if with_acc and self._joints:
+            for a, l, b in self._joints:
+                self._fj[0, b] = self.g(f"F{l}_{a}")
+            f_joint = self._fj.copy()
+        return Motion(f_joint=f_joint, p=self.g("p").copy()[None], R=rot_from_quat((Q / n)[None]), nu=self.g("nu").copy()[None],
                       nu_dot=self.g("nu_dot").copy()[None] if with_acc else None, q=self._q.copy()[None], w_arm=w_arm,
                       qd=self._qd.copy()[None], qdd=self._qdd.copy()[None] if with_acc else None)
 
