@@ -92,6 +92,15 @@ CASES = [
     (_set("vehicle_controller.feedback", "measured"), "vehicle_controller.feedback",
      ["unknown value 'measured'", "'estimated'"]),
     (_drop("sensors"), "vehicle_controller.feedback", ["needs sensors"]),
+    # sensors on links (frames <arm>.link<l>, <arm>.end_effector)
+    (_set("sensors.dvl.frame", "alpha.link5"), "sensors.dvl.frame",
+     ["unknown frame 'alpha.link5'", "'alpha.link4'", "'alpha.end_effector'"]),
+    (_set("sensors.imu.frame", "alpha.link2"), "estimator.imu", ["moving link", "'alpha.link2'", "fixed on the vehicle"]),
+    (lambda d: (_set("sensors.dvl.frame", "alpha.end_effector")(d), _set("estimator", {"aiding": ["dvl"]})(d)),
+     "estimator.aiding[0]",
+     ["'dvl'", "moving link", "'alpha.end_effector'"]),
+    (_set("sensors.ft", {"type": "force_torque", "frame": "alpha.end_effector"}), "sensors.ft.frame",
+     ["or at a joint", "'alpha.link4'", "got 'alpha.end_effector'"]),
 ]
 
 
@@ -102,6 +111,16 @@ def test_bad_sensor_input_names_file_and_field(edit, field, words):
     assert msgs, f"no problem at {field}: {problems}"
     for w in words:
         assert w in msgs[0], (w, msgs[0])
+
+
+def test_a_dvl_on_a_link_is_no_default_aiding_sensor():
+    """Without an ``aiding`` list the filter is aided by the sensors fixed on the vehicle only."""
+    d = _base()
+    d["sensors"]["dvl_ee"] = {"type": "dvl", "frame": "alpha.end_effector"}
+    d["sensors"]["dvl"]["frame"] = "alpha.base"
+    sc = parse_scenario(d, SRC, base_dir=ROOT / "scenarios")
+    assert sc.navigation.estimator.aiding == ("dvl", "depth", "compass", "usbl")
+    assert [s.model.mount.body for s in sc.navigation.sensors if s.name == "dvl_ee"] == [4]
 
 
 def test_good_default_suite_parses():

@@ -298,9 +298,9 @@ def read_navigation(rd, top: dict, model, step_size: float) -> NavigationSpec | 
         return NavigationSpec(sensors, None, data, model)
     e = rd.mapping({} if est_obj is None else est_obj, "estimator", (), _EST_KEYS) or {}
     by_type = {}
-    for s in sensors:  # (the defaults: the first of each type fixed on the vehicle)
-        if getattr(getattr(s.model, "mount", None), "body", 0) == 0:
-            by_type.setdefault(s.model.kind, s.name)
+    for s in sorted(sensors, key=lambda s: getattr(getattr(s.model, "mount", None), "body", 0) != 0):
+        by_type.setdefault(s.model.kind, s.name)  # (the defaults: the first of each type, on the vehicle first)
+    on_links = {s.name for s in sensors if getattr(getattr(s.model, "mount", None), "body", 0) != 0}
     names = {s.name: s for s in sensors}
     imu = e.get("imu", by_type.get("imu"))
     if imu not in names or names[imu].model.kind != "imu":
@@ -310,7 +310,7 @@ def read_navigation(rd, top: dict, model, step_size: float) -> NavigationSpec | 
     if names[imu].model.mount.body != 0:
         rd.bad("estimator.imu", f"the filter's IMU {imu!r} sits on {names[imu].model.mount.frame!r}, a moving link; "
                                 "the filter's IMU must be fixed on the vehicle (frame vehicle or <arm>.base)")
-    aiding = e.get("aiding", [by_type[t] for t in AIDING_TYPES if t in by_type])
+    aiding = e.get("aiding", [by_type[t] for t in AIDING_TYPES if t in by_type and by_type[t] not in on_links])
     if not isinstance(aiding, list) or not all(isinstance(a, str) for a in aiding):
         rd.bad("estimator.aiding", f"expected a list of sensor names, got {aiding!r}")
         aiding = []
