@@ -69,6 +69,11 @@ def unit_specs() -> dict:
     for kind, scen in (("current", "bluerov2_station_keeping.yaml"), ("thrusters", "bluerov2_t200_steps.yaml"),
                        ("fluid", "bluerov2_waves.yaml")):
         out[kind] = next(u for u in controller_units(load_scenario(ROOT / "scenarios" / scen)) if u.kind == kind)
+    from uvmms_cosim import sensor_wiring  # the sensors and the estimator of the estimated station keeping
+
+    nav = load_scenario(ROOT / "scenarios" / "bluerov2_station_keeping_estimated.yaml")
+    out["navigation"] = next(u for u in sensor_wiring.with_navigation(controller_units(nav), nav)
+                             if u.kind == "navigation")
     return out
 
 

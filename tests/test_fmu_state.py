@@ -15,6 +15,7 @@ Exactness: the state is the Real buffer, the Integer values, the time and the un
 state as float64 arrays; restoring it and stepping again repeats the same floating-point
 operations on the same numbers, so the outputs agree bit for bit (no tolerance)."""
 import ast
+import math
 import pickle
 import shutil
 import sysconfig
@@ -228,3 +229,40 @@ def test_no_pickle_on_the_state_path():
         names = {a.name for n in ast.walk(tree) if isinstance(n, (ast.Import, ast.ImportFrom)) for a in n.names}
         mods = {n.module for n in ast.walk(tree) if isinstance(n, ast.ImportFrom)}
         assert "pickle" not in names | mods, rel
+
+
+def test_nested_unit_state_packs_to_float64_and_back_exactly():
+    """A unit's own nested state (the navigation unit's: generator states with 128-bit
+    integers, per-sensor queues, the filter's history) as one float64 array and back: the
+    same values and types bit for bit (a NaN's payload and -0.0 included); every malformed
+    buffer is StateRejected, never anything built but the listed types."""
+    from collections import deque
+
+    from fmus.common import fmu_state as fs
+
+    nan = np.frombuffer(np.array([0x7FF8000000000123], dtype="<u8").tobytes(), dtype="<f8")
+    tree = {"rng": {"bit_generator": "PCG64", "state": {"state": 2 ** 127 + 12345, "inc": -(2 ** 100)}},
+            "queue": deque([(3, np.array([1.5, -0.0])), (4, np.arange(6, dtype=np.int64).reshape(2, 3))]),
+            "flags": [True, False, None], "x": -0.0, "nan": nan, "mask": np.array([True, False]), "k": 0,
+            "name": "dvl\u00e9", "empty": {}, "none_list": []}
+    packed = fs.pack_tree(tree)
+    assert packed.dtype == np.dtype("<f8") and packed.ndim == 1
+    back = fs.unpack_tree(packed)
+    assert back["rng"] == tree["rng"] and back["flags"] == [True, False, None] and back["k"] == 0
+    assert back["name"] == "dvl\u00e9" and back["empty"] == {} and back["none_list"] == []
+    assert math.copysign(1.0, back["x"]) == -1.0
+    assert back["nan"].tobytes() == nan.tobytes() and back["mask"].dtype == bool
+    (k0, y0), (k1, y1) = back["queue"]
+    assert (k0, k1) == (3, 4) and y0.tobytes() == tree["queue"][0][1].tobytes() and y1.dtype == np.int64
+    assert y1.shape == (2, 3) and np.array_equal(y1, np.arange(6).reshape(2, 3))
+    assert fs.pack_tree(back).tobytes() == packed.tobytes()  # packing the read-back value gives the same bytes
+    raw = packed.tobytes()
+    bad = {"truncated": raw[:-16], "long": raw[:8] + b"\xff" * 8 + raw[16:], "tag": raw[:8] + b"Z" + raw[9:],
+           "short": b"\x01"}
+    for what, data in bad.items():
+        data += b"\0" * (-len(data) % 8)
+        with pytest.raises(fs.StateRejected):
+            fs.unpack_tree(np.frombuffer(data, dtype="<f8"))
+    for thing in (object(), {1: 2}, np.array(["a"])):
+        with pytest.raises(ValueError):
+            fs.pack_tree(thing)

@@ -17,6 +17,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from ..common import fmu_state
 from ..common.input_checks import bad_quaternion
 from ..common.slave import BulkSlave, UnitError
 from ..common.variables import SPATIAL_ACC, TWIST, WRENCH, Table
@@ -183,15 +184,17 @@ class NavigationSlave(BulkSlave):
 
         nav = self.nav
         f = nav.filter
-        return {"sensors": {n: s.get_state() for n, s in nav.sensors.items()}, "k": nav.k,
+        tree = {"sensors": {n: s.get_state() for n, s in nav.sensors.items()}, "k": nav.k,
                 "imu_last": None if nav._imu_last is None else nav._imu_last.copy(),
                 "nis": copy.deepcopy(nav.nis),
                 "filter": None if f is None else (f.p.copy(), f.v.copy(), f.Q.copy(), f.b_a.copy(), f.b_g.copy(),
                                                   f.P.copy(), f.w.copy(), copy.deepcopy(list(f.history)))}
+        return [fmu_state.pack_tree(tree)]  # nested values as one float64 array: serialisable, no pickle
 
     def restore_extra_state(self, s):
         if s is None:
             return
+        s = fmu_state.unpack_tree(s[0])
         import copy
         from collections import deque
 
