@@ -1,0 +1,392 @@
+"""A lumped-mass tether: N straight elastic segments between N + 1 nodes.
+
+The model of Buckham et al. (lumped-mass cable, "Development of a finite element cable
+model for use in low-tension dynamics simulation", J. Appl. Mech. 2004) and of Hall and
+Goupee's MoorDyn (Ocean Eng. 2015), with OrcaFlex's names for the terms:
+
+* node 0 is the surface point (fixed, or moving with a prescribed velocity), node N the
+  attachment on the vehicle; nodes 1 .. N-1 are free point masses;
+* segment j (nodes j, j+1) has unstretched length l0 = L / N, stretched length l, unit
+  tangent t = (x_{j+1} - x_j) / l, strain eps = (l - l0) / l0 and tension
+  T = max(0, EA eps + c eps_dot) when l > l0, else 0 (slack never pushes);
+* each node carries half of each adjacent segment: mass mu l0, weight mu l0 g and
+  buoyancy rho A l0 g (A: displaced volume per length), the Morison drag of the segment
+  in the flow v_f (relative velocity v_r = v_f - (v_j + v_{j+1}) / 2 split into normal
+  v_n and tangential v_t parts):  f_d = 1/2 rho d l (C_dn |v_n| v_n + pi C_dt |v_t| v_t),
+  and its added mass  rho (pi d^2 / 4) l0 (C_an (I - t t^T) + C_at t t^T);
+* world frame NED (z down, gravity +z), SI units.
+
+One implementation serves the tether FMU (``fmus/environment/tether.py``), the monolithic
+reference (``uvmms_control.environment_step``) and the tests. The model (``TetherModel``,
+frozen, validated once) is apart from the state (``TetherData``: node positions and
+velocities). The integrator is explicit leapfrog (kick-drift-kick, symplectic for the
+conservative part) with a fixed substep below the axial wave's stability limit l0 / c,
+c = sqrt(EA / mu).
+
+The flow enters as one velocity (3,) per node (``v_f`` of shape (N+1, 3)): a uniform
+current today; a flow field evaluated at the node positions plugs into the same argument.
+"""
+from __future__ import annotations
+
+import dataclasses
+import math
+
+import numpy as np
+
+from uvmms_physics._jit import njit
+
+
+@dataclasses.dataclass(frozen=True)
+class TetherModel:
+    """Parameters of the cable (SI). ``validate()`` lists every problem as (field, message)."""
+
+    length: float  # m, unstretched length L
+    n_segments: int  # N
+    EA: float  # N, axial stiffness
+    damping: float = 0.0  # N s, axial damping c (tension c * strain rate)
+    mass_per_length: float = 0.1  # kg/m, mu
+    volume_per_length: float = 0.0  # m^3/m, A (displaced volume per unstretched length)
+    diameter: float = 0.01  # m, d: drag and added-mass reference
+    Cdn: float = 1.2  # normal drag coefficient (on d l)
+    Cdt: float = 0.008  # tangential drag coefficient (on pi d l)
+    Can: float = 1.0  # normal added-mass coefficient (on rho pi d^2/4)
+    Cat: float = 0.0  # tangential added-mass coefficient
+    fluid_density: float = 1000.0  # kg/m^3
+    gravity: float = 9.81  # m/s^2
+    substep: float = 0.0  # s, integration substep; 0: 0.5 * the stability limit (``stable_substep``)
+
+    @property
+    def l0(self) -> float:
+        return self.length / self.n_segments
+
+    @property
+    def wave_speed(self) -> float:
+        """c = sqrt(EA / mu) (m/s): the axial wave speed in unstretched arc length."""
+        return math.sqrt(self.EA / self.mass_per_length)
+
+    @property
+    def wet_weight_per_length(self) -> float:
+        """w = (mu - rho A) g (N/m), positive when the cable sinks."""
+        return (self.mass_per_length - self.fluid_density * self.volume_per_length) * self.gravity
+
+    def stable_substep(self) -> float:
+        """The largest stable leapfrog substep (s): the highest axial mode of the chain has
+        omega = 2 sqrt(k / m) = 2 c / l0 (k = EA / l0, m = mu l0) and leapfrog needs
+        omega dt < 2; the axial damping's rate 4 c_d / (mu l0^2) bounds it too."""
+        dt = self.l0 / self.wave_speed
+        if self.damping > 0:
+            dt = min(dt, self.mass_per_length * self.l0 ** 2 / (2.0 * self.damping))
+        return dt
+
+    def dt(self) -> float:
+        return self.substep if self.substep > 0 else 0.5 * self.stable_substep()
+
+    def validate(self) -> list[tuple[str, str]]:
+        p = []
+        for name in ("length", "EA", "mass_per_length", "diameter", "fluid_density"):
+            v = getattr(self, name)
+            if not (isinstance(v, (int, float)) and math.isfinite(v) and v > 0):
+                p.append((name, f"expected a positive number, got {v!r}"))
+        for name in ("damping", "volume_per_length", "Cdn", "Cdt", "Can", "Cat", "gravity", "substep"):
+            v = getattr(self, name)
+            if not (isinstance(v, (int, float)) and math.isfinite(v) and v >= 0):
+                p.append((name, f"expected a number >= 0, got {v!r}"))
+        if not (isinstance(self.n_segments, int) and not isinstance(self.n_segments, bool) and self.n_segments >= 1):
+            p.append(("segments", f"expected a whole number >= 1, got {self.n_segments!r}"))
+        if not p and self.substep > self.stable_substep():
+            p.append(("substep", f"{self.substep:g} s exceeds the stability limit {self.stable_substep():.3g} s "
+                                 "(l0 / sqrt(EA / mu))"))
+        return p
+
+    def params(self) -> np.ndarray:
+        """The kernel's parameter vector (see ``_forces``)."""
+        return np.array([self.l0, self.EA, self.damping, self.mass_per_length, self.volume_per_length,
+                         self.diameter, self.Cdn, self.Cdt, self.Can, self.Cat, self.fluid_density, self.gravity])
+
+
+@dataclasses.dataclass
+class TetherData:
+    """State and workspace: node positions x (N+1, 3) m and velocities v (N+1, 3) m/s,
+    world NED; segment tensions T (N,) N and node forces f (N+1, 3) N of the last
+    evaluation (f[0]: the cable's force on the anchor, f[N]: on the attachment)."""
+
+    x: np.ndarray
+    v: np.ndarray
+    a: np.ndarray
+    f: np.ndarray
+    T: np.ndarray
+
+
+def create_data(model: TetherModel, x0=None) -> TetherData:
+    n = model.n_segments + 1
+    x = np.zeros((n, 3)) if x0 is None else np.array(x0, dtype=float).reshape(n, 3)
+    return TetherData(x=x, v=np.zeros((n, 3)), a=np.zeros((n, 3)), f=np.zeros((n, 3)), T=np.zeros(n - 1))
+
+
+@njit
+def _forces(x, v, vf, prm, f, a, T):
+    """Node forces f (N+1, 3) N, accelerations a of the free nodes 1..N-1 (m/s^2) and
+    segment tensions T (N,) N at positions x and velocities v (N+1, 3), flow vf (N+1, 3).
+    prm = [l0, EA, c, mu, A, d, Cdn, Cdt, Can, Cat, rho, g]."""
+    l0, EA, cd, mu, A, d, Cdn, Cdt, Can, Cat, rho, g = (prm[0], prm[1], prm[2], prm[3], prm[4], prm[5],
+                                                        prm[6], prm[7], prm[8], prm[9], prm[10], prm[11])
+    n = x.shape[0]
+    ns = n - 1
+    M = np.zeros((n, 6))  # symmetric 3x3 node mass matrices: xx yy zz xy xz yz
+    half_w = 0.5 * (mu - rho * A) * l0 * g
+    half_m = 0.5 * mu * l0
+    am = 0.5 * rho * math.pi * d * d * 0.25 * l0
+    for i in range(n):
+        f[i, 0] = 0.0
+        f[i, 1] = 0.0
+        f[i, 2] = 0.0
+    for j in range(ns):
+        dx = x[j + 1, 0] - x[j, 0]
+        dy = x[j + 1, 1] - x[j, 1]
+        dz = x[j + 1, 2] - x[j, 2]
+        ll = math.sqrt(dx * dx + dy * dy + dz * dz)
+        tx, ty, tz = dx / ll, dy / ll, dz / ll
+        ten = 0.0
+        if ll > l0:  # eq. tension: T = EA eps + c eps_dot, never compressive
+            rate = (tx * (v[j + 1, 0] - v[j, 0]) + ty * (v[j + 1, 1] - v[j, 1]) + tz * (v[j + 1, 2] - v[j, 2])) / l0
+            ten = EA * (ll - l0) / l0 + cd * rate
+            if ten < 0.0:
+                ten = 0.0
+        T[j] = ten
+        # Morison drag on the segment, half to each node
+        rx = vf[j, 0] * 0.5 + vf[j + 1, 0] * 0.5 - 0.5 * (v[j, 0] + v[j + 1, 0])
+        ry = vf[j, 1] * 0.5 + vf[j + 1, 1] * 0.5 - 0.5 * (v[j, 1] + v[j + 1, 1])
+        rz = vf[j, 2] * 0.5 + vf[j + 1, 2] * 0.5 - 0.5 * (v[j, 2] + v[j + 1, 2])
+        vt = rx * tx + ry * ty + rz * tz
+        nx, ny, nz = rx - vt * tx, ry - vt * ty, rz - vt * tz
+        vn = math.sqrt(nx * nx + ny * ny + nz * nz)
+        kn = 0.25 * rho * d * ll * Cdn * vn
+        kt = 0.25 * rho * d * ll * math.pi * Cdt * abs(vt)
+        fx = ten * tx + kn * nx + kt * vt * tx
+        fy = ten * ty + kn * ny + kt * vt * ty
+        fz = ten * tz + kn * nz + kt * vt * tz
+        f[j, 0] += fx
+        f[j, 1] += fy
+        f[j, 2] += fz + half_w
+        f[j + 1, 0] += -ten * tx + kn * nx + kt * vt * tx
+        f[j + 1, 1] += -ten * ty + kn * ny + kt * vt * ty
+        f[j + 1, 2] += -ten * tz + kn * nz + kt * vt * tz + half_w
+        # added mass of the segment, half to each node
+        an, at = am * Can, am * Cat
+        da = at - an
+        for k in (j, j + 1):
+            M[k, 0] += half_m + an + da * tx * tx
+            M[k, 1] += half_m + an + da * ty * ty
+            M[k, 2] += half_m + an + da * tz * tz
+            M[k, 3] += da * tx * ty
+            M[k, 4] += da * tx * tz
+            M[k, 5] += da * ty * tz
+    for i in range(1, n - 1):  # a = M^-1 f (3x3 symmetric, by cofactors)
+        m00, m11, m22, m01, m02, m12 = M[i, 0], M[i, 1], M[i, 2], M[i, 3], M[i, 4], M[i, 5]
+        c00 = m11 * m22 - m12 * m12
+        c01 = m02 * m12 - m01 * m22
+        c02 = m01 * m12 - m02 * m11
+        c11 = m00 * m22 - m02 * m02
+        c12 = m01 * m02 - m00 * m12
+        c22 = m00 * m11 - m01 * m01
+        det = m00 * c00 + m01 * c01 + m02 * c02
+        a[i, 0] = (c00 * f[i, 0] + c01 * f[i, 1] + c02 * f[i, 2]) / det
+        a[i, 1] = (c01 * f[i, 0] + c11 * f[i, 1] + c12 * f[i, 2]) / det
+        a[i, 2] = (c02 * f[i, 0] + c12 * f[i, 1] + c22 * f[i, 2]) / det
+    a[0, 0] = a[0, 1] = a[0, 2] = 0.0
+    a[n - 1, 0] = a[n - 1, 1] = a[n - 1, 2] = 0.0
+
+
+@njit
+def _advance(x, v, a, f, T, vf, prm, p0, v0, pN, vN, h, n_sub):
+    """n_sub leapfrog substeps of length h (kick-drift-kick); node 0 moves from p0 at v0,
+    node N from pN at vN (linear over the interval). Ends with x, v, a, f, T at the end."""
+    n = x.shape[0]
+    for c in range(3):
+        x[0, c], v[0, c], x[n - 1, c], v[n - 1, c] = p0[c], v0[c], pN[c], vN[c]
+    _forces(x, v, vf, prm, f, a, T)
+    for s in range(n_sub):
+        tau = (s + 1) * h
+        for i in range(1, n - 1):
+            for c in range(3):
+                v[i, c] += 0.5 * h * a[i, c]
+                x[i, c] += h * v[i, c]
+        for c in range(3):
+            x[0, c] = p0[c] + tau * v0[c]
+            x[n - 1, c] = pN[c] + tau * vN[c]
+        _forces(x, v, vf, prm, f, a, T)  # velocity terms at the half-kicked velocities
+        for i in range(1, n - 1):
+            for c in range(3):
+                v[i, c] += 0.5 * h * a[i, c]
+    _forces(x, v, vf, prm, f, a, T)
+
+
+def evaluate(model: TetherModel, data: TetherData, v_f) -> TetherData:
+    """Forces, accelerations and tensions at the data's state (written into ``data``)."""
+    _forces(data.x, data.v, _flow(model, v_f), model.params(), data.f, data.a, data.T)
+    return data
+
+
+def _flow(model: TetherModel, v_f) -> np.ndarray:
+    vf = np.asarray(v_f, dtype=float)
+    if vf.shape == (3,):  # a uniform current: the seam where a flow field per node plugs in
+        vf = np.broadcast_to(vf, (model.n_segments + 1, 3))
+    return np.ascontiguousarray(vf)
+
+
+def advance(model: TetherModel, data: TetherData, dt: float, *, anchor, anchor_velocity, attachment,
+            attachment_velocity, v_f) -> TetherData:
+    """Advance the cable by dt (s) with node 0 at ``anchor`` (3,) m moving at
+    ``anchor_velocity`` (3,) m/s and node N at ``attachment`` (3,) moving at
+    ``attachment_velocity`` (both linear over the interval, as held inputs of a
+    co-simulation step), in the flow v_f ((3,) uniform or (N+1, 3) per node, m/s).
+    Substeps: ceil(dt / model.dt()) of equal length."""
+    n_sub = max(1, int(math.ceil(dt / model.dt() - 1e-9)))
+    _advance(data.x, data.v, data.a, data.f, data.T, _flow(model, v_f), model.params(),
+             np.asarray(anchor, float), np.asarray(anchor_velocity, float), np.asarray(attachment, float),
+             np.asarray(attachment_velocity, float), dt / n_sub, n_sub)
+    return data
+
+
+def set_ends(model: TetherModel, data: TetherData, anchor, attachment, v_f,
+             anchor_velocity=(0.0, 0.0, 0.0), attachment_velocity=(0.0, 0.0, 0.0)) -> TetherData:
+    """Put the end nodes at ``anchor`` / ``attachment`` (3,) m and evaluate the forces there."""
+    data.x[0], data.x[-1] = anchor, attachment
+    data.v[0], data.v[-1] = anchor_velocity, attachment_velocity
+    return evaluate(model, data, v_f)
+
+
+def energy(model: TetherModel, data: TetherData) -> float:
+    """Mechanical energy (J) of the free nodes: kinetic (node masses, plus the added mass
+    when it is isotropic, C_an = C_at), gravity-buoyancy potential (NED: -w l0 z) and elastic
+    1/2 (EA / l0) (l - l0)^2 of the taut segments."""
+    m = model.mass_per_length * model.l0
+    if model.Can == model.Cat:
+        m += model.fluid_density * math.pi * model.diameter ** 2 / 4 * model.l0 * model.Can
+    x, v = data.x, data.v
+    ke = 0.5 * m * float(np.sum(v[1:-1] ** 2))
+    w = model.wet_weight_per_length * model.l0
+    pe = -w * (float(np.sum(x[1:-1, 2])) + 0.5 * (x[0, 2] + x[-1, 2]))
+    ll = np.linalg.norm(np.diff(x, axis=0), axis=1)
+    s = np.maximum(ll - model.l0, 0.0)
+    return ke + pe + 0.5 * model.EA / model.l0 * float(np.sum(s * s))
+
+
+def end_force(data: TetherData) -> np.ndarray:
+    """The cable's force (3,) N, world, on the attachment (node N) at the last evaluation."""
+    return data.f[-1].copy()
+
+
+def static_shape(model: TetherModel, anchor, attachment, v_f=(0.0, 0.0, 0.0), x_guess=None,
+                 tol: float = 1e-9, max_iter: int = 200) -> np.ndarray:
+    """The equilibrium node positions (N+1, 3) m of the cable at rest between ``anchor`` and
+    ``attachment`` in the steady flow v_f (the flow's drag on the resting cable): Newton's
+    method with backtracking on the free nodes' force balance (the kernel's forces; the
+    Jacobian: each segment's stiffness (EA/l0) t t^T + (T/l)(I - t t^T) and its drag's
+    derivative by differences), started from a parabola of the cable's length sagging
+    along the load. ValueError when it does not converge (a cable with no load and slack
+    has no unique equilibrium)."""
+    n = model.n_segments + 1
+    nf = n - 2
+    pa, pb = np.asarray(anchor, float), np.asarray(attachment, float)
+    vf = _flow(model, v_f)
+    data = create_data(model)
+    x = np.array(_sag_guess(model, pa, pb, vf) if x_guess is None else x_guess, dtype=float)
+    x[0], x[-1] = pa, pb
+    prm = model.params()
+    if nf == 0:
+        return x
+
+    def resid(xx):
+        data.x[:] = xx
+        data.v[:] = 0.0
+        _forces(data.x, data.v, vf, prm, data.f, data.a, data.T)
+        return data.f[1:-1].ravel().copy()
+
+    def seg_drag(d):  # (N, 3) drag on each resting segment of chord d
+        ll = np.linalg.norm(d, axis=1)[:, None]
+        t = d / ll
+        vr = 0.5 * (vf[:-1] + vf[1:])
+        vt = np.sum(vr * t, axis=1)[:, None]
+        vn = vr - vt * t
+        return 0.5 * model.fluid_density * model.diameter * ll * (
+            model.Cdn * np.linalg.norm(vn, axis=1)[:, None] * vn + math.pi * model.Cdt * np.abs(vt) * vt * t)
+
+    thr = tol * max(1.0, 0.1 * model.EA)  # N: a thousandth of a micro-strain's tension at the default tol
+    r = resid(x)
+    for _ in range(max_iter):
+        if np.max(np.abs(r)) < thr:
+            break
+        d = np.diff(x, axis=0)
+        ll = np.linalg.norm(d, axis=1)
+        t = d / ll[:, None]
+        ten = np.where(ll > model.l0, model.EA * (ll - model.l0) / model.l0, 0.0)
+        K = ((np.where(ll > model.l0, model.EA / model.l0, 1e-6 * model.EA / model.l0))[:, None, None]
+             * t[:, :, None] * t[:, None, :] + (ten / ll)[:, None, None] * (np.eye(3) - t[:, :, None] * t[:, None, :]))
+        g0 = seg_drag(d)
+        eps = 1e-7 * max(model.l0, 1e-3)
+        for c in range(3):  # dF/dd of the segment force on node j: K + D/2 (drag split half-half)
+            dp = d.copy()
+            dp[:, c] += eps
+            K[:, :, c] += 0.5 * (seg_drag(dp) - g0) / eps
+        J = np.zeros((3 * nf, 3 * nf))
+        for j in range(n - 1):  # segment j: nodes j, j+1 (free node i sits at rows 3(i-1))
+            A = K[j]  # d(load on node j)/dd = spring + drag/2
+            B = A - 2.0 * _spring_k(model, ll[j], t[j], ten[j])  # d(load on node j+1)/dd = -spring + drag/2
+            for (node, Md) in ((j, A), (j + 1, B)):
+                if 1 <= node <= n - 2:
+                    r0 = 3 * (node - 1)
+                    if 1 <= j + 1 <= n - 2:
+                        J[r0:r0 + 3, 3 * j:3 * j + 3] += Md
+                    if 1 <= j <= n - 2:
+                        J[r0:r0 + 3, 3 * (j - 1):3 * (j - 1) + 3] -= Md
+        try:
+            dx = -np.linalg.solve(J, r)
+        except np.linalg.LinAlgError:
+            dx = -np.linalg.lstsq(J, r, rcond=None)[0]
+        lam, rn = 1.0, np.linalg.norm(r)
+        while lam > 1e-6:
+            xt = x.copy()
+            xt[1:-1] += lam * dx.reshape(nf, 3)
+            rt = resid(xt)
+            if np.all(np.isfinite(rt)) and np.linalg.norm(rt) < rn:
+                break
+            lam *= 0.5
+        x, r = xt, rt
+    res = float(np.max(np.abs(r)))
+    if not np.isfinite(res) or res > 100.0 * thr:
+        raise ValueError(f"tether: no static equilibrium found (largest force residual {res:.3g} N)")
+    return x
+
+
+def _spring_k(model, ll, t, ten):
+    kt = model.EA / model.l0 if ll > model.l0 else 1e-6 * model.EA / model.l0
+    return kt * np.outer(t, t) + ten / ll * (np.eye(3) - np.outer(t, t))
+
+
+def _sag_guess(model, pa, pb, vf) -> np.ndarray:
+    """A parabola of arc length ~1.02 L between the ends, sagging along the load."""
+    n = model.n_segments + 1
+    chord = pb - pa
+    dist = float(np.linalg.norm(chord))
+    load = np.array([0.0, 0.0, model.wet_weight_per_length]) + 0.5 * model.fluid_density * model.diameter \
+        * model.Cdn * np.linalg.norm(vf[0]) * vf[0]
+    e = chord / dist if dist > 0 else np.array([1.0, 0.0, 0.0])
+    side = load - np.dot(load, e) * e
+    if np.linalg.norm(side) < 1e-12:
+        side = np.array([0.0, 0.0, 1.0]) - e[2] * e
+        if np.linalg.norm(side) < 1e-12:
+            side = np.array([1.0, 0.0, 0.0])
+    side /= np.linalg.norm(side)
+    u = np.linspace(0.0, 1.0, 801)
+    target = max(model.length * (1.0 + 1e-3), dist * (1.0 + 1e-6))
+    lo, hi = 0.0, target
+    for _ in range(60):  # the sag whose parabola has the target length
+        s = 0.5 * (lo + hi)
+        pts = pa + np.outer(u, chord) + np.outer(4 * s * u * (1 - u), side)
+        ln = float(np.sum(np.linalg.norm(np.diff(pts, axis=0), axis=1)))
+        lo, hi = (s, hi) if ln < target else (lo, s)
+    pts = pa + np.outer(u, chord) + np.outer(4 * lo * u * (1 - u), side)
+    arc = np.concatenate([[0.0], np.cumsum(np.linalg.norm(np.diff(pts, axis=0), axis=1))])
+    si = np.linspace(0.0, arc[-1], n)  # nodes equally spaced in arc length: every segment taut
+    return np.stack([np.interp(si, arc, pts[:, c]) for c in range(3)], axis=1)
