@@ -286,6 +286,8 @@ def static_shape(model: TetherModel, anchor, attachment, v_f=(0.0, 0.0, 0.0), x_
     derivative by differences), started from a parabola of the cable's length sagging
     along the load. ValueError when it does not converge (a cable with no load and slack
     has no unique equilibrium)."""
+    from scipy.linalg import solve_banded
+
     n = model.n_segments + 1
     nf = n - 2
     pa, pb = np.asarray(anchor, float), np.asarray(attachment, float)
@@ -340,9 +342,9 @@ def static_shape(model: TetherModel, anchor, attachment, v_f=(0.0, 0.0, 0.0), x_
                         J[r0:r0 + 3, 3 * j:3 * j + 3] += Md
                     if 1 <= j <= n - 2:
                         J[r0:r0 + 3, 3 * (j - 1):3 * (j - 1) + 3] -= Md
-        try:
-            dx = -np.linalg.solve(J, r)
-        except np.linalg.LinAlgError:
+        try:  # block tridiagonal: bandwidth 5 (a banded solve, no multi-threaded BLAS)
+            dx = -solve_banded((5, 5), _banded(J, 5), r)
+        except (np.linalg.LinAlgError, ValueError):
             dx = -np.linalg.lstsq(J, r, rcond=None)[0]
         lam, rn = 1.0, np.linalg.norm(r)
         while lam > 1e-6:
@@ -357,6 +359,18 @@ def static_shape(model: TetherModel, anchor, attachment, v_f=(0.0, 0.0, 0.0), x_
     if not np.isfinite(res) or res > 100.0 * thr:
         raise ValueError(f"tether: no static equilibrium found (largest force residual {res:.3g} N)")
     return x
+
+
+def _banded(J, b):
+    n = J.shape[0]
+    ab = np.zeros((2 * b + 1, n))
+    for k in range(-b, b + 1):  # diagonal k (above: k > 0) into row b - k
+        dg = np.diagonal(J, k)
+        if k >= 0:
+            ab[b - k, k:] = dg
+        else:
+            ab[b - k, :n + k] = dg
+    return ab
 
 
 def _spring_k(model, ll, t, ten):
