@@ -53,7 +53,7 @@ from .export_binary import export_binary, library_key, registry_binary, source_s
 
 ROOT = Path(__file__).resolve().parents[1]
 PYTHONFMU_VERSION = "0.7.0"  # FMUs built with different pythonfmu versions cannot share a process
-PACKAGES = ("fmus", "uvmms_physics", "uvmms_control")
+PACKAGES = ("fmus", "uvmms_physics", "uvmms_control", "uvmms_environment")
 
 SLAVES = {
     "vehicle": ("fmus.vehicle.slave", "VehicleSlave"),
@@ -66,6 +66,8 @@ SLAVES = {
     "current": ("fmus.environment.current", "CurrentSlave"),
     "thrusters": ("fmus.actuators.thrusters", "ThrustersSlave"),
     "disturbance": ("fmus.environment.disturbance", "DisturbanceSlave"),
+    "tether": ("fmus.environment.tether", "TetherSlave"),
+    "seabed": ("fmus.environment.seabed", "SeabedSlave"),
     "torque_profile": ("fmus.controllers.torque_profile", "TorqueProfileSlave"),
 }
 
@@ -104,6 +106,8 @@ BUILD_DATA = {
     "vehicle_controller": _NONE,
     "joint_controller": lambda d: {k: d[k] for k in ("feedforward", "arm_index", "system") if k in d},
     "current": lambda d: {k: v for k, v in d["current"].items() if isinstance(v, str)},  # its type, "initial"
+    "tether": _NONE,  # the segment count is in the table (node outputs); every number a parameter
+    "seabed": lambda d: {"height_map": d.get("height_map")},  # the contact count is in the table
 }
 
 BUILDS: collections.Counter = collections.Counter()  # kind -> FMUs built by this process (build_fmu)

@@ -160,6 +160,9 @@ def _fill_info(sc: Scenario, res: coarse.SimulationResult, all_log: list[dict], 
                     ik_residual_max=ik_res, current=current, task_space=task_space, control_samples=samples,
                     **thr_log,
                     signals={s: groups[s] for s in sc.record.signals if groups[s] is not None})
+    if getattr(sc, "tether", None) is not None or getattr(sc, "seabed", None) is not None:
+        from .environment_step import environment_info
+        res.info["environment"] = environment_info(log)  # tether tension and shape, contact forces
 
 
 def _rows_of(chunks: list[coarse.SimulationResult], tail: coarse.SimulationResult) -> coarse.SimulationResult:

@@ -60,6 +60,10 @@ class SampledController:
         self._nan = np.full(m.nq, np.nan)
         self.current = sc.current_sampler(self.step_size)  # None: the system file's fluid velocity
         self.thrusters = ThrusterBank(sc.thrusters) if sc.thrusters is not None else None
+        self.environment = None  # the tether and the seabed contact (uvmms_environment), sampled like their FMUs
+        if getattr(sc, "tether", None) is not None or getattr(sc, "seabed", None) is not None:
+            from .environment_step import EnvironmentStep
+            self.environment = EnvironmentStep(sc, self.step_size)
         self.reset()
 
     def reset(self) -> None:
@@ -71,7 +75,7 @@ class SampledController:
 
     # -- state ----------------------------------------------------------------------------
     def _stateful(self) -> list:
-        return [c for c in (*self.pids, *self.tasks, self.thrusters) if c is not None]
+        return [c for c in (*self.pids, *self.tasks, self.thrusters, self.environment) if c is not None]
 
     def get_state(self) -> np.ndarray:
         parts = [np.array([-1.0 if self._k is None else float(self._k)])]
@@ -154,6 +158,10 @@ class SampledController:
         self._k = k
         d = self.scenario.disturbance  # the wrench at t_k, held over the step like the FMU's output
         w_ext = None if d is None else body_wrench(*d.wrench_at(t), d.frame == "world", Q)
+        if self.environment is not None:  # the tether's and the seabed's wrench at t_k, held over the step
+            w_env, rec["environment"] = self.environment(k, t, x, self.model.spec.environment.fluid_velocity
+                                                         if v_f is None else v_f)
+            w_ext = w_env if w_ext is None else w_ext + w_env
         self._last = coarse.Inputs(tau=tau, w_thr=w_thr, fluid_velocity=v_f, fluid_acceleration=a_f, w_ext=w_ext)
         return self._last
 

@@ -53,7 +53,7 @@ class _Reader(FieldReader):
 _TOP_REQUIRED = {"format", "system", "stop_time"}
 _TOP_OPTIONAL = {"name", "description", "start_time", "step_size", "integration_step", "initial_state",
                  "vehicle_controller", "vehicle_reference", "arms", "record", "definitions", "units",
-                 "current", "thrusters", "approach", "payload", "disturbance"}
+                 "current", "thrusters", "approach", "payload", "disturbance", "tether", "seabed"}
 
 
 def parse_scenario(data: Any, source: str = "<scenario>", base_dir: str | Path | None = None) -> Scenario:
@@ -190,6 +190,10 @@ def parse_scenario(data: Any, source: str = "<scenario>", base_dir: str | Path |
         except DisturbanceSpecError as exc:
             for f, msg in exc.problems:
                 rd.bad(f, msg)
+    tether = seabed = None  # the environment's tether and seabed contact (uvmms_environment)
+    if (top.get("tether") is not None or top.get("seabed") is not None) and init is not None:
+        from uvmms_environment.scenario_keys import read_environment
+        tether, seabed = read_environment(rd.bad, top, model, init)
     approach = Approach.INTERMEDIATE  # a scenario's co-simulation approach; coarse: run_monolithic
     try:
         approach = Approach.parse(top.get("approach", approach), allowed=COSIM_APPROACHES)
@@ -201,7 +205,8 @@ def parse_scenario(data: Any, source: str = "<scenario>", base_dir: str | Path |
                   start_time=t0, stop_time=t1, step_size=h, integration_step=dt, initial_state=init,
                   vehicle_controller=vc, vehicle_reference=vref, arms=arms,
                   record=RecordSpec(interval=interval, signals=signals), unit_fmus=unit_fmus, current=current,
-                  thrusters=thrusters, approach=approach, payload=payload, disturbance=disturbance)
+                  thrusters=thrusters, approach=approach, payload=payload, disturbance=disturbance,
+                  tether=tether, seabed=seabed)
     grid = sc.timing_problems()
     if grid:
         raise ScenarioFileError(source, grid)

@@ -156,6 +156,8 @@ class Scenario:
     approach: Approach = Approach.INTERMEDIATE  # co-simulation: one unit per arm, or REFINED: one per link
     payload: Any = None  # uvmms_physics.payload.PayloadSpec carried at an arm's end effector, or None
     disturbance: Any = None  # uvmms_physics.disturbance.DisturbanceSpec: a constant wrench on the vehicle, or None
+    tether: Any = None  # uvmms_environment.scenario_keys.TetherSpec: a tether from a surface point, or None
+    seabed: Any = None  # uvmms_environment.scenario_keys.SeabedSpec: the seabed and its contact, or None
 
     def current_sampler(self, step_size: float | None = None) -> CurrentSampler | None:
         """The current on the control grid (None when the scenario has no ``current``)."""

@@ -28,7 +28,7 @@ from orchestrator.ports import PortBoard
 from orchestrator.run import CosimResult, record_every, run_system
 from orchestrator.system import Component, Connection, ConnectorMismatch, SystemStructure, replacement_problems
 
-from . import disturbance_wiring, payload_wiring, refined
+from . import disturbance_wiring, environment_wiring, payload_wiring, refined
 from .wiring import current_connections, plant_connections, table_ports, vehicle_controller_connections
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -125,6 +125,7 @@ def scenario_system(scenario, *, step_size: float | None = None, coupling: str =
     fine = approach is Approach.REFINED
     plant = refined_units(m.spec) if fine else plant_units(m.spec)
     plant = disturbance_wiring.with_disturbance(payload_wiring.with_payload(plant, scenario, fine), scenario)
+    plant = environment_wiring.with_environment(plant, scenario)  # tether, seabed (none: unchanged)
     ctrl = controller_units(scenario)
     replace = {**scenario.unit_fmus, **{k: Path(v) for k, v in (units or {}).items()}}
     known = [u.name for u in ctrl] + ([payload_wiring.NAME] if scenario.payload is not None else [])
@@ -166,6 +167,10 @@ def scenario_system(scenario, *, step_size: float | None = None, coupling: str =
     dist_comps, dist_cons, dist_signals = disturbance_wiring.disturbance_system(scenario, board, coupling=coupling)
     comps += dist_comps
     cons += dist_cons
+    env_comps, env_cons, env_signals = environment_wiring.environment_system(
+        scenario, board, plant, coupling=coupling, current="current" if "current" in paths else None)
+    comps += env_comps
+    cons += env_cons
     if "current" in paths:
         comps.append(Component("current", str(paths["current"]), {"step_size": H}))
         cons += current_connections(board, "current", ["vehicle", *(refined.plant_names(m) if fine else arm_names),
@@ -196,7 +201,7 @@ def scenario_system(scenario, *, step_size: float | None = None, coupling: str =
     if problems:
         raise ConnectorMismatch(problems)
     if signals is None:
-        signals = default_signals(scenario, "vehicle_controller" in paths) + pl_signals + dist_signals
+        signals = default_signals(scenario, "vehicle_controller" in paths) + pl_signals + dist_signals + env_signals
         if replace:
             have = {k: variables(p) for k, p in replace.items()}
             signals = [s for s in signals if s.split(".")[0] not in have or s.split(".", 1)[1] in have[s.split(".")[0]]]

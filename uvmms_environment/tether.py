@@ -278,14 +278,16 @@ def end_force(data: TetherData) -> np.ndarray:
 
 
 def static_shape(model: TetherModel, anchor, attachment, v_f=(0.0, 0.0, 0.0), x_guess=None,
-                 tol: float = 1e-9, max_iter: int = 200) -> np.ndarray:
+                 tol: float = 1e-9, max_iter: int = 100, continuation: bool = True) -> np.ndarray:
     """The equilibrium node positions (N+1, 3) m of the cable at rest between ``anchor`` and
     ``attachment`` in the steady flow v_f (the flow's drag on the resting cable): Newton's
     method with backtracking on the free nodes' force balance (the kernel's forces; the
     Jacobian: each segment's stiffness (EA/l0) t t^T + (T/l)(I - t t^T) and its drag's
     derivative by differences), started from a parabola of the cable's length sagging
-    along the load. ValueError when it does not converge (a cable with no load and slack
-    has no unique equilibrium)."""
+    along the load. When Newton's method stalls (a stiff cable under a light load), it is
+    continued in EA: solved for a soft cable (EA ten times the total load) and then for
+    stiffer ones, each from the last shape, up to the cable's EA. ValueError when it does not converge (a cable
+    with no load and slack has no unique equilibrium)."""
     from scipy.linalg import solve_banded
 
     n = model.n_segments + 1
@@ -325,6 +327,7 @@ def static_shape(model: TetherModel, anchor, attachment, v_f=(0.0, 0.0, 0.0), x_
         ten = np.where(ll > model.l0, model.EA * (ll - model.l0) / model.l0, 0.0)
         K = ((np.where(ll > model.l0, model.EA / model.l0, 1e-6 * model.EA / model.l0))[:, None, None]
              * t[:, :, None] * t[:, None, :] + (ten / ll)[:, None, None] * (np.eye(3) - t[:, :, None] * t[:, None, :]))
+        Ks = K.copy()  # the springs alone
         g0 = seg_drag(d)
         eps = 1e-7 * max(model.l0, 1e-3)
         for c in range(3):  # dF/dd of the segment force on node j: K + D/2 (drag split half-half)
@@ -334,7 +337,7 @@ def static_shape(model: TetherModel, anchor, attachment, v_f=(0.0, 0.0, 0.0), x_
         J = np.zeros((3 * nf, 3 * nf))
         for j in range(n - 1):  # segment j: nodes j, j+1 (free node i sits at rows 3(i-1))
             A = K[j]  # d(load on node j)/dd = spring + drag/2
-            B = A - 2.0 * _spring_k(model, ll[j], t[j], ten[j])  # d(load on node j+1)/dd = -spring + drag/2
+            B = A - 2.0 * Ks[j]  # d(load on node j+1)/dd = -spring + drag/2
             for (node, Md) in ((j, A), (j + 1, B)):
                 if 1 <= node <= n - 2:
                     r0 = 3 * (node - 1)
@@ -342,21 +345,39 @@ def static_shape(model: TetherModel, anchor, attachment, v_f=(0.0, 0.0, 0.0), x_
                         J[r0:r0 + 3, 3 * j:3 * j + 3] += Md
                     if 1 <= j <= n - 2:
                         J[r0:r0 + 3, 3 * (j - 1):3 * (j - 1) + 3] -= Md
-        try:  # block tridiagonal: bandwidth 5 (a banded solve, no multi-threaded BLAS)
-            dx = -solve_banded((5, 5), _banded(J, 5), r)
-        except (np.linalg.LinAlgError, ValueError):
-            dx = -np.linalg.lstsq(J, r, rcond=None)[0]
-        lam, rn = 1.0, np.linalg.norm(r)
-        while lam > 1e-6:
+        ab = _banded(J, 5)  # block tridiagonal: bandwidth 5 (a banded solve, no multi-threaded BLAS)
+
+        def newton_step(rr):
+            try:
+                return -solve_banded((5, 5), ab, rr)
+            except (np.linalg.LinAlgError, ValueError):
+                return -np.linalg.lstsq(J, rr, rcond=None)[0]
+        dx = newton_step(r)
+        # Deuflhard's affine-invariant damping: accept lam when the simplified Newton
+        # correction shrinks (the residual's norm is a poor merit: axial rows dominate it)
+        lam, dn = 1.0, np.linalg.norm(dx)
+        while True:
             xt = x.copy()
             xt[1:-1] += lam * dx.reshape(nf, 3)
             rt = resid(xt)
-            if np.all(np.isfinite(rt)) and np.linalg.norm(rt) < rn:
+            if np.all(np.isfinite(rt)) and (np.linalg.norm(newton_step(rt)) < (1 - 0.25 * lam) * dn
+                                            or lam < 1e-4):
                 break
             lam *= 0.5
         x, r = xt, rt
     res = float(np.max(np.abs(r)))
     if not np.isfinite(res) or res > 100.0 * thr:
+        if continuation and x_guess is None:  # continuation in EA: a soft cable first, then stiffer
+            load = model.length * (abs(model.wet_weight_per_length) + 0.5 * model.fluid_density * model.diameter
+                                   * model.Cdn * float(np.max(np.sum(vf * vf, axis=1))))
+            ea = min(model.EA, max(10.0 * load, 1e-6 * model.EA))
+            xs = None
+            while True:
+                xs = static_shape(dataclasses.replace(model, EA=ea), pa, pb, vf, xs, tol, max_iter,
+                                  continuation=False)
+                if ea >= model.EA:
+                    return xs
+                ea = min(model.EA, ea * 3.0)
         raise ValueError(f"tether: no static equilibrium found (largest force residual {res:.3g} N)")
     return x
 
@@ -371,36 +392,3 @@ def _banded(J, b):
         else:
             ab[b - k, :n + k] = dg
     return ab
-
-
-def _spring_k(model, ll, t, ten):
-    kt = model.EA / model.l0 if ll > model.l0 else 1e-6 * model.EA / model.l0
-    return kt * np.outer(t, t) + ten / ll * (np.eye(3) - np.outer(t, t))
-
-
-def _sag_guess(model, pa, pb, vf) -> np.ndarray:
-    """A parabola of arc length ~1.02 L between the ends, sagging along the load."""
-    n = model.n_segments + 1
-    chord = pb - pa
-    dist = float(np.linalg.norm(chord))
-    load = np.array([0.0, 0.0, model.wet_weight_per_length]) + 0.5 * model.fluid_density * model.diameter \
-        * model.Cdn * np.linalg.norm(vf[0]) * vf[0]
-    e = chord / dist if dist > 0 else np.array([1.0, 0.0, 0.0])
-    side = load - np.dot(load, e) * e
-    if np.linalg.norm(side) < 1e-12:
-        side = np.array([0.0, 0.0, 1.0]) - e[2] * e
-        if np.linalg.norm(side) < 1e-12:
-            side = np.array([1.0, 0.0, 0.0])
-    side /= np.linalg.norm(side)
-    u = np.linspace(0.0, 1.0, 801)
-    target = max(model.length * (1.0 + 1e-3), dist * (1.0 + 1e-6))
-    lo, hi = 0.0, target
-    for _ in range(60):  # the sag whose parabola has the target length
-        s = 0.5 * (lo + hi)
-        pts = pa + np.outer(u, chord) + np.outer(4 * s * u * (1 - u), side)
-        ln = float(np.sum(np.linalg.norm(np.diff(pts, axis=0), axis=1)))
-        lo, hi = (s, hi) if ln < target else (lo, s)
-    pts = pa + np.outer(u, chord) + np.outer(4 * lo * u * (1 - u), side)
-    arc = np.concatenate([[0.0], np.cumsum(np.linalg.norm(np.diff(pts, axis=0), axis=1))])
-    si = np.linspace(0.0, arc[-1], n)  # nodes equally spaced in arc length: every segment taut
-    return np.stack([np.interp(si, arc, pts[:, c]) for c in range(3)], axis=1)

@@ -1,0 +1,89 @@
+"""The tether and the seabed contact in the monolithic reference: the same sampled units
+as their FMUs (``uvmms_environment.attached``), driven from the whole-system state x(t_k).
+
+At the control sample k (t_k): the tether first advances from t_{k-1} with the inputs it
+had there (as its FMU's do_step does), then both units evaluate their wrench from the
+port kinematics at t_k; the sum, moved to O_0 in vehicle axes, is held over the step
+(``coarse.Inputs.w_ext``) like the FMUs' outputs."""
+from __future__ import annotations
+
+import numpy as np
+
+from uvmms_environment.attached import SeabedRun, TetherRun
+from uvmms_physics.layout import SL_NU, SL_P, SL_Q
+from uvmms_physics.spatial import quat_to_rot
+
+
+class EnvironmentStep:
+    """``__call__(k, t, x, v_f) -> (w (6,) at O_0 vehicle axes, record dict)``; state for
+    rollback: ``n``, ``get_state``, ``set_state``, ``reset``."""
+
+    def __init__(self, scenario, step_size: float):
+        from uvmms_cosim.environment_wiring import attachment_start, start_flow
+
+        self.scenario = sc = scenario
+        self.h = float(step_size)
+        self.tether = TetherRun(sc.tether, sc.start_time) if sc.tether is not None else None
+        self.seabed = SeabedRun(sc.seabed) if sc.seabed is not None else None
+        self._x0 = None
+        if self.tether is not None:  # the static shape at the start, solved once
+            self.tether.start(attachment_start(sc), start_flow(sc))
+            self._x0 = self.tether.get_state()
+        self.n = 1 + 16 + (0 if self.tether is None else 6 * (sc.tether.model.n_segments + 1))
+        self.reset()
+
+    def reset(self) -> None:
+        self._k = -1
+        self._prev = np.zeros(16)  # pA (3), QA (4), vA (6), v_f (3) of the tether at sample _k
+        if self.tether is not None:
+            self.tether.set_state(self._x0)
+
+    def get_state(self) -> np.ndarray:
+        parts = [np.array([float(self._k)]), self._prev]
+        if self.tether is not None:
+            parts.append(self.tether.get_state())
+        return np.concatenate(parts)
+
+    def set_state(self, s) -> None:
+        s = np.asarray(s, float)
+        self._k = int(round(s[0]))
+        self._prev = s[1:17].copy()
+        if self.tether is not None:
+            self.tether.set_state(s[17:])
+
+    def __call__(self, k: int, t: float, x: np.ndarray, v_f) -> tuple[np.ndarray, dict]:
+        p, Q, nu = x[SL_P], x[SL_Q], x[SL_NU]
+        R = quat_to_rot(Q / np.linalg.norm(Q))
+        w = np.zeros(6)
+        rec = {}
+        if self.tether is not None:
+            if self._k >= 0 and k == self._k + 1:  # the FMU's do_step over [t_{k-1}, t_k]
+                pv = self._prev
+                self.tether.advance(t - self.h, self.h, pv[0:3], pv[3:7], pv[7:13], pv[13:16])
+            r = np.asarray(self.scenario.tether.attachment, float)
+            om, v = nu[0:3], nu[3:6]
+            pA, vA = p + R @ r, np.concatenate([om, v + np.cross(om, r)])
+            vf = np.asarray(v_f, float)
+            Wa = self.tether.wrench(t, pA, Q, vA, vf)
+            w += np.concatenate([Wa[0:3] + np.cross(r, Wa[3:6]), Wa[3:6]])  # the port's wrench at O_0
+            self._prev = np.concatenate([pA, Q, vA, vf])
+            rec["tether"] = {**self.tether.record(), "x_node": self.tether.data.x.copy()}
+        if self.seabed is not None:
+            ws = self.seabed.wrench(p, Q, nu)
+            w += ws
+            rec["seabed"] = {"w": ws, "f_n": self.seabed.fn.copy(), "slip": self.seabed.slip.copy()}
+        self._k = k
+        return w, rec
+
+
+def environment_info(log: list[dict]) -> dict:
+    """The monolithic result's ``info["environment"]``: the tether's and seabed's records
+    at the rows' control samples, as arrays (rows first)."""
+    out = {}
+    env = log[0].get("environment", {}) if log else {}
+    if "tether" in env:
+        out["tether"] = {key: np.array([r["environment"]["tether"][key] for r in log])
+                         for key in ("T_anchor", "T_vehicle", "F", "x_node")}
+    if "seabed" in env:
+        out["seabed"] = {key: np.array([r["environment"]["seabed"][key] for r in log]) for key in ("w", "f_n", "slip")}
+    return out

@@ -1,0 +1,105 @@
+"""A scenario's ``tether`` and ``seabed`` as units: the wiring rule.
+
+The vehicle gets a port at the tether's attachment point (vehicle axes) and one at O_0 for
+the seabed's contact; each unit hangs there as a massless body (``fmus/environment/
+tether.py``, ``seabed.py``): the port's pose and twist down, (M_a, b) = (0, -W) up (or
+w = W with the wrench coupling). The tether also takes the current unit's v_f (the
+uniform current at the step start), or the system file's fluid velocity without one."""
+from __future__ import annotations
+
+import dataclasses
+
+import numpy as np
+
+from fmus.build import UnitSpec
+from orchestrator.ports import PortBoard
+from orchestrator.system import Component, Connection
+
+TETHER, SEABED = "tether", "seabed"
+
+
+def with_environment(units: list[UnitSpec], scenario) -> list[UnitSpec]:
+    """The plant units with the vehicle's ports for the tether and the seabed, and those units."""
+    te, sb = getattr(scenario, "tether", None), getattr(scenario, "seabed", None)
+    if te is None and sb is None:
+        return units
+    ports = ([{"name": TETHER, "position": list(te.attachment), "rpy": [0.0, 0.0, 0.0]}] if te is not None else []) \
+        + ([{"name": SEABED, "position": [0.0, 0.0, 0.0], "rpy": [0.0, 0.0, 0.0]}] if sb is not None else [])
+    out = [dataclasses.replace(u, defaults={**u.defaults, "ports": [*u.defaults["ports"], *ports]})
+           if u.kind == "vehicle" else u for u in units]
+    if te is not None:
+        out.append(UnitSpec("tether", TETHER, tether_data(scenario)))
+    if sb is not None:
+        out.append(UnitSpec("seabed", SEABED, seabed_data(sb)))
+    return out
+
+
+def start_flow(scenario) -> np.ndarray:
+    """The flow velocity at the start (3,) m/s: the scenario's current at t0, else the system's."""
+    cs = scenario.current_sampler()
+    if cs is not None:
+        return np.asarray(cs.inputs(0)[0], float)
+    return np.asarray(scenario.model.spec.environment.fluid_velocity, float)
+
+
+def attachment_start(scenario) -> np.ndarray:
+    from uvmms_physics.spatial import quat_from_rpy, quat_to_rot
+    s = scenario.initial_state
+    R = quat_to_rot(quat_from_rpy(*s.rpy))
+    return np.asarray(s.position, float) + R @ np.asarray(scenario.tether.attachment, float)
+
+
+def tether_data(scenario) -> dict:
+    te = scenario.tether
+    m = te.model
+    return {"segments": m.n_segments, "length": m.length, "EA": m.EA, "damping": m.damping,
+            "mass_per_length": m.mass_per_length, "volume_per_length": m.volume_per_length,
+            "diameter": m.diameter, "Cdn": m.Cdn, "Cdt": m.Cdt, "Can": m.Can, "Cat": m.Cat,
+            "fluid_density": m.fluid_density, "gravity": m.gravity, "substep": m.substep,
+            "anchor": list(te.anchor), "anchor_velocity": list(te.anchor_velocity),
+            "pA0": [float(v) for v in attachment_start(scenario)], "v_f0": [float(v) for v in start_flow(scenario)]}
+
+
+def seabed_data(sb) -> dict:
+    bed = sb.seabed
+    c = sb.contact
+    return {"depth": bed.depth, "slope": list(bed.slope),
+            "height_map": None if not bed.is_map else {"x": list(bed.grid_x), "y": list(bed.grid_y),
+                                                      "depths": [list(r) for r in bed.depths]},
+            "contact": {"stiffness": c.stiffness, "damping": c.damping, "friction": c.friction,
+                        "slip_velocity": c.slip_velocity},
+            "points": np.asarray(sb.points, float).tolist(), "radii": [float(r) for r in sb.radii]}
+
+
+def _port_index(plant: list[UnitSpec], name: str) -> str:
+    veh = next(u for u in plant if u.kind == "vehicle")
+    return str(1 + [p["name"] for p in veh.defaults["ports"]].index(name))
+
+
+def environment_system(scenario, board: PortBoard, plant: list[UnitSpec], *, coupling: str = "articulated",
+                       current: str | None = None, vehicle: str = "vehicle"
+                       ) -> tuple[list[Component], list[Connection], list[str]]:
+    """(components, connections, recorded signals) of the tether and the seabed; nothing without them."""
+    comps, cons, sig = [], [], []
+    for name, spec in ((TETHER, getattr(scenario, "tether", None)), (SEABED, getattr(scenario, "seabed", None))):
+        if spec is None:
+            continue
+        k = _port_index(plant, name)
+        for port in ("QA", "pA", "vA"):
+            cons += board.connect(vehicle, f"{port}{k}", name, port)
+        if coupling == "articulated":
+            cons += board.connect(name, "Ma", vehicle, f"Ma{k}") + board.connect(name, "b", vehicle, f"b{k}")
+        else:
+            cons += board.connect(name, "w", vehicle, f"w{k}")
+        comps.append(Component(name, str(board.path(name)), {}))
+    if scenario.tether is not None:
+        if current is not None:
+            cons += board.connect(current, "v_f", TETHER, "v_f")
+        n = scenario.tether.model.n_segments
+        sig += [f"{TETHER}.T_anchor", f"{TETHER}.T_vehicle"] + [f"{TETHER}.F_{i}" for i in (1, 2, 3)] \
+            + [f"{TETHER}.x_node_{i}_{c}" for i in range(n + 1) for c in (1, 2, 3)]
+    if scenario.seabed is not None:
+        n = len(scenario.seabed.radii)
+        sig += [f"{SEABED}.w_{i}" for i in range(1, 7)] + [f"{SEABED}.f_n_{i}" for i in range(1, n + 1)] \
+            + [f"{SEABED}.slip_{i}" for i in range(1, n + 1)]
+    return comps, cons, sig
