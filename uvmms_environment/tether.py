@@ -392,3 +392,31 @@ def _banded(J, b):
         else:
             ab[b - k, :n + k] = dg
     return ab
+
+
+def _sag_guess(model, pa, pb, vf) -> np.ndarray:
+    """A parabola of arc length ~1.02 L between the ends, sagging along the load."""
+    n = model.n_segments + 1
+    chord = pb - pa
+    dist = float(np.linalg.norm(chord))
+    load = np.array([0.0, 0.0, model.wet_weight_per_length]) + 0.5 * model.fluid_density * model.diameter \
+        * model.Cdn * np.linalg.norm(vf[0]) * vf[0]
+    e = chord / dist if dist > 0 else np.array([1.0, 0.0, 0.0])
+    side = load - np.dot(load, e) * e
+    if np.linalg.norm(side) < 1e-12:
+        side = np.array([0.0, 0.0, 1.0]) - e[2] * e
+        if np.linalg.norm(side) < 1e-12:
+            side = np.array([1.0, 0.0, 0.0])
+    side /= np.linalg.norm(side)
+    u = np.linspace(0.0, 1.0, 801)
+    target = max(model.length * (1.0 + 1e-3), dist * (1.0 + 1e-6))
+    lo, hi = 0.0, target
+    for _ in range(60):  # the sag whose parabola has the target length
+        s = 0.5 * (lo + hi)
+        pts = pa + np.outer(u, chord) + np.outer(4 * s * u * (1 - u), side)
+        ln = float(np.sum(np.linalg.norm(np.diff(pts, axis=0), axis=1)))
+        lo, hi = (s, hi) if ln < target else (lo, s)
+    pts = pa + np.outer(u, chord) + np.outer(4 * lo * u * (1 - u), side)
+    arc = np.concatenate([[0.0], np.cumsum(np.linalg.norm(np.diff(pts, axis=0), axis=1))])
+    si = np.linspace(0.0, arc[-1], n)  # nodes equally spaced in arc length: every segment taut
+    return np.stack([np.interp(si, arc, pts[:, c]) for c in range(3)], axis=1)
