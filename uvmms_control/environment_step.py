@@ -2,8 +2,8 @@
 as their FMUs (``uvmms_environment.attached``), driven from the whole-system state x(t_k).
 
 At the control sample k (t_k): the tether first advances from t_{k-1} with the inputs it
-had there (as its FMU's do_step does), then both units evaluate their wrench from the
-port kinematics at t_k; the sum, moved to O_0 in vehicle axes, is held over the step
+had there (as its FMU's do_step does) and gives the force of its state, the seabed
+evaluates its wrench from the vehicle's pose and twist at t_k; the sum, moved to O_0 in vehicle axes, is held over the step
 (``coarse.Inputs.w_ext``) like the FMUs' outputs."""
 from __future__ import annotations
 
@@ -63,10 +63,9 @@ class EnvironmentStep:
             r = np.asarray(self.scenario.tether.attachment, float)
             om, v = nu[0:3], nu[3:6]
             pA, vA = p + R @ r, np.concatenate([om, v + np.cross(om, r)])
-            vf = np.asarray(v_f, float)
-            Wa = self.tether.wrench(t, pA, Q, vA, vf)
+            Wa = self.tether.wrench(Q)
             w += np.concatenate([Wa[0:3] + np.cross(r, Wa[3:6]), Wa[3:6]])  # the port's wrench at O_0
-            self._prev = np.concatenate([pA, Q, vA, vf])
+            self._prev = np.concatenate([pA, Q, vA, np.asarray(v_f, float)])
             rec["tether"] = {**self.tether.record(), "x_node": self.tether.data.x.copy()}
         if self.seabed is not None:
             ws = self.seabed.wrench(p, Q, nu)

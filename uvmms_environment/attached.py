@@ -2,12 +2,14 @@
 implementation for their FMUs (``fmus/environment/tether.py``, ``seabed.py``) and the
 monolithic reference (``uvmms_control.sampled_controller``).
 
-At each communication point t_k a unit reads the port's pose (origin pA (3,) world,
-attitude QA unit quaternion w x y z, to world) and twist vA = [omega; v] (6,) in port
-axes, returns the wrench on the vehicle at the port [n (N.m); f (N)] in port axes (held
-over the step), and the tether then advances its nodes over [t_k, t_k + h] with the
-attachment moving at the port's velocity (linear over the step) and the anchor at its
-prescribed velocity."""
+At each communication point t_k a unit returns the wrench on the vehicle at the port
+[n (N.m); f (N)] in port axes (held over the step) and reads the port's pose (origin pA
+(3,) world, attitude QA unit quaternion w x y z, to world) and twist vA = [omega; v] (6,)
+in port axes. The seabed's wrench is a function of them (it has no state). The tether's
+wrench is the force of its nodes' state at t_k (and the attitude QA): it then advances
+its nodes over [t_k, t_k + h] from the attachment at pA moving at the port's velocity
+(linear over the step) and the anchor on its prescribed path. So the tether has no direct
+feedthrough but the attitude's: every master algorithm gives it the same inputs."""
 from __future__ import annotations
 
 import numpy as np
@@ -44,15 +46,20 @@ class TetherRun:
         """Nodes at rest in the static shape between the anchor and pA (3,) in the flow v_f (3,)."""
         self.data.x[:] = tt.static_shape(self.model, self.anchor(self.t0), pA, v_f)
         self.data.v[:] = 0.0
+        tt.evaluate(self.model, self.data, v_f)
 
-    def wrench(self, t: float, pA, QA, vA, v_f) -> np.ndarray:
-        """The cable's wrench on the vehicle at the port (6,), port axes: [0; R^T F]."""
-        R, p, v, _ = port_kinematics(pA, QA, vA)
-        tt.set_ends(self.model, self.data, self.anchor(t), p, v_f, self.spec.anchor_velocity, v)
+    def wrench(self, QA) -> np.ndarray:
+        """The cable's wrench on the vehicle at the port (6,), port axes: [0; R^T F], F the
+        force of the nodes' state (the attachment node where the last step took it: the
+        output depends on the state and the port's attitude only, no algebraic loop)."""
+        Q = np.asarray(QA, float)
+        R = quat_to_rot(Q / np.linalg.norm(Q))
         self.force_world = tt.end_force(self.data)
         return np.concatenate([np.zeros(3), R.T @ self.force_world])
 
     def advance(self, t: float, h: float, pA, QA, vA, v_f) -> None:
+        """Over [t, t + h]: the attachment node from pA (3,) at the port's velocity (vA (6,)
+        in port axes, QA its attitude), the anchor on its path, the flow v_f (3,)."""
         _, p, v, _ = port_kinematics(pA, QA, vA)
         tt.advance(self.model, self.data, h, anchor=self.anchor(t), anchor_velocity=self.spec.anchor_velocity,
                    attachment=p, attachment_velocity=v, v_f=v_f)

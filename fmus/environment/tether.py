@@ -2,7 +2,8 @@
 attachment port of the vehicle, as ``uvmms_environment.attached.TetherRun``.
 
 Inputs: the port's pose (pA, QA) and twist vA (port axes), the flow velocity v_f (world)
-at the step start. Outputs: the wrench on the vehicle at the port, as a massless body
+at the step start: they drive the step. Outputs (of the state, and the port's attitude
+for the wrench's axes): the wrench on the vehicle at the port, as a massless body
 (M_a = 0, b = -W) or with the wrench coupling (w = W); the tensions at both ends and the
 node positions (the shape). The cable's state (node positions and velocities) advances
 over each step with the attachment moving at vA (held), the anchor at its velocity."""
@@ -52,7 +53,7 @@ def tether_table(d: dict) -> Table:
           kind="twist", frame="attachment")
     t.add("v_f", [f"v_f_{i}" for i in (1, 2, 3)], "input", "m/s", "flow velocity at the step start, world (uniform)",
           list(d["v_f0"]), kind="linear_velocity", frame="world")
-    dep = tuple(t.names("QA")) + tuple(t.names("pA")) + tuple(t.names("vA")) + tuple(t.names("v_f"))
+    dep = tuple(t.names("QA"))  # the force is the state's; the attitude turns it into port axes
     t.add("Ma", [f"Ma_{ij}" for ij in SYM6], "output", MA6, "articulated inertia at the port: 0 (massless)",
           depends_on=(), kind="articulated_inertia", frame="attachment")
     t.add("b", [f"b_{i}" for i in range(1, 7)], "output", WRENCH, "bias wrench at the port: minus the cable's wrench",
@@ -60,11 +61,11 @@ def tether_table(d: dict) -> Table:
     t.add("w", [f"w_{i}" for i in range(1, 7)], "output", WRENCH,
           "the cable's wrench on the vehicle at the port [n; f], port axes (wrench coupling)", depends_on=dep,
           kind="wrench", frame="attachment")
-    t.add("F", [f"F_{i}" for i in (1, 2, 3)], "output", "N", "the cable's force on the vehicle, world", depends_on=dep)
-    t.add("T_anchor", "T_anchor", "output", "N", "tension of the first segment (at the surface point)", depends_on=dep)
-    t.add("T_vehicle", "T_vehicle", "output", "N", "magnitude of the cable's force on the vehicle", depends_on=dep)
+    t.add("F", [f"F_{i}" for i in (1, 2, 3)], "output", "N", "the cable's force on the vehicle, world", depends_on=())
+    t.add("T_anchor", "T_anchor", "output", "N", "tension of the first segment (at the surface point)", depends_on=())
+    t.add("T_vehicle", "T_vehicle", "output", "N", "magnitude of the cable's force on the vehicle", depends_on=())
     t.add("x_node", [f"x_node_{i}_{c}" for i in range(n + 1) for c in (1, 2, 3)], "output", "m",
-          "node positions (the shape), world", depends_on=dep)
+          "node positions (the shape), world", depends_on=())
     t.add("segments", "segments", "parameter", "1", "number of segments N (fixed by the build)", n, type="Integer")
     return t
 
@@ -103,7 +104,7 @@ class TetherSlave(BulkSlave):
         self.run.advance(t, dt, *self._inputs())
 
     def compute_outputs(self):
-        W = self.run.wrench(self._time, *self._inputs())
+        W = self.run.wrench(self._inputs()[1])
         if not np.all(np.isfinite(W)):
             raise UnitError(f"the tether's force is not finite at t = {self._time:g} s (the cable diverged: "
                             f"lower parameter substep)")
