@@ -1,14 +1,16 @@
 # The BlueROV2 Heavy (systems/bluerov2_heavy.yaml) on its tether in a current: it starts
-# level at 10 m depth, 15 m downstream... of its surface point, settles onto a flat seabed
-# at 10.25 m (its hull's lower corners touch at 10.127 + 0.123 m lower) and reaches down
-# with its arm toward an object on the bottom. The tether (50 segments) hangs in the
-# current from the surface point to the top of the vehicle's stern; the bottom holds the
-# vehicle through its four lower hull corners (the eight corners of the hull box are its
-# contact points, the default). docs/environment.md, "Tether" and "Seabed and contact".
+# level at 10 m depth, 15 m north of its surface point, in a 0.2 m/s current toward the
+# surface point (the tether streams from the vehicle toward it and pulls the vehicle
+# with about 1 N), settles onto a flat seabed at 10.25 m (its hull's lower corners are
+# 0.127 m below O_0) and reaches down with its arm toward an object on the bottom. The
+# tether (50 segments) runs from the surface point to the top of the vehicle's stern and
+# stays above the bottom (it has no contact with it); the bottom holds the vehicle
+# through its lower hull corners (the eight corners of the hull box are its contact
+# points, the default). docs/environment.md, "Tether" and "Seabed and contact".
 format: uvmms-scenario/1
 name: bluerov2_tether_seabed
 description: >
-  Tethered BlueROV2 Heavy in a 0.2 m/s current lands on a flat seabed (10.25 m) and
+  Tethered BlueROV2 Heavy in a 0.2 m/s current (20 m tether, 50 segments) lands on a flat seabed (10.25 m) and
   reaches down with its arm; the plots show the tether's shape and tension and the
   contact forces.
 system: ../systems/bluerov2_heavy.yaml
@@ -54,12 +56,12 @@ arms:
 
 current:
   type: constant
-  velocity: [0.2, 0.0, 0.0]       # m/s, world: from the surface point toward the vehicle
+  velocity: [-0.2, 0.0, 0.0]      # m/s, world: from the vehicle toward the surface point
 
 tether:
   anchor: {position: [-15.0, 0.0, 0.0]}    # m, world NED: the surface point, 15 m astern
   attachment: {frame: vehicle, position: [-0.2, 0.0, -0.1]}  # m, vehicle axes: top of the stern
-  length: 25.0                    # m
+  length: 20.0                    # m (18.0 m from the surface point to the attachment at the start)
   segments: 50
   # [A] a slim ROV tether (of the Fathom Slim kind): 7.6 mm, about neutral in fresh water
   # (rho A = 45 g/m against 50 g/m), an aramid strength member of EA ~ 1e4 N

@@ -448,6 +448,12 @@ def _plots_and_summary(sc, scan, csv_path, folder, meta, *, plots=True):
             entries, lines = payload_summary(columns, _load_rows(csv_path), sc.payload)
             summ.update(entries)
             text += "\n" + "\n".join(lines)
+        if getattr(sc, "tether", None) is not None or getattr(sc, "seabed", None) is not None:
+            from .environment_summary import environment_summary  # peak tension, contact forces
+
+            entries, lines = environment_summary(columns, _load_rows(csv_path), sc)
+            summ.update(entries)
+            text += "\n" + "\n".join(lines)
         meta["summary"] = summ
         (folder / "summary.txt").write_text(text + "\n")
         return text, True

@@ -20,6 +20,7 @@ writes, as far as the record and the scenario have them:
 ``thrusters.png``     thruster forces [N] (when recorded), split into horizontal and
                       vertical thrusters by the thruster matrix.
 ``payload_path.png``  a payload's position and path, free stretches apart (``payload_plot``).
+``tether_seabed.png`` the tether's shape and tension, the seabed's contact forces (``environment_plot``).
 
 Shaded bands mark the windows in which the arms (orange) or the vehicle reference (blue)
 move, each tagged with a number (tags staggered over three heights) that the legend below
@@ -39,6 +40,7 @@ from matplotlib.figure import Figure
 from matplotlib.lines import Line2D
 from matplotlib.patches import Patch
 
+from .environment_plot import plot_environment
 from .payload_plot import plot_payload_path
 from .summary import (ANGLE_DOFS, VEHICLE_DOFS, Record, active_windows, arm_motion_windows, wrap)
 
@@ -492,6 +494,7 @@ def make_plots(columns, units, data, scenario, out_dir) -> list[Path]:
         lambda: _plot_path_3d(rec, scenario, out / "path_3d.png") if _has_spiral(rec, scenario) else None,
         lambda: _plot_thrusters(rec, scenario, bands, out / "thrusters.png"),
         lambda: plot_payload_path(rec, scenario, out / "payload_path.png"),
+        lambda: plot_environment(rec, scenario, out / "tether_seabed.png"),
     ]
     paths = []
     for draw in figures:

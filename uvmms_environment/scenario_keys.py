@@ -260,6 +260,20 @@ def step_findings(scenario) -> list[tuple[str, str, str]]:
             out.append(("warning", "seabed.contact.stiffness", f"{k:g} N/m exceeds what the step {h:g} s allows with "
                                                                f"damping {c:g} N s/m: k < 2 c / h = "
                                                                f"{2 * c / h:.4g} N/m (a held contact force)"))
+    te = getattr(scenario, "tether", None)
+    if te is not None and sb is not None:  # the tether has no contact with the bottom: say so when it reaches it
+        from uvmms_cosim.environment_wiring import attachment_start, start_flow
+        from .tether import static_shape
+        try:
+            x = static_shape(te.model, te.anchor, attachment_start(scenario), start_flow(scenario))
+        except ValueError:
+            x = None
+        if x is not None:
+            h, _ = sb.seabed.height_and_normal(x)
+            if np.min(h) < 0:
+                out.append(("warning", "tether.length", f"the tether's starting shape reaches {-np.min(h):.3g} m below "
+                                                        "the seabed: the tether has no contact with the bottom "
+                                                        "(a shorter tether, or more buoyancy)"))
     return out
 
 
