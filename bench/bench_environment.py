@@ -1,0 +1,74 @@
+"""Cost per macro step of the tether and the seabed contact (the models of the tether and
+seabed units, ``uvmms_environment.attached``) on scenarios/bluerov2_tether_seabed.yaml's
+numbers: one tether step (its leapfrog substeps over the scenario's step) plus its
+output, one evaluation of the contact wrench on the vehicle's eight contact points; and,
+with ``--run``, the whole scenario through the FMUs (real-time factor).
+
+    python bench/bench_environment.py [--repeat 7] [--n 500] [--segments 50] [--run]
+
+Prints the minimum over the repeats of the CPU time (thread_time) per macro step in
+microseconds, and the macro step's real time for comparison."""
+from __future__ import annotations
+
+import argparse
+import dataclasses
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+
+ROOT = Path(__file__).resolve().parents[1]
+SCENARIO = ROOT / "scenarios" / "bluerov2_tether_seabed.yaml"
+
+
+def main(argv=None):
+    ap = argparse.ArgumentParser()
+    ap.add_argument("--repeat", type=int, default=7)
+    ap.add_argument("--n", type=int, default=500)
+    ap.add_argument("--segments", type=int, default=50)
+    ap.add_argument("--run", action="store_true", help="also run the scenario through the FMUs (20 s)")
+    a = ap.parse_args(argv)
+    from uvmms_control import load_scenario
+    from uvmms_cosim.environment_wiring import attachment_start, start_flow
+    from uvmms_environment.attached import SeabedRun, TetherRun
+
+    sc = load_scenario(SCENARIO)
+    te = dataclasses.replace(sc.tether, model=dataclasses.replace(sc.tether.model, n_segments=a.segments))
+    h = sc.step_size
+    run = TetherRun(te, sc.start_time)
+    pA, vf = attachment_start(sc), start_flow(sc)
+    run.start(pA, vf)
+    Q, vA = np.array([1.0, 0, 0, 0]), np.array([0, 0, 0, 0.01, 0, 0.005])
+    bed = SeabedRun(sc.seabed)
+    p_bed = np.array([0.0, 0.0, 10.126])
+    n_sub = int(np.ceil(h / te.model.dt() - 1e-9))
+
+    def tether_step(k):
+        run.wrench(Q)
+        run.advance(k * h, h, pA + k * h * vA[3:], Q, vA, vf)
+
+    cases = {f"tether step ({a.segments} segments, {n_sub} substeps)": tether_step,
+             "seabed contact wrench (8 points)": lambda k: bed.wrench(p_bed, Q, vA)}
+    for f in cases.values():
+        f(0)
+    print(f"macro step {h * 1e6:.0f} us of simulated time")
+    for name, f in cases.items():
+        best = np.inf
+        for _ in range(a.repeat):
+            t0 = time.thread_time()
+            for k in range(a.n):
+                f(k)
+            best = min(best, (time.thread_time() - t0) / a.n)
+        print(f"{name:45s} {best * 1e6:8.1f} us per macro step")
+    if a.run:
+        from uvmms_cosim.scenario_run import run_scenario_cosim
+        t0 = time.perf_counter()
+        co = run_scenario_cosim(sc)
+        wall = time.perf_counter() - t0
+        print(f"scenario through the FMUs: {sc.stop_time:g} s in {wall:.2f} s wall (RTF {sc.stop_time / wall:.2f}, "
+              f"start-up included), {len(co.column('time'))} rows")
+
+
+if __name__ == "__main__":
+    sys.exit(main())
