@@ -108,10 +108,12 @@ def test_box_on_a_slope_sticks_below_the_friction_angle_and_slides_above(theta_d
     v1, v2 = sol.sol(1.0)[3:] @ down, sol.sol(1.5)[3:] @ down
     if math.tan(theta) < mu:
         s = math.tan(theta) / mu
+        print('creep', v2 / (model.slip_velocity * s / math.sqrt(1 - s * s)) - 1, (sol.sol(1.5)[:3] - y0[:3]) @ down)
         assert abs(v2 / (model.slip_velocity * s / math.sqrt(1 - s * s)) - 1) < 0.01
         assert abs((sol.sol(1.5)[:3] - y0[:3]) @ down) < 2e-3  # mm: "stays"
     else:
         a = (v2 - v1) / 0.5
+        print('slide', a / (gp * (math.sin(theta) - mu * math.cos(theta))) - 1)
         assert abs(a / (gp * (math.sin(theta) - mu * math.cos(theta))) - 1) < 0.01
 
 

@@ -113,7 +113,8 @@ def test_longitudinal_pulse_travels_at_the_axial_wave_speed():
         return ts[j - 1] + (0.5 * amp - u[j - 1, i]) / (u[j, i] - u[j - 1, i]) * h
 
     c = 50 * m.l0 / (arrival(25) - arrival(75))
-    assert abs(c / m.wave_speed - 1) < 0.02  # measured 0.995
+    print('pulse', c / m.wave_speed)
+    assert abs(c / m.wave_speed - 1) < 0.02  # measured 0.994
 
 
 def _swinging(substep):
