@@ -27,8 +27,8 @@ SCEN = ROOT / "scenarios"
 SRC = str(SCEN / "bad.yaml")
 BASE = yaml.safe_load((SCEN / "paper_6_5.yaml").read_text())
 TOP_KEYS = ("['approach', 'arms', 'current', 'definitions', 'description', 'disturbance', 'format', 'initial_state', "
-            "'integration_step', 'name', 'payload', 'record', 'start_time', 'step_size', 'stop_time', 'system', "
-            "'thrusters', 'units', 'vehicle_controller', 'vehicle_reference']")
+            "'integration_step', 'name', 'payload', 'record', 'seabed', 'start_time', 'step_size', 'stop_time', "
+            "'system', 'tether', 'thrusters', 'units', 'vehicle_controller', 'vehicle_reference']")
 ARMS = "['arm1', 'arm2', 'arm3', 'arm4']"
 NUM = "expected a number (or an expression like 'pi/2'), got "
 SIG = str(list(SIGNALS))
