@@ -80,7 +80,7 @@ def environment_system(scenario, board: PortBoard, plant: list[UnitSpec], *, cou
                        current: str | None = None, vehicle: str = "vehicle"
                        ) -> tuple[list[Component], list[Connection], list[str]]:
     """(components, connections, recorded signals) of the tether and the seabed; nothing without them."""
-    comps, cons, sig = [], [], []
+    comps, cons = [], []
     for name, spec in ((TETHER, getattr(scenario, "tether", None)), (SEABED, getattr(scenario, "seabed", None))):
         if spec is None:
             continue
@@ -92,14 +92,39 @@ def environment_system(scenario, board: PortBoard, plant: list[UnitSpec], *, cou
         else:
             cons += board.connect(name, "w", vehicle, f"w{k}")
         comps.append(Component(name, str(board.path(name)), {}))
-    if scenario.tether is not None:
-        if current is not None:
-            cons += board.connect(current, "v_f", TETHER, "v_f")
+    if scenario.tether is not None and current is not None:
+        cons += board.connect(current, "v_f", TETHER, "v_f")
+    return comps, cons, environment_signals(scenario)
+
+
+def environment_signals(scenario) -> list[str]:
+    """The recorded signals of the tether and the seabed units."""
+    sig = []
+    if getattr(scenario, "tether", None) is not None:
         n = scenario.tether.model.n_segments
         sig += [f"{TETHER}.T_anchor", f"{TETHER}.T_vehicle"] + [f"{TETHER}.F_{i}" for i in (1, 2, 3)] \
             + [f"{TETHER}.x_node_{i}_{c}" for i in range(n + 1) for c in (1, 2, 3)]
-    if scenario.seabed is not None:
+    if getattr(scenario, "seabed", None) is not None:
         n = len(scenario.seabed.radii)
         sig += [f"{SEABED}.w_{i}" for i in range(1, 7)] + [f"{SEABED}.f_n_{i}" for i in range(1, n + 1)] \
             + [f"{SEABED}.slip_{i}" for i in range(1, n + 1)]
-    return comps, cons, sig
+    return sig
+
+
+def environment_columns(scenario, res) -> list[tuple[str, np.ndarray, str]]:
+    """The monolithic result's tether and seabed records (``res.info["environment"]``) under
+    the units' signal names: (name, values (rows,), unit)."""
+    env = res.info.get("environment") or {}
+    out = []
+    te = env.get("tether")
+    if te is not None:
+        out += [(f"{TETHER}.T_anchor", te["T_anchor"], "N"), (f"{TETHER}.T_vehicle", te["T_vehicle"], "N")]
+        out += [(f"{TETHER}.F_{i + 1}", te["F"][:, i], "N") for i in range(3)]
+        X = te["x_node"].reshape(len(te["x_node"]), -1, 3)
+        out += [(f"{TETHER}.x_node_{i}_{c + 1}", X[:, i, c], "m") for i in range(X.shape[1]) for c in range(3)]
+    sb = env.get("seabed")
+    if sb is not None:
+        out += [(f"{SEABED}.w_{i + 1}", sb["w"][:, i], ("N.m", "N")[i >= 3]) for i in range(6)]
+        out += [(f"{SEABED}.f_n_{i + 1}", sb["f_n"][:, i], "N") for i in range(sb["f_n"].shape[1])]
+        out += [(f"{SEABED}.slip_{i + 1}", sb["slip"][:, i], "m/s") for i in range(sb["slip"].shape[1])]
+    return out

@@ -483,6 +483,9 @@ def monolithic_record(scenario, res) -> tuple[list[str], list[str], np.ndarray]:
         for v, unit in (("v_f", "m/s"), ("a_f", "m/s2")):
             for i in range(3):
                 put(f"current.{v}_{i + 1}", cur[v][:, i], unit)
-    wanted = default_signals(scenario, scenario.vehicle_controller.enabled)
+    for name, values, unit in environment_wiring.environment_columns(scenario, res):  # tether, seabed
+        put(name, values, unit)
+    wanted = default_signals(scenario, scenario.vehicle_controller.enabled) \
+        + environment_wiring.environment_signals(scenario)
     names = ["time"] + [n for n in wanted if n in cols]
     return names, [units[n] for n in names], np.column_stack([cols[n] for n in names])
