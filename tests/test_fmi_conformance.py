@@ -15,7 +15,7 @@ from tests.fmi_conformance import check_unit, unit_specs
 pytestmark = pytest.mark.integration
 
 KINDS = ["vehicle", "manipulator", "carrier", "link", "last_link", "payload", "references", "vehicle_controller",
-         "joint_controller", "current", "thrusters", "disturbance", "torque_profile"]
+         "joint_controller", "current", "thrusters", "disturbance", "torque_profile", "tether", "seabed"]
 
 
 @pytest.fixture(scope="module")
