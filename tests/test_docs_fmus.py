@@ -54,3 +54,15 @@ def test_refined_and_payload_fmu_variable_tables_are_current(tmp_path):
     assert {"link.md", "payload.md"} <= {p.name for p in committed.glob("*.md")}
     assert "Used as: arm1_link1, arm1_link2, arm1_link3, arm2_link1" in (committed / "link.md").read_text()
     assert "| `attach_time` |" in (committed / "payload.md").read_text()
+
+
+def test_tether_and_seabed_fmu_variable_tables_are_current(tmp_path):
+    """The same for the tethered, landing BlueROV2 (scenarios/bluerov2_tether_seabed.yaml):
+    the tether's and the seabed's tables among them, the tether's wrench depending on the
+    port's attitude only (its force is its state's)."""
+    committed = _generated_like_committed("bluerov2_tether_seabed.yaml", "tether_seabed", tmp_path)
+    tether = (committed / "tether.md").read_text()
+    assert "x_node_50_3" in tether
+    b1 = next(line for line in tether.splitlines() if line.startswith("| `b_1` |"))
+    assert b1.endswith("| QA_1..4 |"), b1
+    assert {"tether.md", "seabed.md"} <= {p.name for p in committed.glob("*.md")}
