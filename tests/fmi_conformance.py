@@ -68,12 +68,9 @@ def unit_specs() -> dict:
                                   {"force": [3.0, -2.0, 1.0], "moment": [0.1, 0.2, -0.3], "frame": "world"})
     for kind, scen in (("current", "bluerov2_station_keeping.yaml"), ("thrusters", "bluerov2_t200_steps.yaml")):
         out[kind] = next(u for u in controller_units(load_scenario(ROOT / "scenarios" / scen)) if u.kind == kind)
-    import dataclasses  # the tether (8 segments) and the seabed of the tethered BlueROV2's scenario
+    from uvmms_cosim import environment_wiring  # the tether and the seabed of the tethered BlueROV2's scenario
 
-    from uvmms_cosim import environment_wiring
     ts = load_scenario(ROOT / "scenarios" / "bluerov2_tether_seabed.yaml")
-    ts = dataclasses.replace(ts, tether=dataclasses.replace(ts.tether, model=dataclasses.replace(ts.tether.model,
-                                                                                                 n_segments=8)))
     env = environment_wiring.with_environment(plant_units(ts.system_path), ts)
     for kind in ("tether", "seabed"):
         out[kind] = next(u for u in env if u.kind == kind)

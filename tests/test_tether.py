@@ -34,10 +34,11 @@ def elastic_catenary(length, ea, w, h, v, s):
     return xy(H, VA, s)
 
 
-def current_cable(m: tt.TetherModel, U, h, v, s):
+def current_cable(m: tt.TetherModel, U, h, v):
     """The continuous elastic cable at rest in a horizontal current U (m/s, along x) through
     (0, 0) and (h, v) (v up): dT/ds = -(q_w + (1 + T/EA) f_d(t)), dr/ds = (1 + T/EA) t,
-    with the Morison drag f_d per stretched length; shooting on the anchor's tension."""
+    with the Morison drag f_d per stretched length; shooting on the anchor's tension.
+    Returns the solution as a function of s: sol(s)[:2] = (x, y)."""
     rho, d = m.fluid_density, m.diameter
     vf = np.array([U, 0.0])
 
@@ -51,12 +52,12 @@ def current_cable(m: tt.TetherModel, U, h, v, s):
         fd = 0.5 * rho * d * (m.Cdn * np.linalg.norm(vn) * vn + math.pi * m.Cdt * abs(vt) * vt * t)
         return [*(st * t), *(-(np.array([0.0, -m.wet_weight_per_length]) + st * fd))]
 
-    def shoot(T0, s_eval=None):
-        return solve_ivp(rhs, (0, m.length), [0, 0, *T0], method="DOP853", rtol=1e-12, atol=1e-12, t_eval=s_eval)
+    def shoot(T0, dense=False):
+        return solve_ivp(rhs, (0, m.length), [0, 0, *T0], method="DOP853", rtol=1e-12, atol=1e-12,
+                         dense_output=dense)
 
     T0 = fsolve(lambda T0: shoot(T0).y[:2, -1] - (h, v), [20.0, 0.0], xtol=1e-12)
-    sol = shoot(T0, s)
-    return sol.y[0], sol.y[1]
+    return shoot(T0, dense=True).sol  # (x, y) at s: sol(s)[:2]
 
 
 def _err(x, ref_x, ref_y):
@@ -78,10 +79,11 @@ def test_static_shape_is_the_elastic_catenary_and_converges():
 
 def test_static_shape_in_a_uniform_current_is_the_continuous_cable():
     errs = []
+    ref = current_cable(_model(10), 0.5, END[0], -END[2])  # (the continuous cable: N does not enter)
     for n in (10, 50):
         m = _model(n)
         x = tt.static_shape(m, [0, 0, 0], END, v_f=[0.5, 0.0, 0.0])
-        cx, cy = current_cable(m, 0.5, END[0], -END[2], np.linspace(0, L, n + 1))
+        cx, cy = ref(np.linspace(0, L, n + 1))[:2]
         errs.append(_err(x, cx, cy) / L)
     assert errs[1] < 1e-2 and errs[0] > 4 * errs[1]
 
