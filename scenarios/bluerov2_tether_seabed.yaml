@@ -2,7 +2,8 @@
 # level at 10 m depth, 15 m north of its surface point, in a 0.2 m/s current toward the
 # surface point (the tether streams from the vehicle toward it and pulls the vehicle
 # with about 1 N), settles onto a flat seabed at 10.25 m (its hull's lower corners are
-# 0.127 m below O_0) and reaches down with its arm toward an object on the bottom. The
+# 0.127 m below O_0) and reaches down with its raised arm toward an object on the bottom
+# (the jaw stops 4 cm above it). The
 # tether (50 segments) runs from the surface point to the top of the vehicle's stern and
 # stays above the bottom (it has no contact with it); the bottom holds the vehicle
 # through its lower hull corners (the eight corners of the hull box are its contact
@@ -22,7 +23,7 @@ integration_step: 0.001
 initial_state:
   vehicle: {position: [0, 0, 10.0], rpy: [0, 0, 0]}
   arms:
-    alpha: {q: [0, 0, 0, 0]}
+    alpha: {q: [0, -0.5, -1.0, 0]}   # the arm raised forward: its jaw level with O_0, clear of the bottom
 
 vehicle_controller:
   enabled: true
@@ -44,15 +45,20 @@ vehicle_reference:
 arms:
   alpha:
     mode: joint
-    gains:                        # bluerov2_station_keeping.yaml's
+    # bluerov2_station_keeping.yaml's gains, K_D lower for the raised pose (its smaller joint
+    # inertias; `uvmms validate` checks the sampled loops at h)
+    gains:
       kp: [3.0, 5.0, 5.0, 1.0e-2]
       ki: [1.0, 2.0, 2.0, 0.0]
-      kd: [0.3, 0.5, 0.5, 1.0e-3]
-    reference:                    # lift the upper arm and bend the elbow down toward the bottom
+      kd: [0.15, 0.3, 0.25, 1.0e-3]
+    # after the landing, reach down toward the object on the bottom in front of the vehicle:
+    # the jaw from 10.13 m to 10.21 m deep, stopping 4 cm above the bottom (the arm has no
+    # contact points of its own: docs/environment.md)
+    reference:
       q1: 0
+      q2: {type: ramp, slope: 0.025, t0: 8, offset: -0.5, start: 8, end: 12}
+      q3: {type: ramp, slope: 0.0375, t0: 8, offset: -1.0, start: 8, end: 12}
       q4: 0
-      q2: {type: ramp, slope: 0.08, start: 8, end: 13, t0: 8}
-      q3: {type: ramp, slope: 0.12, start: 10, end: 15, t0: 10}
 
 current:
   type: constant
