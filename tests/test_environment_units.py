@@ -29,13 +29,13 @@ def runs():
 
 
 def test_fmus_match_the_monolithic_reference(runs):
-    """Measured (0.6 s, the landing's jolt at the start): 7.5e-6 m, 1.9e-5 rad attitude,
-    6.2e-5 rad joints (the arm-vehicle coupling's error of the predictor-corrector master;
+    """Measured (0.6 s, the landing's jolt at the start): 8.8e-6 m, 1.3e-5 rad attitude,
+    6.8e-5 rad joints (the arm-vehicle coupling's error of the predictor-corrector master;
     the environment units' inputs and outputs are the same sampled quantities in both);
-    tension within 2.5e-3 N, contact forces within 3.5e-2 N and nodes within 1.2e-5 m:
-    stiffness times that position difference (1e4 N/m x 7.5e-6 m = 0.075 N). Bounds about
-    3x those, far inside the issue's 1e-3 m / 1e-3 rad (the full 20 s run:
-    scripts/tether_seabed_check.py)."""
+    tension within 4.4e-3 N, contact forces within 3.1e-2 N and nodes within 1.1e-5 m:
+    stiffness times that position difference (1e4 N/m x 8.8e-6 m = 0.09 N). Bounds about
+    3x those (the tension's 2x), far inside the issue's 1e-3 m / 1e-3 rad (the full 20 s
+    run: scripts/tether_seabed_check.py)."""
     from uvmms_cosim.scenario_run import compare, monolithic_columns
 
     sc, res, co = runs
