@@ -55,10 +55,8 @@ def test_fmus_match_the_monolithic_reference(runs):
 
 
 def test_the_wrench_on_the_vehicle_is_the_tethers_force(runs):
-    """The tether FMU's force on the vehicle (world) is what its wrench output says in port
-    axes, and it pulls the attachment toward the cable's next node."""
-    from uvmms_physics.spatial import quat_to_rot
-
+    """The tether FMU's force on the vehicle (world) has the magnitude it reports as the
+    tension at the vehicle, and it pulls the attachment toward the cable's next node."""
     sc, _, co = runs
     F = np.column_stack([co.column(f"tether.F_{i}") for i in (1, 2, 3)])
     assert np.all(np.abs(np.linalg.norm(F, axis=1) - co.column("tether.T_vehicle")) < 1e-12)

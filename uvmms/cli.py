@@ -540,10 +540,11 @@ def cmd_validate(a) -> int:
             return 1
         from uvmms_control.gain_check import check_scenario
         from uvmms_control.limit_checks import check_limits
-        from uvmms_environment.scenario_keys import findings as environment_findings
+        from uvmms_control.gain_check import Finding
+        from uvmms_environment.scenario_keys import step_findings  # the contact's stiffness at the step
 
         # the sampled loops' stability, and what the scenario asks of the hardware (docs/scenario-file.md)
-        findings = check_limits(sc) + check_scenario(sc) + environment_findings(sc)
+        findings = check_limits(sc) + check_scenario(sc) + [Finding(*f) for f in step_findings(sc)]
         for f in findings:
             tag = "" if f.severity == "error" else "warning: "
             print(f"{path}: {tag}{f.field}: {f.message}", file=sys.stderr)

@@ -3,13 +3,15 @@ as their FMUs (``uvmms_environment.attached``), driven from the whole-system sta
 
 At the control sample k (t_k): the tether first advances from t_{k-1} with the inputs it
 had there (as its FMU's do_step does) and gives the force of its state, the seabed
-evaluates its wrench from the vehicle's pose and twist at t_k; the sum, moved to O_0 in vehicle axes, is held over the step
+evaluates its wrench from the vehicle's pose and twist at t_k; the sum, moved to O_0 in
+vehicle axes, is held over the step
 (``coarse.Inputs.w_ext``) like the FMUs' outputs."""
 from __future__ import annotations
 
 import numpy as np
 
 from uvmms_environment.attached import SeabedRun, TetherRun
+from uvmms_environment.scenario_keys import attachment_start, start_flow
 from uvmms_physics.layout import SL_NU, SL_P, SL_Q
 from uvmms_physics.spatial import quat_to_rot
 
@@ -19,8 +21,6 @@ class EnvironmentStep:
     rollback: ``n``, ``get_state``, ``set_state``, ``reset``."""
 
     def __init__(self, scenario, step_size: float):
-        from uvmms_cosim.environment_wiring import attachment_start, start_flow
-
         self.scenario = sc = scenario
         self.h = float(step_size)
         self.tether = TetherRun(sc.tether, sc.start_time) if sc.tether is not None else None

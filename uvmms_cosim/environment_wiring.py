@@ -14,6 +14,7 @@ import numpy as np
 from fmus.build import UnitSpec
 from orchestrator.ports import PortBoard
 from orchestrator.system import Component, Connection
+from uvmms_environment.scenario_keys import attachment_start, start_flow  # noqa: F401  (re-exported)
 
 TETHER, SEABED = "tether", "seabed"
 
@@ -32,21 +33,6 @@ def with_environment(units: list[UnitSpec], scenario) -> list[UnitSpec]:
     if sb is not None:
         out.append(UnitSpec("seabed", SEABED, seabed_data(sb)))
     return out
-
-
-def start_flow(scenario) -> np.ndarray:
-    """The flow velocity at the start (3,) m/s: the scenario's current at t0, else the system's."""
-    cs = scenario.current_sampler()
-    if cs is not None:
-        return np.asarray(cs.inputs(0)[0], float)
-    return np.asarray(scenario.model.spec.environment.fluid_velocity, float)
-
-
-def attachment_start(scenario) -> np.ndarray:
-    from uvmms_physics.spatial import quat_from_rpy, quat_to_rot
-    s = scenario.initial_state
-    R = quat_to_rot(quat_from_rpy(*s.rpy))
-    return np.asarray(s.position, float) + R @ np.asarray(scenario.tether.attachment, float)
 
 
 def tether_data(scenario) -> dict:

@@ -91,6 +91,22 @@ def _vehicle_start(model, init):
     return np.asarray(init.position, float), quat_to_rot(quat_from_rpy(*init.rpy))
 
 
+def start_flow(scenario) -> np.ndarray:
+    """The flow velocity at the start (3,) m/s: the scenario's current at t0, else the system's."""
+    cs = scenario.current_sampler()
+    if cs is not None:
+        return np.asarray(cs.inputs(0)[0], float)
+    return np.asarray(scenario.model.spec.environment.fluid_velocity, float)
+
+
+def attachment_start(scenario) -> np.ndarray:
+    from uvmms_physics.spatial import quat_from_rpy, quat_to_rot
+
+    s = scenario.initial_state
+    R = quat_to_rot(quat_from_rpy(*s.rpy))
+    return np.asarray(s.position, float) + R @ np.asarray(scenario.tether.attachment, float)
+
+
 def read_tether(raw, model, init, fluid_density: float, gravity: float, where: str = "tether"):
     """(TetherSpec or None, problems) of a scenario's ``tether`` mapping; ``model`` the
     system's Model (its vehicle), ``init`` the scenario's initial state."""
@@ -209,7 +225,8 @@ def read_seabed(raw, model, init, where: str = "seabed"):
     if cs is not None and P.keys(cs, f"{where}.contacts", ("vehicle",)) and "vehicle" in cs:
         lst = cs["vehicle"]
         if not isinstance(lst, list) or not lst:
-            P.append((f"{where}.contacts.vehicle", f"expected a list of {{position: [x, y, z], radius: r}}, got {lst!r}"))
+            P.append((f"{where}.contacts.vehicle",
+                      f"expected a list of {{position: [x, y, z], radius: r}}, got {lst!r}"))
         else:
             pl, rl = [], []
             g = model.spec.vehicle.geometry if model is not None else None
@@ -262,7 +279,6 @@ def step_findings(scenario) -> list[tuple[str, str, str]]:
                                                                f"{2 * c / h:.4g} N/m (a held contact force)"))
     te = getattr(scenario, "tether", None)
     if te is not None and sb is not None:  # the tether has no contact with the bottom: say so when it reaches it
-        from uvmms_cosim.environment_wiring import attachment_start, start_flow
         from .tether import static_shape
         try:
             x = static_shape(te.model, te.anchor, attachment_start(scenario), start_flow(scenario))
@@ -296,8 +312,3 @@ def read_environment(bad, top: dict, model, init) -> tuple[TetherSpec | None, Se
             bad("tether.anchor.position", f"{list(tether.anchor)} m is {-h[0]:.4g} m below the seabed")
     return tether, seabed
 
-
-def findings(scenario) -> list:
-    """``step_findings`` as the validate command's findings (uvmms_control.gain_check.Finding)."""
-    from uvmms_control.gain_check import Finding
-    return [Finding(*f) for f in step_findings(scenario)]

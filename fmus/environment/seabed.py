@@ -63,7 +63,8 @@ class SeabedSlave(BulkSlave):
         c = {name: float(self.g(name)[0]) for name, _, _ in _CONTACT}
         for name, v in c.items():
             if not (np.isfinite(v) and v >= 0) or (name in ("stiffness", "slip_velocity") and v <= 0):
-                raise UnitError(f"parameter {name}: expected a {'positive' if name in ('stiffness', 'slip_velocity') else 'non-negative'} number, got {v!r}")
+                what = "positive" if name in ("stiffness", "slip_velocity") else "non-negative"
+                raise UnitError(f"parameter {name}: expected a {what} number, got {v!r}")
         d = self.DEFAULTS
         bed = Seabed(depth=float(self.g("depth")[0]), slope=tuple(self.g("slope")))
         if d.get("height_map") is not None:  # a map is build data (its grid fixes nothing in the table)

@@ -45,7 +45,8 @@ def tether_table(d: dict) -> Table:
           "attachment point at the start (the static shape's end), world", list(d["pA0"]))
     t.add("v_f0", [f"v_f0_{i}" for i in (1, 2, 3)], "parameter", "m/s", "flow velocity for the starting static shape",
           list(d["v_f0"]))
-    t.add("QA", [f"QA_{i}" for i in range(1, 5)], "input", "1", "attitude of the port, quaternion (w, x, y, z), to world",
+    t.add("QA", [f"QA_{i}" for i in range(1, 5)], "input", "1",
+          "attitude of the port, quaternion (w, x, y, z), to world",
           [1, 0, 0, 0], kind="attitude", frame="attachment")
     t.add("pA", [f"pA_{i}" for i in (1, 2, 3)], "input", "m", "attachment point (port origin), world",
           list(d["pA0"]), kind="position", frame="attachment")
@@ -97,7 +98,8 @@ class TetherSlave(BulkSlave):
         Q = self.g("QA")
         n = float(np.linalg.norm(Q))
         if not (np.isfinite(n) and n > 0):
-            raise UnitError(bad_quaternion("QA", Q, "the attitude of the tether's port", "the vehicle's QA<k>_* output"))
+            raise UnitError(bad_quaternion("QA", Q, "the attitude of the tether's port",
+                                           "the vehicle's QA<k>_* output"))
         return self.g("pA").copy(), Q / n, self.g("vA").copy(), self.g("v_f").copy()
 
     def step(self, t, dt):
