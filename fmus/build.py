@@ -64,6 +64,7 @@ SLAVES = {
     "joint_controller": ("fmus.controllers.joint_controller", "JointControllerSlave"),
     "references": ("fmus.controllers.references", "ReferencesSlave"),
     "current": ("fmus.environment.current", "CurrentSlave"),
+    "fluid": ("fmus.environment.fluid", "FluidSlave"),
     "thrusters": ("fmus.actuators.thrusters", "ThrustersSlave"),
     "disturbance": ("fmus.environment.disturbance", "DisturbanceSlave"),
     "tether": ("fmus.environment.tether", "TetherSlave"),

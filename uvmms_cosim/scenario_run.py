@@ -28,7 +28,7 @@ from orchestrator.ports import PortBoard
 from orchestrator.run import CosimResult, record_every, run_system
 from orchestrator.system import Component, Connection, ConnectorMismatch, SystemStructure, replacement_problems
 
-from . import disturbance_wiring, environment_wiring, payload_wiring, refined
+from . import disturbance_wiring, environment_wiring, flow_field_wiring, payload_wiring, refined
 from .wiring import current_connections, plant_connections, table_ports, vehicle_controller_connections
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -60,6 +60,7 @@ def controller_units(scenario) -> list[UnitSpec]:
     if scenario.current is not None:
         units.append(UnitSpec("current", "current", {"current": scenario.current.to_dict(),
                                                      "step_size": scenario.step_size}))
+    units += [u for u in (flow_field_wiring.fluid_unit(scenario),) if u is not None]  # a flow field's unit
     vc = scenario.vehicle_controller
     if vc.enabled:
         units.insert(1, UnitSpec("vehicle_controller", "vehicle_controller", {
@@ -177,6 +178,10 @@ def scenario_system(scenario, *, step_size: float | None = None, coupling: str =
         comps.append(Component("current", str(paths["current"]), {"step_size": H}))
         cons += current_connections(board, "current", ["vehicle", *(refined.plant_names(m) if fine else arm_names),
                                                 *(c.name for c in pl_comps)])
+    fl_comps, fl_cons, fl_signals = flow_field_wiring.fluid_system(
+        scenario, board, ["vehicle", *(refined.plant_names(m) if fine else arm_names), *(c.name for c in pl_comps)], H)
+    comps += fl_comps
+    cons += fl_cons
     comps.append(Component("references", str(paths["references"])))
     if "vehicle_controller" in paths:
         comps.append(Component("vehicle_controller", str(paths["vehicle_controller"])))
@@ -205,7 +210,8 @@ def scenario_system(scenario, *, step_size: float | None = None, coupling: str =
     if problems:
         raise ConnectorMismatch(problems)
     if signals is None:
-        signals = default_signals(scenario, "vehicle_controller" in paths) + pl_signals + dist_signals + env_signals
+        signals = default_signals(scenario, "vehicle_controller" in paths) + pl_signals + dist_signals + fl_signals \
+            + env_signals
         if replace:
             have = {k: variables(p) for k, p in replace.items()}
             signals = [s for s in signals if s.split(".")[0] not in have or s.split(".", 1)[1] in have[s.split(".")[0]]]
@@ -491,9 +497,13 @@ def monolithic_record(scenario, res) -> tuple[list[str], list[str], np.ndarray]:
         for v, unit in (("v_f", "m/s"), ("a_f", "m/s2")):
             for i in range(3):
                 put(f"current.{v}_{i + 1}", cur[v][:, i], unit)
+    fl = res.info.get("flow")  # the flow field at every body and end effector (flow_field_wiring's columns)
+    if fl is not None:
+        for name, values, unit in flow_field_wiring.monolithic_flow_columns(scenario, fl, p_ee):
+            put(name, values, unit)
     for name, values, unit in environment_wiring.environment_columns(scenario, res):  # tether, seabed
         put(name, values, unit)
-    wanted = default_signals(scenario, scenario.vehicle_controller.enabled) \
-        + environment_wiring.environment_signals(scenario)
+    wanted = default_signals(scenario, scenario.vehicle_controller.enabled) + ([] if fl is None else [
+        c for c in cols if c.startswith(f"{flow_field_wiring.NAME}.")]) + environment_wiring.environment_signals(scenario)
     names = ["time"] + [n for n in wanted if n in cols]
     return names, [units[n] for n in names], np.column_stack([cols[n] for n in names])
