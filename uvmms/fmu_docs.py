@@ -18,6 +18,7 @@ KINDS = (  # kind of unit -> (page, title); a kind with {arm} is one unit per ar
     ("fluid", "fluid", "Fluid FMU (the flow field: currents, profiles, waves at every body)"),
     ("thrusters", "thrusters", "Thrusters FMU (thrust curve, limits and lag per thruster)"),
     ("disturbance", "disturbance", "Disturbance FMU (a constant wrench on the vehicle)"),
+    ("navigation", "navigation", "Navigation FMU (sensors and the error-state Kalman filter)"),
     ("tether", "tether", "Tether FMU (a lumped-mass cable from a surface point to the vehicle)"),
     ("seabed", "seabed", "Seabed FMU (compliant contact and friction on the vehicle's contact points)"),
 )

@@ -67,6 +67,8 @@ def run_monolithic(scenario: Scenario, step_size: float | None = None, integrati
     if flow is None and getattr(sc, "flow", None) is not None:  # the scenario's flow field (docs/environment.md)
         from uvmms_environment.flow import BodyFlowSampler
         flow = BodyFlowSampler(sc.flow, sc.start_time, h)
+    from uvmms_sensors.feedback import navigation_info, wrap
+    outer = wrap(sc, ctrl, h, flow=flow)  # with sensors: they and the estimator around the controller (docs/sensors.md)
     every = int(round(rec / h))
     run_info = {"peak_thrust": 0.0, "ik_residual_max": 0.0}
     chunks: list[coarse.SimulationResult] = []  # (whole run: its chunks, joined at the end)
@@ -76,6 +78,7 @@ def run_monolithic(scenario: Scenario, step_size: float | None = None, integrati
         if log:
             run_info["t_last"] = log[-1]["t"]
         _fill_info(sc, chunk, log, every)
+        chunk.info["navigation"] = navigation_info(outer, every, len(chunk.t))  # (None without sensors)
         if hasattr(flow, "take"):  # the field at the bodies at the record times
             chunk.info["flow"] = flow.take(chunk.t)
         run_info["peak_thrust"] = max(run_info["peak_thrust"], chunk.info["peak_thrust"])
@@ -84,7 +87,7 @@ def run_monolithic(scenario: Scenario, step_size: float | None = None, integrati
 
     wall = _time.perf_counter()
     try:
-        res = coarse.simulate(sc.model, sc.x0(), sc.stop_time, dt, ctrl, control_dt=h, record_dt=rec,
+        res = coarse.simulate(sc.model, sc.x0(), sc.stop_time, dt, outer, control_dt=h, record_dt=rec,
                               t0=sc.start_time, on_rows=sink, chunk_rows=chunk_rows, flow=flow)
     except KeyboardInterrupt as exc:
         if on_rows is None:  # the complete rows so far, as coarse.simulate keeps them

@@ -53,7 +53,8 @@ class _Reader(FieldReader):
 _TOP_REQUIRED = {"format", "system", "stop_time"}
 _TOP_OPTIONAL = {"name", "description", "start_time", "step_size", "integration_step", "initial_state",
                  "vehicle_controller", "vehicle_reference", "arms", "record", "definitions", "units",
-                 "current", "thrusters", "approach", "payload", "disturbance", "flow", "tether", "seabed"}
+                 "current", "thrusters", "approach", "payload", "disturbance", "flow", "sensors", "estimator", "fmi",
+                 "tether", "seabed"}
 
 
 def parse_scenario(data: Any, source: str = "<scenario>", base_dir: str | Path | None = None) -> Scenario:
@@ -192,6 +193,8 @@ def parse_scenario(data: Any, source: str = "<scenario>", base_dir: str | Path |
         except DisturbanceSpecError as exc:
             for f, msg in exc.problems:
                 rd.bad(f, msg)
+    from uvmms_sensors.config import read_navigation  # sensors, estimator, vehicle_controller.feedback
+    navigation = read_navigation(rd, top, model, h)
     tether = seabed = None  # the environment's tether and seabed contact (uvmms_environment)
     if (top.get("tether") is not None or top.get("seabed") is not None) and init is not None:
         from uvmms_environment.scenario_keys import read_environment
@@ -201,6 +204,13 @@ def parse_scenario(data: Any, source: str = "<scenario>", base_dir: str | Path |
         approach = Approach.parse(top.get("approach", approach), allowed=COSIM_APPROACHES)
     except ValueError as exc:
         rd.bad("approach", str(exc).split(": ", 1)[1])
+    fmi = None
+    if "fmi" in top:  # the FMI version of the units (uvmms_cosim/fmi_version.py)
+        from uvmms_cosim.fmi_version import parse_fmi
+        try:
+            fmi = parse_fmi(top["fmi"])
+        except ValueError as exc:
+            rd.bad("fmi", str(exc).split(": ", 1)[1])
     if rd.problems:
         raise ScenarioFileError(source, rd.problems)
     sc = Scenario(name=str(name), description=str(description), source=source, system_path=sys_path, model=model,
@@ -208,7 +218,7 @@ def parse_scenario(data: Any, source: str = "<scenario>", base_dir: str | Path |
                   vehicle_controller=vc, vehicle_reference=vref, arms=arms,
                   record=RecordSpec(interval=interval, signals=signals), unit_fmus=unit_fmus, current=current,
                   thrusters=thrusters, approach=approach, payload=payload, disturbance=disturbance, flow=flow,
-                  tether=tether, seabed=seabed)
+                  navigation=navigation, fmi=fmi, tether=tether, seabed=seabed)
     grid = sc.timing_problems()
     if grid:
         raise ScenarioFileError(source, grid)
@@ -233,7 +243,7 @@ def _vehicle_controller(rd, obj, model, thrusters=None) -> VehicleControlSpec:
                                   kd=TABLE4_KD.copy(), thrust_min=model.thruster_min.copy(),
                                   thrust_max=model.thruster_max.copy())
     m = rd.mapping(obj, "vehicle_controller", (), ("enabled", "mode", "dof_mask", "kp", "kd", "thrust_limits",
-                                                     "allocation")) or {}
+                                                     "allocation", "feedback")) or {}
     enabled = rd.boolean(m.get("enabled"), "vehicle_controller.enabled", True)
     mode = m.get("mode", "full")
     if mode not in MODES:

@@ -28,7 +28,8 @@ from orchestrator.ports import PortBoard
 from orchestrator.run import CosimResult, record_every, run_system
 from orchestrator.system import Component, Connection, ConnectorMismatch, SystemStructure, replacement_problems
 
-from . import disturbance_wiring, environment_wiring, flow_field_wiring, payload_wiring, refined
+from . import (disturbance_wiring, environment_wiring, flow_field_wiring, fmi_version, payload_wiring, refined,
+               sensor_wiring)
 from .wiring import current_connections, plant_connections, table_ports, vehicle_controller_connections
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -129,7 +130,9 @@ def scenario_system(scenario, *, step_size: float | None = None, coupling: str =
     plant = disturbance_wiring.with_disturbance(payload_wiring.with_payload(plant, scenario, fine, master_events),
                                                 scenario)
     plant = environment_wiring.with_environment(plant, scenario)  # tether, seabed (none: unchanged)
-    ctrl = payload_wiring.with_payload_feedforward(controller_units(scenario), scenario)
+    ctrl = sensor_wiring.with_navigation(payload_wiring.with_payload_feedforward(controller_units(scenario), scenario),
+                                         scenario)
+    plant, ctrl = fmi_version.choice(scenario, plant + ctrl, plant, ctrl)  # FMI 2.0 / 3.0 per unit
     replace = {**scenario.unit_fmus, **{k: Path(v) for k, v in (units or {}).items()}}
     known = [u.name for u in ctrl] + ([payload_wiring.NAME] if scenario.payload is not None else [])
     bad = [k for k in replace if k not in known]
@@ -170,6 +173,9 @@ def scenario_system(scenario, *, step_size: float | None = None, coupling: str =
     dist_comps, dist_cons, dist_signals = disturbance_wiring.disturbance_system(scenario, board, coupling=coupling)
     comps += dist_comps
     cons += dist_cons
+    nav_comps, nav_cons, nav_signals = sensor_wiring.navigation_system(scenario, board, paths, refined=fine)
+    comps += nav_comps
+    cons += nav_cons
     env_comps, env_cons, env_signals = environment_wiring.environment_system(
         scenario, board, plant, coupling=coupling, current="current" if "current" in paths else None)
     comps += env_comps
@@ -187,8 +193,10 @@ def scenario_system(scenario, *, step_size: float | None = None, coupling: str =
         comps.append(Component("vehicle_controller", str(paths["vehicle_controller"])))
         if "thrusters" in paths:  # demand -> thrusters -> force on the vehicle
             comps.append(Component("thrusters", str(paths["thrusters"])))
+        state = sensor_wiring.state_source(scenario)
         cons += vehicle_controller_connections(board, references=sn.REFERENCES,
-                                               thrusters="thrusters" if "thrusters" in paths else None)
+                                               thrusters="thrusters" if "thrusters" in paths else None,
+                                               state=None if state == "vehicle" else state)
     for a in scenario.arms:
         comps += [Component(n, str(paths[n])) for n in a.control.unit_names(a)]
         L = m.arm_slice(a.index).stop - m.arm_slice(a.index).start
@@ -211,7 +219,7 @@ def scenario_system(scenario, *, step_size: float | None = None, coupling: str =
         raise ConnectorMismatch(problems)
     if signals is None:
         signals = default_signals(scenario, "vehicle_controller" in paths) + pl_signals + dist_signals + fl_signals \
-            + env_signals
+            + nav_signals + env_signals
         if replace:
             have = {k: variables(p) for k, p in replace.items()}
             signals = [s for s in signals if s.split(".")[0] not in have or s.split(".", 1)[1] in have[s.split(".")[0]]]
@@ -501,9 +509,13 @@ def monolithic_record(scenario, res) -> tuple[list[str], list[str], np.ndarray]:
     if fl is not None:
         for name, values, unit in flow_field_wiring.monolithic_flow_columns(scenario, fl, p_ee):
             put(name, values, unit)
+    from uvmms_sensors.feedback import navigation_columns
+    for name, (values, unit) in navigation_columns(res.info.get("navigation")).items():
+        put(name, values, unit)
     for name, values, unit in environment_wiring.environment_columns(scenario, res):  # tether, seabed
         put(name, values, unit)
     wanted = default_signals(scenario, scenario.vehicle_controller.enabled) + ([] if fl is None else [
-        c for c in cols if c.startswith(f"{flow_field_wiring.NAME}.")]) + environment_wiring.environment_signals(scenario)
+        c for c in cols if c.startswith(f"{flow_field_wiring.NAME}.")]) + sensor_wiring.navigation_signals(scenario) \
+        + environment_wiring.environment_signals(scenario)
     names = ["time"] + [n for n in wanted if n in cols]
     return names, [units[n] for n in names], np.column_stack([cols[n] for n in names])
