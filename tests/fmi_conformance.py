@@ -74,6 +74,12 @@ def unit_specs() -> dict:
     nav = load_scenario(ROOT / "scenarios" / "bluerov2_station_keeping_estimated.yaml")
     out["navigation"] = next(u for u in sensor_wiring.with_navigation(controller_units(nav), nav)
                              if u.kind == "navigation")
+    from uvmms_cosim import environment_wiring  # the tether and the seabed of the tethered BlueROV2's scenario
+
+    ts = load_scenario(ROOT / "scenarios" / "bluerov2_tether_seabed.yaml")
+    env = environment_wiring.with_environment(plant_units(ts.system_path), ts)
+    for kind in ("tether", "seabed"):
+        out[kind] = next(u for u in env if u.kind == kind)
     return out
 
 

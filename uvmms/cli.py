@@ -482,6 +482,12 @@ def _plots_and_summary(sc, scan, csv_path, folder, meta, *, plots=True, live=Non
             entries, lines = flow_summary(columns, units, _load_rows(csv_path), sc)
             summ.update(entries)
             text += "\n" + "\n".join(lines) if lines else ""
+        if getattr(sc, "tether", None) is not None or getattr(sc, "seabed", None) is not None:
+            from .environment_summary import environment_summary  # peak tension, contact forces
+
+            entries, lines = environment_summary(columns, _load_rows(csv_path), sc)
+            summ.update(entries)
+            text += "\n" + "\n".join(lines)
         meta["summary"] = summ
         (folder / "summary.txt").write_text(text + "\n")
         return text, True
@@ -579,9 +585,11 @@ def cmd_validate(a) -> int:
             return 1
         from uvmms_control.gain_check import check_scenario
         from uvmms_control.limit_checks import check_limits
+        from uvmms_control.gain_check import Finding
+        from uvmms_environment.scenario_keys import step_findings  # the contact's stiffness at the step
 
         # the sampled loops' stability, and what the scenario asks of the hardware (docs/scenario-file.md)
-        findings = check_limits(sc) + check_scenario(sc)
+        findings = check_limits(sc) + check_scenario(sc) + [Finding(*f) for f in step_findings(sc)]
         for f in findings:
             tag = "" if f.severity == "error" else "warning: "
             print(f"{path}: {tag}{f.field}: {f.message}", file=sys.stderr)

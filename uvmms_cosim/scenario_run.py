@@ -28,7 +28,8 @@ from orchestrator.ports import PortBoard
 from orchestrator.run import CosimResult, record_every, run_system
 from orchestrator.system import Component, Connection, ConnectorMismatch, SystemStructure, replacement_problems
 
-from . import disturbance_wiring, flow_field_wiring, fmi_version, payload_wiring, refined, sensor_wiring
+from . import (disturbance_wiring, environment_wiring, flow_field_wiring, fmi_version, payload_wiring, refined,
+               sensor_wiring)
 from .wiring import current_connections, plant_connections, table_ports, vehicle_controller_connections
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -128,6 +129,7 @@ def scenario_system(scenario, *, step_size: float | None = None, coupling: str =
     plant = refined_units(m.spec) if fine else plant_units(m.spec)
     plant = disturbance_wiring.with_disturbance(payload_wiring.with_payload(plant, scenario, fine, master_events),
                                                 scenario)
+    plant = environment_wiring.with_environment(plant, scenario)  # tether, seabed (none: unchanged)
     ctrl = sensor_wiring.with_navigation(payload_wiring.with_payload_feedforward(controller_units(scenario), scenario),
                                          scenario)
     plant, ctrl = fmi_version.choice(scenario, plant + ctrl, plant, ctrl)  # FMI 2.0 / 3.0 per unit
@@ -174,6 +176,10 @@ def scenario_system(scenario, *, step_size: float | None = None, coupling: str =
     nav_comps, nav_cons, nav_signals = sensor_wiring.navigation_system(scenario, board, paths, refined=fine)
     comps += nav_comps
     cons += nav_cons
+    env_comps, env_cons, env_signals = environment_wiring.environment_system(
+        scenario, board, plant, coupling=coupling, current="current" if "current" in paths else None)
+    comps += env_comps
+    cons += env_cons
     if "current" in paths:
         comps.append(Component("current", str(paths["current"]), {"step_size": H}))
         cons += current_connections(board, "current", ["vehicle", *(refined.plant_names(m) if fine else arm_names),
@@ -213,7 +219,7 @@ def scenario_system(scenario, *, step_size: float | None = None, coupling: str =
         raise ConnectorMismatch(problems)
     if signals is None:
         signals = default_signals(scenario, "vehicle_controller" in paths) + pl_signals + dist_signals + fl_signals \
-            + nav_signals
+            + nav_signals + env_signals
         if replace:
             have = {k: variables(p) for k, p in replace.items()}
             signals = [s for s in signals if s.split(".")[0] not in have or s.split(".", 1)[1] in have[s.split(".")[0]]]
@@ -506,7 +512,10 @@ def monolithic_record(scenario, res) -> tuple[list[str], list[str], np.ndarray]:
     from uvmms_sensors.feedback import navigation_columns
     for name, (values, unit) in navigation_columns(res.info.get("navigation")).items():
         put(name, values, unit)
+    for name, values, unit in environment_wiring.environment_columns(scenario, res):  # tether, seabed
+        put(name, values, unit)
     wanted = default_signals(scenario, scenario.vehicle_controller.enabled) + ([] if fl is None else [
-        c for c in cols if c.startswith(f"{flow_field_wiring.NAME}.")]) + sensor_wiring.navigation_signals(scenario)
+        c for c in cols if c.startswith(f"{flow_field_wiring.NAME}.")]) + sensor_wiring.navigation_signals(scenario) \
+        + environment_wiring.environment_signals(scenario)
     names = ["time"] + [n for n in wanted if n in cols]
     return names, [units[n] for n in names], np.column_stack([cols[n] for n in names])
