@@ -21,6 +21,7 @@ writes, as far as the record and the scenario have them:
                       vertical thrusters by the thruster matrix.
 ``payload_path.png``  a payload's position and path, free stretches apart (``payload_plot``).
 ``flow.png``          with a ``flow``: wave elevation and flow at the vehicle and the end effectors (``flow_plot``).
+``tether_seabed.png`` the tether's shape and tension, the seabed's contact forces (``environment_plot``).
 
 Shaded bands mark the windows in which the arms (orange) or the vehicle reference (blue)
 move, each tagged with a number (tags staggered over three heights) that the legend below
@@ -40,6 +41,7 @@ from matplotlib.figure import Figure
 from matplotlib.lines import Line2D
 from matplotlib.patches import Patch
 
+from .environment_plot import plot_environment
 from .flow_plot import plot_flow
 from .payload_plot import plot_payload_path
 from .summary import (ANGLE_DOFS, VEHICLE_DOFS, Record, active_windows, arm_motion_windows, wrap)
@@ -499,6 +501,7 @@ def make_plots(columns, units, data, scenario, out_dir) -> list[Path]:
         lambda: _plot_thrusters(rec, scenario, bands, out / "thrusters.png"),
         lambda: plot_payload_path(rec, scenario, out / "payload_path.png"),
         lambda: plot_flow(rec, scenario, out / "flow.png"),
+        lambda: plot_environment(rec, scenario, out / "tether_seabed.png"),
     ]
     paths = []
     for draw in figures:
