@@ -148,8 +148,8 @@ def _distribution(rd: _Reader, obj, path) -> samplers.Distribution | None:
         rd.bad(f"{path}.type", f"unknown distribution {kind!r}; expected one of {', '.join(samplers.DISTRIBUTIONS)}")
         return None
     ka, kb = samplers.DISTRIBUTIONS[kind]
+    n = len(rd.problems)  # before the keys: a missing key is refused once, not read as nan
     rd.mapping(obj, path, ("type", ka, kb))
-    n = len(rd.problems)
     a, b = rd.number(obj.get(ka), f"{path}.{ka}"), rd.number(obj.get(kb), f"{path}.{kb}")
     if len(rd.problems) > n:
         return None
