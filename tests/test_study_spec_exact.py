@@ -591,3 +591,47 @@ def test_load_study_resolves_the_scenario_from_the_file(tmp_path):
     with pytest.raises(StudyFileError) as ei:
         spec.load_study(p)
     assert str(ei.value).startswith(f"{p}: ")
+
+
+def test_the_base_scenario_unreadable_or_without_its_system(tmp_path):
+    assert _problems(_doc(scenario="nope.yaml")) == [
+        ("scenario", f"'nope.yaml' cannot be read: {ROOT / 'nope.yaml'}: cannot read file: No such file or directory")]
+    sc = tmp_path / "sc.yaml"
+    sc.write_text("- 1\n")  # not a mapping
+    assert _problems(_doc(scenario=str(sc))) == [
+        ("scenario", f"{str(sc)!r} cannot be read: {sc.resolve()}: system: expected the path of a system file")]
+    sc.write_text("format: uvmms-scenario/1\nsystem: nope_sys.yaml\nstop_time: 1\n")
+    assert _problems(_doc(scenario=str(sc))) == [
+        ("scenario", f"{str(sc)!r} cannot be read: {tmp_path.resolve() / 'nope_sys.yaml'}: cannot read file: "
+                     "No such file or directory")]
+
+
+def test_the_base_scenario_with_the_settings_shows_up_to_five_of_its_problems():
+    bad = {"scenario.stop_time": -1, "scenario.record.interval": -1, "scenario.step_size": -1,
+           **{f"scenario.initial_state.vehicle.position[{i}]": "x" for i in range(3)}}
+    head = f"the base scenario with the study's settings is invalid: {SC65}: "
+    num = "expected a number (or an expression like 'pi/2'), got 'x'"
+    assert _problems(_doc(set=bad)) == [
+        ("scenario", head + "step_size: expected a positive number, got -1.0"),
+        ("scenario", head + "stop_time: stop_time (-1 s) must be after start_time (0 s)"),
+        ("scenario", head + "record.interval: expected a positive number, got -1.0"),
+        ("scenario", head + f"initial_state.vehicle.position[0]: {num}"),
+        ("scenario", head + f"initial_state.vehicle.position[1]: {num}")]
+
+
+def test_metrics_are_checked_against_a_valid_base_run_only():
+    """Another field's problem: no nominal run, so the metrics are not checked (their
+    problems would be guesses); the algorithm's choices are the master's."""
+    assert _problems(_doc(algorithm="x", metrics={"m": {"summary": "nope.x"}})) == [
+        ("algorithm", "expected one of 'jacobi', 'gauss-seidel', 'predictor-corrector', got 'x'")]
+    assert _read(_doc(description=12)).description == "12"
+
+
+def test_the_largest_design_is_run_and_one_more_is_refused_before_anything_else(monkeypatch):
+    monkeypatch.setattr(spec, "MAX_RUNS", 6)
+    grid = [{"name": "a", "path": PATH, "grid": {"low": 1, "high": 3, "num": 3}},
+            {"name": "b", "path": "scenario.vehicle_controller.kd[2]", "values": [1, 2]}]
+    assert len(_read(_doc(parameters=grid)).runs) == 6
+    monkeypatch.setattr(spec, "MAX_RUNS", 5)
+    assert _problems(_doc(parameters=grid, metrics={})) == [
+        ("parameters", "the grids and lists make 3 x 2 = 6 runs; a study has at most 5")]  # metrics not read

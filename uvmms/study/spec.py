@@ -438,8 +438,8 @@ def read_study(data: Any, source: str, base_dir: Path) -> Study:
                 columns, summary = _base_summary(scn)
                 scenario = scn
         except (ScenarioFileError, SystemFileError) as exc:
-            for line in str(exc).splitlines()[:5]:
-                rd.bad("scenario", f"the base scenario with the study's settings is invalid: {line}")
+            for line in str(exc).splitlines()[:5]:  # up to five of its problems, all at "scenario"
+                rd.problems.append(("scenario", f"the base scenario with the study's settings is invalid: {line}"))
     mets = []
     mo = top.get("metrics")
     if not isinstance(mo, dict) or not mo:
