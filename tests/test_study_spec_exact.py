@@ -413,6 +413,10 @@ MAXR = "a study has at most 10000"
      [("parameters", f"the grids and lists make 5000 = 5000 runs (x 3 samples: 1.5e+04); {MAXR}")]),
     ((2,), 1, 10_000, 20_000,
      [("parameters", f"the grids and lists make 2 = 2 runs (x 10000 samples: 2e+04); {MAXR}")]),
+    ((2,), 1, 10_001, 20_002, [("sampling.samples", "1 samples x 10001 (Saltelli's design: d + 2 runs a sample) x 2 "
+                                                      f"grid/list points make 2e+04 runs; {MAXR}")]),
+    ((), 5001, 2, 10_002,
+     [("sampling.samples", f"5001 samples x 2 (Saltelli's design: d + 2 runs a sample) make 1e+04 runs; {MAXR}")]),
     ((2,), 10_000, 1, 20_000,
      [("sampling.samples", f"10000 samples x 2 grid/list points make 2e+04 runs; {MAXR}")]),
 ])
@@ -423,19 +427,20 @@ def test_size(counts, samples, per, n, problems):
 
 # -- _base_summary ----------------------------------------------------------------------------------------
 
-@pytest.mark.parametrize("stop,interval,samples", [(0.2, 0.01, 21), (0.01, 0.03, 2), (100.0, 0.01, 2001),
-                                                   (0.3, 0.1, 4), (20.0, 0.01, 2001), (19.99, 0.01, 2000)])
-def test_base_summary_spans_the_scenario(stop, interval, samples):
+@pytest.mark.parametrize("start,stop,interval,samples", [
+    (0.0, 0.2, 0.01, 21), (0.0, 0.01, 0.03, 2), (0.0, 100.0, 0.01, 2001), (0.0, 0.3, 0.1, 4), (0.0, 20.0, 0.01, 2001),
+    (0.0, 19.99, 0.01, 2000), (0.5, 0.7, 0.01, 21)])
+def test_base_summary_spans_the_scenario(start, stop, interval, samples):
     from uvmms.study import resolve
     from uvmms_cosim.scenario_run import default_signals
 
     sc_doc = yaml.safe_load(Path(SC65).read_text())
     sys_doc = yaml.safe_load((Path(SC65).parent / sc_doc["system"]).read_text())
-    sc_doc = dict(sc_doc, stop_time=stop, record={"interval": interval})
+    sc_doc = dict(sc_doc, start_time=start, stop_time=stop, record={"interval": interval})
     with resolve.scenario_of(sys_doc, sc_doc, Path(SC65)) as sc:
         cols, summary = spec._base_summary(sc)
         assert cols == {"time", *default_signals(sc, sc.vehicle_controller.enabled)} and "vehicle.p_3" in cols
-    assert (summary["time"]["start"], summary["time"]["stop"], summary["time"]["samples"]) == (0.0, stop, samples)
+    assert (summary["time"]["start"], summary["time"]["stop"], summary["time"]["samples"]) == (start, stop, samples)
     assert summary["depth_hold"]["max_error"] == 0.0  # a record of zeros
 
 
