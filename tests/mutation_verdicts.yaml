@@ -1637,3 +1637,16 @@ mutants:
     neither is in the dict, so the search goes on to j = i + 1 as before
   "uvmms/study/metrics.py:summary_get: -for j in range(i + 1, len(keys)): => +for j in range(i - 1, len(keys)):": >-
     equivalent: j = i - 1 and j = i join the empty string and the missing key, found in no summary dict
+  # --- issue 31, round 8: uvmms/study/spec.py, the study file's validation (tests/test_study_spec_exact.py)
+  "uvmms/study/spec.py:_parameter: -rd.number(base, where) => +rd.number(base, None)": >-
+    equivalent: the problem this call records is replaced at once by the scale message at `where`
+    (rd.problems[-1] = (where, ...)); no problem can be at `where` before (its lookup just succeeded), so
+    the field the call names is never seen
+  "uvmms/study/spec.py:_base_summary: -return set(cols), summarize(cols, [\"1\"] * len(cols), data, sc) => +return set(cols), summarize(cols, [\"XX1XX\"] * len(cols), data, sc)": >-
+    equivalent: the units of the record of zeros only label the summary's shape (neither is an angle unit,
+    so no value is converted to degrees); a metric must name a number, and a unit field is refused as
+    "is '1', not a number" either way
+  "uvmms/study/spec.py:read_study: -rd = _Reader(source) => +rd = _Reader(None)": >-
+    equivalent: the reader's own source is never read by the study's reader (its messages carry only the
+    field; StudyFileError is given `source` directly), and the scenario reader's references, which use
+    base_dir, are not read here

@@ -596,6 +596,7 @@ def test_a_scenario_without_a_system(tmp_path):
                                       "'description', 'format', 'keep_runs', 'metrics', 'name', 'parameters', "
                                       "'sampling', 'scenario', 'seed_paths', 'set', 'step_size', 'stop_time', "
                                       "'timeout'], got list")]
+    assert str(ei.value).startswith("s.yaml: expected a mapping with keys ['algorithm', ")  # the file, then the message
 
 
 def test_load_study_resolves_the_scenario_from_the_file(tmp_path):
@@ -651,3 +652,14 @@ def test_the_largest_design_is_run_and_one_more_is_refused_before_anything_else(
     monkeypatch.setattr(spec, "MAX_RUNS", 5)
     assert _problems(_doc(parameters=grid, metrics={})) == [
         ("parameters", "the grids and lists make 3 x 2 = 6 runs; a study has at most 5")]  # metrics not read
+
+
+def test_the_design_size_counts_saltelli_only_for_sobol_and_samples_only_when_given(monkeypatch):
+    monkeypatch.setattr(spec, "MAX_RUNS", 6)
+    st = _read(_doc(parameters=[{"name": "a", "path": PATH, "distribution": UNI}], sampling={"samples": 6}))
+    assert len(st.runs) == 6  # 6 samples, not 6 x (d + 2)
+    grid = {"name": "g", "path": "scenario.vehicle_controller.kd[2]", "grid": {"low": 1, "high": 6, "num": 6}}
+    assert _problems(_doc(parameters=[grid, {"name": "a", "path": PATH, "distribution": UNI}])) == [
+        ("sampling.samples", "parameter(s) a have a distribution: say how many samples to draw")]  # not also a size
+    assert _problems(_doc(sampling={"sobol_indices": True})) == [
+        ("sampling", "no parameter has a distribution to sample (grids and lists are run in full)")]
