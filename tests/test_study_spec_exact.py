@@ -661,5 +661,11 @@ def test_the_design_size_counts_saltelli_only_for_sobol_and_samples_only_when_gi
     grid = {"name": "g", "path": "scenario.vehicle_controller.kd[2]", "grid": {"low": 1, "high": 6, "num": 6}}
     assert _problems(_doc(parameters=[grid, {"name": "a", "path": PATH, "distribution": UNI}])) == [
         ("sampling.samples", "parameter(s) a have a distribution: say how many samples to draw")]  # not also a size
+    g3 = [{"name": f"g{i}", "path": f"scenario.vehicle_controller.kd[{i}]", "values": [1, 2, 3]} for i in range(2)]
+    assert _problems(_doc(parameters=g3 + [{"name": "a", "path": PATH, "distribution": UNI}])) == [
+        ("sampling.samples", "parameter(s) a have a distribution: say how many samples to draw"),
+        ("parameters", "the grids and lists make 3 x 3 = 9 runs; a study has at most 6")]  # counted as one sample
+    assert _problems(_doc(parameters=g3[:1], sampling={"samples": 2})) == [
+        ("sampling", "no parameter has a distribution to sample (grids and lists are run in full)")]
     assert _problems(_doc(sampling={"sobol_indices": True})) == [
         ("sampling", "no parameter has a distribution to sample (grids and lists are run in full)")]
