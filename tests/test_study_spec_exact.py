@@ -665,7 +665,7 @@ def test_the_design_size_counts_saltelli_only_for_sobol_and_samples_only_when_gi
     assert _problems(_doc(parameters=g3 + [{"name": "a", "path": PATH, "distribution": UNI}])) == [
         ("sampling.samples", "parameter(s) a have a distribution: say how many samples to draw"),
         ("parameters", "the grids and lists make 3 x 3 = 9 runs; a study has at most 6")]  # counted as one sample
-    assert _problems(_doc(parameters=g3[:1], sampling={"samples": 2})) == [
+    assert _problems(_doc(parameters=g3[:1], sampling={"samples": 3})) == [  # and the 3 runs are not x 3
         ("sampling", "no parameter has a distribution to sample (grids and lists are run in full)")]
     assert _problems(_doc(sampling={"sobol_indices": True})) == [
         ("sampling", "no parameter has a distribution to sample (grids and lists are run in full)")]
