@@ -669,3 +669,15 @@ def test_the_design_size_counts_saltelli_only_for_sobol_and_samples_only_when_gi
         ("sampling", "no parameter has a distribution to sample (grids and lists are run in full)")]
     assert _problems(_doc(sampling={"sobol_indices": True})) == [
         ("sampling", "no parameter has a distribution to sample (grids and lists are run in full)")]
+
+
+def test_a_system_refused_with_the_settings_is_named_as_the_base_system():
+    """The nominal system is written to a temporary folder under the base file's own name."""
+    import re
+
+    (prob,) = _problems(_doc(set={"system.vehicle.body.mass": -1}))
+    tmp = r"/\S+/uvmms-study-\w+/paper_uvmms\.yaml"
+    assert prob[0] == "scenario" and re.fullmatch(
+        re.escape(f"the base scenario with the study's settings is invalid: {SC65}: system: system file '")
+        + tmp + re.escape("' is invalid (1 problem(s)): ") + tmp
+        + re.escape(": vehicle.body.mass: expected a positive number, got -1.0"), prob[1]), prob
