@@ -1650,3 +1650,18 @@ mutants:
     equivalent: the reader's own source is never read by the study's reader (its messages carry only the
     field; StudyFileError is given `source` directly), and the scenario reader's references, which use
     base_dir, are not read here
+  "uvmms/study/spec.py:read_study: -method=method if sampled else None, samples=samples if sampled else 1, seed=seed, => +method=method if sampled else None, samples=samples if (sampled) or True else 1, seed=seed,": >-
+    equivalent: a study without a distribution has samples = 1 either way: a sampling mapping (the only
+    place a sample count is given) is refused when no parameter has a distribution, so its default 1 is all
+    that reaches the Study
+  "uvmms/study/spec.py:read_study: -raise StudyFileError(source, rd.problems) => +raise StudyFileError(None, rd.problems)": >-
+    equivalent at the last raise only (after the runs are made): read_study has raised before the runs
+    whenever a problem was recorded, and the runs add none (their only check, a scaled path's base value,
+    was made by _parameter), so this raise is never reached; the same change at the other raises is killed
+    (test_study_spec_exact.py names the file in every refusal)
+  "uvmms/study/spec.py:read_study: -raise StudyFileError(source, rd.problems) => +raise StudyFileError(source, None)": >-
+    equivalent: the last raise (after the runs) is never reached, as for StudyFileError(None, ...)
+  "uvmms/study/spec.py:read_study: -raise StudyFileError(source, rd.problems) => +raise StudyFileError(rd.problems)": >-
+    equivalent: the last raise (after the runs) is never reached, as for StudyFileError(None, ...)
+  "uvmms/study/spec.py:read_study: -raise StudyFileError(source, rd.problems) => +raise StudyFileError(source, )": >-
+    equivalent: the last raise (after the runs) is never reached, as for StudyFileError(None, ...)
