@@ -1,6 +1,6 @@
 """The FMI 2.0 implementation of the ``Unit`` protocol (``orchestrator.unit``): one FMU
 instance driven through fmpy, with bulk value transfers. Everything specific to FMI 2.0
-(and to fmpy's FMI 2.0 binding) is in this module; an FMI 3.0 one would sit beside it.
+(and to fmpy's FMI 2.0 binding) is in this module; the FMI 3.0 one sits beside it (``fmi3.py``).
 
 fmpy's high-level getReal/setReal build ctypes arrays on every call (about 10-15 us);
 here every transfer group (variables of one type: Real, Integer, Enumeration, Boolean
@@ -223,6 +223,10 @@ class FmuInstance:
     def setup(self, start_time: float, stop_time: float | None) -> None:
         self.time = start_time
         self._call("setupExperiment", lambda: self.fmu.setupExperiment(startTime=start_time, stopTime=stop_time))
+
+    def reset(self) -> None:
+        """fmi2Reset: back to the state after instantiation (an event re-initialises it)."""
+        self._call("fmi2Reset", self.fmu.reset)
 
     def enter_init(self) -> None:
         self._call("enterInitializationMode", self.fmu.enterInitializationMode)

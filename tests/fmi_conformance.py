@@ -66,8 +66,20 @@ def unit_specs() -> dict:
     from fmus.build import UnitSpec  # the disturbance: a constant wrench in the world frame (turned by QA)
     out["disturbance"] = UnitSpec("disturbance", "disturbance",
                                   {"force": [3.0, -2.0, 1.0], "moment": [0.1, 0.2, -0.3], "frame": "world"})
-    for kind, scen in (("current", "bluerov2_station_keeping.yaml"), ("thrusters", "bluerov2_t200_steps.yaml")):
+    for kind, scen in (("current", "bluerov2_station_keeping.yaml"), ("thrusters", "bluerov2_t200_steps.yaml"),
+                       ("fluid", "bluerov2_waves.yaml")):
         out[kind] = next(u for u in controller_units(load_scenario(ROOT / "scenarios" / scen)) if u.kind == kind)
+    from uvmms_cosim import sensor_wiring  # the sensors and the estimator of the estimated station keeping
+
+    nav = load_scenario(ROOT / "scenarios" / "bluerov2_station_keeping_estimated.yaml")
+    out["navigation"] = next(u for u in sensor_wiring.with_navigation(controller_units(nav), nav)
+                             if u.kind == "navigation")
+    from uvmms_cosim import environment_wiring  # the tether and the seabed of the tethered BlueROV2's scenario
+
+    ts = load_scenario(ROOT / "scenarios" / "bluerov2_tether_seabed.yaml")
+    env = environment_wiring.with_environment(plant_units(ts.system_path), ts)
+    for kind in ("tether", "seabed"):
+        out[kind] = next(u for u in env if u.kind == kind)
     return out
 
 

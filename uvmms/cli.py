@@ -162,6 +162,7 @@ def cmd_run(a) -> int:
         return _err(f"{a.scenario}: " + "; ".join(f"{f}: {m}" for f, m in probs))
     try:
         units = _unit_args(a.unit)
+        sc = _with_fmi(sc, a)
         live = Live.from_args(a)  # --realtime, --external (uvmms/live.py)
     except ValueError as exc:
         return _err(str(exc))
@@ -309,6 +310,11 @@ def _run_info(meta: dict, info: dict) -> None:
     step loop) into the metadata."""
     if "control_peaks" in info:
         meta["control_peaks"] = info["control_peaks"]
+    if info.get("events"):  # a payload's pick-up and release (uvmms_cosim.payload_wiring)
+        meta["events"] = info["events"]
+        for n in info.get("notes", []):
+            if n.startswith("payload:"):
+                print(f"warning: {n}", file=sys.stderr)
     timing = {k: info[k] for k in ("startup_s", "first_step_s", "step_loop_s", "rtf_step_loop") if k in info}
     if timing:
         meta["timing"] = timing
@@ -344,10 +350,17 @@ def _coarse_run(sc, csv_path, meta):
         if getattr(sc, "payload", None) is not None:  # merged into the last link while carried
             from uvmms_control.payload_reference import payload_record, run_monolithic_payload
 
-            res, *pl = run_monolithic_payload(sc, with_impulse=True)
+            res, *pl = run_monolithic_payload(sc, with_impulse=True, with_events=True)
             peaks = monolithic_control_peaks(sc, res)
             columns, units, data = monolithic_record(sc, res)
             names, pu, cols = payload_record(sc, res, *pl)  # the payload's columns, as the co-simulation names them
+            meta["events"] = pl[-1]
+            from uvmms_physics.payload import missed_pickup_message
+
+            for e in pl[-1]:  # said once, as the co-simulation's note
+                if e["event"] == "missed pick-up":
+                    print("warning: " + missed_pickup_message(sc.payload, e["time"], e["distance"], e["angle"]),
+                          file=sys.stderr)
             write_csv(csv_path, list(columns) + names, list(units) + pu, np.hstack([data, cols]))
         else:
             run_monolithic(sc, on_rows=on_rows, chunk_rows=100)  # (1 s of 6.6's 10 ms rows)
@@ -460,7 +473,19 @@ def _plots_and_summary(sc, scan, csv_path, folder, meta, *, plots=True, live=Non
         if getattr(sc, "payload", None) is not None:  # its state; the vehicle's reaction to the release
             from .release_summary import payload_summary
 
-            entries, lines = payload_summary(columns, _load_rows(csv_path), sc.payload)
+            entries, lines = payload_summary(columns, _load_rows(csv_path), sc.payload, meta.get("events"))
+            summ.update(entries)
+            text += "\n" + "\n".join(lines)
+        if getattr(sc, "flow", None) is not None:  # elevation and peak flow speed per body
+            from .flow_summary import flow_summary
+
+            entries, lines = flow_summary(columns, units, _load_rows(csv_path), sc)
+            summ.update(entries)
+            text += "\n" + "\n".join(lines) if lines else ""
+        if getattr(sc, "tether", None) is not None or getattr(sc, "seabed", None) is not None:
+            from .environment_summary import environment_summary  # peak tension, contact forces
+
+            entries, lines = environment_summary(columns, _load_rows(csv_path), sc)
             summ.update(entries)
             text += "\n" + "\n".join(lines)
         meta["summary"] = summ
@@ -515,7 +540,7 @@ def cmd_build(a) -> int:
     if out.exists() and not out.is_dir():
         return _err(f"OUT_DIR {out}: exists and is not a folder")
     try:
-        for name, path in build_system_fmus(a.system, out, n_substeps=a.substeps).items():
+        for name, path in build_system_fmus(a.system, out, n_substeps=a.substeps, fmi=a.fmi).items():
             print(f"{name}: {path}")
     except SystemFileError as exc:
         return _err(str(exc))
@@ -560,9 +585,11 @@ def cmd_validate(a) -> int:
             return 1
         from uvmms_control.gain_check import check_scenario
         from uvmms_control.limit_checks import check_limits
+        from uvmms_control.gain_check import Finding
+        from uvmms_environment.scenario_keys import step_findings  # the contact's stiffness at the step
 
         # the sampled loops' stability, and what the scenario asks of the hardware (docs/scenario-file.md)
-        findings = check_limits(sc) + check_scenario(sc)
+        findings = check_limits(sc) + check_scenario(sc) + [Finding(*f) for f in step_findings(sc)]
         for f in findings:
             tag = "" if f.severity == "error" else "warning: "
             print(f"{path}: {tag}{f.field}: {f.message}", file=sys.stderr)
@@ -731,6 +758,7 @@ def cmd_export_ssp(a) -> int:
 
     try:
         units = _unit_args(a.unit)
+        sc = _with_fmi(sc, a)
         if a.step is not None:
             sc = dataclasses.replace(sc, step_size=a.step)
         path = export_scenario_ssp(sc, a.out, algorithm=a.algorithm, units=units, osp_config=not a.no_osp,
@@ -891,6 +919,16 @@ CORRECTIONS = _number("a whole number >= 0", integer=True, minimum=0)
 def _unit_option(parser) -> None:
     parser.add_argument("--unit", action="append", metavar="NAME=FMU",
                         help="a user's FMU in place of one of our controller units (repeatable)")
+    parser.add_argument("--fmi", action="append", metavar="2|3|NAME=3",
+                        help="FMI version of the units: 2 (default) or 3 for all, NAME=3 for one (repeatable)")
+
+
+def _with_fmi(sc, a):
+    """The scenario with the --fmi choice (uvmms_cosim/fmi_version.py) in place of its own."""
+    from uvmms_cosim.fmi_version import parse_fmi_args
+
+    choice = parse_fmi_args(getattr(a, "fmi", None))
+    return sc if choice is None else dataclasses.replace(sc, fmi=choice)
 
 
 def main(argv=None) -> int:
@@ -920,6 +958,7 @@ def main(argv=None) -> int:
     b.add_argument("system")
     b.add_argument("out_dir")
     b.add_argument("--substeps", type=COUNT, default=1, help="RK4 substeps per macro step (>= 1)")
+    b.add_argument("--fmi", type=int, choices=(2, 3), default=2, help="FMI version of the FMUs (default 2)")
     b.set_defaults(fn=cmd_build)
     v = sub.add_parser("validate", help="check a system or scenario file, or an SSP package")
     v.add_argument("file")

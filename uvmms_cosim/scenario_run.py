@@ -28,7 +28,8 @@ from orchestrator.ports import PortBoard
 from orchestrator.run import CosimResult, record_every, run_system
 from orchestrator.system import Component, Connection, ConnectorMismatch, SystemStructure, replacement_problems
 
-from . import disturbance_wiring, payload_wiring, refined
+from . import (disturbance_wiring, environment_wiring, flow_field_wiring, fmi_version, payload_wiring, refined,
+               sensor_wiring)
 from .wiring import current_connections, plant_connections, table_ports, vehicle_controller_connections
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -60,6 +61,7 @@ def controller_units(scenario) -> list[UnitSpec]:
     if scenario.current is not None:
         units.append(UnitSpec("current", "current", {"current": scenario.current.to_dict(),
                                                      "step_size": scenario.step_size}))
+    units += [u for u in (flow_field_wiring.fluid_unit(scenario),) if u is not None]  # a flow field's unit
     vc = scenario.vehicle_controller
     if vc.enabled:
         units.insert(1, UnitSpec("vehicle_controller", "vehicle_controller", {
@@ -106,7 +108,8 @@ def _on_links(arm: str, con: tuple) -> tuple:
 
 def scenario_system(scenario, *, step_size: float | None = None, coupling: str = "articulated",
                     cache_dir: Path | None = None, signals: list[str] | None = None,
-                    units: dict | None = None, approach: str | None = None) -> ScenarioSystem:
+                    units: dict | None = None, approach: str | None = None,
+                    master_events: bool = True) -> ScenarioSystem:
     """The SystemStructure of a scenario at a macro step (default: the scenario's step).
 
     ``units`` (and the scenario file's ``units``): a user's FMU in place of any controller
@@ -124,8 +127,12 @@ def scenario_system(scenario, *, step_size: float | None = None, coupling: str =
                               allowed=COSIM_APPROACHES)
     fine = approach is Approach.REFINED
     plant = refined_units(m.spec) if fine else plant_units(m.spec)
-    plant = disturbance_wiring.with_disturbance(payload_wiring.with_payload(plant, scenario, fine), scenario)
-    ctrl = controller_units(scenario)
+    plant = disturbance_wiring.with_disturbance(payload_wiring.with_payload(plant, scenario, fine, master_events),
+                                                scenario)
+    plant = environment_wiring.with_environment(plant, scenario)  # tether, seabed (none: unchanged)
+    ctrl = sensor_wiring.with_navigation(payload_wiring.with_payload_feedforward(controller_units(scenario), scenario),
+                                         scenario)
+    plant, ctrl = fmi_version.choice(scenario, plant + ctrl, plant, ctrl)  # FMI 2.0 / 3.0 per unit
     replace = {**scenario.unit_fmus, **{k: Path(v) for k, v in (units or {}).items()}}
     known = [u.name for u in ctrl] + ([payload_wiring.NAME] if scenario.payload is not None else [])
     bad = [k for k in replace if k not in known]
@@ -166,17 +173,30 @@ def scenario_system(scenario, *, step_size: float | None = None, coupling: str =
     dist_comps, dist_cons, dist_signals = disturbance_wiring.disturbance_system(scenario, board, coupling=coupling)
     comps += dist_comps
     cons += dist_cons
+    nav_comps, nav_cons, nav_signals = sensor_wiring.navigation_system(scenario, board, paths, refined=fine)
+    comps += nav_comps
+    cons += nav_cons
+    env_comps, env_cons, env_signals = environment_wiring.environment_system(
+        scenario, board, plant, coupling=coupling, current="current" if "current" in paths else None)
+    comps += env_comps
+    cons += env_cons
     if "current" in paths:
         comps.append(Component("current", str(paths["current"]), {"step_size": H}))
         cons += current_connections(board, "current", ["vehicle", *(refined.plant_names(m) if fine else arm_names),
                                                 *(c.name for c in pl_comps)])
+    fl_comps, fl_cons, fl_signals = flow_field_wiring.fluid_system(
+        scenario, board, ["vehicle", *(refined.plant_names(m) if fine else arm_names), *(c.name for c in pl_comps)], H)
+    comps += fl_comps
+    cons += fl_cons
     comps.append(Component("references", str(paths["references"])))
     if "vehicle_controller" in paths:
         comps.append(Component("vehicle_controller", str(paths["vehicle_controller"])))
         if "thrusters" in paths:  # demand -> thrusters -> force on the vehicle
             comps.append(Component("thrusters", str(paths["thrusters"])))
+        state = sensor_wiring.state_source(scenario)
         cons += vehicle_controller_connections(board, references=sn.REFERENCES,
-                                               thrusters="thrusters" if "thrusters" in paths else None)
+                                               thrusters="thrusters" if "thrusters" in paths else None,
+                                               state=None if state == "vehicle" else state)
     for a in scenario.arms:
         comps += [Component(n, str(paths[n])) for n in a.control.unit_names(a)]
         L = m.arm_slice(a.index).stop - m.arm_slice(a.index).start
@@ -186,7 +206,9 @@ def scenario_system(scenario, *, step_size: float | None = None, coupling: str =
         cons += [Connection(*(_on_links(a.name, c) if fine else c))
                  for c in a.control.connections(a, L, measured_to_references=measured)]
     if scenario.payload is not None:  # released on another unit's output
-        cons += payload_wiring.release_connection(scenario, comps)
+        cons += payload_wiring.release_connection(scenario, comps,
+                                                  by_master=master_events and payload_wiring.NAME not in replace) \
+            + payload_wiring.feedforward_connection(scenario, ctrl)
     specs = {u.name: u for u in plant + ctrl}
     for c in comps:  # the unit's numbers, then what the wiring set (initial state, substeps)
         if c.name in specs and c.name not in replace:
@@ -196,7 +218,8 @@ def scenario_system(scenario, *, step_size: float | None = None, coupling: str =
     if problems:
         raise ConnectorMismatch(problems)
     if signals is None:
-        signals = default_signals(scenario, "vehicle_controller" in paths) + pl_signals + dist_signals
+        signals = default_signals(scenario, "vehicle_controller" in paths) + pl_signals + dist_signals + fl_signals \
+            + nav_signals + env_signals
         if replace:
             have = {k: variables(p) for k, p in replace.items()}
             signals = [s for s in signals if s.split(".")[0] not in have or s.split(".", 1)[1] in have[s.split(".")[0]]]
@@ -282,10 +305,11 @@ def run_scenario_cosim(scenario, *, algorithm: str = "predictor-corrector", step
     if ss.aliases:  # the refined approach's units carry the joints: their names for the plant inputs
         fwd = {v: k for k, v in ss.aliases.items()}
         peaks = {fwd.get(s, s): b for s, b in peaks.items()}
-    return run_system(ss.system, step_size=ss.step_size, stop_time=t_end, start_time=scenario.start_time,
-                      signals=ss.signals, algorithm=algorithm, corrections=corrections, record_interval=rec_dt,
-                      csv_path=csv_path, progress=progress, info=info, peaks=peaks, rename=ss.aliases,
-                      keep_rows=keep_rows, observers=observers)
+    events = payload_wiring.events(scenario, ss, info)  # the pick-up and the release, at communication points
+    return payload_wiring.finished(events, run_system(
+        ss.system, step_size=ss.step_size, stop_time=t_end, start_time=scenario.start_time, signals=ss.signals,
+        algorithm=algorithm, corrections=corrections, record_interval=rec_dt, csv_path=csv_path, progress=progress,
+        info=info, peaks=peaks, rename=ss.aliases, keep_rows=keep_rows, observers=observers, events=events), t_end)
 
 
 def control_peak_signals(scenario) -> dict:
@@ -339,13 +363,16 @@ def export_scenario_ssp(scenario, path, *, step_size: float | None = None, algor
     """Write a scenario's whole system (FMUs, parameters, connections, experiment) as an
     SSP 1.0 package; the recorded signals and run settings go in the uvmms annotation.
     ``approach``: as for ``scenario_system`` (the refined package records the link units'
-    own variable names)."""
+    own variable names). A payload's pick-up and release are the master's events
+    (``orchestrator.events``), which a package does not carry: its payload unit switches
+    by itself at the stated times (a pick-up without the system's impulse and without the
+    tolerance check; a release on the signal connected to its input)."""
     import tempfile
 
     from orchestrator.ssp import write_ssp
 
     ss = scenario_system(scenario, step_size=step_size, coupling=coupling, cache_dir=cache_dir, units=units,
-                         approach=approach)
+                         approach=approach, master_events=False)  # a package has no master's events
     with tempfile.TemporaryDirectory(prefix="uvmms-ssp-fmus-") as tmp:
         own = ss.standalone_units(tmp)  # the package's FMUs carry this system's numbers, as its parameter set does
         for c in ss.system.components:
@@ -478,6 +505,17 @@ def monolithic_record(scenario, res) -> tuple[list[str], list[str], np.ndarray]:
         for v, unit in (("v_f", "m/s"), ("a_f", "m/s2")):
             for i in range(3):
                 put(f"current.{v}_{i + 1}", cur[v][:, i], unit)
-    wanted = default_signals(scenario, scenario.vehicle_controller.enabled)
+    fl = res.info.get("flow")  # the flow field at every body and end effector (flow_field_wiring's columns)
+    if fl is not None:
+        for name, values, unit in flow_field_wiring.monolithic_flow_columns(scenario, fl, p_ee):
+            put(name, values, unit)
+    from uvmms_sensors.feedback import navigation_columns
+    for name, (values, unit) in navigation_columns(res.info.get("navigation")).items():
+        put(name, values, unit)
+    for name, values, unit in environment_wiring.environment_columns(scenario, res):  # tether, seabed
+        put(name, values, unit)
+    wanted = default_signals(scenario, scenario.vehicle_controller.enabled) + ([] if fl is None else [
+        c for c in cols if c.startswith(f"{flow_field_wiring.NAME}.")]) + sensor_wiring.navigation_signals(scenario) \
+        + environment_wiring.environment_signals(scenario)
     names = ["time"] + [n for n in wanted if n in cols]
     return names, [units[n] for n in names], np.column_stack([cols[n] for n in names])

@@ -57,19 +57,24 @@ def plant_connections(board: PortBoard, vehicle: str, arms: list[str], *, coupli
 
 def current_connections(board: PortBoard, current: str, plants: list[str]) -> list[Connection]:
     """The current unit's fluid velocity and acceleration (world frame) to every plant unit
-    (the vehicle and each arm): the same current for all, linear over each step."""
-    return [c for plant in plants for port in ("v_f", "a_f") for c in board.connect(current, port, plant, port)]
+    (the vehicle and each arm, to each of its bodies: ``flow_wiring``): the same current
+    for all, linear over each step."""
+    from .flow_wiring import uniform_flow_connections
+
+    return uniform_flow_connections(board, current, plants)
 
 
 def vehicle_controller_connections(board: PortBoard, *, references: str = "references",
                                    vehicle: str = "vehicle", controller: str = "vehicle_controller",
-                                   thrusters: str | None = None) -> list[Connection]:
+                                   thrusters: str | None = None, state: str | None = None) -> list[Connection]:
     """References -> vehicle PD (pose and its rate), vehicle -> PD (p, Q, nu), and the PD's
-    thruster forces to the vehicle, through the thruster unit if there is one."""
+    thruster forces to the vehicle, through the thruster unit if there is one. ``state``:
+    the unit whose p_hat, Q_hat, nu_hat the PD reads instead (an estimator)."""
     cons = board.connect(references, "eta_d", controller, "eta_d")
     cons += board.connect(references, "eta_d_dot", controller, "eta_d_dot")
     for port in ("p", "Q", "nu"):
-        cons += board.connect(vehicle, port, controller, port)
+        cons += board.connect(vehicle if state is None else state, port if state is None else f"{port}_hat",
+                              controller, port)
     if thrusters is not None:  # demand -> thrusters -> force on the vehicle
         return cons + board.connect(controller, "u", thrusters, "u") + board.connect(thrusters, "f", vehicle, "u")
     return cons + board.connect(controller, "u", vehicle, "u")

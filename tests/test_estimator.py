@@ -1,0 +1,107 @@
+"""The error-state Kalman filter on the BlueROV2 station-keeping scenario with the default
+sensors, closing the vehicle's loop on its estimate (monolithic reference;
+scenarios/bluerov2_station_keeping_estimated.yaml, docs/sensors.md)."""
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+import pytest
+from scipy.stats import chi2
+
+from uvmms_control.monolithic import run_monolithic
+from uvmms_control.scenario_reader import load_scenario
+
+pytestmark = pytest.mark.slow  # (a 30 s closed-loop run: about 4 s)
+ROOT = Path(__file__).resolve().parents[1]
+SCENARIO = ROOT / "scenarios" / "bluerov2_station_keeping_estimated.yaml"
+
+
+@pytest.fixture(scope="module")
+def run():
+    sc = load_scenario(SCENARIO)
+    return sc, run_monolithic(sc)
+
+
+def _bounds(dof, n, p=0.95):
+    """Two-sided p interval of the mean of n independent chi-square(dof) values."""
+    lo, hi = chi2.ppf([(1 - p) / 2, (1 + p) / 2], dof * n)
+    return lo / n, hi / n
+
+
+def test_estimation_error_and_consistency(run):
+    """Over the 30 s run (arm moving, Gauss-Markov current): the position error's RMS is below
+    0.15 m per horizontal axis (2.5 times the RMS over 12 seeds, 0.06 m; the USBL alone gives
+    0.21 m per fix at 20 m) and 0.01 m in depth (0.0006 m over the seeds).
+    Consistency in one run: each aiding sensor's innovations (white for a consistent filter)
+    have their mean NIS inside the two-sided 99 % chi-square(m n)/n bounds, and the position
+    NEES e^T P^-1 e is below the chi-square(3) 99 % point in at least 90 % of the samples
+    (its samples are correlated in time, so one run's NEES mean has no chi-square bound; the
+    ensemble test over seeds is scripts/check_estimator_nees.py: 12 runs, the ensemble NEES
+    inside its 95 % bounds in every second)."""
+    sc, res = run
+    nav = res.info["navigation"]
+    est, true = nav["estimate"], nav["true"]
+    e = est[:, 0:3] - true[:, 0:3]
+    rms = np.sqrt((e ** 2).mean(axis=0))
+    assert rms[0] < 0.15 and rms[1] < 0.15 and rms[2] < 0.01, rms
+    std = est[:, 12:15]  # std_x, std_y, std_z (the covariance's diagonal)
+    nees = ((e / std) ** 2).sum(axis=1)
+    assert (nees <= chi2.ppf(0.99, 3)).mean() >= 0.90
+    for name, nis in nav["nis"].items():
+        dof = {"dvl": 3, "usbl": 3, "depth": 1, "compass": 1}[name]
+        lo, hi = _bounds(dof, len(nis), 0.99)
+        assert lo <= nis.mean() <= hi, (name, nis.mean(), lo, hi)
+
+
+def test_holds_station_on_the_estimate(run):
+    """Closing the vehicle PD on the estimate, the vehicle stays within 0.03 m (its excursion
+    on the exact state: 0.019 m horizontal, 0.029 m in depth) plus 3 times the filter's
+    largest position standard deviation of the origin per axis (0.24 m horizontally here),
+    and within 3 deg in attitude."""
+    sc, res = run
+    nav = res.info["navigation"]
+    assert nav["feedback"] is True
+    p = res.x[:, 0:3]
+    bound = 0.03 + 3 * nav["estimate"][10:, 12:15].max(axis=0)  # (after the first 0.1 s)
+    assert np.all(np.abs(p).max(axis=0) < bound), (np.abs(p).max(axis=0), bound)
+    assert np.degrees(np.abs(res.rpy).max()) < 3.0
+
+
+
+def test_imu_sees_the_flow_field_the_simulator_applies():
+    """With a flow field (a uniform 0.3 m/s current accelerating at 0.05 m/s^2: it drags the
+    vehicle) and an ideal IMU at O_0, the accelerometer's sample of tick k is the specific force
+    of the dynamics' nu_dot at x(t_k) with the inputs applied over [t_k, t_k+1]: the recorded
+    tau and thruster wrench, and the field's velocity at t_k (built here from the field, apart
+    from the wrapper), to 1e-9 m/s^2; without the field's velocity it would be off by the drag
+    (more than 0.05 m/s^2 here)."""
+    import yaml
+
+    from uvmms_control.scenario_reader import parse_scenario
+    from uvmms_physics import coarse
+    from uvmms_physics.flow import UniformFlow
+    from uvmms_sensors.kinematics import rot_from_quat, specific_force
+
+    d = yaml.safe_load(SCENARIO.read_text())
+    d["stop_time"] = 0.5
+    d.pop("current")
+    d["sensors"] = {"imu": {"type": "imu", "seed": 1}, "dvl": {"type": "dvl", "rate": 10, "noise": 2e-3, "seed": 2}}
+    d["vehicle_controller"]["feedback"] = "true"
+    sc = parse_scenario(d, str(SCENARIO))
+    v0, a = np.array([0.3, 0.0, 0.0]), np.array([0.05, 0.0, 0.0])
+    res = run_monolithic(sc, flow=UniformFlow(v0=v0, a=a))
+    nav = res.info["navigation"]
+    acc = nav["measurements"][1:, [nav["measurement_names"].index(f"imu.accel_{c}") for c in "xyz"]]  # ticks 0..
+    sim = coarse.CoarseSimulator(sc.model, sc.x0())
+    g = sc.model.spec.environment.gravity
+    errs, drag = [], []
+    for k in range(len(acc)):
+        x, t = res.x[k], res.t[k]
+        for with_field, out in ((True, errs), (False, drag)):
+            inp = coarse.Inputs(tau=res.tau[k], w_thr=res.w_thr[k], fluid_velocity=v0 + a * t if with_field else None,
+                                fluid_acceleration=a if with_field else None)
+            nu_dot = sim.derivative(x, inp)[7:13]
+            f = specific_force(rot_from_quat(x[None, 3:7]), x[None, 7:13], nu_dot[None], np.zeros(3), g)[0]
+            out.append(np.abs(acc[k] - f).max())
+    assert max(errs) <= 1e-9 and min(drag) > 0.05, (max(errs), min(drag))
