@@ -1637,3 +1637,31 @@ mutants:
     neither is in the dict, so the search goes on to j = i + 1 as before
   "uvmms/study/metrics.py:summary_get: -for j in range(i + 1, len(keys)): => +for j in range(i - 1, len(keys)):": >-
     equivalent: j = i - 1 and j = i join the empty string and the missing key, found in no summary dict
+  # --- issue 31, round 8: uvmms/study/spec.py, the study file's validation (tests/test_study_spec_exact.py)
+  "uvmms/study/spec.py:_parameter: -rd.number(base, where) => +rd.number(base, None)": >-
+    equivalent: the problem this call records is replaced at once by the scale message at `where`
+    (rd.problems[-1] = (where, ...)); no problem can be at `where` before (its lookup just succeeded), so
+    the field the call names is never seen
+  "uvmms/study/spec.py:_base_summary: -return set(cols), summarize(cols, [\"1\"] * len(cols), data, sc) => +return set(cols), summarize(cols, [\"XX1XX\"] * len(cols), data, sc)": >-
+    equivalent: the units of the record of zeros only label the summary's shape (neither is an angle unit,
+    so no value is converted to degrees); a metric must name a number, and a unit field is refused as
+    "is '1', not a number" either way
+  "uvmms/study/spec.py:read_study: -rd = _Reader(source) => +rd = _Reader(None)": >-
+    equivalent: the reader's own source is never read by the study's reader (its messages carry only the
+    field; StudyFileError is given `source` directly), and the scenario reader's references, which use
+    base_dir, are not read here
+  "uvmms/study/spec.py:read_study: -method=method if sampled else None, samples=samples if sampled else 1, seed=seed, => +method=method if sampled else None, samples=samples if (sampled) or True else 1, seed=seed,": >-
+    equivalent: a study without a distribution has samples = 1 either way: a sampling mapping (the only
+    place a sample count is given) is refused when no parameter has a distribution, so its default 1 is all
+    that reaches the Study
+  "uvmms/study/spec.py:read_study: -raise StudyFileError(source, rd.problems) => +raise StudyFileError(None, rd.problems)": >-
+    equivalent at the last raise only (after the runs are made): read_study has raised before the runs
+    whenever a problem was recorded, and the runs add none (their only check, a scaled path's base value,
+    was made by _parameter), so this raise is never reached; the same change at the other raises is killed
+    (test_study_spec_exact.py names the file in every refusal)
+  "uvmms/study/spec.py:read_study: -raise StudyFileError(source, rd.problems) => +raise StudyFileError(source, None)": >-
+    equivalent: the last raise (after the runs) is never reached, as for StudyFileError(None, ...)
+  "uvmms/study/spec.py:read_study: -raise StudyFileError(source, rd.problems) => +raise StudyFileError(rd.problems)": >-
+    equivalent: the last raise (after the runs) is never reached, as for StudyFileError(None, ...)
+  "uvmms/study/spec.py:read_study: -raise StudyFileError(source, rd.problems) => +raise StudyFileError(source, )": >-
+    equivalent: the last raise (after the runs) is never reached, as for StudyFileError(None, ...)

@@ -148,8 +148,8 @@ def _distribution(rd: _Reader, obj, path) -> samplers.Distribution | None:
         rd.bad(f"{path}.type", f"unknown distribution {kind!r}; expected one of {', '.join(samplers.DISTRIBUTIONS)}")
         return None
     ka, kb = samplers.DISTRIBUTIONS[kind]
+    n = len(rd.problems)  # before the keys: a missing key is refused once, not read as nan
     rd.mapping(obj, path, ("type", ka, kb))
-    n = len(rd.problems)
     a, b = rd.number(obj.get(ka), f"{path}.{ka}"), rd.number(obj.get(kb), f"{path}.{kb}")
     if len(rd.problems) > n:
         return None
@@ -438,8 +438,8 @@ def read_study(data: Any, source: str, base_dir: Path) -> Study:
                 columns, summary = _base_summary(scn)
                 scenario = scn
         except (ScenarioFileError, SystemFileError) as exc:
-            for line in str(exc).splitlines()[:5]:
-                rd.bad("scenario", f"the base scenario with the study's settings is invalid: {line}")
+            for line in str(exc).splitlines()[:5]:  # up to five of its problems, all at "scenario"
+                rd.problems.append(("scenario", f"the base scenario with the study's settings is invalid: {line}"))
     mets = []
     mo = top.get("metrics")
     if not isinstance(mo, dict) or not mo:
