@@ -1,7 +1,7 @@
 """``flow.png``: the flow field of a scenario with a ``flow`` (docs/environment.md), from the
-fluid unit's recorded outputs: the wave elevation above the vehicle and above each end
-effector, the flow speed |v_f| there, and the flow's components at the vehicle and at the
-end effectors (world frame). Part of ``plots.make_plots``."""
+fluid unit's recorded outputs: the wave elevation above the vehicle, a payload and each end
+effector, the flow speed |v_f| there, and the flow's components at the vehicle, the payload
+and the end effectors (world frame). Part of ``plots.make_plots``."""
 from __future__ import annotations
 
 from pathlib import Path
@@ -36,7 +36,7 @@ def flow_figure(rec: Record, scenario) -> Figure | None:
     for ax in (ax_e, ax_s, ax_c):
         ax.grid(True, alpha=0.3)
         ax.legend(loc="upper right", fontsize=7, ncol=3)
-    fig.suptitle(f"{scenario.name} - flow field at the vehicle and the end effectors", fontsize=11)
+    fig.suptitle(f"{scenario.name} - flow field at the vehicle{', the payload' if any(p['kind'] == 'payload' for p in pts) else ''} and the end effectors", fontsize=11)
     return fig
 
 

@@ -1,4 +1,4 @@
-"""The summary of a run with a ``flow``: per body (the vehicle, each arm link) and per end
+"""The summary of a run with a ``flow``: per body (the vehicle, each arm link, a payload) and per end
 effector, the wave elevation's range and the peak flow speed |v_f| with its time, from the
 fluid unit's recorded outputs (``uvmms_cosim.flow_field_wiring``'s columns)."""
 from __future__ import annotations
@@ -11,15 +11,16 @@ FLUID = "fluid"
 
 
 def flow_points(rec: Record, scenario) -> list[dict]:
-    """The recorded points of the field: {"label", "kind" (vehicle / link / end_effector),
+    """The recorded points of the field: {"label", "kind" (vehicle / link / payload / end_effector),
     "eta", "v_f" (3 column names)}; empty without fluid columns."""
     if getattr(scenario, "flow", None) is None or not rec.has(f"{FLUID}.eta_1"):
         return []
-    from uvmms_physics.flow import body_names
+    from uvmms_cosim.flow_field_wiring import PAYLOAD, fluid_bodies
 
     out = []
-    for i, name in enumerate(body_names(scenario.model), 1):
-        out.append({"label": name, "kind": "vehicle" if i == 1 else "link", "eta": f"{FLUID}.eta_{i}",
+    for i, name in enumerate(fluid_bodies(scenario), 1):
+        kind = "vehicle" if i == 1 else "payload" if name == PAYLOAD else "link"
+        out.append({"label": name, "kind": kind, "eta": f"{FLUID}.eta_{i}",
                     "v_f": [f"{FLUID}.v_f_{i}_{c}" for c in (1, 2, 3)]})
     for j, arm in enumerate(scenario.model.spec.arms, 1):
         if rec.has(f"{FLUID}.eta_ee_{j}"):

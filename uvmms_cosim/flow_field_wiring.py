@@ -1,8 +1,9 @@
 """The fluid unit of a scenario with a ``flow`` (``fmus/environment/fluid.py``) and its wiring:
 every body's CoB position (the plant units' ``p_b`` outputs) into the fluid unit, and the
 fluid at that body (``v_f``, ``a_f``) back into the body's own flow inputs
-(``flow_wiring.body_flow_ports``). Body i of the fluid unit is ``uvmms_physics.flow.body_names``'s
-row i: the vehicle, then every link of every arm."""
+(``flow_wiring.body_flow_ports``). Body i of the fluid unit is ``fluid_bodies``'s row i: the
+vehicle, then every link of every arm (``uvmms_physics.flow.body_names``), then a payload's CoB
+(free or carried: the payload unit's own ``p_b``, ``v_f``, ``a_f``)."""
 from __future__ import annotations
 
 import numpy as np
@@ -15,6 +16,13 @@ from uvmms_physics.flow import body_names
 from .flow_wiring import body_flow_ports
 
 NAME = "fluid"
+PAYLOAD = "payload"  # the fluid unit's name of a payload's body (the payload unit's, payload_wiring.NAME)
+
+
+def fluid_bodies(scenario) -> list[str]:
+    """The bodies the fluid unit serves, in its row order: the model's (``body_names``), then
+    the payload's with a ``payload``."""
+    return body_names(scenario.model) + ([PAYLOAD] if getattr(scenario, "payload", None) is not None else [])
 
 
 def fluid_unit(scenario) -> UnitSpec | None:
@@ -23,21 +31,21 @@ def fluid_unit(scenario) -> UnitSpec | None:
         return None
     return UnitSpec("fluid", NAME, {"flow": scenario.flow.to_dict(), "gravity": float(scenario.model.gravity),
                                     "step_size": float(scenario.step_size),
-                                    "bodies": body_names(scenario.model),
+                                    "bodies": fluid_bodies(scenario),
                                     "probes": [f"{a.name}.end_effector" for a in scenario.model.spec.arms]})
 
 
 def fluid_system(scenario, board: PortBoard, plants: list[str], step_size: float):
     """(components, connections, recorded signals) of the fluid unit serving ``plants`` (the
-    vehicle first, then the arm or link units in model order)."""
+    vehicle first, then the arm or link units in model order, then the payload unit)."""
     if scenario.flow is None:
         return [], [], []
     bodies = [b for plant in plants for b in body_flow_ports(board, plant)]
     blind = [f"{b.unit}.{b.v_f}" for b in bodies if b.p_b is None]
     if blind:
         raise ValueError(f"flow: the units {', '.join(blind)} take a fluid input but give no CoB position "
-                         "(p_b): the flow field cannot be evaluated there (a payload under a flow is not wired yet)")
-    names = body_names(scenario.model)
+                         "(p_b): the flow field cannot be evaluated there")
+    names = fluid_bodies(scenario)
     if len(bodies) != len(names):
         raise ValueError(f"flow: the plant units have {len(bodies)} bodies with flow inputs, the model "
                          f"{len(names)} ({', '.join(names)})")

@@ -85,6 +85,12 @@ class PayloadUnit:
         """(6,6) spatial inertia the accelerations see (I_RB + M_A), body frame."""
         return self.model.I[0]
 
+    def cob_position(self) -> np.ndarray:
+        """(3,) m: the payload's CoB in the world (NED), p + R r_b (while carried: at the
+        port's pose of the last evaluation): where its fluid inputs v_f, a_f are meant."""
+        x = self.free_body.x
+        return x[SL_P] + spatial.quat_to_rot(x[SL_Q] / np.linalg.norm(x[SL_Q])) @ self.model.r_b[0]
+
     def _follow_port(self) -> None:
         x = self.free_body.x
         x[SL_P], x[SL_Q], x[SL_NU] = self.pA, self.QA / np.linalg.norm(self.QA), self.vA

@@ -80,6 +80,9 @@ def payload_table(d: dict) -> Table:
           [1, 0, 0, 0], depends_on=motion, kind="attitude", frame="body")
     t.add("nu", [f"nu_{i}" for i in range(1, 7)], "output", TWIST, "payload twist, body axes", depends_on=motion,
           kind="twist", frame="body")
+    t.add("p_b", ["p_b_1", "p_b_2", "p_b_3"], "output", "m",
+          "centre of buoyancy of the payload, world NED: where its fluid inputs v_f_*, a_f_* are meant",
+          depends_on=motion, kind="position", frame="body")
     t.add("carried", "carried", "output", "1", "1 while carried at the port, 0 once free", depends_on=(),
           kind="signal", frame="none")
     t.add("impulse", [f"impulse_{i}" for i in range(1, 7)], "output", ["N.m.s"] * 3 + ["N.s"] * 3,
@@ -94,6 +97,8 @@ class PayloadSlave(PlantSlave):
     @classmethod
     def table(cls, defaults):
         return payload_table(defaults)
+
+    MONITOR_GROUPS = ("p_b",)  # computed when read: the flow field's input, free without one
 
     def initialize(self):
         d = self.DEFAULTS
@@ -139,3 +144,6 @@ class PayloadSlave(PlantSlave):
         self.g("p")[:], self.g("Q")[:], self.g("nu")[:] = u.x[SL_P], u.x[SL_Q], u.x[SL_NU]
         self.g("carried")[:] = float(u.mode == CARRIED)
         self.g("impulse")[:] = u.impulse
+
+    def compute_monitors(self):
+        self.g("p_b")[:] = self.unit.cob_position()
