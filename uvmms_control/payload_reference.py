@@ -23,6 +23,7 @@ from uvmms_physics import coarse
 from uvmms_physics.impulse import capture, joint_names, port_pose, release_state
 from uvmms_physics.payload import MergeRefused, PayloadUnit, merged_last_link, missed_pickup_message
 
+from .payload_flow import PayloadFlow
 from .scenario import SampledController
 
 
@@ -117,19 +118,22 @@ class _Snapshot:
             del self.ctrl.log[n:]
 
 
-def _free_path(sc, x0, t_from, t_to, h, n_sub):
-    """(unit, (N, 13) states on the control grid) of the free (or held) payload from x0."""
+def _free_path(sc, x0, t_from, t_to, h, n_sub, pf=None):
+    """(unit, (N, 13) states on the control grid) of the free (or held) payload from x0;
+    ``pf`` (``PayloadFlow``): the flow field at its CoB, step by step."""
     p = sc.payload
     fb = PayloadUnit(sc.model.spec, p.body, carried=False, n_substeps=n_sub, x0=x0,
                      fixed=p.fixture == "world" and t_from <= sc.start_time)
     out = [fb.x.copy()]
-    for _ in range(int(round((t_to - t_from) / h))):
+    for k in range(int(round((t_to - t_from) / h))):
+        if pf is not None:
+            pf.free_step(fb, t_from + k * h)
         fb.step(h)
         out.append(fb.x.copy())
     return fb, np.array(out)
 
 
-def _pickup_time(sc, h, dt, n_sub, x_free0, t_end):
+def _pickup_time(sc, h, dt, n_sub, x_free0, t_end, pf=None):
     """(capture time on the control grid or None, (distance, angle, t) at it or the closest
     one): the bare system and the free payload from the start to the last candidate
     time (t1; with ``pickup_after``: up to t_end), every control step."""
@@ -139,8 +143,8 @@ def _pickup_time(sc, h, dt, n_sub, x_free0, t_end):
     if not t1 < t_end + 1e-12:
         return None, None
     seg = coarse.simulate(sc.model, sc.x0(), t_last, dt, SampledController(sc, step_size=h), control_dt=h,
-                          record_dt=h, t0=sc.start_time)
-    _, free = _free_path(sc, x_free0, sc.start_time, t_last, h, n_sub)
+                          record_dt=h, t0=sc.start_time, flow=None if pf is None else pf.at)
+    _, free = _free_path(sc, x_free0, sc.start_time, t_last, h, n_sub, pf)
     closest = None
     for i, (t, x) in enumerate(zip(seg.t, seg.x)):
         if t < t1 - 1e-9 * h or t > t_end - 1e-9 * h:
@@ -176,13 +180,14 @@ def run_monolithic_payload(sc, step_size: float | None = None, with_impulse: boo
     port = p.port(sc.model)[1:]
     merged = up.build_model(merged_last_link(sc.model.spec, p.arm, p.body, port))
     I_p = PayloadUnit(sc.model.spec, p.body).I
+    pf = PayloadFlow(sc, h) if getattr(sc, "flow", None) is not None else None  # the field at the payload too
     events, impulse = [], np.zeros(6)
     x_free0 = None
     if p.carried_at_start:
         t1 = sc.start_time
     else:
         x_free0 = p.free_start(sc.model, sc.x0())
-        t1, seen = _pickup_time(sc, h, dt, n_sub, x_free0, min(t2, sc.stop_time))
+        t1, seen = _pickup_time(sc, h, dt, n_sub, x_free0, min(t2, sc.stop_time), pf)
         if t1 is None:
             if seen is not None:
                 events.append({"event": "missed pick-up", "time": seen[2], "distance": seen[0], "angle": seen[1]})
@@ -204,7 +209,7 @@ def run_monolithic_payload(sc, step_size: float | None = None, with_impulse: boo
     for model, t_end in ((sc.model, t1), (merged, t2), (sc.model, sc.stop_time)):  # free, carried, free
         if t_end > t + 1e-12:
             if model is merged and not p.carried_at_start:  # the capture: an impact at t
-                fb, before = _free_path(sc, x_free0, sc.start_time, t, h, n_sub)
+                fb, before = _free_path(sc, x_free0, sc.start_time, t, h, n_sub, pf)
                 c = capture(sc.model, x, p.arm, port, I_p, before[-1])
                 d, a = p.grasp_offset(sc.model, x, before[-1])
                 nq = sc.model.nq
@@ -222,7 +227,13 @@ def run_monolithic_payload(sc, step_size: float | None = None, with_impulse: boo
                 if ff is not None:  # the controllers sample again after the release (feed-forward without it)
                     ff.carried = False
                     snap.rewind(t)
-            seg = coarse.simulate(model, x, t_end, dt, snap, control_dt=h, record_dt=seg_rec, t0=t)
+            fl = {}
+            if pf is not None:  # the field at every body; carried: the payload's part at its own CoB
+                fl = {"flow": pf.at}
+                if model is merged:
+                    fl["flow_points"] = pf.flow_points
+            run = pf.carried_controller(merged, snap) if pf is not None and model is merged else snap
+            seg = coarse.simulate(model, x, t_end, dt, run, control_dt=h, record_dt=seg_rec, t0=t, **fl)
             res, x, t = _joined(res, seg), seg.x[-1], t_end
             at[t_end] = x
     if seg_rec != rec:  # back on the record grid
@@ -231,10 +242,10 @@ def run_monolithic_payload(sc, step_size: float | None = None, with_impulse: boo
                                   w_arm_on_vehicle=res.w_arm_on_vehicle[keep], tau=res.tau[keep],
                                   w_thr=res.w_thr[keep])
     if x_free0 is not None and before is None:  # never picked up: free (or held) throughout
-        before = _free_path(sc, x_free0, sc.start_time, sc.stop_time, h, n_sub)[1]
+        before = _free_path(sc, x_free0, sc.start_time, sc.stop_time, h, n_sub, pf)[1]
     after = None
     if t2 < sc.stop_time:  # released: a free body from the port frame at t2
-        after = _free_path(sc, release_state(sc.model, at[t2], p.arm, port), t2, sc.stop_time, h, n_sub)[1]
+        after = _free_path(sc, release_state(sc.model, at[t2], p.arm, port), t2, sc.stop_time, h, n_sub, pf)[1]
     states = []
     for t, x in zip(res.t, res.x):
         if before is not None and t <= t1 + 1e-9:
@@ -245,6 +256,8 @@ def run_monolithic_payload(sc, step_size: float | None = None, with_impulse: boo
             pC, RC, vC = port_pose(sc.model, x, p.arm, port)
             states.append(np.r_[pC, up.spatial.rot_to_quat(RC), vC])
     states = np.array(states)
+    if pf is not None:  # the fluid unit's outputs, as the co-simulation records them (the payload's row last)
+        res.info["flow"] = pf.record(res, states)
     out = (res, states) + ((impulse,) if with_impulse else ()) + ((events,) if with_events else ())
     return out
 

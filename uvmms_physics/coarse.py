@@ -128,7 +128,8 @@ class CoarseSimulator:
 def simulate(model: Model, x0: np.ndarray, t_end: float, dt: float, controller: Controller | None = None,
              *, method: str = "rk4", control_dt: float | None = None, record_dt: float | None = None,
              t0: float = 0.0, on_rows: Callable[[SimulationResult], None] | None = None,
-             chunk_rows: int = 1000, flow: _flow.BodyFlow | None = None) -> SimulationResult:
+             chunk_rows: int = 1000, flow: _flow.BodyFlow | None = None,
+             flow_points: Callable | None = None) -> SimulationResult:
     """Simulate from t0 to t_end.
 
     dt: integration step (s; RK4) — for method='scipy' the adaptive integrator runs over
@@ -141,6 +142,8 @@ def simulate(model: Model, x0: np.ndarray, t_end: float, dt: float, controller: 
     time it is evaluated at the bodies' CoBs (``flow.body_points``) and each body gets its
     own v_f + a_f s over the interval (replacing the Inputs' fluid fields), as the fluid
     unit of the co-simulation feeds the plant FMUs once per communication step.
+    ``flow_points(model, data, x) -> (nb,3)``: the points where each body's row is evaluated
+    instead of its CoB (``flow.body_points``; a merged body's row at one of its parts').
 
     ``on_rows(chunk)``: the records are handed over as they come, in SimulationResults of
     about ``chunk_rows`` rows (each chunk's first row is a record time, handed over just
@@ -177,7 +180,7 @@ def simulate(model: Model, x0: np.ndarray, t_end: float, dt: float, controller: 
                 on_rows(chunk)
     try:
         _run(sim, controller, zero, drift, t0, control_dt, dt, sub, every, n_ctrl, method, records,
-             flush, max(1, int(chunk_rows)), flow)
+             flush, max(1, int(chunk_rows)), flow, flow_points or _flow.body_points)
     except KeyboardInterrupt as exc:  # Ctrl-C or SIGTERM: keep the complete records so far
         n = min(map(len, records))
         if flush is not None:
@@ -196,7 +199,7 @@ def simulate(model: Model, x0: np.ndarray, t_end: float, dt: float, controller: 
 
 
 def _run(sim, controller, zero, drift, t0, control_dt, dt, sub, every, n_ctrl, method, records, flush=None,
-         chunk_rows=1000, flow=None):
+         chunk_rows=1000, flow=None, flow_points=_flow.body_points):
     """The control loop of simulate(), appending to its record lists (handed to flush()
     every chunk_rows records, before the controller's call at a record time). drift: the
     model's own current accelerates (its fluid velocity is then advanced to each control time)."""
@@ -209,7 +212,7 @@ def _run(sim, controller, zero, drift, t0, control_dt, dt, sub, every, n_ctrl, m
             flush()  # (not before the last row: a chunk of one row would be the only one of its size)
         inp = controller(t, sim.x.copy()) if controller is not None else zero
         if flow is not None:  # the field at every body's CoB, linear over the interval
-            v_f, a_f = _flow.sample(flow, t, _flow.body_points(model, kin, sim.x))
+            v_f, a_f = _flow.sample(flow, t, flow_points(model, kin, sim.x))
             inp = dataclasses.replace(inp, fluid_velocity=v_f, fluid_acceleration=a_f)
         elif inp.fluid_velocity is None and drift:  # the model's current: v_f(t0) + a_f (t - t0)
             inp = dataclasses.replace(inp, fluid_velocity=model.fluid_velocity + model.fluid_acceleration * (t - t0))
