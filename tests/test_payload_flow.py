@@ -130,3 +130,27 @@ def test_fluid_unit_serves_the_payload(waves):
     assert "the payload" in fig.get_suptitle()
     labels = [ln.get_label() for ln in fig.axes[0].get_lines()]
     assert "payload" in labels
+
+
+def test_payload_cob_is_where_its_flow_is_meant():
+    """PayloadUnit.cob_position (the payload FMU's p_b): p + R r_b, carried (at the port's pose,
+    from the last evaluation) and free, with a CoB 5 cm off the frame's origin (a sphere would
+    hide a wrong R): equal to the independent p + R(Q) r_b to 1e-15 m."""
+    from uvmms_physics import spatial
+    from uvmms_physics.payload import PayloadUnit, payload_body
+    from uvmms_physics.system_file import parse_system
+
+    spec = parse_system({"format": "uvmms-system/1", "name": "t", "environment": {"gravity": 9.81,
+                         "fluid_density": 1000.0}, "vehicle": {"body": {"mass": 1.0, "inertia": [1.0, 1.0, 1.0],
+                                                                        "center_of_gravity": [0, 0, 0], "volume": 0.0}}})
+    r_b = np.array([0.05, -0.02, 0.01])
+    body = payload_body({"mass": 2.0, "inertia": [0.01, 0.02, 0.03], "center_of_gravity": [0, 0, 0],
+                         "volume": 0.002, "center_of_buoyancy": r_b.tolist()})
+    Q = spatial.quat_from_rpy(0.3, -0.7, 2.1)
+    u = PayloadUnit(spec, body)
+    u.QA[:], u.pA[:] = Q, [1.0, -2.0, 5.0]
+    u.evaluate()
+    assert np.allclose(u.cob_position(), u.pA + spatial.quat_to_rot(Q) @ r_b, rtol=0, atol=1e-15)
+    x0 = np.r_[[0.5, 0.5, 3.0], Q, np.zeros(6)]
+    free = PayloadUnit(spec, body, carried=False, x0=x0)
+    assert np.allclose(free.cob_position(), x0[:3] + spatial.quat_to_rot(Q) @ r_b, rtol=0, atol=1e-15)
