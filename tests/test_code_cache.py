@@ -113,3 +113,76 @@ def test_a_cache_other_users_can_write_is_not_used(fmu, tmp_path):
     assert "not using the code cache" in err and "writable by group or others" in err
     assert not [p for p in (shared / "code").iterdir()]  # nothing copied there
     assert not marker.exists()
+
+
+TWO = r"""
+import json, sys
+from fmpy import extract, instantiate_fmu, read_model_description
+fmu = sys.argv[1]
+md = read_model_description(fmu)
+first = instantiate_fmu(extract(fmu), md, fmi_type="CoSimulation")
+# a package the first FMU did not import (as the vehicle FMU does not import uvmms_control,
+# which the controller FMUs after it do): imported by the second FMU, from its own folder
+for name in [n for n in sys.modules if n.split(".")[0] == "uvmms_control" or n.startswith("fmus.controllers")]:
+    del sys.modules[name]
+second = instantiate_fmu(extract(fmu), md, fmi_type="CoSimulation")
+homes = sorted({v for n, m in sys.modules.items() if n.startswith("uvmms-bootstrap") for v in
+                (getattr(m, "homes", None) or getattr(m, "_HOMES", {})).values()})
+print(json.dumps({"homes": homes, "late": sys.modules["uvmms_control"].__file__}))
+"""
+
+
+def test_fmus_of_one_code_in_one_process_share_the_verified_copy(fmu, tmp_path):
+    """Two FMUs of the same code in one process (two unpacked folders, as an SSP run has
+    one per unit) both import from the one verified copy, also a package that only the
+    second one imports: before, the second found the first one's compiled files unsealed
+    and ran its unpacked code, and the host put each FMU's folder first on sys.path, so
+    numba compiled the controllers' kernels again on every run of an SSP package."""
+    import json
+
+    cache = tmp_path / "cache"
+    env = {k: v for k, v in os.environ.items() if k not in ("PYTHONPATH", "UVMMS_CODE_CACHE", "PYTHONDONTWRITEBYTECODE")}
+    env.update(UVMMS_CACHE_DIR=str(cache), UVMMS_NO_JIT="1")
+    res = subprocess.run([sys.executable, "-c", TWO, str(fmu)], cwd=tmp_path, env=env, capture_output=True,
+                         text=True, timeout=120)
+    assert res.returncode == 0, res.stderr
+    out = json.loads(res.stdout.strip().splitlines()[-1])
+    copy = str(_copy(cache))
+    assert out["homes"] == [copy]
+    assert out["late"].startswith(copy + os.sep), out
+
+
+def test_a_new_fmu_process_loads_the_kernels_this_installation_compiled(fmu, tmp_path, monkeypatch):
+    """The master's process seeds the FMUs' code copy with the numba cache of its own
+    packages (fmus/code_seed.py): an FMU then run by fmpy in a new process (as libcosim,
+    Ecos or a C host run one) loads its kernels instead of compiling them again, and what
+    was seeded is sealed (so the bootstrap's checks keep it)."""
+    pytest.importorskip("numba")
+    import json
+
+    from fmus import code_seed
+    from fmus.build import UnitSpec, cached_fmu, slave_type
+
+    u = UnitSpec(*UNIT)
+    s = slave_type(u)(instance_name="warm")  # this tree's kernels of the unit, compiled or loaded here
+    s.setup(0.0)
+    s.enter_init()
+    s.exit_init()
+    assert s.step_to(0.0, 0.01) and s.get_reals([0])
+    cache = tmp_path / "cache"
+    monkeypatch.setenv("UVMMS_CACHE_DIR", str(cache))
+    monkeypatch.delenv("UVMMS_CODE_CACHE", raising=False)
+    monkeypatch.setattr(code_seed, "_DONE", [])
+    assert cached_fmu(u, fmu.parent.parent) == fmu  # from the build cache (no build); seeds the (new) copy
+    copy = _copy(cache)
+    seeded = sorted(p.name for p in copy.rglob("__pycache__/*.nb*"))
+    assert any(n.endswith(".nbi") for n in seeded) and any(n.endswith(".nbc") for n in seeded)
+    seal = json.loads((copy / ".pycache-seal.json").read_text())
+    assert all(rel.rsplit("/", 1)[-1] in seeded for rel in seal) and len(seal) == len(seeded)
+    env = {k: v for k, v in os.environ.items() if k not in ("PYTHONPATH", "UVMMS_CODE_CACHE", "UVMMS_NO_JIT")}
+    env.update(UVMMS_CACHE_DIR=str(cache), NUMBA_DEBUG_CACHE="1")
+    res = subprocess.run([sys.executable, "-c", SIM, str(fmu)], cwd=tmp_path, env=env, capture_output=True,
+                         text=True, timeout=300)
+    assert res.returncode == 0 and "rows" in res.stdout, res.stderr[-3000:]
+    assert "compiling the numba kernels" not in res.stderr, res.stderr[-3000:]
+    assert "data saved" not in res.stdout + res.stderr and "data loaded" in res.stdout + res.stderr

@@ -305,6 +305,8 @@ class SummaryStream:
         self.depth = Running() if "z" in self.ctrl and head.has_vehicle("z") else None
         self.thrusters = ThrusterStream(self.columns, self.units, sc)
         self.task = TaskSpaceStream(head, sc)
+        from .estimation_summary import EstimationStream
+        self.estimation = EstimationStream(head)  # with a navigation unit's estimate (docs/sensors.md)
 
     def _sel(self, t: np.ndarray) -> np.ndarray:
         if self.tw is None:
@@ -349,6 +351,7 @@ class SummaryStream:
             self.depth.add(np.abs(rec.vehicle("z") - rec.vehicle_reference("z", sc)), t)
         self.thrusters.add(rec)
         self.task.add(rec, sel)
+        self.estimation.add(rec, sel)
 
     def result(self, extra: dict | None = None, control_peaks: dict | None = None,
                warnings: list[str] | None = None) -> dict:
@@ -397,6 +400,9 @@ class SummaryStream:
             s["allocation"] = {"unreachable_share": off[0] / fr.n, "force_peak": fr.max,
                                "force_peak_time": fr.t_max, "moment_peak": nr.max,
                                "moment_peak_time": nr.t_max, "threshold": S.ALLOC_RESIDUAL_TOL}
+        est = self.estimation.result()
+        if est is not None:  # (only with a navigation unit's estimate recorded)
+            s["estimation"] = est
         if self.depth is not None and self.depth.n:
             d = self.depth
             s["depth_hold"] = {"max_error": d.max, "time": d.t_max, "rms": d.rms, "unit": "m"}

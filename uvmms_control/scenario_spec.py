@@ -157,6 +157,8 @@ class Scenario:
     payload: Any = None  # uvmms_physics.payload.PayloadSpec carried at an arm's end effector, or None
     disturbance: Any = None  # uvmms_physics.disturbance.DisturbanceSpec: a constant wrench on the vehicle, or None
     flow: Any = None  # uvmms_environment.flow.FlowField (waves, profiles, currents), or None
+    navigation: Any = None  # uvmms_sensors.config.NavigationSpec: sensors, estimator, feedback; or None
+    fmi: Any = None  # uvmms_cosim.fmi_version.FmiChoice: the FMI version of each unit (None: 2.0 for all)
 
     def current_sampler(self, step_size: float | None = None) -> CurrentSampler | None:
         """The current on the control grid (None when the scenario has no ``current``)."""
