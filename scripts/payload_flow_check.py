@@ -36,7 +36,8 @@ def scenario_file(system: str, stop: float, folder: Path) -> Path:
         d = waves
         d["system"] = str(ROOT / "systems" / "bluerov2_heavy.yaml")
         pl = pick["payload"]
-        pl.update(arm="alpha", initial_state={"twist": [0.0] * 6}, pickup={"tolerance": {"position": 0.1, "angle": 0.2}})
+        pl.update(arm="alpha", initial_state={"twist": [0.0] * 6},
+                  pickup={"tolerance": {"position": 0.1, "angle": 0.2}})
         d["payload"] = pl
         t1, t2 = stop / 3, 2 * stop / 3
     d["stop_time"] = stop

@@ -140,9 +140,9 @@ def test_payload_cob_is_where_its_flow_is_meant():
     from uvmms_physics.payload import PayloadUnit, payload_body
     from uvmms_physics.system_file import parse_system
 
-    spec = parse_system({"format": "uvmms-system/1", "name": "t", "environment": {"gravity": 9.81,
-                         "fluid_density": 1000.0}, "vehicle": {"body": {"mass": 1.0, "inertia": [1.0, 1.0, 1.0],
-                                                                        "center_of_gravity": [0, 0, 0], "volume": 0.0}}})
+    vehicle = {"body": {"mass": 1.0, "inertia": [1.0, 1.0, 1.0], "center_of_gravity": [0, 0, 0], "volume": 0.0}}
+    spec = parse_system({"format": "uvmms-system/1", "name": "t", "vehicle": vehicle,
+                         "environment": {"gravity": 9.81, "fluid_density": 1000.0}})
     r_b = np.array([0.05, -0.02, 0.01])
     body = payload_body({"mass": 2.0, "inertia": [0.01, 0.02, 0.03], "center_of_gravity": [0, 0, 0],
                          "volume": 0.002, "center_of_buoyancy": r_b.tolist()})

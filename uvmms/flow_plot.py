@@ -36,7 +36,8 @@ def flow_figure(rec: Record, scenario) -> Figure | None:
     for ax in (ax_e, ax_s, ax_c):
         ax.grid(True, alpha=0.3)
         ax.legend(loc="upper right", fontsize=7, ncol=3)
-    fig.suptitle(f"{scenario.name} - flow field at the vehicle{', the payload' if any(p['kind'] == 'payload' for p in pts) else ''} and the end effectors", fontsize=11)
+    payload = ", the payload" if any(p["kind"] == "payload" for p in pts) else ""
+    fig.suptitle(f"{scenario.name} - flow field at the vehicle{payload} and the end effectors", fontsize=11)
     return fig
 
 
