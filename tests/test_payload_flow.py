@@ -102,10 +102,11 @@ def test_payload_under_waves_fmus_match_monolithic(waves):
 
 def test_fluid_unit_serves_the_payload(waves):
     """The fluid unit's last body is the payload: its v_f there through the FMUs equals the
-    monolithic reference's field at the payload's CoB (1e-6 m/s: the two runs' CoBs differ by
-    their coupling error, the field's gradient is ~0.3 1/s); it differs from the flow at the
-    carrying link's CoB (the field varies in space); the summary's and the flow plot's points
-    include it."""
+    monolithic reference's field at the payload's CoB (measured 6e-8 m/s, bound 1e-6 m/s: the
+    two runs' payload paths differ by their coupling error after the pick-up, 2.2e-5 m, in a
+    field whose gradient is a few 1e-3 1/s here); it differs from the flow at the carrying
+    link's CoB (measured 1.8e-4 m/s, bound > 1e-4: the field varies in space); the summary's
+    and the flow plot's points include it."""
     from uvmms.flow_plot import flow_figure
     from uvmms.flow_summary import flow_points, flow_summary
     from uvmms.summary import Record
@@ -117,8 +118,8 @@ def test_fluid_unit_serves_the_payload(waves):
     n = len(names)
     v_co = np.column_stack([co.column(f"fluid.v_f_{n}_{c}") for c in (1, 2, 3)])
     v_mono = res.info["flow"]["v_f"][:, -1]
-    assert np.max(np.abs(v_co - v_mono)) < 1e-6
     v_link = np.column_stack([co.column(f"fluid.v_f_{n - 1}_{c}") for c in (1, 2, 3)])
+    assert np.max(np.abs(v_co - v_mono)) < 1e-6
     assert np.max(np.abs(v_co - v_link)) > 1e-4
     cols, data = list(co.columns), co.data
     rec = Record(cols, ["1"] * len(cols), data)
