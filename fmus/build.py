@@ -72,6 +72,8 @@ SLAVES = {
     "fluid": ("fmus.environment.fluid", "FluidSlave"),
     "thrusters": ("fmus.actuators.thrusters", "ThrustersSlave"),
     "disturbance": ("fmus.environment.disturbance", "DisturbanceSlave"),
+    "tether": ("fmus.environment.tether", "TetherSlave"),
+    "seabed": ("fmus.environment.seabed", "SeabedSlave"),
     "torque_profile": ("fmus.controllers.torque_profile", "TorqueProfileSlave"),
     "navigation": ("fmus.sensors.navigation", "NavigationSlave"),
 }
@@ -111,6 +113,8 @@ BUILD_DATA = {
     "vehicle_controller": _NONE,
     "joint_controller": lambda d: {k: d[k] for k in ("feedforward", "arm_index", "system") if k in d},
     "current": lambda d: {k: v for k, v in d["current"].items() if isinstance(v, str)},  # its type, "initial"
+    "tether": _NONE,  # the segment count is in the table (node outputs); every number a parameter
+    "seabed": lambda d: {"height_map": d.get("height_map")},  # the contact count is in the table
 }
 
 BUILDS: collections.Counter = collections.Counter()  # kind -> FMUs built by this process (build_fmu)

@@ -53,7 +53,8 @@ class _Reader(FieldReader):
 _TOP_REQUIRED = {"format", "system", "stop_time"}
 _TOP_OPTIONAL = {"name", "description", "start_time", "step_size", "integration_step", "initial_state",
                  "vehicle_controller", "vehicle_reference", "arms", "record", "definitions", "units",
-                 "current", "thrusters", "approach", "payload", "disturbance", "flow", "sensors", "estimator", "fmi"}
+                 "current", "thrusters", "approach", "payload", "disturbance", "flow", "sensors", "estimator", "fmi",
+                 "tether", "seabed"}
 
 
 def parse_scenario(data: Any, source: str = "<scenario>", base_dir: str | Path | None = None) -> Scenario:
@@ -194,6 +195,10 @@ def parse_scenario(data: Any, source: str = "<scenario>", base_dir: str | Path |
                 rd.bad(f, msg)
     from uvmms_sensors.config import read_navigation  # sensors, estimator, vehicle_controller.feedback
     navigation = read_navigation(rd, top, model, h)
+    tether = seabed = None  # the environment's tether and seabed contact (uvmms_environment)
+    if (top.get("tether") is not None or top.get("seabed") is not None) and init is not None:
+        from uvmms_environment.scenario_keys import read_environment
+        tether, seabed = read_environment(rd.bad, top, model, init)
     approach = Approach.INTERMEDIATE  # a scenario's co-simulation approach; coarse: run_monolithic
     try:
         approach = Approach.parse(top.get("approach", approach), allowed=COSIM_APPROACHES)
@@ -213,7 +218,7 @@ def parse_scenario(data: Any, source: str = "<scenario>", base_dir: str | Path |
                   vehicle_controller=vc, vehicle_reference=vref, arms=arms,
                   record=RecordSpec(interval=interval, signals=signals), unit_fmus=unit_fmus, current=current,
                   thrusters=thrusters, approach=approach, payload=payload, disturbance=disturbance, flow=flow,
-                  navigation=navigation, fmi=fmi)
+                  navigation=navigation, fmi=fmi, tether=tether, seabed=seabed)
     grid = sc.timing_problems()
     if grid:
         raise ScenarioFileError(source, grid)
