@@ -23,7 +23,10 @@ class EnvironmentStep:
     def __init__(self, scenario, step_size: float):
         self.scenario = sc = scenario
         self.h = float(step_size)
-        self.tether = TetherRun(sc.tether, sc.start_time) if sc.tether is not None else None
+        self.tether = None
+        if sc.tether is not None:  # in the scenario's flow field (its nodes'), else in the uniform current
+            flow = getattr(sc, "flow", None)
+            self.tether = TetherRun(sc.tether, sc.start_time, flow, self.h if flow is not None else None)
         self.seabed = SeabedRun(sc.seabed) if sc.seabed is not None else None
         self._x0 = None
         if self.tether is not None:  # the static shape at the start, solved once

@@ -4,7 +4,8 @@ The vehicle gets a port at the tether's attachment point (vehicle axes) and one 
 the seabed's contact; each unit hangs there as a massless body (``fmus/environment/
 tether.py``, ``seabed.py``): the port's pose and twist down, (M_a, b) = (0, -W) up (or
 w = W with the wrench coupling). The tether also takes the current unit's v_f (the
-uniform current at the step start), or the system file's fluid velocity without one."""
+uniform current at the step start), or the system file's fluid velocity without one; with
+the scenario's ``flow`` it evaluates that field at its nodes itself (its build data)."""
 from __future__ import annotations
 
 import dataclasses
@@ -43,7 +44,17 @@ def tether_data(scenario) -> dict:
             "diameter": m.diameter, "Cdn": m.Cdn, "Cdt": m.Cdt, "Can": m.Can, "Cat": m.Cat,
             "fluid_density": m.fluid_density, "gravity": m.gravity, "substep": m.substep,
             "anchor": list(te.anchor), "anchor_velocity": list(te.anchor_velocity),
-            "pA0": [float(v) for v in attachment_start(scenario)], "v_f0": [float(v) for v in start_flow(scenario)]}
+            "pA0": [float(v) for v in attachment_start(scenario)], "v_f0": [float(v) for v in start_flow(scenario)],
+            **flow_data(scenario)}
+
+
+def flow_data(scenario) -> dict:
+    """The tether unit's flow field (the scenario's ``flow``, file form, as the fluid unit's
+    build data has it): nothing without one (the unit then takes the current's v_f)."""
+    if getattr(scenario, "flow", None) is None:
+        return {}
+    return {"flow": scenario.flow.to_dict(), "gravity": float(scenario.model.gravity),
+            "step_size": float(scenario.step_size)}
 
 
 def seabed_data(sb) -> dict:

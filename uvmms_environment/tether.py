@@ -13,7 +13,11 @@ Goupee's MoorDyn (Ocean Eng. 2015), with OrcaFlex's names for the terms:
   buoyancy rho A l0 g (A: displaced volume per length), the Morison drag of the segment
   in the flow v_f (relative velocity v_r = v_f - (v_j + v_{j+1}) / 2 split into normal
   v_n and tangential v_t parts):  f_d = 1/2 rho d l (C_dn |v_n| v_n + pi C_dt |v_t| v_t),
-  and its added mass  rho (pi d^2 / 4) l0 (C_an (I - t t^T) + C_at t t^T);
+  and its added mass  m_a = rho (pi d^2 / 4) l0 (C_an (I - t t^T) + C_at t t^T); in a flow
+  that accelerates (a_f, the material acceleration of the fluid, mean of the segment's two
+  nodes) the segment also feels the Morison inertia force (rho A l0 I + m_a) a_f (the
+  Froude-Krylov part on the displaced volume A l0, the buoyancy's volume, and the
+  added-mass reaction; OrcaFlex's "fluid inertia" term), half to each node;
 * world frame NED (z down, gravity +z), SI units.
 
 One implementation serves the tether FMU (``fmus/environment/tether.py``), the monolithic
@@ -23,8 +27,10 @@ velocities). The integrator is explicit leapfrog (kick-drift-kick, symplectic fo
 conservative part) with a fixed substep below the axial wave's stability limit l0 / c,
 c = sqrt(EA / mu).
 
-The flow enters as one velocity (3,) per node (``v_f`` of shape (N+1, 3)): a uniform
-current today; a flow field evaluated at the node positions plugs into the same argument.
+The flow enters as one velocity (3,) per node (``v_f`` of shape (N+1, 3), or (3,) for a
+uniform current) and optionally one acceleration per node (``a_f``, same shapes; None: no
+fluid inertia force, the kernel then adds nothing): a scenario's flow field evaluated at
+the node positions (``uvmms_environment.attached.TetherRun``).
 """
 from __future__ import annotations
 
@@ -124,9 +130,10 @@ def create_data(model: TetherModel, x0=None) -> TetherData:
 
 
 @njit
-def _forces(x, v, vf, prm, f, a, T):
+def _forces(x, v, vf, af, inertia, prm, f, a, T):
     """Node forces f (N+1, 3) N, accelerations a of the free nodes 1..N-1 (m/s^2) and
-    segment tensions T (N,) N at positions x and velocities v (N+1, 3), flow vf (N+1, 3).
+    segment tensions T (N,) N at positions x and velocities v (N+1, 3), flow vf (N+1, 3)
+    and, when ``inertia``, the flow's acceleration af (N+1, 3) (the Morison inertia force).
     prm = [l0, EA, c, mu, A, d, Cdn, Cdt, Can, Cat, rho, g]."""
     l0, EA, cd, mu, A, d, Cdn, Cdt, Can, Cat, rho, g = (prm[0], prm[1], prm[2], prm[3], prm[4], prm[5],
                                                         prm[6], prm[7], prm[8], prm[9], prm[10], prm[11])
@@ -181,6 +188,19 @@ def _forces(x, v, vf, prm, f, a, T):
             M[k, 3] += da * tx * ty
             M[k, 4] += da * tx * tz
             M[k, 5] += da * ty * tz
+        if inertia:  # Morison inertia (rho A l0 I + m_a) a_f of the segment, half to each node
+            ax = 0.5 * (af[j, 0] + af[j + 1, 0])
+            ay = 0.5 * (af[j, 1] + af[j + 1, 1])
+            az = 0.5 * (af[j, 2] + af[j + 1, 2])
+            at_ = ax * tx + ay * ty + az * tz
+            fk = 0.5 * rho * A * l0
+            gx = fk * ax + an * (ax - at_ * tx) + at * at_ * tx
+            gy = fk * ay + an * (ay - at_ * ty) + at * at_ * ty
+            gz = fk * az + an * (az - at_ * tz) + at * at_ * tz
+            for k in (j, j + 1):
+                f[k, 0] += gx
+                f[k, 1] += gy
+                f[k, 2] += gz
     for i in range(1, n - 1):  # a = M^-1 f (3x3 symmetric, by cofactors)
         m00, m11, m22, m01, m02, m12 = M[i, 0], M[i, 1], M[i, 2], M[i, 3], M[i, 4], M[i, 5]
         c00 = m11 * m22 - m12 * m12
@@ -198,13 +218,13 @@ def _forces(x, v, vf, prm, f, a, T):
 
 
 @njit
-def _advance(x, v, a, f, T, vf, prm, p0, v0, pN, vN, h, n_sub):
+def _advance(x, v, a, f, T, vf, af, inertia, prm, p0, v0, pN, vN, h, n_sub):
     """n_sub leapfrog substeps of length h (kick-drift-kick); node 0 moves from p0 at v0,
     node N from pN at vN (linear over the interval). Ends with x, v, a, f, T at the end."""
     n = x.shape[0]
     for c in range(3):
         x[0, c], v[0, c], x[n - 1, c], v[n - 1, c] = p0[c], v0[c], pN[c], vN[c]
-    _forces(x, v, vf, prm, f, a, T)
+    _forces(x, v, vf, af, inertia, prm, f, a, T)
     for s in range(n_sub):
         tau = (s + 1) * h
         for i in range(1, n - 1):
@@ -214,16 +234,19 @@ def _advance(x, v, a, f, T, vf, prm, p0, v0, pN, vN, h, n_sub):
         for c in range(3):
             x[0, c] = p0[c] + tau * v0[c]
             x[n - 1, c] = pN[c] + tau * vN[c]
-        _forces(x, v, vf, prm, f, a, T)  # velocity terms at the half-kicked velocities
+        _forces(x, v, vf, af, inertia, prm, f, a, T)  # velocity terms at the half-kicked velocities
         for i in range(1, n - 1):
             for c in range(3):
                 v[i, c] += 0.5 * h * a[i, c]
-    _forces(x, v, vf, prm, f, a, T)
+    _forces(x, v, vf, af, inertia, prm, f, a, T)
 
 
-def evaluate(model: TetherModel, data: TetherData, v_f) -> TetherData:
-    """Forces, accelerations and tensions at the data's state (written into ``data``)."""
-    _forces(data.x, data.v, _flow(model, v_f), model.params(), data.f, data.a, data.T)
+def evaluate(model: TetherModel, data: TetherData, v_f, a_f=None) -> TetherData:
+    """Forces, accelerations and tensions at the data's state (written into ``data``) in the
+    flow v_f and, if given, its acceleration a_f ((3,) or (N+1, 3) each)."""
+    vf = _flow(model, v_f)
+    _forces(data.x, data.v, vf, vf if a_f is None else _flow(model, a_f), a_f is not None, model.params(),
+            data.f, data.a, data.T)
     return data
 
 
@@ -235,14 +258,17 @@ def _flow(model: TetherModel, v_f) -> np.ndarray:
 
 
 def advance(model: TetherModel, data: TetherData, dt: float, *, anchor, anchor_velocity, attachment,
-            attachment_velocity, v_f) -> TetherData:
+            attachment_velocity, v_f, a_f=None) -> TetherData:
     """Advance the cable by dt (s) with node 0 at ``anchor`` (3,) m moving at
     ``anchor_velocity`` (3,) m/s and node N at ``attachment`` (3,) moving at
     ``attachment_velocity`` (both linear over the interval, as held inputs of a
-    co-simulation step), in the flow v_f ((3,) uniform or (N+1, 3) per node, m/s).
+    co-simulation step), in the flow v_f ((3,) uniform or (N+1, 3) per node, m/s) held
+    over dt, with its acceleration a_f (same shapes, m/s^2; None: no fluid inertia force).
     Substeps: ceil(dt / model.dt()) of equal length."""
     n_sub = max(1, int(math.ceil(dt / model.dt() - 1e-9)))
-    _advance(data.x, data.v, data.a, data.f, data.T, _flow(model, v_f), model.params(),
+    vf = _flow(model, v_f)
+    _advance(data.x, data.v, data.a, data.f, data.T, vf, vf if a_f is None else _flow(model, a_f),
+             a_f is not None, model.params(),
              np.asarray(anchor, float), np.asarray(anchor_velocity, float), np.asarray(attachment, float),
              np.asarray(attachment_velocity, float), dt / n_sub, n_sub)
     return data
@@ -304,7 +330,7 @@ def static_shape(model: TetherModel, anchor, attachment, v_f=(0.0, 0.0, 0.0), x_
     def resid(xx):
         data.x[:] = xx
         data.v[:] = 0.0
-        _forces(data.x, data.v, vf, prm, data.f, data.a, data.T)
+        _forces(data.x, data.v, vf, vf, False, prm, data.f, data.a, data.T)
         return data.f[1:-1].ravel().copy()
 
     def seg_drag(d):  # (N, 3) drag on each resting segment of chord d

@@ -2,7 +2,9 @@
 attachment port of the vehicle, as ``uvmms_environment.attached.TetherRun``.
 
 Inputs: the port's pose (pA, QA) and twist vA (port axes), the flow velocity v_f (world)
-at the step start: they drive the step. Outputs (of the state, and the port's attitude
+at the step start: they drive the step. With the scenario's flow field (build data
+``flow``, the scenario-file form, and ``gravity``), the unit has no v_f input: it evaluates
+the same field (``FlowSampler``, the fluid unit's) at its nodes at each step start. Outputs (of the state, and the port's attitude
 for the wrench's axes): the wrench on the vehicle at the port, as a massless body
 (M_a = 0, b = -W) or with the wrench coupling (w = W); the tensions at both ends and the
 node positions (the shape). The cable's state (node positions and velocities) advances
@@ -52,8 +54,12 @@ def tether_table(d: dict) -> Table:
           list(d["pA0"]), kind="position", frame="attachment")
     t.add("vA", [f"vA_{i}" for i in range(1, 7)], "input", TWIST, "twist of the port [omega; v], port axes",
           kind="twist", frame="attachment")
-    t.add("v_f", [f"v_f_{i}" for i in (1, 2, 3)], "input", "m/s", "flow velocity at the step start, world (uniform)",
-          list(d["v_f0"]), kind="linear_velocity", frame="world")
+    if d.get("flow") is None:
+        t.add("v_f", [f"v_f_{i}" for i in (1, 2, 3)], "input", "m/s", "flow velocity at the step start, world (uniform)",
+              list(d["v_f0"]), kind="linear_velocity", frame="world")
+    else:  # the scenario's flow field, evaluated by the unit at its nodes (as the fluid unit does at the bodies)
+        t.add("step_size", "step_size", "parameter", "s",
+              "sampling step of the flow field: the communication step size the master uses", d["step_size"])
     dep = tuple(t.names("QA"))  # the force is the state's; the attitude turns it into port axes
     t.add("Ma", [f"Ma_{ij}" for ij in SYM6], "output", MA6, "articulated inertia at the port: 0 (massless)",
           depends_on=(), kind="articulated_inertia", frame="attachment")
@@ -88,7 +94,17 @@ class TetherSlave(BulkSlave):
         if probs:
             raise UnitError("; ".join(f"parameter {f}: {m}" for f, m in probs))
         spec = TetherSpec(model, tuple(self.g("anchor")), tuple(self.g("anchor_velocity")), "vehicle", (0.0, 0.0, 0.0))
-        self.run = TetherRun(spec, self._t_start)
+        flow, h = None, None
+        if self.DEFAULTS.get("flow") is not None:
+            from uvmms_environment.flow_spec import FlowSpecError, make_flow
+            try:
+                flow = make_flow(self.DEFAULTS["flow"], "flow", gravity=float(self.DEFAULTS["gravity"]))
+            except FlowSpecError as exc:
+                raise UnitError(f"parameters: {exc}") from None
+            h = float(self.g("step_size")[0])
+            if not h > 0:
+                raise UnitError(f"parameter step_size: expected a positive number (s), got {h!r}")
+        self.run = TetherRun(spec, self._t_start, flow, h)
         try:
             self.run.start(self.g("pA0").copy(), self.g("v_f0").copy())
         except ValueError as exc:
@@ -100,9 +116,13 @@ class TetherSlave(BulkSlave):
         if not (np.isfinite(n) and n > 0):
             raise UnitError(bad_quaternion("QA", Q, "the attitude of the tether's port",
                                            "the vehicle's QA<k>_* output"))
-        return self.g("pA").copy(), Q / n, self.g("vA").copy(), self.g("v_f").copy()
+        v_f = self.g("v_f").copy() if self.run.flow is None else None
+        return self.g("pA").copy(), Q / n, self.g("vA").copy(), v_f
 
     def step(self, t, dt):
+        if self.run.flow is not None and abs(dt - self.run.sampler.h) > 1e-9 * self.run.sampler.h:
+            raise UnitError(f"communication step {dt!r} s differs from parameter step_size "
+                            f"{self.run.sampler.h!r} s (the flow field is sampled on that grid)")
         self.run.advance(t, dt, *self._inputs())
 
     def compute_outputs(self):
