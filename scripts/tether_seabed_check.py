@@ -4,7 +4,11 @@ against the monolithic reference; prints the largest differences (vehicle positi
 attitude, joints, tether tension, contact forces) and the peak tension and contact force,
 and exits 1 when a difference exceeds 1e-3 m / 1e-3 rad.
 
-    python scripts/tether_seabed_check.py [--stop 20] [--algorithm predictor-corrector]
+    python scripts/tether_seabed_check.py [--stop 20] [--algorithm predictor-corrector] [--flow]
+
+--flow: the scenario's uniform current replaced by a flow field (FLOW below: a 1/7
+power-law current of 0.25 m/s at the surface plus a small JONSWAP sea), in which the
+tether's nodes, the vehicle and the arm's links all sit.
 """
 from __future__ import annotations
 
@@ -17,12 +21,17 @@ from pathlib import Path
 import numpy as np
 
 ROOT = Path(__file__).resolve().parents[1]
+FLOW = {"surface": 0.0, "water_depth": 10.25, "parts": [
+    {"type": "power_law", "velocity": [-0.25, 0.05], "exponent": 1 / 7},
+    {"type": "irregular_sea", "spectrum": "jonswap", "significant_height": 0.3, "peak_period": 5.0, "gamma": 3.3,
+     "direction": "pi/6", "spreading": 4, "components": 60, "seed": 2026}]}
 
 
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser()
     ap.add_argument("--stop", type=float, default=None)
     ap.add_argument("--algorithm", default="predictor-corrector")
+    ap.add_argument("--flow", action="store_true", help="a flow field (FLOW) in place of the uniform current")
     a = ap.parse_args(argv)
     from uvmms_control import load_scenario
     from uvmms_control.monolithic import run_monolithic
@@ -31,6 +40,9 @@ def main(argv=None) -> int:
     sc = load_scenario(ROOT / "scenarios" / "bluerov2_tether_seabed.yaml")
     if a.stop is not None:
         sc = dataclasses.replace(sc, stop_time=a.stop)
+    if a.flow:
+        from uvmms_environment.flow_spec import make_flow
+        sc = dataclasses.replace(sc, current=None, flow=make_flow(FLOW, gravity=sc.model.gravity))
     t0 = time.perf_counter()
     res = run_monolithic(sc)
     t1 = time.perf_counter()

@@ -281,7 +281,12 @@ def step_findings(scenario) -> list[tuple[str, str, str]]:
     if te is not None and sb is not None:  # the tether has no contact with the bottom: say so when it reaches it
         from .tether import static_shape
         try:
-            x = static_shape(te.model, te.anchor, attachment_start(scenario), start_flow(scenario))
+            if getattr(scenario, "flow", None) is not None:  # the start shape the units use (attached.TetherRun)
+                from .attached import start_shape, steady_flow
+                x = start_shape(te.model, te.anchor, attachment_start(scenario),
+                                steady_flow(scenario.flow, scenario.start_time))
+            else:
+                x = static_shape(te.model, te.anchor, attachment_start(scenario), start_flow(scenario))
         except ValueError:
             x = None
         if x is not None:
