@@ -147,3 +147,66 @@ def test_the_nodes_feel_the_field_at_their_own_positions(k):
     vr, ar, _ = FlowSampler(flow, 0.0, 0.05).inputs(pts, k)
     assert np.array_equal(v, vr) and np.array_equal(a, ar)
     assert np.ptp(v[:, 0]) > 1e-3 and np.max(np.abs(a)) > 1e-3  # it varies along the cable
+
+
+def _scenario_with_flow(tmp_path, flow, current=False):
+    import copy
+
+    import yaml
+
+    from tests.conftest import ROOT
+    from tests.test_environment_keys import _DOC
+
+    d = copy.deepcopy(_DOC)
+    d["system"] = str(ROOT / "systems" / "bluerov2_heavy.yaml")
+    if not current:
+        d.pop("current")
+    d["flow"] = flow
+    p = tmp_path / "flow_tether.yaml"
+    p.write_text(yaml.safe_dump(d))
+    return p
+
+
+FLOW = {"water_depth": 10.25, "parts": [{"type": "power_law", "velocity": [-0.25, 0.05]},
+                                        {"type": "regular_wave", "height": 0.2, "period": 4.0}]}
+
+
+def test_a_scenario_with_a_flow_and_a_tether_is_read_and_its_start_shape_is_the_fields(tmp_path):
+    from uvmms_control import load_scenario
+    from uvmms_control.environment_step import EnvironmentStep
+
+    sc = load_scenario(_scenario_with_flow(tmp_path, FLOW))
+    assert sc.flow is not None and sc.tether is not None and sc.current is None
+    env = EnvironmentStep(sc, sc.step_size)
+    x = env.tether.data.x
+    v = steady_flow(sc.flow, sc.start_time)(x)
+    again = tt.static_shape(sc.tether.model, x[0], x[-1], v, x_guess=x)  # a fixed point of the nodes' flow
+    assert np.max(np.abs(again - x)) < 1e-8 * sc.tether.model.length
+    assert np.max(x[:, 0]) - np.min(x[:, 0]) > 10  # streamed toward the surface point by the current
+
+
+@pytest.mark.parametrize("edit, field, what", [
+    (lambda f: f["parts"][0].update(velocity=[0.1]), "flow.parts[0].velocity", "expected"),
+    (lambda f: f.update(water_depth=-3.0), "flow.water_depth", "positive"),
+    (lambda f: f["parts"][1].update(height=5.0), "flow.parts[1]", "break"),
+])
+def test_bad_flow_with_a_tether_is_one_line_naming_file_and_field(tmp_path, edit, field, what):
+    import copy
+
+    from uvmms_control import ScenarioFileError, load_scenario
+
+    f = copy.deepcopy(FLOW)
+    edit(f)
+    p = _scenario_with_flow(tmp_path, f)
+    with pytest.raises(ScenarioFileError) as e:
+        load_scenario(p)
+    msg = str(e.value)
+    first = msg.splitlines()[0]
+    assert str(p) in first and field in first and what in first.lower(), msg
+
+
+def test_a_flow_beside_a_current_is_still_refused_with_a_tether(tmp_path):
+    from uvmms_control import ScenarioFileError, load_scenario
+
+    with pytest.raises(ScenarioFileError, match="either 'current' or 'flow'"):
+        load_scenario(_scenario_with_flow(tmp_path, FLOW, current=True))
