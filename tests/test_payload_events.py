@@ -60,6 +60,9 @@ def test_pickup_and_release_fmus_match_monolithic(workclass):
         np.testing.assert_allclose(a["impulse"], b["impulse"], rtol=1e-4, atol=1e-12)
         assert a["energy_lost"] == pytest.approx(b["energy_lost"], rel=1e-4, abs=1e-15)
     assert ce[0]["energy_lost"] > 0 and ce[1]["energy_lost"] == 0.0
+    for e in (ce[0], ev[0]):  # the capture's energy before it, in both approaches (its loss is a share of it)
+        assert e["energy_before"] > e["energy_lost"] > 0
+    assert ce[0]["energy_before"] == pytest.approx(ev[0]["energy_before"], rel=1e-4)
     t, carried = co.column("time"), co.column("payload.carried")
     assert np.array_equal(carried, ((t > T1 + 1e-9) & (t <= T2 + 1e-9)).astype(float))
     # held by the fixture before the pick-up: the box did not move
@@ -78,6 +81,8 @@ def test_event_summary(workclass):
     print(text)
     assert "event pick-up" in text and f"at t = {T1:g} s: jaw" in text and "energy lost" in text
     assert "jumps: vehicle" in text and "event release" in text
+    e = co.info["events"][0]
+    assert f"% of {e['energy_before']:.3e} J)" in text  # the loss as a share of the energy before the capture
     assert entries["events"][0]["event"] == "pick-up"
 
 

@@ -214,7 +214,8 @@ def run_monolithic_payload(sc, step_size: float | None = None, with_impulse: boo
                 d, a = p.grasp_offset(sc.model, x, before[-1])
                 nq = sc.model.nq
                 events.append({"event": "pick-up", "time": t, "distance": d, "angle": a,
-                               "impulse": (-c.impulse).tolist(),  # the payload's momentum change, at C "energy_before": c.energy_before,
+                               "impulse": (-c.impulse).tolist(),  # the payload's momentum change, at C
+                               "energy_before": c.energy_before,
                                "energy_lost": c.energy_lost, "vehicle_jump": c.du[:6].tolist(),
                                "joint_jump": c.du[6:6 + nq].tolist(), "joints": joint_names(sc.model)})
                 impulse = -c.impulse

@@ -248,7 +248,8 @@ class PayloadEvents:
         self.picked = self.carried = True
         nq = self.model.nq
         self.log.append({"event": "pick-up", "time": t, "distance": dist, "angle": ang,
-                         "impulse": (-c.impulse).tolist(),  # the payload's momentum change, at C "energy_before": c.energy_before,
+                         "impulse": (-c.impulse).tolist(),  # the payload's momentum change, at C
+                         "energy_before": c.energy_before,
                          "energy_lost": c.energy_lost, "vehicle_jump": c.du[:6].tolist(),
                          "joint_jump": c.du[6:6 + nq].tolist(), "joints": joint_names(self.model)})
         out = self._reinit_plant(c.x)
