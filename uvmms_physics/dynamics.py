@@ -19,7 +19,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from . import kernels
-from .flow import per_body
+from .bodies import per_body
 from .model import Data, Model, create_data
 
 

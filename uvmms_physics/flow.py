@@ -23,37 +23,16 @@ from typing import Callable
 
 import numpy as np
 
+from .bodies import body_names, per_body  # noqa: F401 (part of this module's interface)
+from .dynamics import forward_kinematics
 from .model import Data, Model
 
 BodyFlow = Callable[[float, np.ndarray], "tuple[np.ndarray, np.ndarray]"]
 
 
-def body_names(model: Model) -> list[str]:
-    """Names of the bodies in row order: "vehicle", then "<arm>.link<l>" (l from 1)."""
-    names = ["vehicle"]
-    for k, arm in enumerate(model.arm_names):
-        names += [f"{arm}.link{l}" for l in range(1, int(model.arm_hi[k] - model.arm_lo[k]) + 1)]
-    return names
-
-
-def per_body(model: Model, value, name: str) -> np.ndarray:
-    """value (3,) (the same for every body) or (nb,3) (one row per body) -> a C-contiguous
-    (nb,3) float array; ValueError naming ``name`` and the shapes expected otherwise."""
-    a = np.asarray(value, dtype=float)
-    nb = model.nb
-    if a.shape == (3,):
-        return np.ascontiguousarray(np.broadcast_to(a, (nb, 3)))
-    if a.shape != (nb, 3):
-        raise ValueError(f"{name}: expected shape (3,) (uniform) or ({nb}, 3) (one row per body: "
-                         f"{', '.join(body_names(model))}), got {a.shape}")
-    return np.ascontiguousarray(a)
-
-
 def body_points(model: Model, data: Data, x: np.ndarray) -> np.ndarray:
     """(nb,3) m: every body's CoB in the world (NED) at the whole-system state x (nx,)
     (``coarse.initial_state``), the points at which the flow is evaluated."""
-    from .dynamics import forward_kinematics  # (dynamics imports this module)
-
     nq = model.nq
     x = np.asarray(x, dtype=float)
     forward_kinematics(model, data, x[0:3], x[3:7], x[7:13], x[13:13 + nq], x[13 + nq:13 + 2 * nq])
