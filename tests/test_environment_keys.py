@@ -100,7 +100,7 @@ def test_validate_warns_when_the_step_does_not_allow_the_stiffness(tmp_path, cli
 
 
 def test_an_undamped_contact_is_warned_about(tmp_path):
-    from uvmms_environment.scenario_keys import step_findings
+    from uvmms_environment.step_checks import step_findings
     sc = load_scenario(_write(tmp_path, _c(damping=0.0)))
     (sev, field, msg), = step_findings(sc)
     assert (sev, field) == ("warning", "seabed.contact.damping") and "gains energy at every bounce" in msg

@@ -586,7 +586,7 @@ def cmd_validate(a) -> int:
         from uvmms_control.gain_check import check_scenario
         from uvmms_control.limit_checks import check_limits
         from uvmms_control.gain_check import Finding
-        from uvmms_environment.scenario_keys import step_findings  # the contact's stiffness at the step
+        from uvmms_environment.step_checks import step_findings  # the contact's stiffness at the step
 
         # the sampled loops' stability, and what the scenario asks of the hardware (docs/scenario-file.md)
         findings = check_limits(sc) + check_scenario(sc) + [Finding(*f) for f in step_findings(sc)]
