@@ -278,7 +278,7 @@ def build_fmu(u: UnitSpec, out_dir: str | Path, *, default_experiment: dict | No
         if u.fmi == 3:
             from .build3 import build_fmu3
 
-            target = build_fmu3(u, out_dir, table, _script(u), pkgs, env, default_experiment)
+            target = build_fmu3(u, out_dir, table, _script(u), SLAVES[u.kind][1], pkgs, env, default_experiment)
             BUILDS[u.kind] += 1
             return target
         flags = [f"--{o.cli}" for o in FMI2_MODEL_OPTIONS if MODEL_OPTIONS.get(o.name)]  # MODEL_OPTIONS
@@ -499,7 +499,7 @@ def cached_fmu(u: UnitSpec, cache_dir: str | Path | None = None) -> Path:
         evict(root, keep=got)
     from .code_seed import seed_code_copy
 
-    seed_code_copy()  # (once per process) the FMUs' code copy gets the kernels compiled here
+    seed_code_copy(ROOT, PACKAGES)  # (once per process) the FMUs' code copy gets the kernels compiled here
     return got / fmu_name
 
 

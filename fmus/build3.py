@@ -44,11 +44,9 @@ ARRAYS_FORMAT = "uvmms-arrays/1"
 FLAGS = ("--handle-state", "--serialize-state")
 
 
-def script3(u, script2: str) -> str:
-    """The generated module of ``u`` for pythonfmu3, from build.py's FMI 2.0 text."""
-    from .build import SLAVES
-
-    _, cls = SLAVES[u.kind]
+def script3(u, script2: str, cls: str) -> str:
+    """The generated module of ``u`` for pythonfmu3, from build.py's FMI 2.0 text (``cls``:
+    the unit kind's adapter class, ``build.SLAVES``)."""
     head = f"class {u.class_name}(_impl.{cls}):\n"
     if head not in script2:
         raise RuntimeError(f"the generated module of {u.kind} {u.name!r} has no class line {head!r}")
@@ -59,7 +57,8 @@ def script3(u, script2: str) -> str:
     return script2.replace(head, new)
 
 
-def build_fmu3(u, out_dir, table, script2: str, pkgs: list[str], env: dict, default_experiment=None) -> Path:
+def build_fmu3(u, out_dir, table, script2: str, cls: str, pkgs: list[str], env: dict,
+               default_experiment=None) -> Path:
     import pythonfmu3
 
     if pythonfmu3.__version__ != PYTHONFMU3_VERSION:
@@ -69,7 +68,7 @@ def build_fmu3(u, out_dir, table, script2: str, pkgs: list[str], env: dict, defa
     out_dir.mkdir(parents=True, exist_ok=True)
     with tempfile.TemporaryDirectory(prefix="uvmms_build3_") as tmp:
         script = Path(tmp) / f"{u.module_name}.py"
-        script.write_text(script3(u, script2))
+        script.write_text(script3(u, script2, cls))
         # (terminals written by _postprocess3: pythonfmu3 0.3.4's --terminals stores the binary under that name)
         cmd = [sys.executable, "-m", "pythonfmu3", "build", "-f", str(script), *pkgs, "-d", tmp, *FLAGS]
         res = subprocess.run(cmd, cwd=tmp, env=env, capture_output=True, text=True)

@@ -8,7 +8,7 @@ its own packages (the ``__pycache__`` next to this file's package, which Python 
 already trust there). numba keys its cache by the sources' content, so those files are
 valid for a copy of the same sources at another path.
 
-``seed_code_copy()`` (the master's process, when it takes an FMU from the build cache)
+``seed_code_copy(ROOT, PACKAGES)`` (the master's process, when it takes an FMU from the build cache)
 copies this installation's numba cache files into the copy of the same code (made here,
 as the bootstrap makes it, if no FMU made it yet) and seals them, the bootstrap's rules
 kept: only into a copy that is complete and verified against
@@ -25,25 +25,24 @@ import os
 import shutil
 from pathlib import Path
 
-from .build import PACKAGES, ROOT
 
 _DONE: list = []  # once per process
 
 
-def _bootstrap():
+def _bootstrap(root: Path):
     """fmus/bootstrap.py as the FMUs run it (a module of its own, from source)."""
     import importlib.util
 
-    spec = importlib.util.spec_from_file_location("uvmms_bootstrap_seed", ROOT / "fmus" / "bootstrap.py")
+    spec = importlib.util.spec_from_file_location("uvmms_bootstrap_seed", root / "fmus" / "bootstrap.py")
     mod = importlib.util.module_from_spec(spec)
     spec.loader.exec_module(mod)
     return mod
 
 
-def _numba_files(root: Path) -> dict[str, Path]:
+def _numba_files(root: Path, packages) -> dict[str, Path]:
     """{relative name: path} of numba's cache files under the packages' ``__pycache__``."""
     out = {}
-    for pkg in PACKAGES:
+    for pkg in packages:
         for d, _, files in os.walk(root / pkg):
             if os.path.basename(d) != "__pycache__":
                 continue
@@ -54,34 +53,35 @@ def _numba_files(root: Path) -> dict[str, Path]:
     return out
 
 
-def seed_code_copy() -> str | None:
-    """Copy this installation's compiled kernels into the FMUs' code copy of the same
-    sources (see the module docstring), once per process. Returns the copy's folder if
-    files were copied, else None."""
+def seed_code_copy(root: Path, packages) -> str | None:
+    """Copy this installation's compiled kernels (under ``root``, the ``packages`` the FMUs
+    carry: ``build.ROOT``, ``build.PACKAGES``) into the FMUs' code copy of the same sources
+    (see the module docstring), once per process. Returns the copy's folder if files were
+    copied, else None."""
     if _DONE:
         return None
     _DONE.append(True)
     try:
-        return _seed()
+        return _seed(Path(root), tuple(packages))
     except OSError:
         return None
 
 
-def _seed() -> str | None:
-    ours = _numba_files(ROOT)
+def _seed(root: Path, packages) -> str | None:
+    ours = _numba_files(root, packages)
     if not ours:
         return None
-    boot = _bootstrap()
+    boot = _bootstrap(root)
     base = boot.cache_base()
     if boot.unsafe(base):
         return None
     import hashlib
     import json
 
-    own = boot.tree(str(ROOT), PACKAGES)
+    own = boot.tree(str(root), packages)
     target = Path(base) / hashlib.sha256(json.dumps(sorted(own.items())).encode()).hexdigest()[:24]
     if boot.problem(str(target), own) == "missing":  # the copy the FMUs of these sources will use
-        boot._copy(str(ROOT), base, str(target), own)
+        boot._copy(str(root), base, str(target), own)
     missing = {rel: p for rel, p in ours.items() if not (target / rel).exists()}
     if not missing:
         return None

@@ -43,7 +43,7 @@ def variables(path) -> dict:
     (``orchestrator.fmi3``: scalars, and uvmms's arrays under their FMI 2.0 names)."""
     md = model_description(path)
     if md.fmiVersion.startswith("3"):
-        from .fmi3 import describe3
+        from .fmi3_description import describe3
 
         return dict(describe3(md, str(path))[0])
     return {v.name: v for v in md.modelVariables}

@@ -57,7 +57,7 @@ def simulate(fmu: Path, stop=0.05, h=0.01):
 
 def flat_outputs(res, fmu: Path) -> dict[str, np.ndarray]:
     """scalar (FMI 2.0) name -> time series, from an fmpy result of a 2.0 or 3.0 FMU."""
-    from orchestrator.fmi3 import _annotated_arrays
+    from orchestrator.fmi3_description import _annotated_arrays
 
     names = _annotated_arrays(str(fmu))
     out = {}

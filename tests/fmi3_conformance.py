@@ -77,7 +77,7 @@ def check_unit3(name: str, fmu: Path, *, seed: int = 0, steps: int = 6, h: float
             k += _size(v)
         n_out = k
         # element names for _random_inputs' unit quaternions: the array's own annotation names
-        from orchestrator.fmi3 import _annotated_arrays
+        from orchestrator.fmi3_description import _annotated_arrays
 
         el = _annotated_arrays(str(fmu))
         in_names = [n for v in ins for n in el.get(v.name, [f"{v.name}_{i + 1}" for i in range(_size(v))])]

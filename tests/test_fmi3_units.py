@@ -69,7 +69,7 @@ def test_fmi3_build_passes_fmpy_validation_and_the_xsd(arm_fmus):
 
 
 def test_fmi3_build_alone_in_fmpy_equals_the_fmi2_build(arm_fmus):
-    from orchestrator.fmi3 import _annotated_arrays
+    from orchestrator.fmi3_description import _annotated_arrays
 
     kw = dict(stop_time=0.03, step_size=0.01, output_interval=0.01, start_values={"tau": [1.0, -2.0, 0.5]})
     r3 = fmpy.simulate_fmu(str(arm_fmus[1]), **kw)
