@@ -205,8 +205,8 @@ def parse_scenario(data: Any, source: str = "<scenario>", base_dir: str | Path |
     except ValueError as exc:
         rd.bad("approach", str(exc).split(": ", 1)[1])
     fmi = None
-    if "fmi" in top:  # the FMI version of the units (uvmms_cosim/fmi_version.py)
-        from uvmms_cosim.fmi_version import parse_fmi
+    if "fmi" in top:  # the FMI version of the units (fmi_choice.py; applied by uvmms_cosim/fmi_version.py)
+        from .fmi_choice import parse_fmi
         try:
             fmi = parse_fmi(top["fmi"])
         except ValueError as exc:

@@ -158,7 +158,7 @@ class Scenario:
     disturbance: Any = None  # uvmms_physics.disturbance.DisturbanceSpec: a constant wrench on the vehicle, or None
     flow: Any = None  # uvmms_environment.flow.FlowField (waves, profiles, currents), or None
     navigation: Any = None  # uvmms_sensors.config.NavigationSpec: sensors, estimator, feedback; or None
-    fmi: Any = None  # uvmms_cosim.fmi_version.FmiChoice: the FMI version of each unit (None: 2.0 for all)
+    fmi: Any = None  # uvmms_control.fmi_choice.FmiChoice: the FMI version of each unit (None: 2.0 for all)
     tether: Any = None  # uvmms_environment.scenario_keys.TetherSpec: a tether from a surface point, or None
     seabed: Any = None  # uvmms_environment.scenario_keys.SeabedSpec: the seabed and its contact, or None
 
