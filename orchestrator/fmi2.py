@@ -275,13 +275,20 @@ class FmuInstance:
     def close(self) -> None:
         fmu, self.fmu = self.fmu, None
         if fmu is not None:
-            try:
-                fmu.terminate()
-            except Exception:
-                pass
-            try:
-                fmu.fmi2FreeInstance(fmu.component)  # not freeInstance(): that unloads the library
-            except Exception:
-                pass
+            release(fmu, fmu.fmi2FreeInstance)
+
+def release(fmu, free_instance) -> None:
+    """Terminate an fmpy slave and free its instance with ``free_instance`` (fmi2 or fmi3
+    FreeInstance), not fmpy's freeInstance(), which also unloads the library; a unit that
+    fails to terminate is still freed."""
+    try:
+        fmu.terminate()
+    except Exception:
+        pass
+    try:
+        free_instance(fmu.component)
+    except Exception:
+        pass
+
 
 Fmi2Unit = FmuInstance  # the name by version, beside a future fmi3.Fmi3Unit

@@ -27,7 +27,7 @@ import numpy as np
 from fmpy.fmi1 import FMICallException
 from fmpy.fmi3 import FMU3Slave
 
-from .fmi2 import LOG_LINES, _extract_once
+from .fmi2 import LOG_LINES, _extract_once, release
 from .fmi3_description import _MASTER_TYPE, ANNOTATION, _Element, describe3  # noqa: F401
 from .fmu_files import model_description
 from .unit import Capabilities, UnitFailure, Variable
@@ -228,14 +228,7 @@ class Fmu3Instance:
     def close(self) -> None:
         fmu, self.fmu = self.fmu, None
         if fmu is not None:
-            try:
-                fmu.terminate()
-            except Exception:
-                pass
-            try:
-                fmu.fmi3FreeInstance(fmu.component)  # not freeInstance(): that unloads the library
-            except Exception:
-                pass
+            release(fmu, fmu.fmi3FreeInstance)
 
 
 Fmi3Unit = Fmu3Instance
