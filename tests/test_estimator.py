@@ -31,27 +31,46 @@ def _bounds(dof, n, p=0.95):
 
 def test_estimation_error_and_consistency(run):
     """Over the 30 s run (arm moving, Gauss-Markov current): the position error's RMS is below
-    0.15 m per horizontal axis (2.5 times the RMS over 12 seeds, 0.06 m; the USBL alone gives
-    0.21 m per fix at 20 m) and 0.01 m in depth (0.0006 m over the seeds).
+    0.15 m per horizontal axis (2.5 times the RMS over the ensemble below, 0.06 m; the USBL
+    alone gives 0.21 m per fix at 20 m) and 0.01 m in depth (0.0006 m over the ensemble).
     Consistency in one run: each aiding sensor's innovations (white for a consistent filter)
-    have their mean NIS inside the two-sided 99 % chi-square(m n)/n bounds, and the position
-    NEES e^T P^-1 e is below the chi-square(3) 99 % point in at least 90 % of the samples
-    (its samples are correlated in time, so one run's NEES mean has no chi-square bound; the
-    ensemble test over seeds is scripts/check_estimator_nees.py: 12 runs, the ensemble NEES
-    inside its 95 % bounds in every second)."""
+    have their mean NIS inside the two-sided 99 % chi-square(m n)/n bounds."""
     sc, res = run
     nav = res.info["navigation"]
     est, true = nav["estimate"], nav["true"]
     e = est[:, 0:3] - true[:, 0:3]
     rms = np.sqrt((e ** 2).mean(axis=0))
     assert rms[0] < 0.15 and rms[1] < 0.15 and rms[2] < 0.01, rms
-    std = est[:, 12:15]  # std_x, std_y, std_z (the covariance's diagonal)
-    nees = ((e / std) ** 2).sum(axis=1)
-    assert (nees <= chi2.ppf(0.99, 3)).mean() >= 0.90
     for name, nis in nav["nis"].items():
         dof = {"dvl": 3, "usbl": 3, "depth": 1, "compass": 1}[name]
         lo, hi = _bounds(dof, len(nis), 0.99)
         assert lo <= nis.mean() <= hi, (name, nis.mean(), lo, hi)
+
+
+MEMBERS = 8  # replays of the filter over the run's truth (0.25 s each); the script runs 20 (and closed loops)
+
+
+def test_position_nees_inside_the_95_percent_bounds(run):
+    """Bar-Shalom's ensemble NEES test (uvmms_sensors/consistency.py) over the whole 30 s run:
+    the filter replayed over the run's recorded truth by 8 members (every seed moved by 1000 per
+    member; member 0 is the run itself and reproduces its estimate bit for bit), the position
+    NEES e^T P^-1 e (3 dof, the full 3x3 covariance block) averaged over the members at every
+    tick lies inside the two-sided 95 % interval chi2(3 M) / M = [1.55, 4.92] at 90 % of the
+    ticks at least (95 % expected; the ticks are correlated, so the share scatters: 100 % here),
+    and its mean over the run is inside that interval too (3.2 here; 3 expected). The
+    position error's RMS over the members: below 0.1 m horizontally and 2 mm in depth (0.06 m,
+    0.6 mm here). ``python scripts/check_estimator_nees.py``: 20 members, and closed loops."""
+    from uvmms_sensors import consistency
+
+    sc, res = run
+    nav = res.info["navigation"]
+    runs = consistency.ensemble(sc.navigation, sc.x0(), sc.step_size, consistency.truth_motion(nav), MEMBERS)
+    assert np.array_equal(runs[0]["estimate"], nav["estimate"])  # the replay is the run's filter
+    E = consistency.ensemble_nees(runs)
+    assert (E.lo, E.hi) == pytest.approx(_bounds(3, MEMBERS, 0.95), rel=1e-12)
+    assert E.inside >= 0.90, (E.inside, E.lo, E.hi)
+    assert E.lo <= E.mean <= E.hi, (E.mean, E.lo, E.hi)
+    assert E.rms[0] < 0.1 and E.rms[1] < 0.1 and E.rms[2] < 0.002, E.rms
 
 
 def test_holds_station_on_the_estimate(run):

@@ -39,6 +39,7 @@ from uvmms_physics import spatial
 
 N_ERR = 15
 SL_DP, SL_DV, SL_DTH, SL_BA, SL_BG = slice(0, 3), slice(3, 6), slice(6, 9), slice(9, 12), slice(12, 15)
+_EYE = np.eye(N_ERR)
 
 
 def _cross(a, b):
@@ -147,30 +148,38 @@ class Eskf:
         self.v = self.v + a * h
         self.Q = _quat_mul(self.Q, _quat_exp(w * h))
         self.Q /= np.linalg.norm(self.Q)
-        ea, eg = math.exp(-h / md.accel_bias_tau), math.exp(-h / md.gyro_bias_tau)
-        self.b_a *= ea
-        self.b_g *= eg
+        F, Qd = self._constants(h)
+        self.b_a *= self._decay[0]
+        self.b_g *= self._decay[1]
         self.w = w
-        F = np.zeros((N_ERR, N_ERR))
-        F[SL_DP, SL_DV] = np.eye(3)
         F[SL_DV, SL_DTH] = -R @ _skew(f)
         F[SL_DV, SL_BA] = -R
         F[SL_DTH, SL_DTH] = -_skew(w)
-        F[SL_DTH, SL_BG] = -np.eye(3)
-        if math.isfinite(md.accel_bias_tau):
-            F[SL_BA, SL_BA] = -np.eye(3) / md.accel_bias_tau
-        if math.isfinite(md.gyro_bias_tau):
-            F[SL_BG, SL_BG] = -np.eye(3) / md.gyro_bias_tau
         Fh = F * h
-        Phi = np.eye(N_ERR) + Fh + 0.5 * Fh @ Fh
-        Qd = np.zeros(N_ERR)
-        Qd[SL_DV] = md.vrw ** 2 * h
-        Qd[SL_DTH] = md.arw ** 2 * h
-        Qd[SL_BA] = md.accel_bias_psd * h
-        Qd[SL_BG] = md.gyro_bias_psd * h
-        self.P = Phi @ self.P @ Phi.T + np.diag(Qd)
+        Phi = _EYE + Fh + 0.5 * Fh @ Fh
+        self.P = Phi @ self.P @ Phi.T + Qd
         self.P = 0.5 * (self.P + self.P.T)
         self._push()
+
+    def _constants(self, h: float):
+        """(F with its state-independent blocks, diag Q_d, the biases' decay) for step h (computed once per h)."""
+        if getattr(self, "_h", None) != h:
+            md = self.model
+            F = np.zeros((N_ERR, N_ERR))
+            F[SL_DP, SL_DV] = np.eye(3)
+            F[SL_DTH, SL_BG] = -np.eye(3)
+            if math.isfinite(md.accel_bias_tau):
+                F[SL_BA, SL_BA] = -np.eye(3) / md.accel_bias_tau
+            if math.isfinite(md.gyro_bias_tau):
+                F[SL_BG, SL_BG] = -np.eye(3) / md.gyro_bias_tau
+            Qd = np.zeros(N_ERR)
+            Qd[SL_DV] = md.vrw ** 2 * h
+            Qd[SL_DTH] = md.arw ** 2 * h
+            Qd[SL_BA] = md.accel_bias_psd * h
+            Qd[SL_BG] = md.gyro_bias_psd * h
+            self._h, self._F, self._Qd = h, F, np.diag(Qd)
+            self._decay = (math.exp(-h / md.accel_bias_tau), math.exp(-h / md.gyro_bias_tau))
+        return self._F, self._Qd
 
     # -- correction ----------------------------------------------------------------------
     def _perturbed(self, dx, base):

@@ -88,9 +88,11 @@ class EstimatedFeedback:
         inp = self.inner(t, xf)
         rec = {"t": t, "measurements": self.nav.measurement_row()}  # (the IMU's: its sample of tick k-1, as the unit's)
         # the IMU: the acceleration over the coming step, with the inputs the simulator applies
-        self.nav.sample_inertial(k, self.motion(x, self.applied(t, x, inp)))
+        mo = self.motion(x, self.applied(t, x, inp))
+        self.nav.sample_inertial(k, mo)
         if self.nav.filter is not None:
-            rec.update(estimate=self.nav.estimate_row(), true=np.concatenate([x[SL_P], x[SL_Q], x[SL_NU]]))
+            rec.update(estimate=self.nav.estimate_row(), true=np.concatenate([x[SL_P], x[SL_Q], x[SL_NU]]),
+                       nu_dot=mo.nu_dot[0].copy())
         self.log.append(rec)
         self._inp, self._k_done = inp, k
         return inp
@@ -112,7 +114,8 @@ def navigation_info(wrapped, every: int = 1, n_rows: int | None = None) -> dict 
     """What a run's ``info["navigation"]`` holds, from the ticks logged since the last call
     (then forgotten: a chunk's rows, ``every`` ticks per row, at most ``n_rows``): t (N,),
     the measurement names, units and rows (N, m), and with an estimator the estimate
-    (N, 21: ``ESTIMATE_NAMES``), the true [p, Q, nu] rows (N, 13) and the NIS per aiding
+    (N, 21: ``ESTIMATE_NAMES``), the true [p, Q, nu] rows (N, 13), the true nu_dot over each
+    coming step (N, 6: the IMU's; ``consistency.truth_motion``) and the NIS per aiding
     sensor since the last call; None without sensors."""
     if not isinstance(wrapped, EstimatedFeedback):
         return None
@@ -130,6 +133,7 @@ def navigation_info(wrapped, every: int = 1, n_rows: int | None = None) -> dict 
         out.update(estimate_names=list(ESTIMATE_NAMES), estimate_units=list(ESTIMATE_UNITS),
                    estimate=np.array([r["estimate"] for r in log]).reshape(len(log), len(ESTIMATE_NAMES)),
                    true=np.array([r["true"] for r in log]).reshape(len(log), 13),
+                   true_nu_dot=np.array([r["nu_dot"] for r in log]).reshape(len(log), 6),
                    nis={k: np.array(v) for k, v in nav.nis.items()})
         for v in nav.nis.values():  # (each chunk its own: joined end to end)
             v.clear()

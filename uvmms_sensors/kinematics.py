@@ -29,6 +29,16 @@ def cross(a: np.ndarray, b: np.ndarray) -> np.ndarray:
     return out
 
 
+def rows_times(x: np.ndarray, M: np.ndarray) -> np.ndarray:
+    """(..., k) x @ M for x (..., n) and M (n, k), summed term by term: each row's bits do
+    not depend on how many rows there are (BLAS's products do), so a sensor measured one
+    sample at a time and a whole record at once agree exactly."""
+    out = x[..., 0, None] * M[0]
+    for j in range(1, M.shape[0]):
+        out = out + x[..., j, None] * M[j]
+    return out
+
+
 def specific_force(R: np.ndarray, nu: np.ndarray, nu_dot: np.ndarray, r: np.ndarray, g: float) -> np.ndarray:
     """(N, 3) m/s^2 specific force at r, vehicle axes. R (N,3,3), nu and nu_dot (N,6), r (3,)."""
     w, v = nu[:, :3], nu[:, 3:]
@@ -45,12 +55,13 @@ def point_velocity(nu: np.ndarray, r: np.ndarray) -> np.ndarray:
 
 def point_position(p: np.ndarray, R: np.ndarray, r: np.ndarray) -> np.ndarray:
     """(N, 3) m world position of the point r: p + R r."""
-    return p + R @ np.asarray(r, float)
+    r = np.asarray(r, float)
+    return p + R[..., 0] * r[0] + R[..., 1] * r[1] + R[..., 2] * r[2]  # R r, term by term (rows_times)
 
 
 def to_sensor(R_vs: np.ndarray, x: np.ndarray) -> np.ndarray:
     """(N, 3) vectors in vehicle axes turned into sensor axes: R_vs^T x."""
-    return x @ R_vs
+    return rows_times(x, R_vs)
 
 
 def rot_from_quat(Q: np.ndarray) -> np.ndarray:

@@ -10,6 +10,7 @@ the vehicle's (and the arms') true motion, N samples.
 """
 from __future__ import annotations
 
+import dataclasses
 import math
 from dataclasses import dataclass, field
 
@@ -36,6 +37,16 @@ class Motion:
     qdd: np.ndarray | None = None  # (N,nq) joint accelerations with the coming step's inputs (IMUs on links)
     links: dict | None = None  # kinematics.link_motion's arrays of every body (sensors on links), else None
     f_joint: np.ndarray | None = None  # (N,nb,6) wrench [n; f] on each body through its joint, body axes (eq. 30)
+
+    def take(self, idx) -> "Motion":
+        """The samples ``idx`` (an index array or slice over N) of every array given."""
+        def cut(a):
+            if a is None:
+                return None
+            if isinstance(a, dict):
+                return {k: cut(v) for k, v in a.items()}
+            return a[idx]
+        return Motion(**{f.name: cut(getattr(self, f.name)) for f in dataclasses.fields(self)})
 
     def at(self, body: int) -> "Motion":
         """The motion of body ``body`` (0: the vehicle, this one) as a vehicle's: its origin's
@@ -195,7 +206,7 @@ class Dvl:
         without a seabed, negative or inf when the beam does not reach it)."""
         m = m.at(self.mount.body)
         v_s = kin.to_sensor(self.mount.R_vs, kin.point_velocity(m.nu, self.mount.r))
-        vb = v_s @ self.beams.T
+        vb = kin.rows_times(v_s, self.beams.T)
         if self.env.seabed_depth is None:
             rng = np.full_like(vb, np.inf)
         else:
@@ -215,7 +226,8 @@ class Dvl:
             lo, hi = rng.min(axis=1) * cos_a, rng.max(axis=1) * cos_a  # (a beam that misses the seabed: -inf)
             valid = (lo >= self.min_altitude) & (hi <= self.max_altitude)
             alt = np.where(valid, lo, 0.0)
-        v = yb @ np.linalg.pinv(self.beams).T
+        # v = B^+ y per sample (summed row by row: the same bits whether N is 1 or a whole record)
+        v = kin.rows_times(yb, np.linalg.pinv(self.beams).T)
         v[~valid] = 0.0
         yb = np.where(valid[:, None], yb, 0.0)
         return np.hstack([v, alt[:, None], valid[:, None].astype(float), yb]), state

@@ -104,6 +104,15 @@ class Navigation:
             if s.fresh and s.valid > 0:
                 self.nis[name].append(self._update(s))
 
+    def preload(self, motion: sm.Motion, n_ticks: int) -> None:
+        """Every sensor's measurements of a whole record at once (``SampledSensor.preload``;
+        ``motion`` the true motion at the ticks 0 .. n_ticks-1, nu_dot the acceleration over
+        each coming step): ``observe`` and ``sample_inertial`` then take motion None and give
+        what stepping with those motions gives (the filter fed by a recorded truth)."""
+        motion = self._with_links(motion)
+        for s in self.sensors.values():
+            s.preload(motion, n_ticks)
+
     def sample_inertial(self, k: int, motion: sm.Motion) -> None:
         """Tick k's inertial sample (IMUs, force/torque sensors), after the inputs of the step [t_k, t_k+1] are known:
         ``motion.nu_dot`` is the acceleration at t_k with them (the right limit, the
@@ -119,7 +128,7 @@ class Navigation:
 
     def _with_links(self, motion: sm.Motion) -> sm.Motion:
         """``motion`` with every link's motion (``kinematics.link_motion``) when a sensor sits on a link."""
-        if not self._on_links:
+        if not self._on_links or motion is None:
             return motion
         from uvmms_physics.model import create_data
 

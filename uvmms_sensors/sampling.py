@@ -52,6 +52,18 @@ class SampledSensor:
         self.fresh = False  # a new measurement came out at this tick
         self.n_samples = 0
         self._k = None
+        self._played = None  # preload's (release tick -> measurement) of a whole record, or None
+
+    def preload(self, motion, n_ticks: int) -> None:
+        """Measure a whole record at once (vectorised; the same normals in the same order as
+        stepping, so the same outputs): ``motion`` the true Motion at the ticks 0 .. n_ticks-1
+        (N = n_ticks samples). ``update`` then releases these measurements at their ticks and
+        needs no motion. From a fresh (reset) sensor."""
+        if self._k is not None or self.n_samples:
+            raise ValueError(f"sensor {self.name}: preload needs a fresh sensor (reset it first)")
+        ticks = np.arange(0, n_ticks, self.timing.every)
+        y, _ = self.measure(self.model.truth(motion.take(ticks)))
+        self._played = {int(k) + self.timing.delay: y[i] for i, k in enumerate(ticks)}
 
     def due(self, k: int) -> bool:
         """The sensor samples at tick k."""
@@ -65,6 +77,13 @@ class SampledSensor:
         if self._k is not None and k != self._k + 1:
             raise ValueError(f"sensor {self.name}: tick {k} after tick {self._k}; ticks must come in order")
         self._k = k
+        if self._played is not None:
+            y = self._played.pop(k, None)
+            self.fresh = y is not None
+            if self.fresh:
+                self.y = y
+                self.valid = float(y[self.model.outputs.index("valid")]) if "valid" in self.model.outputs else 1.0
+            return self.y
         if self.due(k):
             y, _ = self.measure(self.model.truth(motion))
             self.queue.append((k + self.timing.delay, y[0]))
