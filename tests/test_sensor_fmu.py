@@ -1,6 +1,7 @@
 """The navigation FMU (fmus/sensors/navigation.py) against the monolithic reference: same
 seeds, same sensor outputs and estimate to the coupling tolerance; two FMU runs bit-equal.
-1 s of the BlueROV2 station-keeping scenario on the estimate (real FMUs, real fmpy)."""
+1 s of the BlueROV2 station-keeping scenario on the estimate; 0.5 s of it with the arm on its
+joint estimate (its encoders' q_hat, qd_hat) (real FMUs, real fmpy)."""
 from __future__ import annotations
 
 from pathlib import Path
@@ -240,3 +241,52 @@ def write_docs():
     from uvmms.fmu_docs import write_fmu_docs
 
     write_fmu_docs({"navigation": _nav_fmu()}, ROOT / "docs" / "fmus" / "navigation", scenario=DOCS_SCENARIO)
+
+
+def _arm_scenario(stop: float):
+    """The station keeping (vehicle on the exact state) with the arm's PID on q_hat, qd_hat of
+    its joint encoders (noise 2e-4 rad, unquantised: a quantised reading in the loop flips a
+    count where the two approaches' q straddle a step edge, and the runs then part by more than
+    the coupling's difference), the arm's q1 stepped at 0.1 s."""
+    import yaml
+
+    from uvmms_control.scenario_reader import parse_scenario
+
+    path = ROOT / "scenarios" / "bluerov2_station_keeping.yaml"
+    d = yaml.safe_load(path.read_text())
+    d["stop_time"] = stop
+    d["arms"]["alpha"]["reference"] = {"q1": {"type": "step", "value": 0.3, "start": 0.1}, "q2": 0, "q3": 0, "q4": 0}
+    d["sensors"] = {"enc": {"type": "encoders", "arm": "alpha", "noise": 2e-4, "seed": 16}}
+    d["arms"]["alpha"]["feedback"] = "estimated"
+    return parse_scenario(d, str(path))
+
+
+@pytest.fixture(scope="module")
+def arm_runs():
+    sc = _arm_scenario(0.5)
+    return sc, run_scenario_cosim(sc), run_scenario_cosim(sc), run_monolithic(sc)
+
+
+def test_arm_on_its_joint_estimate_fmu_equals_monolithic(arm_runs):
+    """The arm's controller reads the navigation unit's q_hat, qd_hat (uvmms_sensors/
+    joint_estimator.py) through the FMUs as in the monolithic reference, to the coupling's
+    difference: on the exact joints this run's q differs between the approaches by 1.7e-5 rad
+    and qd by 1.9e-4 rad/s (the 0.3 rad step); on the estimate by 2.2e-5 rad and 3.6e-4 rad/s
+    (the noisy torques), q_hat by 2.2e-5 rad and qd_hat by 2.8e-4 rad/s (measured): bounds
+    5e-5 rad and 1e-3 rad/s. The estimate is not the exact joints (the encoders' noise is in it:
+    the controller read it); two FMU runs bit-equal, the monolithic again too."""
+    sc, co, co2, mono = arm_runs
+    nav = mono.info["navigation"]
+    names = nav["joint_names"]
+    assert names == [f"{v}_alpha_{l}" for v in ("q_hat", "qd_hat") for l in range(1, 5)]
+    for i, n in enumerate(names):
+        assert np.abs(co.column(f"navigation.{n}") - nav["joints"][:, i]).max() <= (5e-5 if i < 4 else 1e-3), n
+    q_mono = mono.q(sc.model)
+    assert np.abs(q_mono[-1, 0] - 0.3) < 0.05  # (it moved to the step)
+    for l in range(4):
+        assert np.abs(co.column(f"alpha.q_{l + 1}") - q_mono[:, l]).max() <= 5e-5
+        assert np.abs(nav["joints"][:, l] - q_mono[:, l]).max() > 1e-4  # (noise in the estimate)
+    for c in [c for c in co.columns if c.startswith(("navigation.", "alpha."))]:
+        assert np.array_equal(co.column(c), co2.column(c)), c
+    again = run_monolithic(sc)
+    assert np.array_equal(again.x, mono.x) and np.array_equal(again.info["navigation"]["joints"], nav["joints"])

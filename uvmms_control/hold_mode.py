@@ -20,7 +20,7 @@ from .references import Constant
 
 class HoldMode(JointMode):
     name = "hold"
-    options = ("gains", "effort_limit", "feedforward", "start")
+    options = ("gains", "effort_limit", "feedforward", "start", "feedback")
 
     def unused(self, key: str) -> str:
         if key == "reference":

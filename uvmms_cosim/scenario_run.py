@@ -203,8 +203,8 @@ def scenario_system(scenario, *, step_size: float | None = None, coupling: str =
         # the measured joints to the references unit (task arms' end-effector tracking error; monitoring
         # only: a user's references unit without these inputs goes without)
         measured = "references" not in replace or sn.measured_joint(a.name, 1) in variables(replace["references"])
-        cons += [Connection(*(_on_links(a.name, c) if fine else c))
-                 for c in a.control.connections(a, L, measured_to_references=measured)]
+        cons += [Connection(*(_on_links(a.name, c) if fine else c)) for c in sensor_wiring.arm_feedback(
+            scenario, a.name, a.control.connections(a, L, measured_to_references=measured))]  # (feedback: estimated)
     if scenario.payload is not None:  # released on another unit's output
         cons += payload_wiring.release_connection(scenario, comps,
                                                   by_master=master_events and payload_wiring.NAME not in replace) \

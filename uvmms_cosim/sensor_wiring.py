@@ -31,6 +31,8 @@ def with_navigation(units: list[UnitSpec], scenario) -> list[UnitSpec]:
     data = {"system": spec_to_dict(scenario.model.spec), "sensors": sensors, "estimator": estimator,
             "feedback": bool(nav.estimator is not None and nav.estimator.feedback),
             "step_size": float(scenario.step_size), "x0": [float(v) for v in scenario.x0()[0:13]]}
+    if nav.joints:  # arms read through their joint estimate: the initial joints too
+        data.update(arms_feedback=nav.data["arms_feedback"], x0=[float(v) for v in scenario.x0()])
     return units + [UnitSpec("navigation", NAME, data)]
 
 
@@ -38,6 +40,26 @@ def state_source(scenario) -> str:
     """Where the vehicle controller reads p, Q, nu: "vehicle", or the navigation unit."""
     nav = getattr(scenario, "navigation", None)
     return NAME if _has_unit(scenario) and nav.estimator is not None and nav.estimator.feedback else "vehicle"
+
+
+def arm_feedback(scenario, arm: str, connections: list[tuple[str, str, str, str]]) -> list[tuple[str, str, str, str]]:
+    """An arm mode's controller connections (source unit, variable, destination, variable)
+    with, when the arm's ``feedback`` is ``estimated``, the joints its controllers read (the
+    arm unit's q_l, qd_l) taken from the navigation unit's q_hat_<arm>_l, qd_hat_<arm>_l; the
+    references unit keeps the measured (true) joints (its end-effector error is monitoring)."""
+    from uvmms_control import signal_names as sn
+
+    nav = getattr(scenario, "navigation", None)
+    if nav is None or arm not in {j.arm for j in nav.joints}:
+        return connections
+    out = []
+    for src, var, dst, dvar in connections:
+        if src == arm and dst != sn.REFERENCES and var.split("_")[0] in ("q", "qd") and var.split("_")[-1].isdigit() \
+                and var.count("_") == 1:
+            out.append((NAME, f"{var.split('_')[0]}_hat_{arm}_{var.split('_')[1]}", dst, dvar))
+        else:
+            out.append((src, var, dst, dvar))
+    return out
 
 
 def navigation_system(scenario, board: PortBoard, paths: dict, *, vehicle: str = "vehicle", refined: bool = False
@@ -90,4 +112,6 @@ def navigation_signals(scenario) -> list[str]:
     if nav is None:
         return []
     out = [f"{NAME}.{n}" for n in ESTIMATE_NAMES] if nav.estimator is not None else []
-    return out + [f"{NAME}.{s.name}_{o}" for s in nav.sensors for o in s.model.outputs]
+    L = {a.name: len(a.joints) for a in scenario.model.spec.arms}
+    joints = [f"{NAME}.{v}_{j.arm}_{l}" for j in nav.joints for v in ("q_hat", "qd_hat") for l in range(1, L[j.arm] + 1)]
+    return out + [f"{NAME}.{s.name}_{o}" for s in nav.sensors for o in s.model.outputs] + joints

@@ -267,11 +267,59 @@ class NavigationSpec:
     estimator: object = None  # navigation.EstimatorSpec
     data: dict | None = None  # the sections as written ({"sensors": ..., "estimator": ...}; "default" expanded)
     model: object = None  # the system's model (the links' kinematics of sensors on links)
+    joints: tuple = ()  # joint_estimator.JointEstimatorSpec of every arm whose controller reads its estimate
 
     def build(self, x0, step_size: float, noise_on: bool = True):
         from .navigation import Navigation
 
-        return Navigation(self.sensors, self.estimator, x0, step_size, noise_on, model=self.model)
+        return Navigation(self.sensors, self.estimator, x0, step_size, noise_on, model=self.model, joints=self.joints)
+
+
+def _arm_feedback(rd, top: dict, model, sensors) -> tuple:
+    """The ``arms.<arm>.feedback`` keys: 'true' (default; the exact joints) or 'estimated'
+    (q_hat, qd_hat of the arm's encoders, ``joint_estimator``), or a mapping
+    {source: estimated, bandwidth: <rad/s>, sensor: <the arm's encoders; default the first>}."""
+    from .joint_estimator import DEFAULT_BANDWIDTH, JointEstimatorSpec
+
+    arms = top.get("arms") if isinstance(top.get("arms"), dict) else {}
+    names = list(model.arm_names)
+    out = []
+    for key, am in arms.items():
+        if not isinstance(am, dict) or "feedback" not in am:
+            continue
+        path = f"arms.{key}.feedback"
+        k = names.index(key) if key in names else (key - 1 if isinstance(key, int) and not isinstance(key, bool)
+                                                  and 1 <= key <= len(names) else None)
+        if k is None:  # (the scenario reader names an unknown arm)
+            continue
+        fb = am["feedback"]
+        bw, sensor = DEFAULT_BANDWIDTH, None
+        if isinstance(fb, dict):
+            m = rd.mapping(fb, path, ("source",), ("source", "bandwidth", "sensor")) or {}
+            bw = rd.number(m.get("bandwidth"), f"{path}.bandwidth", positive=True, default=DEFAULT_BANDWIDTH)
+            sensor = m.get("sensor")
+            fb = m.get("source", "true")
+            path = f"{path}.source"
+        if fb not in ("true", "estimated", True):
+            rd.bad(path, f"unknown value {fb!r}; expected 'true' (the exact joints) or 'estimated' (q_hat, qd_hat "
+                         "from the arm's joint encoders)")
+            continue
+        if fb != "estimated":
+            continue
+        enc = [s for s in sensors if s.model.kind == "encoders" and s.model.arm == names[k]]
+        if not enc:
+            rd.bad(path, f"'estimated' needs joint encoders on arm {names[k]!r} (a sensor of type encoders with "
+                         f"arm: {names[k]})")
+            continue
+        if sensor is not None:  # which of the arm's encoders (default: the first)
+            if sensor not in [s.name for s in enc]:
+                rd.bad(f"arms.{key}.feedback.sensor", f"unknown value {sensor!r}; the encoders on arm {names[k]!r} "
+                                                      f"are {[s.name for s in enc]}")
+                continue
+            enc = [s for s in enc if s.name == sensor]
+        out.append(JointEstimatorSpec(arm=names[k], sensor=enc[0].name, joints=model.arm_slice(k),
+                                      bandwidth=bw if math.isfinite(bw) else DEFAULT_BANDWIDTH))
+    return tuple(out)
 
 
 def read_navigation(rd, top: dict, model, step_size: float) -> NavigationSpec | None:
@@ -285,17 +333,22 @@ def read_navigation(rd, top: dict, model, step_size: float) -> NavigationSpec | 
         rd.bad("vehicle_controller.feedback", f"unknown value {fb!r}; expected 'true' (the exact state) or "
                                               "'estimated' (the estimator's output)")
     feedback = fb == "estimated"
-    if top.get("sensors") is None and top.get("estimator") is None and not feedback:
+    arms = top.get("arms") if isinstance(top.get("arms"), dict) else {}
+    arm_fb = any(isinstance(a, dict) and "feedback" in a for a in arms.values())
+    if top.get("sensors") is None and top.get("estimator") is None and not feedback and not arm_fb:
         return None
     if feedback and top.get("sensors") is None:
         rd.bad("vehicle_controller.feedback", "'estimated' needs sensors (a 'sensors' section, or 'sensors: default')")
     h = step_size if (isinstance(step_size, float) and math.isfinite(step_size) and step_size > 0) else 0.01
     sensors = read_sensors(rd, top.get("sensors"), model, h)
+    joints = _arm_feedback(rd, top, model, sensors)
     est_obj = top.get("estimator")
     data = {"sensors": DEFAULT_SENSORS if top.get("sensors") == "default" else top.get("sensors"),
-            "estimator": est_obj}
+            "estimator": est_obj,
+            "arms_feedback": {j.arm: {"source": "estimated", "bandwidth": j.bandwidth, "sensor": j.sensor}
+                              for j in joints}}
     if est_obj is None and not feedback:
-        return NavigationSpec(sensors, None, data, model)
+        return NavigationSpec(sensors, None, data, model, joints)
     e = rd.mapping({} if est_obj is None else est_obj, "estimator", (), _EST_KEYS) or {}
     by_type = {}
     for s in sorted(sensors, key=lambda s: getattr(getattr(s.model, "mount", None), "body", 0) != 0):
@@ -306,7 +359,7 @@ def read_navigation(rd, top: dict, model, step_size: float) -> NavigationSpec | 
     if imu not in names or names[imu].model.kind != "imu":
         rd.bad("estimator.imu", f"expected the name of an IMU among the sensors, got {imu!r} "
                                 f"(IMUs: {[n for n, s in names.items() if s.model.kind == 'imu']})")
-        return NavigationSpec(sensors, None, data, model)
+        return NavigationSpec(sensors, None, data, model, joints)
     if names[imu].model.mount.body != 0:
         rd.bad("estimator.imu", f"the filter's IMU {imu!r} sits on {names[imu].model.mount.frame!r}, a moving link; "
                                 "the filter's IMU must be fixed on the vehicle (frame vehicle or <arm>.base)")
@@ -336,4 +389,4 @@ def read_navigation(rd, top: dict, model, step_size: float) -> NavigationSpec | 
                                                    default=dflt[k])) for k in _STD_KEYS])
     seed = _int(rd, e.get("seed"), "estimator.seed", 0)
     return NavigationSpec(sensors, EstimatorSpec(imu=imu, aiding=tuple(aiding), tuning=tuning, initial_std=std,
-                                                 feedback=feedback, seed=seed), data, model)
+                                                 feedback=feedback, seed=seed), data, model, joints)

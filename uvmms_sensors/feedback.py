@@ -2,8 +2,8 @@
 the scenario's ``SampledController`` (``controller(t, x) -> Inputs``). At each control
 tick t_k it makes the true motion the sensors see from x(t_k), lets the ``Navigation``
 observe it, hands the controller x with the vehicle's pose and twist replaced by the
-estimate when the vehicle controller's feedback is ``estimated`` (the arms keep reading
-their joints), and then lets the IMUs sample the acceleration over the coming step (nu_dot
+estimate when the vehicle controller's feedback is ``estimated``, and each arm's q, qd by
+its joint estimate (``joint_estimator``) when its ``feedback`` is ``estimated``, and then lets the IMUs sample the acceleration over the coming step (nu_dot
 at t_k with the controller's new inputs: the vehicle unit's nu_dot output once they are
 set), and the force/torque sensors the arms' reactions with them. ``log`` keeps, per tick, the
 estimate row and the measurements."""
@@ -81,12 +81,19 @@ class EstimatedFeedback:
         x = np.asarray(x, float)
         self.nav.observe(k, self.motion(x))
         xf = x
+        if (self.nav.filter is not None and self.feedback) or self.nav.joints:
+            xf = x.copy()
         if self.nav.filter is not None and self.feedback:
             p, Q, nu = self.nav.estimate()
-            xf = x.copy()
             xf[SL_P], xf[SL_Q], xf[SL_NU] = p, Q, nu
+        nq = self.model.nq
+        for arm, j in self.nav.joints.items():  # arms.<arm>.feedback: estimated
+            sl = j.spec.joints
+            xf[sl_q(nq, sl.start, sl.stop)] = j.q
+            xf[sl_qd(nq)][sl] = j.qd
         inp = self.inner(t, xf)
-        rec = {"t": t, "measurements": self.nav.measurement_row()}  # (the IMU's: its sample of tick k-1, as the unit's)
+        rec = {"t": t, "measurements": self.nav.measurement_row(),  # (the IMU's: its sample of tick k-1, as the unit's)
+               "joints": self.nav.joint_row()}
         # the IMU: the acceleration over the coming step, with the inputs the simulator applies
         mo = self.motion(x, self.applied(t, x, inp))
         self.nav.sample_inertial(k, mo)
@@ -128,7 +135,8 @@ def navigation_info(wrapped, every: int = 1, n_rows: int | None = None) -> dict 
     out = {"t": np.array([r["t"] for r in log]), "measurement_names": nav.measurement_names(),
            "measurement_units": nav.measurement_units(),
            "measurements": np.array([r["measurements"] for r in log]).reshape(len(log), m),
-           "feedback": wrapped.feedback}
+           "feedback": wrapped.feedback, "joint_names": nav.joint_names(), "joint_units": nav.joint_units(),
+           "joints": np.array([r["joints"] for r in log]).reshape(len(log), len(nav.joint_names()))}
     if nav.filter is not None:
         out.update(estimate_names=list(ESTIMATE_NAMES), estimate_units=list(ESTIMATE_UNITS),
                    estimate=np.array([r["estimate"] for r in log]).reshape(len(log), len(ESTIMATE_NAMES)),
@@ -151,4 +159,6 @@ def navigation_columns(info: dict | None) -> dict[str, tuple[np.ndarray, str]]:
     if "estimate" in info:
         for i, (n, u) in enumerate(zip(info["estimate_names"], info["estimate_units"])):
             out["navigation." + n] = (info["estimate"][:, i], u)
+    for i, (n, u) in enumerate(zip(info.get("joint_names", ()), info.get("joint_units", ()))):
+        out["navigation." + n] = (info["joints"][:, i], u)
     return out

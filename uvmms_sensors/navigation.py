@@ -49,7 +49,7 @@ class Navigation:
     """Sensors (``config.SensorSpec`` built) and, with an ``EstimatorSpec``, the filter."""
 
     def __init__(self, sensor_specs, estimator: EstimatorSpec | None, x0: np.ndarray, step_size: float,
-                 noise_on: bool = True, model=None):
+                 noise_on: bool = True, model=None, joints: tuple = ()):
         self.specs = {s.name: s for s in sensor_specs}
         self.model = model  # the system's (the links' motion of sensors fixed on links)
         self._on_links = any(getattr(getattr(s.model, "mount", None), "body", 0) != 0 for s in sensor_specs)
@@ -61,6 +61,9 @@ class Navigation:
         self.estimator = estimator
         self.h = float(step_size)
         self.x0 = np.asarray(x0, float)
+        self.joint_specs = tuple(joints)  # joint_estimator.JointEstimatorSpec: arms read through their estimate
+        if self.joint_specs and model is None:
+            raise ValueError("navigation: a joint estimate needs the system's model (its initial joints)")
         self.reset()
 
     def reset(self):
@@ -80,6 +83,16 @@ class Navigation:
             Q0 = ek._quat_mul(self.x0[3:7], ek._quat_exp(d0[6:9]))
             self.filter = ek.Eskf(md, self.x0[0:3] + d0[0:3], Q0, R0 @ self.x0[10:13] + d0[3:6], history=delay)
         self.nis: dict[str, list] = {n: [] for n in (self.estimator.aiding if self.estimator else ())}
+        self.joints = {}
+        if self.joint_specs:
+            from uvmms_physics.layout import sl_q, sl_qd
+
+            from .joint_estimator import JointEstimator
+
+            nq = self.model.nq
+            q0, qd0 = self.x0[sl_q(nq)], self.x0[sl_qd(nq)]
+            self.joints = {j.arm: JointEstimator(j, self.specs[j.sensor].timing, q0[j.joints], qd0[j.joints], self.h)
+                           for j in self.joint_specs}
 
     def observe(self, k: int, motion: sm.Motion) -> None:
         """Tick k (in order) with the true motion at t_k (p, R, nu; one sample): every sensor
@@ -94,6 +107,9 @@ class Navigation:
         for s in self.sensors.values():
             if s.model.kind not in AFTER_INPUTS:
                 s.update(k, motion)
+        for j in self.joints.values():
+            enc = self.sensors[j.spec.sensor]
+            j.step(enc.fresh, enc.y)
         f = self.filter
         if f is None:
             return
@@ -156,6 +172,28 @@ class Navigation:
         """The values of ``ESTIMATE_NAMES``."""
         p, Q, nu = self.estimate()
         return np.concatenate([p, spatial.rpy_from_rot(spatial.quat_to_rot(Q)), nu, self.filter.std()[:9]])
+
+    def joint_estimate(self, arm: str) -> tuple[np.ndarray, np.ndarray]:
+        """(q_hat (L,), qd_hat (L,)) of arm ``arm`` at the present tick (``joint_estimator``)."""
+        j = self.joints[arm]
+        return j.q.copy(), j.qd.copy()
+
+    def joint_names(self) -> list[str]:
+        """The joint estimate's values: q_hat_<arm>_<l> then qd_hat_<arm>_<l>, per arm."""
+        return [f"{v}_{a}_{l}" for a, j in self.joints.items() for v in ("q_hat", "qd_hat")
+                for l in range(1, len(j.q) + 1)]
+
+    def joint_units(self) -> list[str]:
+        arms = {a.name: a for a in self.model.spec.arms} if self.joints else {}
+        out = []
+        for a in self.joints:
+            u = ["rad" if jt.type == "revolute" else "m" for jt in arms[a].joints]
+            out += u + [x + "/s" for x in u]
+        return out
+
+    def joint_row(self) -> np.ndarray:
+        return np.concatenate([np.concatenate([j.q, j.qd]) for j in self.joints.values()]) if self.joints \
+            else np.zeros(0)
 
     def measurement_names(self) -> list[str]:
         return [f"{n}.{o}" for n, s in self.sensors.items() for o in s.model.outputs]

@@ -10,7 +10,9 @@ axes, as the arm unit outputs it, with the coming step's inputs) or, at joint l,
 through that joint ``F_<arm>_<l>_*`` (the arm unit's F_<l>); with sensors on its links its
 ``qd_<arm>_*`` and ``qdd_<arm>_*`` too. Outputs at t_k: the estimate p_hat, Q_hat, nu_hat (ports
 of the vehicle's kinds: a controller reads them in place of the vehicle's), rpy_hat, the
-standard deviations std_*, and every measurement ``<sensor>_<value>`` as it is out at t_k.
+standard deviations std_*, every measurement ``<sensor>_<value>`` as it is out at t_k and,
+for an arm whose controller reads its estimate, q_hat_<arm>_*, qd_hat_<arm>_* (its encoders
+through the g-h filter of uvmms_sensors/joint_estimator.py).
 The estimate depends on p, Q, nu only: the IMU's sample of tick k is taken in the step
 from t_k (with nu_dot then), and the filter integrates it at t_k+1 (docs/sensors.md).
 Sensor seeds are Integer parameters ``seed_<sensor>`` (and ``seed_estimator``); the rest
@@ -59,7 +61,8 @@ def _suite(d: dict):
 
     model = build_model(parse_system(d["system"], "navigation system"))
     rd = FieldReader("navigation")
-    top = {"sensors": d["sensors"], "vehicle_controller": {"feedback": "estimated" if d["feedback"] else "true"}}
+    top = {"sensors": d["sensors"], "vehicle_controller": {"feedback": "estimated" if d["feedback"] else "true"},
+           "arms": {a: {"feedback": fb} for a, fb in (d.get("arms_feedback") or {}).items()}}
     if d.get("estimator") is not None:
         top["estimator"] = d["estimator"]
     spec = read_navigation(rd, top, model, float(d["step_size"]))
@@ -127,6 +130,18 @@ def navigation_table(d: dict) -> Table:
     for s in spec.sensors:
         t.add(f"m_{s.name}", [f"{s.name}_{o}" for o in s.model.outputs], "output", list(s.model.units),
               f"measurement of sensor {s.name} ({s.model.kind}) out at this point", depends_on=deps)
+    arms = {a.name: a for a in model.spec.arms}
+    for j in spec.joints:  # arms.<arm>.feedback: estimated (uvmms_sensors/joint_estimator.py)
+        qu = ["rad" if jt.type == "revolute" else "m" for jt in arms[j.arm].joints]
+        L = range(1, len(qu) + 1)
+        q0 = np.asarray(x0, float)[13:]
+        nq = len(q0) // 2
+        t.add(f"q_hat_{j.arm}", [f"q_hat_{j.arm}_{l}" for l in L], "output", qu,
+              f"estimated joint positions of arm {j.arm} (its encoders through a g-h filter)",
+              q0[j.joints].tolist(), depends_on=deps, kind="joint_position", frame="none")
+        t.add(f"qd_hat_{j.arm}", [f"qd_hat_{j.arm}_{l}" for l in L], "output", [u + "/s" for u in qu],
+              f"estimated joint velocities of arm {j.arm} (its encoders through a g-h filter)",
+              q0[nq:][j.joints].tolist(), depends_on=deps, kind="joint_velocity", frame="none")
     return t
 
 
@@ -222,6 +237,9 @@ class NavigationSlave(BulkSlave):
             self.g("std")[:] = row[12:21]
         for name, s in self.nav.sensors.items():
             self.g(f"m_{name}")[:] = s.y
+        for arm, j in self.nav.joints.items():
+            self.g(f"q_hat_{arm}")[:] = j.q
+            self.g(f"qd_hat_{arm}")[:] = j.qd
 
     def extra_state(self):
         import copy
@@ -230,7 +248,7 @@ class NavigationSlave(BulkSlave):
         f = nav.filter
         tree = {"sensors": {n: s.get_state() for n, s in nav.sensors.items()}, "k": nav.k,
                 "imu_last": None if nav._imu_last is None else nav._imu_last.copy(),
-                "nis": copy.deepcopy(nav.nis),
+                "nis": copy.deepcopy(nav.nis), "joints": {a: j.get_state() for a, j in nav.joints.items()},
                 "filter": None if f is None else (f.p.copy(), f.v.copy(), f.Q.copy(), f.b_a.copy(), f.b_g.copy(),
                                                   f.P.copy(), f.w.copy(), copy.deepcopy(list(f.history)))}
         return [fmu_state.pack_tree(tree)]  # nested values as one float64 array: serialisable, no pickle
@@ -246,6 +264,8 @@ class NavigationSlave(BulkSlave):
         for n, st in s["sensors"].items():
             nav.sensors[n].set_state(st)
         nav.k, nav._imu_last, nav.nis = s["k"], s["imu_last"], copy.deepcopy(s["nis"])
+        for a, st in s.get("joints", {}).items():
+            nav.joints[a].set_state(st)
         if s["filter"] is not None:
             f = nav.filter
             f.p, f.v, f.Q, f.b_a, f.b_g, f.P, f.w, hist = (copy.deepcopy(x) for x in s["filter"])
