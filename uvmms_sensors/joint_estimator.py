@@ -10,7 +10,8 @@ velocity target): with the encoder's sample period T and the filter's bandwidth 
     every control tick (step dt):   q_hat += dt qd_hat         (the prediction, constant velocity)
     at a measurement y of the sample at t_s (latency d ticks):
         e = y - q_hat(t_s)                                     (q_hat then: kept for d ticks)
-        q_hat += g e,   qd_hat += (h / T) e
+        q_hat(t_s) += g e,   qd_hat += (h / T) e,  and q_hat predicted again from t_s to now:
+        q_hat += g e + (t - t_s) (h / T) e                     (exact for this linear model)
 
 so that qd_hat is the encoder's differentiated, filtered reading: its noise is the
 encoder's (white, std sigma, quantisation step r: variance sigma^2 + r^2 / 12) times the
@@ -79,9 +80,11 @@ class JointEstimator:
         self._started = True
         if fresh:
             e = np.asarray(y, float) - self.history[0]  # q_hat at the sample time (delay ticks ago)
-            self.q = self.q + self.g * e
-            self.qd = self.qd + (self.hg / self.timing.period) * e
-            self.history[-1] = self.q.copy()
+            dv = (self.hg / self.timing.period) * e
+            for i in range(len(self.history)):  # corrected at the sample time, predicted again to each later tick
+                self.history[i] = self.history[i] + self.g * e + (i * self.h) * dv
+            self.q = self.history[-1].copy()
+            self.qd = self.qd + dv
 
     # -- state (FMU get/set state) -------------------------------------------------------------
     def get_state(self) -> dict:
