@@ -237,3 +237,110 @@ def test_a_bad_row_leaves_nothing_half_written(run66, tmp_path, cli):
         code, err, _ = cli("export", run, "--format", fmt)
         assert code == 2 and err == [f"uvmms: {run / 'signals.csv'}: line 14: expected numbers"]
         assert not made.exists()
+
+
+# -- a run with sensors: their outputs, at their sample times ------------------------------------
+SENSORS = {"imu": {"type": "imu", "rate": 100, "latency": 0.004, "seed": 1,
+                   "gyro": {"noise_density": 7e-5, "bias_model": "gauss_markov", "bias_instability": 5e-5,
+                            "correlation_time": 100}, "accel": {"noise_density": 9.8e-4}},
+           "imu_l2": {"type": "imu", "frame": "arm1.link2", "position": [0.05, 0.0, 0.01], "rpy": [0.1, 0.0, 0.0],
+                      "rate": "control", "seed": 2, "gyro": {"noise_density": 7e-5}, "accel": {"noise_density": 1e-3}},
+           "depth": {"type": "depth", "rate": 50, "latency": 0.01, "seed": 3, "noise": 20.0, "resolution": 2.0},
+           "dvl": {"type": "dvl", "rate": 10, "seed": 4, "noise": 2e-3}}
+
+
+@pytest.fixture(scope="module")
+def run66_sensors(tmp_path_factory):
+    """Scenario 6.6 with an IMU at 100 Hz (every 5th 2 ms step) and 4 ms latency, an IMU on
+    arm1's link 2 at the control rate, a depth cell at 50 Hz with 10 ms latency, a DVL (no
+    standard message here), 0.1 s recorded at every step (the monolithic reference)."""
+    import yaml
+
+    from uvmms.cli import main
+
+    d = yaml.safe_load((ROOT / "scenarios" / "paper_6_6.yaml").read_text())
+    d["system"] = str(ROOT / "systems" / "paper_uvmms.yaml")
+    d["sensors"] = SENSORS
+    d["record"]["interval"] = d["step_size"]
+    tmp = tmp_path_factory.mktemp("run66s")
+    (tmp / "s.yaml").write_text(yaml.safe_dump(d))
+    assert main(["run", str(tmp / "s.yaml"), "--approach", "coarse", "--stop", "0.1", "--out", str(tmp / "out"),
+                 "--no-plots", "--quiet"]) == 0
+    folder = next((tmp / "out").iterdir())
+    from uvmms.export import export_run
+
+    cols = (folder / "signals.csv").read_text().splitlines()[0].split(",")
+    rows = np.loadtxt(folder / "signals.csv", delimiter=",", skiprows=2)
+    return folder, cols, rows, {"mcap": read_mcap(export_run(folder, "mcap")),
+                                "rosbag2": read_bag(export_run(folder, "rosbag2"))}
+
+
+@pytest.mark.parametrize("fmt", ["mcap", "rosbag2"])
+def test_sensor_messages_are_the_sensor_outputs_at_their_sample_times(fmt, run66_sensors):
+    """With sensors, sensor_msgs/Imu and FluidPressure are the sensor models' outputs (noise,
+    bias, rate, latency), read back with the ``mcap`` and ``rosbags`` readers: one message per
+    sample, its header stamp the sample's time (the IMU at 0, 10, 20 ... ms; the depth cell at 0,
+    20, 40 ... ms), its log time the row where it is first out (+ latency; the IMU one step more:
+    it samples the acceleration over the step from its tick), every value the CSV's bit for bit,
+    the covariance the white noise's variance per sample (N^2 / T, + resolution^2 / 12); the
+    true-state /vehicle/imu and /vehicle/pressure are gone; each sensor's frame on /tf_static
+    at its mount (a link's IMU under that link)."""
+    from uvmms_physics import spatial
+
+    folder, cols, rows, exported = run66_sensors
+    msgs = exported[fmt]
+    c = {n: i for i, n in enumerate(cols)}
+    assert len(rows) == 51  # every 2 ms step
+    assert "/vehicle/imu" not in msgs and "/vehicle/pressure" not in msgs
+    assert {"/sensors/imu/imu", "/sensors/imu_l2/imu", "/sensors/depth/pressure"} <= set(msgs)
+    h = 0.002
+    for topic, name, every, late, outs in (("/sensors/imu/imu", "imu", 5, 2 + 1, None),
+                                           ("/sensors/imu_l2/imu", "imu_l2", 1, 0 + 1, None),
+                                           ("/sensors/depth/pressure", "depth", 10, 5, None)):
+        got = msgs[topic]
+        samples = [s for s in range(0, 51, every) if s + late <= 50]  # the samples out within the run
+        assert len(got) == len(samples), (topic, len(got), len(samples))
+        for (log, m), s in zip(got, samples):
+            k = s + late  # the row that first shows it
+            assert log == round(rows[k, 0] * 1e9)
+            assert m.header.stamp.sec * 10**9 + m.header.stamp.nanosec == round(s * h * 1e9)
+            assert m.header.frame_id == name
+            if name.startswith("imu"):
+                assert [m.angular_velocity.x, m.angular_velocity.y, m.angular_velocity.z,
+                        m.linear_acceleration.x, m.linear_acceleration.y, m.linear_acceleration.z] == \
+                    [rows[k, c[f"navigation.{name}_{v}"]] for v in ("gyro_x", "gyro_y", "gyro_z", "accel_x", "accel_y",
+                                                                  "accel_z")]
+                assert rows[k, c[f"navigation.{name}_gyro_x"]] != rows[k - 1, c[f"navigation.{name}_gyro_x"]] or k == 1
+                T = every * h
+                nd = SENSORS[name]["gyro"]["noise_density"]
+                assert m.angular_velocity_covariance[0] == pytest.approx(nd ** 2 / T, rel=1e-12)
+                assert m.orientation_covariance[0] == -1.0
+            else:
+                assert m.fluid_pressure == rows[k, c["navigation.depth_pressure"]]
+                assert m.variance == pytest.approx(20.0 ** 2 + 2.0 ** 2 / 12, rel=1e-12)  # (noise given per sample)
+    # the IMU's reading is not the true state's: its gyro carries noise about the true rate
+    i = c["navigation.imu_gyro_x"]
+    assert np.abs(rows[5:, i] - rows[5:, c["vehicle.nu_1"]]).max() > 1e-4
+    static = {tf.child_frame_id: tf for tf in msgs["/tf_static"][0][1].transforms}
+    assert static["imu"].header.frame_id == "vehicle" and static["imu_l2"].header.frame_id == "arm1_link2"
+    tr = static["imu_l2"].transform
+    assert [tr.translation.x, tr.translation.y, tr.translation.z] == [0.05, 0.0, 0.01]
+    np.testing.assert_allclose(_quat_matrix(tr.rotation), spatial.rot_from_rpy(0.1, 0.0, 0.0), rtol=0, atol=1e-12)
+
+
+def test_sensor_export_needs_the_runs_scenario(run66_sensors, tmp_path, cli):
+    """The sensors' rates and latencies come from the scenario file metadata.json names: a
+    changed (or missing) file is refused with one line naming the field; nothing is written."""
+    folder, *_ = run66_sensors
+    run = tmp_path / "run"
+    shutil.copytree(folder, run, ignore=shutil.ignore_patterns("run.mcap", "rosbag2"))
+    meta = json.loads((run / "metadata.json").read_text())
+    (run / "metadata.json").write_text(json.dumps({**meta, "scenario_sha256": "0" * 64}))
+    code, err, _ = cli("export", run, "--format", "mcap")
+    assert code == 2 and err == [f"uvmms: {run / 'metadata.json'}: field 'scenario': {meta['scenario']} changed since "
+                                 "the run (sha256 differs); the sensor messages need the run's sensor rates and "
+                                 "latencies"]
+    (run / "metadata.json").write_text(json.dumps({**meta, "scenario": str(tmp_path / "gone.yaml")}))
+    code, err, _ = cli("export", run, "--format", "rosbag2")
+    assert code == 2 and "field 'scenario'" in err[0] and "is not a file" in err[0]
+    assert not (run / "run.mcap").exists() and not (run / "rosbag2").exists()

@@ -15,8 +15,10 @@ Topics (message types from ROS 2 Humble, through ``rosbags``' typestore):
   /vehicle/pose              geometry_msgs/msg/PoseStamped   p, Q (from roll, pitch, yaw: ZYX) in world_ned
   /vehicle/twist             geometry_msgs/msg/TwistStamped  body twist [omega; v] in vehicle
   /vehicle/imu               sensor_msgs/msg/Imu   orientation and angular velocity of the true state
-                             (linear acceleration not recorded: covariance[0] = -1, ROS's "not given")
-  /vehicle/pressure          sensor_msgs/msg/FluidPressure   p_atm + rho g z of the true depth (Pa)
+                             (linear acceleration not recorded: covariance[0] = -1, ROS's "not given");
+                             a run with IMU sensors has /sensors/<imu>/imu instead (``sensors``)
+  /vehicle/pressure          sensor_msgs/msg/FluidPressure   p_atm + rho g z of the true depth (Pa); a run
+                             with depth sensors has /sensors/<depth>/pressure instead (``sensors``)
   /vehicle/thrust_wrench     geometry_msgs/msg/WrenchStamped  w_thr in vehicle (when recorded)
   /<arm>/joint_states        sensor_msgs/msg/JointState  q, qd, tau of the joints <arm>_joint<l> (the URDF's)
   /<arm>/wrench              geometry_msgs/msg/WrenchStamped  reaction w at A_k in A_k axes (when recorded)
@@ -47,6 +49,8 @@ class Layout:
     nu: list | None
     w_thr: list | None
     arms: list  # per arm: (name, q cols, qd cols or None, tau cols or None, w cols or None, joint names)
+    true_imu: bool = True  # /vehicle/imu of the true state (False: the run's IMUs are exported, sensors.py)
+    true_pressure: bool = True  # /vehicle/pressure of the true depth (False: the run's depth sensors)
 
 
 def layout(columns: list[str], model) -> Layout:
@@ -77,9 +81,13 @@ def layout(columns: list[str], model) -> Layout:
 def topics(lay: Layout) -> list[tuple[str, str]]:
     """(topic, message type) of every topic the run gives."""
     out = [("/tf_static", "tf2_msgs/msg/TFMessage"), ("/tf", "tf2_msgs/msg/TFMessage"),
-           ("/vehicle/pose", "geometry_msgs/msg/PoseStamped"), ("/vehicle/pressure", "sensor_msgs/msg/FluidPressure")]
+           ("/vehicle/pose", "geometry_msgs/msg/PoseStamped")]
+    if lay.true_pressure:
+        out.append(("/vehicle/pressure", "sensor_msgs/msg/FluidPressure"))
     if lay.nu is not None:
-        out += [("/vehicle/twist", "geometry_msgs/msg/TwistStamped"), ("/vehicle/imu", "sensor_msgs/msg/Imu")]
+        out += [("/vehicle/twist", "geometry_msgs/msg/TwistStamped")]
+        if lay.true_imu:
+            out.append(("/vehicle/imu", "sensor_msgs/msg/Imu"))
     if lay.w_thr is not None:
         out.append(("/vehicle/thrust_wrench", "geometry_msgs/msg/WrenchStamped"))
     for name, _, _, _, w, _ in lay.arms:
@@ -180,9 +188,10 @@ class RowMessages:
         pose = T["geometry_msgs/msg/Pose"](position=T["geometry_msgs/msg/Point"](x=float(p[0]), y=float(p[1]),
                                                                                z=float(p[2])), orientation=self.quat(R[0]))
         out = [("/tf", T["tf2_msgs/msg/TFMessage"](transforms=tfs)),
-               ("/vehicle/pose", T["geometry_msgs/msg/PoseStamped"](header=self.header(t, WORLD_NED), pose=pose)),
-               ("/vehicle/pressure", T["sensor_msgs/msg/FluidPressure"](
-                   header=self.header(t, BASE), fluid_pressure=P_ATM + self.rho * self.g * float(p[2]), variance=0.0))]
+               ("/vehicle/pose", T["geometry_msgs/msg/PoseStamped"](header=self.header(t, WORLD_NED), pose=pose))]
+        if lay.true_pressure:
+            out.append(("/vehicle/pressure", T["sensor_msgs/msg/FluidPressure"](
+                header=self.header(t, BASE), fluid_pressure=P_ATM + self.rho * self.g * float(p[2]), variance=0.0)))
         if lay.nu is not None:
             nu = row[lay.nu]
             out.append(("/vehicle/twist", T["geometry_msgs/msg/TwistStamped"](
@@ -190,10 +199,11 @@ class RowMessages:
                                                                                angular=self.vec(nu[:3])))))
             not_given = np.zeros(9)
             not_given[0] = -1.0
-            out.append(("/vehicle/imu", T["sensor_msgs/msg/Imu"](
-                header=self.header(t, BASE), orientation=self.quat(R[0]), orientation_covariance=np.zeros(9),
-                angular_velocity=self.vec(nu[:3]), angular_velocity_covariance=np.zeros(9),
-                linear_acceleration=self.vec((0.0, 0.0, 0.0)), linear_acceleration_covariance=not_given)))
+            if lay.true_imu:
+                out.append(("/vehicle/imu", T["sensor_msgs/msg/Imu"](
+                    header=self.header(t, BASE), orientation=self.quat(R[0]), orientation_covariance=np.zeros(9),
+                    angular_velocity=self.vec(nu[:3]), angular_velocity_covariance=np.zeros(9),
+                    linear_acceleration=self.vec((0.0, 0.0, 0.0)), linear_acceleration_covariance=not_given)))
         if lay.w_thr is not None:
             out.append(("/vehicle/thrust_wrench", self.wrench(t, BASE, row[lay.w_thr])))
         for name, qc, qdc, tauc, wc, joints in lay.arms:

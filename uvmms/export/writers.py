@@ -67,17 +67,40 @@ def export_run(run, fmt: str, out=None) -> Path:
         lay = layout(columns, model)
     except (ValueError, MissingSignal) as exc:
         raise ExportError(f"{csv_path}: {exc}") from None
+    sensor_topics, sc = [], None
+    if any(c.startswith("navigation.") for c in columns):  # a run with sensors: their outputs (sensors.py)
+        from . import sensors as _sensors
+
+        def err(msg):
+            raise ExportError(msg)
+
+        sc, found = _sensors.scenario_sensors(meta, run / "metadata.json", err)
+        try:
+            sensor_topics = _sensors.layout(columns, sc, found)
+        except MissingSignal as exc:
+            raise ExportError(f"{csv_path}: {exc}") from None
+        lay.true_imu = not any(s.kind == "imu" for s in sensor_topics)
+        lay.true_pressure = not any(s.kind == "depth" for s in sensor_topics)
     ts = _typestore()
     build = RowMessages(model, lay, ts)
-    writer = (_McapSink if fmt == "mcap" else _BagSink)(out, topics(lay), ts)
+    sens = None
+    if sensor_topics:
+        from .sensors import SensorMessages
+
+        sens = SensorMessages(sensor_topics, build, meta.get("start_time", sc.start_time), sc.step_size)
+    writer = (_McapSink if fmt == "mcap" else _BagSink)(out, topics(lay) + [(s.topic, s.msgtype) for s in sensor_topics],
+                                                        ts)
     try:
         first = True
         for rows in chunks:
             for row in rows:
                 if first:
-                    writer.write("/tf_static", build.static_tf(float(row[0])), float(row[0]))
+                    static = build.static_tf(float(row[0]))
+                    if sens is not None:
+                        static.transforms.extend(sens.static_transforms(float(row[0])))
+                    writer.write("/tf_static", static, float(row[0]))
                     first = False
-                for topic, msg in build.messages(row):
+                for topic, msg in build.messages(row) + (sens.messages(row) if sens is not None else []):
                     writer.write(topic, msg, float(row[0]))
     except BaseException as exc:  # nothing half-written is left behind (a torn file would block the next try)
         try:
