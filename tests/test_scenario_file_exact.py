@@ -166,8 +166,8 @@ CASES = [
                               "arm1": 5, "arm2": {"mode": "dance"}, "arm4": dict(d["arms"]["arm4"], gains="nope")}),
      [("arms.arm9", f"unknown arm 'arm9'; the system's arms are {ARMS} (or their index counted from 1)"),
       ("arms.3", "arm 'arm3' is given twice (by name and by index)"),
-      ("arms.arm1", "expected a mapping with keys ['effort_limit', 'feedforward', 'gains', 'ik', 'mode', 'reference', "
-                    "'start'], got int"),
+      ("arms.arm1", "expected a mapping with keys ['effort_limit', 'feedback', 'feedforward', 'gains', 'ik', 'mode', "
+                    "'reference', 'start'], got int"),
       ("arms.arm2.mode", "unknown arm mode 'dance'; expected one of ['passive', 'joint', 'task', 'hold', 'torque']"),
       ("arms.arm4.gains", "unknown gain preset 'nope'; expected one of ['table5', 'table5_q1_pd'] or {kp, ki, kd}")]),
     ("initial arms after an unknown one", lambda d: d.update(initial_state={"arms": {
@@ -200,8 +200,8 @@ CASES = [
     ("arm by name and index", _put(lambda d: d["arms"], 1, {"mode": "passive"}),
      [("arms.1", "arm 'arm1' is given twice (by name and by index)")]),
     ("arm not a mapping", _put(lambda d: d["arms"], "arm2", "passive"),
-     [("arms.arm2", "expected a mapping with keys ['effort_limit', 'feedforward', 'gains', 'ik', 'mode', 'reference', "
-                    "'start'], got str")]),
+     [("arms.arm2", "expected a mapping with keys ['effort_limit', 'feedback', 'feedforward', 'gains', 'ik', 'mode', "
+                    "'reference', 'start'], got str")]),
     ("arm without mode", _put(lambda d: d["arms"], "arm2", {}), [("arms.arm2.mode", "missing required key")]),
     ("unknown arm mode", _put(lambda d: d["arms"], "arm2", {"mode": "free"}),
      [("arms.arm2.mode", "unknown arm mode 'free'; expected one of ['passive', 'joint', 'task', 'hold', 'torque']")]),
