@@ -30,7 +30,7 @@ from uvmms_control.monolithic import run_monolithic  # noqa: E402
 from uvmms_control.scenario_reader import load_scenario  # noqa: E402
 from uvmms_sensors import consistency  # noqa: E402
 
-BLOCKS = {"position": slice(0, 3), "velocity": slice(3, 6), "attitude": slice(6, 9)}
+BLOCKS = {"position": slice(0, 3), "velocity": slice(3, 6), "attitude": slice(6, 9), "all 9": slice(0, 9)}
 
 
 def _closed_loop(base, M):

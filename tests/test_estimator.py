@@ -50,26 +50,30 @@ def test_estimation_error_and_consistency(run):
 MEMBERS = 8  # replays of the filter over the run's truth (0.25 s each); the script runs 20 (and closed loops)
 
 
-def test_position_nees_inside_the_95_percent_bounds(run):
+def test_nees_inside_the_95_percent_bounds(run):
     """Bar-Shalom's ensemble NEES test (uvmms_sensors/consistency.py) over the whole 30 s run:
     the filter replayed over the run's recorded truth by 8 members (every seed moved by 1000 per
-    member; member 0 is the run itself and reproduces its estimate bit for bit), the position
+    member; member 0 is the run itself and reproduces its estimate bit for bit). The position
     NEES e^T P^-1 e (3 dof, the full 3x3 covariance block) averaged over the members at every
     tick lies inside the two-sided 95 % interval chi2(3 M) / M = [1.55, 4.92] at 90 % of the
     ticks at least (95 % expected; the ticks are correlated, so the share scatters: 100 % here),
-    and its mean over the run is inside that interval too (3.2 here; 3 expected). The
-    position error's RMS over the members: below 0.1 m horizontally and 2 mm in depth (0.06 m,
-    0.6 mm here). ``python scripts/check_estimator_nees.py``: 20 members, and closed loops."""
+    and its mean over the run inside that interval too (3.20 here; 3 expected). So do the
+    velocity's and the attitude's (3.09 at 97 %, 3.47 at 95 %) and the joint NEES of all nine
+    (position, velocity, attitude; chi2(9 M) / M = [6.30, 12.17]: 9.59 at 99.6 %), the
+    cross-covariances included. The position error's RMS over the members: below 0.1 m
+    horizontally and 2 mm in depth (0.06 m, 0.6 mm here).
+    ``python scripts/check_estimator_nees.py``: 20 members, and closed loops."""
     from uvmms_sensors import consistency
 
     sc, res = run
     nav = res.info["navigation"]
     runs = consistency.ensemble(sc.navigation, sc.x0(), sc.step_size, consistency.truth_motion(nav), MEMBERS)
     assert np.array_equal(runs[0]["estimate"], nav["estimate"])  # the replay is the run's filter
-    E = consistency.ensemble_nees(runs)
-    assert (E.lo, E.hi) == pytest.approx(_bounds(3, MEMBERS, 0.95), rel=1e-12)
-    assert E.inside >= 0.90, (E.inside, E.lo, E.hi)
-    assert E.lo <= E.mean <= E.hi, (E.mean, E.lo, E.hi)
+    for block in (slice(0, 3), slice(3, 6), slice(6, 9), slice(0, 9)):
+        E = consistency.ensemble_nees(runs, block)
+        assert (E.lo, E.hi) == pytest.approx(_bounds(E.dof, MEMBERS, 0.95), rel=1e-12)
+        assert E.inside >= 0.90, (block, E.inside, E.lo, E.hi)
+        assert E.lo <= E.mean <= E.hi, (block, E.mean, E.lo, E.hi)
     assert E.rms[0] < 0.1 and E.rms[1] < 0.1 and E.rms[2] < 0.002, E.rms
 
 

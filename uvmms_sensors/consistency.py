@@ -58,8 +58,9 @@ def replay(nav_spec, x0, step_size: float, truth: Motion, member: int = 0, *, ro
     """The filter of ``nav_spec`` (with member's seeds) over the recorded ``truth`` (N ticks).
 
     Returns "estimate" (N, 21: ``navigation.ESTIMATE_NAMES``; with ``rows``), "error" (N, 9) the error
-    state [dp (m, world); dv (m/s, world); dtheta (rad, vehicle axes: R_true = R_hat
-    exp([dtheta]x))] and "P" (N, 9, 9) the filter's covariance of it, at every tick."""
+    state as the filter defines it (what corrects the estimate into the truth: p_true = p_hat +
+    dp, v_true = v_hat + dv, R_true = R_hat exp([dtheta]x); m, m/s world, rad vehicle axes) and
+    "P" (N, 9, 9) the filter's covariance of it, at every tick."""
     nav = with_seeds(nav_spec, member).build(np.asarray(x0, float), step_size)
     if nav.filter is None:
         raise ValueError("consistency: the scenario has no estimator")
@@ -78,7 +79,7 @@ def replay(nav_spec, x0, step_size: float, truth: Motion, member: int = 0, *, ro
         nav.sample_inertial(k, None)
     v_true = np.einsum("nij,nj->ni", truth.R, truth.nu[:, 3:])
     dth = _log_so3(np.einsum("nji,njk->nik", R_hat, truth.R))
-    return {"estimate": est, "error": np.hstack([p_hat - truth.p, v_hat - v_true, dth]), "P": P}
+    return {"estimate": est, "error": np.hstack([truth.p - p_hat, v_true - v_hat, dth]), "P": P}
 
 
 def nees(error: np.ndarray, P: np.ndarray, block=ek.SL_DP) -> np.ndarray:

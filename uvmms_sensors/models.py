@@ -80,8 +80,15 @@ class Environment:
     seabed_depth: float | None = None  # m, flat seabed at z = seabed_depth (NED); None: none known
 
 
-def _bias0(err: AxisErrors, d: int) -> np.ndarray:
-    return np.full(d, float(err.bias))
+def _bias0(err: AxisErrors, d: int, rng=None) -> np.ndarray:
+    """The bias at the first sample (d,): the turn-on ``bias``, and for a Gauss-Markov bias a
+    draw of its stationary spread (std ``bias_instability``) from ``rng`` (the sensor's
+    stream; None: noise off): the process is stationary from the start, as a powered sensor's
+    bias is, and as the estimator's initial bias covariance assumes."""
+    b = np.full(d, float(err.bias))
+    if rng is not None and err.bias_model == "gauss_markov":
+        b = b + err.bias_instability * rng.standard_normal(d)
+    return b
 
 
 # --------------------------------------------------------------------------------------------
@@ -99,8 +106,8 @@ class Imu:
     units: tuple = ("rad/s",) * 3 + ("m/s2",) * 3
     n_normals: int = 12
 
-    def initial_state(self):
-        return {"b_gyro": _bias0(self.gyro, 3), "b_accel": _bias0(self.accel, 3)}
+    def initial_state(self, rng=None):
+        return {"b_gyro": _bias0(self.gyro, 3, rng), "b_accel": _bias0(self.accel, 3, rng)}
 
     def truth(self, m: Motion) -> np.ndarray:
         m = m.at(self.mount.body)
@@ -128,8 +135,8 @@ class Depth:
     units: tuple = ("N/m2", "m")
     n_normals: int = 2
 
-    def initial_state(self):
-        return {"b": _bias0(self.pressure, 1)}
+    def initial_state(self, rng=None):
+        return {"b": _bias0(self.pressure, 1, rng)}
 
     def truth(self, m: Motion) -> np.ndarray:
         m = m.at(self.mount.body)
@@ -158,8 +165,8 @@ class Compass:
     units: tuple = ("rad",)
     n_normals: int = 2
 
-    def initial_state(self):
-        return {"b": _bias0(self.heading, 1)}
+    def initial_state(self, rng=None):
+        return {"b": _bias0(self.heading, 1, rng)}
 
     def truth(self, m: Motion) -> np.ndarray:
         m = m.at(self.mount.body)
@@ -198,8 +205,8 @@ class Dvl:
         az = np.radians(45.0 + 90.0 * np.arange(4))
         return np.column_stack([np.sin(a) * np.cos(az), np.sin(a) * np.sin(az), np.full(4, np.cos(a))])
 
-    def initial_state(self):
-        return {"b": _bias0(self.beam, 4)}
+    def initial_state(self, rng=None):
+        return {"b": _bias0(self.beam, 4, rng)}
 
     def truth(self, m: Motion) -> np.ndarray:
         """(N, 8): beam velocities (4) and, per beam, its slant range to the seabed (m; inf
@@ -251,7 +258,7 @@ class Usbl:
     units: tuple = ("m", "m", "m", "1")
     n_normals: int = 3
 
-    def initial_state(self):
+    def initial_state(self, rng=None):
         return {}
 
     def truth(self, m: Motion) -> np.ndarray:
@@ -286,7 +293,7 @@ class Gnss:
     units: tuple = ("m", "m", "m", "1")
     n_normals: int = 3
 
-    def initial_state(self):
+    def initial_state(self, rng=None):
         return {}
 
     def truth(self, m: Motion) -> np.ndarray:
@@ -320,8 +327,8 @@ class Encoders:
     def n_normals(self):
         return 2 * (self.joints.stop - self.joints.start)
 
-    def initial_state(self):
-        return {"b": _bias0(self.q, self.joints.stop - self.joints.start)}
+    def initial_state(self, rng=None):
+        return {"b": _bias0(self.q, self.joints.stop - self.joints.start, rng)}
 
     def truth(self, m: Motion) -> np.ndarray:
         return m.q[:, self.joints]
@@ -348,8 +355,8 @@ class ForceTorque:
     units: tuple = ("N",) * 3 + ("N.m",) * 3
     n_normals: int = 12
 
-    def initial_state(self):
-        return {"b_f": _bias0(self.force, 3), "b_n": _bias0(self.torque, 3)}
+    def initial_state(self, rng=None):
+        return {"b_f": _bias0(self.force, 3, rng), "b_n": _bias0(self.torque, 3, rng)}
 
     def truth(self, m: Motion) -> np.ndarray:
         if self.mount.body != 0:  # at joint l: what links l..L exert on link l-1 (minus eq. 30's f_l), O_l, link axes

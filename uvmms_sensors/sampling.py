@@ -45,7 +45,7 @@ class SampledSensor:
 
     def reset(self) -> None:
         self.rng = noise.generator(self.timing.seed)
-        self.state = self.model.initial_state()
+        self.state = self.model.initial_state(self.rng if self.noise_on else None)  # (a Gauss-Markov bias: drawn)
         self.queue: deque = deque()
         self.y = np.zeros(len(self.model.outputs))
         self.valid = 0.0  # 1 once a measurement is out (and the sensor's own validity)
