@@ -168,3 +168,33 @@ def test_arm_feedback_bad_input_names_the_field(arm, sensors, msg):
     with pytest.raises(ScenarioFileError) as exc:
         parse_scenario(d, str(SCENARIO))
     assert msg in str(exc.value), str(exc.value)
+
+
+def test_every_reader_of_a_task_arms_joints_reads_the_estimate():
+    """The co-simulation wiring of a task arm (6.6's arm1) on its estimate: each connection
+    from arm1's q_l, qd_l (to its joint controller and to the references unit, whose recorded
+    end-effector error is then the controller's, as in the monolithic reference) comes from
+    the navigation unit's q_hat_arm1_l, qd_hat_arm1_l; the torques and the other arms' joints
+    are untouched. A 0.02 s monolithic run of it records the joint estimate."""
+    from uvmms_cosim.sensor_wiring import arm_feedback
+
+    path = ROOT / "scenarios" / "paper_6_6.yaml"
+    d = yaml.safe_load(path.read_text())
+    d["stop_time"] = 0.02
+    d["sensors"] = {"enc1": {"type": "encoders", "arm": "arm1", "noise": 1e-4, "seed": 1}}
+    d["arms"]["arm1"]["feedback"] = "estimated"
+    sc = parse_scenario(d, str(path))
+    for a in sc.arms:
+        cons = a.control.connections(a, 3)
+        got = arm_feedback(sc, a.name, cons)
+        for (src, var, dst, dvar), (s2, v2, d2, dv2) in zip(cons, got):
+            assert (dst, dvar) == (d2, dv2)
+            if a.name == "arm1" and src == "arm1" and var.split("_")[0] in ("q", "qd"):
+                assert (s2, v2) == ("navigation", f"{var.split('_')[0]}_hat_arm1_{var.split('_')[1]}")
+            else:
+                assert (s2, v2) == (src, var)
+        if a.name == "arm1":
+            assert sum(s == "navigation" for s, *_ in got) == 9  # q, qd to the controller, q to the references
+    nav = run_monolithic(sc).info["navigation"]
+    assert nav["joint_names"] == [f"{v}_arm1_{l}" for v in ("q_hat", "qd_hat") for l in (1, 2, 3)]
+    assert nav["joints"].shape == (len(nav["t"]), 6)

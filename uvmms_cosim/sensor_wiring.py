@@ -44,19 +44,23 @@ def state_source(scenario) -> str:
 
 def arm_feedback(scenario, arm: str, connections: list[tuple[str, str, str, str]]) -> list[tuple[str, str, str, str]]:
     """An arm mode's controller connections (source unit, variable, destination, variable)
-    with, when the arm's ``feedback`` is ``estimated``, the joints its controllers read (the
-    arm unit's q_l, qd_l) taken from the navigation unit's q_hat_<arm>_l, qd_hat_<arm>_l; the
-    references unit keeps the measured (true) joints (its end-effector error is monitoring)."""
-    from uvmms_control import signal_names as sn
-
+    as the monolithic reference feeds its controllers (``uvmms_sensors.feedback``): when the
+    arm's ``feedback`` is ``estimated``, every reader of the arm unit's q_l, qd_l (its joint
+    controller, a task arm's references unit) takes the navigation unit's q_hat_<arm>_l,
+    qd_hat_<arm>_l; when the vehicle controller's is, a reader of the vehicle's attitude Q_i
+    (the gravity feed-forward) takes Q_hat_i."""
     nav = getattr(scenario, "navigation", None)
-    if nav is None or arm not in {j.arm for j in nav.joints}:
+    if nav is None:
         return connections
+    joints = arm in {j.arm for j in nav.joints}
+    attitude = state_source(scenario) == NAME
     out = []
     for src, var, dst, dvar in connections:
-        if src == arm and dst != sn.REFERENCES and var.split("_")[0] in ("q", "qd") and var.split("_")[-1].isdigit() \
-                and var.count("_") == 1:
-            out.append((NAME, f"{var.split('_')[0]}_hat_{arm}_{var.split('_')[1]}", dst, dvar))
+        base, _, idx = var.partition("_")
+        if joints and src == arm and base in ("q", "qd") and idx.isdigit():
+            out.append((NAME, f"{base}_hat_{arm}_{idx}", dst, dvar))
+        elif attitude and src == "vehicle" and base == "Q" and idx.isdigit():
+            out.append((NAME, f"Q_hat_{idx}", dst, dvar))
         else:
             out.append((src, var, dst, dvar))
     return out
