@@ -31,7 +31,8 @@ from .task_space import MIN_POSE_JOINTS, ORIENTATION_AXES, POSITION_AXES, TaskSp
 __all__ = ["ArmMode", "PassiveMode", "JointMode", "TaskMode", "register", "arm_mode", "arm_mode_names", "TASK_AXES"]
 
 TASK_AXES = POSITION_AXES + ORIENTATION_AXES  # end-effector reference keys (orientation: >= 6 joints)
-ALL_OPTIONS = ("gains", "effort_limit", "reference", "ik", "feedforward", "start", "feedback")  # keys besides ``mode``
+# the keys of ``arms.<arm>`` besides ``mode`` (``feedback``: read by uvmms_sensors.config)
+ALL_OPTIONS = ("gains", "effort_limit", "reference", "ik", "feedforward", "start", "feedback")
 NO_LIMIT = 1e30  # "no limit" in FMU start values (XML doubles cannot be inf); = fmus.manipulator.slave.NO_LIMIT (tested)
 
 
@@ -120,7 +121,7 @@ class JointMode(ArmMode):
     """A joint PID (``JointPID``) on joint references q_ref(t), qd_ref(t)."""
 
     name = "joint"
-    options = ("gains", "effort_limit", "reference", "feedforward", "start", "feedback")  # feedback: uvmms_sensors
+    options = ("gains", "effort_limit", "reference", "feedforward", "start", "feedback")
 
     def unused(self, key: str) -> str:
         return "only a 'task' arm uses inverse kinematics" if key == "ik" else super().unused(key)

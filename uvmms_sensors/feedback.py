@@ -3,10 +3,11 @@ the scenario's ``SampledController`` (``controller(t, x) -> Inputs``). At each c
 tick t_k it makes the true motion the sensors see from x(t_k), lets the ``Navigation``
 observe it, hands the controller x with the vehicle's pose and twist replaced by the
 estimate when the vehicle controller's feedback is ``estimated``, and each arm's q, qd by
-its joint estimate (``joint_estimator``) when its ``feedback`` is ``estimated``, and then lets the IMUs sample the acceleration over the coming step (nu_dot
-at t_k with the controller's new inputs: the vehicle unit's nu_dot output once they are
-set), and the force/torque sensors the arms' reactions with them. ``log`` keeps, per tick, the
-estimate row and the measurements."""
+its joint estimate (``joint_estimator``) when its ``feedback`` is ``estimated``, and then
+lets the IMUs sample the acceleration over the coming step (nu_dot at t_k with the
+controller's new inputs: the vehicle unit's nu_dot output once they are set), and the
+force/torque sensors the arms' reactions with them. ``log`` keeps, per tick, the estimate
+row, the joint estimate and the measurements."""
 from __future__ import annotations
 
 import dataclasses

@@ -26,8 +26,9 @@ from dataclasses import dataclass
 
 import numpy as np
 
-DEFAULT_BANDWIDTH = 150.0  # rad/s: about 10 times the paper-class arm loops (13 rad/s; K_D / J up to 50 1/s): at 60 rad/s
-# the BlueROV2 arm's q2, q3 loops oscillate on the estimate (measured), at 100 rad/s and above they track as on the exact joints
+# rad/s: about 10 times the paper-class arm loops (13 rad/s; K_D / J up to 50 1/s): at 60 rad/s the
+# BlueROV2 arm's q2, q3 loops oscillate on the estimate (measured); from 100 rad/s on they track as on the exact joints
+DEFAULT_BANDWIDTH = 150.0
 
 
 @dataclass(frozen=True)

@@ -88,8 +88,8 @@ def export_run(run, fmt: str, out=None) -> Path:
         from .sensors import SensorMessages
 
         sens = SensorMessages(sensor_topics, build, meta.get("start_time", sc.start_time), sc.step_size)
-    writer = (_McapSink if fmt == "mcap" else _BagSink)(out, topics(lay) + [(s.topic, s.msgtype) for s in sensor_topics],
-                                                        ts)
+    all_topics = topics(lay) + [(s.topic, s.msgtype) for s in sensor_topics]
+    writer = (_McapSink if fmt == "mcap" else _BagSink)(out, all_topics, ts)
     try:
         first = True
         for rows in chunks:
