@@ -68,10 +68,19 @@ class Algorithm:
 
     @staticmethod
     def advance(units, t: float, H: float) -> None:
-        """Step each of ``units`` from t to t+H and set its time to t+H."""
-        for u in units:
-            u.do_step(t, H)
+        """Step each of ``units`` from t to t+H and set its time to t+H. Units served by a
+        worker process (``remote``: ``orchestrator.parallel``) are started first: they step
+        while the master steps its own."""
+        remote = [u for u in units if getattr(u, "remote", False)]
+        for u in remote:
+            u.do_step(t, H)  # queued
             u.time = t + H
+        for u in remote:
+            u.start()  # the queued steps sent, one message per worker
+        for u in units:
+            if not getattr(u, "remote", False):
+                u.do_step(t, H)
+                u.time = t + H
 
 
 @register

@@ -54,6 +54,7 @@ import numpy as np
 from .algorithms import ALGORITHM_CLASSES
 from .events import reinitialise
 from .fmu import open_fmu
+from .parallel import ParallelPlan, Plan, choose, open_units
 from .plan import ExchangePlan
 from .recording import SignalRecorder  # noqa: F401  (an observer; its home was this module)
 from .system import SystemStructure
@@ -125,10 +126,11 @@ class Execution:
     events: tuple = ()  # no event sources unless given (an Execution made without __init__ has none)
 
     _frozen = False  # gc.freeze() called by this run (undone by close)
+    _parallel = Plan("off")  # orchestrator.parallel's choice (made in initialize)
 
     def __init__(self, system: SystemStructure, *, step_size: float, start_time: float = 0.0,
                  algorithm: str = "predictor-corrector", corrections: int = 1, observers=(),
-                 options: dict | None = None, events=()):
+                 options: dict | None = None, events=(), parallel: str = "off"):
         if algorithm not in ALGORITHM_CLASSES:
             raise ValueError(f"Unknown algorithm {algorithm!r}. Must be one of {', '.join(ALGORITHM_CLASSES)}.")
         if not step_size > 0:
@@ -144,6 +146,8 @@ class Execution:
         self.options = dict(options or {})
         self.observers = list(observers)
         self.events = list(events)  # orchestrator.events.EventSource: checked at every communication point
+        self.parallel = parallel  # "off", "on", "auto": units in worker processes (orchestrator.parallel)
+        self.parallel_info = ""  # what was chosen and why (after initialize)
         self.stop_time: float | None = None
         self.units: list = []
         self.k = 0
@@ -194,8 +198,11 @@ class Execution:
         if not gc.get_freeze_count():  # (a host that freezes objects itself is left alone)
             self._frozen = True  # until close: the objects made before the run kept out of its collections
             gc.freeze()
-        for c in sysm.components:
-            self.units.append(c.unit(c.name) if c.unit is not None else open_fmu(c.name, c.fmu))
+        n_steps = None if stop_time is None else int(round((stop_time - self.t0) / self.H))
+        self._parallel = choose(sysm, self.parallel, n_steps=n_steps)
+        self.parallel_info = self._parallel.describe()
+        self.units += open_units(sysm.components, self._parallel,
+                                 lambda c: c.unit(c.name) if c.unit is not None else open_fmu(c.name, c.fmu))
         self.index = {c.name: i for i, c in enumerate(sysm.components)}
         for c, u in zip(sysm.components, self.units):
             u.set_start_values(c.parameters)
@@ -215,7 +222,7 @@ class Execution:
 
     def _plan(self):
         """The exchange plan of the units (``orchestrator.plan``)."""
-        self.plan = plan = ExchangePlan(self.units, self.system.connections)
+        self.plan = plan = (ParallelPlan if self._parallel.on else ExchangePlan)(self.units, self.system.connections)
         self.cv = plan.cv
         self.loops += plan.loops
         self.held = plan.held

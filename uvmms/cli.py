@@ -234,7 +234,7 @@ def run_one(sc, scenario_path, *, approach=Approach.INTERMEDIATE, algorithm="pre
             try:
                 res = run_scenario_cosim(sc, algorithm=algorithm, corrections=corrections, csv_path=csv_path,
                                          progress=prog, system=ss, keep_rows=False,  # (read back from the file)
-                                         observers=live.observers())
+                                         observers=live.observers(), parallel=getattr(a, "parallel", "auto"))
                 meta["rtf"] = res.info["rtf"]
                 meta["startup_s"], meta["step_loop_s"] = res.info.get("startup_s"), res.info.get("step_loop_s")
                 meta["levels"] = res.info.get("levels")
@@ -315,6 +315,8 @@ def _run_info(meta: dict, info: dict) -> None:
         for n in info.get("notes", []):
             if n.startswith("payload:"):
                 print(f"warning: {n}", file=sys.stderr)
+    if "parallel" in info:  # orchestrator.parallel's choice: on (which units in which worker) or off, and why
+        meta["parallel"] = info["parallel"]
     timing = {k: info[k] for k in ("startup_s", "first_step_s", "step_loop_s", "rtf_step_loop") if k in info}
     if timing:
         meta["timing"] = timing
@@ -941,6 +943,9 @@ def main(argv=None) -> int:
                         "approach); refined: one unit per link; coarse: the monolithic reference")
     r.add_argument("--algorithm", choices=ALGORITHMS, default="predictor-corrector")
     r.add_argument("--corrections", type=CORRECTIONS, default=1)
+    r.add_argument("--parallel", choices=("auto", "on", "off"), default="auto",
+                   help="FMUs in worker processes, stepped at once: auto (default: when it pays, "
+                        "docs/master.md), on, off; the choice and why go to metadata.json")
     r.add_argument("--step", type=STEP, help="macro (control) step in s (default: the scenario's)")
     r.add_argument("--stop", type=SECONDS, help="stop time in s (default: the scenario's)")
     r.add_argument("--out", default="results", help="folder for the run folders (default: results)")

@@ -287,12 +287,13 @@ def run_scenario_cosim(scenario, *, algorithm: str = "predictor-corrector", step
                        record_interval: float | None = None, csv_path=None, cache_dir=None,
                        progress=None, units: dict | None = None,
                        system: ScenarioSystem | None = None, approach: str | None = None,
-                       keep_rows: bool = True, observers=()) -> CosimResult:
+                       keep_rows: bool = True, observers=(), parallel: str = "auto") -> CosimResult:
     """Run a scenario through the FMUs. A failure raises SimulationError after the rows
     recorded so far were written (csv_path) and kept (``exc.partial``). ``units``: a user's
     FMU for any controller unit (name -> path), besides the scenario file's own.
     ``system``: the scenario_system already built for these settings (else built here).
-    ``keep_rows=False`` (with csv_path): the rows only in the file (orchestrator.run_system)."""
+    ``keep_rows=False`` (with csv_path): the rows only in the file (orchestrator.run_system).
+    ``parallel``: "auto", "on" or "off" (orchestrator.parallel)."""
     ss = system or scenario_system(scenario, step_size=step_size, coupling=coupling, cache_dir=cache_dir,
                                    units=units, approach=approach)
     rec_dt = scenario.record.interval if record_interval is None else record_interval
@@ -309,7 +310,8 @@ def run_scenario_cosim(scenario, *, algorithm: str = "predictor-corrector", step
     return payload_wiring.finished(events, run_system(
         ss.system, step_size=ss.step_size, stop_time=t_end, start_time=scenario.start_time, signals=ss.signals,
         algorithm=algorithm, corrections=corrections, record_interval=rec_dt, csv_path=csv_path, progress=progress,
-        info=info, peaks=peaks, rename=ss.aliases, keep_rows=keep_rows, observers=observers, events=events), t_end)
+        info=info, peaks=peaks, rename=ss.aliases, keep_rows=keep_rows, observers=observers, events=events,
+        parallel=parallel), t_end)
 
 
 def control_peak_signals(scenario) -> dict:
