@@ -168,7 +168,7 @@ def cmd_run(a) -> int:
         return _err(str(exc))
     return run_one(sc, a.scenario, approach=a.approach or sc.approach, algorithm=a.algorithm, out=Path(a.out),
                    quiet=a.quiet, corrections=a.corrections, units=units, plots=not a.no_plots, animation=a.animate,
-                   live=live)
+                   live=live, parallel=a.parallel)
 
 
 def _unit_args(items) -> dict:
@@ -182,7 +182,8 @@ def _unit_args(items) -> dict:
 
 
 def run_one(sc, scenario_path, *, approach=Approach.INTERMEDIATE, algorithm="predictor-corrector", out=Path("results"),
-            quiet=False, corrections=1, units=None, plots=True, animation=False, live=None) -> int:
+            quiet=False, corrections=1, units=None, plots=True, animation=False, live=None,
+            parallel="auto") -> int:
     from orchestrator.master import SimulationError
     from uvmms_cosim.scenario_run import run_scenario_cosim
 
@@ -234,7 +235,7 @@ def run_one(sc, scenario_path, *, approach=Approach.INTERMEDIATE, algorithm="pre
             try:
                 res = run_scenario_cosim(sc, algorithm=algorithm, corrections=corrections, csv_path=csv_path,
                                          progress=prog, system=ss, keep_rows=False,  # (read back from the file)
-                                         observers=live.observers(), parallel=getattr(a, "parallel", "auto"))
+                                         observers=live.observers(), parallel=parallel)
                 meta["rtf"] = res.info["rtf"]
                 meta["startup_s"], meta["step_loop_s"] = res.info.get("startup_s"), res.info.get("step_loop_s")
                 meta["levels"] = res.info.get("levels")
