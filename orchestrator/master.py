@@ -126,6 +126,7 @@ class Execution:
     events: tuple = ()  # no event sources unless given (an Execution made without __init__ has none)
 
     _frozen = False  # gc.freeze() called by this run (undone by close)
+    parallel = "off"  # (an Execution made without __init__ steps sequentially)
     _parallel = Plan("off")  # orchestrator.parallel's choice (made in initialize)
 
     def __init__(self, system: SystemStructure, *, step_size: float, start_time: float = 0.0,

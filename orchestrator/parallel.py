@@ -29,10 +29,12 @@ would receive in the master, in the same order: the results are bit-identical to
 sequential stepping (``tests/test_parallel.py`` compares the arrays exactly).
 
 What may step at once. The algorithms step a list of units with ``Algorithm.advance``,
-which starts the units served elsewhere first (their ``do_step`` returns at once) and then
-steps the master's own; a sweep (``ParallelPlan``) asks every worker for the outputs of
-one stage before it reads the master's own units of that stage. So the vehicle's motion
-is known before the arms step (the sweep's order), and the arms then step together.
+which starts the units served elsewhere first (their ``do_step`` is one message per
+worker) and then steps the master's own. The exchange plan is a ``ParallelPlan``: the
+connection vector lives in shared memory, each process moves the values of its own units,
+and a sweep waits for the workers only where a connection crosses between processes. So
+the units upstream in the sweep (a hub whose motion the others need) are read before the
+units downstream step or are read, and those then run in every process at once.
 
 Faults. A unit's failure in a worker comes back as the ``UnitFailure`` it raised (unit,
 time, call, the unit's messages); a worker that dies (a crash in an FMU's native code)
@@ -101,7 +103,7 @@ class Plan:
 # (a new Python loading its FMUs: 2-8 s). So "auto" steps in parallel only when
 #   * the 1-min load average is below processors - 1 (a processor is idle for the worker),
 #   * every worker carries at least AUTO_MIN_VARIABLES variables (the per-step work of
-#     its units' slaves grows with their variables: the paper's 4 arms carry about 900),
+#     its units' slaves grows with their variables; see docs/master.md for the systems),
 #   * and the run has at least AUTO_MIN_STEPS macro steps (the start-up is paid once).
 AUTO_MIN_VARIABLES = 1500
 AUTO_MIN_STEPS = 2000
@@ -128,11 +130,11 @@ def _weight(c) -> int:
 def partition(system, n_workers: int) -> tuple[list[list[str]], int]:
     """Groups of components for ``n_workers`` worker processes, and the weight they carry.
 
-    The rule (generic: it knows nothing of vehicles and arms): the units joined to the
-    most others (the *hubs*: a vehicle, a reference generator) are taken out of the
+    The rule (generic: it knows nothing of what the units model): the units joined to the
+    most others (the *hubs*: a carrier body, a reference generator) are taken out of the
     connection graph, the most connected first, until no connected part carries more than
-    1 / (n_workers + 1) of the weight; the parts (an arm and its controller; an arm's links
-    and its controller) are then dealt, the heaviest first, to whichever of the master and
+    1 / (n_workers + 1) of the weight; the parts (a plant unit and its controller; a chain of
+    units and their controller) are then dealt, the heaviest first, to whichever of the master and
     the workers carries the least weight so far. The hubs and every unit that cannot run
     in a worker stay in the master."""
     comps = list(system.components)
