@@ -24,7 +24,6 @@ from __future__ import annotations
 import argparse
 import dataclasses
 import os
-import resource
 import statistics
 import sys
 import tempfile
@@ -77,30 +76,36 @@ def case(name: str, tmp: Path):
 
 
 class CpuClock:
-    """Observer: the master's CPU (process_time) and wall from the end of the first step."""
+    """Observer: the master's CPU (process_time) and its workers' (asked of them: one
+    message each way, twice a run) from the end of the first step to the end of the last."""
+
+    def __init__(self, n_steps: int):
+        self.n_steps = n_steps
+        self.w0 = self.w1 = 0.0
 
     def start(self, ex):
-        pass
+        self.workers = getattr(ex.plan, "workers", [])
 
     def observe(self, ex):
         if ex.k == 1:
+            self.w0 = sum(w.cpu_time() for w in self.workers)
             self.t0 = (time.perf_counter(), time.process_time())
-        self.t1 = (time.perf_counter(), time.process_time())
+        if ex.k == self.n_steps:
+            self.t1 = (time.perf_counter(), time.process_time())
+            self.w1 = sum(w.cpu_time() for w in self.workers)
 
 
 def one_run(sc, ss, mode: str) -> dict:
     from uvmms_cosim.scenario_run import run_scenario_cosim
 
-    children = resource.getrusage(resource.RUSAGE_CHILDREN)
-    clock = CpuClock()
+    steps = int(round((sc.stop_time - sc.start_time) / sc.step_size))
+    clock = CpuClock(steps)
     t = time.perf_counter()
     r = run_scenario_cosim(sc, system=ss, parallel=mode, progress=clock)
     wall = time.perf_counter() - t
-    ch = resource.getrusage(resource.RUSAGE_CHILDREN)
-    n = int(round((sc.stop_time - sc.start_time) / sc.step_size)) - 1
+    n = steps - 1
     return {"loop": r.info["step_loop_s"] / n, "wall": wall, "startup": r.info["startup_s"],
-            "master_cpu": (clock.t1[1] - clock.t0[1]) / n,
-            "worker_cpu_run": (ch.ru_utime + ch.ru_stime - children.ru_utime - children.ru_stime),
+            "master_cpu": (clock.t1[1] - clock.t0[1]) / n, "worker_cpu": (clock.w1 - clock.w0) / n,
             "data": r.data, "parallel": r.info["parallel"], "n": n}
 
 
@@ -125,7 +130,7 @@ def main(argv=None) -> int:
             ss = scenario_system(sc, approach=approach)
             run_scenario_cosim(dataclasses.replace(sc, stop_time=sc.start_time + 10 * sc.step_size), system=ss,
                                parallel="off")  # load the FMUs, numba's cache
-            runs = {"off": [], "on": []}
+            runs: dict[str, list] = {"off": [], "on": []}
             for i in range(a.pairs):
                 for mode in (("off", "on") if i % 2 == 0 else ("on", "off")):
                     runs[mode].append(one_run(sc, ss, mode))
@@ -137,14 +142,14 @@ def main(argv=None) -> int:
             med = statistics.median
             full_steps = int(round((sc_full.stop_time - sc_full.start_time) / sc_full.step_size))
             auto = choose(ss.system, "auto", n_steps=full_steps).describe()
-            cpu_on = med(y["master_cpu"] + y["worker_cpu_run"] / y["n"] for y in on)
+            cpu_on = med(y["master_cpu"] + y["worker_cpu"] for y in on)
             print(f"{name:12s} {len(ss.system.components):5d} {med(x['loop'] for x in off) * 1e3:11.2f} "
                   f"{med(y['loop'] for y in on) * 1e3:11.2f} "
                   f"{med(loop_r):7.2f} ({min(loop_r):.2f}-{max(loop_r):.2f})".ljust(0)
                   + f"    {med(wall_r):7.2f} ({min(wall_r):.2f}-{max(wall_r):.2f})"
                   f" {med(x['startup'] for x in off):8.2f} / {med(y['startup'] for y in on):5.2f}"
                   f"    {med(x['master_cpu'] for x in off) * 1e3:6.2f} | {med(y['master_cpu'] for y in on) * 1e3:5.2f}"
-                  f" + {med(y['worker_cpu_run'] / y['n'] for y in on) * 1e3:5.2f} = {cpu_on * 1e3:5.2f}"
+                  f" + {med(y['worker_cpu'] for y in on) * 1e3:5.2f} = {cpu_on * 1e3:5.2f}"
                   f" {str(same):>9s}  {auto}", flush=True)
     print(f"load average after: {' '.join(open('/proc/loadavg').read().split()[:3])}")
     return 0

@@ -4,22 +4,23 @@ A pythonfmu FMU runs its slave in Python and holds the interpreter lock for its 
 fmi2DoStep and fmi2Get/Set: threads in one process step them one after another (measured:
 a thread pool was slower than sequential stepping). So, as Ecos's proxy-fmu and
 libcosim's fmu-proxy do, a *group* of FMUs is moved into a worker process of its own
-(``multiprocessing``, started with 'spawn'; the worker loads them with fmpy through
-``orchestrator.fmi2``, exactly as the master would). In the master each of them is a
+(this Python started as a plain child process, joined by a socket pair; it loads them
+with fmpy through ``orchestrator.fmi2``, exactly as the master would). In the master each of them is a
 ``ProxyUnit``: the ``Unit`` protocol (``orchestrator.unit``), so the algorithms and the
 exchange plan see nothing new.
 
-The exchange. Every transfer of a proxy has a slot of float64 in a shared-memory block of
-its worker (``multiprocessing.shared_memory``; Integer, Enumeration and Boolean values are
-exact there, Strings travel in the messages). The master queues the calls it makes on a
-worker's units and sends them as one message over a pipe; the worker runs them in order
-and answers only the messages that ask for an answer:
+The exchange. The exchange plan's values move through shared memory without the master
+touching them (``ParallelPlan``: the connection vector is shared, each process moves its
+own units' values). Calls the master makes on a unit directly go to its worker as
+messages over a socket; the worker runs them in order and answers only the messages
+that ask for an answer:
 
-* ``set`` copies the values into the slot and queues the call (no message yet);
-* ``do_step`` queues the step and sends what is queued: the worker starts at once;
+* ``set`` copies the values into the transfer's slot of float64 in shared memory
+  (Integer, Enumeration and Boolean values are exact there; Strings travel in the
+  messages) and queues the call;
+* ``do_step`` queues the step; ``start`` sends what is queued: the worker starts at once;
 * ``get`` sends what is queued with a request for an answer and waits for it; the values
-  are then in the slot (``request`` / ``collect`` split it, so that the gets of one stage
-  of a sweep run in every worker at once: ``ParallelPlan``);
+  are then in the slot;
 * ``get_state`` / ``set_state`` / ``free_state``: the FMU state stays in the worker, under a
   number the master chose; the predictor-corrector rolls back through the proxy.
 
@@ -42,7 +43,7 @@ ends the run with ``unit '<name>' failed in <call> at t = ... s: its worker proc
 (pid ...) ended (exit code ...)``, the unit being the one the worker was running; the
 rows recorded so far are kept (``orchestrator.run``). The worker ignores SIGINT (the
 master takes Ctrl-C at a step boundary and closes its workers) and ends when the master's
-end of its pipe closes.
+end of its socket closes.
 
 Choosing (``choose``): ``parallel`` is ``"off"``, ``"on"`` or ``"auto"``; the grouping
 (``partition``) and the rule of ``auto`` are stated in their docstrings and in
@@ -105,7 +106,7 @@ class Plan:
 #   * every worker carries at least AUTO_MIN_VARIABLES variables (the per-step work of
 #     its units' slaves grows with their variables; see docs/master.md for the systems),
 #   * and the run has at least AUTO_MIN_STEPS macro steps (the start-up is paid once).
-AUTO_MIN_VARIABLES = 1500
+AUTO_MIN_VARIABLES = 1200
 AUTO_MIN_STEPS = 2000
 
 
@@ -135,8 +136,9 @@ def partition(system, n_workers: int) -> tuple[list[list[str]], int]:
     connection graph, the most connected first, until no connected part carries more than
     1 / (n_workers + 1) of the weight; the parts (a plant unit and its controller; a chain of
     units and their controller) are then dealt, the heaviest first, to whichever of the master and
-    the workers carries the least weight so far. The hubs and every unit that cannot run
-    in a worker stay in the master."""
+    the workers carries the least weight so far. The hubs, a part of one unit joined to a
+    hub (moved, it would add a crossing of the sweep for little work) and every unit that
+    cannot run in a worker stay in the master."""
     comps = list(system.components)
     ok = {c.name: _eligible(c) for c in comps}
     w = {c.name: (_weight(c) if ok[c.name] else 1) for c in comps}
@@ -157,7 +159,7 @@ def partition(system, n_workers: int) -> tuple[list[list[str]], int]:
     order = {c.name: i for i, c in enumerate(comps)}
     for p in sorted(parts, key=lambda p: (-sum(w[n] for n in p), min(order[n] for n in p))):
         pw = sum(w[n] for n in p)
-        if not all(ok[n] for n in p):
+        if not all(ok[n] for n in p) or (len(p) == 1 and nbr[p[0]] & set(hubs)):
             loads[0] += pw
             continue
         g = min(range(n_workers + 1), key=lambda i: loads[i])
@@ -393,6 +395,12 @@ class Worker:
                                 reason=f"its worker process (pid {self.proc.pid}) ended ({how})")
         raise self.dead
 
+    def cpu_time(self) -> float:
+        """The worker process's CPU time (s), asked (one message each way)."""
+        self.queue.append(("cpu",))
+        self.sync()
+        return self.strings.pop("cpu")
+
     def unit_closed(self) -> None:
         self.open_units -= 1
         if self.open_units == 0:
@@ -592,11 +600,12 @@ class ParallelPlan(ExchangePlan):
         self._segs = {"sweep": self._segments(self.stages), "coupled": self._segments(self.coupled_stages),
                       "outputs": self._segments([(self.all_gets, [])]), "inputs": self._segments([([], self.all_sets)])}
         self._local_rates = [p for p in self.rate_ports if not isinstance(p.unit, ProxyUnit)]
+        self._tails()
         for w in self.workers:
             plans = {k: [seg["remote"].get(id(w), []) for seg in segs] for k, segs in self._segs.items()}
             rates = [_port_op("r", p) for p in self.rate_ports if isinstance(p.unit, ProxyUnit) and p.unit.worker is w]
             w.queue.append(("exchange", name, n, plans, rates))
-            w.has_rates = bool(rates)
+            w.has_rates, w.rates_at = bool(rates), 0
 
     def _group(self, unit_name: str):
         u = self.units[self.index[unit_name]]
@@ -635,10 +644,50 @@ class ParallelPlan(ExchangePlan):
         else:
             seg["local"].append((op == "g", p))
 
+    def _tails(self) -> None:
+        """With one worker, the last segment of an exchange that only sets inputs is sent
+        without waiting for its answer (nothing is read from it). The worker still reads
+        ``cv`` there, so a later segment whose master-side gets write what it reads waits
+        for it first (``_conflict``)."""
+        self._tail = None  # (worker, message, kind) of a tail not known to be done
+        self._conflict: dict = {}
+        if len(self.workers) != 1:
+            return
+        reads, writes = {}, {}
+        for kind, segs in self._segs.items():
+            writes[kind] = [{int(c) for is_get, p in sg["local"] if is_get for c in p.conns} for sg in segs]
+            last = segs[-1] if segs else None
+            if last and not any(is_get for is_get, _ in last["local"]) and \
+                    not any(op[0] == "g" for ops in last["remote"].values() for op in ops):
+                last["tail"] = True
+                reads[kind] = {int(c) for p in self._tail_ports(last) for c in np.arange(len(self.cv))[p]}
+        for tk, r in reads.items():
+            for kind, ws in writes.items():
+                for k, w in enumerate(ws):
+                    self._conflict[(tk, kind, k)] = bool(r & w)
+
+    @staticmethod
+    def _tail_ports(seg):
+        """The connection indices (slices or arrays) the worker's sets of ``seg`` read."""
+        return [op[3] for ops in seg["remote"].values() for op in ops]
+
     def _run(self, kind: str) -> None:
-        for k, seg in enumerate(self._segs[kind]):
-            workers = seg["workers"].values()
-            asked = [(w, w.run(kind, k)) for w in workers]
+        segs = self._segs[kind]
+        for k, seg in enumerate(segs):
+            if self._tail is not None:
+                w, n, tk = self._tail
+                if w.done >= n:
+                    self._tail = None
+                elif self._conflict.get((tk, kind, k), True):
+                    w.wait(n)
+                    self._tail = None
+            if seg.get("tail"):
+                for w in seg["workers"].values():
+                    w.queue.append(("run", kind, k))
+                    self._tail = (w, w.flush(False), kind)
+                asked = ()
+            else:
+                asked = [(w, w.run(kind, k)) for w in seg["workers"].values()]
             for is_get, p in seg["local"]:
                 if is_get:
                     p.get()
@@ -661,13 +710,13 @@ class ParallelPlan(ExchangePlan):
 
     def set_rates(self, rates: np.ndarray) -> None:
         for w in self.workers:
-            if w.has_rates:
-                if w.done < w.sent:
-                    w.sync()  # (the worker read the slopes of the last call before they are written again)
+            if w.has_rates and w.done < w.rates_at:
+                w.wait(w.rates_at)  # (the worker read the slopes of the last call before they are written again)
         self.rs[:] = rates
         for w in self.workers:
             if w.has_rates:
                 w.queue.append(("rates",))
+                w.rates_at = w.sent + 1
         for p in self._local_rates:
             np.take(rates, p.conns, out=p.transfer.values)
             p.unit.set(p.transfer)
@@ -858,6 +907,10 @@ def _run_op(op, units, trans, states, blocks, arrays, header, strings, open_fmu,
         u = units.pop(op[1], None)
         if u is not None:
             u.close()
+    elif kind == "cpu":
+        import time
+
+        strings["cpu"] = time.process_time()
     elif kind == "exit":
         return False
     else:
