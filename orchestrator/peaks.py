@@ -17,6 +17,7 @@ from __future__ import annotations
 import numpy as np
 
 from .recording import by_component, transfers_of
+from .unit import get_all
 
 AT_BOUND_RTOL = 1e-9  # a value within this fraction of its bound is at the bound (saturated)
 
@@ -92,7 +93,7 @@ class PeakObserver:
         v = self._v
         v[self.from_cv] = ex.cv[self.cv_idx]
         if self.transfers:
-            v[self.from_get] = np.concatenate([u.get(tr) for u, tr in self.transfers])
+            v[self.from_get] = np.concatenate(get_all(self.transfers))
         a = np.abs(v)
         new = a > self.peak
         self.peak[new] = a[new]

@@ -9,6 +9,7 @@ from pathlib import Path
 import numpy as np
 
 from .observer import Observer
+from .unit import get_all
 from .unit import transfers as unit_transfers
 
 
@@ -72,7 +73,7 @@ class SignalRecorder(Observer):
     def observe(self, ex) -> None:
         if ex.k % self.every:
             return
-        vals = np.concatenate([u.get(tr) for u, tr in self.transfers]) if self.transfers else np.zeros(0)
+        vals = np.concatenate(get_all(self.transfers)) if self.transfers else np.zeros(0)
         self.recorder.record(ex.time, vals if self.perm is None else vals[self.perm])
 
     def close(self):

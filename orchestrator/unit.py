@@ -148,3 +148,16 @@ def transfers(unit, names: Sequence[str]) -> list:
     for n in names:
         by_type.setdefault(type_of(unit, n), []).append(n)
     return [unit.transfer(ns) for ns in by_type.values()]
+
+
+def get_all(pairs) -> list:
+    """The values of every (unit, transfer) in ``pairs``, in order (what an observer reads
+    at once). A unit that can be asked ahead (``request`` and ``collect``: a proxy of
+    ``orchestrator.parallel``) is asked before any is read, so that one message per worker
+    process serves all of its units."""
+    ahead = [(u, t) for u, t in pairs if hasattr(u, "request")]
+    if not ahead:
+        return [u.get(t) for u, t in pairs]
+    for u, t in ahead:
+        u.request(t)
+    return [u.collect(t) if hasattr(u, "request") else u.get(t) for u, t in pairs]
