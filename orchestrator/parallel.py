@@ -12,7 +12,8 @@ exchange plan see nothing new.
 The exchange. The exchange plan's values move through shared memory without the master
 touching them (``ParallelPlan``: the connection vector is shared, each process moves its
 own units' values). Calls the master makes on a unit directly go to its worker as
-messages over a socket; the worker runs them in order and answers only the messages
+messages over a socket (plain pickles: multiprocessing's own pickler copies its reducer
+table on every message); the worker runs them in order and answers only the messages
 that ask for an answer:
 
 * ``set`` copies the values into the transfer's slot of float64 in shared memory
@@ -54,6 +55,7 @@ from __future__ import annotations
 
 import multiprocessing
 import os
+import pickle
 import signal
 import socket
 import subprocess
@@ -137,8 +139,8 @@ def partition(system, n_workers: int) -> tuple[list[list[str]], int]:
     1 / (n_workers + 1) of the weight; the parts (a plant unit and its controller; a chain of
     units and their controller) are then dealt, the heaviest first, to whichever of the master and
     the workers carries the least weight so far. The hubs, a part of one unit joined to a
-    hub (moved, it would add a crossing of the sweep for little work) and every unit that
-    cannot run in a worker stay in the master."""
+    hub and lighter than the mean unit (moved, it would add a crossing of the sweep for
+    little work) and every unit that cannot run in a worker stay in the master."""
     comps = list(system.components)
     ok = {c.name: _eligible(c) for c in comps}
     w = {c.name: (_weight(c) if ok[c.name] else 1) for c in comps}
@@ -159,7 +161,8 @@ def partition(system, n_workers: int) -> tuple[list[list[str]], int]:
     order = {c.name: i for i, c in enumerate(comps)}
     for p in sorted(parts, key=lambda p: (-sum(w[n] for n in p), min(order[n] for n in p))):
         pw = sum(w[n] for n in p)
-        if not all(ok[n] for n in p) or (len(p) == 1 and nbr[p[0]] & set(hubs)):
+        light = len(p) == 1 and nbr[p[0]] & set(hubs) and pw < total / len(comps)
+        if not all(ok[n] for n in p) or light:
             loads[0] += pw
             continue
         g = min(range(n_workers + 1), key=lambda i: loads[i])
@@ -345,7 +348,7 @@ class Worker:
             raise self.dead
         batch, self.queue = self.queue, []
         try:
-            self.conn.send((batch, answer))
+            self.conn.send_bytes(pickle.dumps((batch, answer), -1))
         except (BrokenPipeError, ConnectionResetError, OSError):
             self._died("send")
         self.sent += 1
@@ -361,7 +364,7 @@ class Worker:
             if not self.asked or self.asked[-1] < n:
                 self.flush(True)
             try:
-                answer = self.conn.recv()
+                answer = pickle.loads(self.conn.recv_bytes())
             except (EOFError, ConnectionResetError, OSError):
                 self._died("recv")
             self.done = self.asked.popleft()
@@ -781,7 +784,7 @@ def _serve(conn, first_block: str) -> None:
     try:
         while running:
             try:
-                batch, answer = conn.recv()
+                batch, answer = pickle.loads(conn.recv_bytes())
             except (EOFError, OSError):
                 break
             strings = {}
@@ -797,7 +800,7 @@ def _serve(conn, first_block: str) -> None:
                     if op[0] in ("start", "transfer") or u is None:
                         failure_now = ("error", type(exc).__name__, str(exc))
                         if answer:
-                            conn.send(failure_now)
+                            conn.send_bytes(pickle.dumps(failure_now, -1))
                             answer = False
                         continue
                     failure = ("unit", u.name, u.time, op[0], list(getattr(u, "messages", [])),
@@ -805,7 +808,8 @@ def _serve(conn, first_block: str) -> None:
                 if not running:
                     break
             if answer:
-                conn.send(failure if failure is not None else (None if not strings else ("strings", strings)))
+                reply = failure if failure is not None else (None if not strings else ("strings", strings))
+                conn.send_bytes(pickle.dumps(reply, -1))
     finally:
         for u in units.values():
             try:
