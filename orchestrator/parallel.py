@@ -138,11 +138,18 @@ def partition(system, n_workers: int) -> tuple[list[list[str]], int]:
     connection graph, the most connected first, until no connected part carries more than
     1 / (n_workers + 1) of the weight; the parts (a plant unit and its controller; a chain of
     units and their controller) are then dealt, the heaviest first, to whichever of the master and
-    the workers carries the least weight so far. The hubs, a part of one unit joined to a
+    the workers carries the least weight so far. The hubs, the units joined by a String
+    connection (a String does not cross processes), a part of one unit joined to a
     hub and lighter than the mean unit (moved, it would add a crossing of the sweep for
     little work) and every unit that cannot run in a worker stay in the master."""
+    from .system import component_variables
+
     comps = list(system.components)
     ok = {c.name: _eligible(c) for c in comps}
+    by_name = {c.name: c for c in comps}
+    for con in system.connections:  # String values do not cross processes: both ends stay
+        if component_variables(by_name[con.src])[con.src_var].type == "String":
+            ok[con.src] = ok[con.dst] = False
     w = {c.name: (_weight(c) if ok[c.name] else 1) for c in comps}
     nbr: dict[str, set] = {c.name: set() for c in comps}
     for con in system.connections:
