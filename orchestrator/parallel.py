@@ -104,7 +104,8 @@ class Plan:
 # messages of the exchange (about 4 answered messages per sweep, each a wake-up of the
 # other process: 20-50 us on an idle machine, about 1 ms on a loaded one) and its start-up
 # (a new Python loading its FMUs: 2-8 s). So "auto" steps in parallel only when
-#   * the 1-min load average is below processors - 1 (a processor is idle for the worker),
+#   * the 1-min load average is below processors - 0.5 (it counts this process: about 1
+#     while a run goes; so a processor is idle for the worker),
 #   * every worker carries at least AUTO_MIN_VARIABLES variables (the per-step work of
 #     its units' slaves grows with their variables; see docs/master.md for the systems),
 #   * and the run has at least AUTO_MIN_STEPS macro steps (the start-up is paid once).
@@ -230,8 +231,8 @@ def choose(system, mode: str = "off", *, n_steps: int | None = None, workers: in
     if cpus < 2:
         return Plan(mode, reason="auto: sequential, one processor")
     load = os.getloadavg()[0] if hasattr(os, "getloadavg") else 0.0
-    if load >= cpus - 1:
-        return Plan(mode, reason=f"auto: sequential, load average {load:.1f} >= {cpus - 1} "
+    if load >= cpus - 0.5:  # (the load average counts this process, about 1 while it runs)
+        return Plan(mode, reason=f"auto: sequential, load average {load:.1f} >= {cpus - 0.5:g} "
                                  f"(no idle processor for a worker on this {cpus}-processor machine)")
     if per_worker < AUTO_MIN_VARIABLES:
         return Plan(mode, reason=f"auto: sequential, {per_worker:.0f} variables per worker < {AUTO_MIN_VARIABLES}")
