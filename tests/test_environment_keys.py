@@ -50,7 +50,7 @@ CASES = [
     (_t(drag={"normal": -1.2}), "tether.drag.normal", "expected a number >= 0"),
     (_t(drag={"lift": 1.0}), "tether.drag.lift", "unknown key"),
     (_t(added_mass=[1, 0]), "tether.added_mass", "expected a mapping"),
-    (_t(substep=0.01), "tether.substep", "exceeds the stability limit"),
+    (_t(substep=0.01), "tether.substep", "exceeds the accuracy limit"),
     (_t(anchor={"velocity": [0, 0, 0]}), "tether.anchor.position", "missing required key"),
     (_t(anchor={"position": [0, 0]}), "tether.anchor.position", "expected 3 finite numbers (m)"),
     (_t(attachment={"frame": "alpha_link9", "position": [0, 0, 0]}), "tether.attachment.frame",

@@ -118,9 +118,12 @@ def test_longitudinal_pulse_travels_at_the_axial_wave_speed():
     assert abs(c / m.wave_speed - 1) < 0.02  # measured 0.994
 
 
-def _swinging(substep):
+def _swinging(**kw):
+    """A 20 m cable of 20 segments between two fixed ends 15 m apart, at rest in its static
+    shape, then given a sideways swing and an axial motion: the model's defaults (no axial
+    damping, the default substep, added mass C_an = 1) but for ``kw``."""
     m = tt.TetherModel(length=20.0, n_segments=20, EA=2.0e3, mass_per_length=0.5, volume_per_length=2.0e-4,
-                       diameter=0.02, damping=0.0, Cdn=0.0, Cdt=0.0, Can=0.5, Cat=0.5, substep=substep)
+                       diameter=0.02, **kw)
     x = tt.static_shape(m, [0, 0, 0], [15.0, 0, 0])
     d = tt.create_data(m, x)
     e_rest = tt.energy(m, d)
@@ -131,11 +134,15 @@ def _swinging(substep):
 
 
 def test_energy_is_conserved_without_damping_and_drag():
-    """No axial damping, no drag, isotropic added mass (a constant mass matrix): over 20 s
-    the mechanical energy of the motion (above the resting cable's) stays within 1e-6 of
-    its start. Leapfrog's energy error is bounded (no drift) and O(dt^2): 2.5e-4 s substeps
-    (a sixteenth of the default) for the 1e-6."""
-    m, d, e_rest = _swinging(2.5e-4)
+    """The model's defaults (no axial damping, the default substep l0 / (2 sqrt(EA / mu)),
+    here 7.9 ms) with no drag and a constant mass matrix (the added mass isotropic,
+    C_at = C_an = 1: with the default C_at = 0 the Morison model M(x) a = F itself does not
+    conserve energy, docs/environment.md): over 20 s the mechanical energy of the motion
+    (above the resting cable's) stays within 1e-6 of its start. The discrete-gradient
+    midpoint scheme keeps it to Newton's tolerance (measured 9.6e-14; through slack segments
+    6.5e-13 J)."""
+    m, d, e_rest = _swinging(Cdn=0.0, Cdt=0.0, Cat=1.0)
+    assert m.damping == 0.0 and m.substep == 0.0 and m.Can == 1.0  # the defaults
     e0 = tt.energy(m, d)
     es = []
     for _ in range(200):
@@ -145,11 +152,20 @@ def test_energy_is_conserved_without_damping_and_drag():
     drift = np.max(np.abs(np.array(es) - e0)) / (e0 - e_rest)
     assert drift < 1e-6
     assert np.max(d.T) > 0 and np.min(d.T) >= 0
+    slack = tt.create_data(m, tt.static_shape(m, [0, 0, 0], [15.0, 0, 0]))  # and through slack segments:
+    slack.v[:, 0] = 1.5 * np.sin(2 * np.pi * np.linspace(0, 1, 21))  # a hard axial shake
+    e0, e_rest = tt.energy(m, slack), e_rest
+    seen = 0
+    for _ in range(20):
+        tt.advance(m, slack, 0.1, anchor=[0, 0, 0], anchor_velocity=[0, 0, 0], attachment=[15.0, 0, 0],
+                   attachment_velocity=[0, 0, 0], v_f=[0, 0, 0])
+        seen += int(np.sum(np.linalg.norm(np.diff(slack.x, axis=0), axis=1) < m.l0))
+        assert abs(tt.energy(m, slack) - e0) / (e0 - e_rest) < 1e-6
+    assert seen > 0
 
 
 def test_damping_and_drag_remove_energy():
-    m, d, _ = _swinging(0.0)
-    m = tt.TetherModel(**{**m.__dict__, "damping": 5.0, "Cdn": 1.2, "Cdt": 0.01})
+    m, d, _ = _swinging(damping=5.0, Cdn=1.2, Cdt=0.01)
     e = [tt.energy(m, d)]
     for _ in range(50):
         tt.advance(m, d, 0.02, anchor=[0, 0, 0], anchor_velocity=[0, 0, 0], attachment=[15.0, 0, 0],

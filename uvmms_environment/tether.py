@@ -23,9 +23,13 @@ Goupee's MoorDyn (Ocean Eng. 2015), with OrcaFlex's names for the terms:
 One implementation serves the tether FMU (``fmus/environment/tether.py``), the monolithic
 reference (``uvmms_control.environment_step``) and the tests. The model (``TetherModel``,
 frozen, validated once) is apart from the state (``TetherData``: node positions and
-velocities). The integrator is explicit leapfrog (kick-drift-kick, symplectic for the
-conservative part) with a fixed substep below the axial wave's stability limit l0 / c,
-c = sqrt(EA / mu).
+velocities). The integrator is the discrete-gradient midpoint scheme of Gonzalez
+("Time integration and discrete Hamiltonian systems", J. Nonlinear Sci. 6, 1996; the
+axial springs' force from the difference of their energy, the other forces at the
+midpoint), solved by Newton's method with a block-tridiagonal Jacobian: the elastic and
+gravity-buoyancy energy of the undamped, drag-free cable with a constant mass matrix is
+kept exactly at any substep. The default substep is chosen for accuracy, half of
+``substep_limit``: l0 / (2 c), c = sqrt(EA / mu).
 
 The flow enters as one velocity (3,) per node (``v_f`` of shape (N+1, 3), or (3,) for a
 uniform current) and optionally one acceleration per node (``a_f``, same shapes; None: no
@@ -59,7 +63,7 @@ class TetherModel:
     Cat: float = 0.0  # tangential added-mass coefficient
     fluid_density: float = 1000.0  # kg/m^3
     gravity: float = 9.81  # m/s^2
-    substep: float = 0.0  # s, integration substep; 0: 0.5 * the stability limit (``stable_substep``)
+    substep: float = 0.0  # s, integration substep; 0: the accuracy default, half ``substep_limit``
 
     @property
     def l0(self) -> float:
@@ -75,17 +79,21 @@ class TetherModel:
         """w = (mu - rho A) g (N/m), positive when the cable sinks."""
         return (self.mass_per_length - self.fluid_density * self.volume_per_length) * self.gravity
 
-    def stable_substep(self) -> float:
-        """The largest stable leapfrog substep (s): the highest axial mode of the chain has
-        omega = 2 sqrt(k / m) = 2 c / l0 (k = EA / l0, m = mu l0) and leapfrog needs
-        omega dt < 2; the axial damping's rate 4 c_d / (mu l0^2) bounds it too."""
+    def substep_limit(self) -> float:
+        """The largest substep (s) the model accepts: the highest axial mode of the chain has
+        omega = 2 sqrt(k / m) = 2 c / l0 (k = EA / l0, m = mu l0) and needs omega h <= 2 (at
+        most pi substeps per period; the midpoint scheme is stable at any h, the limit is
+        one of accuracy), the axial damping's rate 4 c_d / (mu l0^2) of that mode the same.
+        The default substep is half of it: omega h = 1, so the scheme's frequency of the
+        highest mode is 2 atan(omega h / 2) / h, 7 % low, and of a mode at a fifth of it
+        (omega h)^2 / 12 = 0.3 % low; the damping's decay of that mode is resolved alike."""
         dt = self.l0 / self.wave_speed
         if self.damping > 0:
             dt = min(dt, self.mass_per_length * self.l0 ** 2 / (2.0 * self.damping))
         return dt
 
     def dt(self) -> float:
-        return self.substep if self.substep > 0 else 0.5 * self.stable_substep()
+        return self.substep if self.substep > 0 else 0.5 * self.substep_limit()
 
     def validate(self) -> list[tuple[str, str]]:
         p = []
@@ -99,9 +107,9 @@ class TetherModel:
                 p.append((name, f"expected a number >= 0, got {v!r}"))
         if not (isinstance(self.n_segments, int) and not isinstance(self.n_segments, bool) and self.n_segments >= 1):
             p.append(("segments", f"expected a whole number >= 1, got {self.n_segments!r}"))
-        if not p and self.substep > self.stable_substep():
-            p.append(("substep", f"{self.substep:g} s exceeds the stability limit {self.stable_substep():.3g} s "
-                                 "(l0 / sqrt(EA / mu))"))
+        if not p and self.substep > self.substep_limit():
+            p.append(("substep", f"{self.substep:g} s exceeds the accuracy limit {self.substep_limit():.3g} s "
+                                 "(l0 / sqrt(EA / mu): pi substeps per period of the highest axial mode)"))
         return p
 
     def params(self) -> np.ndarray:
@@ -218,26 +226,278 @@ def _forces(x, v, vf, af, inertia, prm, f, a, T):
 
 
 @njit
+def _inv3(A, out):
+    """out = A^-1 (3x3, general) by cofactors."""
+    c00 = A[1, 1] * A[2, 2] - A[1, 2] * A[2, 1]
+    c01 = A[1, 2] * A[2, 0] - A[1, 0] * A[2, 2]
+    c02 = A[1, 0] * A[2, 1] - A[1, 1] * A[2, 0]
+    det = A[0, 0] * c00 + A[0, 1] * c01 + A[0, 2] * c02
+    out[0, 0] = c00 / det
+    out[1, 0] = c01 / det
+    out[2, 0] = c02 / det
+    out[0, 1] = (A[0, 2] * A[2, 1] - A[0, 1] * A[2, 2]) / det
+    out[1, 1] = (A[0, 0] * A[2, 2] - A[0, 2] * A[2, 0]) / det
+    out[2, 1] = (A[0, 1] * A[2, 0] - A[0, 0] * A[2, 1]) / det
+    out[0, 2] = (A[0, 1] * A[1, 2] - A[0, 2] * A[1, 1]) / det
+    out[1, 2] = (A[0, 2] * A[1, 0] - A[0, 0] * A[1, 2]) / det
+    out[2, 2] = (A[0, 0] * A[1, 1] - A[0, 1] * A[1, 0]) / det
+
+
+@njit
+def _block_thomas(Dg, Lo, Up, r, out, Cp, dp):
+    """Solve the block-tridiagonal system (nf blocks of 3x3: diagonal Dg, below Lo (block
+    i couples node i to i-1), above Up) for r (nf, 3) into out; Cp, dp workspaces."""
+    nf = r.shape[0]
+    S = np.empty((3, 3))
+    Si = np.empty((3, 3))
+    w = np.empty(3)
+    for i in range(nf):
+        for a in range(3):
+            w[a] = r[i, a]
+            for b in range(3):
+                S[a, b] = Dg[i, a, b]
+        if i > 0:
+            for a in range(3):
+                for b in range(3):
+                    s = 0.0
+                    for c in range(3):
+                        s += Lo[i, a, c] * Cp[i - 1, c, b]
+                    S[a, b] -= s
+                s = 0.0
+                for c in range(3):
+                    s += Lo[i, a, c] * dp[i - 1, c]
+                w[a] -= s
+        _inv3(S, Si)
+        for a in range(3):
+            s = 0.0
+            for c in range(3):
+                s += Si[a, c] * w[c]
+            dp[i, a] = s
+            if i < nf - 1:
+                for b in range(3):
+                    s = 0.0
+                    for c in range(3):
+                        s += Si[a, c] * Up[i, c, b]
+                    Cp[i, a, b] = s
+    for a in range(3):
+        out[nf - 1, a] = dp[nf - 1, a]
+    for i in range(nf - 2, -1, -1):
+        for a in range(3):
+            s = 0.0
+            for c in range(3):
+                s += Cp[i, a, c] * out[i + 1, c]
+            out[i, a] = dp[i, a] - s
+
+
+@njit
+def _dg_residual(x0, v0, x1, v1, vf, af, inertia, prm, h, R, Dg, Lo, Up, jac):
+    """The discrete-gradient midpoint step's residual R (nf, 3) of the free nodes,
+    R_i = M_i (v1_i - v0_i) - h F_i, and (``jac``) its Jacobian in v1 (blocks Dg, Lo, Up)."""
+    l0, EA, cd, mu, A, d, Cdn, Cdt, Can, Cat, rho, g = (prm[0], prm[1], prm[2], prm[3], prm[4], prm[5],
+                                                        prm[6], prm[7], prm[8], prm[9], prm[10], prm[11])
+    n = x0.shape[0]
+    nf = n - 2
+    half_w = 0.5 * (mu - rho * A) * l0 * g
+    half_m = 0.5 * mu * l0
+    am = 0.5 * rho * math.pi * d * d * 0.25 * l0
+    an, at = am * Can, am * Cat
+    da = at - an
+    k_e = EA / l0
+    for i in range(nf):
+        R[i, 0] = 0.0
+        R[i, 1] = 0.0
+        R[i, 2] = -h * 2.0 * half_w
+        for a in range(3):
+            for b in range(3):
+                Dg[i, a, b] = 0.0
+                Lo[i, a, b] = 0.0
+                Up[i, a, b] = 0.0
+    e = np.empty(3)
+    t1 = np.empty(3)
+    tm = np.empty(3)
+    dv = np.empty(3)
+    P = np.empty(3)  # the segment's force on node j (minus it on node j + 1)
+    B = np.empty((3, 3))  # d P / d v1_{j+1} (= - d P / d v1_j)
+    Dd = np.empty((3, 3))  # d (node share of the drag) / d v1 of either node
+    Ms = np.empty((3, 3))  # the segment's half of a node's mass matrix
+    fo = np.empty(3)  # the segment's other forces on each node (drag, fluid inertia)
+    nv = np.empty(3)
+    for j in range(n - 1):
+        l0s = 0.0
+        l1s = 0.0
+        for c in range(3):
+            a0 = x0[j + 1, c] - x0[j, c]
+            a1 = x1[j + 1, c] - x1[j, c]
+            e[c] = a0 + a1
+            t1[c] = a1
+            l0s += a0 * a0
+            l1s += a1 * a1
+            dv[c] = 0.5 * (v0[j + 1, c] + v1[j + 1, c] - v0[j, c] - v1[j, c])
+        la = math.sqrt(l0s)
+        lb = math.sqrt(l1s)
+        ls = la + lb
+        for c in range(3):
+            e[c] /= ls  # e = (d0 + d1) / (l0 + l1): e . (d1 - d0) = l1 - l0 exactly
+            t1[c] /= lb
+        # the elastic tension's discrete gradient (U(l1) - U(l0)) / (l1 - l0), U = EA/(2 l0) max(l - l0, 0)^2
+        if la > l0 and lb > l0:
+            Te = k_e * (0.5 * ls - l0)
+            gT = 0.5 * k_e
+        elif la <= l0 and lb <= l0:
+            Te = 0.0
+            gT = 0.0
+        else:
+            sa = la - l0 if la > l0 else 0.0
+            sb = lb - l0 if lb > l0 else 0.0
+            dl = lb - la
+            Te = 0.5 * k_e * (sb * sb - sa * sa) / dl
+            gT = (k_e * sb - Te) / dl
+        ten = Te
+        damped = False
+        if Te > 0.0 and cd > 0.0:  # axial damping on the midpoint strain rate e . (v_{j+1} - v_j) / l0
+            ten = Te + cd * (e[0] * dv[0] + e[1] * dv[1] + e[2] * dv[2]) / l0
+            if ten < 0.0:
+                ten = 0.0
+            else:
+                damped = True
+        for c in range(3):
+            P[c] = ten * e[c]
+        en = math.sqrt(e[0] * e[0] + e[1] * e[1] + e[2] * e[2])
+        for c in range(3):
+            tm[c] = e[c] / en
+        # Morison drag at the midpoint, half to each node
+        rx = 0.5 * (vf[j, 0] + vf[j + 1, 0]) - 0.25 * (v0[j, 0] + v1[j, 0] + v0[j + 1, 0] + v1[j + 1, 0])
+        ry = 0.5 * (vf[j, 1] + vf[j + 1, 1]) - 0.25 * (v0[j, 1] + v1[j, 1] + v0[j + 1, 1] + v1[j + 1, 1])
+        rz = 0.5 * (vf[j, 2] + vf[j + 1, 2]) - 0.25 * (v0[j, 2] + v1[j, 2] + v0[j + 1, 2] + v1[j + 1, 2])
+        vt = rx * tm[0] + ry * tm[1] + rz * tm[2]
+        nx, ny, nz = rx - vt * tm[0], ry - vt * tm[1], rz - vt * tm[2]
+        vn = math.sqrt(nx * nx + ny * ny + nz * nz)
+        lm = 0.5 * ls
+        kn = 0.25 * rho * d * lm * Cdn * vn
+        kt = 0.25 * rho * d * lm * math.pi * Cdt * abs(vt)
+        fd0 = kn * nx + kt * vt * tm[0]
+        fd1 = kn * ny + kt * vt * tm[1]
+        fd2 = kn * nz + kt * vt * tm[2]
+        gx = gy = gz = 0.0
+        if inertia:  # Morison inertia (rho A l0 I + m_a) a_f, half to each node
+            ax = 0.5 * (af[j, 0] + af[j + 1, 0])
+            ay = 0.5 * (af[j, 1] + af[j + 1, 1])
+            az = 0.5 * (af[j, 2] + af[j + 1, 2])
+            at_ = ax * tm[0] + ay * tm[1] + az * tm[2]
+            fk = 0.5 * rho * A * l0
+            gx = fk * ax + an * (ax - at_ * tm[0]) + at * at_ * tm[0]
+            gy = fk * ay + an * (ay - at_ * tm[1]) + at * at_ * tm[1]
+            gz = fk * az + an * (az - at_ * tm[2]) + at * at_ * tm[2]
+        fo[0], fo[1], fo[2] = fd0 + gx, fd1 + gy, fd2 + gz
+        # the node mass matrices (mass and added mass about the midpoint tangent) times v1 - v0
+        for a in range(3):
+            for b in range(3):
+                Ms[a, b] = da * tm[a] * tm[b]
+            Ms[a, a] += half_m + an
+        for k in (j, j + 1):
+            if 1 <= k <= n - 2:
+                i = k - 1
+                sg = 1.0 if k == j else -1.0
+                w0, w1, w2 = v1[k, 0] - v0[k, 0], v1[k, 1] - v0[k, 1], v1[k, 2] - v0[k, 2]
+                for a in range(3):
+                    R[i, a] += Ms[a, 0] * w0 + Ms[a, 1] * w1 + Ms[a, 2] * w2 - h * (sg * P[a] + fo[a])
+                    if jac:
+                        for b in range(3):
+                            Dg[i, a, b] += Ms[a, b]
+        if not jac:
+            continue
+        # B = d P / d v1_{j+1} = (h/2) d(T_e e)/d d1 + damping, d(T_e e)/d d1 = e gT t1^T + T_e (I - e t1^T) / (l0 + l1)
+        for a in range(3):
+            for b in range(3):
+                B[a, b] = 0.5 * h * (e[a] * gT * t1[b] + Te * (((1.0 if a == b else 0.0) - e[a] * t1[b]) / ls))
+                if damped:
+                    B[a, b] += 0.5 * cd / l0 * e[a] * e[b]
+        # the drag's derivative: a node's half of the drag by v_r is kn (P_n + n n^T / vn^2) + 2 kt t t^T; v_r by v1: -1/4
+        nv[0], nv[1], nv[2] = nx, ny, nz
+        iv2 = 1.0 / (vn * vn) if vn > 0.0 else 0.0
+        for a in range(3):
+            for b in range(3):
+                q = ((1.0 if a == b else 0.0) - tm[a] * tm[b]) + nv[a] * nv[b] * iv2
+                Dd[a, b] = -0.25 * (kn * q + 2.0 * kt * tm[a] * tm[b])
+        ia, ib = j - 1, j  # rows of nodes j and j + 1 (free when 0 <= row < nf)
+        for a in range(3):
+            for b in range(3):
+                if 0 <= ia < nf:  # node j: R_j -= h (P + drag): dP/dv1_j = -B, dP/dv1_{j+1} = B
+                    Dg[ia, a, b] += h * B[a, b] - h * Dd[a, b]
+                    if ib < nf:
+                        Up[ia, a, b] += -h * B[a, b] - h * Dd[a, b]
+                if 0 <= ib < nf:  # node j + 1: R_{j+1} -= h (-P + drag)
+                    Dg[ib, a, b] += h * B[a, b] - h * Dd[a, b]
+                    if ia >= 0:
+                        Lo[ib, a, b] += -h * B[a, b] - h * Dd[a, b]
+
+
+@njit
 def _advance(x, v, a, f, T, vf, af, inertia, prm, p0, v0, pN, vN, h, n_sub):
-    """n_sub leapfrog substeps of length h (kick-drift-kick); node 0 moves from p0 at v0,
-    node N from pN at vN (linear over the interval). Ends with x, v, a, f, T at the end."""
+    """n_sub steps of length h of the discrete-gradient midpoint scheme (Gonzalez 1996):
+    x1 = x0 + h (v0 + v1) / 2, M (v1 - v0) = h F, F with the axial springs' discrete
+    gradient (so the elastic and gravity-buoyancy energy is exact) and the other forces at
+    the midpoint; solved for v1 by Newton's method (block-tridiagonal Jacobian). Node 0 moves
+    from p0 at v0, node N from pN at vN (linear over the interval). Ends with x, v, a, f, T
+    at the end (a: the last step's mean acceleration of the free nodes)."""
     n = x.shape[0]
+    nf = n - 2
     for c in range(3):
         x[0, c], v[0, c], x[n - 1, c], v[n - 1, c] = p0[c], v0[c], pN[c], vN[c]
-    _forces(x, v, vf, af, inertia, prm, f, a, T)
-    for s in range(n_sub):
-        tau = (s + 1) * h
-        for i in range(1, n - 1):
+    if nf > 0:
+        xo = x.copy()
+        vo = v.copy()
+        R = np.empty((nf, 3))
+        Dg = np.empty((nf, 3, 3))
+        Lo = np.empty((nf, 3, 3))
+        Up = np.empty((nf, 3, 3))
+        Cp = np.empty((nf, 3, 3))
+        dp = np.empty((nf, 3))
+        dv = np.empty((nf, 3))
+        _forces(x, v, vf, af, inertia, prm, f, a, T)  # the predictor's acceleration
+        scale = 0.0
+        for s in range(n_sub):
+            tau = (s + 1) * h
+            for i in range(n):
+                for c in range(3):
+                    xo[i, c] = x[i, c]
+                    vo[i, c] = v[i, c]
             for c in range(3):
-                v[i, c] += 0.5 * h * a[i, c]
-                x[i, c] += h * v[i, c]
+                x[0, c] = p0[c] + tau * v0[c]
+                x[n - 1, c] = pN[c] + tau * vN[c]
+            for i in range(1, n - 1):  # predictor: v1 = v0 + h a
+                for c in range(3):
+                    v[i, c] = vo[i, c] + h * a[i, c]
+                    x[i, c] = xo[i, c] + 0.5 * h * (vo[i, c] + v[i, c])
+            scale = 0.0
+            for i in range(n):
+                for c in range(3):
+                    scale = max(scale, abs(vo[i, c]))
+            prev = np.inf
+            # Newton: converged when the remaining error the last correction predicts at the
+            # observed contraction r (|dv| r / (1 - r), Hairer & Wanner IV.8) is below 1e-15 m/s
+            # (relative to the speeds), or where rounding stops the corrections (below 1e-12)
+            for it in range(30):
+                _dg_residual(xo, vo, x, v, vf, af, inertia, prm, h, R, Dg, Lo, Up, True)
+                _block_thomas(Dg, Lo, Up, R, dv, Cp, dp)
+                big = 0.0
+                for i in range(nf):
+                    for c in range(3):
+                        v[i + 1, c] -= dv[i, c]
+                        x[i + 1, c] = xo[i + 1, c] + 0.5 * h * (vo[i + 1, c] + v[i + 1, c])
+                        big = max(big, abs(dv[i, c]))
+                tol = 1e-15 * (1.0 + scale)
+                r = big / prev
+                if big == 0.0 or (it > 0 and ((r < 0.5 and big * r / (1.0 - r) <= tol) or (r >= 0.5 and big <= 1e3 * tol))):
+                    break
+                prev = big
+            for i in range(1, n - 1):  # the next predictor's acceleration: this step's mean
+                for c in range(3):
+                    a[i, c] = (v[i, c] - vo[i, c]) / h
+    else:  # one segment: no free node, the ends only
         for c in range(3):
-            x[0, c] = p0[c] + tau * v0[c]
-            x[n - 1, c] = pN[c] + tau * vN[c]
-        _forces(x, v, vf, af, inertia, prm, f, a, T)  # velocity terms at the half-kicked velocities
-        for i in range(1, n - 1):
-            for c in range(3):
-                v[i, c] += 0.5 * h * a[i, c]
+            x[0, c] = p0[c] + n_sub * h * v0[c]
+            x[n - 1, c] = pN[c] + n_sub * h * vN[c]
     _forces(x, v, vf, af, inertia, prm, f, a, T)
 
 
@@ -283,17 +543,27 @@ def set_ends(model: TetherModel, data: TetherData, anchor, attachment, v_f,
 
 
 def energy(model: TetherModel, data: TetherData) -> float:
-    """Mechanical energy (J) of the free nodes: kinetic (node masses, plus the added mass
-    when it is isotropic, C_an = C_at), gravity-buoyancy potential (NED: -w l0 z) and elastic
-    1/2 (EA / l0) (l - l0)^2 of the taut segments."""
-    m = model.mass_per_length * model.l0
-    if model.Can == model.Cat:
-        m += model.fluid_density * math.pi * model.diameter ** 2 / 4 * model.l0 * model.Can
+    """Mechanical energy (J) of the free nodes: kinetic 1/2 v^T M v with each node's mass
+    matrix M (its mass and the added mass of its two half segments about their tangents, as
+    the integrator has it), the gravity-buoyancy potential (NED: -w l0 z) and the elastic
+    1/2 (EA / l0) (l - l0)^2 of the taut segments. The integrator keeps it exactly (to
+    Newton's tolerance) without damping and drag when M is constant: no added mass or an
+    isotropic one (C_an = C_at); with C_an != C_at, M changes with the tangents and the
+    Morison model itself (M(x) a = F, without dM/dt) does not conserve it."""
     x, v = data.x, data.v
-    ke = 0.5 * m * float(np.sum(v[1:-1] ** 2))
+    d = np.diff(x, axis=0)
+    ll = np.linalg.norm(d, axis=1)
+    t = d / np.where(ll > 0, ll, 1.0)[:, None]
+    am = 0.5 * model.fluid_density * math.pi * model.diameter ** 2 / 4 * model.l0
+    half = 0.5 * model.mass_per_length * model.l0 + am * model.Can  # isotropic part, per half segment
+    ke = 0.0
+    for j in range(len(d)):  # each half segment's mass on its two nodes' velocities (free nodes only)
+        for k in (j, j + 1):
+            if 0 < k < len(x) - 1:
+                vt = float(v[k] @ t[j])
+                ke += 0.5 * (half * float(v[k] @ v[k]) + am * (model.Cat - model.Can) * vt * vt)
     w = model.wet_weight_per_length * model.l0
     pe = -w * (float(np.sum(x[1:-1, 2])) + 0.5 * (x[0, 2] + x[-1, 2]))
-    ll = np.linalg.norm(np.diff(x, axis=0), axis=1)
     s = np.maximum(ll - model.l0, 0.0)
     return ke + pe + 0.5 * model.EA / model.l0 * float(np.sum(s * s))
 

@@ -31,7 +31,7 @@ _PARAMS = (("length", "length", "m", "unstretched length L"), ("EA", "EA", "N", 
            ("Can", "Can", "1", "normal added-mass coefficient"),
            ("Cat", "Cat", "1", "tangential added-mass coefficient"),
            ("fluid_density", "fluid_density", "kg/m3", "fluid density"), ("gravity", "gravity", "m/s2", "gravity"),
-           ("substep", "substep", "s", "integration substep (0: half the stability limit)"))
+           ("substep", "substep", "s", "integration substep (0: the accuracy default, l0 / (2 sqrt(EA / mu)))"))
 
 
 def tether_table(d: dict) -> Table:
