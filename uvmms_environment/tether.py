@@ -244,16 +244,15 @@ def _inv3(A, out):
 
 
 @njit
-def _block_thomas(Dg, Lo, Up, r, out, Cp, dp):
-    """Solve the block-tridiagonal system (nf blocks of 3x3: diagonal Dg, below Lo (block
-    i couples node i to i-1), above Up) for r (nf, 3) into out; Cp, dp workspaces."""
-    nf = r.shape[0]
+def _block_factor(Dg, Lo, Up, Si, Cp):
+    """Block LU of the block-tridiagonal matrix (nf blocks of 3x3: diagonal Dg, below Lo
+    (row i couples node i to i-1), above Up): Si[i] = S_i^-1 with S_i = Dg_i - Lo_i Cp_{i-1},
+    Cp_i = S_i^-1 Up_i (the block Thomas algorithm; the matrix is M + O(h) and well
+    conditioned, no pivoting)."""
+    nf = Dg.shape[0]
     S = np.empty((3, 3))
-    Si = np.empty((3, 3))
-    w = np.empty(3)
     for i in range(nf):
         for a in range(3):
-            w[a] = r[i, a]
             for b in range(3):
                 S[a, b] = Dg[i, a, b]
         if i > 0:
@@ -263,36 +262,42 @@ def _block_thomas(Dg, Lo, Up, r, out, Cp, dp):
                     for c in range(3):
                         s += Lo[i, a, c] * Cp[i - 1, c, b]
                     S[a, b] -= s
-                s = 0.0
-                for c in range(3):
-                    s += Lo[i, a, c] * dp[i - 1, c]
-                w[a] -= s
-        _inv3(S, Si)
-        for a in range(3):
-            s = 0.0
-            for c in range(3):
-                s += Si[a, c] * w[c]
-            dp[i, a] = s
-            if i < nf - 1:
+        _inv3(S, Si[i])
+        if i < nf - 1:
+            for a in range(3):
                 for b in range(3):
                     s = 0.0
                     for c in range(3):
-                        s += Si[a, c] * Up[i, c, b]
+                        s += Si[i, a, c] * Up[i, c, b]
                     Cp[i, a, b] = s
+
+
+@njit
+def _block_solve(Lo, Si, Cp, r, out, dp):
+    """out = the solution for the right-hand side r (nf, 3) with ``_block_factor``'s Si, Cp."""
+    nf = r.shape[0]
+    w = np.empty(3)
+    for i in range(nf):
+        for a in range(3):
+            w[a] = r[i, a]
+            if i > 0:
+                for c in range(3):
+                    w[a] -= Lo[i, a, c] * dp[i - 1, c]
+        for a in range(3):
+            dp[i, a] = Si[i, a, 0] * w[0] + Si[i, a, 1] * w[1] + Si[i, a, 2] * w[2]
     for a in range(3):
         out[nf - 1, a] = dp[nf - 1, a]
     for i in range(nf - 2, -1, -1):
         for a in range(3):
-            s = 0.0
-            for c in range(3):
-                s += Cp[i, a, c] * out[i + 1, c]
-            out[i, a] = dp[i, a] - s
+            out[i, a] = dp[i, a] - (Cp[i, a, 0] * out[i + 1, 0] + Cp[i, a, 1] * out[i + 1, 1]
+                                    + Cp[i, a, 2] * out[i + 1, 2])
 
 
 @njit
 def _dg_residual(x0, v0, x1, v1, vf, af, inertia, prm, h, R, Dg, Lo, Up, jac):
     """The discrete-gradient midpoint step's residual R (nf, 3) of the free nodes,
-    R_i = M_i (v1_i - v0_i) - h F_i, and (``jac``) its Jacobian in v1 (blocks Dg, Lo, Up)."""
+    R_i = M_i (v1_i - v0_i) - h F_i, and (``jac``) its Jacobian in v1 (blocks Dg, Lo, Up;
+    left as they are without ``jac``)."""
     l0, EA, cd, mu, A, d, Cdn, Cdt, Can, Cat, rho, g = (prm[0], prm[1], prm[2], prm[3], prm[4], prm[5],
                                                         prm[6], prm[7], prm[8], prm[9], prm[10], prm[11])
     n = x0.shape[0]
@@ -307,11 +312,12 @@ def _dg_residual(x0, v0, x1, v1, vf, af, inertia, prm, h, R, Dg, Lo, Up, jac):
         R[i, 0] = 0.0
         R[i, 1] = 0.0
         R[i, 2] = -h * 2.0 * half_w
-        for a in range(3):
-            for b in range(3):
-                Dg[i, a, b] = 0.0
-                Lo[i, a, b] = 0.0
-                Up[i, a, b] = 0.0
+        if jac:
+            for a in range(3):
+                for b in range(3):
+                    Dg[i, a, b] = 0.0
+                    Lo[i, a, b] = 0.0
+                    Up[i, a, b] = 0.0
     e = np.empty(3)
     t1 = np.empty(3)
     tm = np.empty(3)
@@ -452,6 +458,7 @@ def _advance(x, v, a, f, T, vf, af, inertia, prm, p0, v0, pN, vN, h, n_sub):
         Lo = np.empty((nf, 3, 3))
         Up = np.empty((nf, 3, 3))
         Cp = np.empty((nf, 3, 3))
+        Si = np.empty((nf, 3, 3))
         dp = np.empty((nf, 3))
         dv = np.empty((nf, 3))
         _forces(x, v, vf, af, inertia, prm, f, a, T)  # the predictor's acceleration
@@ -478,8 +485,12 @@ def _advance(x, v, a, f, T, vf, af, inertia, prm, p0, v0, pN, vN, h, n_sub):
             # observed contraction r (|dv| r / (1 - r), Hairer & Wanner IV.8) is below 1e-15 m/s
             # (relative to the speeds), or where rounding stops the corrections (below 1e-12)
             for it in range(30):
-                _dg_residual(xo, vo, x, v, vf, af, inertia, prm, h, R, Dg, Lo, Up, True)
-                _block_thomas(Dg, Lo, Up, R, dv, Cp, dp)
+                # the Jacobian at the predictor, factored once per step (the chord method: the
+                # first correction is Newton's, the next ones reuse it)
+                _dg_residual(xo, vo, x, v, vf, af, inertia, prm, h, R, Dg, Lo, Up, it == 0)
+                if it == 0:
+                    _block_factor(Dg, Lo, Up, Si, Cp)
+                _block_solve(Lo, Si, Cp, R, dv, dp)
                 big = 0.0
                 for i in range(nf):
                     for c in range(3):
