@@ -1,8 +1,9 @@
 """Cost per macro step of the tether and the seabed contact (the models of the tether and
 seabed units, ``uvmms_environment.attached``) on scenarios/bluerov2_tether_seabed.yaml's
-numbers: one tether step (its leapfrog substeps over the scenario's step) plus its
+numbers: one tether step (its midpoint substeps over the scenario's step) plus its
 output, one evaluation of the contact wrench on the vehicle's eight contact points; and,
-with ``--run``, the whole scenario through the FMUs (real-time factor).
+with ``--run``, the whole scenario through the FMUs (real-time factor, of the wall time
+and of the process's CPU time: the FMUs run in this process).
 
     python bench/bench_environment.py [--repeat 7] [--n 500] [--segments 50] [--run]
 
@@ -63,11 +64,12 @@ def main(argv=None):
         print(f"{name:45s} {best * 1e6:8.1f} us per macro step")
     if a.run:
         from uvmms_cosim.scenario_run import run_scenario_cosim
-        t0 = time.perf_counter()
+        t0, c0 = time.perf_counter(), time.process_time()
         co = run_scenario_cosim(sc)
-        wall = time.perf_counter() - t0
+        wall, cpu = time.perf_counter() - t0, time.process_time() - c0
         print(f"scenario through the FMUs: {sc.stop_time:g} s in {wall:.2f} s wall (RTF {sc.stop_time / wall:.2f}, "
-              f"start-up included), {len(co.column('time'))} rows")
+              f"start-up included), {cpu:.2f} s CPU (RTF {sc.stop_time / cpu:.2f} on one free core: the wall "
+              f"time of a loaded machine is not the run's), {len(co.column('time'))} rows")
 
 
 if __name__ == "__main__":

@@ -5,15 +5,21 @@ At the control sample k (t_k): the tether first advances from t_{k-1} with the i
 had there (as its FMU's do_step does) and gives the force of its state, the seabed
 evaluates its wrench from the vehicle's pose and twist at t_k; the sum, moved to O_0 in
 vehicle axes, is held over the step
-(``coarse.Inputs.w_ext``) like the FMUs' outputs."""
+(``coarse.Inputs.w_ext``) like the FMUs' outputs. A tether attached to a link (a frame
+``<arm>.link<l>`` or ``<arm>.end_effector``) takes that link's motion from the forward
+kinematics at x(t_k), and its force F (world) at the attachment point P acts as the
+generalized forces of a point force (J_P^T F): the wrench [(P - p) x F; F] at O_0 (vehicle
+axes) and, at each joint i between the vehicle and the link, z_i . ((P - o_i) x F)
+(revolute, axis z_i of frame O_i at o_i) or z_i . F (prismatic), in ``joint_torque``
+(added to the joints' torques, held over the step like them)."""
 from __future__ import annotations
 
 import numpy as np
 
 from uvmms_environment.attached import SeabedRun, TetherRun
 from uvmms_environment.scenario_keys import attachment_start, start_flow
-from uvmms_physics.layout import SL_NU, SL_P, SL_Q
-from uvmms_physics.spatial import quat_to_rot
+from uvmms_physics.layout import SL_NU, SL_P, SL_Q, sl_q, sl_qd
+from uvmms_physics.spatial import quat_to_rot, rot_to_quat
 
 
 class EnvironmentStep:
@@ -28,6 +34,12 @@ class EnvironmentStep:
             flow = getattr(sc, "flow", None)
             self.tether = TetherRun(sc.tether, sc.start_time, flow, self.h if flow is not None else None)
         self.seabed = SeabedRun(sc.seabed) if sc.seabed is not None else None
+        self.joint_torque = None  # (nq,) the tether's generalized forces on the joints (a link attachment)
+        self._kin = None
+        if sc.tether is not None and sc.tether.body != 0:
+            from uvmms_physics.model import create_data
+            self._kin = create_data(sc.model)
+            self.joint_torque = np.zeros(sc.model.nq)
         self._x0 = None
         if self.tether is not None:  # the static shape at the start, solved once
             self.tether.start(attachment_start(sc), start_flow(sc))
@@ -63,12 +75,18 @@ class EnvironmentStep:
             if self._k >= 0 and k == self._k + 1:  # the FMU's do_step over [t_{k-1}, t_k]
                 pv = self._prev
                 self.tether.advance(t - self.h, self.h, pv[0:3], pv[3:7], pv[7:13], pv[13:16])
-            r = np.asarray(self.scenario.tether.attachment, float)
-            om, v = nu[0:3], nu[3:6]
-            pA, vA = p + R @ r, np.concatenate([om, v + np.cross(om, r)])
-            Wa = self.tether.wrench(Q)
-            w += np.concatenate([Wa[0:3] + np.cross(r, Wa[3:6]), Wa[3:6]])  # the port's wrench at O_0
-            self._prev = np.concatenate([pA, Q, vA, np.asarray(v_f, float)])
+            te = self.scenario.tether
+            r = np.asarray(te.r_body, float)
+            if te.body == 0:
+                om, v = nu[0:3], nu[3:6]
+                pA, vA, QA = p + R @ r, np.concatenate([om, v + np.cross(om, r)]), Q
+                Wa = self.tether.wrench(Q)
+                w += np.concatenate([Wa[0:3] + np.cross(r, Wa[3:6]), Wa[3:6]])  # the port's wrench at O_0
+            else:
+                pA, QA, vA = self._on_link(x, te.body, r)
+                F = self.tether.force_world
+                w += np.concatenate([R.T @ np.cross(pA - p, F), R.T @ F])  # J_P^T F: the vehicle's part
+            self._prev = np.concatenate([pA, QA, vA, np.asarray(v_f, float)])
             rec["tether"] = {**self.tether.record(), "x_node": self.tether.data.x.copy()}
         if self.seabed is not None:
             ws = self.seabed.wrench(p, Q, nu)
@@ -76,6 +94,27 @@ class EnvironmentStep:
             rec["seabed"] = {"w": ws, "f_n": self.seabed.fn.copy(), "slip": self.seabed.slip.copy()}
         self._k = k
         return w, rec
+
+    def _on_link(self, x, body: int, r) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """The attachment point r on link ``body`` at state x: (P (3,) world, the link's
+        attitude (4,), the point's twist [omega; v] (6,) in link axes), and the joints'
+        generalized forces of the tether's force at P into ``joint_torque``."""
+        from uvmms_physics.dynamics import forward_kinematics
+        from uvmms_physics.model import PRISMATIC
+
+        m, d = self.scenario.model, self._kin
+        forward_kinematics(m, d, x[SL_P], x[SL_Q], x[SL_NU], x[sl_q(m.nq)], x[sl_qd(m.nq)])
+        Rb, om, v = d.Rw[body], d.v[body, 0:3], d.v[body, 3:6]
+        P = d.pw[body] + Rb @ r
+        self.tether.wrench(rot_to_quat(Rb))
+        F = self.tether.force_world
+        self.joint_torque[:] = 0.0
+        i = body
+        while i > 0:  # the joints from the link down to the vehicle
+            z = d.Rw[i][:, 2]
+            self.joint_torque[i - 1] = z @ F if m.jtype[i] == PRISMATIC else z @ np.cross(P - d.pw[i], F)
+            i = int(m.parent[i])
+        return P, rot_to_quat(Rb), np.concatenate([om, v + np.cross(om, r)])
 
 
 def environment_info(log: list[dict]) -> dict:

@@ -162,6 +162,8 @@ class SampledController:
             w_env, rec["environment"] = self.environment(k, t, x, self.model.spec.environment.fluid_velocity
                                                          if v_f is None else v_f)
             w_ext = w_env if w_ext is None else w_ext + w_env
+            if self.environment.joint_torque is not None:  # a tether on a link: its J^T F on the joints
+                tau = tau + self.environment.joint_torque
         self._last = coarse.Inputs(tau=tau, w_thr=w_thr, fluid_velocity=v_f, fluid_acceleration=a_f, w_ext=w_ext)
         return self._last
 

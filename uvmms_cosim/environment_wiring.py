@@ -3,7 +3,9 @@
 The vehicle gets a port at the tether's attachment point (vehicle axes) and one at O_0 for
 the seabed's contact; each unit hangs there as a massless body (``fmus/environment/
 tether.py``, ``seabed.py``): the port's pose and twist down, (M_a, b) = (0, -W) up (or
-w = W with the wrench coupling). The tether also takes the current unit's v_f (the
+w = W with the wrench coupling). A tether attached to a link frame hangs at a port C of
+the unit that carries that link (the arm's unit, or the link's in the refined approach),
+at the point in link axes, as a payload does: (M_a, b) = (0, -W) with either coupling. The tether also takes the current unit's v_f (the
 uniform current at the step start), or the system file's fluid velocity without one; with
 the scenario's ``flow`` it evaluates that field at its nodes itself (its build data)."""
 from __future__ import annotations
@@ -25,10 +27,16 @@ def with_environment(units: list[UnitSpec], scenario) -> list[UnitSpec]:
     te, sb = getattr(scenario, "tether", None), getattr(scenario, "seabed", None)
     if te is None and sb is None:
         return units
-    ports = ([{"name": TETHER, "position": list(te.attachment), "rpy": [0.0, 0.0, 0.0]}] if te is not None else []) \
+    on_vehicle = te is not None and te.body == 0
+    ports = ([{"name": TETHER, "position": list(te.r_body), "rpy": [0.0, 0.0, 0.0]}] if on_vehicle else []) \
         + ([{"name": SEABED, "position": [0.0, 0.0, 0.0], "rpy": [0.0, 0.0, 0.0]}] if sb is not None else [])
     out = [dataclasses.replace(u, defaults={**u.defaults, "ports": [*u.defaults["ports"], *ports]})
            if u.kind == "vehicle" else u for u in units]
+    if te is not None and not on_vehicle:  # a port C at the point on the carrying unit's link
+        name, link = tether_carrier(out, scenario)
+        port = {"name": TETHER, "link": link, "position": list(te.r_body), "rpy": [0.0, 0.0, 0.0]}
+        out = [dataclasses.replace(u, defaults={**u.defaults, "ports": [*(u.defaults.get("ports") or []), port]})
+               if u.name == name else u for u in out]
     if te is not None:
         out.append(UnitSpec("tether", TETHER, tether_data(scenario)))
     if sb is not None:
@@ -68,6 +76,18 @@ def seabed_data(sb) -> dict:
             "points": np.asarray(sb.points, float).tolist(), "radii": [float(r) for r in sb.radii]}
 
 
+def tether_carrier(plant: list[UnitSpec], scenario) -> tuple[str, int]:
+    """(unit, link within it) that carries the tether's link: the arm's unit and the link's
+    number in the arm, or in the refined approach the link's own unit (its link 1)."""
+    from fmus.build import link_name
+
+    m, b = scenario.model, scenario.tether.body
+    k = int(m.arm_of[b])
+    arm, l = m.spec.arms[k].name, b - int(m.arm_lo[k]) + 1
+    names = {u.name for u in plant}
+    return (link_name(arm, l), 1) if link_name(arm, l) in names else (arm, l)
+
+
 def _port_index(plant: list[UnitSpec], name: str) -> str:
     veh = next(u for u in plant if u.kind == "vehicle")
     return str(1 + [p["name"] for p in veh.defaults["ports"]].index(name))
@@ -80,6 +100,15 @@ def environment_system(scenario, board: PortBoard, plant: list[UnitSpec], *, cou
     comps, cons = [], []
     for name, spec in ((TETHER, getattr(scenario, "tether", None)), (SEABED, getattr(scenario, "seabed", None))):
         if spec is None:
+            continue
+        if name == TETHER and spec.body != 0:  # at its port C of the unit carrying its link
+            carrier, _ = tether_carrier(plant, scenario)
+            cp = next(u for u in plant if u.name == carrier).defaults["ports"]
+            c = str(1 + [p.get("name") for p in cp].index(TETHER))
+            for port in ("QA", "pA", "vA"):
+                cons += board.connect(carrier, f"{port[0]}C{c}", name, port)
+            cons += board.connect(name, "Ma", carrier, f"MaC{c}") + board.connect(name, "b", carrier, f"bC{c}")
+            comps.append(Component(name, str(board.path(name)), {}))
             continue
         k = _port_index(plant, name)
         for port in ("QA", "pA", "vA"):

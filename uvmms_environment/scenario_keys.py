@@ -18,7 +18,6 @@ from .tether import TetherModel
 TETHER_KEYS = ("anchor", "attachment", "length", "segments", "EA", "damping", "mass_per_length",
                "volume_per_length", "diameter", "drag", "added_mass", "substep")
 SEABED_KEYS = ("depth", "slope", "height_map", "contact", "contacts")
-ATTACH_FRAMES = ("vehicle",)
 
 
 @dataclasses.dataclass(frozen=True)
@@ -26,8 +25,10 @@ class TetherSpec:
     model: TetherModel
     anchor: tuple  # (3,) m, world: the surface point at t = start_time
     anchor_velocity: tuple  # (3,) m/s, world: its prescribed (constant) velocity
-    frame: str  # the body of the attachment ("vehicle")
-    attachment: tuple  # (3,) m, the attachment point in the frame's axes (from O_0)
+    frame: str  # the system file's frame the attachment is given in ("vehicle", "<arm>.link<l>", ...)
+    attachment: tuple  # (3,) m, the attachment point in that frame's axes, from its origin
+    body: int = 0  # the body the frame is fixed on (0: the vehicle; b > 0: that link, paper's numbering)
+    r_body: tuple = (0.0, 0.0, 0.0)  # (3,) m, the attachment point from that body's origin, its axes
 
 
 @dataclasses.dataclass(frozen=True)
@@ -86,6 +87,10 @@ class _Probs(list):
         return True
 
 
+def _fmt(v) -> str:
+    return "[" + ", ".join(f"{float(x):.4g}" for x in v) + "]"
+
+
 def _vehicle_start(model, init):
     from uvmms_physics.spatial import quat_from_rpy, quat_to_rot
     return np.asarray(init.position, float), quat_to_rot(quat_from_rpy(*init.rpy))
@@ -100,11 +105,27 @@ def start_flow(scenario) -> np.ndarray:
 
 
 def attachment_start(scenario) -> np.ndarray:
+    """The attachment point at the start (3,) m, world."""
+    te = scenario.tether
+    return body_point(scenario.model, scenario.initial_state, te.body, te.r_body)
+
+
+def body_point(model, init, body: int, r) -> np.ndarray:
+    """The point r (3,) m of body ``body`` (its axes, from its origin) at the initial state
+    ``init`` (3,) m, world: on the vehicle p + R r, on a link through the forward kinematics
+    at the starting joint positions."""
     from uvmms_physics.spatial import quat_from_rpy, quat_to_rot
 
-    s = scenario.initial_state
-    R = quat_to_rot(quat_from_rpy(*s.rpy))
-    return np.asarray(s.position, float) + R @ np.asarray(scenario.tether.attachment, float)
+    Q = quat_from_rpy(*init.rpy)
+    if body == 0:
+        return np.asarray(init.position, float) + quat_to_rot(Q) @ np.asarray(r, float)
+    from uvmms_physics.dynamics import forward_kinematics
+    from uvmms_physics.model import create_data
+
+    data = create_data(model)
+    forward_kinematics(model, data, np.asarray(init.position, float), Q, np.zeros(6), np.asarray(init.q, float),
+                       np.zeros(model.nq))
+    return data.pw[body] + data.Rw[body] @ np.asarray(r, float)
 
 
 def read_tether(raw, model, init, fluid_density: float, gravity: float, where: str = "tether"):
@@ -123,18 +144,26 @@ def read_tether(raw, model, init, fluid_density: float, gravity: float, where: s
         if "velocity" in anc:
             a_vel = P.vec(anc["velocity"], f"{where}.anchor.velocity", unit="m/s") or a_vel
     att = raw.get("attachment")
-    frame, r_a = "vehicle", None
+    frame, r_a, body, r_b = "vehicle", None, 0, None
     if P.keys(att, f"{where}.attachment", ("frame", "position")):
+        from uvmms_sensors.config import frames  # the system file's frames, as the sensors resolve them
+
+        fr = frames(model) if model is not None else {"vehicle": (0, np.zeros(3), np.eye(3))}
         frame = att.get("frame", "vehicle")
-        if frame not in ATTACH_FRAMES:
-            P.append((f"{where}.attachment.frame", f"expected one of {', '.join(ATTACH_FRAMES)} (a frame of the "
-                                                   f"system file), got {frame!r}"))
+        if not isinstance(frame, str) or frame not in fr:
+            P.append((f"{where}.attachment.frame", f"unknown frame {frame!r}; the system file's frames are "
+                                                   f"{sorted(fr)}"))
+            frame = "vehicle"
         r_a = P.vec(att.get("position", [0.0, 0.0, 0.0]), f"{where}.attachment.position")
-        if r_a is not None and model is not None and model.spec.vehicle.geometry is not None:
+        if r_a is not None:
+            body, r0, R0 = fr[frame]
+            r_b = tuple(float(c) for c in np.asarray(r0, float) + np.asarray(R0, float) @ np.asarray(r_a))
+        if r_b is not None and body == 0 and model is not None and model.spec.vehicle.geometry is not None:
             size, center = (np.asarray(x, float) for x in model.spec.vehicle.geometry)
-            if np.any(np.abs(np.asarray(r_a) - center) > 0.5 * size + 1e-9):
-                P.append((f"{where}.attachment.position", f"{list(r_a)} m is outside the vehicle's hull box "
-                                                          f"(size {list(size)} m about {list(center)} m)"))
+            if np.any(np.abs(np.asarray(r_b) - center) > 0.5 * size + 1e-9):
+                P.append((f"{where}.attachment.position", f"{_fmt(r_a)} m in frame {frame} ({_fmt(r_b)} m from O_0) "
+                                                          f"is outside the vehicle's hull box "
+                                                          f"(size {_fmt(size)} m about {_fmt(center)} m)"))
     length = P.num(raw, f"{where}.length", positive=True, unit="m")
     seg = raw.get("segments", 50)
     if not (isinstance(seg, int) and not isinstance(seg, bool) and seg >= 1):
@@ -163,14 +192,13 @@ def read_tether(raw, model, init, fluid_density: float, gravity: float, where: s
                     substep=substep)
     for f, msg in m.validate():
         P.append((f"{where}.{f}", msg))
-    p0, R0 = _vehicle_start(model, init)
-    dist = float(np.linalg.norm(p0 + R0 @ np.asarray(r_a) - np.asarray(a_pos)))
+    dist = float(np.linalg.norm(body_point(model, init, body, r_b) - np.asarray(a_pos)))
     if dist >= length:
         P.append((f"{where}.length", f"{length:g} m is shorter than the distance from the anchor to the attachment "
                                      f"at the start ({dist:.4g} m)"))
     if P:
         return None, P
-    return TetherSpec(m, a_pos, a_vel, frame, r_a), P
+    return TetherSpec(m, a_pos, a_vel, frame, r_a, body, r_b), P
 
 
 def default_contact_points(model) -> tuple[np.ndarray, np.ndarray]:
