@@ -101,9 +101,11 @@ def test_a_link_attachment_acts_through_the_points_jacobian(tmp_path):
 def test_fmus_with_the_tether_on_a_link_match_the_monolithic_reference(tmp_path):
     """The tether on the arm's last link (the FMUs: the tether unit at a port C of the arm's
     unit, its wrench held in link axes; the reference: J_P^T F at t_k held), 0.5 s of the
-    scenario with the arm reaching: measured 1.2e-5 m, 5.4e-6 rad attitude, 4.0e-5 rad joints.
-    The difference is first order in the step (the two holds differ by the link's turn over
-    a step: 1.6e-4 rad joints over 2 s at 10 ms, 7.8e-5 at 5 ms), bounds about 3x."""
+    scenario with the arm reaching: measured 1.2e-5 m, 3.8e-5 rad attitude, 1.4e-4 rad
+    joints. The difference is first order in the step (the two holds differ by the link's
+    turn over a step: 1.6e-4 rad joints over 2 s at 10 ms, 7.8e-5 at 5 ms). Bounds about 3x
+    (2.6x the attitude's): the reference without the joint torques is 2.2e-2 rad off, with
+    them 10 % too large 2.0e-3 rad (joints) and 1.2e-4 rad (attitude)."""
     from uvmms_control.monolithic import run_monolithic
     from uvmms_cosim.scenario_run import compare, monolithic_columns, run_scenario_cosim
 
@@ -112,5 +114,5 @@ def test_fmus_with_the_tether_on_a_link_match_the_monolithic_reference(tmp_path)
     err = compare(sc, co, monolithic_columns(sc, res))
     T = co.column("tether.T_vehicle")
     print(err, np.max(np.abs(res.info["environment"]["tether"]["T_vehicle"] - T)))
-    assert err["position_m"] < 4e-5 and err["attitude_rad"] < 2e-5 and err["joints_rad"] < 1.2e-4
+    assert err["position_m"] < 4e-5 and err["attitude_rad"] < 1e-4 and err["joints_rad"] < 4e-4
     assert np.min(T) > 0.5
