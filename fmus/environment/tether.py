@@ -1,5 +1,6 @@
 """Tether FMU: a lumped-mass cable (``uvmms_environment.tether``) from a surface point to an
-attachment port of the vehicle, as ``uvmms_environment.attached.TetherRun``.
+attachment port of the vehicle (or a port C of the unit carrying a link, for a link frame),
+as ``uvmms_environment.attached.TetherRun``.
 
 Inputs: the port's pose (pA, QA) and twist vA (port axes), the flow velocity v_f (world)
 at the step start: they drive the step. With the scenario's flow field (build data
