@@ -5,9 +5,10 @@ the seabed's contact; each unit hangs there as a massless body (``fmus/environme
 tether.py``, ``seabed.py``): the port's pose and twist down, (M_a, b) = (0, -W) up (or
 w = W with the wrench coupling). A tether attached to a link frame hangs at a port C of
 the unit that carries that link (the arm's unit, or the link's in the refined approach),
-at the point in link axes, as a payload does: (M_a, b) = (0, -W) with either coupling. The tether also takes the current unit's v_f (the
-uniform current at the step start), or the system file's fluid velocity without one; with
-the scenario's ``flow`` it evaluates that field at its nodes itself (its build data)."""
+at the point in link axes, as a payload does: (M_a, b) = (0, -W) with either coupling.
+The tether also takes the current unit's v_f (the uniform current at the step start), or
+the system file's fluid velocity without one; with the scenario's ``flow`` it evaluates
+that field at its nodes itself (its build data)."""
 from __future__ import annotations
 
 import dataclasses
