@@ -23,6 +23,7 @@ from __future__ import annotations
 import numpy as np
 
 ALGORITHM_CLASSES: dict[str, type] = {}  # name -> class, in the order registered (the default last)
+INTERPOLATIONS = ("linear", "quadratic")  # the predictor-corrector's option ``interpolation``
 
 
 def register(cls):
@@ -103,7 +104,18 @@ class PredictorCorrector(Algorithm):
     correctors (inputs linear between t and t+H, from the coupled units' values at t+H
     of the previous pass) on the coupled units; the sampled-data units stepped once; a
     full sweep at t+H. With ``corrections`` 0 (predictor only) no FMU state is saved:
-    nothing is rolled back."""
+    nothing is rolled back.
+
+    Option ``interpolation``: "linear" (the default) gives each corrector the slope of
+    the chord from t to t+H: second order (the input's curvature is missed, local error
+    O(H^3)). "quadratic" gives it the slope of the line through the value at t whose
+    integral over the step equals that of the parabola through the values at t-H, t and
+    t+H, r = (5 u(t+H) - 4 u(t) - u(t-H)) / (6 H): the input error e(s) = O(H^2) then has
+    zero mean over the step, so its effect on every unit's state is O(H^4) per step
+    (third order; the units keep their linear inputs). The value at t-H is shifted by the
+    jump at t that a sampled controller's new output makes (the right limit at t minus
+    the end value of the last corrector at t), so the parabola is fitted to one smooth
+    piece. The first step, and the first after an event, are linear."""
 
     name = "predictor-corrector"
     uses_state = True
@@ -116,6 +128,13 @@ class PredictorCorrector(Algorithm):
         self.cv_prev = None
         self.cv_t = np.empty_like(plan.cv)
         self.rates = np.zeros_like(plan.cv)
+        interp = self.options.get("interpolation", "linear")
+        if interp not in INTERPOLATIONS:
+            raise ValueError(f"predictor-corrector: unknown interpolation {interp!r}. Must be one of "
+                             f"{', '.join(repr(i) for i in INTERPOLATIONS)}.")
+        self.quadratic = interp == "quadratic"
+        self.cv_end = np.empty_like(plan.cv)  # the last corrector's input values at t+H (left limits)
+        self.cv_back = np.empty_like(plan.cv)
 
     def restart(self):
         self.cv_prev = None  # no extrapolation across an event: the predictor starts again
@@ -125,6 +144,10 @@ class PredictorCorrector(Algorithm):
         cv_t, rates = self.cv_t, self.rates
         cv_t[:] = plan.cv
         states = [u.get_state() for u in coupled] if corrections else []  # predictor only: no roll-back
+        quadratic = self.quadratic and self.cv_prev is not None
+        if quadratic:  # the value at t-H on the piece from t on: shifted by the jump at t
+            np.subtract(cv_t, self.cv_end, out=self.cv_back)
+            self.cv_back += self.cv_prev
         if self.cv_prev is None:  # predictor: extrapolated from the last two points
             rates[:] = 0.0
             self.cv_prev = np.empty_like(cv_t)
@@ -135,8 +158,16 @@ class PredictorCorrector(Algorithm):
         self.advance(coupled, t, H)
         for _ in range(corrections):
             plan.coupled_sweep()  # values at t+H (left limits: held inputs unchanged)
-            np.subtract(plan.cv, cv_t, out=rates)  # corrector: linear between t and t+H
-            rates /= H
+            if quadratic:  # the line with the parabola's integral over the step (docstring)
+                np.multiply(plan.cv, 5.0, out=rates)
+                rates -= 4.0 * cv_t
+                rates -= self.cv_back
+                rates /= 6.0 * H
+            else:
+                np.subtract(plan.cv, cv_t, out=rates)  # corrector: linear between t and t+H
+                rates /= H
+            if self.quadratic:
+                self.cv_end[:] = plan.cv
             for u, s in zip(coupled, states):
                 u.set_state(s)
                 u.time = t

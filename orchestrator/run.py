@@ -52,7 +52,8 @@ def run_system(system: SystemStructure, *, step_size: float, stop_time: float, s
                signals: list[str], algorithm: str = "predictor-corrector", corrections: int = 1,
                record_interval: float | None = None, csv_path=None, progress=None,
                info: dict | None = None, notes=None, peaks: dict | None = None,
-               rename: dict | None = None, observers=(), keep_rows: bool = True, events=()) -> CosimResult:
+               rename: dict | None = None, observers=(), keep_rows: bool = True, events=(),
+               options: dict | None = None) -> CosimResult:
     """Run ``system`` from start_time to stop_time at step_size, recording ``signals``
     ("component.variable", any type). ``peaks``: {signal: (lo, hi) bounds or None} whose
     peak |value| over every step is kept in ``info["control_peaks"]`` (PeakObserver).
@@ -66,7 +67,8 @@ def run_system(system: SystemStructure, *, step_size: float, stop_time: float, s
     ``observers``: more observers (``orchestrator.observer``), called after the recorder.
     ``keep_rows=False`` (with csv_path): the rows go only to the file, the result's data
     has none (memory does not grow with the run's length). ``events``: event sources
-    (``orchestrator.events``) the master checks at every communication point."""
+    (``orchestrator.events``) the master checks at every communication point. ``options``:
+    the algorithm's options (``Execution``), e.g. {"interpolation": "quadratic"}."""
     H = float(step_size)
     rec = SignalRecorder(signals, record_every(H if record_interval is None else record_interval, H), csv_path,
                          rename, keep=keep_rows)
@@ -75,12 +77,13 @@ def run_system(system: SystemStructure, *, step_size: float, stop_time: float, s
     peak_obs = PeakObserver(peaks) if peaks else None
     observers = ([rec] + ([peak_obs] if peak_obs else []) + ([progress] if progress is not None else [])
                  + list(observers))
-    info = {"algorithm": algorithm, "step_size": H, "corrections": corrections, **(info or {})}
+    info = {"algorithm": algorithm, "step_size": H, "corrections": corrections,
+            **({"algorithm_options": dict(options)} if options else {}), **(info or {})}
     wall = _time.perf_counter()
     # SIGINT, SIGTERM: raised as the block ends, or at a step boundary
     with deferred_signals():  # reading the FMUs' modelDescriptions (a KeyboardInterrupt in lxml's import is lost)
         ex = Execution(system, step_size=H, start_time=start_time, algorithm=algorithm, corrections=corrections,
-                       observers=observers, events=events)
+                       observers=observers, events=events, options=options)
     try:
         with ex:
             with deferred_signals():  # the FMUs' Python runs their instantiation and initialisation

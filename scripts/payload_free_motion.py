@@ -9,7 +9,12 @@ exact flow; their drift over the run measures the coupling (RK4 alone keeps them
 against the monolithic reference at H and H/2 (the ratio of the errors: 4 for second
 order).
 
+``--interpolation``: the predictor-corrector's (``orchestrator.algorithms``): "linear"
+(second order: energy drift 1.1e-7 over 5 s at 2 ms, the same without the payload) or
+"quadratic" (third order).
+
     python scripts/payload_free_motion.py [--seconds 5] [--step 0.002] [--no-payload] [--compare]
+        [--interpolation quadratic]
 """
 from __future__ import annotations
 
@@ -95,12 +100,12 @@ def drift(sc, co) -> tuple[float, float]:
             float(np.max(np.abs(E - E[0])) / E[0]))
 
 
-def fmu_vs_monolithic(sc, algorithm="predictor-corrector") -> float:
+def fmu_vs_monolithic(sc, algorithm="predictor-corrector", options=None) -> float:
     """max |q_fmu - q_mono| (rad) over the joints at the scenario's step."""
     from uvmms_control.payload_reference import run_monolithic_payload
     from uvmms_cosim.scenario_run import compare, monolithic_columns, run_scenario_cosim
 
-    co = run_scenario_cosim(sc, algorithm=algorithm)
+    co = run_scenario_cosim(sc, algorithm=algorithm, options=options)
     res = run_monolithic_payload(sc)[0] if sc.payload is not None else None
     if res is None:
         from uvmms_control.monolithic import run_monolithic
@@ -114,22 +119,25 @@ def main(argv=None) -> int:
     ap.add_argument("--step", type=float, default=0.002)
     ap.add_argument("--algorithm", default="predictor-corrector")
     ap.add_argument("--no-payload", action="store_true")
+    ap.add_argument("--interpolation", default="linear", choices=("linear", "quadratic"),
+                    help="the predictor-corrector's corrector slope (orchestrator.algorithms)")
     ap.add_argument("--compare", action="store_true", help="FMUs vs monolithic at H and H/2")
     a = ap.parse_args(argv)
     from uvmms_cosim.scenario_run import run_scenario_cosim
 
     with tempfile.TemporaryDirectory() as tmp:
         sc = free_motion_scenario(Path(tmp), a.seconds, a.step, not a.no_payload)
-        co = run_scenario_cosim(sc, algorithm=a.algorithm)
+        opts = {"interpolation": a.interpolation}
+        co = run_scenario_cosim(sc, algorithm=a.algorithm, options=opts)
         dh, dE = drift(sc, co)
         print(f"{'no payload' if a.no_payload else 'carried payload'}, {a.seconds:g} s at {a.step * 1e3:g} ms, "
-              f"{a.algorithm}: momentum drift {dh:.2e}, energy drift {dE:.2e}")
+              f"{a.algorithm} ({a.interpolation}): momentum drift {dh:.2e}, energy drift {dE:.2e}")
         if a.compare:
             e = []
             for h in (a.step, a.step / 2):
                 s = dataclasses.replace(sc, step_size=h, integration_step=h / 2,
                                         record=dataclasses.replace(sc.record, interval=a.step))
-                e.append(fmu_vs_monolithic(s, a.algorithm))
+                e.append(fmu_vs_monolithic(s, a.algorithm, opts))
             print(f"FMUs vs monolithic (joints): {e[0]:.3e} rad at H, {e[1]:.3e} rad at H/2, ratio {e[0] / e[1]:.2f}")
     return 0
 

@@ -233,18 +233,33 @@ def test_bad_pickup_is_named(tmp_path, pickup, field):
 
 
 @pytest.mark.integration
-def test_carried_payload_free_motion_is_coupled_to_second_order(tmp_path):
+def test_carried_payload_free_motion_conserves_momentum_and_energy(tmp_path):
     """The paper system without gravity or damping, a 1 kg tool carried at arm 1, every
     body moving, 0.2 s at 2 ms through the FMUs (predictor-corrector): the total momentum
-    and kinetic energy drift by at most 1e-7 relative (the issue's bound over 5 s; the same
-    system without the tool drifts the same: 2.4e-8 over 0.5 s against 2.1e-8 with it).
-    Without the payload unit's rate inputs (its coupling first order) the drift was 4.2e-6
-    over 0.5 s. The 5 s run and the step-halving ratio: scripts/payload_free_motion.py
-    (6.6e-8 momentum, 1.1e-7 energy; error ratio 4.0 from 2 to 1 ms)."""
+    and kinetic energy drift by at most 2e-9 relative with the ``quadratic`` corrector
+    (third order, measured 4e-10: the first step, still linear, is most of it). The
+    default linear corrector drifts 1.5e-8 here (its local error O(H^3): 2.3e-10 per step),
+    so the bound tells them apart. Over the issue's 5 s: scripts/payload_free_motion.py
+    --interpolation quadratic (6.1e-10 momentum, 1.1e-9 energy; linear: 6.6e-8, 1.1e-7,
+    and 7.0e-8, 1.2e-7 for the same system without the tool)."""
     from scripts.payload_free_motion import drift, free_motion_scenario
     from uvmms_cosim.scenario_run import run_scenario_cosim
 
     sc = free_motion_scenario(tmp_path, 0.2, 0.002, True)
-    dh, dE = drift(sc, run_scenario_cosim(sc))
+    co = run_scenario_cosim(sc, options={"interpolation": "quadratic"})
+    assert co.info["algorithm_options"] == {"interpolation": "quadratic"}
+    dh, dE = drift(sc, co)
     print(dh, dE)
-    assert dh < 1e-7 and dE < 1e-7
+    assert dh < 2e-9 and dE < 2e-9
+
+
+def test_unknown_interpolation_is_named():
+    """The predictor-corrector's option names the bad value and the allowed ones."""
+    from types import SimpleNamespace
+
+    from orchestrator.algorithms import PredictorCorrector
+
+    ex = SimpleNamespace(plan=SimpleNamespace(coupled=[], others=[], cv=np.zeros(3)), units=[], corrections=1,
+                         options={"interpolation": "cubic"})
+    with pytest.raises(ValueError, match="unknown interpolation 'cubic'. Must be one of 'linear', 'quadratic'"):
+        PredictorCorrector(ex).initialize()

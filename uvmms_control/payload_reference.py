@@ -21,7 +21,8 @@ import numpy as np
 import uvmms_physics as up
 from uvmms_physics import coarse
 from uvmms_physics.impulse import capture, joint_names, port_pose, release_state
-from uvmms_physics.payload import MergeRefused, PayloadUnit, merged_last_link, missed_pickup_message
+from uvmms_physics.payload import (MergeRefused, PayloadSpec, PayloadUnit, merged_last_link, merged_vehicle,
+                                   missed_pickup_message)
 
 from .payload_flow import PayloadFlow
 from .scenario import SampledController
@@ -64,6 +65,23 @@ def monolithic_problem(sc) -> str | None:
     if sc.current is not None:
         return (f"{sc.source}: current: the monolithic reference merges the carried payload into the last link, "
                 "which is exact only without a current; run it through the FMUs")
+    if _held_by_vehicle(sc) and getattr(sc, "flow", None) is not None:
+        return (f"{sc.source}: payload.fixture: the monolithic reference does not sample the flow field at a payload "
+                "held in the vehicle's fixture; run it through the FMUs")
+    if _held_by_vehicle(sc):
+        try:
+            merged_vehicle(sc.model.spec, p.body, p.fixture_frame(sc.model, sc.x0()))
+        except MergeRefused as exc:
+            if exc.part in ("link", "both"):
+                where = f"{sc.system_path}: " + _damping_field(_vehicle_dict(sc), "vehicle.body")
+                where += " (the vehicle's body, holding the payload's fixture)"
+                if exc.part == "both":
+                    where = f"{sc.source}: " + _damping_field(p.body_dict, "payload.body") + f" (and {where})"
+            else:
+                where = f"{sc.source}: " + _damping_field(p.body_dict, "payload.body")
+            if exc.part != "environment":
+                return (f"{where}: the monolithic reference cannot merge the payload held in the vehicle's fixture "
+                        f"into the vehicle ({exc.why}); set one to 0, or run it through the FMUs")
     try:
         merged_last_link(sc.model.spec, p.arm, p.body, p.port(sc.model)[1:])
     except MergeRefused as exc:
@@ -83,6 +101,29 @@ def monolithic_problem(sc) -> str | None:
         return (f"{where}: the monolithic reference cannot merge the carried payload into the last link "
                 f"({exc.why}); set one to 0, or run it through the FMUs")
     return None
+
+
+def _vehicle_dict(sc) -> dict | None:
+    """The vehicle's body as the system file writes it (None if unreadable)."""
+    try:
+        import yaml
+
+        return yaml.safe_load(open(sc.system_path).read())["vehicle"]["body"]
+    except Exception:
+        return None
+
+
+def _held_by_vehicle(sc) -> bool:
+    p = sc.payload
+    return p is not None and p.fixture == "vehicle" and not p.carried_at_start
+
+
+def _before_model(sc):
+    """The model before the pick-up: the payload merged into the vehicle if it is held in
+    the vehicle's fixture (it loads the vehicle), else the bare system."""
+    if not _held_by_vehicle(sc):
+        return sc.model
+    return up.build_model(merged_vehicle(sc.model.spec, sc.payload.body, sc.payload.fixture_frame(sc.model, sc.x0())))
 
 
 def _joined(a, b):
@@ -142,9 +183,13 @@ def _pickup_time(sc, h, dt, n_sub, x_free0, t_end, pf=None):
     t_last = t1 if not p.pickup_after else t_end
     if not t1 < t_end + 1e-12:
         return None, None
-    seg = coarse.simulate(sc.model, sc.x0(), t_last, dt, SampledController(sc, step_size=h), control_dt=h,
+    seg = coarse.simulate(_before_model(sc), sc.x0(), t_last, dt, SampledController(sc, step_size=h), control_dt=h,
                           record_dt=h, t0=sc.start_time, flow=None if pf is None else pf.at)
-    _, free = _free_path(sc, x_free0, sc.start_time, t_last, h, n_sub, pf)
+    if _held_by_vehicle(sc):
+        frame = p.fixture_frame(sc.model, sc.x0())
+        free = [PayloadSpec.held_state(x, frame) for x in seg.x]
+    else:
+        _, free = _free_path(sc, x_free0, sc.start_time, t_last, h, n_sub, pf)
     closest = None
     for i, (t, x) in enumerate(zip(seg.t, seg.x)):
         if t < t1 - 1e-9 * h or t > t_end - 1e-9 * h:
@@ -206,10 +251,15 @@ def run_monolithic_payload(sc, step_size: float | None = None, with_impulse: boo
     res, x, t = None, sc.x0(), sc.start_time
     at = {t: x}  # the whole-system state at each switch (the right limit)
     before = None
-    for model, t_end in ((sc.model, t1), (merged, t2), (sc.model, sc.stop_time)):  # free, carried, free
+    held = _held_by_vehicle(sc)
+    frame = p.fixture_frame(sc.model, sc.x0()) if held else None
+    for model, t_end in ((_before_model(sc), t1), (merged, t2), (sc.model, sc.stop_time)):  # free, carried, free
         if t_end > t + 1e-12:
             if model is merged and not p.carried_at_start:  # the capture: an impact at t
-                fb, before = _free_path(sc, x_free0, sc.start_time, t, h, n_sub, pf)
+                if held:  # out of the vehicle's fixture with its velocity (no impulse), then captured
+                    before = np.array([p.held_state(x, frame)])
+                else:
+                    fb, before = _free_path(sc, x_free0, sc.start_time, t, h, n_sub, pf)
                 c = capture(sc.model, x, p.arm, port, I_p, before[-1])
                 d, a = p.grasp_offset(sc.model, x, before[-1])
                 nq = sc.model.nq
@@ -242,14 +292,16 @@ def run_monolithic_payload(sc, step_size: float | None = None, with_impulse: boo
         res = dataclasses.replace(res, t=res.t[keep], x=res.x[keep], rpy=res.rpy[keep],
                                   w_arm_on_vehicle=res.w_arm_on_vehicle[keep], tau=res.tau[keep],
                                   w_thr=res.w_thr[keep])
-    if x_free0 is not None and before is None:  # never picked up: free (or held) throughout
+    if x_free0 is not None and before is None and not held:  # never picked up: free (or held) throughout
         before = _free_path(sc, x_free0, sc.start_time, sc.stop_time, h, n_sub, pf)[1]
     after = None
     if t2 < sc.stop_time:  # released: a free body from the port frame at t2
         after = _free_path(sc, release_state(sc.model, at[t2], p.arm, port), t2, sc.stop_time, h, n_sub, pf)[1]
     states = []
     for t, x in zip(res.t, res.x):
-        if before is not None and t <= t1 + 1e-9:
+        if held and t <= t1 + 1e-9:  # in the vehicle's fixture (the row at t1: its left limit)
+            states.append(p.held_state(x, frame))
+        elif before is not None and t <= t1 + 1e-9:
             states.append(before[int(round((t - sc.start_time) / h))])
         elif after is not None and t > t2 + 1e-9:
             states.append(after[int(round((t - t2) / h))])

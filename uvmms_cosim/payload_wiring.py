@@ -19,6 +19,8 @@ from uvmms_physics.spatial import quat_to_rot, rpy_from_rot
 from .wiring import hang
 
 NAME = "payload"
+FIXTURE_PORT = "payload_fixture"  # the vehicle's port at the fixture frame F (``fixture: vehicle``)
+FIXTURE_CODE = {"none": 0, "world": 1, "vehicle": 2}  # the payload FMU's fixture0
 
 
 def carrier(scenario, refined: bool) -> str:
@@ -48,12 +50,40 @@ def with_payload(plant: list[UnitSpec], scenario, refined: bool, master_events: 
     env = plant[0].defaults["environment"]
     d = {"environment": env, "body": p.body_dict, "release_time": min(p.release_time, NEVER)}
     if not p.carried_at_start:  # free (or held) from the start (its start pose: a parameter); the master
-        d.update(carried=False, fixture=int(p.fixture == "world"))  # picks it up (PayloadEvents), not the
+        d.update(carried=False, fixture=FIXTURE_CODE[p.fixture])  # picks it up (PayloadEvents), not the
         # unit: attach_time stays "never"
         if not master_events:
             d.update(attach_time=p.pickup_time)
     out.append(UnitSpec("payload", NAME, d))
     return out
+
+
+def held_by_vehicle(scenario) -> bool:
+    p = scenario.payload
+    return p is not None and p.fixture == "vehicle" and not p.carried_at_start
+
+
+def with_fixture_port(plant: list[UnitSpec], scenario) -> list[UnitSpec]:
+    """The plant units, the vehicle with one more port (its last) at the vehicle fixture's
+    frame F when the payload is held there before its pick-up (``fixture: vehicle``)."""
+    if not held_by_vehicle(scenario):
+        return plant
+    pos, rpy = scenario.payload.fixture_frame(scenario.model, scenario.x0())
+    port = {"name": FIXTURE_PORT, "position": [float(v) for v in pos], "rpy": [float(v) for v in rpy]}
+    return [dataclasses.replace(u, defaults={**u.defaults, "ports": [*u.defaults["ports"], port]})
+            if u.kind == "vehicle" else u for u in plant]
+
+
+def fixture_connections(board: PortBoard, vehicle: str = "vehicle") -> list[Connection]:
+    """The vehicle's fixture port F (its last port, ``with_fixture_port``: its motion down,
+    the payload's (MaF, bF) up): the payload held in the vehicle's fixture is a body hung
+    at that port, as at the jaw."""
+    k = sum(1 for n in board.ports(vehicle) if n.startswith("Ma") and n[2:].isdigit())
+    cons: list[Connection] = []
+    for m in ("v", "a", "Q", "p"):
+        cons += board.connect(vehicle, f"{m}A{k}", NAME, f"{m}F")
+    cons += board.connect(NAME, "MaF", vehicle, f"Ma{k}") + board.connect(NAME, "bF", vehicle, f"b{k}")
+    return cons
 
 
 def _start_parameters(scenario) -> dict:
@@ -100,6 +130,8 @@ def payload_system(scenario, board: PortBoard, refined: bool, n_sub: int, replac
     if scenario.payload is None:
         return [], [], []
     cons = hang(board, carrier(scenario, refined), "C1", NAME)
+    if held_by_vehicle(scenario):
+        cons += fixture_connections(board)
     signals = [f"{NAME}.p_{i}" for i in (1, 2, 3)] + [f"{NAME}.nu_{i}" for i in range(1, 7)] + [f"{NAME}.carried"]
     signals += [f"{NAME}.impulse_{i}" for i in range(1, 7)] if not scenario.payload.carried_at_start else []
     params = {} if replaced else {"n_substeps": n_sub, **_start_parameters(scenario)}

@@ -130,6 +130,7 @@ def scenario_system(scenario, *, step_size: float | None = None, coupling: str =
     plant = disturbance_wiring.with_disturbance(payload_wiring.with_payload(plant, scenario, fine, master_events),
                                                 scenario)
     plant = environment_wiring.with_environment(plant, scenario)  # tether, seabed (none: unchanged)
+    plant = payload_wiring.with_fixture_port(plant, scenario)  # a vehicle fixture's port, the vehicle's last
     ctrl = sensor_wiring.with_navigation(payload_wiring.with_payload_feedforward(controller_units(scenario), scenario),
                                          scenario)
     plant, ctrl = fmi_version.choice(scenario, plant + ctrl, plant, ctrl)  # FMI 2.0 / 3.0 per unit
@@ -287,12 +288,13 @@ def run_scenario_cosim(scenario, *, algorithm: str = "predictor-corrector", step
                        record_interval: float | None = None, csv_path=None, cache_dir=None,
                        progress=None, units: dict | None = None,
                        system: ScenarioSystem | None = None, approach: str | None = None,
-                       keep_rows: bool = True, observers=()) -> CosimResult:
+                       keep_rows: bool = True, observers=(), options: dict | None = None) -> CosimResult:
     """Run a scenario through the FMUs. A failure raises SimulationError after the rows
     recorded so far were written (csv_path) and kept (``exc.partial``). ``units``: a user's
     FMU for any controller unit (name -> path), besides the scenario file's own.
     ``system``: the scenario_system already built for these settings (else built here).
-    ``keep_rows=False`` (with csv_path): the rows only in the file (orchestrator.run_system)."""
+    ``keep_rows=False`` (with csv_path): the rows only in the file (orchestrator.run_system).
+    ``options``: the algorithm's options (e.g. {"interpolation": "quadratic"})."""
     ss = system or scenario_system(scenario, step_size=step_size, coupling=coupling, cache_dir=cache_dir,
                                    units=units, approach=approach)
     rec_dt = scenario.record.interval if record_interval is None else record_interval
@@ -309,7 +311,8 @@ def run_scenario_cosim(scenario, *, algorithm: str = "predictor-corrector", step
     return payload_wiring.finished(events, run_system(
         ss.system, step_size=ss.step_size, stop_time=t_end, start_time=scenario.start_time, signals=ss.signals,
         algorithm=algorithm, corrections=corrections, record_interval=rec_dt, csv_path=csv_path, progress=progress,
-        info=info, peaks=peaks, rename=ss.aliases, keep_rows=keep_rows, observers=observers, events=events), t_end)
+        info=info, peaks=peaks, rename=ss.aliases, keep_rows=keep_rows, observers=observers, events=events,
+        options=options), t_end)
 
 
 def control_peak_signals(scenario) -> dict:

@@ -32,7 +32,7 @@ from .layout import SL_NU, SL_P, SL_Q, X_VEHICLE, sl_q, sl_qd
 from .system_file import BodySpec, FossenHydro, SystemSpec, VehicleSpec, parse_system
 from .units import VehicleUnit
 
-CARRIED, FREE = 1, 0
+CARRIED, FREE, HELD = 1, 0, 2  # HELD: in a fixture on the vehicle (its port F), before a pick-up
 
 
 def payload_body(d: dict, source: str = "payload") -> BodySpec:
@@ -47,20 +47,26 @@ class PayloadUnit:
     """Payload at a port; state x = [p (3), Q (4), nu (6)] of its frame (world, body axes).
 
     Inputs: the port's motion vA, aA (C axes), QA, pA (like an arm's base), ``release``
-    (True: released at the next step). Outputs: Ma, b (zero once free), x."""
+    (True: released at the next step); the vehicle fixture's port F motion vF, aF, QF, pF
+    (``fixture="vehicle"``). Outputs: Ma, b at C (zero unless carried), MaF, bF at F (zero
+    unless held by the vehicle fixture), x."""
 
     def __init__(self, spec: SystemSpec, body: BodySpec, *, carried: bool = True, release_time: float = math.inf,
-                 attach_time: float = math.inf, n_substeps: int = 1, x0=None, fixed: bool = False):
+                 attach_time: float = math.inf, n_substeps: int = 1, x0=None, fixed: bool = False,
+                 held: bool = False):
         """``x0``: the free body's initial state [p, Q, nu] (a payload free from the start,
         to be picked up at ``attach_time``); default at the origin, at rest. ``fixed``: not
-        carried, it is held where x0 puts it (a fixture in the world), at rest."""
+        carried, it is held where x0 puts it (a fixture in the world), at rest. ``held``:
+        not carried, it is held in a fixture on the vehicle: its frame is the vehicle's
+        port F (inputs vF, aF, QF, pF), to which it sends (MaF, bF) = (I, b), as it sends
+        (Ma, b) to the jaw's port C while carried."""
         veh = VehicleSpec(body=body, fixed=False, thruster_matrix=np.zeros((6, 0)), thruster_min=np.zeros(0),
                           thruster_max=np.zeros(0))
         self.free_body = VehicleUnit(dataclasses.replace(spec, vehicle=veh, arms=()), x0, ports=[],
                                      n_substeps=n_substeps)
         self.model = self.free_body.model
         self.P = 0  # no ports of its own: a leaf of the port tree
-        self.mode = CARRIED if carried else FREE
+        self.mode = CARRIED if carried else HELD if held else FREE
         self.fixed = bool(fixed)
         if self.fixed:
             self.free_body.x[SL_NU] = 0.0
@@ -73,6 +79,9 @@ class PayloadUnit:
         self.vA_rate, self.aA_rate, self.QA_rate = np.zeros(6), np.zeros(6), np.zeros(4)  # unused: no state carried
         self.v_f, self.a_f = self.model.fluid_velocity.copy(), self.model.fluid_acceleration.copy()
         self.Ma, self.b = np.zeros((6, 6)), np.zeros(6)
+        self.vF, self.aF = np.zeros(6), np.zeros(6)  # the vehicle fixture's port F (mode HELD)
+        self.QF, self.pF = np.array([1.0, 0, 0, 0]), np.zeros(3)
+        self.MaF, self.bF = np.zeros((6, 6)), np.zeros(6)
         self.impulse = np.zeros(6)
         self._R, self._fext = np.eye(3), np.zeros(6)
 
@@ -93,16 +102,28 @@ class PayloadUnit:
 
     def _follow_port(self) -> None:
         x = self.free_body.x
-        x[SL_P], x[SL_Q], x[SL_NU] = self.pA, self.QA / np.linalg.norm(self.QA), self.vA
+        if self.mode == HELD:
+            x[SL_P], x[SL_Q], x[SL_NU] = self.pF, self.QF / np.linalg.norm(self.QF), self.vF
+        else:
+            x[SL_P], x[SL_Q], x[SL_NU] = self.pA, self.QA / np.linalg.norm(self.QA), self.vA
+
+    def _port_load(self, Ma, b) -> None:
+        """(Ma, b) = (I, b) of the body moving with the port it follows (C or F)."""
+        self._follow_port()
+        Ma[:] = self.I
+        unit_kernels.body_bias_t(self.model.kernel, spatial.quat_to_rot(self.x[SL_Q]), self.x[SL_NU], np.zeros(6),
+                                 self.v_f, self.a_f, self._fext, b)
 
     def evaluate(self) -> None:
         """Ma, b at the current inputs (carried), or the free body's nu_dot (free)."""
+        self.MaF[:] = 0.0
+        self.bF[:] = 0.0
         if self.mode == CARRIED:
-            self._follow_port()
-            self.Ma[:] = self.I
-            spatial_R = spatial.quat_to_rot(self.x[SL_Q])
-            unit_kernels.body_bias_t(self.model.kernel, spatial_R, self.x[SL_NU], np.zeros(6), self.v_f, self.a_f,
-                                     self._fext, self.b)
+            self._port_load(self.Ma, self.b)
+        elif self.mode == HELD:
+            self.Ma[:] = 0.0
+            self.b[:] = 0.0
+            self._port_load(self.MaF, self.bF)
         else:
             self.Ma[:] = 0.0
             self.b[:] = 0.0
@@ -117,7 +138,7 @@ class PayloadUnit:
         if self.mode == CARRIED and (self.release or self.t >= self.release_time - eps):
             self._follow_port()  # leaves with the port's pose and twist: no impulse
             self.mode, self.t_released, self.fixed = FREE, self.t, False
-        elif (self.mode == FREE and self.t_released < self.attach_time - eps <= self.t
+        elif (self.mode in (FREE, HELD) and self.t_released < self.attach_time - eps <= self.t
               and self.t < self.release_time - eps):
             self.impulse[:] = self.I @ (self.vA - self.x[SL_NU])  # inelastic: momentum change of the payload
             self.mode = CARRIED
@@ -125,7 +146,7 @@ class PayloadUnit:
             fb = self.free_body
             fb.v_f[:], fb.a_f[:] = self.v_f, self.a_f
             fb.step(H)
-        elif self.mode == CARRIED:
+        elif self.mode in (CARRIED, HELD):
             self._follow_port()
         self.t += H
 
@@ -159,7 +180,25 @@ def merged_last_link(spec: SystemSpec, arm: int, body: BodySpec, port) -> System
     most one part (the paper's wet-inertia velocity product equals Fossen's -v x* (M_A v));
     raises MergeRefused naming the part otherwise."""
     a = spec.arms[arm]
-    link = a.joints[-1].link
+    merged = merged_body(spec, a.joints[-1].link, body, port)
+    joints = a.joints[:-1] + (dataclasses.replace(a.joints[-1], link=merged),)
+    arms = list(spec.arms)
+    arms[arm] = dataclasses.replace(a, joints=joints)
+    return dataclasses.replace(spec, arms=tuple(arms))
+
+
+def merged_vehicle(spec: SystemSpec, body: BodySpec, frame) -> SystemSpec:
+    """The system with ``body`` rigidly merged into the vehicle at ``frame`` = (position,
+    rpy) in the vehicle's frame (a payload held in a fixture on the vehicle): the
+    monolithic reference before its pick-up. As ``merged_last_link``; MergeRefused's part
+    "link" is then the vehicle's body."""
+    merged = merged_body(spec, spec.vehicle.body, body, frame)
+    return dataclasses.replace(spec, vehicle=dataclasses.replace(spec.vehicle, body=merged))
+
+
+def merged_body(spec: SystemSpec, link: BodySpec, body: BodySpec, port) -> BodySpec:
+    """``link`` (the last link, or the vehicle's body) with ``body`` rigidly attached at
+    ``port`` = (position, rpy) in its frame, as one Fossen body (``merged_last_link``)."""
     T = spatial.homogeneous(spatial.rot_from_rpy(*port[1]), np.asarray(port[0], float))
     X = spatial.motion_transform(T)  # link -> C
     rho = spec.environment.fluid_density
@@ -202,13 +241,9 @@ def merged_last_link(spec: SystemSpec, arm: int, body: BodySpec, port) -> System
                       quadratic_damping=np.asarray(d_q)[fossen_order], reference_point=T_R[:3, 3].copy(),
                       reference_rpy=spatial.rpy_from_rot(T_R[:3, :3]))
     assert np.allclose(fossen_at_origin(hyd)[0], 0.5 * (M_A + M_A.T), atol=1e-12 * max(1.0, np.abs(M_A).max()))
-    merged = BodySpec(mass=m, inertia=0.5 * (I_c + I_c.T), center_of_gravity=r_g, volume=link.volume + body.volume,
-                      center_of_buoyancy=r_b, added_inertia=np.zeros((3, 3)), linear_damping=np.zeros((3, 3)),
-                      angular_damping=np.zeros((3, 3)), hydrodynamics=hyd)
-    joints = a.joints[:-1] + (dataclasses.replace(a.joints[-1], link=merged),)
-    arms = list(spec.arms)
-    arms[arm] = dataclasses.replace(a, joints=joints)
-    return dataclasses.replace(spec, arms=tuple(arms))
+    return BodySpec(mass=m, inertia=0.5 * (I_c + I_c.T), center_of_gravity=r_g, volume=link.volume + body.volume,
+                    center_of_buoyancy=r_b, added_inertia=np.zeros((3, 3)), linear_damping=np.zeros((3, 3)),
+                    angular_damping=np.zeros((3, 3)), hydrodynamics=hyd)
 
 
 def end_effector_frame(model, x, arm: int) -> np.ndarray:
@@ -233,7 +268,8 @@ class PayloadSpecError(ValueError):
 
 
 DEFAULT_TOLERANCE = (0.005, math.radians(5.0))  # m, rad: the jaw's grasp frame vs the payload's
-FIXTURES = ("none", "world")  # before the pick-up: a free body, or held fixed in the world
+FIXTURES = ("none", "world", "vehicle")  # before the pick-up: a free body, held fixed in the world, or held in a
+# frame fixed to the vehicle (a tool holder: it loads the vehicle as a body at a vehicle port)
 
 
 @dataclasses.dataclass(frozen=True)
@@ -262,7 +298,8 @@ class PayloadSpec:
     tolerance: tuple = DEFAULT_TOLERANCE  # (position m, angle rad)
     pickup_after: bool = False  # True: the first point from pickup_time on within tolerance
     strict: bool = False  # a pick-up that does not happen is an error
-    fixture: str = "none"  # before the pick-up: "none" (a free body) or "world" (held where it starts)
+    fixture: str = "none"  # before the pick-up: "none" (a free body), "world" (held where it starts) or
+    # "vehicle" (held in the frame fixed to the vehicle where it starts: ``fixture_frame``)
     feedforward: bool = True  # the carrying arm's gravity feed-forward includes it while carried
 
     @property
@@ -293,6 +330,25 @@ class PayloadSpec:
 
     def within(self, dist: float, angle: float) -> bool:
         return dist <= self.tolerance[0] and angle <= self.tolerance[1]
+
+    def fixture_frame(self, model, x0) -> tuple:
+        """(position (3,) m, rpy (3,) rad) of the vehicle fixture's frame F in the vehicle's
+        frame: where the payload's frame is at the whole-system initial state x0."""
+        x = self.free_start(model, x0)
+        R0 = spatial.quat_to_rot(x0[SL_Q] / np.linalg.norm(x0[SL_Q]))
+        R = R0.T @ spatial.quat_to_rot(x[SL_Q])
+        return R0.T @ (x[SL_P] - x0[SL_P]), spatial.rpy_from_rot(R)
+
+    @staticmethod
+    def held_state(x, frame) -> np.ndarray:
+        """(13,) [p, Q, nu] of the payload held in the vehicle fixture at whole-system
+        state x: the pose and twist (its own axes) of the fixture frame F, ``frame`` =
+        (position, rpy) in the vehicle's frame (``fixture_frame``)."""
+        pos, rpy = np.asarray(frame[0], float), frame[1]
+        R0 = spatial.quat_to_rot(x[SL_Q] / np.linalg.norm(x[SL_Q]))
+        RF = spatial.rot_from_rpy(*rpy)
+        X = spatial.motion_transform(spatial.homogeneous(RF, np.asarray(pos, float)))  # vehicle -> F
+        return np.r_[x[SL_P] + R0 @ pos, spatial.rot_to_quat(R0 @ RF), X @ x[SL_NU]]
 
     def free_start(self, model, x0) -> np.ndarray:
         """(13,) [p, Q, nu] of the payload free from the start (before its pick-up), at the
@@ -395,6 +451,10 @@ def parse_payload(d, model, path: str = "payload") -> PayloadSpec:
         problems.append((f"{path}.initial_state", "given, but the payload is carried from the start; "
                                                   "expected a pickup_time with it (the free payload's start)"))
     init = _initial_state(init, f"{path}.initial_state", problems)
+    if fixture == "vehicle" and init and "twist" in init:
+        problems.append((f"{path}.initial_state.twist", "given, but the payload is held in the vehicle fixture "
+                                                        "until its pick-up (it moves with the vehicle); expected "
+                                                        "position and rpy only"))
     body = None
     try:
         body = payload_body(d.get("body"), path)

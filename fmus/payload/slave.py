@@ -7,7 +7,7 @@ import math
 import numpy as np
 
 from uvmms_physics.layout import SL_NU, SL_P, SL_Q
-from uvmms_physics.payload import CARRIED, PayloadUnit, payload_body
+from uvmms_physics.payload import CARRIED, HELD, PayloadUnit, payload_body
 from uvmms_physics.spatial import quat_from_rpy
 from uvmms_physics.system_file import parse_system
 
@@ -32,7 +32,8 @@ def payload_table(d: dict) -> Table:
     t.add("carried0", "carried0", "parameter", "1", "1: carried at the port from the start; 0: free",
           int(d.get("carried", True)), type="Integer")
     t.add("fixture0", "fixture0", "parameter", "1", "0: free when not carried; 1: held fixed in the world (a fixture) "
-          "until picked up", int(d.get("fixture", 0)), type="Integer")
+          "until picked up; 2: held in the vehicle's fixture (its frame: the port F) until picked up",
+          int(d.get("fixture", 0)), type="Integer")
     t.add("n_substeps", "n_substeps", "parameter", "1", "RK4 steps per communication step (free)", 1,
           type="Integer")
     t.add("p0", ["p0_1", "p0_2", "p0_3"], "parameter", "m", "initial position if free (carried0 = 0), world NED")
@@ -67,12 +68,33 @@ def payload_table(d: dict) -> Table:
           "time rate of aA_* over the coming step", kind="spatial_acceleration_rate", frame="attachment")
     t.add("QA_rate", [f"QA_{i}_rate" for i in range(1, 5)], "input", "1/s", "time rate of QA_* over the coming step",
           kind="attitude_rate", frame="attachment")
-    motion = tuple(t.group_names("vA", "QA", "pA"))
+    # the vehicle fixture's frame F (a port of the vehicle): the payload's frame while held there
+    t.add("vF", [f"vF_{i}" for i in range(1, 7)], "input", TWIST, "twist of the vehicle fixture's frame F in F axes",
+          kind="twist", frame="attachment")
+    t.add("aF", [f"aF_{i}" for i in range(1, 7)], "input", SPATIAL_ACC, "spatial acceleration of F in F axes",
+          kind="spatial_acceleration", frame="attachment")
+    t.add("QF", [f"QF_{i}" for i in range(1, 5)], "input", "1", "attitude of F, quaternion (w, x, y, z), F to world",
+          [1, 0, 0, 0], kind="attitude", frame="attachment")
+    t.add("pF", [f"pF_{i}" for i in range(1, 4)], "input", "m", "origin of F in the world",
+          kind="position", frame="attachment")
+    t.add("vF_rate", [f"vF_{i}_rate" for i in range(1, 7)], "input", per_second(TWIST),
+          "time rate of vF_* over the coming step", kind="twist_rate", frame="attachment")
+    t.add("aF_rate", [f"aF_{i}_rate" for i in range(1, 7)], "input", per_second(SPATIAL_ACC),
+          "time rate of aF_* over the coming step", kind="spatial_acceleration_rate", frame="attachment")
+    t.add("QF_rate", [f"QF_{i}_rate" for i in range(1, 5)], "input", "1/s", "time rate of QF_* over the coming step",
+          kind="attitude_rate", frame="attachment")
+    motion = tuple(t.group_names("vA", "QA", "pA", "vF", "QF", "pF"))
     t.add("Ma", [f"Ma_{ij}" for ij in SYM6], "output", MA6,
           "articulated inertia at C: I_RB + M_A while carried, 0 once free (upper triangle)", depends_on=(),
           kind="articulated_inertia", frame="attachment")
     t.add("b", [f"b_{i}" for i in range(1, 7)], "output", WRENCH,
           "bias wrench at C: the port exerts Ma aC + b on the payload [n (N.m); f (N)]",
+          depends_on=motion + tuple(t.group_names("v_f", "a_f")), kind="wrench", frame="attachment")
+    t.add("MaF", [f"MaF_{ij}" for ij in SYM6], "output", MA6,
+          "inertia at the vehicle fixture's frame F: I_RB + M_A while held there, else 0 (upper triangle)",
+          depends_on=(), kind="articulated_inertia", frame="attachment")
+    t.add("bF", [f"bF_{i}" for i in range(1, 7)], "output", WRENCH,
+          "bias wrench at F while held there (else 0): the vehicle exerts MaF aF + bF on the payload",
           depends_on=motion + tuple(t.group_names("v_f", "a_f")), kind="wrench", frame="attachment")
     t.add("p", ["p_1", "p_2", "p_3"], "output", "m", "payload frame origin, world NED", depends_on=motion,
           kind="position", frame="body")
@@ -115,7 +137,8 @@ class PayloadSlave(PlantSlave):
         x0 = np.r_[self.g("p0"), Q0, self.g("nu0")]
         self.unit = PayloadUnit(spec, body, carried=bool(self.ints["carried0"]),
                                 release_time=never(p["release_time"]), attach_time=never(p["attach_time"]),
-                                n_substeps=max(1, self.ints["n_substeps"]), x0=x0, fixed=bool(self.ints["fixture0"]))
+                                n_substeps=max(1, self.ints["n_substeps"]), x0=x0, fixed=self.ints["fixture0"] == 1,
+                                held=self.ints["fixture0"] == 2 and not self.ints["carried0"])
         self.unit.impulse[:] = self.g("J0")
         self._load_inputs(rates=False)
 
@@ -125,6 +148,10 @@ class PayloadSlave(PlantSlave):
         if not float(u.QA @ u.QA) > 0.25:
             raise UnitError(bad_quaternion("QA", u.QA, "the attitude of the carrier's grasp frame",
                                            "the carrying arm's QC_* output"))
+        u.vF[:], u.aF[:], u.QF[:], u.pF[:] = self.g("vF"), self.g("aF"), self.g("QF"), self.g("pF")
+        if u.mode == HELD and not float(u.QF @ u.QF) > 0.25:
+            raise UnitError(bad_quaternion("QF", u.QF, "the attitude of the vehicle fixture's frame",
+                                           "the vehicle's QA_* output of the fixture's port"))
         u.release = bool(self.g("release")[0] > 0.5)
         u.v_f[:], u.a_f[:] = self.g("v_f"), self.g("a_f")
 
@@ -141,6 +168,8 @@ class PayloadSlave(PlantSlave):
             raise UnitError("payload bias wrench is not finite (diverging coupling?)")
         self.g("Ma")[:] = u.Ma[_IU, _JU]
         self.g("b")[:] = u.b
+        self.g("MaF")[:] = u.MaF[_IU, _JU]
+        self.g("bF")[:] = u.bF
         self.g("p")[:], self.g("Q")[:], self.g("nu")[:] = u.x[SL_P], u.x[SL_Q], u.x[SL_NU]
         self.g("carried")[:] = float(u.mode == CARRIED)
         self.g("impulse")[:] = u.impulse
