@@ -24,6 +24,8 @@ from uvmms_physics.impulse import capture, joint_names, port_pose, release_state
 from uvmms_physics.payload import (MergeRefused, PayloadSpec, PayloadUnit, merged_last_link, merged_vehicle,
                                    missed_pickup_message)
 
+from uvmms_environment.payload_contact import PayloadContact
+
 from .payload_flow import PayloadFlow
 from .scenario import SampledController
 
@@ -164,7 +166,7 @@ def _free_path(sc, x0, t_from, t_to, h, n_sub, pf=None):
     ``pf`` (``PayloadFlow``): the flow field at its CoB, step by step."""
     p = sc.payload
     fb = PayloadUnit(sc.model.spec, p.body, carried=False, n_substeps=n_sub, x0=x0,
-                     fixed=p.fixture == "world" and t_from <= sc.start_time)
+                     fixed=p.fixture == "world" and t_from <= sc.start_time, contact=PayloadContact.for_scenario(sc))
     out = [fb.x.copy()]
     for k in range(int(round((t_to - t_from) / h))):
         if pf is not None:
@@ -309,6 +311,14 @@ def run_monolithic_payload(sc, step_size: float | None = None, with_impulse: boo
             pC, RC, vC = port_pose(sc.model, x, p.arm, port)
             states.append(np.r_[pC, up.spatial.rot_to_quat(RC), vC])
     states = np.array(states)
+    pc = PayloadContact.for_scenario(sc) if not p.carried_at_start else None
+    if pc is not None:  # the seabed's force on the free payload, as its unit records it: at each row's state
+        rows = np.zeros((len(res.t), 4))  # [F (3) N world, the normal forces' sum N]; 0 while carried or held
+        for i, (t, xp) in enumerate(zip(res.t, states)):
+            if (t <= t1 + 1e-9 and not held and p.fixture != "world") or t > t2 + 1e-9:
+                pc(xp)
+                rows[i] = np.r_[pc.force, pc.normal]
+        res.info["payload_contact"] = rows
     if pf is not None:  # the fluid unit's outputs, as the co-simulation records them (the payload's row last)
         res.info["flow"] = pf.record(res, states)
     out = (res, states) + ((impulse,) if with_impulse else ()) + ((events,) if with_events else ())
@@ -334,4 +344,8 @@ def payload_record(sc, res, states, impulse=None, events=None) -> tuple[list[str
         units += ["N.m.s"] * 3 + ["N.s"] * 3
         J = np.zeros(6) if impulse is None else np.asarray(impulse)
         cols.append(np.where((t > t1 + 1e-9)[:, None], J[None, :], 0.0))
+    if "payload_contact" in res.info:  # the seabed's force on the free payload (payload_contact)
+        names += [f"payload.F_c_{i}" for i in (1, 2, 3)] + ["payload.fn_c"]
+        units += ["N"] * 4
+        cols.append(res.info["payload_contact"])
     return names, units, np.hstack(cols)

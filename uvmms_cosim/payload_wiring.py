@@ -54,6 +54,11 @@ def with_payload(plant: list[UnitSpec], scenario, refined: bool, master_events: 
         # unit: attach_time stays "never"
         if not master_events:
             d.update(attach_time=p.pickup_time)
+        from uvmms_environment.payload_contact import PayloadContact
+
+        pc = PayloadContact.for_scenario(scenario)  # on the seabed before its pick-up (none: no seabed)
+        if pc is not None:
+            d["seabed"] = pc.to_data()
     out.append(UnitSpec("payload", NAME, d))
     return out
 
@@ -134,6 +139,11 @@ def payload_system(scenario, board: PortBoard, refined: bool, n_sub: int, replac
         cons += fixture_connections(board)
     signals = [f"{NAME}.p_{i}" for i in (1, 2, 3)] + [f"{NAME}.nu_{i}" for i in range(1, 7)] + [f"{NAME}.carried"]
     signals += [f"{NAME}.impulse_{i}" for i in range(1, 7)] if not scenario.payload.carried_at_start else []
+    if not scenario.payload.carried_at_start and getattr(scenario, "seabed", None) is not None and not replaced:
+        from uvmms_environment.payload_contact import PayloadContact
+
+        if PayloadContact.for_scenario(scenario) is not None:
+            signals += [f"{NAME}.F_c_{i}" for i in (1, 2, 3)] + [f"{NAME}.fn_c"]
     params = {} if replaced else {"n_substeps": n_sub, **_start_parameters(scenario)}
     return [Component(NAME, str(board.path(NAME)), params)], cons, signals
 

@@ -53,13 +53,16 @@ class PayloadUnit:
 
     def __init__(self, spec: SystemSpec, body: BodySpec, *, carried: bool = True, release_time: float = math.inf,
                  attach_time: float = math.inf, n_substeps: int = 1, x0=None, fixed: bool = False,
-                 held: bool = False):
+                 held: bool = False, contact=None):
         """``x0``: the free body's initial state [p, Q, nu] (a payload free from the start,
         to be picked up at ``attach_time``); default at the origin, at rest. ``fixed``: not
         carried, it is held where x0 puts it (a fixture in the world), at rest. ``held``:
         not carried, it is held in a fixture on the vehicle: its frame is the vehicle's
         port F (inputs vF, aF, QF, pF), to which it sends (MaF, bF) = (I, b), as it sends
-        (Ma, b) to the jaw's port C while carried."""
+        (Ma, b) to the jaw's port C while carried. ``contact``: the seabed's contact on
+        the free body, contact(x) -> wrench (6,) at its origin, body axes (e.g.
+        ``uvmms_environment.payload_contact.PayloadContact``), sampled at the step's start
+        and held over it; None: no seabed."""
         veh = VehicleSpec(body=body, fixed=False, thruster_matrix=np.zeros((6, 0)), thruster_min=np.zeros(0),
                           thruster_max=np.zeros(0))
         self.free_body = VehicleUnit(dataclasses.replace(spec, vehicle=veh, arms=()), x0, ports=[],
@@ -83,6 +86,7 @@ class PayloadUnit:
         self.QF, self.pF = np.array([1.0, 0, 0, 0]), np.zeros(3)
         self.MaF, self.bF = np.zeros((6, 6)), np.zeros(6)
         self.impulse = np.zeros(6)
+        self.contact = contact
         self._R, self._fext = np.eye(3), np.zeros(6)
 
     @property
@@ -129,6 +133,8 @@ class PayloadUnit:
             self.b[:] = 0.0
             fb = self.free_body
             fb.v_f[:], fb.a_f[:] = self.v_f, self.a_f
+            if self.contact is not None and not self.fixed:
+                fb.w_thr[:] = self.contact(fb.x)
             fb.evaluate()
 
     def step(self, H: float) -> None:
@@ -145,6 +151,8 @@ class PayloadUnit:
         if self.mode == FREE and not self.fixed:
             fb = self.free_body
             fb.v_f[:], fb.a_f[:] = self.v_f, self.a_f
+            if self.contact is not None:  # the seabed's wrench at the step's start, held (contact.py)
+                fb.w_thr[:] = self.contact(fb.x)
             fb.step(H)
         elif self.mode in (CARRIED, HELD):
             self._follow_port()

@@ -7,7 +7,8 @@ import math
 import numpy as np
 
 from uvmms_physics.layout import SL_NU, SL_P, SL_Q
-from uvmms_physics.payload import CARRIED, HELD, PayloadUnit, payload_body
+from uvmms_environment.payload_contact import PayloadContact
+from uvmms_physics.payload import CARRIED, FREE, HELD, PayloadUnit, payload_body
 from uvmms_physics.spatial import quat_from_rpy
 from uvmms_physics.system_file import parse_system
 
@@ -107,6 +108,12 @@ def payload_table(d: dict) -> Table:
           depends_on=motion, kind="position", frame="body")
     t.add("carried", "carried", "output", "1", "1 while carried at the port, 0 once free", depends_on=(),
           kind="signal", frame="none")
+    if d.get("seabed") is not None:  # the free payload's seabed contact (uvmms_environment.payload_contact)
+        t.add("F_c", ["F_c_1", "F_c_2", "F_c_3"], "output", "N",
+              "seabed contact force on the free payload, world NED (sampled here, held over the coming step)",
+              depends_on=())
+        t.add("fn_c", "fn_c", "output", "N", "sum of the seabed's normal forces on the payload's contact spheres",
+              depends_on=())
     t.add("impulse", [f"impulse_{i}" for i in range(1, 7)], "output", ["N.m.s"] * 3 + ["N.s"] * 3,
           "momentum change of the payload at the last pick-up, port axes [N.m.s; N.s]", depends_on=())
     return t
@@ -138,7 +145,8 @@ class PayloadSlave(PlantSlave):
         self.unit = PayloadUnit(spec, body, carried=bool(self.ints["carried0"]),
                                 release_time=never(p["release_time"]), attach_time=never(p["attach_time"]),
                                 n_substeps=max(1, self.ints["n_substeps"]), x0=x0, fixed=self.ints["fixture0"] == 1,
-                                held=self.ints["fixture0"] == 2 and not self.ints["carried0"])
+                                held=self.ints["fixture0"] == 2 and not self.ints["carried0"],
+                                contact=None if d.get("seabed") is None else PayloadContact.from_data(d["seabed"]))
         self.unit.impulse[:] = self.g("J0")
         self._load_inputs(rates=False)
 
@@ -173,6 +181,10 @@ class PayloadSlave(PlantSlave):
         self.g("p")[:], self.g("Q")[:], self.g("nu")[:] = u.x[SL_P], u.x[SL_Q], u.x[SL_NU]
         self.g("carried")[:] = float(u.mode == CARRIED)
         self.g("impulse")[:] = u.impulse
+        if u.contact is not None:
+            on = u.mode == FREE and not u.fixed
+            self.g("F_c")[:] = u.contact.force if on else 0.0
+            self.g("fn_c")[:] = u.contact.normal if on else 0.0
 
     def compute_monitors(self):
         self.g("p_b")[:] = self.unit.cob_position()
