@@ -265,3 +265,46 @@ def test_carried_payload_with_drag_equals_merged_last_link(paper_links):
     print(worst, least)
     assert worst < 1e-10, worst
     assert least > 1e-6, least
+
+
+def test_both_drags_merge_exactly():
+    """Quadratic damping on the last link (random Fossen links with damping, each about
+    its own reference frame) and on the payload (a shape's default drag): the merged link
+    keeps both terms, each about its own frame (``FossenHydro.extra_quadratic``), and the
+    units' sweep (the arm with the payload unit at its port) equals the merged model's
+    forward dynamics to 1e-10 relative at random states with large velocities; without
+    the payload's term (the one-term merge the reference used to be limited to) they
+    differ by more than 1e-6."""
+    from random_systems import with_fossen
+
+    rng = np.random.default_rng(11)
+    spec = with_fossen(up.parse_system(random_system(rng, 1, fluid=False)), rng, damping=True)
+    assert np.any(spec.arms[0].joints[-1].link.hydrodynamics.quadratic_damping)
+    d = {k: v for k, v in TOOL.items()}
+    d["shape"] = {k: v for k, v in TOOL["shape"].items() if "drag" not in k}
+    tool = payload_body(d)
+    port = (spec.arms[0].end_effector, rng.uniform(-np.pi, np.pi, 3))
+    merged = merged_last_link(spec, 0, tool, port)
+    assert len(merged.arms[0].joints[-1].link.hydrodynamics.extra_quadratic) == 1
+    model = up.build_model(merged)
+    one = merged.arms[0].joints[-1].link
+    one = dataclasses.replace(one, hydrodynamics=dataclasses.replace(one.hydrodynamics, extra_quadratic=()))
+    single = up.build_model(dataclasses.replace(merged, arms=(dataclasses.replace(
+        merged.arms[0], joints=merged.arms[0].joints[:-1] + (dataclasses.replace(merged.arms[0].joints[-1],
+                                                                                  link=one),)),)))
+    worst, least = 0.0, np.inf
+    for _ in range(6):
+        s = random_state(rng, model)
+        s["nu"], s["qd"] = s["nu"] * 4, s["qd"] * 4
+        veh = VehicleUnit(spec, np.concatenate([s["p"], s["Q"], s["nu"]]))
+        veh.w_thr[:] = s["w_thr"]
+        arm = ArmUnit(spec, 0, np.concatenate([s["q"], s["qd"]]), ports=[(len(spec.arms[0].joints), *port)])
+        arm.tau[:] = s["tau"]
+        sweep(veh, [[arm, PayloadUnit(spec, tool)]])
+        args = (s["p"], s["Q"], s["nu"], s["q"], s["qd"], s["tau"], s["w_thr"], np.zeros((1, 6)))
+        a0, qdd = up.forward_dynamics(model, up.create_data(model), *args)
+        worst = max(worst, _rel(veh.nu_dot, a0), _rel(arm.qdd, qdd))
+        least = min(least, _rel(up.forward_dynamics(single, up.create_data(single), *args)[1], qdd))
+    print(worst, least)
+    assert worst < 1e-10, worst
+    assert least > 1e-6, least

@@ -166,7 +166,7 @@ def test_feedforward_holds_the_wrist_with_the_payload():
 
 
 @pytest.mark.parametrize("edit,field", [
-    ("both", "payload.body.shape.drag_coefficients"),
+    ("both", None),
     ("environment", "environment.fluid_velocity"),
     ("signal", "payload.release_signal"),
     ("current", "current"),
@@ -174,11 +174,10 @@ def test_feedforward_holds_the_wrist_with_the_payload():
     ("payload", None),
 ])
 def test_monolithic_refusals_name_the_field(tmp_path, edit, field):
-    """Each refusal of the monolithic reference names the field that causes it: drag on
-    both the payload and the arm's last link (the link's field told too), the system's
-    current, the scenario's current, a release on a unit's output. Drag on one of them
-    alone is merged exactly (``test_carried_payload_with_drag_equals_merged_last_link``):
-    no refusal."""
+    """Each refusal of the monolithic reference names the field that causes it: the
+    system's current, the scenario's current, a release on a unit's output. Drag on the
+    payload, on the arm's last link or on both is merged exactly, each part's about its
+    own frame (``test_both_drags_merge_exactly``): no refusal."""
     import yaml
 
     from uvmms_control.payload_reference import monolithic_problem
@@ -208,8 +207,6 @@ def test_monolithic_refusals_name_the_field(tmp_path, edit, field):
         assert msg is None, msg
         return
     assert msg is not None and f": {field}" in msg.split(": the monolithic")[0] + ": the monolithic", msg
-    if edit == "both":
-        assert "manipulators[0].joints[5].link.shape.drag_coefficient" in msg, msg
 
 
 @pytest.mark.parametrize("pickup,field", [

@@ -34,27 +34,6 @@ class PayloadReferenceError(ValueError):
     """A payload the monolithic reference cannot represent (one line: file, field, why)."""
 
 
-def _damping_field(d: dict | None, path: str) -> str:
-    """The field that gives a body's quadratic damping: its shape's drag coefficients or its
-    hydrodynamics block's quadratic_damping (``d``: the body's mapping as written)."""
-    if isinstance(d, dict) and isinstance(d.get("shape"), dict):
-        kind = d["shape"].get("type")
-        keys = {"box": "drag_coefficients", "cylinder": "drag_coefficient / axial_drag_coefficient"}
-        return f"{path}.shape.{keys.get(kind, 'drag_coefficient')}"
-    return f"{path}.hydrodynamics.quadratic_damping"
-
-
-def _link_dict(sc, arm: int) -> dict | None:
-    """The carrying arm's last link as the system file writes it (None if unreadable)."""
-    try:
-        import yaml
-
-        d = yaml.safe_load(open(sc.system_path).read())
-        return d["manipulators"][arm]["joints"][-1]["link"]
-    except Exception:
-        return None
-
-
 def monolithic_problem(sc) -> str | None:
     """Why the monolithic reference cannot run scenario ``sc``'s payload (one line naming
     the field that causes it), or None."""
@@ -70,49 +49,18 @@ def monolithic_problem(sc) -> str | None:
     if _held_by_vehicle(sc) and getattr(sc, "flow", None) is not None:
         return (f"{sc.source}: payload.fixture: the monolithic reference does not sample the flow field at a payload "
                 "held in the vehicle's fixture; run it through the FMUs")
+    # every body merges exactly without a current (each part's quadratic damping about its
+    # own frame, ``merged_body``); the system's own current is what is refused
+    merge = [lambda: merged_last_link(sc.model.spec, p.arm, p.body, p.port(sc.model)[1:])]
     if _held_by_vehicle(sc):
+        merge.append(lambda: merged_vehicle(sc.model.spec, p.body, p.fixture_frame(sc.model, sc.x0())))
+    for f in merge:
         try:
-            merged_vehicle(sc.model.spec, p.body, p.fixture_frame(sc.model, sc.x0()))
+            f()
         except MergeRefused as exc:
-            if exc.part in ("link", "both"):
-                where = f"{sc.system_path}: " + _damping_field(_vehicle_dict(sc), "vehicle.body")
-                where += " (the vehicle's body, holding the payload's fixture)"
-                if exc.part == "both":
-                    where = f"{sc.source}: " + _damping_field(p.body_dict, "payload.body") + f" (and {where})"
-            else:
-                where = f"{sc.source}: " + _damping_field(p.body_dict, "payload.body")
-            if exc.part != "environment":
-                return (f"{where}: the monolithic reference cannot merge the payload held in the vehicle's fixture "
-                        f"into the vehicle ({exc.why}); set one to 0, or run it through the FMUs")
-    try:
-        merged_last_link(sc.model.spec, p.arm, p.body, p.port(sc.model)[1:])
-    except MergeRefused as exc:
-        a = sc.model.spec.arms[p.arm]
-        if exc.part == "environment":
-            where = f"{sc.system_path}: environment.fluid_velocity / fluid_acceleration"
-        elif exc.part == "link":
-            where = f"{sc.system_path}: " + _damping_field(
-                _link_dict(sc, p.arm), f"manipulators[{p.arm}].joints[{len(a.joints) - 1}].link")
-            where += f" (arm {a.name}'s last link)"
-        elif exc.part == "both":  # the payload's drag and the last link's: the payload's named, the link's told
-            link = _damping_field(_link_dict(sc, p.arm), f"manipulators[{p.arm}].joints[{len(a.joints) - 1}].link")
-            where = (f"{sc.source}: " + _damping_field(p.body_dict, "payload.body")
-                     + f" (and {sc.system_path}: {link}, arm {a.name}'s last link)")
-        else:
-            where = f"{sc.source}: " + _damping_field(p.body_dict, "payload.body")
-        return (f"{where}: the monolithic reference cannot merge the carried payload into the last link "
-                f"({exc.why}); set one to 0, or run it through the FMUs")
+            return (f"{sc.system_path}: environment.fluid_velocity / fluid_acceleration: the monolithic reference "
+                    f"cannot merge the payload into the body that holds it ({exc.why}); run it through the FMUs")
     return None
-
-
-def _vehicle_dict(sc) -> dict | None:
-    """The vehicle's body as the system file writes it (None if unreadable)."""
-    try:
-        import yaml
-
-        return yaml.safe_load(open(sc.system_path).read())["vehicle"]["body"]
-    except Exception:
-        return None
 
 
 def _held_by_vehicle(sc) -> bool:

@@ -58,6 +58,17 @@ def fossen_at_origin(h: FossenHydro):
     return M_A0, D_l0, X, to_spatial_order(np.asarray(h.quadratic_damping, float))
 
 
+def quadratic_parts(h: FossenHydro) -> tuple[np.ndarray, np.ndarray]:
+    """(X_R (6P, 6), d_q (6P,)): the P quadratic damping terms of ``h`` (its own, then
+    ``extra_quadratic``), each the motion transform body -> its frame and its d_q in
+    spatial order (``fossen_wrench`` sums them)."""
+    X, d = [fossen_at_origin(h)[2]], [to_spatial_order(np.asarray(h.quadratic_damping, float))]
+    for d_q, point, rpy in h.extra_quadratic:
+        X.append(spatial.motion_transform(spatial.homogeneous(spatial.rot_from_rpy(*rpy), np.asarray(point, float))))
+        d.append(to_spatial_order(np.asarray(d_q, float)))
+    return np.vstack(X), np.concatenate(d)
+
+
 @njit
 def restoring_wrench(R, mass, m_f, r_g, r_b, g, out):
     """out = gravity m g at the CoG + buoyancy -m_f g at the CoB, body origin, body axes
@@ -97,16 +108,18 @@ def _row6(A, r, x0, x1, x2, x3, x4, x5):
 
 
 @njit
-def _col6(A, c, y0, y1, y2, y3, y4, y5):
-    """A[:, c] @ y (a row of A^T y) for y given as six scalars."""
-    return (A[0, c] * y0 + A[1, c] * y1 + A[2, c] * y2) + (A[3, c] * y3 + A[4, c] * y4 + A[5, c] * y5)
+def _col6(A, c, y0, y1, y2, y3, y4, y5, o=0):
+    """A[o:o+6, c] @ y (a row of A^T y) for y given as six scalars."""
+    return (A[o, c] * y0 + A[o + 1, c] * y1 + A[o + 2, c] * y2) + (A[o + 3, c] * y3 + A[o + 4, c] * y4
+                                                                  + A[o + 5, c] * y5)
 
 
 @njit
 def fossen_wrench(M_A, D_l, X_R, d_q, R, v, mass, m_f, r_g, r_b, g, v_f, a_f, out):
     """Hydrodynamic + restoring wrench of one Fossen body at its origin (see module doc).
 
-    M_A, D_l, X_R (6,6), d_q (6,) from ``fossen_at_origin``; R (3,3) world-from-body;
+    M_A, D_l (6,6) from ``fossen_at_origin``, X_R (6P,6), d_q (6P,) its P quadratic
+    damping terms (``quadratic_parts``; P = 1: ``fossen_at_origin``'s); R (3,3) world-from-body;
     v (6,) body twist; v_f, a_f (3,) fluid velocity and acceleration, world axes.
     Scalars only (no temporary arrays): this runs once per Fossen body per evaluation."""
     restoring_wrench(R, mass, m_f, r_g, r_b, g, out)
@@ -134,14 +147,15 @@ def fossen_wrench(M_A, D_l, X_R, d_q, R, v, mass, m_f, r_g, r_b, g, v_f, a_f, ou
     # + M_A0 a_c - D_l0 v_r  (a_c has no angular part)
     for r in range(6):
         out[r] += _row6(M_A, r, 0.0, 0.0, 0.0, c3, c4, c5) - _row6(D_l, r, w0, w1, w2, r3, r4, r5)
-    # - X^T (d_q .* |X v_r| .* X v_r): quadratic damping at R
-    n0, n1, n2 = _row6(X_R, 0, w0, w1, w2, r3, r4, r5), _row6(X_R, 1, w0, w1, w2, r3, r4, r5), \
-        _row6(X_R, 2, w0, w1, w2, r3, r4, r5)
-    n3, n4, n5 = _row6(X_R, 3, w0, w1, w2, r3, r4, r5), _row6(X_R, 4, w0, w1, w2, r3, r4, r5), \
-        _row6(X_R, 5, w0, w1, w2, r3, r4, r5)
-    q0, q1, q2 = -d_q[0] * abs(n0) * n0, -d_q[1] * abs(n1) * n1, -d_q[2] * abs(n2) * n2
-    q3, q4, q5 = -d_q[3] * abs(n3) * n3, -d_q[4] * abs(n4) * n4, -d_q[5] * abs(n5) * n5
-    for c in range(6):
-        out[c] += _col6(X_R, c, q0, q1, q2, q3, q4, q5)
+    # - sum_p X_p^T (d_p .* |X_p v_r| .* X_p v_r): the quadratic damping at each term's frame R_p
+    for o in range(0, X_R.shape[0], 6):
+        n0, n1, n2 = _row6(X_R, o, w0, w1, w2, r3, r4, r5), _row6(X_R, o + 1, w0, w1, w2, r3, r4, r5), \
+            _row6(X_R, o + 2, w0, w1, w2, r3, r4, r5)
+        n3, n4, n5 = _row6(X_R, o + 3, w0, w1, w2, r3, r4, r5), _row6(X_R, o + 4, w0, w1, w2, r3, r4, r5), \
+            _row6(X_R, o + 5, w0, w1, w2, r3, r4, r5)
+        q0, q1, q2 = -d_q[o] * abs(n0) * n0, -d_q[o + 1] * abs(n1) * n1, -d_q[o + 2] * abs(n2) * n2
+        q3, q4, q5 = -d_q[o + 3] * abs(n3) * n3, -d_q[o + 4] * abs(n4) * n4, -d_q[o + 5] * abs(n5) * n5
+        for c in range(6):
+            out[c] += _col6(X_R, c, q0, q1, q2, q3, q4, q5, o)
     if a_f[0] != 0.0 or a_f[1] != 0.0 or a_f[2] != 0.0:
         froude_krylov_add(R, m_f, r_b, a_f, out)  # rho V R^T a_f at the CoB

@@ -219,7 +219,8 @@ def fluid_wrench(R, v, mass, m_f, r_g, r_b, d_lin, D_ang, g, v_f, a_f, out):
 def fossen_wrenches(m, lo, hi, Rw, v, v_f, a_f, fo, fext):
     """fext[i] of the Fossen bodies lo..hi-1 (``hydro.fossen_wrench``). Kept out of the
     body loops, which run the paper's ``fluid_wrench`` only: the paper's bodies then run
-    the loop they always ran, at the same speed. v_f, a_f (n, 3): body i's row i - fo."""
+    the loop they always ran, at the same speed. v_f, a_f (n, 3): body i's row i - fo.
+    A body's X_R, d_q hold its P quadratic damping terms (6P rows; ``hydro.quadratic_parts``)."""
     hydro = m.hydro
     for i in range(lo, hi):
         if hydro[i] == HYDRO_FOSSEN:

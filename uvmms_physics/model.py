@@ -34,16 +34,19 @@ class _BodyFluid:
 
     def __init__(self, bodies, rho):
         nb = len(bodies)
+        P = max([1] + [1 + len(b.hydrodynamics.extra_quadratic) for b in bodies if b.hydrodynamics is not None])
         self.I, self.I_vp = np.zeros((nb, 6, 6)), np.zeros((nb, 6, 6))
         self.hydro = np.full(nb, HYDRO_PAPER, dtype=np.int64)
-        self.M_A, self.D_l, self.d_q = np.zeros((nb, 6, 6)), np.zeros((nb, 6, 6)), np.zeros((nb, 6))
-        self.X_R = np.tile(np.eye(6), (nb, 1, 1))
+        self.M_A, self.D_l, self.d_q = np.zeros((nb, 6, 6)), np.zeros((nb, 6, 6)), np.zeros((nb, 6 * P))
+        self.X_R = np.tile(np.eye(6), (nb, P, 1))  # P quadratic damping terms per body (hydro.quadratic_parts)
         for i, b in enumerate(bodies):
             if b.hydrodynamics is None:
                 self.I[i] = self.I_vp[i] = _wet_inertia(b, rho)
                 continue
             I_RB = spatial.spatial_inertia(b.mass, b.center_of_gravity, b.inertia)
-            self.M_A[i], self.D_l[i], self.X_R[i], self.d_q[i] = hydro.fossen_at_origin(b.hydrodynamics)
+            self.M_A[i], self.D_l[i] = hydro.fossen_at_origin(b.hydrodynamics)[:2]
+            X, d = hydro.quadratic_parts(b.hydrodynamics)
+            self.X_R[i, :len(X)], self.d_q[i, :len(d)] = X, d
             self.I[i] = I_RB + self.M_A[i]
             self.I_vp[i] = I_RB
             self.hydro[i] = HYDRO_FOSSEN
@@ -85,8 +88,8 @@ class Model:
     hydro: np.ndarray  # (nb,) int, layout.HYDRO_PAPER / HYDRO_FOSSEN
     M_A: np.ndarray  # (nb,6,6) Fossen added mass at the body origin, spatial order, body axes (0: paper)
     D_l: np.ndarray  # (nb,6,6) Fossen linear damping at the body origin, spatial order (0: paper)
-    X_R: np.ndarray  # (nb,6,6) motion transform body -> Fossen reference frame R
-    d_q: np.ndarray  # (nb,6) Fossen quadratic damping at R, spatial order [angular; linear]
+    X_R: np.ndarray  # (nb,6P,6) motion transforms body -> Fossen reference frames R_p (P quadratic terms)
+    d_q: np.ndarray  # (nb,6P) Fossen quadratic damping at each R_p, spatial order [angular; linear]
     joint_hw: np.ndarray  # (nq,8) stops, friction, armature of each joint (columns layout.JH_*)
     km: KModel  # the kernels' view of the arrays above
     arm_names: tuple[str, ...] = field(default=())

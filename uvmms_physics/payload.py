@@ -169,8 +169,9 @@ class PayloadUnit:
 
 
 class MergeRefused(ValueError):
-    """``merged_last_link`` cannot merge exactly: ``part`` is what causes it ("link": the
-    arm's last link, "payload": the payload's body, "environment": the system's current)."""
+    """``merged_last_link`` / ``merged_vehicle`` cannot merge exactly: ``part`` is what
+    causes it ("environment": the system's current; the only one left since each part's
+    quadratic damping is kept about its own frame)."""
 
     def __init__(self, part: str, why: str):
         self.part, self.why = part, why
@@ -181,12 +182,13 @@ def merged_last_link(spec: SystemSpec, arm: int, body: BodySpec, port) -> System
     """The system with ``body`` rigidly merged into the last link of ``arm`` at port frame
     ``port`` = (position, rpy) in that link's frame: the monolithic reference of a carried
     payload. The merged link is a Fossen body (I_RB, M_A and linear damping are 6x6 at the
-    link origin and add exactly; gravity and buoyancy add as point forces). The quadratic
-    damping of one of the two (a shape's drag) is kept about that part's own reference
-    frame, which becomes the merged body's (its M_A and D_l expressed there). Exact for the
-    paper's and Fossen's fluid models without a current and with quadratic damping on at
-    most one part (the paper's wet-inertia velocity product equals Fossen's -v x* (M_A v));
-    raises MergeRefused naming the part otherwise."""
+    link origin and add exactly; gravity and buoyancy add as point forces). Each part's
+    quadratic damping (a shape's drag) is kept about that part's own reference frame: the
+    first one's frame becomes the merged body's (its M_A and D_l expressed there), the
+    other's is one more term (``FossenHydro.extra_quadratic``); the sum of the two wrenches
+    is the two parts' exactly. Exact for the paper's and Fossen's fluid models without a
+    current (the paper's wet-inertia velocity product equals Fossen's -v x* (M_A v));
+    raises MergeRefused naming the environment otherwise."""
     a = spec.arms[arm]
     merged = merged_body(spec, a.joints[-1].link, body, port)
     joints = a.joints[:-1] + (dataclasses.replace(a.joints[-1], link=merged),)
@@ -237,17 +239,16 @@ def merged_body(spec: SystemSpec, link: BodySpec, body: BodySpec, port) -> BodyS
     r_b = sum(p[4] * p[6] for p in parts) / mf if mf > 0 else r_g
     C = spatial.skew(r_g)
     I_c = I_RB[:3, :3] - m * C @ C.T
-    if len(quad) > 1:
-        raise MergeRefused("both", "exact only with quadratic damping on one of the two (the merged body has one "
-                                   "quadratic damping term, about one reference frame)")
     fossen_order = np.array([3, 4, 5, 0, 1, 2])  # spatial -> Fossen's [linear; angular]
     d_q, T_R = (np.zeros(6), np.eye(4)) if not quad else quad[0][1:]
+    extra = tuple((np.asarray(d)[fossen_order], Tq[:3, 3].copy(), spatial.rpy_from_rot(Tq[:3, :3]))
+                  for _, d, Tq in quad[1:])  # the other part's term about its own frame: the sum is exact
     Xi = np.linalg.inv(spatial.motion_transform(T_R))  # R -> link origin; M_A0 = X^T M_R X
     M_R, D_R = Xi.T @ M_A @ Xi, Xi.T @ D_l @ Xi
     hyd = FossenHydro(added_mass=0.5 * (M_R + M_R.T)[np.ix_(fossen_order, fossen_order)],
                       linear_damping=D_R[np.ix_(fossen_order, fossen_order)],
                       quadratic_damping=np.asarray(d_q)[fossen_order], reference_point=T_R[:3, 3].copy(),
-                      reference_rpy=spatial.rpy_from_rot(T_R[:3, :3]))
+                      reference_rpy=spatial.rpy_from_rot(T_R[:3, :3]), extra_quadratic=extra)
     assert np.allclose(fossen_at_origin(hyd)[0], 0.5 * (M_A + M_A.T), atol=1e-12 * max(1.0, np.abs(M_A).max()))
     return BodySpec(mass=m, inertia=0.5 * (I_c + I_c.T), center_of_gravity=r_g, volume=link.volume + body.volume,
                     center_of_buoyancy=r_b, added_inertia=np.zeros((3, 3)), linear_damping=np.zeros((3, 3)),

@@ -41,6 +41,9 @@ class FossenHydro:
     quadratic_damping: (6,) d_q >= 0; wrench component i is -d_q[i] |nu_r,i| nu_r,i.
     reference_point: (3,) m, origin of R in the body frame (default the body origin).
     reference_rpy: (3,) rad, roll-pitch-yaw of R's axes relative to the body axes.
+    extra_quadratic: more quadratic damping terms, each (d_q (6,), reference_point (3,),
+    reference_rpy (3,)) about its own frame: a body merged from parts (a link and the
+    payload it carries) keeps each part's term, which the sum of their wrenches makes exact.
     """
 
     added_mass: np.ndarray
@@ -48,6 +51,7 @@ class FossenHydro:
     quadratic_damping: np.ndarray
     reference_point: np.ndarray
     reference_rpy: np.ndarray
+    extra_quadratic: tuple = ()
 
 
 @dataclass(frozen=True)

@@ -38,6 +38,7 @@ def body_bias(m, R, nu, w_ext, v_f, a_f, fext0, bias):
     then obeys I nu_dot + bias = (wrenches of its children); carried at a port, bias is
     the b of its (M_a = I, b) (the parent exerts I a + b on it)."""
     if m.hydro[0] == HYDRO_FOSSEN:
+        # X_R[0], d_q[0]: the body's P quadratic damping terms (6P rows, hydro.quadratic_parts)
         fossen_wrench(m.M_A[0], m.D_l[0], m.X_R[0], m.d_q[0], R, nu, m.mass[0], m.m_f[0], m.r_g[0], m.r_b[0],
                       m.gravity, v_f, a_f, fext0)
     else:
