@@ -260,3 +260,52 @@ def test_unknown_interpolation_is_named():
                          options={"interpolation": "cubic"})
     with pytest.raises(ValueError, match="unknown interpolation 'cubic'. Must be one of 'linear', 'quadratic'"):
         PredictorCorrector(ex).initialize()
+
+
+@pytest.mark.integration
+def test_both_drags_fmus_match_monolithic(tmp_path):
+    """Quadratic damping on arm 1's last link (a cylinder shape's default drag) and on the
+    carried tool (its shape's default drag), the paper system in free motion (no gravity,
+    every body moving; scripts/payload_free_motion.py), 0.1 s at 2 ms: the FMUs (the
+    payload its own unit) against the monolithic reference (the two merged, each drag
+    about its own frame): joints within 1e-6 rad (measured 1e-8); the monolithic run with
+    the tool's drag dropped from the merged link is 100 times further from the FMUs."""
+    import yaml
+
+    import uvmms_physics as up
+    from scripts.payload_free_motion import TOOL, free_motion_scenario
+    from uvmms_control.payload_reference import run_monolithic_payload
+    from uvmms_cosim.scenario_run import compare, monolithic_columns, run_scenario_cosim
+    from uvmms_physics import coarse
+    from uvmms_physics.payload import merged_last_link, payload_body
+
+    tool = {k: v for k, v in TOOL.items()}
+    tool["shape"] = {k: v for k, v in TOOL["shape"].items() if "drag" not in k}  # the default drag
+    sc = free_motion_scenario(tmp_path, 0.1, 0.002, True, tool=tool)
+    d = yaml.safe_load(open(sc.system_path).read())
+    link = d["manipulators"][0]["joints"][-1]["link"]
+    for k in ("added_inertia", "linear_damping", "angular_damping", "volume"):
+        link.pop(k, None)
+    link["shape"] = {"type": "cylinder", "radius": 0.03, "length": 0.12, "axis": "x"}
+    (tmp_path / "drag.yaml").write_text(yaml.safe_dump(d))
+    raw = yaml.safe_load((tmp_path / "free_motion.yaml").read_text())
+    raw["system"] = str(tmp_path / "drag.yaml")
+    (tmp_path / "both.yaml").write_text(yaml.safe_dump(raw))
+    sc = load_scenario(tmp_path / "both.yaml")
+    res = run_monolithic_payload(sc)[0]
+    co = run_scenario_cosim(sc)
+    err = compare(sc, co, monolithic_columns(sc, res))["joints_rad"]
+    merged = merged_last_link(sc.model.spec, 0, sc.payload.body, sc.payload.port(sc.model)[1:])
+    one = merged.arms[0].joints[-1].link
+    assert len(one.hydrodynamics.extra_quadratic) == 1
+    one = dataclasses.replace(one, hydrodynamics=dataclasses.replace(one.hydrodynamics, extra_quadratic=()))
+    single = dataclasses.replace(merged, arms=(dataclasses.replace(merged.arms[0], joints=merged.arms[0].joints[:-1]
+                                 + (dataclasses.replace(merged.arms[0].joints[-1], link=one),)),) + merged.arms[1:])
+    nq = sc.model.nq
+    ctrl = lambda t, x: coarse.Inputs(tau=np.zeros(nq), w_thr=np.zeros(6))  # noqa: E731 (passive, free motion)
+    res1 = coarse.simulate(up.build_model(single), sc.x0(), sc.stop_time, sc.integration_step, ctrl,
+                           control_dt=sc.step_size, record_dt=sc.record.interval)
+    gap = compare(sc, co, monolithic_columns(sc, res1))["joints_rad"]
+    print(err, gap)
+    assert payload_body(tool).hydrodynamics is not None
+    assert err < 1e-6 and gap > 100 * err
