@@ -25,8 +25,9 @@ PER_SECOND = {"rad": "rad/s", "m": "m/s", "rad/s": "rad/s2", "m/s": "m/s2", "N":
 JOINT = {"q": ("rad", "m"), "qd": ("rad/s", "m/s"), "qdd": ("rad/s2", "m/s2"), "tau": ("N.m", "N")}
 SIX = {  # stem -> (unit of components 1-3, unit of components 4-6)
     "twist": ("rad/s", "m/s"), "acc": ("rad/s2", "m/s2"), "wrench": ("N.m", "N")}
-STEMS = {"nu": "twist", "vA": "twist", "vC": "twist", "nu_dot": "acc", "aA": "acc", "aC": "acc",
-         "w": "wrench", "b": "wrench", "bC": "wrench", "F": "wrench", "w_thr": "wrench", "f_ee": "wrench"}
+STEMS = {"nu": "twist", "vA": "twist", "vC": "twist", "vF": "twist", "nu_dot": "acc", "aA": "acc", "aC": "acc",
+         "aF": "acc", "w": "wrench", "b": "wrench", "bC": "wrench", "bF": "wrench", "F": "wrench", "w_thr": "wrench",
+         "f_ee": "wrench"}
 VEHICLE_DOF = {"x": "m", "y": "m", "z": "m", "roll": "rad", "pitch": "rad", "yaw": "rad"}
 
 
@@ -41,7 +42,7 @@ def expected_unit(name: str, joint_types: list[str]) -> str:
     if m := re.fullmatch(r"eta_d_(dot_)?(x|y|z|roll|pitch|yaw)", name):
         u = VEHICLE_DOF[m[2]]
         return PER_SECOND[u] if m[1] else u
-    if re.fullmatch(r"(p|pA|pA_\d+|p_ee)_[1-3]", name):
+    if re.fullmatch(r"(p|pA|pF|pA_\d+|p_ee)_[1-3]", name):
         return "m"
     if re.fullmatch(r"\w+_(p_ee_d|e_ee)_[1-3]|\w+_ik_residual", name):
         return "m"  # end-effector reference, error and IK miss (position)
@@ -49,7 +50,7 @@ def expected_unit(name: str, joint_types: list[str]) -> str:
         return "rad"  # ...and orientation
     if re.fullmatch(r"(pC_\d+)_[1-3]", name):
         return "m"  # a port frame's origin (refined approach, payload)
-    if re.fullmatch(r"(Q|QA|QA_\d+|Q_ee|QC_\d+)_[1-4]", name):
+    if re.fullmatch(r"(Q|QA|QF|QA_\d+|Q_ee|QC_\d+)_[1-4]", name):
         return "1"
     if re.fullmatch(r"(u|f)_\d+", name):
         return "N"  # thruster force: demanded (u_j) or produced (the thruster unit's f_j)
@@ -67,10 +68,12 @@ def expected_unit(name: str, joint_types: list[str]) -> str:
         return "1"  # the payload's state flag and release command
     if m := re.fullmatch(r"impulse_([1-6])", name):
         return "N.m.s" if int(m[1]) <= 3 else "N.s"  # the pick-up's momentum jump [angular; linear]
-    if m := re.fullmatch(r"Ma(?:C)?(?:_\d+)?_([1-6])([1-6])", name):
+    if re.fullmatch(r"F_c_[1-3]|fn_c", name):
+        return "N"  # the seabed's force on a free payload, and its normal forces' sum
+    if m := re.fullmatch(r"Ma(?:C|F)?(?:_\d+)?_([1-6])([1-6])", name):
         i, j = int(m[1]), int(m[2])
         return "kg.m2" if i <= 3 and j <= 3 else "kg" if i > 3 and j > 3 else "kg.m"
-    if m := re.fullmatch(r"(nu_dot|nu|vA|vC|aA|aC|w_thr|f_ee|w|bC|b|F)(_\d+)?_([1-6])", name):
+    if m := re.fullmatch(r"(nu_dot|nu|vA|vC|vF|aA|aC|aF|w_thr|f_ee|w|bC|bF|b|F)(_\d+)?_([1-6])", name):
         lo, hi = SIX[STEMS[m[1]]]
         return lo if int(m[3]) <= 3 else hi
     # joints: measured (q_l, qd_l, qdd_l, tau_l), references (q_d_l, qd_d_l, ARM_q_d_l, ARM_qd_d_l)
