@@ -166,7 +166,7 @@ def test_feedforward_holds_the_wrist_with_the_payload():
 
 
 @pytest.mark.parametrize("edit,field", [
-    ("both", "payload.body.shape.drag_coefficients"),
+    ("both", None),
     ("environment", "environment.fluid_velocity"),
     ("signal", "payload.release_signal"),
     ("current", "current"),
@@ -174,11 +174,10 @@ def test_feedforward_holds_the_wrist_with_the_payload():
     ("payload", None),
 ])
 def test_monolithic_refusals_name_the_field(tmp_path, edit, field):
-    """Each refusal of the monolithic reference names the field that causes it: drag on
-    both the payload and the arm's last link (the link's field told too), the system's
-    current, the scenario's current, a release on a unit's output. Drag on one of them
-    alone is merged exactly (``test_carried_payload_with_drag_equals_merged_last_link``):
-    no refusal."""
+    """Each refusal of the monolithic reference names the field that causes it: the
+    system's current, the scenario's current, a release on a unit's output. Drag on the
+    payload, on the arm's last link or on both is merged exactly, each part's about its
+    own frame (``test_both_drags_merge_exactly``): no refusal."""
     import yaml
 
     from uvmms_control.payload_reference import monolithic_problem
@@ -208,8 +207,6 @@ def test_monolithic_refusals_name_the_field(tmp_path, edit, field):
         assert msg is None, msg
         return
     assert msg is not None and f": {field}" in msg.split(": the monolithic")[0] + ": the monolithic", msg
-    if edit == "both":
-        assert "manipulators[0].joints[5].link.shape.drag_coefficient" in msg, msg
 
 
 @pytest.mark.parametrize("pickup,field", [
@@ -233,18 +230,82 @@ def test_bad_pickup_is_named(tmp_path, pickup, field):
 
 
 @pytest.mark.integration
-def test_carried_payload_free_motion_is_coupled_to_second_order(tmp_path):
+def test_carried_payload_free_motion_conserves_momentum_and_energy(tmp_path):
     """The paper system without gravity or damping, a 1 kg tool carried at arm 1, every
     body moving, 0.2 s at 2 ms through the FMUs (predictor-corrector): the total momentum
-    and kinetic energy drift by at most 1e-7 relative (the issue's bound over 5 s; the same
-    system without the tool drifts the same: 2.4e-8 over 0.5 s against 2.1e-8 with it).
-    Without the payload unit's rate inputs (its coupling first order) the drift was 4.2e-6
-    over 0.5 s. The 5 s run and the step-halving ratio: scripts/payload_free_motion.py
-    (6.6e-8 momentum, 1.1e-7 energy; error ratio 4.0 from 2 to 1 ms)."""
+    and kinetic energy drift by at most 2e-9 relative with the ``quadratic`` corrector
+    (third order, measured 4e-10: the first step, still linear, is most of it). The
+    default linear corrector drifts 1.5e-8 here (its local error O(H^3): 2.3e-10 per step),
+    so the bound tells them apart. Over the issue's 5 s: scripts/payload_free_motion.py
+    --interpolation quadratic (6.1e-10 momentum, 1.1e-9 energy; linear: 6.6e-8, 1.1e-7,
+    and 7.0e-8, 1.2e-7 for the same system without the tool)."""
     from scripts.payload_free_motion import drift, free_motion_scenario
     from uvmms_cosim.scenario_run import run_scenario_cosim
 
     sc = free_motion_scenario(tmp_path, 0.2, 0.002, True)
-    dh, dE = drift(sc, run_scenario_cosim(sc))
+    co = run_scenario_cosim(sc, options={"interpolation": "quadratic"})
+    assert co.info["algorithm_options"] == {"interpolation": "quadratic"}
+    dh, dE = drift(sc, co)
     print(dh, dE)
-    assert dh < 1e-7 and dE < 1e-7
+    assert dh < 2e-9 and dE < 2e-9
+
+
+def test_unknown_interpolation_is_named():
+    """The predictor-corrector's option names the bad value and the allowed ones."""
+    from types import SimpleNamespace
+
+    from orchestrator.algorithms import PredictorCorrector
+
+    ex = SimpleNamespace(plan=SimpleNamespace(coupled=[], others=[], cv=np.zeros(3)), units=[], corrections=1,
+                         options={"interpolation": "cubic"})
+    with pytest.raises(ValueError, match="unknown interpolation 'cubic'. Must be one of 'linear', 'quadratic'"):
+        PredictorCorrector(ex).initialize()
+
+
+@pytest.mark.integration
+def test_both_drags_fmus_match_monolithic(tmp_path):
+    """Quadratic damping on arm 1's last link (a cylinder shape's default drag) and on the
+    carried tool (its shape's default drag), the paper system in free motion (no gravity,
+    every body moving; scripts/payload_free_motion.py), 0.1 s at 2 ms: the FMUs (the
+    payload its own unit) against the monolithic reference (the two merged, each drag
+    about its own frame): joints within 1e-6 rad (measured 1e-8); the monolithic run with
+    the tool's drag dropped from the merged link is 100 times further from the FMUs."""
+    import yaml
+
+    import uvmms_physics as up
+    from scripts.payload_free_motion import TOOL, free_motion_scenario
+    from uvmms_control.payload_reference import run_monolithic_payload
+    from uvmms_cosim.scenario_run import compare, monolithic_columns, run_scenario_cosim
+    from uvmms_physics import coarse
+    from uvmms_physics.payload import merged_last_link, payload_body
+
+    tool = {k: v for k, v in TOOL.items()}
+    tool["shape"] = {k: v for k, v in TOOL["shape"].items() if "drag" not in k}  # the default drag
+    sc = free_motion_scenario(tmp_path, 0.1, 0.002, True, tool=tool)
+    d = yaml.safe_load(open(sc.system_path).read())
+    link = d["manipulators"][0]["joints"][-1]["link"]
+    for k in ("added_inertia", "linear_damping", "angular_damping", "volume"):
+        link.pop(k, None)
+    link["shape"] = {"type": "cylinder", "radius": 0.03, "length": 0.12, "axis": "x"}
+    (tmp_path / "drag.yaml").write_text(yaml.safe_dump(d))
+    raw = yaml.safe_load((tmp_path / "free_motion.yaml").read_text())
+    raw["system"] = str(tmp_path / "drag.yaml")
+    (tmp_path / "both.yaml").write_text(yaml.safe_dump(raw))
+    sc = load_scenario(tmp_path / "both.yaml")
+    res = run_monolithic_payload(sc)[0]
+    co = run_scenario_cosim(sc)
+    err = compare(sc, co, monolithic_columns(sc, res))["joints_rad"]
+    merged = merged_last_link(sc.model.spec, 0, sc.payload.body, sc.payload.port(sc.model)[1:])
+    one = merged.arms[0].joints[-1].link
+    assert len(one.hydrodynamics.extra_quadratic) == 1
+    one = dataclasses.replace(one, hydrodynamics=dataclasses.replace(one.hydrodynamics, extra_quadratic=()))
+    single = dataclasses.replace(merged, arms=(dataclasses.replace(merged.arms[0], joints=merged.arms[0].joints[:-1]
+                                 + (dataclasses.replace(merged.arms[0].joints[-1], link=one),)),) + merged.arms[1:])
+    nq = sc.model.nq
+    ctrl = lambda t, x: coarse.Inputs(tau=np.zeros(nq), w_thr=np.zeros(6))  # noqa: E731 (passive, free motion)
+    res1 = coarse.simulate(up.build_model(single), sc.x0(), sc.stop_time, sc.integration_step, ctrl,
+                           control_dt=sc.step_size, record_dt=sc.record.interval)
+    gap = compare(sc, co, monolithic_columns(sc, res1))["joints_rad"]
+    print(err, gap)
+    assert payload_body(tool).hydrodynamics is not None
+    assert err < 1e-6 and gap > 100 * err

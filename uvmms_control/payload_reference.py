@@ -21,7 +21,10 @@ import numpy as np
 import uvmms_physics as up
 from uvmms_physics import coarse
 from uvmms_physics.impulse import capture, joint_names, port_pose, release_state
-from uvmms_physics.payload import MergeRefused, PayloadUnit, merged_last_link, missed_pickup_message
+from uvmms_physics.payload import (MergeRefused, PayloadSpec, PayloadUnit, merged_last_link, merged_vehicle,
+                                   missed_pickup_message)
+
+from uvmms_environment.payload_contact import PayloadContact
 
 from .payload_flow import PayloadFlow
 from .scenario import SampledController
@@ -29,27 +32,6 @@ from .scenario import SampledController
 
 class PayloadReferenceError(ValueError):
     """A payload the monolithic reference cannot represent (one line: file, field, why)."""
-
-
-def _damping_field(d: dict | None, path: str) -> str:
-    """The field that gives a body's quadratic damping: its shape's drag coefficients or its
-    hydrodynamics block's quadratic_damping (``d``: the body's mapping as written)."""
-    if isinstance(d, dict) and isinstance(d.get("shape"), dict):
-        kind = d["shape"].get("type")
-        keys = {"box": "drag_coefficients", "cylinder": "drag_coefficient / axial_drag_coefficient"}
-        return f"{path}.shape.{keys.get(kind, 'drag_coefficient')}"
-    return f"{path}.hydrodynamics.quadratic_damping"
-
-
-def _link_dict(sc, arm: int) -> dict | None:
-    """The carrying arm's last link as the system file writes it (None if unreadable)."""
-    try:
-        import yaml
-
-        d = yaml.safe_load(open(sc.system_path).read())
-        return d["manipulators"][arm]["joints"][-1]["link"]
-    except Exception:
-        return None
 
 
 def monolithic_problem(sc) -> str | None:
@@ -64,25 +46,34 @@ def monolithic_problem(sc) -> str | None:
     if sc.current is not None:
         return (f"{sc.source}: current: the monolithic reference merges the carried payload into the last link, "
                 "which is exact only without a current; run it through the FMUs")
-    try:
-        merged_last_link(sc.model.spec, p.arm, p.body, p.port(sc.model)[1:])
-    except MergeRefused as exc:
-        a = sc.model.spec.arms[p.arm]
-        if exc.part == "environment":
-            where = f"{sc.system_path}: environment.fluid_velocity / fluid_acceleration"
-        elif exc.part == "link":
-            where = f"{sc.system_path}: " + _damping_field(
-                _link_dict(sc, p.arm), f"manipulators[{p.arm}].joints[{len(a.joints) - 1}].link")
-            where += f" (arm {a.name}'s last link)"
-        elif exc.part == "both":  # the payload's drag and the last link's: the payload's named, the link's told
-            link = _damping_field(_link_dict(sc, p.arm), f"manipulators[{p.arm}].joints[{len(a.joints) - 1}].link")
-            where = (f"{sc.source}: " + _damping_field(p.body_dict, "payload.body")
-                     + f" (and {sc.system_path}: {link}, arm {a.name}'s last link)")
-        else:
-            where = f"{sc.source}: " + _damping_field(p.body_dict, "payload.body")
-        return (f"{where}: the monolithic reference cannot merge the carried payload into the last link "
-                f"({exc.why}); set one to 0, or run it through the FMUs")
+    if _held_by_vehicle(sc) and getattr(sc, "flow", None) is not None:
+        return (f"{sc.source}: payload.fixture: the monolithic reference does not sample the flow field at a payload "
+                "held in the vehicle's fixture; run it through the FMUs")
+    # every body merges exactly without a current (each part's quadratic damping about its
+    # own frame, ``merged_body``); the system's own current is what is refused
+    merge = [lambda: merged_last_link(sc.model.spec, p.arm, p.body, p.port(sc.model)[1:])]
+    if _held_by_vehicle(sc):
+        merge.append(lambda: merged_vehicle(sc.model.spec, p.body, p.fixture_frame(sc.model, sc.x0())))
+    for f in merge:
+        try:
+            f()
+        except MergeRefused as exc:
+            return (f"{sc.system_path}: environment.fluid_velocity / fluid_acceleration: the monolithic reference "
+                    f"cannot merge the payload into the body that holds it ({exc.why}); run it through the FMUs")
     return None
+
+
+def _held_by_vehicle(sc) -> bool:
+    p = sc.payload
+    return p is not None and p.fixture == "vehicle" and not p.carried_at_start
+
+
+def _before_model(sc):
+    """The model before the pick-up: the payload merged into the vehicle if it is held in
+    the vehicle's fixture (it loads the vehicle), else the bare system."""
+    if not _held_by_vehicle(sc):
+        return sc.model
+    return up.build_model(merged_vehicle(sc.model.spec, sc.payload.body, sc.payload.fixture_frame(sc.model, sc.x0())))
 
 
 def _joined(a, b):
@@ -123,7 +114,7 @@ def _free_path(sc, x0, t_from, t_to, h, n_sub, pf=None):
     ``pf`` (``PayloadFlow``): the flow field at its CoB, step by step."""
     p = sc.payload
     fb = PayloadUnit(sc.model.spec, p.body, carried=False, n_substeps=n_sub, x0=x0,
-                     fixed=p.fixture == "world" and t_from <= sc.start_time)
+                     fixed=p.fixture == "world" and t_from <= sc.start_time, contact=PayloadContact.for_scenario(sc))
     out = [fb.x.copy()]
     for k in range(int(round((t_to - t_from) / h))):
         if pf is not None:
@@ -142,9 +133,13 @@ def _pickup_time(sc, h, dt, n_sub, x_free0, t_end, pf=None):
     t_last = t1 if not p.pickup_after else t_end
     if not t1 < t_end + 1e-12:
         return None, None
-    seg = coarse.simulate(sc.model, sc.x0(), t_last, dt, SampledController(sc, step_size=h), control_dt=h,
+    seg = coarse.simulate(_before_model(sc), sc.x0(), t_last, dt, SampledController(sc, step_size=h), control_dt=h,
                           record_dt=h, t0=sc.start_time, flow=None if pf is None else pf.at)
-    _, free = _free_path(sc, x_free0, sc.start_time, t_last, h, n_sub, pf)
+    if _held_by_vehicle(sc):
+        frame = p.fixture_frame(sc.model, sc.x0())
+        free = [PayloadSpec.held_state(x, frame) for x in seg.x]
+    else:
+        _, free = _free_path(sc, x_free0, sc.start_time, t_last, h, n_sub, pf)
     closest = None
     for i, (t, x) in enumerate(zip(seg.t, seg.x)):
         if t < t1 - 1e-9 * h or t > t_end - 1e-9 * h:
@@ -206,10 +201,15 @@ def run_monolithic_payload(sc, step_size: float | None = None, with_impulse: boo
     res, x, t = None, sc.x0(), sc.start_time
     at = {t: x}  # the whole-system state at each switch (the right limit)
     before = None
-    for model, t_end in ((sc.model, t1), (merged, t2), (sc.model, sc.stop_time)):  # free, carried, free
+    held = _held_by_vehicle(sc)
+    frame = p.fixture_frame(sc.model, sc.x0()) if held else None
+    for model, t_end in ((_before_model(sc), t1), (merged, t2), (sc.model, sc.stop_time)):  # free, carried, free
         if t_end > t + 1e-12:
             if model is merged and not p.carried_at_start:  # the capture: an impact at t
-                fb, before = _free_path(sc, x_free0, sc.start_time, t, h, n_sub, pf)
+                if held:  # out of the vehicle's fixture with its velocity (no impulse), then captured
+                    before = np.array([p.held_state(x, frame)])
+                else:
+                    fb, before = _free_path(sc, x_free0, sc.start_time, t, h, n_sub, pf)
                 c = capture(sc.model, x, p.arm, port, I_p, before[-1])
                 d, a = p.grasp_offset(sc.model, x, before[-1])
                 nq = sc.model.nq
@@ -242,14 +242,16 @@ def run_monolithic_payload(sc, step_size: float | None = None, with_impulse: boo
         res = dataclasses.replace(res, t=res.t[keep], x=res.x[keep], rpy=res.rpy[keep],
                                   w_arm_on_vehicle=res.w_arm_on_vehicle[keep], tau=res.tau[keep],
                                   w_thr=res.w_thr[keep])
-    if x_free0 is not None and before is None:  # never picked up: free (or held) throughout
+    if x_free0 is not None and before is None and not held:  # never picked up: free (or held) throughout
         before = _free_path(sc, x_free0, sc.start_time, sc.stop_time, h, n_sub, pf)[1]
     after = None
     if t2 < sc.stop_time:  # released: a free body from the port frame at t2
         after = _free_path(sc, release_state(sc.model, at[t2], p.arm, port), t2, sc.stop_time, h, n_sub, pf)[1]
     states = []
     for t, x in zip(res.t, res.x):
-        if before is not None and t <= t1 + 1e-9:
+        if held and t <= t1 + 1e-9:  # in the vehicle's fixture (the row at t1: its left limit)
+            states.append(p.held_state(x, frame))
+        elif before is not None and t <= t1 + 1e-9:
             states.append(before[int(round((t - sc.start_time) / h))])
         elif after is not None and t > t2 + 1e-9:
             states.append(after[int(round((t - t2) / h))])
@@ -257,6 +259,14 @@ def run_monolithic_payload(sc, step_size: float | None = None, with_impulse: boo
             pC, RC, vC = port_pose(sc.model, x, p.arm, port)
             states.append(np.r_[pC, up.spatial.rot_to_quat(RC), vC])
     states = np.array(states)
+    pc = PayloadContact.for_scenario(sc) if not p.carried_at_start else None
+    if pc is not None:  # the seabed's force on the free payload, as its unit records it: at each row's state
+        rows = np.zeros((len(res.t), 4))  # [F (3) N world, the normal forces' sum N]; 0 while carried or held
+        for i, (t, xp) in enumerate(zip(res.t, states)):
+            if (t <= t1 + 1e-9 and not held and p.fixture != "world") or t > t2 + 1e-9:
+                pc(xp)
+                rows[i] = np.r_[pc.force, pc.normal]
+        res.info["payload_contact"] = rows
     if pf is not None:  # the fluid unit's outputs, as the co-simulation records them (the payload's row last)
         res.info["flow"] = pf.record(res, states)
     out = (res, states) + ((impulse,) if with_impulse else ()) + ((events,) if with_events else ())
@@ -282,4 +292,8 @@ def payload_record(sc, res, states, impulse=None, events=None) -> tuple[list[str
         units += ["N.m.s"] * 3 + ["N.s"] * 3
         J = np.zeros(6) if impulse is None else np.asarray(impulse)
         cols.append(np.where((t > t1 + 1e-9)[:, None], J[None, :], 0.0))
+    if "payload_contact" in res.info:  # the seabed's force on the free payload (payload_contact)
+        names += [f"payload.F_c_{i}" for i in (1, 2, 3)] + ["payload.fn_c"]
+        units += ["N"] * 4
+        cols.append(res.info["payload_contact"])
     return names, units, np.hstack(cols)
