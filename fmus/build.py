@@ -108,7 +108,7 @@ def _NONE(d: dict):
 
 BUILD_DATA = {
     "vehicle": _NONE,
-    "manipulator": _NONE,
+    "manipulator": lambda d: {"height_map": d["seabed"].get("height_map")} if d.get("seabed") is not None else None,
     "link": _NONE,
     "vehicle_controller": _NONE,
     "joint_controller": lambda d: {k: d[k] for k in ("feedforward", "arm_index", "system") if k in d},

@@ -5,14 +5,19 @@ At the control sample k (t_k): the tether first advances from t_{k-1} with the i
 had there (as its FMU's do_step does) and gives the force of its state, the seabed
 evaluates its wrench from the vehicle's pose and twist at t_k; the sum, moved to O_0 in
 vehicle axes, is held over the step
-(``coarse.Inputs.w_ext``) like the FMUs' outputs."""
+(``coarse.Inputs.w_ext``) like the FMUs' outputs. The contact spheres on the arms' links
+(system file ``manipulators[k].contacts``) give each link's contact wrench from the
+links' poses and twists at t_k (``uvmms_environment.link_contact``, as the manipulator
+units compute it), held in link axes (``coarse.Inputs.w_body``)."""
 from __future__ import annotations
 
 import numpy as np
 
 from uvmms_environment.attached import SeabedRun, TetherRun
+from uvmms_environment.link_contact import LinkContact
+from uvmms_physics.dynamics import forward_kinematics
 from uvmms_environment.scenario_keys import attachment_start, start_flow
-from uvmms_physics.layout import SL_NU, SL_P, SL_Q
+from uvmms_physics.layout import SL_NU, SL_P, SL_Q, sl_q, sl_qd
 from uvmms_physics.spatial import quat_to_rot
 
 
@@ -28,6 +33,11 @@ class EnvironmentStep:
             flow = getattr(sc, "flow", None)
             self.tether = TetherRun(sc.tether, sc.start_time, flow, self.h if flow is not None else None)
         self.seabed = SeabedRun(sc.seabed) if sc.seabed is not None else None
+        self.links = link_contacts(sc)  # arm name -> LinkContact on the whole model's bodies
+        self.w_body = None  # (nb, 6) the links' contact wrenches at the last sample (coarse.Inputs.w_body)
+        if self.links:
+            from uvmms_physics.model import create_data
+            self._kin = create_data(sc.model)
         self._x0 = None
         if self.tether is not None:  # the static shape at the start, solved once
             self.tether.start(attachment_start(sc), start_flow(sc))
@@ -74,8 +84,31 @@ class EnvironmentStep:
             ws = self.seabed.wrench(p, Q, nu)
             w += ws
             rec["seabed"] = {"w": ws, "f_n": self.seabed.fn.copy(), "slip": self.seabed.slip.copy()}
+        if self.links:  # the links' contact from their poses and twists at t_k, held in link axes
+            m = self.scenario.model
+            forward_kinematics(m, self._kin, p, Q / np.linalg.norm(Q), nu, x[sl_q(m.nq)], x[sl_qd(m.nq)])
+            self.w_body = np.zeros((m.nb, 6))
+            rec["links"] = {}
+            for name, lc in self.links.items():
+                lc.wrenches(self._kin.Rw, self._kin.pw, self._kin.v, self.w_body)
+                rec["links"][name] = {"f_n": lc.fn.copy(), "slip": lc.slip.copy()}
         self._k = k
         return w, rec
+
+
+def link_contacts(sc) -> dict:
+    """arm name -> ``LinkContact`` of the arms with contact spheres on their links (with a
+    seabed), its bodies the whole model's (arm k's link l: body arm_lo[k] + l - 1)."""
+    if sc.seabed is None:
+        return {}
+    m = sc.model
+    out = {}
+    for k, a in enumerate(m.spec.arms):
+        c = a.contacts
+        if c is not None and len(c):
+            out[a.name] = LinkContact(sc.seabed.seabed, sc.seabed.contact, int(m.arm_lo[k]) + c.link - 1, c.points,
+                                      c.radii)
+    return out
 
 
 def environment_info(log: list[dict]) -> dict:
@@ -88,4 +121,7 @@ def environment_info(log: list[dict]) -> dict:
                          for key in ("T_anchor", "T_vehicle", "F", "x_node")}
     if "seabed" in env:
         out["seabed"] = {key: np.array([r["environment"]["seabed"][key] for r in log]) for key in ("w", "f_n", "slip")}
+    if "links" in env:
+        out["links"] = {name: {key: np.array([r["environment"]["links"][name][key] for r in log])
+                               for key in ("f_n", "slip")} for name in env["links"]}
     return out

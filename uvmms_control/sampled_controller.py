@@ -162,7 +162,8 @@ class SampledController:
             w_env, rec["environment"] = self.environment(k, t, x, self.model.spec.environment.fluid_velocity
                                                          if v_f is None else v_f)
             w_ext = w_env if w_ext is None else w_ext + w_env
-        self._last = coarse.Inputs(tau=tau, w_thr=w_thr, fluid_velocity=v_f, fluid_acceleration=a_f, w_ext=w_ext)
+        self._last = coarse.Inputs(tau=tau, w_thr=w_thr, fluid_velocity=v_f, fluid_acceleration=a_f, w_ext=w_ext,
+                                   w_body=None if self.environment is None else self.environment.w_body)
         return self._last
 
 

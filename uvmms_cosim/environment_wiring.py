@@ -29,6 +29,8 @@ def with_environment(units: list[UnitSpec], scenario) -> list[UnitSpec]:
         + ([{"name": SEABED, "position": [0.0, 0.0, 0.0], "rpy": [0.0, 0.0, 0.0]}] if sb is not None else [])
     out = [dataclasses.replace(u, defaults={**u.defaults, "ports": [*u.defaults["ports"], *ports]})
            if u.kind == "vehicle" else u for u in units]
+    if sb is not None:
+        out = with_link_contact(out, scenario)
     if te is not None:
         out.append(UnitSpec("tether", TETHER, tether_data(scenario)))
     if sb is not None:
@@ -68,6 +70,27 @@ def seabed_data(sb) -> dict:
             "points": np.asarray(sb.points, float).tolist(), "radii": [float(r) for r in sb.radii]}
 
 
+def contact_arms(scenario) -> list:
+    """The arms (ArmSpec) with contact spheres on their links, when the scenario has a seabed."""
+    if getattr(scenario, "seabed", None) is None:
+        return []
+    return [a for a in scenario.model.spec.arms if a.contacts is not None and len(a.contacts)]
+
+
+def with_link_contact(units: list[UnitSpec], scenario) -> list[UnitSpec]:
+    """The manipulator units of arms with contact spheres get the seabed's parameters: they
+    compute the contact on their links themselves (fmus/manipulator/slave.py)."""
+    names = {a.name for a in contact_arms(scenario)}
+    if not names:
+        return units
+    if any(u.kind == "link" for u in units):
+        raise ValueError(f"the seabed's contact on arm links ({', '.join(sorted(names))}) is not implemented for the "
+                         "refined approach (one unit per link): run the intermediate approach")
+    bed = {k: v for k, v in seabed_data(scenario.seabed).items() if k not in ("points", "radii")}
+    return [dataclasses.replace(u, defaults={**u.defaults, "seabed": bed})
+            if u.kind == "manipulator" and u.name in names else u for u in units]
+
+
 def _port_index(plant: list[UnitSpec], name: str) -> str:
     veh = next(u for u in plant if u.kind == "vehicle")
     return str(1 + [p["name"] for p in veh.defaults["ports"]].index(name))
@@ -105,6 +128,9 @@ def environment_signals(scenario) -> list[str]:
         n = len(scenario.seabed.radii)
         sig += [f"{SEABED}.w_{i}" for i in range(1, 7)] + [f"{SEABED}.f_n_{i}" for i in range(1, n + 1)] \
             + [f"{SEABED}.slip_{i}" for i in range(1, n + 1)]
+    for a in contact_arms(scenario):  # the links' contact spheres, in the arm's unit
+        n = len(a.contacts)
+        sig += [f"{a.name}.f_n_{i}" for i in range(1, n + 1)] + [f"{a.name}.slip_{i}" for i in range(1, n + 1)]
     return sig
 
 
@@ -124,4 +150,7 @@ def environment_columns(scenario, res) -> list[tuple[str, np.ndarray, str]]:
         out += [(f"{SEABED}.w_{i + 1}", sb["w"][:, i], ("N.m", "N")[i >= 3]) for i in range(6)]
         out += [(f"{SEABED}.f_n_{i + 1}", sb["f_n"][:, i], "N") for i in range(sb["f_n"].shape[1])]
         out += [(f"{SEABED}.slip_{i + 1}", sb["slip"][:, i], "m/s") for i in range(sb["slip"].shape[1])]
+    for name, rec in (env.get("links") or {}).items():
+        out += [(f"{name}.f_n_{i + 1}", rec["f_n"][:, i], "N") for i in range(rec["f_n"].shape[1])]
+        out += [(f"{name}.slip_{i + 1}", rec["slip"][:, i], "m/s") for i in range(rec["slip"].shape[1])]
     return out

@@ -335,6 +335,11 @@ def arm_forward_kinematics(m, d, k, q, qd, RA, pA_w, vA, fee, v_f, a_f, fo, with
         if m.any_fossen:
             fossen_wrenches(m, lo, hi, Rw, v, v_f, a_f, fo, fext)
         # the environment acts on the last link with -f_ee at r_ee and -n_ee (eq. 30 at l = L)
+        if d.n_held[0] != 0.0:  # a wrench held on the links (seabed contact: model.Data.w_held)
+            w_held = d.w_held
+            for i in range(lo, hi):
+                for a in range(6):
+                    fext[i, a] += w_held[i, a]
         L = hi - 1
         r_ee = m.r_ee[k]
         fx, fy, fz = -fee[3], -fee[4], -fee[5]

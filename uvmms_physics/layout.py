@@ -125,6 +125,8 @@ class KData(NamedTuple):
     tau_p: np.ndarray
     a0: np.ndarray
     w0: np.ndarray
+    w_held: np.ndarray
+    n_held: np.ndarray
 
 
 # ----------------------------------------------------------------------------- packed model and workspace
@@ -266,7 +268,7 @@ def unpack_data(dp) -> KData:
                  _field2(p, t, 5), _field3(p, t, 6), _field2(p, t, 7), _field2(p, t, 8), _field1(p, t, 9),
                  _field1(p, t, 10), _field2(p, t, 11), _field2(p, t, 12), _field3(p, t, 13), _field2(p, t, 14),
                  _field2(p, t, 15), _field2(p, t, 16), _field2(p, t, 17), _field1(p, t, 18), _field1(p, t, 19),
-                 _field1(p, t, 20), _field1(p, t, 21), _field1(p, t, 22))
+                 _field1(p, t, 20), _field1(p, t, 21), _field1(p, t, 22), _field2(p, t, 23), _field1(p, t, 24))
 
 
 # ----------------------------------------------------------------------------- address tables

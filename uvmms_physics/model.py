@@ -202,6 +202,10 @@ class Data:
     tau_p: np.ndarray  # (nq,) passive joint forces: stop + friction (kernels.joint_passive_forces)
     a0: np.ndarray  # (6,) vehicle spatial acceleration d(nu)/dt
     w0: np.ndarray  # (6,) vehicle wrench at O_0 (inverse dynamics: the thrust needed)
+    # (nb,6) a wrench held on each link [n; f] at its origin, body axes (the seabed's contact,
+    # uvmms_environment.link_contact), added to fext when n_held[0] != 0 (row 0: unused)
+    w_held: np.ndarray
+    n_held: np.ndarray  # (1,) 0: no held link wrench (the paper's system, bit for bit)
     kernel: tuple = ()  # ``layout.KData`` packed (``layout.pack_data``): (buffer, table); the fields are views of it
 
 
@@ -213,6 +217,7 @@ def create_data(model: Model) -> Data:
         pA=np.zeros((nb, 6)), U=np.zeros((nb, 6)), Dinv=np.zeros(nb), u=np.zeros(nb), a=np.zeros((nb, 6)),
         f=np.zeros((nb, 6)), Ma=np.zeros((K, 6, 6)), b=np.zeros((K, 6)), wA=np.zeros((K, 6)), vA=np.zeros((K, 6)),
         aA=np.zeros((K, 6)), qdd=np.zeros(nq), tau=np.zeros(nq), tau_p=np.zeros(nq), a0=np.zeros(6), w0=np.zeros(6),
+        w_held=np.zeros((nb, 6)), n_held=np.zeros(1),
     )
     packed, kd = pack_data(kd)
     return Data(**kd._asdict(), kernel=packed)

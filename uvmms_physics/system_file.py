@@ -14,6 +14,7 @@ import numpy as np
 
 # readers of a body's hydrodynamics block and shape, of thrusters by position; unit mistakes
 from . import hydro_block, plausibility, shapes, thruster_layout
+from .link_contacts import read_arm_contacts
 from .system_spec import (ArmSpec, BodySpec, Environment, FossenHydro, JointSpec,  # noqa: F401  (re-exported)
                           SystemFileError, SystemSpec, VehicleSpec)
 
@@ -344,7 +345,7 @@ def parse_system(data: Any, source: str = "<system>") -> SystemSpec:
             arm_obj = expand_urdf_arm(rd, arm_obj, p, source, env.fluid_density)
             if arm_obj is None:
                 continue
-        am = rd.mapping(arm_obj, p, {"joints", "end_effector"}, {"name", "attachment"})
+        am = rd.mapping(arm_obj, p, {"joints", "end_effector"}, {"name", "attachment", "contacts"})
         if am is None:
             continue
         name = am.get("name", f"arm{k + 1}")
@@ -389,8 +390,14 @@ def parse_system(data: Any, source: str = "<system>") -> SystemSpec:
                     d=rd.number(dh.get("d", 0.0), f"{jp}.dh.d"),
                 ))
         ee = rd.vector(am.get("end_effector"), f"{p}.end_effector", 3)
+        contacts = None  # contact spheres on the links (link_contacts.py)
+        if am.get("contacts") is not None and len(joints) == len(jobjs):
+            contacts = read_arm_contacts(rd, am["contacts"], f"{p}.contacts", [
+                jo["link"].get("shape") if isinstance(jo["link"], dict) and isinstance(jo["link"].get("shape"), dict)
+                and not any(f.startswith(f"{p}.joints[{j}].link.shape") for f, _ in rd.problems) else None
+                for j, jo in enumerate(jobjs)])
         arms.append(ArmSpec(name=str(name), attachment_position=pos, attachment_rpy=rpy,
-                            joints=tuple(joints), end_effector=ee))
+                            joints=tuple(joints), end_effector=ee, contacts=contacts))
 
     accepted = top.get("accept_warnings", [])
     if not isinstance(accepted, list) or not all(isinstance(x, str) for x in accepted):
@@ -489,4 +496,6 @@ def spec_to_dict(spec: SystemSpec) -> dict:
         out["manipulators"].append({"name": arm.name, "attachment": {"position": arm.attachment_position.tolist(),
                                                                      "rpy": arm.attachment_rpy.tolist()},
                                     "joints": joints, "end_effector": arm.end_effector.tolist()})
+        if arm.contacts is not None:
+            out["manipulators"][-1]["contacts"] = arm.contacts.to_list()
     return out

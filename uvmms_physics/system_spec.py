@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field
+from typing import Any
 
 import numpy as np
 
@@ -116,6 +117,7 @@ class ArmSpec:
     attachment_rpy: np.ndarray  # (3,) rad, attachment frame axes relative to vehicle axes
     joints: tuple[JointSpec, ...]
     end_effector: np.ndarray  # (3,) m, r_ee/L in the last link frame
+    contacts: Any = None  # link_contacts.LinkContacts: contact spheres on the links, or None
 
 
 @dataclass(frozen=True)

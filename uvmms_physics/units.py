@@ -309,6 +309,38 @@ class ArmUnit(_Tabled):
         self.Ma_c, self.Ma_c_rate = np.zeros((P, 6, 6)), np.zeros((P, 6, 6))
         self.b_c, self.b_c_rate = np.zeros((P, 6)), np.zeros((P, 6))
         self._memo = np.zeros(unit_kernels.arm_memo_size(L, P))  # the first RK4 slope (unit_kernels)
+        self.contact = None  # the seabed's contact on the links (set_contact), or None
+        self._contact_key = None
+
+    def set_contact(self, contact) -> None:
+        """The seabed's contact on this arm's links: an object with ``wrenches(Rw, pw, v,
+        w_held)`` (``uvmms_environment.link_contact.LinkContact``, its bodies those of this
+        unit's model: link l is body l), or None. Its wrench on the links is sampled by
+        ``update_contact`` and held over a step (``model.Data.w_held``)."""
+        self.contact = contact
+        self._contact_key = None
+        self.data.w_held[:] = 0.0
+        self.data.n_held[0] = 0.0 if contact is None else 1.0
+        self._memo[0] = 0.0
+
+    def update_contact(self) -> None:
+        """The held contact wrench on the links from their poses and twists at the current
+        state and base inputs (x, vA, QA, pA), recomputed only when one of them changed: call
+        it before an evaluation or a step (the FMU adapter does). A new wrench drops the
+        slope memo (its key does not hold the wrench, which is a function of that key)."""
+        c = self.contact
+        if c is None:
+            return
+        key = np.concatenate([self.x, self.vA, self.QA, self.pA])
+        if self._contact_key is not None and np.array_equal(key, self._contact_key):
+            return
+        self.evaluate()  # the links' kinematics (Rw, pw, v) at these inputs
+        d = self.data
+        old = d.w_held.copy()
+        c.wrenches(d.Rw, d.pw, d.v, d.w_held)
+        if not np.array_equal(old, d.w_held):
+            self._memo[0] = 0.0
+        self._contact_key = key
 
     def step(self, H: float) -> None:
         """Advance over H; the fluid velocity is v_f + a_f s, s the time since the step's start."""

@@ -20,14 +20,37 @@ _CONTACT = (("stiffness", "N/m", "penalty stiffness k per contact"), ("damping",
             ("slip_velocity", "m/s", "friction regularisation v_eps"))
 
 
+def seabed_params(t: Table, d: dict, prefix: str = "") -> None:
+    """The bottom's and the contact's parameters (``seabed_data``'s dict d), named with
+    ``prefix`` (the seabed unit: none; a manipulator unit: ``seabed_``)."""
+    t.add(f"{prefix}depth", f"{prefix}depth", "parameter", "m", "depth of the bottom under the origin (positive down)",
+          d["depth"])
+    t.add(f"{prefix}slope", [f"{prefix}slope_1", f"{prefix}slope_2"], "parameter", "rad",
+          "tilt of the bottom plane (about x, about y)", list(d["slope"]))
+    for name, unit, what in _CONTACT:
+        t.add(f"{prefix}{name}", f"{prefix}{name}", "parameter", unit, f"contact: {what}", d["contact"][name])
+
+
+def seabed_from_params(g, d: dict, prefix: str = "") -> tuple[Seabed, ContactModel]:
+    """(Seabed, ContactModel) from the parameters ``seabed_params`` declared (g(group) ->
+    values) and the build data d (its height map); UnitError naming a bad parameter."""
+    c = {name: float(g(f"{prefix}{name}")[0]) for name, _, _ in _CONTACT}
+    for name, v in c.items():
+        if not (np.isfinite(v) and v >= 0) or (name in ("stiffness", "slip_velocity") and v <= 0):
+            what = "positive" if name in ("stiffness", "slip_velocity") else "non-negative"
+            raise UnitError(f"parameter {prefix}{name}: expected a {what} number, got {v!r}")
+    bed = Seabed(depth=float(g(f"{prefix}depth")[0]), slope=tuple(g(f"{prefix}slope")))
+    if d.get("height_map") is not None:  # a map is build data (its grid fixes nothing in the table)
+        hm = d["height_map"]
+        bed = Seabed(depth=bed.depth, grid_x=tuple(hm["x"]), grid_y=tuple(hm["y"]),
+                     depths=tuple(map(tuple, hm["depths"])))
+    return bed, ContactModel(**c)
+
+
 def seabed_table(d: dict) -> Table:
     n = len(d["radii"])
     t = Table()
-    t.add("depth", "depth", "parameter", "m", "depth of the bottom under the origin (positive down)", d["depth"])
-    t.add("slope", ["slope_1", "slope_2"], "parameter", "rad", "tilt of the bottom plane (about x, about y)",
-          list(d["slope"]))
-    for name, unit, what in _CONTACT:
-        t.add(name, name, "parameter", unit, f"contact: {what}", d["contact"][name])
+    seabed_params(t, d)
     t.add("points", [f"point_{i}_{c}" for i in range(1, n + 1) for c in (1, 2, 3)], "parameter", "m",
           "contact sphere centres, vehicle axes from O_0", list(np.ravel(d["points"])))
     t.add("radii", [f"radius_{i}" for i in range(1, n + 1)], "parameter", "m", "contact sphere radii", list(d["radii"]))
@@ -60,19 +83,10 @@ class SeabedSlave(BulkSlave):
         return seabed_table(defaults)
 
     def initialize(self):
-        c = {name: float(self.g(name)[0]) for name, _, _ in _CONTACT}
-        for name, v in c.items():
-            if not (np.isfinite(v) and v >= 0) or (name in ("stiffness", "slip_velocity") and v <= 0):
-                what = "positive" if name in ("stiffness", "slip_velocity") else "non-negative"
-                raise UnitError(f"parameter {name}: expected a {what} number, got {v!r}")
         d = self.DEFAULTS
-        bed = Seabed(depth=float(self.g("depth")[0]), slope=tuple(self.g("slope")))
-        if d.get("height_map") is not None:  # a map is build data (its grid fixes nothing in the table)
-            hm = d["height_map"]
-            bed = Seabed(depth=bed.depth, grid_x=tuple(hm["x"]), grid_y=tuple(hm["y"]),
-                         depths=tuple(map(tuple, hm["depths"])))
+        bed, cm = seabed_from_params(self.g, d)
         n = len(d["radii"])
-        spec = SeabedSpec(bed, ContactModel(**c), self.g("points").reshape(n, 3).copy(), self.g("radii").copy())
+        spec = SeabedSpec(bed, cm, self.g("points").reshape(n, 3).copy(), self.g("radii").copy())
         self.run = SeabedRun(spec)
 
     def step(self, t, dt):  # no state

@@ -8,9 +8,12 @@ from uvmms_physics import spatial
 from uvmms_physics.unit_kernels import ARM_BAD_QA, ARM_OK
 from uvmms_physics.units import ArmUnit
 
+from uvmms_environment.link_contact import LinkContact
+
 from ..common.params import body_from_params, body_params, parse_with_fmi_names
 from ..common.input_checks import bad_quaternion
 from ..common.slave import PlantSlave, UnitError
+from ..environment.seabed import seabed_from_params, seabed_params
 from ..common.variables import MA6, SPATIAL_ACC, SYM6, TWIST, WRENCH, Table, per_second
 
 _IU = np.array([int(ij[0]) - 1 for ij in SYM6], dtype=np.int64)
@@ -155,7 +158,34 @@ def manipulator_table(d: dict) -> Table:
               f"wrench through joint {l} on link {l} [n (N.m); f (N)], link axes (eq. 30)", depends_on=all_deps,
               kind="wrench", frame="link")
     port_outputs(t, ports, all_deps)
+    contact_table(t, d)
     return t
+
+
+def has_contact(d: dict) -> bool:
+    """Whether the unit has the seabed (the scenario's, ``d["seabed"]``) and contact spheres on its links."""
+    return d.get("seabed") is not None and bool(d["arm"].get("contacts"))
+
+
+def contact_table(t: Table, d: dict) -> None:
+    """The seabed's contact on the links (uvmms_environment.link_contact): the bottom's and
+    the contact's parameters, each sphere's centre and radius (its link is structural, in
+    the description), and each sphere's normal force and slip (monitors)."""
+    if not has_contact(d):
+        return
+    seabed_params(t, d["seabed"], "seabed_")
+    cs = d["arm"]["contacts"]
+    for i, c in enumerate(cs, 1):
+        t.add(f"contact{i}", [f"contact_{i}_{k}" for k in (1, 2, 3)], "parameter", "m",
+              f"centre of contact sphere {i}, frame of link {c['link']}", list(c["position"]))
+        t.add(f"contact_radius{i}", f"contact_radius_{i}", "parameter", "m",
+              f"radius of contact sphere {i} on link {c['link']} (0: a point)", float(c["radius"]))
+    deps = tuple(t.group_names("vA", "QA", "pA"))
+    n = len(cs)
+    t.add("f_n", [f"f_n_{i}" for i in range(1, n + 1)], "output", "N",
+          "seabed normal force on each contact sphere (held over the step)", depends_on=deps)
+    t.add("slip", [f"slip_{i}" for i in range(1, n + 1)], "output", "m/s",
+          "slip speed of each contact sphere in touch with the seabed", depends_on=deps)
 
 
 def FLOW_GROUPS(L: int) -> tuple[str, ...]:
@@ -232,7 +262,8 @@ class ManipulatorSlave(PlantSlave):
     @property
     def MONITOR_GROUPS(self):
         L = len(self.DEFAULTS["arm"]["joints"])
-        return ("p_ee", "Q_ee") + tuple(f"F{l}" for l in range(1, L + 1)) + tuple(f"p_b{l}" for l in range(1, L + 1))
+        return ("p_ee", "Q_ee") + tuple(f"F{l}" for l in range(1, L + 1)) + tuple(f"p_b{l}" for l in range(1, L + 1)) \
+            + (("f_n", "slip") if has_contact(self.DEFAULTS) else ())
 
     def initialize(self):
         d = self.DEFAULTS
@@ -296,7 +327,25 @@ class ManipulatorSlave(PlantSlave):
             raise UnitError("internal: the plant outputs q .. w are not consecutive in the variable table")
         self._io = self.r[lo:hi]  # a view: the compiled evaluation writes the outputs in place
         u.bind_outputs(self._io, _IU, _JU)
+        if has_contact(d):
+            u.set_contact(self._link_contact(d))
         self._load_inputs(rates=False)  # a bad input is reported now
+
+    def _link_contact(self, d: dict) -> LinkContact:
+        bed, cm = seabed_from_params(self.g, d["seabed"], "seabed_")
+        cs = d["arm"]["contacts"]
+        pts = np.array([self.g(f"contact{i}") for i in range(1, len(cs) + 1)], float).reshape(-1, 3)
+        rad = np.array([self.g(f"contact_radius{i}")[0] for i in range(1, len(cs) + 1)], float)
+        for i in range(len(cs)):
+            if not (np.all(np.isfinite(pts[i])) and np.isfinite(rad[i]) and rad[i] >= 0):
+                raise UnitError(f"parameter contact_{i + 1}_* / contact_radius_{i + 1}: expected finite numbers "
+                                f"and a radius >= 0 (m), got {pts[i].tolist()}, {rad[i]!r}")
+        return LinkContact(bed, cm, [self.unit.lo + int(c["link"]) - 1 for c in cs], pts, rad)
+
+    def step(self, t, dt):
+        self._load_inputs(rates=True)
+        self.unit.update_contact()  # the links' contact wrench at the step's start, held over it
+        self.unit.step(dt)
 
     def _sym_idx(self, group: str) -> np.ndarray:
         """(6,6) buffer indices of a symmetric matrix given by its 21 upper-triangle inputs."""
@@ -321,6 +370,8 @@ class ManipulatorSlave(PlantSlave):
         u = self.unit
         if u.P:
             self._load_inputs(rates=False)
+        if u.contact is not None and float(u.QA @ u.QA) > 0.25:
+            u.update_contact()
         status = u.evaluate_bound()  # q, qd, qdd, Ma, b, w written in place (self._io)
         if status == ARM_BAD_QA:
             raise UnitError(bad_quaternion("QA", u.QA, "the attitude of the attachment frame A",
@@ -354,6 +405,8 @@ class ManipulatorSlave(PlantSlave):
         self.g("Q_ee")[:] = spatial.rot_to_quat(R_ee)
         self.r[self._F_idx] = u.joint_wrenches()  # (L, 6)
         self.r[self._pb_idx] = u.cob_positions()  # (L, 3)
+        if u.contact is not None:
+            self.g("f_n")[:], self.g("slip")[:] = u.contact.fn, u.contact.slip
 
 
 class LinkSlave(ManipulatorSlave):
