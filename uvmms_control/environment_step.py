@@ -8,7 +8,8 @@ vehicle axes, is held over the step
 (``coarse.Inputs.w_ext``) like the FMUs' outputs. The contact spheres on the arms' links
 (system file ``manipulators[k].contacts``) give each link's contact wrench from the
 links' poses and twists at t_k (``uvmms_environment.link_contact``, as the manipulator
-units compute it), held in link axes (``coarse.Inputs.w_body``)."""
+units compute it), sampled at the start of every integration step (the light links need
+the short step: ``step_checks``) and held over it in link axes (``coarse.Inputs.link_wrench``)."""
 from __future__ import annotations
 
 import numpy as np
@@ -34,7 +35,6 @@ class EnvironmentStep:
             self.tether = TetherRun(sc.tether, sc.start_time, flow, self.h if flow is not None else None)
         self.seabed = SeabedRun(sc.seabed) if sc.seabed is not None else None
         self.links = link_contacts(sc)  # arm name -> LinkContact on the whole model's bodies
-        self.w_body = None  # (nb, 6) the links' contact wrenches at the last sample (coarse.Inputs.w_body)
         if self.links:
             from uvmms_physics.model import create_data
             self._kin = create_data(sc.model)
@@ -84,16 +84,22 @@ class EnvironmentStep:
             ws = self.seabed.wrench(p, Q, nu)
             w += ws
             rec["seabed"] = {"w": ws, "f_n": self.seabed.fn.copy(), "slip": self.seabed.slip.copy()}
-        if self.links:  # the links' contact from their poses and twists at t_k, held in link axes
-            m = self.scenario.model
-            forward_kinematics(m, self._kin, p, Q / np.linalg.norm(Q), nu, x[sl_q(m.nq)], x[sl_qd(m.nq)])
-            self.w_body = np.zeros((m.nb, 6))
-            rec["links"] = {}
-            for name, lc in self.links.items():
-                lc.wrenches(self._kin.Rw, self._kin.pw, self._kin.v, self.w_body)
-                rec["links"][name] = {"f_n": lc.fn.copy(), "slip": lc.slip.copy()}
+        if self.links:  # the links' contact at t_k (coarse.Inputs.link_wrench samples it at every integration step)
+            self.link_wrench(x)
+            rec["links"] = {name: {"f_n": lc.fn.copy(), "slip": lc.slip.copy()} for name, lc in self.links.items()}
         self._k = k
         return w, rec
+
+    def link_wrench(self, x) -> np.ndarray:
+        """(nb, 6) each link's contact wrench [n; f] at its origin, link axes, from the links'
+        poses and twists at the whole-system state x (nx,) (``coarse.Inputs.link_wrench``)."""
+        m = self.scenario.model
+        Q = x[SL_Q]
+        forward_kinematics(m, self._kin, x[SL_P], Q / np.linalg.norm(Q), x[SL_NU], x[sl_q(m.nq)], x[sl_qd(m.nq)])
+        w = np.zeros((m.nb, 6))
+        for lc in self.links.values():
+            lc.wrenches(self._kin.Rw, self._kin.pw, self._kin.v, w)
+        return w
 
 
 def link_contacts(sc) -> dict:

@@ -163,7 +163,8 @@ class SampledController:
                                                          if v_f is None else v_f)
             w_ext = w_env if w_ext is None else w_ext + w_env
         self._last = coarse.Inputs(tau=tau, w_thr=w_thr, fluid_velocity=v_f, fluid_acceleration=a_f, w_ext=w_ext,
-                                   w_body=None if self.environment is None else self.environment.w_body)
+                                   link_wrench=None if self.environment is None or not self.environment.links
+                                   else self.environment.link_wrench)
         return self._last
 
 

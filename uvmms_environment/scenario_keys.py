@@ -256,9 +256,35 @@ def read_seabed(raw, model, init, where: str = "seabed"):
             i = int(np.argmin(h - rad))
             P.append((f"{where}.depth", f"the seabed is above the vehicle's start: contact point {i} "
                                         f"({list(pts[i])} m) is {-(h[i] - rad[i]):.4g} m below the bottom"))
+    if model is not None and not P:
+        _links_above(P, where, bed, model, init)
     if P:
         return None, P
     return SeabedSpec(bed, ContactModel(k, cd, mu, veps), pts, rad), P
+
+
+def _links_above(P, where: str, bed: Seabed, model, init) -> None:
+    """The seabed above an arm's contact sphere (system file ``manipulators[k].contacts``) at
+    the start: a problem of ``<where>.depth`` naming the arm, the sphere and its link."""
+    from uvmms_physics.dynamics import forward_kinematics
+    from uvmms_physics.model import create_data
+
+    arms = [(k, a) for k, a in enumerate(model.spec.arms) if a.contacts is not None and len(a.contacts)]
+    if not arms or getattr(init, "q", None) is None:
+        return
+    from uvmms_physics.spatial import quat_from_rpy
+    data = create_data(model)
+    forward_kinematics(model, data, np.asarray(init.position, float), quat_from_rpy(*init.rpy), np.zeros(6),
+                       np.asarray(init.q, float), np.zeros(model.nq))
+    for k, a in arms:
+        c = a.contacts
+        b = int(model.arm_lo[k]) + c.link - 1
+        pw = data.pw[b] + np.einsum("nij,nj->ni", data.Rw[b], c.points)
+        h, _ = bed.height_and_normal(pw)
+        if np.any(h - c.radii < 0):
+            i = int(np.argmin(h - c.radii))
+            P.append((f"{where}.depth", f"the seabed is above arm {a.name}'s start: its contact sphere {i + 1} "
+                                        f"(link {int(c.link[i])}) is {-(h[i] - c.radii[i]):.4g} m below the bottom"))
 
 
 def read_environment(bad, top: dict, model, init) -> tuple[TetherSpec | None, SeabedSpec | None]:

@@ -30,8 +30,9 @@ class Inputs:
     fluid_velocity: np.ndarray | None = None  # m/s, at the interval's start (None: the model's)
     fluid_acceleration: np.ndarray | None = None  # m/s^2; the velocity's slope over the interval
     w_ext: np.ndarray | None = None  # (6,) another wrench [n; f] at O_0, vehicle axes (a disturbance), or None
-    # (nb,6) a wrench [n; f] on each link at its origin, link axes (the seabed's contact), row 0 unused; or None
-    w_body: np.ndarray | None = None
+    # x (nx,) -> (nb,6): a wrench [n; f] on each link at its origin, link axes (the seabed's contact; row 0
+    # unused), sampled at the start of every integration step and held over it; or None
+    link_wrench: Callable[[np.ndarray], np.ndarray] | None = None
 
     def vehicle_wrench(self) -> np.ndarray:
         """The wrench on the vehicle at O_0 the kernels take: w_thr (+ w_ext)."""
@@ -89,22 +90,22 @@ class CoarseSimulator:
         self.x = x0
         self._xdot = np.zeros(model.nx)
 
-    def _hold(self, inp: Inputs) -> None:
-        """The links' held wrench of ``inp`` into the workspace (``Data.w_held``; none: off)."""
+    def _hold(self, inp: Inputs, x) -> None:
+        """The links' wrench of ``inp`` at state x into the workspace (``Data.w_held``; none: off)."""
         d = self.data
-        if inp.w_body is None:
+        if inp.link_wrench is None:
             if d.n_held[0] != 0.0:
                 d.w_held[:] = 0.0
                 d.n_held[0] = 0.0
             return
-        d.w_held[:] = inp.w_body
+        d.w_held[:] = inp.link_wrench(x)
         d.n_held[0] = 1.0
 
     def derivative(self, x, inp: Inputs, s: float = 0.0) -> np.ndarray:
         """xdot at state x, s seconds after the start of the interval inp holds over (the
         fluid velocity is then v_f + a_f s)."""
         m = self.model
-        self._hold(inp)
+        self._hold(inp, x)
         v_f, a_f = _fluid(m, inp.fluid_velocity, inp.fluid_acceleration)
         if s:
             v_f = v_f + a_f * s
@@ -119,7 +120,14 @@ class CoarseSimulator:
         its acceleration times the time since the start (a current linear over the call)."""
         m = self.model
         v_f, a_f = _fluid(m, inp.fluid_velocity, inp.fluid_acceleration)
-        self._hold(inp)
+        if inp.link_wrench is not None:  # the links' contact: sampled at every step's start, held over it
+            tau, w, fee = np.asarray(inp.tau, float), inp.vehicle_wrench(), _fee(m, inp.f_ee)
+            for j in range(n_steps):
+                self._hold(inp, self.x)
+                kernels.rk4_steps_t(m.kernel, self.data.kernel, self.x, dt, 1, tau, w, fee,
+                                    v_f + a_f * (j * dt) if j else v_f, a_f)
+            return
+        self._hold(inp, self.x)
         kernels.rk4_steps_t(m.kernel, self.data.kernel, self.x, dt, n_steps, np.asarray(inp.tau, float),
                             inp.vehicle_wrench(), _fee(m, inp.f_ee), v_f, a_f)
 

@@ -7,7 +7,7 @@ from the link's ``shape``:
 
     sphere    one sphere: the shape's centre and radius
     cylinder  two spheres of radius r' = min(r, L/2) on the axis, centres at
-              +-(L/2 - r') from the centre (they touch the end faces and the mantle:
+              +-(L/2 - r') from the centre (one if L <= 2 r; they touch the end faces and the mantle:
               a capsule inside the cylinder, whose lowest point on a plane is the
               cylinder's to within r - r' at its rim)
     box       its eight corners (points)
@@ -73,6 +73,8 @@ def shape_spheres(shape: dict) -> tuple[np.ndarray, np.ndarray]:
         a = R[:, _AXES[shape.get("axis", "x")]]
         rr = min(r, 0.5 * L)
         s = 0.5 * L - rr
+        if s <= 0.0:  # a disc no thicker than its diameter: one sphere
+            return c[None].copy(), np.array([rr])
         return np.array([c - s * a, c + s * a]), np.array([rr, rr])
     size = np.asarray([_num(x) for x in shape["size"]])
     corners = np.array([[sx, sy, sz] for sx in (-1, 1) for sy in (-1, 1) for sz in (-1, 1)]) * (0.5 * size)

@@ -344,9 +344,43 @@ class ArmUnit(_Tabled):
 
     def step(self, H: float) -> None:
         """Advance over H; the fluid velocity is v_f + a_f s, s the time since the step's start."""
+        if self.contact is not None:
+            self._step_in_contact(H)
+            return
         if not unit_kernels.arm_rk4_b(self.model.kernel, self.data.kernel, self._table(), self.port_body, H,
                                       self.n_substeps):
             raise FloatingPointError(f"{self.spec_arm.name} state is not finite")
+
+    def _step_in_contact(self, H: float) -> None:
+        """``step`` with the links' contact: one RK4 step per substep h = H / n_substeps, the
+        contact wrench sampled at each one's start (``update_contact``) and held over it,
+        the inputs there as over the whole step (linear in time, the ports' too; the fluid
+        v_f + a_f s) and A's origin moved with A's velocity at the step's start,
+        pA + s R_A v_A (the unit has no input of pA's rate). The inputs are restored after."""
+        n = self.n_substeps
+        h = H / n
+        lin = [(a, a.copy(), r) for a, r in ((self.vA, self.vA_rate), (self.aA, self.aA_rate),
+                                              (self.QA, self.QA_rate), (self.v_f, self.a_f),
+                                              (self.Ma_c, self.Ma_c_rate), (self.b_c, self.b_c_rate))]
+        pA0 = self.pA.copy()
+        Q = lin[2][1]
+        vA_world = spatial.quat_to_rot(Q / np.linalg.norm(Q)) @ lin[0][1][3:6]
+        try:
+            for j in range(n):
+                if j:
+                    s = j * h
+                    for a, a0, r in lin:
+                        a[...] = a0 + r * s
+                    self.pA[:] = pA0 + s * vA_world
+                self.update_contact()
+                if not unit_kernels.arm_rk4_b(self.model.kernel, self.data.kernel, self._table(), self.port_body, h,
+                                              1):
+                    raise FloatingPointError(f"{self.spec_arm.name} state is not finite")
+        finally:
+            for a, a0, _ in lin:
+                a[...] = a0
+            self.pA[:] = pA0
+        self._contact_key = None  # (the restored inputs: the next evaluation samples the contact again)
 
     def evaluate(self) -> None:
         """Compute qdd, M_a, b, joint wrenches and poses at the current state and inputs."""
