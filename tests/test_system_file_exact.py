@@ -33,7 +33,7 @@ L3 = "manipulators[1].joints[2].link"  # the third link of the second arm
 J0 = "manipulators[0].joints[0]"
 NUM = "expected a number (or an expression like 'pi/2'), got "
 TOP_KEYS = "['accept_warnings', 'definitions', 'description', 'environment', 'format', 'manipulators', 'name', 'vehicle']"
-ARM_KEYS = "['attachment', 'end_effector', 'joints', 'name']"
+ARM_KEYS = "['attachment', 'contacts', 'end_effector', 'joints', 'name']"
 BODY_KEYS = ("['added_inertia', 'angular_damping', 'center_of_buoyancy', 'center_of_gravity', 'hydrodynamics', "
              "'inertia', 'linear_damping', 'mass', 'shape', 'volume']")
 MATRIX = "expected a 3x3 matrix (nested lists) or a list of 3 diagonal values, got "
