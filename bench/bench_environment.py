@@ -1,7 +1,8 @@
 """Cost per macro step of the tether and the seabed contact (the models of the tether and
 seabed units, ``uvmms_environment.attached``) on scenarios/bluerov2_tether_seabed.yaml's
 numbers: one tether step (its leapfrog substeps over the scenario's step) plus its
-output, one evaluation of the contact wrench on the vehicle's eight contact points; and,
+output, one evaluation of the contact wrench on the vehicle's eight contact points, the
+arm unit's step without and with contact spheres on its links; and,
 with ``--run``, the whole scenario through the FMUs (real-time factor).
 
     python bench/bench_environment.py [--repeat 7] [--n 500] [--segments 50] [--run]
@@ -49,7 +50,8 @@ def main(argv=None):
         run.advance(k * h, h, pA + k * h * vA[3:], Q, vA, vf)
 
     cases = {f"tether step ({a.segments} segments, {n_sub} substeps)": tether_step,
-             "seabed contact wrench (8 points)": lambda k: bed.wrench(p_bed, Q, vA)}
+             "seabed contact wrench (8 points)": lambda k: bed.wrench(p_bed, Q, vA),
+             **link_contact_cases(sc)}
     for f in cases.values():
         f(0)
     print(f"macro step {h * 1e6:.0f} us of simulated time")
@@ -68,6 +70,40 @@ def main(argv=None):
         wall = time.perf_counter() - t0
         print(f"scenario through the FMUs: {sc.stop_time:g} s in {wall:.2f} s wall (RTF {sc.stop_time / wall:.2f}, "
               f"start-up included), {len(co.column('time'))} rows")
+
+
+def link_contact_cases(sc) -> dict:
+    """The arm unit's step (alpha, the scenario's substeps) without and with contact spheres
+    on its links (link 4's shape: two spheres; sampled at every substep): their difference
+    is the link contact's cost per macro step."""
+    import yaml
+
+    from uvmms_environment.link_contact import LinkContact
+    from uvmms_physics.system_file import parse_system
+    from uvmms_physics.units import ArmUnit
+
+    d = yaml.safe_load((ROOT / "systems" / "bluerov2_heavy.yaml").read_text())
+    d["manipulators"][0]["contacts"] = [{"link": 4}]
+    spec = parse_system(d, "bluerov2_heavy.yaml")
+    c = spec.arms[0].contacts
+    n_sub = int(round(sc.step_size / sc.integration_step))
+    x0 = np.concatenate([[0.0, 0.1, -1.55, 0.0], np.zeros(4)])  # the jaw 2.5 mm into the bottom
+    units = {}
+    for name, on in (("arm unit step, no contact", False), (f"arm unit step, {len(c)} link spheres", True)):
+        u = ArmUnit(spec, 0, x0, n_substeps=n_sub)
+        u.QA[:], u.pA[:] = [1.0, 0, 0, 0], [0.0, 0.0, 10.126]
+        if on:
+            u.set_contact(LinkContact(sc.seabed.seabed, sc.seabed.contact, u.lo + c.link - 1, c.points, c.radii))
+        units[name] = u
+
+    def step(u):
+        def f(k):
+            u.set_state(x0)
+            u.update_contact()
+            u.evaluate()
+            u.step(sc.step_size)
+        return f
+    return {name: step(u) for name, u in units.items()}
 
 
 if __name__ == "__main__":

@@ -36,16 +36,27 @@ def point_forces(model: ContactModel, seabed: Seabed, p, v, radius):
     """Contact forces on spheres at centres p (n, 3) m moving at v (n, 3) m/s (world) with
     radii (n,) m: (forces (n, 3) N world at the contact, normal forces (n,) N, slip speeds
     (n,) m/s). Points off the bottom get zeros."""
-    p = np.atleast_2d(np.asarray(p, float))
-    v = np.atleast_2d(np.asarray(v, float))
+    f, fn, slip, _ = _forces(model, seabed, np.atleast_2d(np.asarray(p, float)), np.atleast_2d(np.asarray(v, float)),
+                             np.asarray(radius, float))
+    return f, fn, slip
+
+
+def _forces(model, seabed, p, v, radius):
+    """``point_forces`` and the bottom's normal at the points (n, 3)."""
     h, n = seabed.height_and_normal(p)
-    delta = np.asarray(radius, float) - h
-    vn = np.sum(v * n, axis=1)
+    delta = radius - h
+    vn = np.einsum("ij,ij->i", v, n)
     fn = np.where(delta > 0, np.maximum(0.0, model.stiffness * delta - model.damping * vn), 0.0)
     vt = v - vn[:, None] * n
-    slip = np.linalg.norm(vt, axis=1)
-    ft = -model.friction * fn[:, None] * vt / np.sqrt(slip * slip + model.slip_velocity ** 2)[:, None]
-    return fn[:, None] * n + ft, fn, np.where(fn > 0, slip, 0.0)
+    slip = np.sqrt(np.einsum("ij,ij->i", vt, vt))
+    ft = (-model.friction * fn / np.sqrt(slip * slip + model.slip_velocity ** 2))[:, None] * vt
+    return fn[:, None] * n + ft, fn, np.where(fn > 0, slip, 0.0), n
+
+
+def _cross(a, b):
+    """Row-wise a x b of (n, 3) arrays (np.cross's axis handling costs more than the products)."""
+    return np.stack([a[:, 1] * b[:, 2] - a[:, 2] * b[:, 1], a[:, 2] * b[:, 0] - a[:, 0] * b[:, 2],
+                     a[:, 0] * b[:, 1] - a[:, 1] * b[:, 0]], axis=1)
 
 
 def body_wrench(model: ContactModel, seabed: Seabed, p, R, v_lin, omega, points, radii):
@@ -59,12 +70,11 @@ def body_wrench(model: ContactModel, seabed: Seabed, p, R, v_lin, omega, points,
     rad = np.asarray(radii, float)
     r_w = pts @ R.T  # lever arms, world
     pw = p + r_w
-    vw = v_lin + np.cross(omega, r_w)
-    f, fn, slip = point_forces(model, seabed, pw, vw, rad)
-    _, n = seabed.height_and_normal(pw)
+    vw = v_lin + _cross(np.broadcast_to(omega, r_w.shape), r_w)
+    f, fn, slip, n = _forces(model, seabed, pw, vw, rad)
     arm = r_w - rad[:, None] * n
     F = f.sum(axis=0)
-    M = np.cross(arm, f).sum(axis=0)
+    M = _cross(arm, f).sum(axis=0)
     return np.concatenate([R.T @ M, R.T @ F]), fn, slip
 
 
