@@ -75,7 +75,7 @@ def runs(tmp_path_factory):
 def test_a_link_pressed_on_the_seabed_gives_the_static_normal_force(runs):
     """At rest the bottom carries the joint's push and the link's wet weight:
     f_n = tau + (m - rho V) g, V the sphere's volume, at the penetration f_n / k; both to
-    1e-6 relative after 0.4 s (the held contact's decay at h = 1 ms: measured 1e-12), in
+    1e-6 relative after 0.4 s (the held contact's decay at h = 1 ms: measured 1.3e-8), in
     the reference and the FMU (the base is fixed: the two are the same sampled system,
     measured equal to the bit)."""
     sc, res, co = runs["pressed"]
