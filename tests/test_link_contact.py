@@ -158,3 +158,19 @@ def test_a_box_gives_its_corners_and_a_point_outside_is_in_no_body():
     assert np.allclose(np.sort(np.abs(p - [0.1, 0, 0]), axis=0)[-1], [0.05, 0.1, 0.2])  # turned 90 deg about z
     assert all(lk.inside_shape(box, x) for x in p)
     assert not lk.inside_shape(box, [0.16, 0, 0]) and lk.inside_shape(box, [0.14, 0.09, 0.19])
+
+
+def test_the_summary_gives_the_links_peak_contact_force(runs):
+    """The summary's line of an arm with contact spheres: its peak total normal force (the
+    landing's), the peak of one sphere and the time in contact, from the record."""
+    from uvmms.environment_summary import environment_summary
+
+    sc, _, co = runs["pressed"]
+    names = ["time", "arm.f_n_1", "arm.slip_1"]
+    data = np.column_stack([co.column(n) for n in names])
+    out, lines = environment_summary(names, data, sc)
+    fn = co.column("arm.f_n_1")
+    s = out["links"]["arm"]
+    assert s["peak_normal_force_N"] == fn.max() and s["t_peak"] == co.column("time")[np.argmax(fn)]
+    assert s["time_in_contact_s"] == pytest.approx(0.01 * np.sum(fn > 0))
+    assert any(ln.lstrip().startswith("arm links") and f"{fn.max():.4g} N" in ln for ln in lines), lines
