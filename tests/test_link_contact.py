@@ -174,3 +174,9 @@ def test_the_summary_gives_the_links_peak_contact_force(runs):
     assert s["peak_normal_force_N"] == fn.max() and s["t_peak"] == co.column("time")[np.argmax(fn)]
     assert s["time_in_contact_s"] == pytest.approx(0.01 * np.sum(fn > 0))
     assert any(ln.lstrip().startswith("arm links") and f"{fn.max():.4g} N" in ln for ln in lines), lines
+    from uvmms.environment_plot import environment_figure
+    from uvmms.summary_record import Record
+
+    fig = environment_figure(Record(names, ["s", "N", "m/s"], data), sc)  # the vehicle has no contact points here
+    ax_f = fig.axes[2]
+    assert "on the links" in ax_f.get_title() and np.array_equal(ax_f.lines[0].get_ydata(), fn)

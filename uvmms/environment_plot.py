@@ -1,7 +1,8 @@
 """``tether_seabed.png``: the tether's shape (its nodes in the vertical plane, north and
 depth, at a few times, the seabed drawn), its tension at both ends against time, and the
-seabed's contact forces (normal force of each contact point, total) against time, from
-the recorded signals (``tether.x_node_*``, ``tether.T_*``, ``seabed.f_n_*``). Part of
+seabed's contact forces (normal force of each contact point, total; each arm's links'
+total) against time, from the recorded signals (``tether.x_node_*``, ``tether.T_*``,
+``seabed.f_n_*``, ``<arm>.f_n_*``). Part of
 ``plots.make_plots`` for a scenario with a ``tether`` or a ``seabed``."""
 from __future__ import annotations
 
@@ -18,7 +19,9 @@ def environment_figure(rec: Record, scenario) -> Figure | None:
     te, sb = getattr(scenario, "tether", None), getattr(scenario, "seabed", None)
     has_t = te is not None and rec.has("tether.T_vehicle")
     has_s = sb is not None and rec.has("seabed.f_n_1")
-    if not (has_t or has_s):
+    arms = [a for a in scenario.model.spec.arms if sb is not None and a.contacts is not None
+            and rec.has(f"{a.name}.f_n_1")]  # with contact spheres on their links
+    if not (has_t or has_s or arms):
         return None
     t = rec.t
     fig = Figure(figsize=(15, 5.0), layout="constrained")
@@ -47,6 +50,11 @@ def environment_figure(rec: Record, scenario) -> Figure | None:
                 ax_f.plot(t, F[:, i], linewidth=1.0, label=f"contact {i + 1}")
         ax_f.plot(t, F.sum(axis=1), color="k", linewidth=1.6, label="total normal force")
         ax_f.set_title(f"seabed contact (peak total {np.max(F.sum(axis=1)):.3g} N)", fontsize=10)
+    for a in arms:
+        Fa = np.column_stack([rec[f"{a.name}.f_n_{i}"] for i in range(1, len(a.contacts) + 1)])
+        ax_f.plot(t, Fa.sum(axis=1), linestyle="--", linewidth=1.4, label=f"{a.name}'s links, total")
+        if not has_s:
+            ax_f.set_title(f"seabed contact on the links (peak total {np.max(Fa.sum(axis=1)):.3g} N)", fontsize=10)
     ax_shape.invert_yaxis()  # NED: deeper is lower
     ax_shape.set_xlabel("x (north) [m]")
     ax_shape.set_ylabel("z (depth, down) [m]")
