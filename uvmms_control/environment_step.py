@@ -11,12 +11,20 @@ kinematics at x(t_k), and its force F (world) at the attachment point P acts as 
 generalized forces of a point force (J_P^T F): the wrench [(P - p) x F; F] at O_0 (vehicle
 axes) and, at each joint i between the vehicle and the link, z_i . ((P - o_i) x F)
 (revolute, axis z_i of frame O_i at o_i) or z_i . F (prismatic), in ``joint_torque``
-(added to the joints' torques, held over the step like them)."""
+(added to the joints' torques, held over the step like them).
+
+The contact spheres on the arms' links
+(system file ``manipulators[k].contacts``) give each link's contact wrench from the
+links' poses and twists at t_k (``uvmms_environment.link_contact``, as the manipulator
+units compute it), sampled at the start of every integration step (the light links need
+the short step: ``step_checks``) and held over it in link axes (``coarse.Inputs.link_wrench``)."""
 from __future__ import annotations
 
 import numpy as np
 
 from uvmms_environment.attached import SeabedRun, TetherRun
+from uvmms_environment.link_contact import LinkContact
+from uvmms_physics.dynamics import forward_kinematics
 from uvmms_environment.scenario_keys import attachment_start, start_flow
 from uvmms_physics.layout import SL_NU, SL_P, SL_Q, sl_q, sl_qd
 from uvmms_physics.spatial import quat_to_rot, rot_to_quat
@@ -34,11 +42,13 @@ class EnvironmentStep:
             flow = getattr(sc, "flow", None)
             self.tether = TetherRun(sc.tether, sc.start_time, flow, self.h if flow is not None else None)
         self.seabed = SeabedRun(sc.seabed) if sc.seabed is not None else None
+        self.links = link_contacts(sc)  # arm name -> LinkContact on the whole model's bodies
         self.joint_torque = None  # (nq,) the tether's generalized forces on the joints (a link attachment)
-        self._kin = None
-        if sc.tether is not None and sc.tether.body != 0:
+        self._kin = None  # the forward kinematics' workspace (a tether on a link, the links' contact)
+        if (sc.tether is not None and sc.tether.body != 0) or self.links:
             from uvmms_physics.model import create_data
             self._kin = create_data(sc.model)
+        if sc.tether is not None and sc.tether.body != 0:
             self.joint_torque = np.zeros(sc.model.nq)
         self._x0 = None
         if self.tether is not None:  # the static shape at the start, solved once
@@ -92,6 +102,9 @@ class EnvironmentStep:
             ws = self.seabed.wrench(p, Q, nu)
             w += ws
             rec["seabed"] = {"w": ws, "f_n": self.seabed.fn.copy(), "slip": self.seabed.slip.copy()}
+        if self.links:  # the links' contact at t_k (coarse.Inputs.link_wrench samples it at every integration step)
+            self.link_wrench(x)
+            rec["links"] = {name: {"f_n": lc.fn.copy(), "slip": lc.slip.copy()} for name, lc in self.links.items()}
         self._k = k
         return w, rec
 
@@ -116,6 +129,32 @@ class EnvironmentStep:
             i = int(m.parent[i])
         return P, rot_to_quat(Rb), np.concatenate([om, v + np.cross(om, r)])
 
+    def link_wrench(self, x) -> np.ndarray:
+        """(nb, 6) each link's contact wrench [n; f] at its origin, link axes, from the links'
+        poses and twists at the whole-system state x (nx,) (``coarse.Inputs.link_wrench``)."""
+        m = self.scenario.model
+        Q = x[SL_Q]
+        forward_kinematics(m, self._kin, x[SL_P], Q / np.linalg.norm(Q), x[SL_NU], x[sl_q(m.nq)], x[sl_qd(m.nq)])
+        w = np.zeros((m.nb, 6))
+        for lc in self.links.values():
+            lc.wrenches(self._kin.Rw, self._kin.pw, self._kin.v, w)
+        return w
+
+
+def link_contacts(sc) -> dict:
+    """arm name -> ``LinkContact`` of the arms with contact spheres on their links (with a
+    seabed), its bodies the whole model's (arm k's link l: body arm_lo[k] + l - 1)."""
+    if sc.seabed is None:
+        return {}
+    m = sc.model
+    out = {}
+    for k, a in enumerate(m.spec.arms):
+        c = a.contacts
+        if c is not None and len(c):
+            out[a.name] = LinkContact(sc.seabed.seabed, sc.seabed.contact, int(m.arm_lo[k]) + c.link - 1, c.points,
+                                      c.radii)
+    return out
+
 
 def environment_info(log: list[dict]) -> dict:
     """The monolithic result's ``info["environment"]``: the tether's and seabed's records
@@ -127,4 +166,7 @@ def environment_info(log: list[dict]) -> dict:
                          for key in ("T_anchor", "T_vehicle", "F", "x_node")}
     if "seabed" in env:
         out["seabed"] = {key: np.array([r["environment"]["seabed"][key] for r in log]) for key in ("w", "f_n", "slip")}
+    if "links" in env:
+        out["links"] = {name: {key: np.array([r["environment"]["links"][name][key] for r in log])
+                               for key in ("f_n", "slip")} for name in env["links"]}
     return out
