@@ -1,0 +1,121 @@
+"""Compile the numba kernels of an installation ahead of their first use (the install's
+build step, setup.py; ``make setup`` through scripts/warm_cache.py).
+
+The kernels are compiled by running what a user runs first, the README's quick start and
+the monolithic reference, for a few steps, over the very sources being installed
+(``--root``: the build's ``build/lib``, or a clone): numba writes each compiled kernel
+into the ``__pycache__`` next to its source (``cache=True``, uvmms_physics/_jit.py), and
+the wheel carries those files. numba keys them by the source file's content (sha256), the
+function's bytecode, the argument types, its own version and this processor, so they are
+valid wherever the same sources are installed on this kind of machine; where one of those
+differs (another numba, another processor) numba ignores them and the kernel compiles at
+its first use, saying so (one line). Every later process, FMUs included (their code copy
+is given these files, fmus/code_seed.py), loads them.
+
+Two groups of runs, in two processes at once (2 cores: about half the time):
+
+* ``validate``: ``uvmms validate`` of the paper system (the hand check), then scenario 6.5
+  with ``--approach coarse`` (the monolithic reference);
+* ``fmus``: scenario 6.5 through its FMUs (the quick start's run), then 6.6 (the
+  task-space controllers), each for a few steps, their FMUs built into a temporary cache
+  that is deleted afterwards (nothing is left in the user's cache).
+
+Both write into the same ``__pycache__`` folders: numba writes each file whole (a
+temporary name, then a rename) and re-reads an index before adding to it, so the two only
+lose an entry if they add to one kernel's index in the same instant; that kernel then
+compiles at its first use. Prints one line when it starts and one with what it compiled
+and how long it took. A failure is reported and leaves the install as it would be without
+this step (the kernels then compile at first use).
+
+    python -m uvmms.precompile --root build/lib --project .
+"""
+from __future__ import annotations
+
+import argparse
+import os
+import shutil
+import subprocess
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+PACKAGES = ("fmus", "uvmms_physics", "uvmms_control", "uvmms_environment", "uvmms_sensors")  # fmus/build.py's
+STEPS = "0.05"  # simulated seconds per run: a few control steps reach every kernel of the loop
+
+
+def groups(project: Path, out: Path) -> dict[str, list[list[str]]]:
+    """The uvmms commands of each group (arguments after ``python -m uvmms``)."""
+    system = str(project / "systems" / "paper_uvmms.yaml")
+    sc = {n: str(project / "scenarios" / f"paper_{n}.yaml") for n in ("6_5", "6_6")}
+    return {
+        "validate": [["validate", system],
+                     ["run", sc["6_5"], "--approach", "coarse", "--stop", STEPS, "--out", str(out / "coarse"),
+                      "--no-plots", "--quiet"]],
+        "fmus": [["run", sc["6_5"], "--stop", STEPS, "--out", str(out / "fmus"), "--no-plots", "--quiet"],
+                 ["run", sc["6_6"], "--stop", STEPS, "--out", str(out / "fmus"), "--no-plots", "--quiet"]],
+    }
+
+
+def numba_files(root: Path) -> list[Path]:
+    return [p for pkg in PACKAGES for p in (root / pkg).rglob("__pycache__/*") if p.suffix in (".nbi", ".nbc")]
+
+
+def _say(msg: str) -> None:
+    print(f"uvmms: {msg}", file=sys.stderr, flush=True)
+
+
+def precompile(root: Path, project: Path) -> int:
+    """Run the groups over the packages under ``root`` (put first on the children's
+    ``PYTHONPATH``); returns the number of numba cache files now under ``root``, or -1 when
+    numba, the scenario files or a group's run failed (said on stderr)."""
+    root, project = root.resolve(), project.resolve()
+    if not (project / "systems" / "paper_uvmms.yaml").is_file():
+        _say(f"not compiling the numba kernels at install: {project} has no systems/paper_uvmms.yaml")
+        return -1
+    for p in numba_files(root):  # from an earlier build of other sources (numba would ignore them)
+        p.unlink()
+    t0 = time.perf_counter()
+    _say("compiling the numba kernels for this installation (the quick start's and the monolithic reference's, "
+         "two processes; about a minute on 2 cores), so that no run compiles them")
+    tmp = Path(tempfile.mkdtemp(prefix="uvmms-precompile-"))
+    try:
+        env = {k: v for k, v in os.environ.items() if k not in ("UVMMS_NO_JIT", "NUMBA_CACHE_DIR", "NUMBA_DISABLE_JIT")}
+        env["PYTHONPATH"] = os.pathsep.join([str(root)] + [p for p in [os.environ.get("PYTHONPATH")] if p])
+        env["UVMMS_CACHE_DIR"] = str(tmp / "cache")  # the FMUs built here, and their code copy: deleted below
+        env["MPLBACKEND"] = "Agg"
+        script = "import subprocess, sys\nfor cmd in %r:\n    subprocess.run([sys.executable, '-m', 'uvmms', *cmd], check=True)\n"
+        procs = {}
+        for name, cmds in groups(project, tmp / "out").items():
+            log = open(tmp / f"{name}.log", "w+")
+            procs[name] = (subprocess.Popen([sys.executable, "-c", script % (cmds,)], env=env, cwd=tmp,
+                                            stdout=log, stderr=subprocess.STDOUT), log)
+        failed = []
+        for name, (p, log) in procs.items():
+            if p.wait() != 0:
+                log.seek(0)
+                failed.append(f"{name}: " + " | ".join(log.read().strip().splitlines()[-3:]))
+            log.close()
+        n = len([p for p in numba_files(root) if p.suffix == ".nbi"])
+        took = time.perf_counter() - t0
+        if failed:
+            _say(f"compiling the numba kernels at install failed after {took:.0f} s ({'; '.join(failed)}); "
+                 "they compile at their first use instead")
+            return -1
+        _say(f"compiled the numba kernels of {n} functions in {took:.0f} s; they are installed with the package")
+        return n
+    finally:
+        shutil.rmtree(tmp, ignore_errors=True)
+
+
+def main(argv=None) -> int:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--root", type=Path, required=True, help="the folder holding the packages (build/lib)")
+    ap.add_argument("--project", type=Path, default=Path.cwd(), help="the source tree (its systems/, scenarios/)")
+    a = ap.parse_args(argv)
+    precompile(a.root, a.project)
+    return 0  # never fails the install: without the files the kernels compile at first use
+
+
+if __name__ == "__main__":
+    sys.exit(main())
