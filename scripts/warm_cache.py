@@ -1,9 +1,13 @@
 """Compile the numba kernels once and keep them in numba's on-disk cache (``make setup``).
 
-Runs each paper scenario for a few steps through the FMUs (which builds them into the
-user cache; their kernels are compiled and cached next to the FMUs' own code copy) and
-monolithically (the physics package's kernels, cached next to its sources), so that the
-first real run does not spend its first seconds compiling. Prints the time it took.
+First the install's precompile over this tree (uvmms/precompile.py: the quick start's
+commands, the paper scenarios coarse and through the FMUs, in two processes at once, the
+FMUs built into the user cache), then each paper scenario for a few steps in this
+process, through the FMUs and monolithically (``run_monolithic``, which the tests use),
+which compiles what the first part did not reach; every kernel lands in the
+``__pycache__`` next to its source, which the test processes and (through
+fmus/code_seed.py) the FMUs' code copy load. So no two test workers compile the same
+kernel at once. Prints the time it took.
 
     python scripts/warm_cache.py
 """
@@ -25,6 +29,9 @@ SCENARIOS = ("paper_6_4", "paper_6_5", "paper_6_6")
 
 def main() -> int:
     t0 = time.perf_counter()
+    from uvmms.precompile import precompile
+
+    precompile(ROOT, ROOT, build=False, more=("paper_6_4",))
     for name in SCENARIOS:
         sc = load_scenario(ROOT / "scenarios" / f"{name}.yaml")
         short = dataclasses.replace(sc, stop_time=sc.start_time + 5 * sc.step_size)

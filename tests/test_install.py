@@ -6,7 +6,9 @@ Honest and as cheap as that allows: a `git clone` of this repository's committed
 unchanged, resolving and installing every dependency. What makes it cheap is only what a
 user's second install has too: pip's own cache of downloaded wheels, and the user cache of
 built FMUs (`~/.cache/uvmms`, keyed by content, so the clone's FMUs are found there
-when this checkout built the same ones). Measured on the 2-core machine: about 25 s for
+when this checkout built the same ones), and the compiled numba kernels of this checkout
+copied into the wheel (``UVMMS_PRECOMPILED_FROM``) where the bench's fresh install
+compiles them (bench/bench_cold.py). Measured on the 2-core machine: about 25 s for
 the install, the whole block in about a minute.
 """
 import json
@@ -42,6 +44,10 @@ def test_readme_install_and_quick_start_work_as_written_in_a_fresh_clone(tmp_pat
     (bindir / "python3").symlink_to(getattr(sys, "_base_executable", sys.executable))
     env = {k: v for k, v in os.environ.items() if k not in ("VIRTUAL_ENV", "PYTHONPATH", "PYTHONHOME")}
     env["PATH"] = f"{bindir}{os.pathsep}{env.get('PATH', '')}"
+    # the install compiles the numba kernels into the wheel (setup.py, uvmms/precompile.py); here
+    # it copies this checkout's compiled kernels of the same sources instead (as pip's cache stands
+    # in for the downloads), which the bench's fresh install (bench/bench_cold.py) does not
+    env["UVMMS_PRECOMPILED_FROM"] = str(ROOT)
     r = subprocess.run(["bash", "-e", "-x", "-c", block], cwd=clone, env=env, capture_output=True, text=True,
                        timeout=1800)
     assert r.returncode == 0, (r.stdout[-4000:], r.stderr[-4000:])
@@ -49,6 +55,16 @@ def test_readme_install_and_quick_start_work_as_written_in_a_fresh_clone(tmp_pat
     (run,) = [p for p in (clone / "results").iterdir() if p.is_dir()]
     meta = json.loads((run / "metadata.json").read_text())
     assert meta["status"] == "completed" and meta["last_time"] == pytest.approx(30.0)
+    # the wheel carried the kernels: the run loaded them from the installed package, and compiled
+    # none of those this checkout had compiled for its same sources
+    seeded = set()
+    for f in ROOT.glob("*/__pycache__/*.nbi"):
+        src = f.parent.parent / (f.name.split(".")[0] + ".py")
+        mine = clone / src.relative_to(ROOT)
+        if mine.is_file() and mine.read_bytes() == src.read_bytes():
+            seeded.add(f.name.split(".")[0] + "." + f.name.split(".")[1].rsplit("-", 1)[0])
+    kernels = meta["kernels"]
+    assert kernels["loaded"] and not set(kernels["compiled"]) & seeded, kernels
     # the plotted signals move: the newcomer sees the arms turn and lift and the vehicle pitch
     import numpy as np
     with open(run / "signals.csv") as fh:

@@ -28,6 +28,11 @@ and how long it took. A failure is reported and leaves the install as it would b
 this step (the kernels then compile at first use).
 
     python -m uvmms.precompile --root build/lib --project .
+    python -m uvmms.precompile --root build/lib --from CLONE   # copy a clone's compiled kernels
+
+``--from`` (setup.py: ``UVMMS_PRECOMPILED_FROM=CLONE pip install .``) is for an install of
+sources that a clone on this machine has compiled already (tests/test_install.py installs
+a fresh clone of this checkout: pip's wheel cache does not cover a local folder).
 """
 from __future__ import annotations
 
@@ -44,16 +49,18 @@ PACKAGES = ("fmus", "uvmms_physics", "uvmms_control", "uvmms_environment", "uvmm
 STEPS = "0.05"  # simulated seconds per run: a few control steps reach every kernel of the loop
 
 
-def groups(project: Path, out: Path) -> dict[str, list[list[str]]]:
-    """The uvmms commands of each group (arguments after ``python -m uvmms``)."""
+def groups(project: Path, out: Path, more: tuple[str, ...] = ()) -> dict[str, list[list[str]]]:
+    """The uvmms commands of each group (arguments after ``python -m uvmms``); ``more``:
+    further scenarios (file stems) run both ways, coarse in the first group and through
+    the FMUs in the second."""
     system = str(project / "systems" / "paper_uvmms.yaml")
-    sc = {n: str(project / "scenarios" / f"paper_{n}.yaml") for n in ("6_5", "6_6")}
+
+    def run(name, *extra):
+        return ["run", str(project / "scenarios" / f"{name}.yaml"), *extra, "--stop", STEPS, "--out", str(out),
+                "--no-plots", "--quiet"]
     return {
-        "validate": [["validate", system],
-                     ["run", sc["6_5"], "--approach", "coarse", "--stop", STEPS, "--out", str(out / "coarse"),
-                      "--no-plots", "--quiet"]],
-        "fmus": [["run", sc["6_5"], "--stop", STEPS, "--out", str(out / "fmus"), "--no-plots", "--quiet"],
-                 ["run", sc["6_6"], "--stop", STEPS, "--out", str(out / "fmus"), "--no-plots", "--quiet"]],
+        "validate": [["validate", system]] + [run(n, "--approach", "coarse") for n in ("paper_6_5",) + more],
+        "fmus": [run(n) for n in ("paper_6_5", "paper_6_6") + more],
     }
 
 
@@ -61,32 +68,57 @@ def numba_files(root: Path) -> list[Path]:
     return [p for pkg in PACKAGES for p in (root / pkg).rglob("__pycache__/*") if p.suffix in (".nbi", ".nbc")]
 
 
+def copy_compiled(src: Path, root: Path) -> int:
+    """Copy numba's cache files of the packages under ``src`` (a clone whose kernels are
+    compiled: ``make setup``) to the same place under ``root``, those of each source file
+    only when ``root`` has that very file (byte for byte); returns how many were copied.
+    numba would ignore the others (it keys its files by the source's sha256), so this
+    only keeps them out of the wheel."""
+    n, same = 0, {}
+    for f in numba_files(src):
+        rel = f.relative_to(src)
+        py = rel.parent.parent / (f.name.split(".")[0] + ".py")  # pkg/__pycache__/<module>.<qualname>-<line>...
+        if py not in same:
+            a, b = src / py, root / py
+            same[py] = a.is_file() and b.is_file() and a.read_bytes() == b.read_bytes()
+        if same[py]:
+            (root / rel).parent.mkdir(exist_ok=True)
+            shutil.copyfile(f, root / rel)
+            n += 1
+    return n
+
+
 def _say(msg: str) -> None:
     print(f"uvmms: {msg}", file=sys.stderr, flush=True)
 
 
-def precompile(root: Path, project: Path) -> int:
+def precompile(root: Path, project: Path, *, build: bool = True, more: tuple[str, ...] = ()) -> int:
     """Run the groups over the packages under ``root`` (put first on the children's
-    ``PYTHONPATH``); returns the number of numba cache files now under ``root``, or -1 when
-    numba, the scenario files or a group's run failed (said on stderr)."""
+    ``PYTHONPATH``); returns the number of functions with numba cache files now under
+    ``root``, or -1 when the scenario files are missing or a group's run failed (said on
+    stderr). ``build``: an install's build folder: numba files of earlier builds there are
+    deleted first, and the FMUs go to a temporary cache; else (``make setup`` over a clone)
+    the FMUs are built into the user's cache, where the tests and runs find them."""
     root, project = root.resolve(), project.resolve()
     if not (project / "systems" / "paper_uvmms.yaml").is_file():
-        _say(f"not compiling the numba kernels at install: {project} has no systems/paper_uvmms.yaml")
+        _say(f"not compiling the numba kernels ahead: {project} has no systems/paper_uvmms.yaml")
         return -1
-    for p in numba_files(root):  # from an earlier build of other sources (numba would ignore them)
-        p.unlink()
+    if build:
+        for p in numba_files(root):  # from an earlier build of other sources (numba would ignore them)
+            p.unlink()
     t0 = time.perf_counter()
-    _say("compiling the numba kernels for this installation (the quick start's and the monolithic reference's, "
-         "two processes; about a minute on 2 cores), so that no run compiles them")
+    _say("compiling the numba kernels of " + ("this installation" if build else str(root)) + " ahead of their "
+         "first use (the quick start's and the monolithic reference's, two processes; about a minute on 2 cores)")
     tmp = Path(tempfile.mkdtemp(prefix="uvmms-precompile-"))
     try:
         env = {k: v for k, v in os.environ.items() if k not in ("UVMMS_NO_JIT", "NUMBA_CACHE_DIR", "NUMBA_DISABLE_JIT")}
         env["PYTHONPATH"] = os.pathsep.join([str(root)] + [p for p in [os.environ.get("PYTHONPATH")] if p])
-        env["UVMMS_CACHE_DIR"] = str(tmp / "cache")  # the FMUs built here, and their code copy: deleted below
+        if build:
+            env["UVMMS_CACHE_DIR"] = str(tmp / "cache")  # the FMUs built here, and their code copy: deleted below
         env["MPLBACKEND"] = "Agg"
         script = "import subprocess, sys\nfor cmd in %r:\n    subprocess.run([sys.executable, '-m', 'uvmms', *cmd], check=True)\n"
         procs = {}
-        for name, cmds in groups(project, tmp / "out").items():
+        for name, cmds in groups(project, tmp / "out", more).items():
             log = open(tmp / f"{name}.log", "w+")
             procs[name] = (subprocess.Popen([sys.executable, "-c", script % (cmds,)], env=env, cwd=tmp,
                                             stdout=log, stderr=subprocess.STDOUT), log)
@@ -102,7 +134,8 @@ def precompile(root: Path, project: Path) -> int:
             _say(f"compiling the numba kernels at install failed after {took:.0f} s ({'; '.join(failed)}); "
                  "they compile at their first use instead")
             return -1
-        _say(f"compiled the numba kernels of {n} functions in {took:.0f} s; they are installed with the package")
+        _say(f"compiled the numba kernels of {n} functions in {took:.0f} s" +
+             ("; they are installed with the package" if build else ""))
         return n
     finally:
         shutil.rmtree(tmp, ignore_errors=True)
@@ -112,7 +145,15 @@ def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--root", type=Path, required=True, help="the folder holding the packages (build/lib)")
     ap.add_argument("--project", type=Path, default=Path.cwd(), help="the source tree (its systems/, scenarios/)")
+    ap.add_argument("--from", dest="src", type=Path,
+                    help="copy the compiled kernels of this clone (same sources) instead of compiling")
     a = ap.parse_args(argv)
+    if a.src:
+        for p in numba_files(a.root.resolve()):
+            p.unlink()
+        n = copy_compiled(a.src.resolve(), a.root.resolve())
+        _say(f"copied {n} numba cache files of the same sources from {a.src} (not compiled here)")
+        return 0
     precompile(a.root, a.project)
     return 0  # never fails the install: without the files the kernels compile at first use
 
