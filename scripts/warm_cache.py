@@ -1,7 +1,7 @@
 """Compile the numba kernels once and keep them in numba's on-disk cache (``make setup``).
 
 First the install's precompile over this tree (uvmms/precompile.py: the quick start's
-commands, the paper scenarios coarse and through the FMUs, in two processes at once, the
+commands and the paper scenarios, coarse and through the FMUs, in two processes at once, the
 FMUs built into the user cache), then each paper scenario for a few steps in this
 process, through the FMUs and monolithically (``run_monolithic``, which the tests use),
 which compiles what the first part did not reach; every kernel lands in the
@@ -31,7 +31,7 @@ def main() -> int:
     t0 = time.perf_counter()
     from uvmms.precompile import precompile
 
-    precompile(ROOT, ROOT, build=False, more=("paper_6_4",))
+    precompile(ROOT, ROOT, build=False, more=("paper_6_4", "paper_6_6"))
     for name in SCENARIOS:
         sc = load_scenario(ROOT / "scenarios" / f"{name}.yaml")
         short = dataclasses.replace(sc, stop_time=sc.start_time + 5 * sc.step_size)

@@ -168,7 +168,10 @@ def test_a_new_fmu_process_loads_the_kernels_this_installation_compiled(fmu, tmp
     s.setup(0.0)
     s.enter_init()
     s.exit_init()
-    assert s.step_to(0.0, 0.01) and s.get_reals([0])
+    # every variable read, as fmpy's run reads them: the torque output's kernel (pid_torque) is
+    # compiled here too, also in a tree whose cache is cold (reading one variable compiled only
+    # pid_advance, and the new process then compiled pid_torque)
+    assert s.step_to(0.0, 0.01) and s.get_reals(list(range(len(s.r))))
     cache = tmp_path / "cache"
     monkeypatch.setenv("UVMMS_CACHE_DIR", str(cache))
     monkeypatch.delenv("UVMMS_CODE_CACHE", raising=False)

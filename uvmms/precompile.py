@@ -16,9 +16,15 @@ Two groups of runs, in two processes at once (2 cores: about half the time):
 
 * ``validate``: ``uvmms validate`` of the paper system (the hand check), then scenario 6.5
   with ``--approach coarse`` (the monolithic reference);
-* ``fmus``: scenario 6.5 through its FMUs (the quick start's run), then 6.6 (the
-  task-space controllers), each for a few steps, their FMUs built into a temporary cache
-  that is deleted afterwards (nothing is left in the user's cache).
+* ``fmus``: scenario 6.5 through its FMUs (the quick start's run) for a few steps, its
+  FMUs built into the user's cache (``$UVMMS_CACHE_DIR``, else ``~/.cache/uvmms``: where
+  every run looks for them, keyed by their content, which is the installed sources'), so
+  that the first run does not build them either (11 builds, about 10 s).
+
+The two take about as long (a minute of CPU each). What else a run needs compiles at its
+first use, saying so: scenario 6.6's task-space controllers (inverse kinematics, about
+20 s), the tether, payloads, the refined approach. ``make setup`` (scripts/warm_cache.py)
+adds scenarios 6.4 and 6.6.
 
 Both write into the same ``__pycache__`` folders: numba writes each file whole (a
 temporary name, then a rename) and re-reads an index before adding to it, so the two only
@@ -60,7 +66,7 @@ def groups(project: Path, out: Path, more: tuple[str, ...] = ()) -> dict[str, li
                 "--no-plots", "--quiet"]
     return {
         "validate": [["validate", system]] + [run(n, "--approach", "coarse") for n in ("paper_6_5",) + more],
-        "fmus": [run(n) for n in ("paper_6_5", "paper_6_6") + more],
+        "fmus": [run(n) for n in ("paper_6_5",) + more],
     }
 
 
@@ -97,8 +103,7 @@ def precompile(root: Path, project: Path, *, build: bool = True, more: tuple[str
     ``PYTHONPATH``); returns the number of functions with numba cache files now under
     ``root``, or -1 when the scenario files are missing or a group's run failed (said on
     stderr). ``build``: an install's build folder: numba files of earlier builds there are
-    deleted first, and the FMUs go to a temporary cache; else (``make setup`` over a clone)
-    the FMUs are built into the user's cache, where the tests and runs find them."""
+    deleted first."""
     root, project = root.resolve(), project.resolve()
     if not (project / "systems" / "paper_uvmms.yaml").is_file():
         _say(f"not compiling the numba kernels ahead: {project} has no systems/paper_uvmms.yaml")
@@ -113,20 +118,24 @@ def precompile(root: Path, project: Path, *, build: bool = True, more: tuple[str
     try:
         env = {k: v for k, v in os.environ.items() if k not in ("UVMMS_NO_JIT", "NUMBA_CACHE_DIR", "NUMBA_DISABLE_JIT")}
         env["PYTHONPATH"] = os.pathsep.join([str(root)] + [p for p in [os.environ.get("PYTHONPATH")] if p])
-        if build:
-            env["UVMMS_CACHE_DIR"] = str(tmp / "cache")  # the FMUs built here, and their code copy: deleted below
         env["MPLBACKEND"] = "Agg"
-        script = "import subprocess, sys\nfor cmd in %r:\n    subprocess.run([sys.executable, '-m', 'uvmms', *cmd], check=True)\n"
+        script = ("import resource, subprocess, sys\nfor cmd in %r:\n"
+                  "    subprocess.run([sys.executable, '-m', 'uvmms', *cmd], check=True)\n"
+                  "r = resource.getrusage(resource.RUSAGE_CHILDREN)\nprint('cpu_s', r.ru_utime + r.ru_stime)\n")
         procs = {}
         for name, cmds in groups(project, tmp / "out", more).items():
             log = open(tmp / f"{name}.log", "w+")
             procs[name] = (subprocess.Popen([sys.executable, "-c", script % (cmds,)], env=env, cwd=tmp,
                                             stdout=log, stderr=subprocess.STDOUT), log)
-        failed = []
+        failed, cpu = [], {}
         for name, (p, log) in procs.items():
-            if p.wait() != 0:
-                log.seek(0)
-                failed.append(f"{name}: " + " | ".join(log.read().strip().splitlines()[-3:]))
+            code = p.wait()
+            log.seek(0)
+            lines = log.read().strip().splitlines()
+            if code != 0:
+                failed.append(f"{name}: " + " | ".join(lines[-3:]))
+            elif lines and lines[-1].startswith("cpu_s "):
+                cpu[name] = float(lines[-1].split()[1])
             log.close()
         n = len([p for p in numba_files(root) if p.suffix == ".nbi"])
         took = time.perf_counter() - t0
@@ -134,8 +143,9 @@ def precompile(root: Path, project: Path, *, build: bool = True, more: tuple[str
             _say(f"compiling the numba kernels at install failed after {took:.0f} s ({'; '.join(failed)}); "
                  "they compile at their first use instead")
             return -1
-        _say(f"compiled the numba kernels of {n} functions in {took:.0f} s" +
-             ("; they are installed with the package" if build else ""))
+        _say(f"compiled the numba kernels of {n} functions in {took:.0f} s (CPU s: "
+             + ", ".join(f"{k} {v:.0f}" for k, v in cpu.items()) + ")"
+             + ("; they are installed with the package" if build else ""))
         return n
     finally:
         shutil.rmtree(tmp, ignore_errors=True)

@@ -21,7 +21,6 @@ from __future__ import annotations
 import math
 
 import numpy as np
-from scipy.signal import lfilter
 
 
 def generator(seed: int) -> np.random.Generator:
@@ -53,6 +52,8 @@ def bias_coefficients(kind: str, period: float, *, random_walk: float = 0.0, std
 def bias_sequence(phi: float, c: float, b0: np.ndarray, w: np.ndarray) -> np.ndarray:
     """The biases b_0 .. b_{N-1} (N, d) from b_0 (d,) and the normals w (N, d) (w_{N-1} moves
     the bias past the record). Vectorised (scipy's lfilter, the same recursion, in order)."""
+    from scipy.signal import lfilter  # here: importing scipy.signal costs every run's start about 1 s
+
     w = np.asarray(w, float)
     b0 = np.asarray(b0, float)
     if w.shape[0] == 0:
