@@ -1,9 +1,9 @@
 """Compile the numba kernels once and keep them in numba's on-disk cache (``make setup``).
 
 First the install's precompile over this tree (uvmms/precompile.py: the quick start's
-commands and the paper scenarios, coarse and through the FMUs, in two processes at once, the
-FMUs built into the user cache), then each paper scenario for a few steps in this
-process, through the FMUs and monolithically (``run_monolithic``, which the tests use),
+commands and every scenario of scenarios/ for a few steps, coarse and through the FMUs,
+6.5 refined too, in two processes at once, the FMUs built into the user cache), then
+each paper scenario for a few steps in this process, through the FMUs and monolithically (``run_monolithic``, which the tests use),
 which compiles what the first part did not reach; every kernel lands in the
 ``__pycache__`` next to its source, which the test processes and (through
 fmus/code_seed.py) the FMUs' code copy load. So no two test workers compile the same
@@ -31,7 +31,8 @@ def main() -> int:
     t0 = time.perf_counter()
     from uvmms.precompile import precompile
 
-    precompile(ROOT, ROOT, build=False, more=("paper_6_4", "paper_6_6"))
+    others = tuple(sorted(p.stem for p in (ROOT / "scenarios").glob("*.yaml") if p.stem != "paper_6_5"))
+    precompile(ROOT, ROOT, build=False, more=others, refined=True)  # every scenario: no test worker compiles them
     for name in SCENARIOS:
         sc = load_scenario(ROOT / "scenarios" / f"{name}.yaml")
         short = dataclasses.replace(sc, stop_time=sc.start_time + 5 * sc.step_size)

@@ -52,21 +52,25 @@ import time
 from pathlib import Path
 
 PACKAGES = ("fmus", "uvmms_physics", "uvmms_control", "uvmms_environment", "uvmms_sensors")  # fmus/build.py's
-STEPS = "0.05"  # simulated seconds per run: a few control steps reach every kernel of the loop
+STEPS = 0.05  # simulated seconds per run: a few control steps reach every kernel of the loop
 
 
-def groups(project: Path, out: Path, more: tuple[str, ...] = ()) -> dict[str, list[list[str]]]:
+def groups(project: Path, out: Path, more: tuple[str, ...] = (), refined: bool = False) -> dict[str, list[list[str]]]:
     """The uvmms commands of each group (arguments after ``python -m uvmms``); ``more``:
     further scenarios (file stems) run both ways, coarse in the first group and through
-    the FMUs in the second."""
+    the FMUs in the second; ``refined``: 6.5 with one unit per link too."""
+    import yaml
+
     system = str(project / "systems" / "paper_uvmms.yaml")
 
     def run(name, *extra):
-        return ["run", str(project / "scenarios" / f"{name}.yaml"), *extra, "--stop", STEPS, "--out", str(out),
-                "--no-plots", "--quiet"]
+        path = project / "scenarios" / f"{name}.yaml"
+        t0 = float((yaml.safe_load(path.read_text()) or {}).get("start_time", 0.0) or 0.0)
+        return ["run", str(path), *extra, "--stop", f"{t0 + STEPS:g}", "--out", str(out), "--no-plots", "--quiet"]
     return {
         "validate": [["validate", system]] + [run(n, "--approach", "coarse") for n in ("paper_6_5",) + more],
-        "fmus": [run(n) for n in ("paper_6_5",) + more],
+        "fmus": [run(n) for n in ("paper_6_5",) + more] + ([run("paper_6_5", "--approach", "refined")] if refined
+                                                             else []),
     }
 
 
@@ -98,7 +102,8 @@ def _say(msg: str) -> None:
     print(f"uvmms: {msg}", file=sys.stderr, flush=True)
 
 
-def precompile(root: Path, project: Path, *, build: bool = True, more: tuple[str, ...] = ()) -> int:
+def precompile(root: Path, project: Path, *, build: bool = True, more: tuple[str, ...] = (),
+               refined: bool = False) -> int:
     """Run the groups over the packages under ``root`` (put first on the children's
     ``PYTHONPATH``); returns the number of functions with numba cache files now under
     ``root``, or -1 when the scenario files are missing or a group's run failed (said on
@@ -119,11 +124,14 @@ def precompile(root: Path, project: Path, *, build: bool = True, more: tuple[str
         env = {k: v for k, v in os.environ.items() if k not in ("UVMMS_NO_JIT", "NUMBA_CACHE_DIR", "NUMBA_DISABLE_JIT")}
         env["PYTHONPATH"] = os.pathsep.join([str(root)] + [p for p in [os.environ.get("PYTHONPATH")] if p])
         env["MPLBACKEND"] = "Agg"
-        script = ("import resource, subprocess, sys\nfor cmd in %r:\n"
-                  "    subprocess.run([sys.executable, '-m', 'uvmms', *cmd], check=True)\n"
-                  "r = resource.getrusage(resource.RUSAGE_CHILDREN)\nprint('cpu_s', r.ru_utime + r.ru_stime)\n")
+        script = ("import resource, subprocess, sys\nbad = []\nfor cmd in %r:\n"
+                  "    if subprocess.run([sys.executable, '-m', 'uvmms', *cmd]).returncode:\n"
+                  "        bad.append(' '.join(cmd[:2]))\n"
+                  "r = resource.getrusage(resource.RUSAGE_CHILDREN)\n"
+                  "print('failed:', '; '.join(bad)) if bad else print('cpu_s', r.ru_utime + r.ru_stime)\n"
+                  "sys.exit(1 if bad else 0)\n")
         procs = {}
-        for name, cmds in groups(project, tmp / "out", more).items():
+        for name, cmds in groups(project, tmp / "out", more, refined).items():
             log = open(tmp / f"{name}.log", "w+")
             procs[name] = (subprocess.Popen([sys.executable, "-c", script % (cmds,)], env=env, cwd=tmp,
                                             stdout=log, stderr=subprocess.STDOUT), log)
