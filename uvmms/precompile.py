@@ -148,8 +148,8 @@ def precompile(root: Path, project: Path, *, build: bool = True, more: tuple[str
         n = len([p for p in numba_files(root) if p.suffix == ".nbi"])
         took = time.perf_counter() - t0
         if failed:
-            _say(f"compiling the numba kernels at install failed after {took:.0f} s ({'; '.join(failed)}); "
-                 "they compile at their first use instead")
+            _say(f"compiling the numba kernels ahead failed after {took:.0f} s ({'; '.join(failed)}); what "
+                 "that left out compiles at its first use instead")
             return -1
         _say(f"compiled the numba kernels of {n} functions in {took:.0f} s (CPU s: "
              + ", ".join(f"{k} {v:.0f}" for k, v in cpu.items()) + ")"
