@@ -168,7 +168,7 @@ def cmd_run(a) -> int:
         return _err(str(exc))
     return run_one(sc, a.scenario, approach=a.approach or sc.approach, algorithm=a.algorithm, out=Path(a.out),
                    quiet=a.quiet, corrections=a.corrections, units=units, plots=not a.no_plots, animation=a.animate,
-                   live=live)
+                   live=live, parallel=a.parallel)
 
 
 def _unit_args(items) -> dict:
@@ -182,7 +182,8 @@ def _unit_args(items) -> dict:
 
 
 def run_one(sc, scenario_path, *, approach=Approach.INTERMEDIATE, algorithm="predictor-corrector", out=Path("results"),
-            quiet=False, corrections=1, units=None, plots=True, animation=False, live=None) -> int:
+            quiet=False, corrections=1, units=None, plots=True, animation=False, live=None,
+            parallel="auto") -> int:
     from orchestrator.master import SimulationError
     from uvmms_cosim.scenario_run import run_scenario_cosim
 
@@ -234,7 +235,7 @@ def run_one(sc, scenario_path, *, approach=Approach.INTERMEDIATE, algorithm="pre
             try:
                 res = run_scenario_cosim(sc, algorithm=algorithm, corrections=corrections, csv_path=csv_path,
                                          progress=prog, system=ss, keep_rows=False,  # (read back from the file)
-                                         observers=live.observers())
+                                         observers=live.observers(), parallel=parallel)
                 meta["rtf"] = res.info["rtf"]
                 meta["startup_s"], meta["step_loop_s"] = res.info.get("startup_s"), res.info.get("step_loop_s")
                 meta["levels"] = res.info.get("levels")
@@ -315,6 +316,8 @@ def _run_info(meta: dict, info: dict) -> None:
         for n in info.get("notes", []):
             if n.startswith("payload:"):
                 print(f"warning: {n}", file=sys.stderr)
+    if "parallel" in info:  # orchestrator.parallel's choice: on (which units in which worker) or off, and why
+        meta["parallel"] = info["parallel"]
     timing = {k: info[k] for k in ("startup_s", "first_step_s", "step_loop_s", "rtf_step_loop") if k in info}
     if timing:
         meta["timing"] = timing
@@ -941,6 +944,9 @@ def main(argv=None) -> int:
                         "approach); refined: one unit per link; coarse: the monolithic reference")
     r.add_argument("--algorithm", choices=ALGORITHMS, default="predictor-corrector")
     r.add_argument("--corrections", type=CORRECTIONS, default=1)
+    r.add_argument("--parallel", choices=("auto", "on", "off"), default="auto",
+                   help="FMUs in worker processes, stepped at once: auto (default: when it pays, "
+                        "docs/master.md), on, off; the choice and why go to metadata.json")
     r.add_argument("--step", type=STEP, help="macro (control) step in s (default: the scenario's)")
     r.add_argument("--stop", type=SECONDS, help="stop time in s (default: the scenario's)")
     r.add_argument("--out", default="results", help="folder for the run folders (default: results)")
