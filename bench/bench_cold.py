@@ -8,9 +8,9 @@ docs/performance.md, which ``bench/bench_speed.py`` writes in one run together w
 1. **Install to first result**, as a new user does it: a ``git clone`` of this repository's
    committed state, a new virtual environment (``python3 -m venv``), the README's user
    install ``pip install ".[cosim,plots]"`` (pip's cache of downloaded wheels is used, as on
-   a user's second install; the uvmms wheel is built, and its kernels compiled, anew), then
-   the quick start: ``uvmms validate`` of the paper system and scenario 6.5 for 2 s
-   through the FMUs (the first run: its FMUs built into an empty user cache), then the same
+   a user's second install; the uvmms wheel is built, its kernels compiled and the quick
+   start's FMUs built into an empty user cache, anew), then the quick start: ``uvmms
+   validate`` of the paper system and scenario 6.5 for 2 s through the FMUs, then the same
    run in a second and a third process. Each: wall time, the run's start-up (metadata
    ``startup_s``: loading and initialising the units) and the kernels it compiled.
 2. **First run on a new Dask worker**: a local cluster of one fresh worker process, a
@@ -195,16 +195,17 @@ def sections(*, samples: int = 100, stop: float = 1.0, install: bool = True, pyt
         lines += [
             "A new user's steps, timed one after another in a temporary folder: a `git clone` of the committed "
             "state, `python3 -m venv`, the README's `pip install \".[cosim,plots]\"` (pip's cache of downloaded "
-            "wheels used; the uvmms wheel built, its numba kernels compiled into it, setup.py), then the quick "
-            "start: `uvmms validate systems/paper_uvmms.yaml` and `uvmms run scenarios/paper_6_5.yaml --stop 2` "
-            "(its FMUs built into an empty user cache), then the same run twice more, each a new process. "
+            "wheels used; the uvmms wheel built, its numba kernels compiled into it and the quick start's FMUs "
+            "built into an empty user cache, setup.py), then the quick start: `uvmms validate "
+            "systems/paper_uvmms.yaml` and `uvmms run scenarios/paper_6_5.yaml --stop 2`, then the same run twice "
+            "more, each a new process. "
             "*start-up*: the run's loading and initialising of its units (metadata `startup_s`).",
             "",
             "| step | wall s | start-up s | kernels compiled | load |",
             "|---|---|---|---|---|",
-            f"| venv + install | {c['install_s']:.1f} | | all (at install) | {c['load_install']:.1f} |",
+            f"| venv + install (kernels compiled, FMUs built) | {c['install_s']:.1f} | | | {c['load_install']:.1f} |",
             f"| validate | {c['validate_s']:.1f} | | {'yes' if c['validate_compiled'] else 'none'} | |",
-            f"| first run (2 s of 6.5, FMUs built) | {r1['wall_s']:.1f} | {r1['startup_s']:.2f} | {comp(r1)} | "
+            f"| first run (2 s of 6.5) | {r1['wall_s']:.1f} | {r1['startup_s']:.2f} | {comp(r1)} | "
             f"{r1['load']:.1f} |",
             f"| second process's first run | {r2['wall_s']:.1f} | {r2['startup_s']:.2f} | {comp(r2)} | "
             f"{r2['load']:.1f} |",

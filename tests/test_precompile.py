@@ -11,6 +11,7 @@ ROOT = Path(__file__).resolve().parents[1]
 def test_the_groups_run_the_quick_start_and_the_monolithic_reference_once_each():
     g = groups(ROOT, Path("/out"))
     assert g["validate"][0] == ["validate", str(ROOT / "systems" / "paper_uvmms.yaml")]
+    assert g["validate"][-1] == ["-c", "import uvmms.study.warm"]  # a fresh Dask worker's fork server
     runs = [c for cmds in g.values() for c in cmds if c[0] == "run"]
     assert [(Path(c[1]).stem, "coarse" if "coarse" in c else "fmus") for c in runs] == \
         [("paper_6_5", "coarse"), ("paper_6_5", "fmus")]
@@ -18,7 +19,7 @@ def test_the_groups_run_the_quick_start_and_the_monolithic_reference_once_each()
     # make setup's: every further scenario both ways, and 6.5 refined
     g = groups(ROOT, Path("/out"), ("paper_6_6",), refined=True)
     assert [Path(c[1]).stem for c in g["fmus"]] == ["paper_6_5", "paper_6_6", "paper_6_5"]
-    assert "refined" in g["fmus"][-1] and "coarse" in g["validate"][-1]
+    assert "refined" in g["fmus"][-1] and "coarse" in g["validate"][-2]
 
 
 def test_copy_takes_the_kernels_of_identical_sources_only(tmp_path):

@@ -15,7 +15,8 @@ is given these files, fmus/code_seed.py), loads them.
 Two groups of runs, in two processes at once (2 cores: about half the time):
 
 * ``validate``: ``uvmms validate`` of the paper system (the hand check), then scenario 6.5
-  with ``--approach coarse`` (the monolithic reference);
+  with ``--approach coarse`` (the monolithic reference), then what a study's fork server
+  loads on a fresh Dask worker (uvmms/study/warm.py);
 * ``fmus``: scenario 6.5 through its FMUs (the quick start's run) for a few steps, its
   FMUs built into the user's cache (``$UVMMS_CACHE_DIR``, else ``~/.cache/uvmms``: where
   every run looks for them, keyed by their content, which is the installed sources'), so
@@ -55,6 +56,11 @@ PACKAGES = ("fmus", "uvmms_physics", "uvmms_control", "uvmms_environment", "uvmm
 STEPS = 0.05  # simulated seconds per run: a few control steps reach every kernel of the loop
 
 
+# what a study's fork server loads on a fresh Dask worker (uvmms/study/warm.py: the units of both
+# systems, whose kernels the paper scenario's runs do not all reach)
+WARM = ["-c", "import uvmms.study.warm"]
+
+
 def groups(project: Path, out: Path, more: tuple[str, ...] = (), refined: bool = False) -> dict[str, list[list[str]]]:
     """The uvmms commands of each group (arguments after ``python -m uvmms``); ``more``:
     further scenarios (file stems) run both ways, coarse in the first group and through
@@ -68,7 +74,8 @@ def groups(project: Path, out: Path, more: tuple[str, ...] = (), refined: bool =
         t0 = float((yaml.safe_load(path.read_text()) or {}).get("start_time", 0.0) or 0.0)
         return ["run", str(path), *extra, "--stop", f"{t0 + STEPS:g}", "--out", str(out), "--no-plots", "--quiet"]
     return {
-        "validate": [["validate", system]] + [run(n, "--approach", "coarse") for n in ("paper_6_5",) + more],
+        "validate": [["validate", system]] + [run(n, "--approach", "coarse") for n in ("paper_6_5",) + more]
+                    + [WARM],
         "fmus": [run(n) for n in ("paper_6_5",) + more] + ([run("paper_6_5", "--approach", "refined")] if refined
                                                              else []),
     }
@@ -125,7 +132,8 @@ def precompile(root: Path, project: Path, *, build: bool = True, more: tuple[str
         env["PYTHONPATH"] = os.pathsep.join([str(root)] + [p for p in [os.environ.get("PYTHONPATH")] if p])
         env["MPLBACKEND"] = "Agg"
         script = ("import resource, subprocess, sys\nbad = []\nfor cmd in %r:\n"
-                  "    if subprocess.run([sys.executable, '-m', 'uvmms', *cmd]).returncode:\n"
+                  "    if subprocess.run([sys.executable, *(cmd if cmd[0] == '-c' else ['-m', 'uvmms', *cmd])])"
+                  ".returncode:\n"
                   "        bad.append(' '.join(cmd[:2]))\n"
                   "r = resource.getrusage(resource.RUSAGE_CHILDREN)\n"
                   "print('failed:', '; '.join(bad)) if bad else print('cpu_s', r.ru_utime + r.ru_stime)\n"
