@@ -63,6 +63,10 @@ try:  # pragma: no cover - exercised by both environments
     import numba as _numba
     from numba.core import event as _event
 
+    from ._jit_cache import install as _install_kernel_tree_stamps
+
+    _install_kernel_tree_stamps()  # a cached kernel is stale when any kernel file changed
+
     HAVE_NUMBA = True
     literal_unroll = _numba.literal_unroll  # a loop over a tuple of arrays of different ranks
 
