@@ -142,6 +142,8 @@ def main(argv=None) -> int:
     ap.add_argument("--engine-rounds", type=int, default=2,
                     help="timed rounds of the engine comparison (the best of them is taken)")
     ap.add_argument("--no-write", action="store_true", help="print only; leave docs/performance.md as it is")
+    ap.add_argument("--no-engines", action="store_true",
+                    help="the paper scenarios' lines only (no engine comparison; implies --no-write)")
     a = ap.parse_args(argv)
     from uvmms_cosim.scenario_run import run_scenario_cosim
     from uvmms_control import load_scenario
@@ -163,7 +165,11 @@ def main(argv=None) -> int:
         rows.append((name, T, sc.step_size, t_co, l_co, t_fl, l_fl, t_mo, l_mo, c_co, c_fl, c_mo))
         print(f"{name}: FMU RTF {T / t_co:.2f} ({l_co}), floor RTF {T / t_fl:.2f} ({l_fl}), "
               f"mono RTF {T / t_mo:.2f} ({l_mo}); FMU/floor {t_co / t_fl:.2f}, FMU/mono {t_co / t_mo:.2f}; "
-              f"on CPU time: RTF {T / c_co:.2f} / {T / c_fl:.2f} / {T / c_mo:.2f}", flush=True)
+              f"on CPU time: RTF {T / c_co:.2f} / {T / c_fl:.2f} / {T / c_mo:.2f}; FMU/floor {c_co / c_fl:.2f}, "
+              f"1 + 2 mono/floor {1 + 2 * c_mo / c_fl:.2f} (the FMU/floor of units whose physics cost the "
+              "monolithic's, stepped twice by the predictor-corrector, with no other cost)", flush=True)
+    if a.no_engines:
+        return 0
     import bench_engines
     from uvmms_cosim.scenario_run import export_scenario_ssp
     import tempfile

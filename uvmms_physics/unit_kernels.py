@@ -21,7 +21,7 @@ from __future__ import annotations
 import numpy as np
 
 from ._jit import literal_unroll, njit
-from .kernels import (RK4_NODE, _bias_force, _mv, _mtv_add, _xtix_add, arm_backward_init, arm_backward_pass,
+from .kernels import (RK4_NODE, _bias_force, _mv, _mtv_add, _xtix_add, arm_backward_init, arm_backward_pass_ws,
                       arm_forward, arm_forward_kinematics, fluid_at, fluid_wrench, joint_passive_forces, pose_rate,
                       quat_to_rot)
 from .hydro import fossen_wrench
@@ -380,7 +380,12 @@ def fold_ports(d, pbody, pX, pMa, pb):
     bias before the backward pass: IA_i += X^T M_a X, pA_i += X^T b, X the motion
     transform from body i to the port frame C (a child's wrench at C is M_a a_C + b,
     a_C = X a_i; its reaction on body i is X^T of it)."""
-    T = np.empty((6, 6))
+    fold_ports_ws(d, pbody, pX, pMa, pb, np.empty((6, 6)))
+
+
+@njit(inline="always")
+def fold_ports_ws(d, pbody, pX, pMa, pb, T):
+    """``fold_ports`` with a caller-owned (6,6) scratch T."""
     for p in range(pbody.shape[0]):
         i = pbody[p]
         _xtix_add(pX[p], pMa[p], d.IA[i], T)
@@ -394,9 +399,24 @@ def arm_derivative(m, d, x, vA, aA, QA, pAw, tau, fee, v_f, a_f, pbody, pX, pMa,
     Ports: children with articulated inertia pMa[p] and bias pb[p] at frame X = pX[p] of
     body pbody[p] (none: zero-length arrays). v_f, a_f (L,3): each link's fluid velocity
     and acceleration at its CoB, world axes (row l - 1: link l)."""
+    arm_derivative_ws(m, d, x, vA, aA, QA, pAw, tau, fee, v_f, a_f, pbody, pX, pMa, pb, xdot, np.empty(ARM_WS))
+
+
+ARM_WS = 9 + 4 + 36 + 36 + 6  # arm_derivative_ws's scratch: RA (3,3), Qn (4), Ia (6,6), T (6,6), pa (6)
+
+
+@njit
+def arm_derivative_ws(m, d, x, vA, aA, QA, pAw, tau, fee, v_f, a_f, pbody, pX, pMa, pb, xdot, ws):
+    """``arm_derivative`` with a caller-owned scratch ``ws`` (ARM_WS): an RK4 step
+    allocates it once for its 4 n_sub evaluations, not six small arrays per evaluation
+    (numba's allocations were about a tenth of an evaluation). The same arithmetic: every
+    scratch element is written before it is read."""
     L = x.shape[0] // 2
-    RA = np.empty((3, 3))
-    Qn = np.empty(4)
+    RA = ws[0:9].reshape(3, 3)
+    Qn = ws[9:13]
+    Ia = ws[13:49].reshape(6, 6)
+    T = ws[49:85].reshape(6, 6)
+    pa = ws[85:91]
     nrm = np.sqrt(QA[0] * QA[0] + QA[1] * QA[1] + QA[2] * QA[2] + QA[3] * QA[3])
     for i in range(4):
         Qn[i] = QA[i] / nrm
@@ -407,8 +427,8 @@ def arm_derivative(m, d, x, vA, aA, QA, pAw, tau, fee, v_f, a_f, pbody, pX, pMa,
     if m.joint_passive:
         joint_passive_forces(m.joint_hw, m.arm_lo[0], m.arm_hi[0], q, qd, True, d.tau_p)
     arm_backward_init(m, d, 0)
-    fold_ports(d, pbody, pX, pMa, pb)
-    arm_backward_pass(m, d, 0, tau)
+    fold_ports_ws(d, pbody, pX, pMa, pb, T)
+    arm_backward_pass_ws(m, d, 0, tau, Ia, T, pa)
     arm_forward(m, d, 0, aA)
     qdd = d.qdd
     for i in range(L):
@@ -503,6 +523,7 @@ def _arm_rk4(m, d, x, H, n_sub, vA0, vA_rate, aA0, aA_rate, QA0, QA_rate, pAw, t
     pb = np.empty((P, 6))
     kk = np.empty((4, n))  # the four RK4 slopes
     xs = np.empty(n)
+    ws = np.empty(ARM_WS)
     h = H / n_sub
     for j in range(n_sub):
         for stage in range(4):
@@ -519,10 +540,10 @@ def _arm_rk4(m, d, x, H, n_sub, vA0, vA_rate, aA0, aA_rate, QA0, QA_rate, pAw, t
             if j == 0 and stage == 0:
                 n_key = _arm_key(key, x, vA, aA, QA, pAw, tau, fee, vfs, a_f, pMa, pb)
                 if not _memo_get(memo, key, n_key, kk[0]):
-                    arm_derivative(m, d, x, vA, aA, QA, pAw, tau, fee, vfs, a_f, pbody, pX, pMa, pb, kk[0])
+                    arm_derivative_ws(m, d, x, vA, aA, QA, pAw, tau, fee, vfs, a_f, pbody, pX, pMa, pb, kk[0], ws)
                     _memo_put(memo, key, n_key, kk[0])
             else:
-                arm_derivative(m, d, xin, vA, aA, QA, pAw, tau, fee, vfs, a_f, pbody, pX, pMa, pb, kk[stage])
+                arm_derivative_ws(m, d, xin, vA, aA, QA, pAw, tau, fee, vfs, a_f, pbody, pX, pMa, pb, kk[stage], ws)
             if stage < 3:
                 for i in range(n):
                     xs[i] = x[i] + RK4_NODE[stage + 1] * h * kk[stage, i]
@@ -617,6 +638,33 @@ def arm_forward_io_t(mt, dt, x, aA, iu, ju, out, memo):
         for i in range(n // 2):
             memo[slope + n // 2 + i] = d.qdd[i]
     return arm_io(d, x, aA, iu, ju, out)
+
+
+@njit
+def rot_to_quat_into(R, Q):
+    """Q (4,) = ``spatial.rot_to_quat(R)`` (Shepperd; unit, w >= 0) in one compiled call,
+    the same operations in the same order, hence the same bits (tests/test_unit_monitors.py):
+    the trace summed left to right, the norm the square root of the left-to-right sum of
+    squares (as numpy's for four elements)."""
+    t = R[0, 0] + R[1, 1] + R[2, 2]
+    if t > 0:
+        s = 2.0 * np.sqrt(1.0 + t)
+        Q[0], Q[1], Q[2], Q[3] = 0.25 * s, (R[2, 1] - R[1, 2]) / s, (R[0, 2] - R[2, 0]) / s, (R[1, 0] - R[0, 1]) / s
+    elif R[0, 0] > R[1, 1] and R[0, 0] > R[2, 2]:
+        s = 2.0 * np.sqrt(1.0 + R[0, 0] - R[1, 1] - R[2, 2])
+        Q[0], Q[1], Q[2], Q[3] = (R[2, 1] - R[1, 2]) / s, 0.25 * s, (R[0, 1] + R[1, 0]) / s, (R[0, 2] + R[2, 0]) / s
+    elif R[1, 1] > R[2, 2]:
+        s = 2.0 * np.sqrt(1.0 + R[1, 1] - R[0, 0] - R[2, 2])
+        Q[0], Q[1], Q[2], Q[3] = (R[0, 2] - R[2, 0]) / s, (R[0, 1] + R[1, 0]) / s, 0.25 * s, (R[1, 2] + R[2, 1]) / s
+    else:
+        s = 2.0 * np.sqrt(1.0 + R[2, 2] - R[0, 0] - R[1, 1])
+        Q[0], Q[1], Q[2], Q[3] = (R[1, 0] - R[0, 1]) / s, (R[0, 2] + R[2, 0]) / s, (R[1, 2] + R[2, 1]) / s, 0.25 * s
+    nrm = np.sqrt(Q[0] * Q[0] + Q[1] * Q[1] + Q[2] * Q[2] + Q[3] * Q[3])
+    for i in range(4):
+        Q[i] /= nrm
+    if not Q[0] >= 0:
+        for i in range(4):
+            Q[i] = -Q[i]
 
 
 @njit

@@ -5,6 +5,8 @@ references depend on time only; a task arm's end-effector tracking error (output
 ``<arm>_e_ee_*``) depends on its measured joints (inputs ``<arm>_q_*``)."""
 from __future__ import annotations
 
+import json
+
 import numpy as np
 
 from uvmms_control.references import make_reference
@@ -73,6 +75,24 @@ class ReferencesSlave(BulkSlave):
         self.arms = []
         self._samples = {}  # task arm -> (t, TaskSample): one IK solve per time
         model = None
+        # The time-only outputs (eta_d, eta_d_dot, every joint arm's q_d, qd_d) as one
+        # gather: each distinct reference definition is evaluated once per time (the
+        # paper's arms share theirs), its value and rate written by index into the buffer.
+        distinct: dict[str, int] = {}
+        self._refs: list = []
+        src, dst = [], []
+
+        def share(spec, ref, value_i, rate_i):
+            key = json.dumps(spec, sort_keys=True, default=repr)  # the definition: equal ones evaluate equally
+            if key not in distinct:
+                distinct[key] = len(self._refs)
+                self._refs.append(ref)
+            src.append(distinct[key])
+            dst.append((value_i, rate_i))
+
+        grp = self.tab.groups
+        for j, x in enumerate(DOFS):
+            share(d["vehicle"][x], self.vref[j], grp["eta_d"].start + j, grp["eta_d_dot"].start + j)
         for a in d["arms"]:
             if a["mode"] == "task":
                 if model is None:
@@ -82,33 +102,37 @@ class ReferencesSlave(BulkSlave):
                 self.arms.append((a["name"], "task", refs, ts))
             else:
                 refs = [make_reference(r, f"arms.{a['name']}.reference") for r in a["joint_reference"]]
+                q_d, qd_d = grp[f"{a['name']}_q_d"], grp[f"{a['name']}_qd_d"]
+                for l, (spec, ref) in enumerate(zip(a["joint_reference"], refs)):
+                    share(spec, ref, q_d.start + l, qd_d.start + l)
                 self.arms.append((a["name"], "joint", refs, None))
+        self._ref_src = np.array(src, dtype=np.intp)
+        self._value_dst = np.array([v for v, _ in dst], dtype=np.intp)
+        self._rate_dst = np.array([r for _, r in dst], dtype=np.intp)
+        self._tasks = [arm for arm in self.arms if arm[1] == "task"]
 
     def step(self, t, dt):
         pass
 
     def compute_outputs(self):
         t = self._time
-        self.g("eta_d")[:] = [r.value(t) for r in self.vref]
-        self.g("eta_d_dot")[:] = [r.rate(t) for r in self.vref]
-        for name, mode, refs, ts in self.arms:
-            if mode == "task":
-                cached = self._samples.get(name)
-                smp = cached[1] if cached is not None and cached[0] == t else ts.evaluate(t)
-                self._samples[name] = (t, smp)
-                q, qd = smp.q_ref, smp.qd_ref
-                e_p, e_R = ts.error(self.g(f"{name}_q"), smp)
-                self.g(f"{name}_p_ee_d")[:] = smp.p_ref
-                self.g(f"{name}_ik_residual")[:] = smp.residual
-                self.g(f"{name}_e_ee")[:] = e_p
-                if ts.orientation:
-                    self.g(f"{name}_rpy_ee_d")[:] = smp.rpy_ref
-                    self.g(f"{name}_ik_residual_rot")[:] = smp.residual_rotation
-                    self.g(f"{name}_e_ee_rot")[:] = e_R
-            else:
-                q, qd = [r.value(t) for r in refs], [r.rate(t) for r in refs]
-            self.g(f"{name}_q_d")[:] = q
-            self.g(f"{name}_qd_d")[:] = qd
+        refs = self._refs
+        self.r[self._value_dst] = np.array([r.value(t) for r in refs])[self._ref_src]
+        self.r[self._rate_dst] = np.array([r.rate(t) for r in refs])[self._ref_src]
+        for name, _, _, ts in self._tasks:
+            cached = self._samples.get(name)
+            smp = cached[1] if cached is not None and cached[0] == t else ts.evaluate(t)
+            self._samples[name] = (t, smp)
+            e_p, e_R = ts.error(self.g(f"{name}_q"), smp)
+            self.g(f"{name}_p_ee_d")[:] = smp.p_ref
+            self.g(f"{name}_ik_residual")[:] = smp.residual
+            self.g(f"{name}_e_ee")[:] = e_p
+            if ts.orientation:
+                self.g(f"{name}_rpy_ee_d")[:] = smp.rpy_ref
+                self.g(f"{name}_ik_residual_rot")[:] = smp.residual_rotation
+                self.g(f"{name}_e_ee_rot")[:] = e_R
+            self.g(f"{name}_q_d")[:] = smp.q_ref
+            self.g(f"{name}_qd_d")[:] = smp.qd_ref
 
     def extra_state(self):
         return [ts.get_state() for _, _, _, ts in self.arms if ts is not None]

@@ -4,8 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from uvmms_physics import spatial
-from uvmms_physics.unit_kernels import ARM_BAD_QA, ARM_OK
+from uvmms_physics.unit_kernels import ARM_BAD_QA, ARM_OK, rot_to_quat_into
 from uvmms_physics.units import ArmUnit
 
 from ..common.params import body_from_params, body_params, parse_with_fmi_names
@@ -295,6 +294,7 @@ class ManipulatorSlave(PlantSlave):
                 [lo + L, lo + 2 * L, lo + 3 * L, lo + 3 * L + len(SYM6), lo + 3 * L + len(SYM6) + 6]:
             raise UnitError("internal: the plant outputs q .. w are not consecutive in the variable table")
         self._io = self.r[lo:hi]  # a view: the compiled evaluation writes the outputs in place
+        self._Q_ee = self.g("Q_ee")  # (4,) view the compiled rot_to_quat_into writes
         u.bind_outputs(self._io, _IU, _JU)
         self._load_inputs(rates=False)  # a bad input is reported now
 
@@ -351,8 +351,8 @@ class ManipulatorSlave(PlantSlave):
         u = self.unit
         p_ee, R_ee = u.end_effector()
         self.g("p_ee")[:] = p_ee
-        self.g("Q_ee")[:] = spatial.rot_to_quat(R_ee)
-        self.r[self._F_idx] = u.joint_wrenches()  # (L, 6)
+        rot_to_quat_into(R_ee, self._Q_ee)  # spatial.rot_to_quat's bits, compiled (in Python about half of this call)
+        self.r[self._F_idx] = u.data.f[u.lo:u.hi]  # (L, 6) joint wrenches (ArmUnit.joint_wrenches without its copy)
         self.r[self._pb_idx] = u.cob_positions()  # (L, 3)
 
 
