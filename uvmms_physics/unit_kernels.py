@@ -155,6 +155,26 @@ def vehicle_inputs(r, T, u_lo, vf_lo, af_lo, ma_idx, b_idx, w_idx, w_thr, v_f, a
 
 
 @njit
+def vehicle_inputs_b(r, T, lo, gather, io, rates):
+    """``vehicle_inputs`` and, with ``rates``, the rate inputs Ma_rate, b_rate, w_rate
+    (``take_into``), in one call from Python (four dispatches of some fifteen arguments
+    were a quarter of the vehicle FMU's step): lo = the buffer offsets of u, v_f, a_f;
+    gather = the buffer indices of M_a (36 K, row-major (K,6,6)), b (6 K), w (6 K), then
+    of their rates in the same layout; the unit's arrays by their address table ``io``
+    (VEHICLE_IO), which must have passed ``check_vehicle_table``."""
+    t = io
+    Ma, b, w = table_field3(t, 5), table_field2(t, 7), table_field2(t, 9)
+    K = Ma.shape[0]
+    n = 48 * K
+    vehicle_inputs(r, T, lo[0], lo[1], lo[2], gather[0:36 * K].reshape(K, 6, 6), gather[36 * K:42 * K].reshape(K, 6),
+                   gather[42 * K:n].reshape(K, 6), table_field1(t, 2), table_field1(t, 3), table_field1(t, 4), Ma, b, w)
+    if rates:
+        take_into(r, gather[n:n + 36 * K].reshape(K, 6, 6), table_field3(t, 6))
+        take_into(r, gather[n + 36 * K:n + 42 * K].reshape(K, 6), table_field2(t, 8))
+        take_into(r, gather[n + 42 * K:2 * n].reshape(K, 6), table_field2(t, 10))
+
+
+@njit
 def vehicle_io(x, nu_dot, w_thr, XA, Q_att, r_att, R, rpy, vA, aA, QA, pA, out, pos):
     """``vehicle_outputs`` and then, into the FMU buffer ``out``: p, Q, nu (from x), rpy,
     nu_dot, w_thr at offsets pos[0..5] and each port's vA, aA, QA, pA at pos[6 + 4k + 0..3].

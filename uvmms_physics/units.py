@@ -148,6 +148,14 @@ class VehicleUnit(_Tabled):
         if not finite:
             raise FloatingPointError("vehicle state is not finite")
 
+    def gather_inputs(self, r: np.ndarray, T: np.ndarray, lo: np.ndarray, gather: np.ndarray, rates: bool) -> None:
+        """The inputs from a flat buffer ``r`` in one compiled call (an FMU adapter's):
+        w_thr = T r[lo[0]:] (T (6, n) [F; M] rows, w_thr [n; f]), v_f = r[lo[1]:+3],
+        a_f = r[lo[2]:+3], Ma, b, w (and with ``rates`` Ma_rate, b_rate, w_rate) gathered
+        at the int64 indices ``gather`` (``unit_kernels.vehicle_inputs_b``'s layout; the
+        caller checks that they index ``r``)."""
+        unit_kernels.vehicle_inputs_b(r, T, lo, gather, self._table(), rates)
+
     def evaluate(self) -> None:
         """Compute nu_dot at the current state and current input values."""
         unit_kernels.vehicle_derivative_t(self.model.kernel, self.XA, self.mode, self.x, self.w_thr, self.v_f,

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from uvmms_physics import spatial, unit_kernels
+from uvmms_physics import spatial
 from uvmms_physics.layout import SL_NU, SL_P, SL_Q, X_VEHICLE
 from uvmms_physics.units import VehicleUnit
 
@@ -173,7 +173,9 @@ class VehicleSlave(PlantSlave):
                                 for k in range(1, K + 1)], dtype=np.intp).reshape(K, 6)
         self._w_rate_idx = self._w_idx + (self.tab.groups["w1_rate"].start - self.tab.groups["w1"].start if K else 0)
         grp = self.tab.groups
-        self._in_lo = tuple(grp[g].start for g in ("u", "v_f", "a_f"))
+        self._in_lo = np.array([grp[g].start for g in ("u", "v_f", "a_f")], dtype=np.int64)
+        self._gather = np.concatenate([a.reshape(-1) for a in (self._ma_idx, self._b_idx, self._w_idx, self._ma_rate_idx,
+                                                               self._b_rate_idx, self._w_rate_idx)]).astype(np.int64)
         # output offsets as unit_kernels.vehicle_io takes them: p, Q, nu, rpy, nu_dot, w_thr, then per port
         self._out_pos = np.array([grp[g].start for g in ("p", "Q", "nu", "rpy", "nu_dot", "w_thr")]
                                  + [grp[f"{g}{k}"].start for k in range(1, K + 1) for g in ("vA", "aA", "QA", "pA")],
@@ -181,13 +183,7 @@ class VehicleSlave(PlantSlave):
         self.unit.bind_outputs(self.r, self._out_pos)
 
     def _load_inputs(self, rates: bool):
-        u, r = self.unit, self.r
-        unit_kernels.vehicle_inputs(r, self.T, *self._in_lo, self._ma_idx, self._b_idx, self._w_idx, u.w_thr, u.v_f,
-                                    u.a_f, u.Ma, u.b, u.w)
-        if rates:
-            unit_kernels.take_into(r, self._ma_rate_idx, u.Ma_rate)
-            unit_kernels.take_into(r, self._b_rate_idx, u.b_rate)
-            unit_kernels.take_into(r, self._w_rate_idx, u.w_rate)
+        self.unit.gather_inputs(self.r, self.T, self._in_lo, self._gather, rates)  # one compiled call
 
     @property
     def PARTIAL_GROUPS(self):  # no input moves p, Q, rpy, nu, vA, QA, pA: those follow the state alone
