@@ -149,6 +149,8 @@ def main(argv=None) -> int:
     ap.add_argument("--no-cold", action="store_true",
                     help="leave out bench/bench_cold.py's sections (cold start, study throughput: 8-10 min)")
     ap.add_argument("--samples", type=int, default=100, help="runs of each Monte Carlo of the study throughput")
+    ap.add_argument("--no-engines", action="store_true",
+                    help="the paper scenarios' lines only (no engine comparison; implies --no-write)")
     a = ap.parse_args(argv)
     from uvmms_cosim.scenario_run import run_scenario_cosim
     from uvmms_control import load_scenario
@@ -170,7 +172,11 @@ def main(argv=None) -> int:
         rows.append((name, T, sc.step_size, t_co, l_co, t_fl, l_fl, t_mo, l_mo, c_co, c_fl, c_mo))
         print(f"{name}: FMU RTF {T / t_co:.2f} ({l_co}), floor RTF {T / t_fl:.2f} ({l_fl}), "
               f"mono RTF {T / t_mo:.2f} ({l_mo}); FMU/floor {t_co / t_fl:.2f}, FMU/mono {t_co / t_mo:.2f}; "
-              f"on CPU time: RTF {T / c_co:.2f} / {T / c_fl:.2f} / {T / c_mo:.2f}", flush=True)
+              f"on CPU time: RTF {T / c_co:.2f} / {T / c_fl:.2f} / {T / c_mo:.2f}; FMU/floor {c_co / c_fl:.2f}, "
+              f"1 + 2 mono/floor {1 + 2 * c_mo / c_fl:.2f} (the FMU/floor of units whose physics cost the "
+              "monolithic's, stepped twice by the predictor-corrector, with no other cost)", flush=True)
+    if a.no_engines:
+        return 0
     import bench_engines
     from uvmms_cosim.scenario_run import export_scenario_ssp
     import tempfile
