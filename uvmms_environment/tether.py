@@ -129,6 +129,7 @@ class TetherData:
     a: np.ndarray
     f: np.ndarray
     T: np.ndarray
+    iterations: int = 0  # Newton iterations of the last ``advance`` (all its substeps)
 
 
 def create_data(model: TetherModel, x0=None) -> TetherData:
@@ -294,10 +295,19 @@ def _block_solve(Lo, Si, Cp, r, out, dp):
 
 
 @njit
-def _dg_residual(x0, v0, x1, v1, vf, af, inertia, prm, h, R, Dg, Lo, Up, jac):
-    """The discrete-gradient midpoint step's residual R (nf, 3) of the free nodes,
-    R_i = M_i (v1_i - v0_i) - h F_i, and (``jac``) its Jacobian in v1 (blocks Dg, Lo, Up;
-    left as they are without ``jac``)."""
+def _dg_residual(x0, v0, x1, v1, vf, af, inertia, prm, h, R, Dg, Lo, Up, jac, P0, Mi0, P1, Mi1, T0, T1, TM, LM,
+                 Fk, S, V):
+    """The discrete-gradient step's residual R (nf, 3) of the free nodes (``_advance``),
+    R_i = Mbar_i (v0_i + v1_i) - 2 p0_i - h (F_i + Fk_i): v1 here is the unknown w of
+    x1 = x0 + h (v0 + w) / 2 (the mean velocity (v0 + w) / 2), p0 = M(x0) v0 (P0), Mi0 =
+    M(x0)^-1 per free node, Mbar_i = ((M_i(x0)^-1 + M_i(x1)^-1) / 2)^-1, F the springs'
+    discrete gradient, gravity-buoyancy, drag and fluid inertia, Fk the kinetic energy's
+    discrete gradient in x (``_kinetic_dg``). Written here besides R: P1 = p1 = Mbar (v0 + w)
+    - p0, Mi1 = M(x1)^-1, T1, TM, LM (the unit tangents at x1 and of the mean chords, those
+    chords' lengths), Fk; T0: the tangents at x0; S, V: scratch. With ``jac`` also the
+    Jacobian in w (blocks Dg, Lo, Up; left as they are without ``jac``): the midpoint mass
+    matrix for Mbar, the springs', damping's and drag's derivatives, Fk's left out (a
+    chord method)."""
     l0, EA, cd, mu, A, d, Cdn, Cdt, Can, Cat, rho, g = (prm[0], prm[1], prm[2], prm[3], prm[4], prm[5],
                                                         prm[6], prm[7], prm[8], prm[9], prm[10], prm[11])
     n = x0.shape[0]
@@ -345,6 +355,7 @@ def _dg_residual(x0, v0, x1, v1, vf, af, inertia, prm, h, R, Dg, Lo, Up, jac):
         for c in range(3):
             e[c] /= ls  # e = (d0 + d1) / (l0 + l1): e . (d1 - d0) = l1 - l0 exactly
             t1[c] /= lb
+            T1[j, c] = t1[c]
         # the elastic tension's discrete gradient (U(l1) - U(l0)) / (l1 - l0), U = EA/(2 l0) max(l - l0, 0)^2
         if la > l0 and lb > l0:
             Te = k_e * (0.5 * ls - l0)
@@ -371,6 +382,8 @@ def _dg_residual(x0, v0, x1, v1, vf, af, inertia, prm, h, R, Dg, Lo, Up, jac):
         en = math.sqrt(e[0] * e[0] + e[1] * e[1] + e[2] * e[2])
         for c in range(3):
             tm[c] = e[c] / en
+            TM[j, c] = tm[c]
+        LM[j] = 0.5 * en * ls
         # Morison drag at the midpoint, half to each node
         rx = 0.5 * (vf[j, 0] + vf[j + 1, 0]) - 0.25 * (v0[j, 0] + v1[j, 0] + v0[j + 1, 0] + v1[j + 1, 0])
         ry = 0.5 * (vf[j, 1] + vf[j + 1, 1]) - 0.25 * (v0[j, 1] + v1[j, 1] + v0[j + 1, 1] + v1[j + 1, 1])
@@ -404,9 +417,8 @@ def _dg_residual(x0, v0, x1, v1, vf, af, inertia, prm, h, R, Dg, Lo, Up, jac):
             if 1 <= k <= n - 2:
                 i = k - 1
                 sg = 1.0 if k == j else -1.0
-                w0, w1, w2 = v1[k, 0] - v0[k, 0], v1[k, 1] - v0[k, 1], v1[k, 2] - v0[k, 2]
                 for a in range(3):
-                    R[i, a] += Ms[a, 0] * w0 + Ms[a, 1] * w1 + Ms[a, 2] * w2 - h * (sg * P[a] + fo[a])
+                    R[i, a] -= h * (sg * P[a] + fo[a])
                     if jac:
                         for b in range(3):
                             Dg[i, a, b] += Ms[a, b]
@@ -436,6 +448,222 @@ def _dg_residual(x0, v0, x1, v1, vf, af, inertia, prm, h, R, Dg, Lo, Up, jac):
                     Dg[ib, a, b] += h * B[a, b] - h * Dd[a, b]
                     if ia >= 0:
                         Lo[ib, a, b] += -h * B[a, b] - h * Dd[a, b]
+    # the mass term Mbar (v0 + w) - 2 p0 = p1 - p0 and the kinetic energy's discrete gradient
+    if da == 0.0:  # a constant mass matrix M = (mu l0 + 2 a_n) I: p1 - p0 = M (w - v0), w = v1
+        base = 2.0 * (half_m + an)
+        for i in range(nf):
+            for a in range(3):
+                R[i, a] += base * (v1[i + 1, a] - v0[i + 1, a])
+        return
+    for i in range(nf):
+        _node_minv(T1, i, i + 1, prm, Mi1, i)
+        _mbar_p(Mi0, Mi1, i, S, v0, v1, i + 1, P0, P1)
+        for a in range(3):
+            R[i, a] += P1[i, a] - P0[i, a]
+    if da != 0.0:  # the added mass turns with the segments: M(x)
+        for i in range(n):
+            for a in range(3):
+                Fk[i, a] = 0.0
+        for i in range(nf):
+            _kinetic_dg(i + 1, x0, x1, P0, P1, Mi0, Mi1, T0, T1, TM, LM, prm, Fk)
+        for i in range(nf):
+            for a in range(3):
+                R[i, a] -= h * Fk[i + 1, a]
+
+
+@njit
+def _node_minv(T, ja, jb, prm, Out, i):
+    """Out[i] = M^-1 (3x3) of a free node between segments ja, jb of unit tangents T[ja], T[jb]
+    (``_node_m``), by cofactors."""
+    l0, mu, d, Can, Cat, rho = prm[0], prm[3], prm[5], prm[8], prm[9], prm[10]
+    am = 0.5 * rho * math.pi * d * d * 0.25 * l0
+    da = am * (Cat - Can)
+    base = mu * l0 + 2.0 * am * Can
+    ax, ay, az, bx, by, bz = T[ja, 0], T[ja, 1], T[ja, 2], T[jb, 0], T[jb, 1], T[jb, 2]
+    m00 = base + da * (ax * ax + bx * bx)
+    m11 = base + da * (ay * ay + by * by)
+    m22 = base + da * (az * az + bz * bz)
+    m01 = da * (ax * ay + bx * by)
+    m02 = da * (ax * az + bx * bz)
+    m12 = da * (ay * az + by * bz)
+    _sym_inv(m00, m11, m22, m01, m02, m12, Out, i)
+
+
+@njit
+def _sym_inv(m00, m11, m22, m01, m02, m12, Out, i):
+    """Out[i] = the inverse of the symmetric 3x3 matrix of entries m.. , by cofactors."""
+    c00 = m11 * m22 - m12 * m12
+    c01 = m02 * m12 - m01 * m22
+    c02 = m01 * m12 - m02 * m11
+    r = 1.0 / (m00 * c00 + m01 * c01 + m02 * c02)
+    Out[i, 0, 0] = c00 * r
+    Out[i, 0, 1] = Out[i, 1, 0] = c01 * r
+    Out[i, 0, 2] = Out[i, 2, 0] = c02 * r
+    Out[i, 1, 1] = (m00 * m22 - m02 * m02) * r
+    Out[i, 1, 2] = Out[i, 2, 1] = (m01 * m02 - m00 * m12) * r
+    Out[i, 2, 2] = (m00 * m11 - m01 * m01) * r
+
+
+@njit
+def _mbar_p(Mi0, Mi1, i, S, v0, v1, k, P0, P1):
+    """P1[i] = Mbar (v0[k] + v1[k]) - P0[i], Mbar = ((Mi0[i] + Mi1[i]) / 2)^-1 (S: scratch (>= 1, 3, 3))."""
+    _sym_inv(0.5 * (Mi0[i, 0, 0] + Mi1[i, 0, 0]), 0.5 * (Mi0[i, 1, 1] + Mi1[i, 1, 1]),
+             0.5 * (Mi0[i, 2, 2] + Mi1[i, 2, 2]), 0.5 * (Mi0[i, 0, 1] + Mi1[i, 0, 1]),
+             0.5 * (Mi0[i, 0, 2] + Mi1[i, 0, 2]), 0.5 * (Mi0[i, 1, 2] + Mi1[i, 1, 2]), S, 0)
+    u0, u1, u2 = v0[k, 0] + v1[k, 0], v0[k, 1] + v1[k, 1], v0[k, 2] + v1[k, 2]
+    for a in range(3):
+        P1[i, a] = S[0, a, 0] * u0 + S[0, a, 1] * u1 + S[0, a, 2] * u2 - P0[i, a]
+
+
+@njit
+def _node_m(ta, tb, prm, M):
+    """M (3x3) of a free node between segments of unit tangents ta and tb: its mass mu l0
+    and the added mass of its two half segments, rho (pi d^2 / 4) (l0 / 2) (C_an (I - t t^T)
+    + C_at t t^T) each."""
+    l0, mu, d, Can, Cat, rho = prm[0], prm[3], prm[5], prm[8], prm[9], prm[10]
+    am = 0.5 * rho * math.pi * d * d * 0.25 * l0
+    da = am * (Cat - Can)
+    base = mu * l0 + 2.0 * am * Can
+    for a in range(3):
+        for b in range(3):
+            M[a, b] = da * (ta[a] * ta[b] + tb[a] * tb[b])
+        M[a, a] += base
+
+
+@njit
+def _tangents(x, t):
+    """t (N, 3): the segments' unit tangents at positions x."""
+    for j in range(x.shape[0] - 1):
+        ll = 0.0
+        for c in range(3):
+            t[j, c] = x[j + 1, c] - x[j, c]
+            ll += t[j, c] * t[j, c]
+        ll = math.sqrt(ll)
+        for c in range(3):
+            t[j, c] /= ll
+
+
+@njit
+def _sym_inv6(m00, m11, m22, m01, m02, m12):
+    """The inverse of the symmetric 3x3 matrix of entries m.., by cofactors: (00, 11, 22, 01, 02, 12)."""
+    c00 = m11 * m22 - m12 * m12
+    c01 = m02 * m12 - m01 * m22
+    c02 = m01 * m12 - m02 * m11
+    r = 1.0 / (m00 * c00 + m01 * c01 + m02 * c02)
+    return (c00 * r, (m00 * m22 - m02 * m02) * r, (m00 * m11 - m01 * m01) * r, c01 * r, c02 * r,
+            (m01 * m02 - m00 * m12) * r)
+
+
+@njit
+def _kinetic_dg(k, x0, x1, P0, P1, Mi0, Mi1, T0, T1, TM, LM, prm, Fk):
+    """Adds to Fk (n, 3) minus the discrete gradient in x of free node k's share of the
+    discrete kinetic energy, phi_k(x) = 1/4 (p0^T M_k(x)^-1 p0 + p1^T M_k(x)^-1 p1) (the
+    symmetric split of T(x1, p1) - T(x0, p0), docs/environment.md; p0, p1 its momenta
+    (rows k - 1 of P0, P1), Mi0, Mi1 = M_k^-1 at x0, x1 (rows k - 1)). In the chords
+    d = (d_a, d_b) = (d_{k-1}, d_k) of its two segments (d_j = x_{j+1} - x_j; T0, T1, TM: the
+    unit tangents at x0, x1 and of the mean chord, LM its length) it is Gonzalez's discrete
+    gradient
+        grad phi(d_mid) + [(phi(d1) - phi(d0) - grad phi(d_mid) . dd) / |dd|^2] dd,
+    whose product with dd = d1 - d0 is phi(d1) - phi(d0) exactly. The gradient:
+    d(1/2 p^T M^-1 p)/dt_s = -da (u . t_s) u, u = M^-1 p (dM/dt_s = da (dt t_s^T + t_s dt^T),
+    da = (C_at - C_an) rho (pi d^2 / 4) l0 / 2), dt_s/dd_s = (I - t_s t_s^T) / |d_s|;
+    phi(d1) - phi(d0) = -1/4 sum_p u1^T (M1 - M0) u0 (u0,1 = M0,1^-1 p) with M1 - M0
+    = da/2 sum_s (Dt St^T + St Dt^T), Dt = t1 - t0, St = t1 + t0: no difference of energies."""
+    l0, d_, Can, Cat, rho, mu = prm[0], prm[5], prm[8], prm[9], prm[10], prm[3]
+    am = 0.5 * rho * math.pi * d_ * d_ * 0.25 * l0
+    da = am * (Cat - Can)
+    base = mu * l0 + 2.0 * am * Can
+    i, ja, jb = k - 1, k - 1, k
+    ax, ay, az, bx, by, bz = TM[ja, 0], TM[ja, 1], TM[ja, 2], TM[jb, 0], TM[jb, 1], TM[jb, 2]
+    n00, n11, n22, n01, n02, n12 = _sym_inv6(base + da * (ax * ax + bx * bx), base + da * (ay * ay + by * by),
+                                             base + da * (az * az + bz * bz), da * (ax * ay + bx * by),
+                                             da * (ax * az + bx * bz), da * (ay * az + by * bz))
+    Dax, Day, Daz = T1[ja, 0] - T0[ja, 0], T1[ja, 1] - T0[ja, 1], T1[ja, 2] - T0[ja, 2]
+    Sax, Say, Saz = T1[ja, 0] + T0[ja, 0], T1[ja, 1] + T0[ja, 1], T1[ja, 2] + T0[ja, 2]
+    Dbx, Dby, Dbz = T1[jb, 0] - T0[jb, 0], T1[jb, 1] - T0[jb, 1], T1[jb, 2] - T0[jb, 2]
+    Sbx, Sby, Sbz = T1[jb, 0] + T0[jb, 0], T1[jb, 1] + T0[jb, 1], T1[jb, 2] + T0[jb, 2]
+    gax = gay = gaz = gbx = gby = gbz = 0.0
+    dphi = 0.0
+    for m in range(2):
+        if m == 0:
+            q0, q1, q2 = P0[i, 0], P0[i, 1], P0[i, 2]
+        else:
+            q0, q1, q2 = P1[i, 0], P1[i, 1], P1[i, 2]
+        ux = n00 * q0 + n01 * q1 + n02 * q2  # u = M^-1 p at the mean chords
+        uy = n01 * q0 + n11 * q1 + n12 * q2
+        uz = n02 * q0 + n12 * q1 + n22 * q2
+        wa = -0.5 * da * (ux * ax + uy * ay + uz * az)
+        wb = -0.5 * da * (ux * bx + uy * by + uz * bz)
+        gax += wa * ux
+        gay += wa * uy
+        gaz += wa * uz
+        gbx += wb * ux
+        gby += wb * uy
+        gbz += wb * uz
+        v0x = Mi0[i, 0, 0] * q0 + Mi0[i, 0, 1] * q1 + Mi0[i, 0, 2] * q2
+        v0y = Mi0[i, 1, 0] * q0 + Mi0[i, 1, 1] * q1 + Mi0[i, 1, 2] * q2
+        v0z = Mi0[i, 2, 0] * q0 + Mi0[i, 2, 1] * q1 + Mi0[i, 2, 2] * q2
+        v1x = Mi1[i, 0, 0] * q0 + Mi1[i, 0, 1] * q1 + Mi1[i, 0, 2] * q2
+        v1y = Mi1[i, 1, 0] * q0 + Mi1[i, 1, 1] * q1 + Mi1[i, 1, 2] * q2
+        v1z = Mi1[i, 2, 0] * q0 + Mi1[i, 2, 1] * q1 + Mi1[i, 2, 2] * q2
+        dphi -= 0.125 * da * ((v1x * Dax + v1y * Day + v1z * Daz) * (v0x * Sax + v0y * Say + v0z * Saz)
+                              + (v1x * Sax + v1y * Say + v1z * Saz) * (v0x * Dax + v0y * Day + v0z * Daz)
+                              + (v1x * Dbx + v1y * Dby + v1z * Dbz) * (v0x * Sbx + v0y * Sby + v0z * Sbz)
+                              + (v1x * Sbx + v1y * Sby + v1z * Sbz) * (v0x * Dbx + v0y * Dby + v0z * Dbz))
+    tg = gax * ax + gay * ay + gaz * az  # the gradient in d_s: (I - t t^T) g / |d|, at the mean chord
+    ra = 1.0 / LM[ja]
+    gax, gay, gaz = (gax - tg * ax) * ra, (gay - tg * ay) * ra, (gaz - tg * az) * ra
+    tg = gbx * bx + gby * by + gbz * bz
+    rb = 1.0 / LM[jb]
+    gbx, gby, gbz = (gbx - tg * bx) * rb, (gby - tg * by) * rb, (gbz - tg * bz) * rb
+    eax = (x1[k, 0] - x1[k - 1, 0]) - (x0[k, 0] - x0[k - 1, 0])  # dd
+    eay = (x1[k, 1] - x1[k - 1, 1]) - (x0[k, 1] - x0[k - 1, 1])
+    eaz = (x1[k, 2] - x1[k - 1, 2]) - (x0[k, 2] - x0[k - 1, 2])
+    ebx = (x1[k + 1, 0] - x1[k, 0]) - (x0[k + 1, 0] - x0[k, 0])
+    eby = (x1[k + 1, 1] - x1[k, 1]) - (x0[k + 1, 1] - x0[k, 1])
+    ebz = (x1[k + 1, 2] - x1[k, 2]) - (x0[k + 1, 2] - x0[k, 2])
+    den = eax * eax + eay * eay + eaz * eaz + ebx * ebx + eby * eby + ebz * ebz
+    if den > 0.0:
+        cc = (dphi - (gax * eax + gay * eay + gaz * eaz + gbx * ebx + gby * eby + gbz * ebz)) / den
+        gax += cc * eax
+        gay += cc * eay
+        gaz += cc * eaz
+        gbx += cc * ebx
+        gby += cc * eby
+        gbz += cc * ebz
+    # d phi / d d_s; d_a = x_k - x_{k-1}, d_b = x_{k+1} - x_k: the force -d phi / dx
+    Fk[k - 1, 0] += gax
+    Fk[k - 1, 1] += gay
+    Fk[k - 1, 2] += gaz
+    Fk[k, 0] += gbx - gax
+    Fk[k, 1] += gby - gay
+    Fk[k, 2] += gbz - gaz
+    Fk[k + 1, 0] -= gbx
+    Fk[k + 1, 1] -= gby
+    Fk[k + 1, 2] -= gbz
+
+
+def grad_phi(model: TetherModel, x, p) -> np.ndarray:
+    """The gradient (N+1, 3) in the node positions x (N+1, 3) of the kinetic energy
+    H_T(x, p) = sum over the free nodes of 1/2 p_k^T M_k(x)^-1 p_k at fixed momenta p
+    (N+1, 3; the end rows unused): the kernel's analytic gradient (``_kinetic_dg`` at
+    x0 = x1, where the correction vanishes), for the tests. dT/dx at fixed velocities
+    v = M^-1 p is its negative."""
+    x = np.ascontiguousarray(x, dtype=float)
+    p = np.ascontiguousarray(p, dtype=float)
+    n = x.shape[0]
+    prm = model.params()
+    t = np.empty((n - 1, 3))
+    _tangents(x, t)
+    lm = np.linalg.norm(np.diff(x, axis=0), axis=1)
+    Fk = np.zeros((n, 3))
+    Mi = np.empty((n - 2, 3, 3))
+    for k in range(1, n - 1):
+        _node_minv(t, k - 1, k, prm, Mi, k - 1)
+    pf = np.ascontiguousarray(p[1:-1])
+    for k in range(1, n - 1):
+        _kinetic_dg(k, x, x, pf, pf, Mi, Mi, t, t, t, lm, prm, Fk)
+    return -Fk
 
 
 @njit
@@ -461,8 +689,29 @@ def _advance(x, v, a, f, T, vf, af, inertia, prm, p0, v0, pN, vN, h, n_sub):
         Si = np.empty((nf, 3, 3))
         dp = np.empty((nf, 3))
         dv = np.empty((nf, 3))
+        P0 = np.empty((nf, 3))
+        P1 = np.empty((nf, 3))
+        Mi0 = np.empty((nf, 3, 3))
+        Mi1 = np.empty((nf, 3, 3))
+        T0 = np.empty((n - 1, 3))
+        T1 = np.empty((n - 1, 3))
+        TM = np.empty((n - 1, 3))
+        LM = np.empty(n - 1)
+        Fk = np.zeros((n, 3))
+        S = np.empty((2, 3, 3))
+        V = np.empty((7, 3))
+        am = 0.5 * prm[10] * math.pi * prm[5] * prm[5] * 0.25 * prm[0]
+        da = am * (prm[9] - prm[8])  # (C_at - C_an) rho (pi d^2 / 4) l0 / 2
+        base = prm[3] * prm[0] + 2.0 * am * prm[8]  # the isotropic part of a free node's mass
+        _tangents(x, T0)
+        for i in range(nf):  # the momenta p0 = M(x0) v0 of the free nodes
+            _node_m(T0[i], T0[i + 1], prm, S[0])
+            _node_minv(T0, i, i + 1, prm, Mi0, i)
+            for c in range(3):
+                P0[i, c] = S[0, c, 0] * v[i + 1, 0] + S[0, c, 1] * v[i + 1, 1] + S[0, c, 2] * v[i + 1, 2]
         _forces(x, v, vf, af, inertia, prm, f, a, T)  # the predictor's acceleration
         scale = 0.0
+        iters = 0
         for s in range(n_sub):
             tau = (s + 1) * h
             for i in range(n):
@@ -487,7 +736,9 @@ def _advance(x, v, a, f, T, vf, af, inertia, prm, p0, v0, pN, vN, h, n_sub):
             for it in range(30):
                 # the Jacobian at the predictor, factored once per step (the chord method: the
                 # first correction is Newton's, the next ones reuse it)
-                _dg_residual(xo, vo, x, v, vf, af, inertia, prm, h, R, Dg, Lo, Up, it == 0)
+                _dg_residual(xo, vo, x, v, vf, af, inertia, prm, h, R, Dg, Lo, Up, it == 0, P0, Mi0, P1, Mi1,
+                             T0, T1, TM, LM, Fk, S, V)
+                iters += 1
                 if it == 0:
                     _block_factor(Dg, Lo, Up, Si, Cp)
                 _block_solve(Lo, Si, Cp, R, dv, dp)
@@ -502,14 +753,31 @@ def _advance(x, v, a, f, T, vf, af, inertia, prm, p0, v0, pN, vN, h, n_sub):
                 if big == 0.0 or (it > 0 and ((r < 0.5 and big * r / (1.0 - r) <= tol) or (r >= 0.5 and big <= 1e3 * tol))):
                     break
                 prev = big
+            # the end of the step: p1 = Mbar (v0 + w) - p0 at the converged w, v1 = M(x1)^-1 p1; they
+            # are the next step's p0, M(x0)^-1 and tangents
+            if da != 0.0:
+                _tangents(x, T0)
+            for i in range(nf if da != 0.0 else 0):
+                _node_minv(T0, i, i + 1, prm, Mi1, i)
+                _mbar_p(Mi0, Mi1, i, S, vo, v, i + 1, P0, P1)
+                for c in range(3):
+                    v[i + 1, c] = Mi1[i, c, 0] * P1[i, 0] + Mi1[i, c, 1] * P1[i, 1] + Mi1[i, c, 2] * P1[i, 2]
+                    P0[i, c] = P1[i, c]
+                    for b in range(3):
+                        Mi0[i, c, b] = Mi1[i, c, b]
+            for i in range(nf if da == 0.0 else 0):  # a constant M: v1 = w, p1 = M v1
+                for c in range(3):
+                    P0[i, c] = base * v[i + 1, c]
             for i in range(1, n - 1):  # the next predictor's acceleration: this step's mean
                 for c in range(3):
                     a[i, c] = (v[i, c] - vo[i, c]) / h
     else:  # one segment: no free node, the ends only
+        iters = 0
         for c in range(3):
             x[0, c] = p0[c] + n_sub * h * v0[c]
             x[n - 1, c] = pN[c] + n_sub * h * vN[c]
     _forces(x, v, vf, af, inertia, prm, f, a, T)
+    return iters
 
 
 def evaluate(model: TetherModel, data: TetherData, v_f, a_f=None) -> TetherData:
@@ -538,7 +806,7 @@ def advance(model: TetherModel, data: TetherData, dt: float, *, anchor, anchor_v
     Substeps: ceil(dt / model.dt()) of equal length."""
     n_sub = max(1, int(math.ceil(dt / model.dt() - 1e-9)))
     vf = _flow(model, v_f)
-    _advance(data.x, data.v, data.a, data.f, data.T, vf, vf if a_f is None else _flow(model, a_f),
+    data.iterations = _advance(data.x, data.v, data.a, data.f, data.T, vf, vf if a_f is None else _flow(model, a_f),
              a_f is not None, model.params(),
              np.asarray(anchor, float), np.asarray(anchor_velocity, float), np.asarray(attachment, float),
              np.asarray(attachment_velocity, float), dt / n_sub, n_sub)
