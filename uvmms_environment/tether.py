@@ -303,8 +303,8 @@ def _dg_residual(x0, v0, x1, v1, vf, af, inertia, prm, h, R, Dg, Lo, Up, jac, P0
     M(x0)^-1 per free node, Mbar_i = ((M_i(x0)^-1 + M_i(x1)^-1) / 2)^-1, F the springs'
     discrete gradient, gravity-buoyancy, drag and fluid inertia, Fk the kinetic energy's
     discrete gradient in x (``_kinetic_dg``). Written here besides R: P1 = p1 = Mbar (v0 + w)
-    - p0, Mi1 = M(x1)^-1, T1, TM, LM (the unit tangents at x1 and of the mean chords, those
-    chords' lengths), Fk; T0: the tangents at x0; S, V: scratch. With ``jac`` also the
+    - p0, Mi1 = M(x1)^-1, T1, TM, LM (the unit tangents at x1 and of the mean chords, one
+    over those chords' lengths), Fk; T0: the tangents at x0; S, V: scratch. With ``jac`` also the
     Jacobian in w (blocks Dg, Lo, Up; left as they are without ``jac``): the midpoint mass
     matrix for Mbar, the springs', damping's and drag's derivatives, Fk's left out (a
     chord method)."""
@@ -383,7 +383,7 @@ def _dg_residual(x0, v0, x1, v1, vf, af, inertia, prm, h, R, Dg, Lo, Up, jac, P0
         for c in range(3):
             tm[c] = e[c] / en
             TM[j, c] = tm[c]
-        LM[j] = 0.5 * en * ls
+        LM[j] = 2.0 / (en * ls)  # 1 / |the mean chord|
         # Morison drag at the midpoint, half to each node
         rx = 0.5 * (vf[j, 0] + vf[j + 1, 0]) - 0.25 * (v0[j, 0] + v1[j, 0] + v0[j + 1, 0] + v1[j + 1, 0])
         ry = 0.5 * (vf[j, 1] + vf[j + 1, 1]) - 0.25 * (v0[j, 1] + v1[j, 1] + v0[j + 1, 1] + v1[j + 1, 1])
@@ -457,15 +457,14 @@ def _dg_residual(x0, v0, x1, v1, vf, af, inertia, prm, h, R, Dg, Lo, Up, jac, P0
         return
     for i in range(nf):
         _node_minv(T1, i, i + 1, prm, Mi1, i)
-        _mbar_p(Mi0, Mi1, i, S, v0, v1, i + 1, P0, P1)
+        _mbar_p(Mi0, Mi1, i, v0, v1, i + 1, P0, P1)
         for a in range(3):
             R[i, a] += P1[i, a] - P0[i, a]
     if da != 0.0:  # the added mass turns with the segments: M(x)
         for i in range(n):
             for a in range(3):
                 Fk[i, a] = 0.0
-        for i in range(nf):
-            _kinetic_dg(i + 1, x0, x1, P0, P1, Mi0, Mi1, T0, T1, TM, LM, prm, Fk)
+        _kinetic_dg(x0, x1, P0, P1, Mi0, Mi1, T0, T1, TM, LM, prm, Fk)
         for i in range(nf):
             for a in range(3):
                 R[i, a] -= h * Fk[i + 1, a]
@@ -491,28 +490,26 @@ def _node_minv(T, ja, jb, prm, Out, i):
 
 @njit
 def _sym_inv(m00, m11, m22, m01, m02, m12, Out, i):
-    """Out[i] = the inverse of the symmetric 3x3 matrix of entries m.. , by cofactors."""
-    c00 = m11 * m22 - m12 * m12
-    c01 = m02 * m12 - m01 * m22
-    c02 = m01 * m12 - m02 * m11
-    r = 1.0 / (m00 * c00 + m01 * c01 + m02 * c02)
-    Out[i, 0, 0] = c00 * r
-    Out[i, 0, 1] = Out[i, 1, 0] = c01 * r
-    Out[i, 0, 2] = Out[i, 2, 0] = c02 * r
-    Out[i, 1, 1] = (m00 * m22 - m02 * m02) * r
-    Out[i, 1, 2] = Out[i, 2, 1] = (m01 * m02 - m00 * m12) * r
-    Out[i, 2, 2] = (m00 * m11 - m01 * m01) * r
+    """Out[i] = the inverse of the symmetric 3x3 matrix of entries m.. (``_sym_inv6``)."""
+    c00, c11, c22, c01, c02, c12 = _sym_inv6(m00, m11, m22, m01, m02, m12)
+    Out[i, 0, 0] = c00
+    Out[i, 1, 1] = c11
+    Out[i, 2, 2] = c22
+    Out[i, 0, 1] = Out[i, 1, 0] = c01
+    Out[i, 0, 2] = Out[i, 2, 0] = c02
+    Out[i, 1, 2] = Out[i, 2, 1] = c12
 
 
 @njit
-def _mbar_p(Mi0, Mi1, i, S, v0, v1, k, P0, P1):
-    """P1[i] = Mbar (v0[k] + v1[k]) - P0[i], Mbar = ((Mi0[i] + Mi1[i]) / 2)^-1 (S: scratch (>= 1, 3, 3))."""
-    _sym_inv(0.5 * (Mi0[i, 0, 0] + Mi1[i, 0, 0]), 0.5 * (Mi0[i, 1, 1] + Mi1[i, 1, 1]),
-             0.5 * (Mi0[i, 2, 2] + Mi1[i, 2, 2]), 0.5 * (Mi0[i, 0, 1] + Mi1[i, 0, 1]),
-             0.5 * (Mi0[i, 0, 2] + Mi1[i, 0, 2]), 0.5 * (Mi0[i, 1, 2] + Mi1[i, 1, 2]), S, 0)
+def _mbar_p(Mi0, Mi1, i, v0, v1, k, P0, P1):
+    """P1[i] = Mbar (v0[k] + v1[k]) - P0[i], Mbar = ((Mi0[i] + Mi1[i]) / 2)^-1."""
+    b00, b11, b22, b01, b02, b12 = _sym_inv6(
+        0.5 * (Mi0[i, 0, 0] + Mi1[i, 0, 0]), 0.5 * (Mi0[i, 1, 1] + Mi1[i, 1, 1]), 0.5 * (Mi0[i, 2, 2] + Mi1[i, 2, 2]),
+        0.5 * (Mi0[i, 0, 1] + Mi1[i, 0, 1]), 0.5 * (Mi0[i, 0, 2] + Mi1[i, 0, 2]), 0.5 * (Mi0[i, 1, 2] + Mi1[i, 1, 2]))
     u0, u1, u2 = v0[k, 0] + v1[k, 0], v0[k, 1] + v1[k, 1], v0[k, 2] + v1[k, 2]
-    for a in range(3):
-        P1[i, a] = S[0, a, 0] * u0 + S[0, a, 1] * u1 + S[0, a, 2] * u2 - P0[i, a]
+    P1[i, 0] = b00 * u0 + b01 * u1 + b02 * u2 - P0[i, 0]
+    P1[i, 1] = b01 * u0 + b11 * u1 + b12 * u2 - P0[i, 1]
+    P1[i, 2] = b02 * u0 + b12 * u1 + b22 * u2 - P0[i, 2]
 
 
 @njit
@@ -555,13 +552,13 @@ def _sym_inv6(m00, m11, m22, m01, m02, m12):
 
 
 @njit
-def _kinetic_dg(k, x0, x1, P0, P1, Mi0, Mi1, T0, T1, TM, LM, prm, Fk):
-    """Adds to Fk (n, 3) minus the discrete gradient in x of free node k's share of the
+def _kinetic_dg(x0, x1, P0, P1, Mi0, Mi1, T0, T1, TM, LM, prm, Fk):
+    """Adds to Fk (n, 3) minus the discrete gradient in x of each free node k's share of the
     discrete kinetic energy, phi_k(x) = 1/4 (p0^T M_k(x)^-1 p0 + p1^T M_k(x)^-1 p1) (the
     symmetric split of T(x1, p1) - T(x0, p0), docs/environment.md; p0, p1 its momenta
     (rows k - 1 of P0, P1), Mi0, Mi1 = M_k^-1 at x0, x1 (rows k - 1)). In the chords
     d = (d_a, d_b) = (d_{k-1}, d_k) of its two segments (d_j = x_{j+1} - x_j; T0, T1, TM: the
-    unit tangents at x0, x1 and of the mean chord, LM its length) it is Gonzalez's discrete
+    unit tangents at x0, x1 and of the mean chord, LM one over its length) it is Gonzalez's discrete
     gradient
         grad phi(d_mid) + [(phi(d1) - phi(d0) - grad phi(d_mid) . dd) / |dd|^2] dd,
     whose product with dd = d1 - d0 is phi(d1) - phi(d0) exactly. The gradient:
@@ -573,74 +570,75 @@ def _kinetic_dg(k, x0, x1, P0, P1, Mi0, Mi1, T0, T1, TM, LM, prm, Fk):
     am = 0.5 * rho * math.pi * d_ * d_ * 0.25 * l0
     da = am * (Cat - Can)
     base = mu * l0 + 2.0 * am * Can
-    i, ja, jb = k - 1, k - 1, k
-    ax, ay, az, bx, by, bz = TM[ja, 0], TM[ja, 1], TM[ja, 2], TM[jb, 0], TM[jb, 1], TM[jb, 2]
-    n00, n11, n22, n01, n02, n12 = _sym_inv6(base + da * (ax * ax + bx * bx), base + da * (ay * ay + by * by),
-                                             base + da * (az * az + bz * bz), da * (ax * ay + bx * by),
-                                             da * (ax * az + bx * bz), da * (ay * az + by * bz))
-    Dax, Day, Daz = T1[ja, 0] - T0[ja, 0], T1[ja, 1] - T0[ja, 1], T1[ja, 2] - T0[ja, 2]
-    Sax, Say, Saz = T1[ja, 0] + T0[ja, 0], T1[ja, 1] + T0[ja, 1], T1[ja, 2] + T0[ja, 2]
-    Dbx, Dby, Dbz = T1[jb, 0] - T0[jb, 0], T1[jb, 1] - T0[jb, 1], T1[jb, 2] - T0[jb, 2]
-    Sbx, Sby, Sbz = T1[jb, 0] + T0[jb, 0], T1[jb, 1] + T0[jb, 1], T1[jb, 2] + T0[jb, 2]
-    gax = gay = gaz = gbx = gby = gbz = 0.0
-    dphi = 0.0
-    for m in range(2):
-        if m == 0:
-            q0, q1, q2 = P0[i, 0], P0[i, 1], P0[i, 2]
-        else:
-            q0, q1, q2 = P1[i, 0], P1[i, 1], P1[i, 2]
-        ux = n00 * q0 + n01 * q1 + n02 * q2  # u = M^-1 p at the mean chords
-        uy = n01 * q0 + n11 * q1 + n12 * q2
-        uz = n02 * q0 + n12 * q1 + n22 * q2
-        wa = -0.5 * da * (ux * ax + uy * ay + uz * az)
-        wb = -0.5 * da * (ux * bx + uy * by + uz * bz)
-        gax += wa * ux
-        gay += wa * uy
-        gaz += wa * uz
-        gbx += wb * ux
-        gby += wb * uy
-        gbz += wb * uz
-        v0x = Mi0[i, 0, 0] * q0 + Mi0[i, 0, 1] * q1 + Mi0[i, 0, 2] * q2
-        v0y = Mi0[i, 1, 0] * q0 + Mi0[i, 1, 1] * q1 + Mi0[i, 1, 2] * q2
-        v0z = Mi0[i, 2, 0] * q0 + Mi0[i, 2, 1] * q1 + Mi0[i, 2, 2] * q2
-        v1x = Mi1[i, 0, 0] * q0 + Mi1[i, 0, 1] * q1 + Mi1[i, 0, 2] * q2
-        v1y = Mi1[i, 1, 0] * q0 + Mi1[i, 1, 1] * q1 + Mi1[i, 1, 2] * q2
-        v1z = Mi1[i, 2, 0] * q0 + Mi1[i, 2, 1] * q1 + Mi1[i, 2, 2] * q2
-        dphi -= 0.125 * da * ((v1x * Dax + v1y * Day + v1z * Daz) * (v0x * Sax + v0y * Say + v0z * Saz)
-                              + (v1x * Sax + v1y * Say + v1z * Saz) * (v0x * Dax + v0y * Day + v0z * Daz)
-                              + (v1x * Dbx + v1y * Dby + v1z * Dbz) * (v0x * Sbx + v0y * Sby + v0z * Sbz)
-                              + (v1x * Sbx + v1y * Sby + v1z * Sbz) * (v0x * Dbx + v0y * Dby + v0z * Dbz))
-    tg = gax * ax + gay * ay + gaz * az  # the gradient in d_s: (I - t t^T) g / |d|, at the mean chord
-    ra = 1.0 / LM[ja]
-    gax, gay, gaz = (gax - tg * ax) * ra, (gay - tg * ay) * ra, (gaz - tg * az) * ra
-    tg = gbx * bx + gby * by + gbz * bz
-    rb = 1.0 / LM[jb]
-    gbx, gby, gbz = (gbx - tg * bx) * rb, (gby - tg * by) * rb, (gbz - tg * bz) * rb
-    eax = (x1[k, 0] - x1[k - 1, 0]) - (x0[k, 0] - x0[k - 1, 0])  # dd
-    eay = (x1[k, 1] - x1[k - 1, 1]) - (x0[k, 1] - x0[k - 1, 1])
-    eaz = (x1[k, 2] - x1[k - 1, 2]) - (x0[k, 2] - x0[k - 1, 2])
-    ebx = (x1[k + 1, 0] - x1[k, 0]) - (x0[k + 1, 0] - x0[k, 0])
-    eby = (x1[k + 1, 1] - x1[k, 1]) - (x0[k + 1, 1] - x0[k, 1])
-    ebz = (x1[k + 1, 2] - x1[k, 2]) - (x0[k + 1, 2] - x0[k, 2])
-    den = eax * eax + eay * eay + eaz * eaz + ebx * ebx + eby * eby + ebz * ebz
-    if den > 0.0:
-        cc = (dphi - (gax * eax + gay * eay + gaz * eaz + gbx * ebx + gby * eby + gbz * ebz)) / den
-        gax += cc * eax
-        gay += cc * eay
-        gaz += cc * eaz
-        gbx += cc * ebx
-        gby += cc * eby
-        gbz += cc * ebz
-    # d phi / d d_s; d_a = x_k - x_{k-1}, d_b = x_{k+1} - x_k: the force -d phi / dx
-    Fk[k - 1, 0] += gax
-    Fk[k - 1, 1] += gay
-    Fk[k - 1, 2] += gaz
-    Fk[k, 0] += gbx - gax
-    Fk[k, 1] += gby - gay
-    Fk[k, 2] += gbz - gaz
-    Fk[k + 1, 0] -= gbx
-    Fk[k + 1, 1] -= gby
-    Fk[k + 1, 2] -= gbz
+    for k in range(1, x0.shape[0] - 1):
+        i, ja, jb = k - 1, k - 1, k
+        ax, ay, az, bx, by, bz = TM[ja, 0], TM[ja, 1], TM[ja, 2], TM[jb, 0], TM[jb, 1], TM[jb, 2]
+        n00, n11, n22, n01, n02, n12 = _sym_inv6(base + da * (ax * ax + bx * bx), base + da * (ay * ay + by * by),
+                                                 base + da * (az * az + bz * bz), da * (ax * ay + bx * by),
+                                                 da * (ax * az + bx * bz), da * (ay * az + by * bz))
+        Dax, Day, Daz = T1[ja, 0] - T0[ja, 0], T1[ja, 1] - T0[ja, 1], T1[ja, 2] - T0[ja, 2]
+        Sax, Say, Saz = T1[ja, 0] + T0[ja, 0], T1[ja, 1] + T0[ja, 1], T1[ja, 2] + T0[ja, 2]
+        Dbx, Dby, Dbz = T1[jb, 0] - T0[jb, 0], T1[jb, 1] - T0[jb, 1], T1[jb, 2] - T0[jb, 2]
+        Sbx, Sby, Sbz = T1[jb, 0] + T0[jb, 0], T1[jb, 1] + T0[jb, 1], T1[jb, 2] + T0[jb, 2]
+        gax = gay = gaz = gbx = gby = gbz = 0.0
+        dphi = 0.0
+        for m in range(2):
+            if m == 0:
+                q0, q1, q2 = P0[i, 0], P0[i, 1], P0[i, 2]
+            else:
+                q0, q1, q2 = P1[i, 0], P1[i, 1], P1[i, 2]
+            ux = n00 * q0 + n01 * q1 + n02 * q2  # u = M^-1 p at the mean chords
+            uy = n01 * q0 + n11 * q1 + n12 * q2
+            uz = n02 * q0 + n12 * q1 + n22 * q2
+            wa = -0.5 * da * (ux * ax + uy * ay + uz * az)
+            wb = -0.5 * da * (ux * bx + uy * by + uz * bz)
+            gax += wa * ux
+            gay += wa * uy
+            gaz += wa * uz
+            gbx += wb * ux
+            gby += wb * uy
+            gbz += wb * uz
+            v0x = Mi0[i, 0, 0] * q0 + Mi0[i, 0, 1] * q1 + Mi0[i, 0, 2] * q2
+            v0y = Mi0[i, 1, 0] * q0 + Mi0[i, 1, 1] * q1 + Mi0[i, 1, 2] * q2
+            v0z = Mi0[i, 2, 0] * q0 + Mi0[i, 2, 1] * q1 + Mi0[i, 2, 2] * q2
+            v1x = Mi1[i, 0, 0] * q0 + Mi1[i, 0, 1] * q1 + Mi1[i, 0, 2] * q2
+            v1y = Mi1[i, 1, 0] * q0 + Mi1[i, 1, 1] * q1 + Mi1[i, 1, 2] * q2
+            v1z = Mi1[i, 2, 0] * q0 + Mi1[i, 2, 1] * q1 + Mi1[i, 2, 2] * q2
+            dphi -= 0.125 * da * ((v1x * Dax + v1y * Day + v1z * Daz) * (v0x * Sax + v0y * Say + v0z * Saz)
+                                  + (v1x * Sax + v1y * Say + v1z * Saz) * (v0x * Dax + v0y * Day + v0z * Daz)
+                                  + (v1x * Dbx + v1y * Dby + v1z * Dbz) * (v0x * Sbx + v0y * Sby + v0z * Sbz)
+                                  + (v1x * Sbx + v1y * Sby + v1z * Sbz) * (v0x * Dbx + v0y * Dby + v0z * Dbz))
+        tg = gax * ax + gay * ay + gaz * az  # the gradient in d_s: (I - t t^T) g / |d|, at the mean chord
+        ra = LM[ja]
+        gax, gay, gaz = (gax - tg * ax) * ra, (gay - tg * ay) * ra, (gaz - tg * az) * ra
+        tg = gbx * bx + gby * by + gbz * bz
+        rb = LM[jb]
+        gbx, gby, gbz = (gbx - tg * bx) * rb, (gby - tg * by) * rb, (gbz - tg * bz) * rb
+        eax = (x1[k, 0] - x1[k - 1, 0]) - (x0[k, 0] - x0[k - 1, 0])  # dd
+        eay = (x1[k, 1] - x1[k - 1, 1]) - (x0[k, 1] - x0[k - 1, 1])
+        eaz = (x1[k, 2] - x1[k - 1, 2]) - (x0[k, 2] - x0[k - 1, 2])
+        ebx = (x1[k + 1, 0] - x1[k, 0]) - (x0[k + 1, 0] - x0[k, 0])
+        eby = (x1[k + 1, 1] - x1[k, 1]) - (x0[k + 1, 1] - x0[k, 1])
+        ebz = (x1[k + 1, 2] - x1[k, 2]) - (x0[k + 1, 2] - x0[k, 2])
+        den = eax * eax + eay * eay + eaz * eaz + ebx * ebx + eby * eby + ebz * ebz
+        if den > 0.0:
+            cc = (dphi - (gax * eax + gay * eay + gaz * eaz + gbx * ebx + gby * eby + gbz * ebz)) / den
+            gax += cc * eax
+            gay += cc * eay
+            gaz += cc * eaz
+            gbx += cc * ebx
+            gby += cc * eby
+            gbz += cc * ebz
+        # d phi / d d_s; d_a = x_k - x_{k-1}, d_b = x_{k+1} - x_k: the force -d phi / dx
+        Fk[k - 1, 0] += gax
+        Fk[k - 1, 1] += gay
+        Fk[k - 1, 2] += gaz
+        Fk[k, 0] += gbx - gax
+        Fk[k, 1] += gby - gay
+        Fk[k, 2] += gbz - gaz
+        Fk[k + 1, 0] -= gbx
+        Fk[k + 1, 1] -= gby
+        Fk[k + 1, 2] -= gbz
 
 
 def grad_phi(model: TetherModel, x, p) -> np.ndarray:
@@ -655,14 +653,13 @@ def grad_phi(model: TetherModel, x, p) -> np.ndarray:
     prm = model.params()
     t = np.empty((n - 1, 3))
     _tangents(x, t)
-    lm = np.linalg.norm(np.diff(x, axis=0), axis=1)
+    lm = 1.0 / np.linalg.norm(np.diff(x, axis=0), axis=1)
     Fk = np.zeros((n, 3))
     Mi = np.empty((n - 2, 3, 3))
     for k in range(1, n - 1):
         _node_minv(t, k - 1, k, prm, Mi, k - 1)
     pf = np.ascontiguousarray(p[1:-1])
-    for k in range(1, n - 1):
-        _kinetic_dg(k, x, x, pf, pf, Mi, Mi, t, t, t, lm, prm, Fk)
+    _kinetic_dg(x, x, pf, pf, Mi, Mi, t, t, t, lm, prm, Fk)
     return -Fk
 
 
@@ -759,7 +756,7 @@ def _advance(x, v, a, f, T, vf, af, inertia, prm, p0, v0, pN, vN, h, n_sub):
                 _tangents(x, T0)
             for i in range(nf if da != 0.0 else 0):
                 _node_minv(T0, i, i + 1, prm, Mi1, i)
-                _mbar_p(Mi0, Mi1, i, S, vo, v, i + 1, P0, P1)
+                _mbar_p(Mi0, Mi1, i, vo, v, i + 1, P0, P1)
                 for c in range(3):
                     v[i + 1, c] = Mi1[i, c, 0] * P1[i, 0] + Mi1[i, c, 1] * P1[i, 1] + Mi1[i, c, 2] * P1[i, 2]
                     P0[i, c] = P1[i, c]
