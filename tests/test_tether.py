@@ -4,6 +4,7 @@ uniform current (the same equations with the Morison load, integrated by shootin
 axial wave speed sqrt(EA/mu), energy conservation, slack."""
 from __future__ import annotations
 
+import dataclasses
 import math
 
 import numpy as np
@@ -135,14 +136,14 @@ def _swinging(**kw):
 
 def test_energy_is_conserved_without_damping_and_drag():
     """The model's defaults (no axial damping, the default substep l0 / (2 sqrt(EA / mu)),
-    here 7.9 ms) with no drag and a constant mass matrix (the added mass isotropic,
-    C_at = C_an = 1: with the default C_at = 0 the Morison model M(x) a = F itself does not
-    conserve energy, docs/environment.md): over 20 s the mechanical energy of the motion
-    (above the resting cable's) stays within 1e-6 of its start. The discrete-gradient
-    midpoint scheme keeps it to Newton's tolerance (measured 9.6e-14; through slack segments
-    6.5e-13 J)."""
-    m, d, e_rest = _swinging(Cdn=0.0, Cdt=0.0, Cat=1.0)
-    assert m.damping == 0.0 and m.substep == 0.0 and m.Can == 1.0  # the defaults
+    here 7.9 ms, the Morison added mass C_an = 1, C_at = 0: a mass matrix M(x) turning with
+    the segments) with no drag: over 20 s the mechanical energy of the motion (above the
+    resting cable's) stays within 1e-6 of its start. The discrete-gradient step in
+    (x, p = M(x) v) keeps H = 1/2 p^T M(x)^-1 p + V(x) to Newton's tolerance (measured
+    7.4e-14; through slack segments 1e-12 J); the former M(x) a = F, without the
+    Lagrangian's dM/dt v - dT/dx, drifted by 2.4e-3."""
+    m, d, e_rest = _swinging(Cdn=0.0, Cdt=0.0)
+    assert m.damping == 0.0 and m.substep == 0.0 and m.Can == 1.0 and m.Cat == 0.0  # the defaults
     e0 = tt.energy(m, d)
     es = []
     for _ in range(200):
@@ -198,3 +199,103 @@ def test_slack_cable_gives_zero_tension_and_never_pushes():
     z = tt.create_data(m, np.column_stack([np.linspace(0, 5, 11), np.zeros(11), np.zeros(11)]))
     tt.evaluate(m, z, [0, 0, 0])  # 5 m apart, 10 m long: all slack, no force at the ends
     assert np.all(z.T == 0.0) and np.all(z.f[[0, -1]] == 0.0)
+
+
+def _mass(m: tt.TetherModel, x, k):
+    """Free node k's mass matrix from its definition: its mass mu l0 and its two half
+    segments' added mass rho (pi d^2 / 4) (l0 / 2) (C_an (I - t t^T) + C_at t t^T)."""
+    am = 0.5 * m.fluid_density * math.pi * m.diameter ** 2 / 4 * m.l0
+    t = np.diff(x, axis=0)
+    t /= np.linalg.norm(t, axis=1)[:, None]
+    M = m.mass_per_length * m.l0 * np.eye(3)
+    for s in (t[k - 1], t[k]):
+        M += am * (m.Can * (np.eye(3) - np.outer(s, s)) + m.Cat * np.outer(s, s))
+    return M
+
+
+def _kinetic(m: tt.TetherModel, x, v=None, p=None):
+    """1/2 v^T M(x) v, or 1/2 p^T M(x)^-1 p, of the free nodes (independent of the kernel)."""
+    e = 0.0
+    for k in range(1, len(x) - 1):
+        M = _mass(m, x, k)
+        e += 0.5 * (v[k] @ M @ v[k] if p is None else p[k] @ np.linalg.solve(M, p[k]))
+    return e
+
+
+def test_kinetic_gradient_is_the_derivative_of_the_kinetic_energy():
+    """The kernel's analytic gradient of H_T = 1/2 p^T M(x)^-1 p in the node positions (at
+    fixed momenta, through the segments' unit tangents) against central differences of
+    the kinetic energy from its definition, 1e-7 relative; and dT/dx at fixed velocities
+    (the Lagrangian's term) is its negative."""
+    m = _model(6, Cat=0.2, Can=1.0)
+    rng = np.random.default_rng(3)
+    x = np.column_stack([np.linspace(0, 4.5, 7), 0.3 * rng.standard_normal(7), 0.3 * rng.standard_normal(7)])
+    p = 1e-3 * rng.standard_normal((7, 3))
+    g = tt.grad_phi(m, x, p)
+    v = np.zeros_like(p)
+    for k in range(1, 6):  # the velocities of these momenta
+        v[k] = np.linalg.solve(_mass(m, x, k), p[k])
+    gh, gl = np.zeros_like(x), np.zeros_like(x)
+    eps = 1e-6
+    for i in range(7):
+        for c in range(3):
+            xp, xm = x.copy(), x.copy()
+            xp[i, c] += eps
+            xm[i, c] -= eps
+            gh[i, c] = (_kinetic(m, xp, p=p) - _kinetic(m, xm, p=p)) / (2 * eps)
+            gl[i, c] = (_kinetic(m, xp, v=v) - _kinetic(m, xm, v=v)) / (2 * eps)
+    scale = np.max(np.abs(gh))
+    assert scale > 0 and np.max(np.abs(g - gh)) < 1e-7 * scale
+    assert np.max(np.abs(-g - gl)) < 1e-7 * scale  # dT/dx|_v = -dH/dx|_p
+
+
+
+def test_motion_converges_to_the_lagrangian_equations():
+    """A 4-segment cable (C_at = 0, C_an = 1, no drag) swinging between fixed ends: the
+    node positions after 0.3 s converge at second order in the substep to the Hamiltonian
+    equations x' = dH/dp, p' = -dH/dx of H = 1/2 p^T M(x)^-1 p + V(x), integrated by DOP853
+    (1e-11) with dH/dx by central differences of H from its definition (not the kernel's):
+    the Lagrangian M v' + (dM/dt) v - dT/dx = F (measured 1.1e-3, 3.6e-4, 9.3e-5 m at
+    h, h/2, h/4, h the default substep 15.8 ms)."""
+    m = tt.TetherModel(length=4.0, n_segments=4, EA=500.0, mass_per_length=0.5, volume_per_length=2e-4,
+                       diameter=0.05, Cdn=0.0, Cdt=0.0)
+    ends = (np.zeros(3), np.array([3.5, 0.0, 0.0]))
+    x0 = tt.static_shape(m, *ends)
+    v0 = np.zeros_like(x0)
+    v0[1:-1, 1], v0[1:-1, 0] = [0.3, 0.5, 0.3], [0.2, 0.0, -0.2]
+    w, k_e = m.wet_weight_per_length * m.l0, m.EA / m.l0
+
+    def H(q, p):
+        x = x0.copy()
+        x[1:-1] = q.reshape(3, 3)
+        s = np.maximum(np.linalg.norm(np.diff(x, axis=0), axis=1) - m.l0, 0.0)
+        return (sum(0.5 * p[3 * k - 3:3 * k] @ np.linalg.solve(_mass(m, x, k), p[3 * k - 3:3 * k]) for k in (1, 2, 3))
+                - w * np.sum(q[2::3]) + 0.5 * k_e * np.sum(s * s))
+
+    def rhs(_t, y):
+        q, p = y[:9], y[9:]
+        x = x0.copy()
+        x[1:-1] = q.reshape(3, 3)
+        dq = np.concatenate([np.linalg.solve(_mass(m, x, k), p[3 * k - 3:3 * k]) for k in (1, 2, 3)])
+        g = np.zeros(9)
+        for i in range(9):
+            e = np.zeros(9)
+            e[i] = 1e-6
+            g[i] = (H(q + e, p) - H(q - e, p)) / 2e-6
+        return np.concatenate([dq, -g])
+
+    p0 = np.concatenate([_mass(m, x0, k) @ v0[k] for k in (1, 2, 3)])
+    T = 0.3
+    ref = solve_ivp(rhs, (0, T), np.concatenate([x0[1:-1].ravel(), p0]), method="DOP853", rtol=1e-11,
+                    atol=1e-13).y[:9, -1]
+    errs = []
+    for h in (m.dt(), m.dt() / 2, m.dt() / 4):
+        mh = dataclasses.replace(m, substep=h)
+        d = tt.create_data(mh, x0)
+        d.v[:] = v0
+        for _ in range(3):
+            tt.advance(mh, d, T / 3, anchor=ends[0], anchor_velocity=[0, 0, 0], attachment=ends[1],
+                       attachment_velocity=[0, 0, 0], v_f=[0, 0, 0])
+        errs.append(float(np.max(np.abs(d.x[1:-1].ravel() - ref))))
+    print("lagrangian", errs)
+    assert errs[2] < 1e-4 and errs[0] / errs[1] > 3.0 and errs[1] / errs[2] > 3.0  # second order
