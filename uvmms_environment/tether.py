@@ -23,13 +23,17 @@ Goupee's MoorDyn (Ocean Eng. 2015), with OrcaFlex's names for the terms:
 One implementation serves the tether FMU (``fmus/environment/tether.py``), the monolithic
 reference (``uvmms_control.environment_step``) and the tests. The model (``TetherModel``,
 frozen, validated once) is apart from the state (``TetherData``: node positions and
-velocities). The integrator is the discrete-gradient midpoint scheme of Gonzalez
-("Time integration and discrete Hamiltonian systems", J. Nonlinear Sci. 6, 1996; the
-axial springs' force from the difference of their energy, the other forces at the
-midpoint), solved by Newton's method with a block-tridiagonal Jacobian: the elastic and
-gravity-buoyancy energy of the undamped, drag-free cable with a constant mass matrix is
-kept exactly at any substep. The default substep is chosen for accuracy, half of
-``substep_limit``: l0 / (2 c), c = sqrt(EA / mu).
+velocities). The added mass makes the kinetic energy T = 1/2 sum_k v_k^T M_k(x) v_k
+depend on the segments' directions; the motion is Lagrange's, M v' + (dM/dt) v - dT/dx
+= F, integrated in Hamilton's variables (x, p = M(x) v) by the discrete-gradient scheme
+of Gonzalez ("Time integration and discrete Hamiltonian systems", J. Nonlinear Sci. 6,
+1996): the axial springs' force from the difference of their energy, the kinetic
+energy's x-dependence by Gonzalez's discrete gradient per node, the other forces at the
+midpoint (docs/environment.md, "Integration"); solved by Newton's method with a
+block-tridiagonal Jacobian factored once per substep. The energy of the undamped,
+drag-free cable between fixed ends is kept exactly (to the solver's tolerance) at any
+substep. The default substep is chosen for accuracy, half of ``substep_limit``:
+l0 / (2 c), c = sqrt(EA / mu).
 
 The flow enters as one velocity (3,) per node (``v_f`` of shape (N+1, 3), or (3,) for a
 uniform current) and optionally one acceleration per node (``a_f``, same shapes; None: no
@@ -140,7 +144,8 @@ def create_data(model: TetherModel, x0=None) -> TetherData:
 
 @njit
 def _forces(x, v, vf, af, inertia, prm, f, a, T):
-    """Node forces f (N+1, 3) N, accelerations a of the free nodes 1..N-1 (m/s^2) and
+    """Node forces f (N+1, 3) N, accelerations a = M(x)^-1 f of the free nodes 1..N-1 (m/s^2;
+    without the added mass's velocity terms dM/dt v - dT/dx: the step's predictor) and
     segment tensions T (N,) N at positions x and velocities v (N+1, 3), flow vf (N+1, 3)
     and, when ``inertia``, the flow's acceleration af (N+1, 3) (the Morison inertia force).
     prm = [l0, EA, c, mu, A, d, Cdn, Cdt, Can, Cat, rho, g]."""
@@ -296,7 +301,7 @@ def _block_solve(Lo, Si, Cp, r, out, dp):
 
 @njit
 def _dg_residual(x0, v0, x1, v1, vf, af, inertia, prm, h, R, Dg, Lo, Up, jac, P0, Mi0, P1, Mi1, T0, T1, TM, LM,
-                 Fk, S, V):
+                 Fk):
     """The discrete-gradient step's residual R (nf, 3) of the free nodes (``_advance``),
     R_i = Mbar_i (v0_i + v1_i) - 2 p0_i - h (F_i + Fk_i): v1 here is the unknown w of
     x1 = x0 + h (v0 + w) / 2 (the mean velocity (v0 + w) / 2), p0 = M(x0) v0 (P0), Mi0 =
@@ -304,7 +309,7 @@ def _dg_residual(x0, v0, x1, v1, vf, af, inertia, prm, h, R, Dg, Lo, Up, jac, P0
     discrete gradient, gravity-buoyancy, drag and fluid inertia, Fk the kinetic energy's
     discrete gradient in x (``_kinetic_dg``). Written here besides R: P1 = p1 = Mbar (v0 + w)
     - p0, Mi1 = M(x1)^-1, T1, TM, LM (the unit tangents at x1 and of the mean chords, one
-    over those chords' lengths), Fk; T0: the tangents at x0; S, V: scratch. With ``jac`` also the
+    over those chords' lengths), Fk; T0: the tangents at x0. With ``jac`` also the
     Jacobian in w (blocks Dg, Lo, Up; left as they are without ``jac``): the midpoint mass
     matrix for Mbar, the springs', damping's and drag's derivatives, Fk's left out (a
     chord method)."""
@@ -665,12 +670,14 @@ def grad_phi(model: TetherModel, x, p) -> np.ndarray:
 
 @njit
 def _advance(x, v, a, f, T, vf, af, inertia, prm, p0, v0, pN, vN, h, n_sub):
-    """n_sub steps of length h of the discrete-gradient midpoint scheme (Gonzalez 1996):
-    x1 = x0 + h (v0 + v1) / 2, M (v1 - v0) = h F, F with the axial springs' discrete
-    gradient (so the elastic and gravity-buoyancy energy is exact) and the other forces at
-    the midpoint; solved for v1 by Newton's method (block-tridiagonal Jacobian). Node 0 moves
-    from p0 at v0, node N from pN at vN (linear over the interval). Ends with x, v, a, f, T
-    at the end (a: the last step's mean acceleration of the free nodes)."""
+    """n_sub steps of length h of the discrete-gradient scheme (Gonzalez 1996) in (x, p):
+    x1 = x0 + h (v0 + w) / 2, Mbar (v0 + w) - 2 p0 = h (F + F_T) (``_dg_residual``), F with
+    the axial springs' discrete gradient (so the elastic and gravity-buoyancy energy is
+    exact), F_T the kinetic energy's (``_kinetic_dg``), the other forces at the midpoint;
+    solved for w by Newton's method (block-tridiagonal Jacobian, the chord method); then
+    p1 = Mbar (v0 + w) - p0, v1 = M(x1)^-1 p1. Node 0 moves from p0 at v0, node N from pN
+    at vN (linear over the interval). Ends with x, v, a, f, T at the end (a: the last
+    step's mean acceleration of the free nodes); returns the number of Newton iterations."""
     n = x.shape[0]
     nf = n - 2
     for c in range(3):
@@ -695,8 +702,7 @@ def _advance(x, v, a, f, T, vf, af, inertia, prm, p0, v0, pN, vN, h, n_sub):
         TM = np.empty((n - 1, 3))
         LM = np.empty(n - 1)
         Fk = np.zeros((n, 3))
-        S = np.empty((2, 3, 3))
-        V = np.empty((7, 3))
+        S = np.empty((1, 3, 3))
         am = 0.5 * prm[10] * math.pi * prm[5] * prm[5] * 0.25 * prm[0]
         da = am * (prm[9] - prm[8])  # (C_at - C_an) rho (pi d^2 / 4) l0 / 2
         base = prm[3] * prm[0] + 2.0 * am * prm[8]  # the isotropic part of a free node's mass
@@ -734,7 +740,7 @@ def _advance(x, v, a, f, T, vf, af, inertia, prm, p0, v0, pN, vN, h, n_sub):
                 # the Jacobian at the predictor, factored once per step (the chord method: the
                 # first correction is Newton's, the next ones reuse it)
                 _dg_residual(xo, vo, x, v, vf, af, inertia, prm, h, R, Dg, Lo, Up, it == 0, P0, Mi0, P1, Mi1,
-                             T0, T1, TM, LM, Fk, S, V)
+                             T0, T1, TM, LM, Fk)
                 iters += 1
                 if it == 0:
                     _block_factor(Dg, Lo, Up, Si, Cp)
@@ -823,9 +829,8 @@ def energy(model: TetherModel, data: TetherData) -> float:
     matrix M (its mass and the added mass of its two half segments about their tangents, as
     the integrator has it), the gravity-buoyancy potential (NED: -w l0 z) and the elastic
     1/2 (EA / l0) (l - l0)^2 of the taut segments. The integrator keeps it exactly (to
-    Newton's tolerance) without damping and drag when M is constant: no added mass or an
-    isotropic one (C_an = C_at); with C_an != C_at, M changes with the tangents and the
-    Morison model itself (M(x) a = F, without dM/dt) does not conserve it."""
+    Newton's tolerance) without damping and drag between fixed ends, for any added mass
+    (C_an, C_at): the kinetic energy 1/2 v^T M(x) v is the Hamiltonian's 1/2 p^T M^-1 p."""
     x, v = data.x, data.v
     d = np.diff(x, axis=0)
     ll = np.linalg.norm(d, axis=1)
