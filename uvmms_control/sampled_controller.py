@@ -164,7 +164,9 @@ class SampledController:
             w_ext = w_env if w_ext is None else w_ext + w_env
             if self.environment.joint_torque is not None:  # a tether on a link: its J^T F on the joints
                 tau = tau + self.environment.joint_torque
-        self._last = coarse.Inputs(tau=tau, w_thr=w_thr, fluid_velocity=v_f, fluid_acceleration=a_f, w_ext=w_ext)
+        self._last = coarse.Inputs(tau=tau, w_thr=w_thr, fluid_velocity=v_f, fluid_acceleration=a_f, w_ext=w_ext,
+                                   link_wrench=None if self.environment is None or not self.environment.links
+                                   else self.environment.link_wrench)
         return self._last
 
 

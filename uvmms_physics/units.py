@@ -309,12 +309,78 @@ class ArmUnit(_Tabled):
         self.Ma_c, self.Ma_c_rate = np.zeros((P, 6, 6)), np.zeros((P, 6, 6))
         self.b_c, self.b_c_rate = np.zeros((P, 6)), np.zeros((P, 6))
         self._memo = np.zeros(unit_kernels.arm_memo_size(L, P))  # the first RK4 slope (unit_kernels)
+        self.contact = None  # the seabed's contact on the links (set_contact), or None
+        self._contact_key = None
+
+    def set_contact(self, contact) -> None:
+        """The seabed's contact on this arm's links: an object with ``wrenches(Rw, pw, v,
+        w_held)`` (``uvmms_environment.link_contact.LinkContact``, its bodies those of this
+        unit's model: link l is body l), or None. Its wrench on the links is sampled by
+        ``update_contact`` and held over a step (``model.Data.w_held``)."""
+        self.contact = contact
+        self._contact_key = None
+        self.data.w_held[:] = 0.0
+        self.data.n_held[0] = 0.0 if contact is None else 1.0
+        self._memo[0] = 0.0
+
+    def update_contact(self) -> None:
+        """The held contact wrench on the links from their poses and twists at the current
+        state and base inputs (x, vA, QA, pA), recomputed only when one of them changed: call
+        it before an evaluation or a step (the FMU adapter does). A new wrench drops the
+        slope memo (its key does not hold the wrench, which is a function of that key)."""
+        c = self.contact
+        if c is None:
+            return
+        key = np.concatenate([self.x, self.vA, self.QA, self.pA])
+        if self._contact_key is not None and np.array_equal(key, self._contact_key):
+            return
+        self.evaluate()  # the links' kinematics (Rw, pw, v) at these inputs
+        d = self.data
+        old = d.w_held.copy()
+        c.wrenches(d.Rw, d.pw, d.v, d.w_held)
+        if not np.array_equal(old, d.w_held):
+            self._memo[0] = 0.0
+        self._contact_key = key
 
     def step(self, H: float) -> None:
         """Advance over H; the fluid velocity is v_f + a_f s, s the time since the step's start."""
+        if self.contact is not None:
+            self._step_in_contact(H)
+            return
         if not unit_kernels.arm_rk4_b(self.model.kernel, self.data.kernel, self._table(), self.port_body, H,
                                       self.n_substeps):
             raise FloatingPointError(f"{self.spec_arm.name} state is not finite")
+
+    def _step_in_contact(self, H: float) -> None:
+        """``step`` with the links' contact: one RK4 step per substep h = H / n_substeps, the
+        contact wrench sampled at each one's start (``update_contact``) and held over it,
+        the inputs there as over the whole step (linear in time, the ports' too; the fluid
+        v_f + a_f s) and A's origin moved with A's velocity at the step's start,
+        pA + s R_A v_A (the unit has no input of pA's rate). The inputs are restored after."""
+        n = self.n_substeps
+        h = H / n
+        lin = [(a, a.copy(), r) for a, r in ((self.vA, self.vA_rate), (self.aA, self.aA_rate),
+                                              (self.QA, self.QA_rate), (self.v_f, self.a_f),
+                                              (self.Ma_c, self.Ma_c_rate), (self.b_c, self.b_c_rate))]
+        pA0 = self.pA.copy()
+        Q = lin[2][1]
+        vA_world = spatial.quat_to_rot(Q / np.linalg.norm(Q)) @ lin[0][1][3:6]
+        try:
+            for j in range(n):
+                if j:
+                    s = j * h
+                    for a, a0, r in lin:
+                        a[...] = a0 + r * s
+                    self.pA[:] = pA0 + s * vA_world
+                self.update_contact()
+                if not unit_kernels.arm_rk4_b(self.model.kernel, self.data.kernel, self._table(), self.port_body, h,
+                                              1):
+                    raise FloatingPointError(f"{self.spec_arm.name} state is not finite")
+        finally:
+            for a, a0, _ in lin:
+                a[...] = a0
+            self.pA[:] = pA0
+        self._contact_key = None  # (the restored inputs: the next evaluation samples the contact again)
 
     def evaluate(self) -> None:
         """Compute qdd, M_a, b, joint wrenches and poses at the current state and inputs."""

@@ -2,11 +2,12 @@
 the scenario's ``SampledController`` (``controller(t, x) -> Inputs``). At each control
 tick t_k it makes the true motion the sensors see from x(t_k), lets the ``Navigation``
 observe it, hands the controller x with the vehicle's pose and twist replaced by the
-estimate when the vehicle controller's feedback is ``estimated`` (the arms keep reading
-their joints), and then lets the IMUs sample the acceleration over the coming step (nu_dot
-at t_k with the controller's new inputs: the vehicle unit's nu_dot output once they are
-set), and the force/torque sensors the arms' reactions with them. ``log`` keeps, per tick, the
-estimate row and the measurements."""
+estimate when the vehicle controller's feedback is ``estimated``, and each arm's q, qd by
+its joint estimate (``joint_estimator``) when its ``feedback`` is ``estimated``, and then
+lets the IMUs sample the acceleration over the coming step (nu_dot at t_k with the
+controller's new inputs: the vehicle unit's nu_dot output once they are set), and the
+force/torque sensors the arms' reactions with them. ``log`` keeps, per tick, the estimate
+row, the joint estimate and the measurements."""
 from __future__ import annotations
 
 import dataclasses
@@ -81,16 +82,25 @@ class EstimatedFeedback:
         x = np.asarray(x, float)
         self.nav.observe(k, self.motion(x))
         xf = x
+        if (self.nav.filter is not None and self.feedback) or self.nav.joints:
+            xf = x.copy()
         if self.nav.filter is not None and self.feedback:
             p, Q, nu = self.nav.estimate()
-            xf = x.copy()
             xf[SL_P], xf[SL_Q], xf[SL_NU] = p, Q, nu
+        nq = self.model.nq
+        for arm, j in self.nav.joints.items():  # arms.<arm>.feedback: estimated
+            sl = j.spec.joints
+            xf[sl_q(nq, sl.start, sl.stop)] = j.q
+            xf[sl_qd(nq)][sl] = j.qd
         inp = self.inner(t, xf)
-        rec = {"t": t, "measurements": self.nav.measurement_row()}  # (the IMU's: its sample of tick k-1, as the unit's)
+        rec = {"t": t, "measurements": self.nav.measurement_row(),  # (the IMU's: its sample of tick k-1, as the unit's)
+               "joints": self.nav.joint_row()}
         # the IMU: the acceleration over the coming step, with the inputs the simulator applies
-        self.nav.sample_inertial(k, self.motion(x, self.applied(t, x, inp)))
+        mo = self.motion(x, self.applied(t, x, inp))
+        self.nav.sample_inertial(k, mo)
         if self.nav.filter is not None:
-            rec.update(estimate=self.nav.estimate_row(), true=np.concatenate([x[SL_P], x[SL_Q], x[SL_NU]]))
+            rec.update(estimate=self.nav.estimate_row(), true=np.concatenate([x[SL_P], x[SL_Q], x[SL_NU]]),
+                       nu_dot=mo.nu_dot[0].copy())
         self.log.append(rec)
         self._inp, self._k_done = inp, k
         return inp
@@ -112,7 +122,8 @@ def navigation_info(wrapped, every: int = 1, n_rows: int | None = None) -> dict 
     """What a run's ``info["navigation"]`` holds, from the ticks logged since the last call
     (then forgotten: a chunk's rows, ``every`` ticks per row, at most ``n_rows``): t (N,),
     the measurement names, units and rows (N, m), and with an estimator the estimate
-    (N, 21: ``ESTIMATE_NAMES``), the true [p, Q, nu] rows (N, 13) and the NIS per aiding
+    (N, 21: ``ESTIMATE_NAMES``), the true [p, Q, nu] rows (N, 13), the true nu_dot over each
+    coming step (N, 6: the IMU's; ``consistency.truth_motion``) and the NIS per aiding
     sensor since the last call; None without sensors."""
     if not isinstance(wrapped, EstimatedFeedback):
         return None
@@ -125,11 +136,13 @@ def navigation_info(wrapped, every: int = 1, n_rows: int | None = None) -> dict 
     out = {"t": np.array([r["t"] for r in log]), "measurement_names": nav.measurement_names(),
            "measurement_units": nav.measurement_units(),
            "measurements": np.array([r["measurements"] for r in log]).reshape(len(log), m),
-           "feedback": wrapped.feedback}
+           "feedback": wrapped.feedback, "joint_names": nav.joint_names(), "joint_units": nav.joint_units(),
+           "joints": np.array([r["joints"] for r in log]).reshape(len(log), len(nav.joint_names()))}
     if nav.filter is not None:
         out.update(estimate_names=list(ESTIMATE_NAMES), estimate_units=list(ESTIMATE_UNITS),
                    estimate=np.array([r["estimate"] for r in log]).reshape(len(log), len(ESTIMATE_NAMES)),
                    true=np.array([r["true"] for r in log]).reshape(len(log), 13),
+                   true_nu_dot=np.array([r["nu_dot"] for r in log]).reshape(len(log), 6),
                    nis={k: np.array(v) for k, v in nav.nis.items()})
         for v in nav.nis.values():  # (each chunk its own: joined end to end)
             v.clear()
@@ -147,4 +160,6 @@ def navigation_columns(info: dict | None) -> dict[str, tuple[np.ndarray, str]]:
     if "estimate" in info:
         for i, (n, u) in enumerate(zip(info["estimate_names"], info["estimate_units"])):
             out["navigation." + n] = (info["estimate"][:, i], u)
+    for i, (n, u) in enumerate(zip(info.get("joint_names", ()), info.get("joint_units", ()))):
+        out["navigation." + n] = (info["joints"][:, i], u)
     return out
