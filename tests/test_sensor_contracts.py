@@ -262,7 +262,7 @@ def test_dvl_valid_only_when_every_beam_is_in_range_at_any_attitude():
     x = dvl.truth(m)
     rng_geo = _slant_ranges(dvl, m)
     hit = ~np.isnan(rng_geo)
-    assert np.allclose(x[:, 4:][hit], rng_geo[hit], rtol=1e-12) and np.all(np.isneginf(x[:, 4:][~hit]))
+    assert np.allclose(x[:, 4:][hit], rng_geo[hit], rtol=1e-12) and np.all(np.isinf(x[:, 4:][~hit]))
     alt = rng_geo * math.cos(dvl.beam_angle)
     valid = np.all(hit, axis=1) & np.all(np.where(hit, (alt >= 0.5) & (alt <= 20.0), False), axis=1)
     assert 40 < valid.sum() < N - 40 and np.any(hit.sum(axis=1) == 3)  # both cases, and single missing beams
@@ -292,6 +292,20 @@ def test_usbl_range_is_counted_from_the_transceiver_inclusive():
     for p, valid in (((13.0, 4.0, 0.0), 1.0), ((13.0, 4.0, 0.5), 0.0), ((10.0, 0.0, 5.0), 1.0), ((0.0, 0.0, 1.0), 0.0)):
         y, _ = u.measure(u.truth(_motion(p=p)), np.ones((1, 3)), {}, 1.0)
         assert y[0, 3] == valid and (np.array_equal(y[0, :3], p) if valid else np.all(y[0, :3] == 0.0)), p
+
+
+def test_position_fixes_add_their_noise_to_the_truth():
+    """USBL and GNSS with given normals w: y = x + sigma w per axis (sigma the USBL's
+    hypot(noise, range_noise * slant range), the GNSS's (noise, noise, noise_vertical))."""
+    w = np.array([[0.3, -1.2, 2.0]])
+    u = Usbl(Mount(), ENV, noise=0.5, range_noise=0.1, transceiver=np.array([0.0, 0.0, 1.0]))
+    x = u.truth(_motion(p=(3.0, 4.0, 1.0)))
+    y, _ = u.measure(x, w, {}, 1.0)
+    assert np.allclose(y[0, :3], x[0] + math.hypot(0.5, 0.5) * w[0], rtol=1e-15, atol=0)
+    g = Gnss(Mount(), ENV, noise=1.5, noise_vertical=3.0)
+    x = g.truth(_motion(p=(3.0, 4.0, 0.0)))
+    y, _ = g.measure(x, w, {}, 1.0)
+    assert np.allclose(y[0, :3], x[0] + np.array([1.5, 1.5, 3.0]) * w[0], rtol=1e-15, atol=0)
 
 
 def test_gnss_fix_at_exactly_the_surface():
