@@ -1,0 +1,163 @@
+"""The flow field's parts against independent transcriptions, on both sides of every bound
+(uvmms_environment; docs/environment.md): depth profiles (table: between, at and outside its
+rows, three rows and one; power law: above the still-water level, at the reference depth, at
+and below the seabed, no floating-point warnings), the elevation record against the sum of
+cosines, a sea's variance, directional spreading against its analytic CDF, the material
+acceleration. Analytic cases only (well under a second)."""
+from __future__ import annotations
+
+import math
+import warnings
+
+import numpy as np
+import pytest
+from scipy.optimize import brentq
+
+from uvmms_environment import waves as W
+from uvmms_environment.flow import FlowField, FlowSample, FlowSampler
+from uvmms_environment.flow_spec import make_flow
+from uvmms_environment.profiles import PowerLawProfile, TableProfile
+
+G = 9.81
+
+
+# -- the table profile -------------------------------------------------------------------------
+def _table_reference(D, V, d):
+    """V(d) and dV/dd by hand: the segment [D_i, D_i+1) holding d (the last one closed), held
+    (gradient 0) outside [D_0, D_n]."""
+    v, g = np.zeros((len(d), 3)), np.zeros((len(d), 3))
+    for n, x in enumerate(d):
+        if x <= D[0]:
+            v[n, :2] = V[0]
+        elif x >= D[-1]:
+            v[n, :2] = V[-1]
+        if D[0] <= x <= D[-1]:
+            i = min(max(j for j in range(len(D)) if D[j] <= x), len(D) - 2)
+            s = (V[i + 1] - V[i]) / (D[i + 1] - D[i])
+            g[n, :2] = s
+            if D[0] < x < D[-1]:
+                v[n, :2] = V[i] + s * (x - D[i])
+    return v, g
+
+
+def test_table_profile_between_at_and_outside_its_rows():
+    D = np.array([1.0, 4.0, 10.0, 12.0])
+    V = np.array([[0.5, -0.2], [0.3, 0.1], [0.0, 0.4], [-0.1, 0.0]])
+    d = np.array([-3.0, 0.0, 1.0, 2.5, 4.0, 7.0, 10.0, 11.0, 12.0, 30.0])
+    v, g = TableProfile(D, V).evaluate(d)
+    vr, gr = _table_reference(D, V, d)
+    assert np.allclose(v, vr, rtol=0, atol=1e-15) and np.allclose(g, gr, rtol=0, atol=1e-15)
+    assert np.all(v[:, 2] == 0) and np.all(g[:, 2] == 0)  # horizontal
+    assert np.all(g[[0, 1, -1]] == 0)  # held outside [D_0, D_n], on both sides
+
+
+def test_a_one_row_table_is_a_uniform_velocity():
+    v, g = TableProfile(np.array([5.0]), np.array([[0.2, -0.1]])).evaluate(np.array([0.0, 5.0, 20.0]))
+    assert np.array_equal(v, np.tile([0.2, -0.1, 0.0], (3, 1))) and np.array_equal(g, np.zeros((3, 3)))
+
+
+# -- the power-law profile -----------------------------------------------------------------------
+def test_power_law_from_the_seabed_to_above_the_surface():
+    """V(d) = V_ref ((h - d) / (h - d_ref))^alpha between the SWL and the seabed, V_ref at d_ref,
+    dV/dd its derivative (-alpha V / (h - d)); the surface value and gradient 0 above the SWL;
+    V = 0 and gradient 0 at and below the seabed; no floating-point warning anywhere."""
+    h, dref, al = 30.0, 5.0, 1.0 / 7.0
+    Vr = np.array([0.6, -0.3])
+    prof = PowerLawProfile(Vr, h, reference_depth=dref)
+    d = np.array([-2.0, 0.25, 0.5, dref, 12.0, h - 0.5, h, h + 4.0])
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        v, g = prof.evaluate(d)
+    f = lambda x: ((h - x) / (h - dref)) ** al  # noqa: E731
+    want_v = np.array([f(0.0), f(0.25), f(0.5), 1.0, f(12.0), f(h - 0.5), 0.0, 0.0])[:, None] * Vr
+    want_g = np.array([0.0] + [-al * f(x) / (h - x) for x in (0.25, 0.5, dref, 12.0, h - 0.5)] + [0.0, 0.0])[:, None] * Vr
+    assert np.allclose(v[:, :2], want_v, rtol=1e-14, atol=0) and np.all(v[:, 2] == 0)
+    assert np.allclose(g[:, :2], want_g, rtol=1e-13, atol=0) and np.all(g[:, 2] == 0)
+    assert np.array_equal(v[3, :2], Vr * 1.0)
+
+
+# -- waves ----------------------------------------------------------------------------------------
+def _sea():
+    return W.irregular_components("jonswap", 2.0, 8.0, spreading=4.0, direction=0.6, components=40, seed=3, h=50.0)
+
+
+def test_elevation_series_is_the_sum_of_cosines_in_every_chunk():
+    """eta(t) at (x, y) = sum a_i cos(k_i (x cos b_i + y sin b_i) - omega_i t + phase_i), for a
+    short-crested sea, at a point off both axes, in chunks that do not divide the record; and
+    the same as the kinematics' eta there."""
+    sea = _sea()
+    xy = np.array([12.0, -7.0])
+    t = np.linspace(0.0, 60.0, 23)
+    want = np.array([np.sum(sea.amplitude * np.cos(sea.k * (xy[0] * np.cos(sea.direction) + xy[1] * np.sin(sea.direction))
+                                                   - sea.omega * tt + sea.phase)) for tt in t])
+    for chunk in (5, 23, 4096):
+        assert np.allclose(W.elevation_series(sea, xy, t, chunk=chunk), want, rtol=0, atol=1e-12)
+    assert np.allclose(W.elevation_series(sea, xy, t), want, rtol=0, atol=1e-12)
+    eta = [W.wave_kinematics(sea, np.array([[xy[0], xy[1], 3.0]]), tt, surface=0.0, h=50.0, stretching="none")[0][0]
+           for tt in t[:5]]
+    assert np.allclose(eta, want[:5], rtol=0, atol=1e-12)
+
+
+def test_a_sea_variance_is_half_the_squared_amplitudes():
+    assert W.regular_component(2.0, 7.0, 0.0, 0.0, math.inf, G).variance() == pytest.approx(0.5, rel=1e-15)  # H^2/8
+    sea = _sea()
+    assert sea.variance() == pytest.approx(0.5 * float(np.sum(sea.amplitude ** 2)), rel=1e-15)
+    assert W.WaveComponents.concatenate([]).variance() == 0.0
+
+
+def test_jonswap_default_peak_enhancement_is_3_3():
+    w = np.linspace(0.3, 2.0, 30)
+    assert np.array_equal(W.jonswap(w, 2.0, 8.0), W.jonswap(w, 2.0, 8.0, 3.3))
+
+
+class _Quantiles:
+    """A stand-in for the generator's random(): given uniforms, so the directions are the CDF's inverse."""
+
+    def __init__(self, u):
+        self.u = np.asarray(u, float)
+
+    def random(self, size):
+        assert size == self.u.size
+        return self.u
+
+
+@pytest.mark.parametrize("n", [0.0, 2.0, 6.0])
+def test_spreading_directions_invert_the_cos_n_cdf(n):
+    """D(theta) ~ cos^n(theta - beta) on |theta - beta| < pi/2: the sample at uniform u is the
+    theta with F(theta) = u, F the integral of D (by quadrature here), to 1e-5 rad."""
+    from scipy.integrate import quad
+
+    norm = quad(lambda x: math.cos(x) ** n, -math.pi / 2, math.pi / 2)[0]
+    F = lambda th: quad(lambda x: math.cos(x) ** n, -math.pi / 2, th)[0] / norm  # noqa: E731
+    u = np.array([0.03, 0.2, 0.5, 0.77, 0.97])
+    want = np.array([brentq(lambda th: F(th) - q, -math.pi / 2, math.pi / 2, xtol=1e-12) for q in u])
+    got = W.spreading_sample(_Quantiles(u), n, 0.4, u.size)
+    assert np.max(np.abs(got - (0.4 + want))) < 1e-5
+
+
+# -- the flow sample ----------------------------------------------------------------------------
+def test_material_acceleration_adds_the_convective_term_by_default():
+    flow = make_flow({"water_depth": 20.0, "parts": [
+        {"type": "regular_wave", "height": 1.0, "period": 5.0, "direction": 0.4},
+        {"type": "profile", "depths": [0.0, 20.0], "velocity": [[0.5, 0.1], [0.0, 0.0]]}]})
+    pts = np.array([[1.0, 2.0, 3.0], [-4.0, 0.5, 8.0]])
+    s = flow.kinematics(pts, 1.3)
+    want = s.dv_dt + np.array([s.J[i] @ s.v[i] for i in range(2)])
+    assert np.allclose(s.material_acceleration(), want, rtol=1e-14, atol=1e-15)
+    assert np.allclose(s.material_acceleration(True), want, rtol=1e-14, atol=1e-15)
+    assert np.abs(want - s.dv_dt).max() > 1e-3  # the convective term is not negligible here
+    local = s.material_acceleration(convective=False)
+    assert np.array_equal(local, s.dv_dt)
+    local += 1.0
+    assert not np.array_equal(local, s.dv_dt)  # a copy, not the sample's own array
+    _, a_f, _ = FlowSampler(flow, 0.0, 0.1).inputs(pts, 13)
+    assert np.allclose(a_f, want, rtol=1e-14, atol=1e-15)
+
+
+def test_a_flow_built_in_code_has_no_file_form():
+    with pytest.raises(ValueError, match=r"^a FlowField built in code has no file form; build it with "
+                                         r"flow_spec\.make_flow$"):
+        FlowField().to_dict()
+    spec = {"water_depth": 20.0, "parts": [{"type": "power_law", "velocity": [0.7, 0.0]}]}
+    assert make_flow(spec).to_dict()["parts"][0]["velocity"] == [0.7, 0.0]
+    assert isinstance(FlowSample(np.zeros(1), np.zeros((1, 3)), np.zeros((1, 3)), np.zeros((1, 3, 3))), FlowSample)
