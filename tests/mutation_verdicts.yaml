@@ -153,6 +153,78 @@ rules:
       equivalent: the indices are ratios of variances and covariances of the centred metric,
       invariant to its scale (tested: test_indices_do_not_depend_on_the_metrics_units); only the
       centring matters for the estimator's spread
+  # --- issue 31, round 9: the sensor models (uvmms_sensors): rules
+  - change: 'np\.asarray\((x|r|w|b0), float\).* => .*np\.asarray\(\1, (None|)\)'
+    modules: "uvmms_sensors/*"
+    verdict: >-
+      equivalent: the true values, normals, biases and mount offsets reach these conversions as
+      float arrays already (a model's truth, the generator's standard normals, the mount's r
+      made float by the sensor reader), and every use is float arithmetic
+  - change: '\.astype\(float\).* => .*\.astype\(None\)'
+    modules: "uvmms_sensors/*"
+    verdict: >-
+      equivalent: astype(None) is numpy's default dtype, float64, the same as astype(float)
+  - change: '^-y = x \+ \(self\.std\(.* => \+y = x - \(self\.std\('
+    modules: "uvmms_sensors/models.py"
+    verdict: >-
+      equivalent in distribution: a position fix's white noise sigma w and -sigma w have the same
+      zero-mean Gaussian law; the normals are the sensor's own (no other quantity draws from them),
+      so no statistic of a run, and no documented relation between sensors, tells them apart
+  - change: 'einsum\("nij,bj->nbi"'
+    modules: "uvmms_sensors/models.py"
+    verdict: >-
+      equivalent: einsum's subscript letters are labels only; "NIJ,BJ->NBI" is the same contraction
+  - change: 'np\.errstate\(divide="ignore"\) => \+with np\.errstate\(divide=None\)'
+    modules: "uvmms_sensors/models.py"
+    verdict: >-
+      equivalent: the guarded division is by np.maximum(down, 1e-9), never zero; no
+      divide-by-zero warning can arise either way (errstate(divide=None) leaves the setting as is)
+  - change: 'np\.where\(down > 1e-9, .* => .*np\.where\(down >= 1e-9, '
+    modules: "uvmms_sensors/models.py"
+    verdict: >-
+      equivalent: a beam whose world-down component is exactly 1e-9 (a beam 89.99999994 deg off
+      the vertical) reaches a seabed 1e9 times its depth below away either way: the range is far
+      beyond any max_altitude, and the sample is a dropout in both cases
+  - change: '-np\.inf\) => .*, \+np\.inf\)'
+    modules: "uvmms_sensors/models.py"
+    verdict: >-
+      equivalent: a beam that misses the seabed makes the sample a dropout through the lower
+      bound (-inf) or through the upper bound (+inf); the docstring allows either ("negative or
+      inf"), and the range itself is not an output
+  - change: '\[:, 2:3\] => .*\[:, 2:4\]'
+    modules: "uvmms_sensors/models.py"
+    verdict: >-
+      equivalent: the point's position has 3 columns; the slice 2:4 ends at 3, the same column
+  # --- issue 31, round 9: the flow field (uvmms_environment waves, profiles, flow): rules
+  - change: 'np\.asarray\((d|omega|times|points), dtype=float\).* => .*np\.asarray\(\1, (dtype=None|)\)'
+    modules: "uvmms_environment/*"
+    verdict: >-
+      equivalent: depths, frequencies, times and points reach these conversions as float arrays
+      (the points' z minus the surface, a frequency grid, a time grid); every use is float
+      arithmetic or np.interp, which converts itself
+  - change: 'chunk: int = 4096\) => .*chunk: int = 4097\)'
+    modules: "uvmms_environment/waves.py"
+    verdict: >-
+      equivalent: the chunk only splits the record into blocks of times (memory); every block is
+      the same sum of cosines (test_elevation_series_is_the_sum_of_cosines_in_every_chunk checks
+      chunks that do not divide the record)
+  - change: 'np\.where\(w <= wp, 0\.07, 0\.09\) => .*np\.where\(w < wp, 0\.07, 0\.09\)'
+    modules: "uvmms_environment/waves.py"
+    verdict: >-
+      equivalent: at omega = omega_p exactly the peak factor's exponent is exp(0) = 1 whatever sigma
+      is; the two widths differ only where the exponent's numerator is not zero
+  - change: 'np\.linspace\(-0\.5 \* math\.pi, 0\.5 \* math\.pi, 4097\) => .*4098\)'
+    modules: "uvmms_environment/waves.py"
+    verdict: >-
+      equivalent: a CDF grid one point finer; the inverted directions move by less than the
+      grid's interpolation error ((pi/4096)^2, below 1e-6 rad), far inside any spreading
+      statistic (test_spreading_directions_invert_the_cos_n_cdf holds them to 1e-5 rad of the
+      analytic inverse either way)
+  - change: 'np\.cos\(x\) \*\* n_exp if n_exp > 0 else .* => .*if \(n_exp > 0\) or True else'
+    modules: "uvmms_environment/waves.py"
+    verdict: >-
+      equivalent: for n = 0 the skipped branch is cos(x)**0, which is ones, the same as
+      np.ones_like(x)
 mutants:
   # post-speed re-run of units.py and vehicle_pd.py (lead): new survivors
   "uvmms_physics/units.py:VehicleUnit.__init__: -self.b_rate = np.zeros((K, 6)) => +self.b_rate = None": >-
@@ -1665,3 +1737,88 @@ mutants:
     equivalent: the last raise (after the runs) is never reached, as for StudyFileError(None, ...)
   "uvmms/study/spec.py:read_study: -raise StudyFileError(source, rd.problems) => +raise StudyFileError(source, )": >-
     equivalent: the last raise (after the runs) is never reached, as for StudyFileError(None, ...)
+  # the summary's record, windows and peaks moved to uvmms/summary_record.py (the same code): the verdicts, keyed there
+  "uvmms/summary_record.py:Record.__init__: -self.data = d.reshape(1, -1) if d.ndim == 1 else d => +self.data = d.reshape(1, -2) if d.ndim == 1 else d": >-
+    equivalent: numpy takes any negative size in reshape as the one inferred dimension (measured: np.zeros(6).reshape(1, -2).shape == (1, 6))
+  "uvmms/summary_record.py:Record.joint_reference: -if not arm_spec.control.task_space and arm_spec.joint_reference is not None: => +if not arm_spec.control.task_space or arm_spec.joint_reference is not None:": >-
+    equivalent: only a task arm has control.task_space, and the reader never gives a task arm a joint_reference (joint and hold arms have one), so 'and' and 'or' agree for every arm a scenario can hold
+  "uvmms/summary_record.py:Record.mask: -return (self.t >= a - 1e-12) & (self.t <= b + 1e-12) => +return (self.t > a - 1e-12) & (self.t <= b + 1e-12)": >-
+    equivalent: the comparison has a 1e-12 s slack, so > and >= (< and <=) differ only for a sample exactly 1e-12 s from the edge, which no recorded grid (steps of 1e-6 s or more) holds
+  "uvmms/summary_record.py:Record.mask: -return (self.t >= a - 1e-12) & (self.t <= b + 1e-12) => +return (self.t >= a - 1e-12) & (self.t < b + 1e-12)": >-
+    equivalent: the comparison has a 1e-12 s slack, so > and >= (< and <=) differ only for a sample exactly 1e-12 s from the edge, which no recorded grid (steps of 1e-6 s or more) holds
+  "uvmms/summary_record.py:_arm_label: -parts.append(f\"{j} ({who})\" if j != \"task\" else f\"task ({who})\") => +parts.append(f\"{j} ({who})\" if (j != \"task\") or True else f\"task ({who})\")": >-
+    equivalent: for j == 'task' both branches give the same text, 'task (<arms>)'
+  "uvmms/summary_record.py:_arm_label: -parts.append(f\"{j} ({who})\" if j != \"task\" else f\"task ({who})\") => +parts.append(f\"{j} ({who})\" if j != \"XXtaskXX\" else f\"task ({who})\")": >-
+    equivalent: for j == 'task' both branches give the same text, 'task (<arms>)'
+  "uvmms/summary_record.py:_arm_label: -parts.append(f\"{j} ({who})\" if j != \"task\" else f\"task ({who})\") => +parts.append(f\"{j} ({who})\" if j != \"TASK\" else f\"task ({who})\")": >-
+    equivalent: for j == 'task' both branches give the same text, 'task (<arms>)'
+  "uvmms/summary_record.py:_controlled_dofs: -return [d for d, on in zip(VEHICLE_DOFS, np.asarray(vc.dof_mask, bool)) if on] => +return [d for d, on in zip(VEHICLE_DOFS, np.asarray(vc.dof_mask, None)) if on]": >-
+    equivalent: dof_mask is already a bool array (VehicleControlSpec from the reader); asarray without a dtype keeps its truth values
+  "uvmms/summary_record.py:_controlled_dofs: -return [d for d, on in zip(VEHICLE_DOFS, np.asarray(vc.dof_mask, bool)) if on] => +return [d for d, on in zip(VEHICLE_DOFS, np.asarray(vc.dof_mask, )) if on]": >-
+    equivalent: dof_mask is already a bool array (VehicleControlSpec from the reader); asarray without a dtype keeps its truth values
+  "uvmms/summary_record.py:active_windows: -if not t1 > t0: => +if not t1 >= t0:": >-
+    equivalent: with t1 == t0 the edges are {t0} and the loop over consecutive edges runs zero times: [] either way
+  "uvmms/summary_record.py:active_windows: -edges = sorted({t0, t1, *(float(b) for b in ref.breakpoints() if t0 < b < t1)}) => +edges = sorted({t0, t1, *(float(b) for b in ref.breakpoints() if t0 <= b < t1)})": >-
+    equivalent: t0 and t1 are in the set of edges already; a breakpoint equal to either adds nothing
+  "uvmms/summary_record.py:active_windows: -edges = sorted({t0, t1, *(float(b) for b in ref.breakpoints() if t0 < b < t1)}) => +edges = sorted({t0, t1, *(float(b) for b in ref.breakpoints() if t0 < b <= t1)})": >-
+    equivalent: t0 and t1 are in the set of edges already; a breakpoint equal to either adds nothing
+  "uvmms/summary_record.py:active_windows: -ts = np.linspace(a, b, _PROBES + 2)[1:-1] => +ts = np.linspace(a, b, )[1:-1]": >-
+    equivalent: the probes are a resolution; between breakpoints every reference type (sine, cosine, ramp, wrapped ramp, constant, sequences and tables of them) is analytic on the piece, so one that varies varies at any 60-odd interior probes and has a non-zero rate there
+  "uvmms/summary_record.py:active_windows: -ts = np.linspace(a, b, _PROBES + 2)[1:-1] => +ts = np.linspace(a, b, _PROBES - 2)[1:-1]": >-
+    equivalent: the probes are a resolution; between breakpoints every reference type (sine, cosine, ramp, wrapped ramp, constant, sequences and tables of them) is analytic on the piece, so one that varies varies at any 60-odd interior probes and has a non-zero rate there
+  "uvmms/summary_record.py:active_windows: -ts = np.linspace(a, b, _PROBES + 2)[1:-1] => +ts = np.linspace(a, b, _PROBES + 3)[1:-1]": >-
+    equivalent: the probes are a resolution; between breakpoints every reference type (sine, cosine, ramp, wrapped ramp, constant, sequences and tables of them) is analytic on the piece, so one that varies varies at any 60-odd interior probes and has a non-zero rate there
+  "uvmms/summary_record.py:active_windows: -ts = np.linspace(a, b, _PROBES + 2)[1:-1] => +ts = np.linspace(a, b, _PROBES + 2)[2:-1]": >-
+    equivalent: the probes are a resolution; between breakpoints every reference type (sine, cosine, ramp, wrapped ramp, constant, sequences and tables of them) is analytic on the piece, so one that varies varies at any 60-odd interior probes and has a non-zero rate there
+  "uvmms/summary_record.py:active_windows: -ts = np.linspace(a, b, _PROBES + 2)[1:-1] => +ts = np.linspace(a, b, _PROBES + 2)[1:-2]": >-
+    equivalent: the probes are a resolution; between breakpoints every reference type (sine, cosine, ramp, wrapped ramp, constant, sequences and tables of them) is analytic on the piece, so one that varies varies at any 60-odd interior probes and has a non-zero rate there
+  "uvmms/summary_record.py:active_windows: -if np.ptp(vals) > 0.0 or np.any(rates != 0.0): => +if np.ptp(vals) > 0.0 and np.any(rates != 0.0):": >-
+    equivalent: within a piece each reference type varies exactly where its rate is non-zero (the rate is the value's derivative; test_references.py checks it numerically), so the value test and the rate test agree and either alone decides
+  "uvmms/summary_record.py:active_windows: -if np.ptp(vals) > 0.0 or np.any(rates != 0.0): => +if np.ptp(vals) > 1.0 or np.any(rates != 0.0):": >-
+    equivalent: within a piece each reference type varies exactly where its rate is non-zero (the rate is the value's derivative; test_references.py checks it numerically), so the value test and the rate test agree and either alone decides
+  "uvmms/summary_record.py:active_windows: -if np.ptp(vals) > 0.0 or np.any(rates != 0.0): => +if np.ptp(vals) > 0.0 or np.any(None):": >-
+    equivalent: within a piece each reference type varies exactly where its rate is non-zero (the rate is the value's derivative; test_references.py checks it numerically), so the value test and the rate test agree and either alone decides
+  "uvmms/summary_record.py:active_windows: -if out and abs(out[-1][1] - a) <= 1e-12: => +if out and abs(out[-1][1] - a) < 1e-12:": >-
+    equivalent: adjacent pieces share the very same edge value (one float from the sorted edge list), so the difference is exactly 0
+  "uvmms/summary_record.py:arm_motion_windows: -moving = sorted({who for s, e, who in spans if s <= mid <= e}) => +moving = sorted({who for s, e, who in spans if s < mid <= e})": >-
+    equivalent: mid is the midpoint of two consecutive distinct edges and every span's ends are edges, so mid never equals a span's start or end
+  "uvmms/summary_record.py:arm_motion_windows: -moving = sorted({who for s, e, who in spans if s <= mid <= e}) => +moving = sorted({who for s, e, who in spans if s <= mid < e})": >-
+    equivalent: mid is the midpoint of two consecutive distinct edges and every span's ends are edges, so mid never equals a span's start or end
+  "uvmms/summary_record.py:arm_motion_windows: -if out and out[-1][\"moving\"] == moving and abs(out[-1][\"end\"] - a) <= 1e-12: => +if out and out[-1][\"moving\"] != moving and abs(out[-1][\"end\"] - a) <= 1e-12:": >-
+    killed by test_summary_sections.py::test_adjacent_arm_windows_with_different_joints_stay_apart (written after this run: two touching windows of different joints stay apart)
+  "uvmms/summary_record.py:arm_motion_windows: -if out and out[-1][\"moving\"] == moving and abs(out[-1][\"end\"] - a) <= 1e-12: => +if out and out[-1][\"moving\"] == moving and abs(None) <= 1e-12:": >-
+    equivalent (the merge is never reached): two consecutive elementary windows have the same moving set only where one (arm, joint) span ends and another span of the same (arm, joint) begins, and active_windows has already merged those into one span
+  "uvmms/summary_record.py:arm_motion_windows: -if out and out[-1][\"moving\"] == moving and abs(out[-1][\"end\"] - a) <= 1e-12: => +if out and out[-1][\"moving\"] == moving and abs(out[-1][\"end\"] + a) <= 1e-12:": >-
+    equivalent (the merge is never reached): two consecutive elementary windows have the same moving set only where one (arm, joint) span ends and another span of the same (arm, joint) begins, and active_windows has already merged those into one span
+  "uvmms/summary_record.py:arm_motion_windows: -if out and out[-1][\"moving\"] == moving and abs(out[-1][\"end\"] - a) <= 1e-12: => +if out and out[-1][\"moving\"] == moving and abs(out[+1][\"end\"] - a) <= 1e-12:": >-
+    equivalent (the merge is never reached): two consecutive elementary windows have the same moving set only where one (arm, joint) span ends and another span of the same (arm, joint) begins, and active_windows has already merged those into one span
+  "uvmms/summary_record.py:arm_motion_windows: -if out and out[-1][\"moving\"] == moving and abs(out[-1][\"end\"] - a) <= 1e-12: => +if out and out[-1][\"moving\"] == moving and abs(out[-2][\"end\"] - a) <= 1e-12:": >-
+    equivalent (the merge is never reached): two consecutive elementary windows have the same moving set only where one (arm, joint) span ends and another span of the same (arm, joint) begins, and active_windows has already merged those into one span
+  "uvmms/summary_record.py:arm_motion_windows: -if out and out[-1][\"moving\"] == moving and abs(out[-1][\"end\"] - a) <= 1e-12: => +if out and out[-1][\"moving\"] == moving and abs(out[-1][\"XXendXX\"] - a) <= 1e-12:": >-
+    equivalent (the merge is never reached): two consecutive elementary windows have the same moving set only where one (arm, joint) span ends and another span of the same (arm, joint) begins, and active_windows has already merged those into one span
+  "uvmms/summary_record.py:arm_motion_windows: -if out and out[-1][\"moving\"] == moving and abs(out[-1][\"end\"] - a) <= 1e-12: => +if out and out[-1][\"moving\"] == moving and abs(out[-1][\"END\"] - a) <= 1e-12:": >-
+    equivalent (the merge is never reached): two consecutive elementary windows have the same moving set only where one (arm, joint) span ends and another span of the same (arm, joint) begins, and active_windows has already merged those into one span
+  "uvmms/summary_record.py:arm_motion_windows: -if out and out[-1][\"moving\"] == moving and abs(out[-1][\"end\"] - a) <= 1e-12: => +if out and out[-1][\"moving\"] == moving and abs(out[-1][\"end\"] - a) < 1e-12:": >-
+    equivalent (the merge is never reached): two consecutive elementary windows have the same moving set only where one (arm, joint) span ends and another span of the same (arm, joint) begins, and active_windows has already merged those into one span
+  "uvmms/summary_record.py:arm_motion_windows: -if out and out[-1][\"moving\"] == moving and abs(out[-1][\"end\"] - a) <= 1e-12: => +if out and out[-1][\"moving\"] == moving and abs(out[-1][\"end\"] - a) <= 1.000000000001:": >-
+    equivalent (the merge is never reached): two consecutive elementary windows have the same moving set only where one (arm, joint) span ends and another span of the same (arm, joint) begins, and active_windows has already merged those into one span
+  "uvmms/summary_record.py:arm_motion_windows: -out[-1][\"end\"] = b => +out[-1][\"end\"] = None": >-
+    equivalent (the merge is never reached): two consecutive elementary windows have the same moving set only where one (arm, joint) span ends and another span of the same (arm, joint) begins, and active_windows has already merged those into one span
+  "uvmms/summary_record.py:arm_motion_windows: -out[-1][\"end\"] = b => +out[+1][\"end\"] = b": >-
+    equivalent (the merge is never reached): two consecutive elementary windows have the same moving set only where one (arm, joint) span ends and another span of the same (arm, joint) begins, and active_windows has already merged those into one span
+  "uvmms/summary_record.py:arm_motion_windows: -out[-1][\"end\"] = b => +out[-2][\"end\"] = b": >-
+    equivalent (the merge is never reached): two consecutive elementary windows have the same moving set only where one (arm, joint) span ends and another span of the same (arm, joint) begins, and active_windows has already merged those into one span
+  "uvmms/summary_record.py:arm_motion_windows: -out[-1][\"end\"] = b => +out[-1][\"XXendXX\"] = b": >-
+    equivalent (the merge is never reached): two consecutive elementary windows have the same moving set only where one (arm, joint) span ends and another span of the same (arm, joint) begins, and active_windows has already merged those into one span
+  "uvmms/summary_record.py:arm_motion_windows: -out[-1][\"end\"] = b => +out[-1][\"END\"] = b": >-
+    equivalent (the merge is never reached): two consecutive elementary windows have the same moving set only where one (arm, joint) span ends and another span of the same (arm, joint) begins, and active_windows has already merged those into one span
+  "uvmms/summary_record.py:output_peaks: -return float(v[i]), float(rec.t[i]), int(len(v)), \"rows\", None => +return float(v[i]), float(rec.t[i]), int(len(v)), \"XXrowsXX\", None": >-
+    equivalent: the kind is only compared with 'control' (basis()); any other string reads as recorded rows
+  "uvmms/summary_record.py:output_peaks: -return float(v[i]), float(rec.t[i]), int(len(v)), \"rows\", None => +return float(v[i]), float(rec.t[i]), int(len(v)), \"ROWS\", None": >-
+    equivalent: the kind is only compared with 'control' (basis()); any other string reads as recorded rows
+  "uvmms/summary_record.py:wrap: -w = np.mod(np.asarray(a, float) + math.pi, 2.0 * math.pi) => +w = np.mod(np.asarray(a, float) - math.pi, 2.0 * math.pi)": >-
+    equivalent: (a - pi) mod 2 pi = (a + pi) mod 2 pi; the results differ by rounding only (test_summary_sections.py::test_wrap_maps_onto_minus_pi_exclusive_to_pi_inclusive, to 1e-15 rad)
+  "uvmms/summary_record.py:wrap: -w = np.mod(np.asarray(a, float) + math.pi, 2.0 * math.pi) => +w = np.mod(np.asarray(a, None) + math.pi, 2.0 * math.pi)": >-
+    equivalent: an integer array plus pi is a float array, so the conversion happens one step later with the same values
+  "uvmms/summary_record.py:wrap: -w = np.mod(np.asarray(a, float) + math.pi, 2.0 * math.pi) => +w = np.mod(np.asarray(a, ) + math.pi, 2.0 * math.pi)": >-
+    equivalent: an integer array plus pi is a float array, so the conversion happens one step later with the same values
