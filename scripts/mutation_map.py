@@ -9,6 +9,9 @@ says which tests guard which module. From them:
     python scripts/mutation_map.py --narrow GROUP [GROUP ...]
                                               # rewrite [tool.mutmut] in place for a round over
                                               # those groups only (undo: git checkout pyproject.toml)
+    python scripts/mutation_map.py --uncovered COMMIT
+                                              # the package modules changed since COMMIT that no
+                                              # mutation group mutates (what a round has not reached)
 
 ``[tool.mutmut]``'s ``only_mutate`` and ``pytest_add_cli_args_test_selection`` must be the
 groups' modules and tests, in group order, without repeats (``--check`` says what differs).
@@ -131,11 +134,34 @@ def narrow(names: list[str], pyproject: Path = PYPROJECT) -> None:
     pyproject.write_text(s)
 
 
+PACKAGES = ("orchestrator", "fmus", "uvmms", "uvmms_physics", "uvmms_control", "uvmms_cosim", "uvmms_environment",
+            "uvmms_sensors", "uvmms_bridge")
+
+
+def uncovered(since: str, pyproject: Path = PYPROJECT) -> list[str]:
+    """The package modules (not ``__init__.py``) added or changed since the commit ``since``
+    that no mutation group lists, in path order."""
+    import subprocess
+
+    out = subprocess.run(["git", "diff", "--name-only", "--diff-filter=AMR", f"{since}..HEAD", "--", "*.py"],
+                         cwd=ROOT, capture_output=True, text=True)
+    if out.returncode != 0:
+        raise SystemExit(f"git diff {since}..HEAD failed: {out.stderr.strip()}")
+    covered = set(mutmut_lists(groups(pyproject))[0])
+    return sorted(f for f in out.stdout.split() if f.split("/")[0] in PACKAGES and not f.endswith("__init__.py")
+                  and f not in covered and (ROOT / f).exists())
+
+
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     ap.add_argument("--check", action="store_true")
     ap.add_argument("--narrow", nargs="+", metavar="GROUP")
+    ap.add_argument("--uncovered", metavar="COMMIT")
     a = ap.parse_args(argv)
+    if a.uncovered:
+        for f in uncovered(a.uncovered):
+            print(f)
+        return 0
     if a.narrow:
         narrow(a.narrow)
         return 0

@@ -40,3 +40,18 @@ def test_a_stale_map_or_list_is_reported(tmp_path):
     cfg = tomllib.loads(py.read_text())["tool"]["mutmut"]
     assert cfg["only_mutate"] == ["uvmms_physics/thrusters.py"]
     assert cfg["pytest_add_cli_args_test_selection"][0] == "tests/test_thruster_maps.py"
+
+
+def test_uncovered_lists_changed_modules_no_group_mutates():
+    """Since the last session's base: every listed module exists, is a package module no group
+    lists, and a module a group mutates that changed since then (current.py) is not listed."""
+    import subprocess
+
+    if subprocess.run(["git", "cat-file", "-e", "a0cd479^{commit}"], cwd=ROOT, capture_output=True).returncode:
+        import pytest
+        pytest.skip("a0cd479 is not in this clone's history")
+    out = mm.uncovered("a0cd479")
+    covered = set(mm.mutmut_lists(mm.groups())[0])
+    assert out and out == sorted(out) and not covered & set(out)
+    assert all((ROOT / f).is_file() and f.split("/")[0] in mm.PACKAGES for f in out)
+    assert "uvmms_physics/current.py" not in out and "uvmms_sensors/config.py" in out
