@@ -54,4 +54,4 @@ def test_uncovered_lists_changed_modules_no_group_mutates():
     covered = set(mm.mutmut_lists(mm.groups())[0])
     assert out and out == sorted(out) and not covered & set(out)
     assert all((ROOT / f).is_file() and f.split("/")[0] in mm.PACKAGES for f in out)
-    assert "uvmms_physics/current.py" not in out and "uvmms_sensors/config.py" in out
+    assert "uvmms_physics/current.py" not in out  # changed since, and mutated by its group
