@@ -161,3 +161,78 @@ def test_a_flow_built_in_code_has_no_file_form():
     spec = {"water_depth": 20.0, "parts": [{"type": "power_law", "velocity": [0.7, 0.0]}]}
     assert make_flow(spec).to_dict()["parts"][0]["velocity"] == [0.7, 0.0]
     assert isinstance(FlowSample(np.zeros(1), np.zeros((1, 3)), np.zeros((1, 3)), np.zeros((1, 3, 3))), FlowSample)
+
+
+# -- spectra and the irregular sea ---------------------------------------------------------------
+def test_pierson_moskowitz_is_zero_at_and_below_zero_frequency_without_warnings():
+    w = np.array([-1.0, 0.0, 1e-80, 0.5, 1.0, 3.0])
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        s = W.pierson_moskowitz(w, 2.0, 8.0)
+    wp = 2 * math.pi / 8.0
+    want = [0.0, 0.0, 0.0] + [5 / 16 * 4.0 * wp ** 4 * x ** -5 * math.exp(-1.25 * (x / wp) ** -4) for x in w[3:]]
+    assert np.allclose(s, want, rtol=1e-14, atol=0)
+
+
+@pytest.mark.parametrize("kind, gamma", [("pierson_moskowitz", 1.0), ("jonswap", 2.0)])
+def test_spectrum_variance_is_the_integral_over_any_range(kind, gamma):
+    """Against scipy's adaptive quadrature of the spectrum itself: inside the peak's range, ending
+    in the tail (between 10 and 11 omega_p and beyond), starting in the tail, the whole axis
+    (Hs^2 / 16), and an empty range."""
+    from scipy.integrate import quad
+
+    hs, tp = 2.0, 8.0
+    wp = 2 * math.pi / tp
+    S = (lambda x: float(W.jonswap(np.array([x]), hs, tp, gamma)[0])) if kind == "jonswap" else \
+        (lambda x: float(W.pierson_moskowitz(np.array([x]), hs, tp)[0]))
+    for lo, hi in ((0.5 * wp, 5 * wp), (0.5 * wp, 10.0), (0.5 * wp, 10.5 * wp), (0.3 * wp, 20 * wp), (12 * wp, 30 * wp)):
+        ref = quad(S, lo, hi, epsabs=1e-15, epsrel=1e-12, limit=400, points=[wp] if lo < wp < hi else None)[0]
+        # 1e-8: the library's fixed Gauss-Legendre pieces integrate JONSWAP's peak, where sigma
+        # jumps (a kink in the second derivative), to about 2e-9 of the adaptive reference
+        assert W.spectrum_variance(kind, hs, tp, gamma, lo, hi) == pytest.approx(ref, rel=1e-8), (lo, hi)
+    assert W.spectrum_variance(kind, hs, tp, gamma, 0.0, math.inf) == pytest.approx(hs * hs / 16, rel=1e-10)
+    assert W.spectrum_variance(kind, hs, tp, gamma, 3.0, 3.0) == 0.0
+
+
+@pytest.mark.parametrize("kind", ["jonswap", "pierson_moskowitz"])
+def test_irregular_sea_one_component_per_bin_with_the_spectrum_amplitude(kind):
+    """N components over [0.5, 5] omega_p (or the given range): one frequency at a random place in
+    each of N equal bins, amplitude sqrt(2 S(omega_i) d omega), phases uniform in [0, 2 pi), the
+    dispersion relation's k, long-crested along ``direction``; the defaults are the signature's."""
+    hs, tp, N = 2.0, 8.0, 60
+    wp = 2 * math.pi / tp
+    sea = W.irregular_components(kind, hs, tp, gamma=2.0, direction=0.4, components=N, seed=5, h=30.0, g=9.7)
+    lo, dw = 0.5 * wp, 4.5 * wp / N
+    pos = (sea.omega - lo) / dw - np.arange(N)
+    assert np.all((pos >= 0) & (pos < 1)) and np.std(pos) > 0.1  # in its own bin, independently placed
+    S = W.jonswap(sea.omega, hs, tp, 2.0) if kind == "jonswap" else W.pierson_moskowitz(sea.omega, hs, tp)
+    assert np.allclose(sea.amplitude, np.sqrt(2 * S * dw), rtol=1e-14, atol=0)
+    assert np.all((sea.phase >= 0) & (sea.phase < 2 * math.pi)) and np.ptp(sea.phase) > 5.0
+    assert np.array_equal(sea.direction, np.full(N, 0.4)) and np.array_equal(sea.k, W.wavenumber(sea.omega, 30.0, 9.7))
+    cut = W.irregular_components(kind, hs, tp, components=N, frequency_range=(0.4, 0.9), seed=5)
+    assert np.all((cut.omega >= 0.4) & (cut.omega < 0.9))
+    default = W.irregular_components(kind, hs, tp)
+    explicit = W.irregular_components(kind, hs, tp, gamma=3.3, direction=0.0, spreading=None, components=200,
+                                      frequency_range=None, seed=0, h=math.inf, g=9.81)
+    assert all(np.array_equal(getattr(default, n), getattr(explicit, n))
+               for n in ("amplitude", "omega", "k", "direction", "phase"))
+    assert np.array_equal(default.k, default.omega ** 2 / 9.81)  # deep water
+
+
+def test_flow_sampling_grid_starts_at_t0():
+    """The sample index of t is (t - t0) / h on the grid from t0; a time off it is refused by name."""
+    from uvmms_environment.flow import BodyFlowSampler
+
+    flow = make_flow({"water_depth": 20.0, "parts": [{"type": "power_law", "velocity": [0.7, 0.0]}]})
+    fs = FlowSampler(flow, 2.0, 0.1)
+    t = 2.0
+    for k in range(1, 31):
+        t += 0.1  # accumulated rounding, as a host's clock adds steps
+        assert fs.index(t) == k
+    with pytest.raises(ValueError, match=r"^flow sampled at t = 2\.35, not on its grid t0 \+ k\*0\.1$"):
+        fs.index(2.35)
+    with pytest.raises(ValueError, match=r"not on its grid"):
+        fs.index(2.3 + 1e-6)
+    b = BodyFlowSampler(flow, 2.0, 0.1)
+    v, _ = b(2.3, np.array([[0.0, 0.0, 10.0]]))
+    assert np.allclose(v[0, 0], 0.7 * 0.5 ** (1 / 7), rtol=1e-15)

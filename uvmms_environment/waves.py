@@ -87,7 +87,8 @@ def pierson_moskowitz(omega, hs: float, tp: float) -> np.ndarray:
     wp = 2.0 * math.pi / tp
     with np.errstate(divide="ignore", over="ignore", invalid="ignore"):
         s = 5.0 / 16.0 * hs * hs * wp ** 4 * w ** -5.0 * np.exp(-1.25 * (w / wp) ** -4.0)
-    return np.where(w > 0, s, 0.0)
+    # omega below about 1e-61 rad/s: w^-5 overflows to inf times exp(...) = 0, nan; S's limit there is 0
+    return np.where((w > 0) & np.isfinite(s), s, 0.0)
 
 
 def _jonswap_shape(omega, tp: float, gamma: float) -> np.ndarray:
