@@ -154,7 +154,7 @@ rules:
       invariant to its scale (tested: test_indices_do_not_depend_on_the_metrics_units); only the
       centring matters for the estimator's spread
   # --- issue 31, round 9: the sensor models (uvmms_sensors): rules
-  - change: 'np\.asarray\((x|r|w|b0), float\).* => .*np\.asarray\(\1, (None|)\)'
+  - change: 'np\.asarray\((x|r|w|b0|Q), float\).* => .*np\.asarray\(\1, (None|)\)'
     modules: "uvmms_sensors/*"
     verdict: >-
       equivalent: the true values, normals, biases and mount offsets reach these conversions as

@@ -82,6 +82,7 @@ def test_axis_error_problems_name_each_field_and_the_allowed_values():
         ("d.scale_factor", "expected a finite number > -1 (a fraction: 500 ppm = 5e-4), got inf"),
         ("d.bias_model", "unknown value 'markov'; expected one of ['none', 'random_walk', 'gauss_markov']"),
     ]
+    assert AxisErrors(bias_model="gauss_markov", bias_instability=1e-3, correlation_time=0.5).problems("d") == []
     assert AxisErrors(bias_model="gauss_markov", correlation_time=0.0).problems("d") == [
         ("d.correlation_time", "a Gauss-Markov bias needs a finite correlation_time > 0 (s), got 0.0")]
 
@@ -168,7 +169,8 @@ def test_every_model_stepped_equals_vectorised_with_a_drifting_bias(kind):
         assert np.array_equal(whole, steps)
     assert s.n_samples == len(x)
     off, _ = SampledSensor("s", model, timing, noise_on=False).measure(x)
-    assert not np.allclose(whole, off, rtol=0, atol=1e-9)
+    noisy = [i for i, name in enumerate(model.outputs or range(whole.shape[1])) if name not in ("altitude", "valid")]
+    assert np.all(np.any(np.abs(whole - off)[:, noisy] > 1e-9, axis=0))  # every measured value gets its noise
     if kind in ("usbl", "gnss"):
         assert np.array_equal(off, np.hstack([x, np.ones((len(x), 1))]))
     elif kind == "dvl":
@@ -402,6 +404,19 @@ def test_link_motion_and_joint_wrenches_need_their_inputs():
     assert np.all(np.isfinite(dvl.truth(links_m)[:, :4]))  # a DVL on a link needs no accelerations
     usbl = Usbl(Mount("alpha.link2", np.zeros(3), np.eye(3), body=2), ENV)
     assert np.array_equal(usbl.truth(links_m)[0], no_acc["p"][0, 2])  # at the link's origin
+    from uvmms_physics.dynamics import inverse_dynamics
+
+    moving = Motion(**{**full, "nu": np.array([[0.1, -0.2, 0.05, 0.4, 0.1, -0.2]]),
+                       "qd": np.full((1, model.nq), 0.3), "qdd": np.full((1, model.nq), -0.5)})
+    v_f, a_f = np.array([0.5, -0.3, 0.1]), np.array([0.05, 0.02, -0.01])
+    got = kin.joint_wrenches(model, data, moving, None, v_f, a_f)[0]
+    Q = spatial.rot_to_quat(moving.R[0])
+    want = inverse_dynamics(model, up.create_data(model), moving.p[0], Q, moving.nu[0], moving.q[0], moving.qd[0],
+                            moving.nu_dot[0], moving.qdd[0], None, v_f, a_f).f
+    still = kin.joint_wrenches(model, data, moving)[0]
+    only_v = kin.joint_wrenches(model, data, moving, None, v_f, None)[0]
+    assert np.allclose(got, want, rtol=1e-12, atol=1e-12)  # the wrench eq. 30 gives in that fluid
+    assert np.abs(got - still).max() > 1e-3 and np.abs(got - only_v).max() > 1e-6  # velocity and acceleration act
     msg = r"^a joint's force/torque sensor needs the joints' q, qd, qdd and the vehicle's nu_dot$"
     for drop in ("q", "qd", "qdd", "nu_dot"):
         with pytest.raises(ValueError, match=msg):
