@@ -123,16 +123,35 @@ def _cells(line: str) -> list[str]:
 
 
 NOT_RUN = "Not run (the run was stopped before them; not survivors): "
+STALE = "Rows of earlier runs dropped, their function no longer in that module (moved or removed; run the module again): "
 
 
-def _kept(old_section: str, modules: set[str]) -> tuple[list[dict], list[str], list[str]]:
+def _defined(module: str, function: str) -> bool:
+    """``function`` (``f`` or ``Class.method``) is still defined in the module's source."""
+    path = ROOT / module
+    if not path.is_file():
+        return False
+    src = path.read_text()
+    *cls, name = function.split(".")
+    return (re.search(rf"^\s*(async )?def {re.escape(name)}\(", src, re.M) is not None
+            and all(re.search(rf"^\s*class {re.escape(c)}\b", src, re.M) for c in cls))
+
+
+def _kept(old_section: str, modules: set[str]) -> tuple[list[dict], list[str], list[str], dict[str, int]]:
     """The survivors, count rows and not-run counts already in the docs for modules this run
     did not mutate: runs over different module groups (the master, the validators, ...) each
-    update their own rows and keep the others' (whose verdicts are looked up again)."""
-    rows, totals, unrun = [], [], []
+    update their own rows and keep the others' (whose verdicts are looked up again). A row
+    whose function is no longer in its module (code moved to another module) is dropped and
+    counted per module (the counts of earlier reports carried on)."""
+    rows, totals, unrun, stale = [], [], [], {}
     for line in old_section.splitlines():
         if line.startswith(NOT_RUN):
             unrun += [e for e in line[len(NOT_RUN):].rstrip(".").split(", ") if e.rsplit(" ", 1)[0] not in modules]
+        if line.startswith(STALE):
+            for e in line[len(STALE):].rstrip(".").split(", "):
+                m, n = e.rsplit(" ", 1)
+                if m not in modules:
+                    stale[m] = stale.get(m, 0) + int(n)
         if not line.startswith("| "):
             continue
         cells = _cells(line)
@@ -140,10 +159,12 @@ def _kept(old_section: str, modules: set[str]) -> tuple[list[dict], list[str], l
             continue
         if len(cells) == 4:
             totals.append(line)
+        elif not _defined(cells[0], cells[1]):
+            stale[cells[0]] = stale.get(cells[0], 0) + 1
         else:
             rows.append({"module": cells[0], "function": cells[1], "status": cells[2],
                          "change": cells[3].strip("`"), "name": "(an earlier run)"})
-    return rows, totals, unrun
+    return rows, totals, unrun, stale
 
 
 def report(rows: list[dict], rules, mutants, tallies: dict[str, dict[str, int]] | None = None,
@@ -152,7 +173,7 @@ def report(rows: list[dict], rules, mutants, tallies: dict[str, dict[str, int]] 
     # a module this run did not mutate (no results in mutants/, e.g. only_mutate narrowed
     # for the run, then restored) keeps its rows from the docs
     modules = {m for m, c in tallies.items() if c} | {s["module"] for s in rows}
-    kept_rows, kept_totals, kept_unrun = _kept(old_section, modules)
+    kept_rows, kept_totals, kept_unrun, stale = _kept(old_section, modules)
     missing, body = [], []
     for s in sorted(kept_rows + rows, key=lambda r: (r["module"], r["function"])):
         v = verdict_of(s, rules, mutants)
@@ -168,6 +189,7 @@ def report(rows: list[dict], rules, mutants, tallies: dict[str, dict[str, int]] 
     n = len(body)
     lines = [BEGIN, "", "| module | mutants | killed | not killed |", "|---|---|---|---|", *totals, "",
              *([f"{NOT_RUN}{', '.join(unrun)}.", ""] if unrun else []),
+             *([f"{STALE}{', '.join(f'{m} {n}' for m, n in sorted(stale.items()))}.", ""] if stale else []),
              f"{n} mutants not killed, each with its verdict.", "",
              "| module | function | status | change | verdict |", "|---|---|---|---|---|", *body, "", END]
     return "\n".join(lines), missing

@@ -55,3 +55,26 @@ def test_uncovered_lists_changed_modules_no_group_mutates():
     assert out and out == sorted(out) and not covered & set(out)
     assert all((ROOT / f).is_file() and f.split("/")[0] in mm.PACKAGES for f in out)
     assert "uvmms_physics/current.py" not in out  # changed since, and mutated by its group
+
+
+def test_report_keeps_other_modules_rows_and_drops_rows_of_moved_functions():
+    """scripts/mutation_report.py's merge of an earlier report: rows of modules this run did not
+    mutate are kept with their verdicts looked up again; a row whose function has left its module
+    is dropped and counted, and the count is carried by later reports."""
+    spec = importlib.util.spec_from_file_location("mutation_report", ROOT / "scripts" / "mutation_report.py")
+    mr = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(mr)
+    old = "\n".join([
+        "| uvmms/summary.py | 10 | 8 | 2 |",
+        "| uvmms/summary.py | summarize | survived | `-a => +b` | x |",
+        "| uvmms/summary.py | Record.mask | survived | `-a => +c` | x |",  # Record moved to summary_record.py
+        "| uvmms_physics/current.py | make_current | survived | `-a => +d` | x |",
+        mr.STALE + "fmus/common/slave.py 3.",
+    ])
+    text, missing = mr.report([], [(mr.re.compile("."), "*", "equivalent: test")], {},
+                              {"uvmms_physics/current.py": {"killed": 5}}, old)
+    assert "| uvmms/summary.py | summarize | survived | `-a => +b` | equivalent: test |" in text
+    assert "Record.mask" not in text and "make_current" not in text  # moved; and current.py ran again
+    assert mr.STALE + "fmus/common/slave.py 3, uvmms/summary.py 1." in text and missing == []
+    again, _ = mr.report([], [(mr.re.compile("."), "*", "v")], {}, {"fmus/common/slave.py": {"killed": 1}}, text)
+    assert mr.STALE + "uvmms/summary.py 1." in again  # a module run again loses its count
