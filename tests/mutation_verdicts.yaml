@@ -174,7 +174,7 @@ rules:
     modules: "uvmms_sensors/models.py"
     verdict: >-
       equivalent: einsum's subscript letters are labels only; "NIJ,BJ->NBI" is the same contraction
-  - change: 'np\.errstate\(divide="ignore"\) => \+with np\.errstate\(divide=None\)'
+  - change: 'np\.errstate\(divide="ignore"\): => \+with np\.errstate\(divide=None\):'
     modules: "uvmms_sensors/models.py"
     verdict: >-
       equivalent: the guarded division is by np.maximum(down, 1e-9), never zero; no
@@ -195,6 +195,11 @@ rules:
     modules: "uvmms_sensors/models.py"
     verdict: >-
       equivalent: the point's position has 3 columns; the slice 2:4 ends at 3, the same column
+  - change: '^-self\.fresh = False.* => \+self\.fresh = None'
+    modules: "uvmms_sensors/sampling.py"
+    verdict: >-
+      equivalent: a sampled sensor's fresh flag is only truth-tested (navigation's
+      "if s.fresh and s.valid > 0"), where None and False are the same
   # --- issue 31, round 9: the flow field (uvmms_environment waves, profiles, flow): rules
   - change: 'np\.asarray\((d|omega|times|points), dtype=float\).* => .*np\.asarray\(\1, (dtype=None|)\)'
     modules: "uvmms_environment/*"
@@ -1737,6 +1742,13 @@ mutants:
     equivalent: the last raise (after the runs) is never reached, as for StudyFileError(None, ...)
   "uvmms/study/spec.py:read_study: -raise StudyFileError(source, rd.problems) => +raise StudyFileError(source, )": >-
     equivalent: the last raise (after the runs) is never reached, as for StudyFileError(None, ...)
+  # --- issue 31, round 9: the sensor models, single mutants
+  "uvmms_sensors/models.py:_wrap: -return (a + np.pi) % (2 * np.pi) - np.pi => +return (a - np.pi) % (2 * np.pi) - np.pi": >-
+    equivalent: a - pi and a + pi differ by 2 pi, which the modulo by 2 pi removes; the wrapped headings are the same (to rounding, 1e-16 rad)
+  "uvmms_sensors/noise.py:bias_sequence: -if w.shape[0] > 1: => +if w.shape[0] >= 1:": >-
+    equivalent: with one sample the filtered slice w[:-1] is empty, and lfilter of an empty input writes nothing into out[1:], which is empty too
+  "uvmms_sensors/kinematics.py:link_motion: -zq = np.zeros(nq) => +zq = None": >-
+    equivalent: zq is passed only without accelerations (nu_dot None), where forward_kinematics takes an omitted qdd as zeros (its documented default) and computes no accelerations
   # the summary's record, windows and peaks moved to uvmms/summary_record.py (the same code): the verdicts, keyed there
   "uvmms/summary_record.py:Record.__init__: -self.data = d.reshape(1, -1) if d.ndim == 1 else d => +self.data = d.reshape(1, -2) if d.ndim == 1 else d": >-
     equivalent: numpy takes any negative size in reshape as the one inferred dimension (measured: np.zeros(6).reshape(1, -2).shape == (1, 6))
