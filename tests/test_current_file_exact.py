@@ -91,6 +91,9 @@ def test_the_valid_edges_and_defaults():
     assert make_current({**GM, "mean": [0.4, 0, 0], "max": 0.4}).v_max.tolist() == [0.4] * 3
     assert make_current({**GM, "mean": [-0.4, 0, 0], "min": -0.4}).v_min.tolist() == [-0.4] * 3
     assert make_current({**GM, "std": 0}).std.tolist() == [0.0] * 3
+    on_max = make_current({**GM, "initial": [0.4, 0, 0], "max": 0.4})  # an initial velocity on either bound is inside
+    on_min = make_current({**GM, "initial": [0, 0, -0.2], "min": [-1, -1, -0.2]})
+    assert on_max.initial.tolist() == [0.4, 0, 0] and on_min.initial.tolist() == [0, 0, -0.2]
     assert make_current({**GM, "seed": 2 ** 31 - 1}).seed == 2 ** 31 - 1 and make_current({**GM, "seed": 0}).seed == 0
     one = make_current({"type": "table", "times": [1.0], "velocity": [[0.1, 0.2, 0.3]]})
     assert one.times.tolist() == [1.0] and one.velocities.shape == (1, 3)
