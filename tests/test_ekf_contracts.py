@@ -233,3 +233,34 @@ def test_filter_model_from_the_imu_datasheet_numbers():
     f = ek.Eskf(m, [0, 0, 0], [2.0, 0.0, 0.0, 0.0], [0, 0, 0])
     assert np.array_equal(f.Q, [1.0, 0.0, 0.0, 0.0]) and np.array_equal(f.P, np.diag(want ** 2))
     assert np.array_equal(f.b_a, np.zeros(3)) and np.array_equal(f.b_g, np.zeros(3))
+
+
+def test_an_undelayed_update_uses_the_present_state_and_the_rate():
+    """Without ``delay`` the measurement is compared with the latest state; a measurement of the
+    angular rate (h = w) corrects the gyro bias by the innovation it sees."""
+    f = _filter(history=2, v0=(1.0, 0.0, 0.0), rpy0=(0.0, 0.0, 0.0))
+    acc = np.array([0.0, 0.0, -G])
+    f.predict(np.array([0.1, 0.0, 0.0]), acc, 0.1)
+    f.predict(np.array([0.1, 0.0, 0.0]), acc, 0.1)
+    p_now = f.p.copy()
+    H = np.zeros((3, 15))
+    H[:, 0:3] = np.eye(3)
+    f.update(p_now, _pos, np.eye(3) * 1e-6, H=H)
+    assert np.allclose(f.p, p_now, rtol=0, atol=1e-12)  # it was right now
+    w_before, bg_before = f.w.copy(), f.b_g.copy()
+    f.update(w_before + np.array([0.0, 0.0, 0.01]), lambda p, v, Q, w: w, np.eye(3) * 1e-14)
+    assert f.b_g[2] < bg_before[2] - 5e-3 and f.w[2] > w_before[2] + 5e-3  # the rate rose: the bias fell
+
+
+def test_many_corrections_in_a_row_keep_a_unit_quaternion():
+    """Updates without a prediction between them (several sensors at one tick): the attitude stays
+    a unit quaternion to rounding."""
+    f = _filter()
+
+    def yaw(p, v, Q, w):
+        R = spatial.quat_to_rot(Q)
+        return np.array([math.atan2(R[1, 0], R[0, 0])])
+
+    for i in range(80):
+        f.update(np.array([0.7 + 0.01 * math.sin(i)]), yaw, np.array([[1e-2]]), angle=(0,))
+    assert abs(np.linalg.norm(f.Q) - 1.0) < 1e-14
