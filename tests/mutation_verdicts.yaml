@@ -200,6 +200,16 @@ rules:
     verdict: >-
       equivalent: a sampled sensor's fresh flag is only truth-tested (navigation's
       "if s.fresh and s.valid > 0"), where None and False are the same
+  - change: 'np\.asarray\((y|hfun\(.*\)), float\) => .*np\.asarray\(\1, (None|)\)'
+    modules: "uvmms_sensors/ekf.py"
+    verdict: >-
+      equivalent: the measurements and their predictions are float arrays already (a sensor's
+      outputs, the measurement functions' numpy results); the innovation is float arithmetic
+  - change: '^-e\[i\] = \(e\[i\] \+ math\.pi\) % \(2 \* math\.pi\) - math\.pi => \+e\[i\] = \(e\[i\] - math\.pi\) % \(2 \* math\.pi\) - math\.pi$'
+    modules: "uvmms_sensors/ekf.py"
+    verdict: >-
+      equivalent: e - pi and e + pi differ by 2 pi, which the modulo by 2 pi removes; the wrapped
+      innovation is the same (to rounding)
   # --- issue 31, round 9: the flow field (uvmms_environment waves, profiles, flow): rules
   - change: 'np\.asarray\((d|omega|times|points), dtype=float\).* => .*np\.asarray\(\1, (dtype=None|)\)'
     modules: "uvmms_environment/*"
