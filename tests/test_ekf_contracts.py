@@ -264,3 +264,28 @@ def test_many_corrections_in_a_row_keep_a_unit_quaternion():
     for i in range(80):
         f.update(np.array([0.7 + 0.01 * math.sin(i)]), yaw, np.array([[1e-2]]), angle=(0,))
     assert abs(np.linalg.norm(f.Q) - 1.0) < 1e-14
+
+
+def test_the_default_history_keeps_one_past_tick_and_nominal_defaults_to_now():
+    f = _filter(v0=(1.0, 0.0, 0.0), rpy0=(0.0, 0.0, 0.0))
+    acc = np.array([0.0, 0.0, -G])
+    ps = [f.p.copy()]
+    for _ in range(3):
+        f.predict(np.zeros(3), acc, 0.1)
+        ps.append(f.p.copy())
+    assert np.array_equal(f.nominal()[0], ps[-1]) and np.array_equal(f.nominal(1)[0], ps[-2])
+    assert np.array_equal(f.nominal(5)[0], ps[-2])  # further back than kept: the oldest kept
+
+
+def test_the_jacobian_is_taken_at_the_present_state():
+    """After the attitude has moved: the Jacobian of a lever-arm point p + R r is [I, 0, -R [r]x, 0, 0]
+    at the present R (R_true = R exp([dtheta]x))."""
+    f = _filter(history=3)
+    for _ in range(3):
+        f.predict(np.array([0.3, -0.2, 0.4]), np.array([0.0, 0.0, -G]), 0.5)
+    r = np.array([0.5, -0.3, 0.2])
+    H = f.jacobian(lambda p, v, Q, w: p + spatial.quat_to_rot(Q) @ r)
+    want = np.zeros((3, 15))
+    want[:, 0:3] = np.eye(3)
+    want[:, 6:9] = -f.R() @ spatial.skew(r)
+    assert np.allclose(H, want, rtol=0, atol=1e-8)
