@@ -210,6 +210,27 @@ rules:
     verdict: >-
       equivalent: e - pi and e + pi differ by 2 pi, which the modulo by 2 pi removes; the wrapped
       innovation is the same (to rounding)
+  - change: 'np\.(array|asarray)\((p0|v0_world|Q0|initial_std), float\).* => .*np\.(array|asarray)\(\2, (None|)\)'
+    modules: "uvmms_sensors/ekf.py"
+    verdict: >-
+      equivalent: the filter's start values and standard deviations are float arrays from the
+      navigation (the initial state plus its draws); even integers would only be rebound by float
+      arithmetic (self.p = self.p + ..., never updated in place), and Q0 is divided by its norm
+  - change: 'cols\.append\(\(np\.asarray\(hfun\(\*xp\[:3\], xp\[4\]\), (float|None|)\) - np\.asarray\(hfun\(\*xm\[:3\], xm\[4\]\), (float|None|)\)\)'
+    modules: "uvmms_sensors/ekf.py"
+    verdict: >-
+      equivalent: the measurement functions return float arrays; the difference is float either way
+  - change: '^-return np\.array\(\[1\.0, 0\.5 \* phi\[0\], 0\.5 \* phi\[1\], 0\.5 \* phi\[2\]\]\) / math\.sqrt\(1 \+ 0\.25 \* a \* a\) => '
+    modules: "uvmms_sensors/ekf.py"
+    verdict: >-
+      equivalent: the branch is taken for |phi| < 1e-12, where 0.25 a^2 < 2.5e-25 is far below half an
+      ulp of 1 (1.1e-16): 1 + 0.25 a^2, 1 - 0.25 a^2 and 1 + 1.25 a^2 are all exactly 1.0 in float64,
+      so the normalisation is a division or multiplication by exactly 1
+  - change: '^-if a < 1e-12: => \+if a <= 1e-12:$'
+    modules: "uvmms_sensors/ekf.py"
+    verdict: >-
+      equivalent: at |phi| = 1e-12 exactly both branches give the same quaternion to rounding (the
+      series' next term, a^2/48, is 2e-26)
   # --- issue 31, round 9: the flow field (uvmms_environment waves, profiles, flow): rules
   - change: 'np\.asarray\((d|omega|times|points), dtype=float\).* => .*np\.asarray\(\1, (dtype=None|)\)'
     modules: "uvmms_environment/*"
@@ -1759,6 +1780,9 @@ mutants:
     equivalent: with one sample the filtered slice w[:-1] is empty, and lfilter of an empty input writes nothing into out[1:], which is empty too
   "uvmms_sensors/kinematics.py:link_motion: -zq = np.zeros(nq) => +zq = None": >-
     equivalent: zq is passed only without accelerations (nu_dot None), where forward_kinematics takes an omitted qdd as zeros (its documented default) and computes no accelerations
+  # --- issue 31, round 9: the estimator, single mutants
+  "uvmms_sensors/ekf.py:Eskf._perturbed: -return (p + dx[SL_DP], v + dx[SL_DV], _quat_mul(Q, _quat_exp(dx[SL_DTH])), b_g + dx[SL_BG], => +return (p + dx[SL_DP], v + dx[SL_DV], _quat_mul(Q, _quat_exp(dx[SL_DTH])), b_g - dx[SL_BG],": >-
+    equivalent: the perturbed gyro bias (the tuple's fourth entry) is not passed to the measurement function (hfun(p, v, Q, w) takes entries 0-2 and 4); the bias enters the Jacobian through w = w_m - b_g, which is right
   # the summary's record, windows and peaks moved to uvmms/summary_record.py (the same code): the verdicts, keyed there
   "uvmms/summary_record.py:Record.__init__: -self.data = d.reshape(1, -1) if d.ndim == 1 else d => +self.data = d.reshape(1, -2) if d.ndim == 1 else d": >-
     equivalent: numpy takes any negative size in reshape as the one inferred dimension (measured: np.zeros(6).reshape(1, -2).shape == (1, 6))
