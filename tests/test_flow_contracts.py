@@ -91,6 +91,8 @@ def test_elevation_series_is_the_sum_of_cosines_in_every_chunk():
     want = np.array([np.sum(sea.amplitude * np.cos(sea.k * (xy[0] * np.cos(sea.direction) + xy[1] * np.sin(sea.direction))
                                                    - sea.omega * tt + sea.phase)) for tt in t])
     for chunk in (5, 23, 4096):
+        stale = np.full(len(t), np.nan)  # freed just before: np.empty's block then holds nan, not an old record
+        del stale
         assert np.allclose(W.elevation_series(sea, xy, t, chunk=chunk), want, rtol=0, atol=1e-12)
     assert np.allclose(W.elevation_series(sea, xy, t), want, rtol=0, atol=1e-12)
     eta = [W.wave_kinematics(sea, np.array([[xy[0], xy[1], 3.0]]), tt, surface=0.0, h=50.0, stretching="none")[0][0]
@@ -121,7 +123,7 @@ class _Quantiles:
         return self.u
 
 
-@pytest.mark.parametrize("n", [0.0, 2.0, 6.0])
+@pytest.mark.parametrize("n", [0.0, 1.0, 2.0, 6.0])
 def test_spreading_directions_invert_the_cos_n_cdf(n):
     """D(theta) ~ cos^n(theta - beta) on |theta - beta| < pi/2: the sample at uniform u is the
     theta with F(theta) = u, F the integral of D (by quadrature here), to 1e-5 rad."""
@@ -236,3 +238,86 @@ def test_flow_sampling_grid_starts_at_t0():
     b = BodyFlowSampler(flow, 2.0, 0.1)
     v, _ = b(2.3, np.array([[0.0, 0.0, 10.0]]))
     assert np.allclose(v[0, 0], 0.7 * 0.5 ** (1 / 7), rtol=1e-15)
+
+
+# -- waves held above the surface and below the seabed ---------------------------------------------
+def _regular(h, stretching):
+    return make_flow({"water_depth": h, "surface": 1.0, "stretching": stretching,
+                      "parts": [{"type": "regular_wave", "height": 1.2, "period": 6.0, "direction": 0.3}]})
+
+
+@pytest.mark.parametrize("h, stretching", [(12.0, "none"), (12.0, "wheeler"), ("deep", "wheeler")])
+def test_above_the_surface_the_field_is_held_at_the_surface(h, stretching):
+    """A point in the air (0.5 m above the wave's crest, and 3 m above): velocity, local
+    acceleration and horizontal gradient are the linear field's at the still-water level
+    (stretching's zeta' = 0), with no vertical gradient."""
+    flow, ref = _regular(h, stretching), _regular(h, "none")
+    t = 1.1
+    for x in (0.0, 2.5, 7.0):
+        eta = flow.kinematics(np.array([[x, 1.0, 1.0]]), t).eta[0]
+        for above in (0.5, 3.0):
+            s = flow.kinematics(np.array([[x, 1.0, 1.0 - max(eta, 0.0) - above]]), t)
+            r = ref.kinematics(np.array([[x, 1.0, 1.0]]), t)  # the still-water level, not stretched
+            assert np.allclose(s.v, r.v, rtol=0, atol=1e-14) and np.allclose(s.dv_dt, r.dv_dt, rtol=0, atol=1e-14)
+            assert np.allclose(s.J[:, :, :2], r.J[:, :, :2], rtol=0, atol=1e-14) and np.all(s.J[:, :, 2] == 0)
+
+
+def test_below_the_seabed_the_field_is_held_at_the_seabed():
+    flow = _regular(12.0, "none")
+    for x, t in ((0.0, 0.3), (3.0, 2.2)):
+        s = flow.kinematics(np.array([[x, 0.0, 1.0 + 12.0 + 2.0]]), t)
+        r = flow.kinematics(np.array([[x, 0.0, 1.0 + 12.0]]), t)
+        assert np.allclose(s.v, r.v, rtol=0, atol=1e-14) and abs(r.v[0, 2]) < 1e-15  # no flow through the seabed
+        assert np.allclose(s.J[:, :, :2], r.J[:, :, :2], rtol=0, atol=1e-14) and np.all(s.J[:, :, 2] == 0)
+
+
+def test_deep_water_wheeler_is_the_linear_field_at_the_stretched_depth():
+    """Deep water: v(x, y, z, t) = v_lin(x, y, z', t) with zeta' = zeta - eta(x, y, t); the
+    library's chain rule (local acceleration and gradient) against central differences of that
+    composition (1e-7: the differences' truncation and rounding with a 1e-5 step)."""
+    flow, lin = _regular("deep", "wheeler"), _regular("deep", "none")
+
+    def v(p, t):
+        eta = lin.kinematics(p[None, :], t).eta[0]
+        return lin.kinematics(np.array([[p[0], p[1], p[2] + eta]]), t).v[0]  # zeta' = zeta - eta: z' = z + eta
+
+    d = 1e-5
+    for p, t in ((np.array([1.0, 2.0, 2.5]), 0.7), (np.array([-3.0, 0.5, 4.0]), 2.9)):
+        s = flow.kinematics(p[None, :], t)
+        assert np.allclose(s.v[0], v(p, t), rtol=0, atol=1e-14)
+        assert np.allclose(s.dv_dt[0], (v(p, t + d) - v(p, t - d)) / (2 * d), rtol=0, atol=1e-7)
+        J = np.column_stack([(v(p + d * e, t) - v(p - d * e, t)) / (2 * d) for e in np.eye(3)])
+        assert np.allclose(s.J[0], J, rtol=0, atol=1e-7)
+
+
+# -- the samplers' contracts -------------------------------------------------------------------------
+def test_samplers_refuse_a_bad_step_and_a_negative_index():
+    flow = make_flow({"water_depth": 20.0, "parts": [{"type": "power_law", "velocity": [0.7, 0.0]}]})
+    for h in (0.0, -0.1, math.inf, math.nan):
+        with pytest.raises(ValueError, match=rf"^flow sampling step must be a positive number, got {h!r}$"):
+            FlowSampler(flow, 0.0, h)
+    with pytest.raises(ValueError, match=r"^flow sample index must be >= 0, got -1$"):
+        FlowSampler(flow, 0.0, 0.1).inputs(np.zeros((1, 3)), -1)
+
+
+def test_body_flow_sampler_hands_over_what_it_sampled_once():
+    """take(times) returns the times, elevations, velocities and accelerations the bodies were
+    given at those grid times, and forgets them (and all before): asking again is an error."""
+    from uvmms_environment.flow import BodyFlowSampler
+
+    flow = make_flow({"water_depth": 20.0, "parts": [
+        {"type": "regular_wave", "height": 1.0, "period": 5.0},
+        {"type": "profile", "depths": [0.0, 20.0], "velocity": [[0.5, 0.1], [0.0, 0.0]]}]})
+    b = BodyFlowSampler(flow, 0.0, 0.1)
+    pts = np.array([[0.0, 0.0, 3.0], [1.0, 0.0, 6.0]])
+    given = {k: b(0.1 * k, pts) for k in range(4)}
+    direct = {k: FlowSampler(flow, 0.0, 0.1).inputs(pts, k) for k in range(4)}
+    out = b.take(np.array([0.1, 0.2]))
+    assert set(out) == {"t", "eta", "v_f", "a_f"} and np.array_equal(out["t"], [0.1, 0.2])
+    for i, k in enumerate((1, 2)):
+        assert np.array_equal(out["v_f"][i], given[k][0]) and np.array_equal(out["a_f"][i], given[k][1])
+        assert np.array_equal(out["eta"][i], direct[k][2])
+    assert np.array_equal(b.take(np.array([0.3]))["v_f"][0], given[3][0])
+    for t in (0.2, 0.0):
+        with pytest.raises(KeyError):
+            b.take(np.array([t]))
