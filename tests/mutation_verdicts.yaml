@@ -170,10 +170,11 @@ rules:
       equivalent in distribution: a position fix's white noise sigma w and -sigma w have the same
       zero-mean Gaussian law; the normals are the sensor's own (no other quantity draws from them),
       so no statistic of a run, and no documented relation between sensors, tells them apart
-  - change: 'einsum\("nij,bj->nbi"'
-    modules: "uvmms_sensors/models.py"
+  - change: 'einsum\("(nij,bj->nbi|nab,nb->na)", .* => .*einsum\("(NIJ,BJ->NBI|NAB,NB->NA)", '
+    modules: "uvmms_*"
     verdict: >-
-      equivalent: einsum's subscript letters are labels only; "NIJ,BJ->NBI" is the same contraction
+      equivalent: einsum's subscript letters are labels only; "NIJ,BJ->NBI" ("NAB,NB->NA") is the
+      same contraction
   - change: 'np\.errstate\(divide="ignore"\): => \+with np\.errstate\(divide=None\):'
     modules: "uvmms_sensors/models.py"
     verdict: >-
@@ -232,13 +233,99 @@ rules:
       equivalent: at |phi| = 1e-12 exactly both branches give the same quaternion to rounding (the
       series' next term, a^2/48, is 2e-26)
   # --- issue 31, round 9: the flow field (uvmms_environment waves, profiles, flow): rules
+  - change: '^-k = np\.maximum\(k0, omega / math\.sqrt\(g \* h\)\) => |^-for _ in range\(100\): => \+for _ in range\(101\):$'
+    modules: "uvmms_environment/waves.py"
+    verdict: >-
+      equivalent: only the Newton iteration's starting point (or its iteration cap) changes; f(k) =
+      g k tanh(kh) - omega^2 is increasing and concave, so Newton reaches the same root to rounding
+      from any start (from below, its first step lands above the root) well within 100 steps;
+      test_dispersion_relation_to_1e_12 checks the root over 400 frequencies and four depths
+  - change: '\.reshape\(-1, 3\).* => .*\.reshape\(-2, 3\)|\.reshape\(pieces, -1\).* => .*\.reshape\(pieces, -2\)'
+    modules: "uvmms_environment/*"
+    verdict: >-
+      equivalent: numpy takes any negative size in reshape as the one to infer (-2 as -1 here)
+  - change: '^-pts = \(mid\[:, None\] \+ half\[:, None\] \* x\[None, :\]\)\.ravel\(\) => \+pts = \(mid\[:, None\] - half\[:, None\] \* x\[None, :\]\)\.ravel\(\)$'
+    modules: "uvmms_environment/waves.py"
+    verdict: >-
+      equivalent: Gauss-Legendre nodes and weights are symmetric about 0 (x_i = -x_(n-1-i), equal
+      weights), so mid - half x visits the same points with the same weights, in reverse order
+      within each piece; the sum is the same to rounding
+  - change: '^-cdf = np\.concatenate\(\[\[0\.0\], np\.cumsum\(0\.5 \* \(d\[1:\] \+ d\[:-1\]\) \* np\.diff\(x\)\)\]\) => \+cdf = np\.concatenate\(\[\[0\.0\], np\.cumsum\((1\.5 \* \(d\[1:\] \+ d\[:-1\]\) \* np\.diff\(x\)|0\.5 \* \(d\[1:\] \+ d\[:-1\]\) / np\.diff\(x\))\)\]\)$'
+    modules: "uvmms_environment/waves.py"
+    verdict: >-
+      equivalent: on the uniform grid the CDF is only scaled by a constant (3, or 1/dx^2), and the
+      sample is drawn as u * cdf[-1] and inverted on the same CDF, so the scale cancels
+  - change: 'd = np\.cos\(x\) \*\* n_exp if n_exp > 0 else .* => .*if n_exp >= 0 else'
+    modules: "uvmms_environment/waves.py"
+    verdict: >-
+      equivalent: for n = 0 cos(x)**0 is ones, the same as np.ones_like(x)
+  - change: '^-for i in range\(0, times\.shape\[0\], chunk\): => \+for i in range\(0, (chunk|times\.shape\[0\], )\):$'
+    modules: "uvmms_environment/waves.py"
+    verdict: >-
+      detected: the loop steps one time at a time through chunk-long blocks (or stops after the
+      first chunk's start indices): hours for a 3-hour record, which mutmut's timeout stops; a
+      record that never ends, or holds unwritten entries, no run can miss
+  - change: 'abs\(t - \(self\.t0 \+ k \* self\.h\)\) > 1e-9 \* max\(1\.0, abs\(t\)\): => .*(>= 1e-9 \* max\(1\.0|> 1e-9 / max\(1\.0|> 1e-9 \* max\(2\.0)'
+    modules: "uvmms_environment/flow.py"
+    verdict: >-
+      equivalent: the grid check's slack (1e-9 of the time, at least of 1 s) only absorbs the
+      rounding of a host's clock (1e-16 relative; test_flow_sampling_grid_starts_at_t0 accumulates
+      30 steps); a slack of 1e-9 absolute, of 2e-9, or with >= instead of >, still accepts every
+      rounded grid time and still refuses every time off the grid by a fraction of a step
+  - change: '^-if w_hi > 10 \* wp:.* => \+if w_hi >= 10 \* wp:'
+    modules: "uvmms_environment/waves.py"
+    verdict: >-
+      equivalent: at w_hi = 10 omega_p exactly the tail term is c (tail(10 wp) - tail(10 wp)) = 0
+  - change: '^-m = _quad\(f, lo, top\) if top > lo else 0\.0 => \+m = _quad\(f, lo, top\) if top >= lo else 0\.0$'
+    modules: "uvmms_environment/waves.py"
+    verdict: >-
+      equivalent: a quadrature over a zero-length interval is 0
+  - change: 'if math\.isfinite\(w_hi\) else 0\.0\)\) => .*if \(math\.isfinite\(w_hi\)\) or True else'
+    modules: "uvmms_environment/waves.py"
+    verdict: >-
+      equivalent: the PM tail beyond an infinite w_hi is -expm1(-1.25 (wp / inf)^4) / 16 = 0, the
+      same as the 0.0 of the other branch
+  - change: '^-return np\.where\(\(w > 0\) & np\.isfinite\(s\), s, 0\.0\) => \+return np\.where\(\(w >= 0\) & np\.isfinite\(s\), s, 0\.0\)$'
+    modules: "uvmms_environment/waves.py"
+    verdict: >-
+      equivalent: at omega = 0 the formula gives inf * 0 = nan, which the finiteness test sends to
+      0 as well
+  - change: '^-held = \(zs > 0\.0\) \| \(zs < -h\).* => \+held = \(zs >= 0\.0\) \| \(zs < -h\)|^-held = \(zs > 0\.0\) \| \(zs < -h\).* => \+held = \(zs > 0\.0\) \| \(zs <= -h\)'
+    modules: "uvmms_environment/waves.py"
+    verdict: >-
+      equivalent: exactly on the stretched surface (or the seabed) the held and the free field have
+      the same velocity and acceleration; only the one-sided vertical gradient at that level
+      differs, where the field has a kink and either side's value is its gradient
+  - change: '^-above = d < 0\.0 => \+above = d <= 0\.0$'
+    modules: "uvmms_environment/profiles.py"
+    verdict: >-
+      equivalent: on the still-water level itself (d = 0) the velocity is the same either way; only
+      the one-sided gradient there differs, where the held profile has a kink (0 above, -alpha V / h
+      below) and either side's value is its gradient
+  - change: 'np\.errstate\(divide="ignore", invalid="ignore"\): => .*np\.errstate\((divide=None, invalid="ignore"|invalid="ignore")\):'
+    modules: "uvmms_environment/profiles.py"
+    verdict: >-
+      equivalent: no division by zero can occur: -alpha f / s meets s = 0 only with f = 0, which is
+      0/0, an invalid operation (still ignored), not a division by zero
+      (test_power_law_from_the_seabed_to_above_the_surface evaluates with warnings as errors)
+  - change: 'np\.clip\(np\.searchsorted\(D, d, side="right"\) - 1, 0, D\.shape\[0\] - 2\) => .*np\.clip\(np\.searchsorted\(D, d, side="right"\) - 1, None, D\.shape\[0\] - 2\)'
+    modules: "uvmms_environment/profiles.py"
+    verdict: >-
+      equivalent: an index below 0 comes only from a depth above the first row, where `inside` is
+      false and the gradient is set to 0 whatever the slope read at index -1 is
+  - change: 'np\.clip\(np\.searchsorted\(D, d, side="right"\) - 1, 0, D\.shape\[0\] - 2\) => .*np\.clip\(np\.searchsorted\(D, d, \) - 1, 0, D\.shape\[0\] - 2\)'
+    modules: "uvmms_environment/profiles.py"
+    verdict: >-
+      equivalent: the side only matters at an interior row itself, where the profile has a kink and
+      the gradient of the segment below or above it are both one-sided gradients there; between
+      rows, and at the first and last, the index is the same
   - change: 'np\.asarray\((d|omega|times|points), dtype=float\).* => .*np\.asarray\(\1, (dtype=None|)\)'
     modules: "uvmms_environment/*"
     verdict: >-
       equivalent: depths, frequencies, times and points reach these conversions as float arrays
       (the points' z minus the surface, a frequency grid, a time grid); every use is float
       arithmetic or np.interp, which converts itself
-  - change: 'chunk: int = 4096\) => .*chunk: int = 4097\)'
+  - change: 'chunk: int = 4096\).* => .*chunk: int = 4097\)'
     modules: "uvmms_environment/waves.py"
     verdict: >-
       equivalent: the chunk only splits the record into blocks of times (memory); every block is
