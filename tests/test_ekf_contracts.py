@@ -275,6 +275,10 @@ def test_the_default_history_keeps_one_past_tick_and_nominal_defaults_to_now():
         ps.append(f.p.copy())
     assert np.array_equal(f.nominal()[0], ps[-1]) and np.array_equal(f.nominal(1)[0], ps[-2])
     assert np.array_equal(f.nominal(5)[0], ps[-2])  # further back than kept: the oldest kept
+    g = _filter(history=0, v0=(1.0, 0.0, 0.0), rpy0=(0.0, 0.0, 0.0))  # no latency: only the present is kept
+    g.predict(np.zeros(3), acc, 0.1)
+    g.predict(np.zeros(3), acc, 0.1)
+    assert np.array_equal(g.nominal(1)[0], g.p) and len(g.history) == 1
 
 
 def test_the_jacobian_is_taken_at_the_present_state():
