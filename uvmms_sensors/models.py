@@ -10,6 +10,7 @@ the vehicle's (and the arms') true motion, N samples.
 """
 from __future__ import annotations
 
+import dataclasses
 import math
 from dataclasses import dataclass, field
 
@@ -36,6 +37,16 @@ class Motion:
     qdd: np.ndarray | None = None  # (N,nq) joint accelerations with the coming step's inputs (IMUs on links)
     links: dict | None = None  # kinematics.link_motion's arrays of every body (sensors on links), else None
     f_joint: np.ndarray | None = None  # (N,nb,6) wrench [n; f] on each body through its joint, body axes (eq. 30)
+
+    def take(self, idx) -> "Motion":
+        """The samples ``idx`` (an index array or slice over N) of every array given."""
+        def cut(a):
+            if a is None:
+                return None
+            if isinstance(a, dict):
+                return {k: cut(v) for k, v in a.items()}
+            return a[idx]
+        return Motion(**{f.name: cut(getattr(self, f.name)) for f in dataclasses.fields(self)})
 
     def at(self, body: int) -> "Motion":
         """The motion of body ``body`` (0: the vehicle, this one) as a vehicle's: its origin's
@@ -69,8 +80,15 @@ class Environment:
     seabed_depth: float | None = None  # m, flat seabed at z = seabed_depth (NED); None: none known
 
 
-def _bias0(err: AxisErrors, d: int) -> np.ndarray:
-    return np.full(d, float(err.bias))
+def _bias0(err: AxisErrors, d: int, rng=None) -> np.ndarray:
+    """The bias at the first sample (d,): the turn-on ``bias``, and for a Gauss-Markov bias a
+    draw of its stationary spread (std ``bias_instability``) from ``rng`` (the sensor's
+    stream; None: noise off): the process is stationary from the start, as a powered sensor's
+    bias is, and as the estimator's initial bias covariance assumes."""
+    b = np.full(d, float(err.bias))
+    if rng is not None and err.bias_model == "gauss_markov":
+        b = b + err.bias_instability * rng.standard_normal(d)
+    return b
 
 
 # --------------------------------------------------------------------------------------------
@@ -88,8 +106,8 @@ class Imu:
     units: tuple = ("rad/s",) * 3 + ("m/s2",) * 3
     n_normals: int = 12
 
-    def initial_state(self):
-        return {"b_gyro": _bias0(self.gyro, 3), "b_accel": _bias0(self.accel, 3)}
+    def initial_state(self, rng=None):
+        return {"b_gyro": _bias0(self.gyro, 3, rng), "b_accel": _bias0(self.accel, 3, rng)}
 
     def truth(self, m: Motion) -> np.ndarray:
         m = m.at(self.mount.body)
@@ -117,8 +135,8 @@ class Depth:
     units: tuple = ("N/m2", "m")
     n_normals: int = 2
 
-    def initial_state(self):
-        return {"b": _bias0(self.pressure, 1)}
+    def initial_state(self, rng=None):
+        return {"b": _bias0(self.pressure, 1, rng)}
 
     def truth(self, m: Motion) -> np.ndarray:
         m = m.at(self.mount.body)
@@ -147,8 +165,8 @@ class Compass:
     units: tuple = ("rad",)
     n_normals: int = 2
 
-    def initial_state(self):
-        return {"b": _bias0(self.heading, 1)}
+    def initial_state(self, rng=None):
+        return {"b": _bias0(self.heading, 1, rng)}
 
     def truth(self, m: Motion) -> np.ndarray:
         m = m.at(self.mount.body)
@@ -187,15 +205,15 @@ class Dvl:
         az = np.radians(45.0 + 90.0 * np.arange(4))
         return np.column_stack([np.sin(a) * np.cos(az), np.sin(a) * np.sin(az), np.full(4, np.cos(a))])
 
-    def initial_state(self):
-        return {"b": _bias0(self.beam, 4)}
+    def initial_state(self, rng=None):
+        return {"b": _bias0(self.beam, 4, rng)}
 
     def truth(self, m: Motion) -> np.ndarray:
         """(N, 8): beam velocities (4) and, per beam, its slant range to the seabed (m; inf
         without a seabed, negative or inf when the beam does not reach it)."""
         m = m.at(self.mount.body)
         v_s = kin.to_sensor(self.mount.R_vs, kin.point_velocity(m.nu, self.mount.r))
-        vb = v_s @ self.beams.T
+        vb = kin.rows_times(v_s, self.beams.T)
         if self.env.seabed_depth is None:
             rng = np.full_like(vb, np.inf)
         else:
@@ -215,7 +233,8 @@ class Dvl:
             lo, hi = rng.min(axis=1) * cos_a, rng.max(axis=1) * cos_a  # (a beam that misses the seabed: -inf)
             valid = (lo >= self.min_altitude) & (hi <= self.max_altitude)
             alt = np.where(valid, lo, 0.0)
-        v = yb @ np.linalg.pinv(self.beams).T
+        # v = B^+ y per sample (summed row by row: the same bits whether N is 1 or a whole record)
+        v = kin.rows_times(yb, np.linalg.pinv(self.beams).T)
         v[~valid] = 0.0
         yb = np.where(valid[:, None], yb, 0.0)
         return np.hstack([v, alt[:, None], valid[:, None].astype(float), yb]), state
@@ -239,7 +258,7 @@ class Usbl:
     units: tuple = ("m", "m", "m", "1")
     n_normals: int = 3
 
-    def initial_state(self):
+    def initial_state(self, rng=None):
         return {}
 
     def truth(self, m: Motion) -> np.ndarray:
@@ -274,7 +293,7 @@ class Gnss:
     units: tuple = ("m", "m", "m", "1")
     n_normals: int = 3
 
-    def initial_state(self):
+    def initial_state(self, rng=None):
         return {}
 
     def truth(self, m: Motion) -> np.ndarray:
@@ -308,8 +327,8 @@ class Encoders:
     def n_normals(self):
         return 2 * (self.joints.stop - self.joints.start)
 
-    def initial_state(self):
-        return {"b": _bias0(self.q, self.joints.stop - self.joints.start)}
+    def initial_state(self, rng=None):
+        return {"b": _bias0(self.q, self.joints.stop - self.joints.start, rng)}
 
     def truth(self, m: Motion) -> np.ndarray:
         return m.q[:, self.joints]
@@ -336,8 +355,8 @@ class ForceTorque:
     units: tuple = ("N",) * 3 + ("N.m",) * 3
     n_normals: int = 12
 
-    def initial_state(self):
-        return {"b_f": _bias0(self.force, 3), "b_n": _bias0(self.torque, 3)}
+    def initial_state(self, rng=None):
+        return {"b_f": _bias0(self.force, 3, rng), "b_n": _bias0(self.torque, 3, rng)}
 
     def truth(self, m: Motion) -> np.ndarray:
         if self.mount.body != 0:  # at joint l: what links l..L exert on link l-1 (minus eq. 30's f_l), O_l, link axes

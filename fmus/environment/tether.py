@@ -1,5 +1,6 @@
 """Tether FMU: a lumped-mass cable (``uvmms_environment.tether``) from a surface point to an
-attachment port of the vehicle, as ``uvmms_environment.attached.TetherRun``.
+attachment port of the vehicle (or a port C of the unit carrying a link, for a link frame),
+as ``uvmms_environment.attached.TetherRun``.
 
 Inputs: the port's pose (pA, QA) and twist vA (port axes), the flow velocity v_f (world)
 at the step start: they drive the step. With the scenario's flow field (build data
@@ -31,7 +32,7 @@ _PARAMS = (("length", "length", "m", "unstretched length L"), ("EA", "EA", "N", 
            ("Can", "Can", "1", "normal added-mass coefficient"),
            ("Cat", "Cat", "1", "tangential added-mass coefficient"),
            ("fluid_density", "fluid_density", "kg/m3", "fluid density"), ("gravity", "gravity", "m/s2", "gravity"),
-           ("substep", "substep", "s", "integration substep (0: half the stability limit)"))
+           ("substep", "substep", "s", "integration substep (0: the accuracy default, l0 / (2 sqrt(EA / mu)))"))
 
 
 def tether_table(d: dict) -> Table:
