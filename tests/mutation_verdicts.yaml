@@ -233,6 +233,16 @@ rules:
       equivalent: at |phi| = 1e-12 exactly both branches give the same quaternion to rounding (the
       series' next term, a^2/48, is 2e-26)
   # --- issue 31, round 9: the flow field (uvmms_environment waves, profiles, flow): rules
+  - change: 'np\.asarray\(times, float\)\.copy\(\).* => .*np\.asarray\(times, (None|)\)\.copy\(\)'
+    modules: "uvmms_environment/flow.py"
+    verdict: >-
+      equivalent: the times handed over are the record's grid times, float already
+  - change: '^-if np\.all\(np\.abs\(dk\) <= 1e-16 \* k\): => \+if np\.all\((None|np\.abs\(dk\) < 1e-16 \* k|np\.abs\(dk\) <= 1e-16 / k)\):$'
+    modules: "uvmms_environment/waves.py"
+    verdict: >-
+      equivalent: the early exit only saves iterations; at the root Newton's step is zero to
+      rounding, so iterating on to the cap of 100 (or stopping a step earlier or later) returns
+      the same k to rounding (test_dispersion_relation_to_1e_12)
   - change: '^-k = np\.maximum\(k0, omega / math\.sqrt\(g \* h\)\) => |^-for _ in range\(100\): => \+for _ in range\(101\):$'
     modules: "uvmms_environment/waves.py"
     verdict: >-

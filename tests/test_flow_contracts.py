@@ -314,6 +314,8 @@ def test_body_flow_sampler_hands_over_what_it_sampled_once():
     direct = {k: FlowSampler(flow, 0.0, 0.1).inputs(pts, k) for k in range(4)}
     out = b.take(np.array([0.1, 0.2]))
     assert set(out) == {"t", "eta", "v_f", "a_f"} and np.array_equal(out["t"], [0.1, 0.2])
+    with pytest.raises(KeyError):
+        b.take(np.array([0.2]))  # the last one taken is forgotten too
     for i, k in enumerate((1, 2)):
         assert np.array_equal(out["v_f"][i], given[k][0]) and np.array_equal(out["a_f"][i], given[k][1])
         assert np.array_equal(out["eta"][i], direct[k][2])
