@@ -20,6 +20,7 @@ import pytest
 import yaml
 
 from tests.conftest import ROOT
+from uvmms.summary_record import output_peaks
 from uvmms.summary import (Record, active_windows, arm_motion_windows, format_summary, summarize,
                            thruster_summary, vehicle_motion_start, wrap, _num)
 from uvmms_control import load_scenario
@@ -686,3 +687,45 @@ def test_adjacent_arm_windows_with_different_joints_stay_apart(scenarios):
             dataclasses.replace(sc5.arms[1], joint_reference=(late, still, still)))
     w = arm_motion_windows(dataclasses.replace(sc5, arms=arms), 0.0, 55.0)
     assert [(x["start"], x["end"], x["label"]) for x in w] == [(10.0, 20.0, "q1 (arm1)"), (20.0, 30.0, "q1 (arm2)")]
+
+
+# -- the controller outputs' peaks (output_peaks) ------------------------------------------------
+def _peaks_rec(t, cols):
+    return Record(["time", *cols], ["s"] + ["N"] * len(cols), np.column_stack([t, *cols.values()]))
+
+
+def test_peaks_from_the_rows_name_the_thruster_joint_time_and_basis(scenarios):
+    scenario = scenarios["6_5"]
+    t = np.linspace(0.0, 1.0, 11)
+    cols = {f"vehicle.u_{j}": 0.1 * j * np.sin(3 * t + j) for j in range(1, 9)}
+    cols["vehicle.u_6"] = np.where(np.arange(11) == 7, -9.0, 0.5)  # the largest magnitude, negative, at 0.7 s
+    cols["arm2.tau_3"] = np.where(np.arange(11) == 3, 4.0, -1.0)
+    thrust, torque = output_peaks(_peaks_rec(t, cols), scenario, None)
+    assert thrust == {"peak": 9.0, "thruster": 6, "time": t[7], "unit": "N", "n_thrusters": 8, "samples": 11,
+                      "basis": "recorded rows only (11)"}
+    assert torque == {"arm2.tau3": {"peak": 4.0, "time": t[3], "samples": 11, "basis": "recorded rows only (11)",
+                                    "at_limit_share": None, "unit": "N.m"}}
+
+
+def test_control_samples_take_precedence_over_the_rows(scenarios):
+    scenario = scenarios["6_5"]
+    t = np.linspace(0.0, 1.0, 11)
+    cols = {"vehicle.u_1": np.full(11, 2.0), "arm1.tau_1": np.full(11, 1.0)}
+    cp = {"vehicle.u_3": {"peak": 132.0, "time": 15.002, "samples": 500},
+          "arm1.tau_1": {"peak": 7.5, "time": 0.42, "samples": 500, "at_bound": 50}}
+    thrust, torque = output_peaks(_peaks_rec(t, cols), scenario, cp)
+    assert (thrust["peak"], thrust["thruster"], thrust["time"], thrust["basis"]) == (
+        132.0, 3, 15.002, "every control sample (500)")
+    assert torque["arm1.tau1"]["basis"] == "every control sample (500)" and torque["arm1.tau1"]["at_limit_share"] == 0.1
+
+
+def test_no_peaks_without_the_controller_or_the_rows(scenarios):
+    scenario = scenarios["6_5"]
+    t = np.linspace(0.0, 1.0, 11)
+    cols = {f"vehicle.u_{j}": np.full(11, 3.0) for j in range(1, 9)}
+    off = dataclasses.replace(scenarios, vehicle_controller=dataclasses.replace(scenario.vehicle_controller, enabled=False))
+    thrust, _ = output_peaks(_peaks_rec(t, cols), off, None)
+    assert thrust is None  # recorded thrusts of a vehicle without its controller are no controller's peaks
+    empty = Record(["time", "vehicle.u_1", "arm1.tau_1"], ["s", "N", "N.m"], np.zeros((0, 3)))
+    assert output_peaks(empty, scenario, None) == (None, {})
+    assert output_peaks(_peaks_rec(t, {"other": np.ones(11)}), scenario, None) == (None, {})
