@@ -723,7 +723,7 @@ def test_no_peaks_without_the_controller_or_the_rows(scenarios):
     scenario = scenarios["6_5"]
     t = np.linspace(0.0, 1.0, 11)
     cols = {f"vehicle.u_{j}": np.full(11, 3.0) for j in range(1, 9)}
-    off = dataclasses.replace(scenarios, vehicle_controller=dataclasses.replace(scenario.vehicle_controller, enabled=False))
+    off = dataclasses.replace(scenario, vehicle_controller=dataclasses.replace(scenario.vehicle_controller, enabled=False))
     thrust, _ = output_peaks(_peaks_rec(t, cols), off, None)
     assert thrust is None  # recorded thrusts of a vehicle without its controller are no controller's peaks
     empty = Record(["time", "vehicle.u_1", "arm1.tau_1"], ["s", "N", "N.m"], np.zeros((0, 3)))
