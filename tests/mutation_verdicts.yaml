@@ -1880,6 +1880,11 @@ mutants:
   # --- issue 31, round 9: the estimator, single mutants
   "uvmms_sensors/ekf.py:Eskf._perturbed: -return (p + dx[SL_DP], v + dx[SL_DV], _quat_mul(Q, _quat_exp(dx[SL_DTH])), b_g + dx[SL_BG], => +return (p + dx[SL_DP], v + dx[SL_DV], _quat_mul(Q, _quat_exp(dx[SL_DTH])), b_g - dx[SL_BG],": >-
     equivalent: the perturbed gyro bias (the tuple's fourth entry) is not passed to the measurement function (hfun(p, v, Q, w) takes entries 0-2 and 4); the bias enters the Jacobian through w = w_m - b_g, which is right
+  # --- issue 31, round 9: summary_record.py, single mutants
+  "uvmms/summary_record.py:peaks_of_outputs: -return None if r is None else (*r, \"rows\", None) => +return None if r is None else (*r, \"XXrowsXX\", None)": >-
+    equivalent: the basis tag is only compared with "control" (basis() names anything else "recorded rows only"), so any other string gives the same text
+  "uvmms/summary_record.py:peaks_of_outputs: -return None if r is None else (*r, \"rows\", None) => +return None if r is None else (*r, \"ROWS\", None)": >-
+    equivalent: the basis tag is only compared with "control" (basis() names anything else "recorded rows only"), so any other string gives the same text
   # the summary's record, windows and peaks moved to uvmms/summary_record.py (the same code): the verdicts, keyed there
   "uvmms/summary_record.py:Record.__init__: -self.data = d.reshape(1, -1) if d.ndim == 1 else d => +self.data = d.reshape(1, -2) if d.ndim == 1 else d": >-
     equivalent: numpy takes any negative size in reshape as the one inferred dimension (measured: np.zeros(6).reshape(1, -2).shape == (1, 6))
