@@ -232,6 +232,11 @@ rules:
     verdict: >-
       equivalent: at |phi| = 1e-12 exactly both branches give the same quaternion to rounding (the
       series' next term, a^2/48, is 2e-26)
+  - change: '^-if getattr\(self, "_h", None\) != h: => \+if getattr\((None, "_h"|self, "XX_hXX"|self, "_H"), None\) != h:$'
+    modules: "uvmms_sensors/ekf.py"
+    verdict: >-
+      equivalent: _constants caches F's constant blocks, Q_d and the decay for the last step size;
+      a cache that always misses computes the same constants again (a pure function of the model and h)
   # --- issue 31, round 9: the flow field (uvmms_environment waves, profiles, flow): rules
   - change: 'np\.asarray\(times, float\)\.copy\(\).* => .*np\.asarray\(times, (None|)\)\.copy\(\)'
     modules: "uvmms_environment/flow.py"
