@@ -30,10 +30,6 @@ def _filter(imu=None, p0=(1.0, 2.0, 3.0), rpy0=(0.2, -0.1, 0.7), v0=(0.3, -0.2, 
     return ek.Eskf(ek.ekf_model_for(imu), list(p0), spatial.quat_from_rpy(*rpy0), list(v0), **kw)
 
 
-def _quat(Q):
-    return Rotation.from_quat([Q[1], Q[2], Q[3], Q[0]])
-
-
 # -- propagation ------------------------------------------------------------------------------
 def test_constant_acceleration_is_integrated_exactly():
     """An ideal IMU reading the specific force f = R^T (a - g e_z) of a constant world
