@@ -1890,6 +1890,11 @@ mutants:
     equivalent: the basis tag is only compared with "control" (basis() names anything else "recorded rows only"), so any other string gives the same text
   "uvmms/summary_record.py:peaks_of_outputs: -return None if r is None else (*r, \"rows\", None) => +return None if r is None else (*r, \"ROWS\", None)": >-
     equivalent: the basis tag is only compared with "control" (basis() names anything else "recorded rows only"), so any other string gives the same text
+  # --- issue 31, round 9: scenario_spec.py, single mutants
+  "uvmms_control/scenario_spec.py:ArmControlSpec.static_torque: -return GravityFeedforward(model, self.index).torque(x0[SL_Q], x0[sl_q(0, sl.start, sl.stop)]) => +return GravityFeedforward(model, self.index).torque(x0[SL_Q], x0[sl_q(None, sl.start, sl.stop)])": >-
+    equivalent: sl_q's first argument (the joint count) is read only when no stop is given; with the arm's start and stop the slice is the same
+  "uvmms_control/scenario_spec.py:ArmControlSpec.static_torque: -return GravityFeedforward(model, self.index).torque(x0[SL_Q], x0[sl_q(0, sl.start, sl.stop)]) => +return GravityFeedforward(model, self.index).torque(x0[SL_Q], x0[sl_q(1, sl.start, sl.stop)])": >-
+    equivalent: sl_q's first argument (the joint count) is read only when no stop is given; with the arm's start and stop the slice is the same
   # the summary's record, windows and peaks moved to uvmms/summary_record.py (the same code): the verdicts, keyed there
   "uvmms/summary_record.py:Record.__init__: -self.data = d.reshape(1, -1) if d.ndim == 1 else d => +self.data = d.reshape(1, -2) if d.ndim == 1 else d": >-
     equivalent: numpy takes any negative size in reshape as the one inferred dimension (measured: np.zeros(6).reshape(1, -2).shape == (1, 6))

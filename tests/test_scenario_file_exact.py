@@ -628,6 +628,14 @@ def test_scenario_parts_build_what_they_describe():
     assert sc.breakpoints() == [("arms.arm2.reference.q1", 0.4), ("arms.arm4.reference.x", 0.6),
                                 ("current.times[0]", 0.5), ("current.times[1]", 1.5),
                                 ("payload.pickup_time", 0.2), ("payload.release_time", 1.2)]
+    d2 = dict(d, flow={"water_depth": 30.0, "parts": [
+        {"type": "regular_wave", "height": 0.2, "period": 5.0},
+        {"type": "uniform", "current": {"type": "table", "times": [0.3, 0.9], "velocity": [[0, 0, 0], [0.1, 0, 0]]}}]})
+    del d2["current"]
+    assert parse_scenario(d2, str(SCEN / "payload_pickup.yaml")).breakpoints() == [  # a flow's table currents too
+        ("arms.arm2.reference.q1", 0.4), ("arms.arm4.reference.x", 0.6),
+        ("flow.parts[1].current.times[0]", 0.3), ("flow.parts[1].current.times[1]", 0.9),
+        ("payload.pickup_time", 0.2), ("payload.release_time", 1.2)]
     s = sc.current_sampler()
     assert s.model is sc.current and (s.t0, s.h) == (sc.start_time, sc.step_size) == (0.0, 0.002)
     assert sc.current_sampler(0.004).h == 0.004
