@@ -153,6 +153,216 @@ rules:
       equivalent: the indices are ratios of variances and covariances of the centred metric,
       invariant to its scale (tested: test_indices_do_not_depend_on_the_metrics_units); only the
       centring matters for the estimator's spread
+  # --- issue 31, round 9: the sensor models (uvmms_sensors): rules
+  - change: 'np\.asarray\((x|r|w|b0|Q), float\).* => .*np\.asarray\(\1, (None|)\)'
+    modules: "uvmms_sensors/*"
+    verdict: >-
+      equivalent: the true values, normals, biases and mount offsets reach these conversions as
+      float arrays already (a model's truth, the generator's standard normals, the mount's r
+      made float by the sensor reader), and every use is float arithmetic
+  - change: '\.astype\(float\).* => .*\.astype\(None\)'
+    modules: "uvmms_sensors/*"
+    verdict: >-
+      equivalent: astype(None) is numpy's default dtype, float64, the same as astype(float)
+  - change: '^-y = x \+ \(self\.std\(.* => \+y = x - \(self\.std\('
+    modules: "uvmms_sensors/models.py"
+    verdict: >-
+      equivalent in distribution: a position fix's white noise sigma w and -sigma w have the same
+      zero-mean Gaussian law; the normals are the sensor's own (no other quantity draws from them),
+      so no statistic of a run, and no documented relation between sensors, tells them apart
+  - change: 'einsum\("(nij,bj->nbi|nab,nb->na)", .* => .*einsum\("(NIJ,BJ->NBI|NAB,NB->NA)", '
+    modules: "uvmms_*"
+    verdict: >-
+      equivalent: einsum's subscript letters are labels only; "NIJ,BJ->NBI" ("NAB,NB->NA") is the
+      same contraction
+  - change: 'np\.errstate\(divide="ignore"\): => \+with np\.errstate\(divide=None\):'
+    modules: "uvmms_sensors/models.py"
+    verdict: >-
+      equivalent: the guarded division is by np.maximum(down, 1e-9), never zero; no
+      divide-by-zero warning can arise either way (errstate(divide=None) leaves the setting as is)
+  - change: 'np\.where\(down > 1e-9, .* => .*np\.where\(down >= 1e-9, '
+    modules: "uvmms_sensors/models.py"
+    verdict: >-
+      equivalent: a beam whose world-down component is exactly 1e-9 (a beam 89.99999994 deg off
+      the vertical) reaches a seabed 1e9 times its depth below away either way: the range is far
+      beyond any max_altitude, and the sample is a dropout in both cases
+  - change: '-np\.inf\) => .*, \+np\.inf\)'
+    modules: "uvmms_sensors/models.py"
+    verdict: >-
+      equivalent: a beam that misses the seabed makes the sample a dropout through the lower
+      bound (-inf) or through the upper bound (+inf); the docstring allows either ("negative or
+      inf"), and the range itself is not an output
+  - change: '\[:, 2:3\] => .*\[:, 2:4\]'
+    modules: "uvmms_sensors/models.py"
+    verdict: >-
+      equivalent: the point's position has 3 columns; the slice 2:4 ends at 3, the same column
+  - change: '^-self\.fresh = False.* => \+self\.fresh = None'
+    modules: "uvmms_sensors/sampling.py"
+    verdict: >-
+      equivalent: a sampled sensor's fresh flag is only truth-tested (navigation's
+      "if s.fresh and s.valid > 0"), where None and False are the same
+  - change: 'np\.asarray\((y|hfun\(.*\)), float\) => .*np\.asarray\(\1, (None|)\)'
+    modules: "uvmms_sensors/ekf.py"
+    verdict: >-
+      equivalent: the measurements and their predictions are float arrays already (a sensor's
+      outputs, the measurement functions' numpy results); the innovation is float arithmetic
+  - change: '^-e\[i\] = \(e\[i\] \+ math\.pi\) % \(2 \* math\.pi\) - math\.pi => \+e\[i\] = \(e\[i\] - math\.pi\) % \(2 \* math\.pi\) - math\.pi$'
+    modules: "uvmms_sensors/ekf.py"
+    verdict: >-
+      equivalent: e - pi and e + pi differ by 2 pi, which the modulo by 2 pi removes; the wrapped
+      innovation is the same (to rounding)
+  - change: 'np\.(array|asarray)\((p0|v0_world|Q0|initial_std), float\).* => .*np\.(array|asarray)\(\2, (None|)\)'
+    modules: "uvmms_sensors/ekf.py"
+    verdict: >-
+      equivalent: the filter's start values and standard deviations are float arrays from the
+      navigation (the initial state plus its draws); even integers would only be rebound by float
+      arithmetic (self.p = self.p + ..., never updated in place), and Q0 is divided by its norm
+  - change: 'cols\.append\(\(np\.asarray\(hfun\(\*xp\[:3\], xp\[4\]\), (float|None|)\) - np\.asarray\(hfun\(\*xm\[:3\], xm\[4\]\), (float|None|)\)\)'
+    modules: "uvmms_sensors/ekf.py"
+    verdict: >-
+      equivalent: the measurement functions return float arrays; the difference is float either way
+  - change: '^-return np\.array\(\[1\.0, 0\.5 \* phi\[0\], 0\.5 \* phi\[1\], 0\.5 \* phi\[2\]\]\) / math\.sqrt\(1 \+ 0\.25 \* a \* a\) => '
+    modules: "uvmms_sensors/ekf.py"
+    verdict: >-
+      equivalent: the branch is taken for |phi| < 1e-12, where 0.25 a^2 < 2.5e-25 is far below half an
+      ulp of 1 (1.1e-16): 1 + 0.25 a^2, 1 - 0.25 a^2 and 1 + 1.25 a^2 are all exactly 1.0 in float64,
+      so the normalisation is a division or multiplication by exactly 1
+  - change: '^-if a < 1e-12: => \+if a <= 1e-12:$'
+    modules: "uvmms_sensors/ekf.py"
+    verdict: >-
+      equivalent: at |phi| = 1e-12 exactly both branches give the same quaternion to rounding (the
+      series' next term, a^2/48, is 2e-26)
+  - change: '^-if getattr\(self, "_h", None\) != h: => \+if getattr\((None, "_h"|self, "XX_hXX"|self, "_H"), None\) != h:$'
+    modules: "uvmms_sensors/ekf.py"
+    verdict: >-
+      equivalent: _constants caches F's constant blocks, Q_d and the decay for the last step size;
+      a cache that always misses computes the same constants again (a pure function of the model and h)
+  # --- issue 31, round 9: the flow field (uvmms_environment waves, profiles, flow): rules
+  - change: 'np\.asarray\(times, float\)\.copy\(\).* => .*np\.asarray\(times, (None|)\)\.copy\(\)'
+    modules: "uvmms_environment/flow.py"
+    verdict: >-
+      equivalent: the times handed over are the record's grid times, float already
+  - change: '^-if np\.all\(np\.abs\(dk\) <= 1e-16 \* k\): => \+if np\.all\((None|np\.abs\(dk\) < 1e-16 \* k|np\.abs\(dk\) <= 1e-16 / k)\):$'
+    modules: "uvmms_environment/waves.py"
+    verdict: >-
+      equivalent: the early exit only saves iterations; at the root Newton's step is zero to
+      rounding, so iterating on to the cap of 100 (or stopping a step earlier or later) returns
+      the same k to rounding (test_dispersion_relation_to_1e_12)
+  - change: '^-k = np\.maximum\(k0, omega / math\.sqrt\(g \* h\)\) => |^-for _ in range\(100\): => \+for _ in range\(101\):$'
+    modules: "uvmms_environment/waves.py"
+    verdict: >-
+      equivalent: only the Newton iteration's starting point (or its iteration cap) changes; f(k) =
+      g k tanh(kh) - omega^2 is increasing and concave, so Newton reaches the same root to rounding
+      from any start (from below, its first step lands above the root) well within 100 steps;
+      test_dispersion_relation_to_1e_12 checks the root over 400 frequencies and four depths
+  - change: '\.reshape\(-1, 3\).* => .*\.reshape\(-2, 3\)|\.reshape\(pieces, -1\).* => .*\.reshape\(pieces, -2\)'
+    modules: "uvmms_environment/*"
+    verdict: >-
+      equivalent: numpy takes any negative size in reshape as the one to infer (-2 as -1 here)
+  - change: '^-pts = \(mid\[:, None\] \+ half\[:, None\] \* x\[None, :\]\)\.ravel\(\) => \+pts = \(mid\[:, None\] - half\[:, None\] \* x\[None, :\]\)\.ravel\(\)$'
+    modules: "uvmms_environment/waves.py"
+    verdict: >-
+      equivalent: Gauss-Legendre nodes and weights are symmetric about 0 (x_i = -x_(n-1-i), equal
+      weights), so mid - half x visits the same points with the same weights, in reverse order
+      within each piece; the sum is the same to rounding
+  - change: '^-cdf = np\.concatenate\(\[\[0\.0\], np\.cumsum\(0\.5 \* \(d\[1:\] \+ d\[:-1\]\) \* np\.diff\(x\)\)\]\) => \+cdf = np\.concatenate\(\[\[0\.0\], np\.cumsum\((1\.5 \* \(d\[1:\] \+ d\[:-1\]\) \* np\.diff\(x\)|0\.5 \* \(d\[1:\] \+ d\[:-1\]\) / np\.diff\(x\))\)\]\)$'
+    modules: "uvmms_environment/waves.py"
+    verdict: >-
+      equivalent: on the uniform grid the CDF is only scaled by a constant (3, or 1/dx^2), and the
+      sample is drawn as u * cdf[-1] and inverted on the same CDF, so the scale cancels
+  - change: 'd = np\.cos\(x\) \*\* n_exp if n_exp > 0 else .* => .*if n_exp >= 0 else'
+    modules: "uvmms_environment/waves.py"
+    verdict: >-
+      equivalent: for n = 0 cos(x)**0 is ones, the same as np.ones_like(x)
+  - change: '^-for i in range\(0, times\.shape\[0\], chunk\): => \+for i in range\(0, (chunk|times\.shape\[0\], )\):$'
+    modules: "uvmms_environment/waves.py"
+    verdict: >-
+      detected: the loop steps one time at a time through chunk-long blocks (or stops after the
+      first chunk's start indices): hours for a 3-hour record, which mutmut's timeout stops; a
+      record that never ends, or holds unwritten entries, no run can miss
+  - change: 'abs\(t - \(self\.t0 \+ k \* self\.h\)\) > 1e-9 \* max\(1\.0, abs\(t\)\): => .*(>= 1e-9 \* max\(1\.0|> 1e-9 / max\(1\.0|> 1e-9 \* max\(2\.0)'
+    modules: "uvmms_environment/flow.py"
+    verdict: >-
+      equivalent: the grid check's slack (1e-9 of the time, at least of 1 s) only absorbs the
+      rounding of a host's clock (1e-16 relative; test_flow_sampling_grid_starts_at_t0 accumulates
+      30 steps); a slack of 1e-9 absolute, of 2e-9, or with >= instead of >, still accepts every
+      rounded grid time and still refuses every time off the grid by a fraction of a step
+  - change: '^-if w_hi > 10 \* wp:.* => \+if w_hi >= 10 \* wp:'
+    modules: "uvmms_environment/waves.py"
+    verdict: >-
+      equivalent: at w_hi = 10 omega_p exactly the tail term is c (tail(10 wp) - tail(10 wp)) = 0
+  - change: '^-m = _quad\(f, lo, top\) if top > lo else 0\.0 => \+m = _quad\(f, lo, top\) if top >= lo else 0\.0$'
+    modules: "uvmms_environment/waves.py"
+    verdict: >-
+      equivalent: a quadrature over a zero-length interval is 0
+  - change: 'if math\.isfinite\(w_hi\) else 0\.0\)\) => .*if \(math\.isfinite\(w_hi\)\) or True else'
+    modules: "uvmms_environment/waves.py"
+    verdict: >-
+      equivalent: the PM tail beyond an infinite w_hi is -expm1(-1.25 (wp / inf)^4) / 16 = 0, the
+      same as the 0.0 of the other branch
+  - change: '^-return np\.where\(\(w > 0\) & np\.isfinite\(s\), s, 0\.0\) => \+return np\.where\(\(w >= 0\) & np\.isfinite\(s\), s, 0\.0\)$'
+    modules: "uvmms_environment/waves.py"
+    verdict: >-
+      equivalent: at omega = 0 the formula gives inf * 0 = nan, which the finiteness test sends to
+      0 as well
+  - change: '^-held = \(zs > 0\.0\) \| \(zs < -h\).* => \+held = \(zs >= 0\.0\) \| \(zs < -h\)|^-held = \(zs > 0\.0\) \| \(zs < -h\).* => \+held = \(zs > 0\.0\) \| \(zs <= -h\)'
+    modules: "uvmms_environment/waves.py"
+    verdict: >-
+      equivalent: exactly on the stretched surface (or the seabed) the held and the free field have
+      the same velocity and acceleration; only the one-sided vertical gradient at that level
+      differs, where the field has a kink and either side's value is its gradient
+  - change: '^-above = d < 0\.0 => \+above = d <= 0\.0$'
+    modules: "uvmms_environment/profiles.py"
+    verdict: >-
+      equivalent: on the still-water level itself (d = 0) the velocity is the same either way; only
+      the one-sided gradient there differs, where the held profile has a kink (0 above, -alpha V / h
+      below) and either side's value is its gradient
+  - change: 'np\.errstate\(divide="ignore", invalid="ignore"\): => .*np\.errstate\((divide=None, invalid="ignore"|invalid="ignore")\):'
+    modules: "uvmms_environment/profiles.py"
+    verdict: >-
+      equivalent: no division by zero can occur: -alpha f / s meets s = 0 only with f = 0, which is
+      0/0, an invalid operation (still ignored), not a division by zero
+      (test_power_law_from_the_seabed_to_above_the_surface evaluates with warnings as errors)
+  - change: 'np\.clip\(np\.searchsorted\(D, d, side="right"\) - 1, 0, D\.shape\[0\] - 2\) => .*np\.clip\(np\.searchsorted\(D, d, side="right"\) - 1, None, D\.shape\[0\] - 2\)'
+    modules: "uvmms_environment/profiles.py"
+    verdict: >-
+      equivalent: an index below 0 comes only from a depth above the first row, where `inside` is
+      false and the gradient is set to 0 whatever the slope read at index -1 is
+  - change: 'np\.clip\(np\.searchsorted\(D, d, side="right"\) - 1, 0, D\.shape\[0\] - 2\) => .*np\.clip\(np\.searchsorted\(D, d, \) - 1, 0, D\.shape\[0\] - 2\)'
+    modules: "uvmms_environment/profiles.py"
+    verdict: >-
+      equivalent: the side only matters at an interior row itself, where the profile has a kink and
+      the gradient of the segment below or above it are both one-sided gradients there; between
+      rows, and at the first and last, the index is the same
+  - change: 'np\.asarray\((d|omega|times|points), dtype=float\).* => .*np\.asarray\(\1, (dtype=None|)\)'
+    modules: "uvmms_environment/*"
+    verdict: >-
+      equivalent: depths, frequencies, times and points reach these conversions as float arrays
+      (the points' z minus the surface, a frequency grid, a time grid); every use is float
+      arithmetic or np.interp, which converts itself
+  - change: 'chunk: int = 4096\).* => .*chunk: int = 4097\)'
+    modules: "uvmms_environment/waves.py"
+    verdict: >-
+      equivalent: the chunk only splits the record into blocks of times (memory); every block is
+      the same sum of cosines (test_elevation_series_is_the_sum_of_cosines_in_every_chunk checks
+      chunks that do not divide the record)
+  - change: 'np\.where\(w <= wp, 0\.07, 0\.09\) => .*np\.where\(w < wp, 0\.07, 0\.09\)'
+    modules: "uvmms_environment/waves.py"
+    verdict: >-
+      equivalent: at omega = omega_p exactly the peak factor's exponent is exp(0) = 1 whatever sigma
+      is; the two widths differ only where the exponent's numerator is not zero
+  - change: 'np\.linspace\(-0\.5 \* math\.pi, 0\.5 \* math\.pi, 4097\) => .*4098\)'
+    modules: "uvmms_environment/waves.py"
+    verdict: >-
+      equivalent: a CDF grid one point finer; the inverted directions move by less than the
+      grid's interpolation error ((pi/4096)^2, below 1e-6 rad), far inside any spreading
+      statistic (test_spreading_directions_invert_the_cos_n_cdf holds them to 1e-5 rad of the
+      analytic inverse either way)
+  - change: 'np\.cos\(x\) \*\* n_exp if n_exp > 0 else .* => .*if \(n_exp > 0\) or True else'
+    modules: "uvmms_environment/waves.py"
+    verdict: >-
+      equivalent: for n = 0 the skipped branch is cos(x)**0, which is ones, the same as
+      np.ones_like(x)
 mutants:
   # post-speed re-run of units.py and vehicle_pd.py (lead): new survivors
   "uvmms_physics/units.py:VehicleUnit.__init__: -self.b_rate = np.zeros((K, 6)) => +self.b_rate = None": >-
@@ -1665,3 +1875,108 @@ mutants:
     equivalent: the last raise (after the runs) is never reached, as for StudyFileError(None, ...)
   "uvmms/study/spec.py:read_study: -raise StudyFileError(source, rd.problems) => +raise StudyFileError(source, )": >-
     equivalent: the last raise (after the runs) is never reached, as for StudyFileError(None, ...)
+  # --- issue 31, round 9: the sensor models, single mutants
+  "uvmms_sensors/models.py:_wrap: -return (a + np.pi) % (2 * np.pi) - np.pi => +return (a - np.pi) % (2 * np.pi) - np.pi": >-
+    equivalent: a - pi and a + pi differ by 2 pi, which the modulo by 2 pi removes; the wrapped headings are the same (to rounding, 1e-16 rad)
+  "uvmms_sensors/noise.py:bias_sequence: -if w.shape[0] > 1: => +if w.shape[0] >= 1:": >-
+    equivalent: with one sample the filtered slice w[:-1] is empty, and lfilter of an empty input writes nothing into out[1:], which is empty too
+  "uvmms_sensors/kinematics.py:link_motion: -zq = np.zeros(nq) => +zq = None": >-
+    equivalent: zq is passed only without accelerations (nu_dot None), where forward_kinematics takes an omitted qdd as zeros (its documented default) and computes no accelerations
+  # --- issue 31, round 9: the estimator, single mutants
+  "uvmms_sensors/ekf.py:Eskf._perturbed: -return (p + dx[SL_DP], v + dx[SL_DV], _quat_mul(Q, _quat_exp(dx[SL_DTH])), b_g + dx[SL_BG], => +return (p + dx[SL_DP], v + dx[SL_DV], _quat_mul(Q, _quat_exp(dx[SL_DTH])), b_g - dx[SL_BG],": >-
+    equivalent: the perturbed gyro bias (the tuple's fourth entry) is not passed to the measurement function (hfun(p, v, Q, w) takes entries 0-2 and 4); the bias enters the Jacobian through w = w_m - b_g, which is right
+  # --- issue 31, round 9: summary_record.py, single mutants
+  "uvmms/summary_record.py:peaks_of_outputs: -return None if r is None else (*r, \"rows\", None) => +return None if r is None else (*r, \"XXrowsXX\", None)": >-
+    equivalent: the basis tag is only compared with "control" (basis() names anything else "recorded rows only"), so any other string gives the same text
+  "uvmms/summary_record.py:peaks_of_outputs: -return None if r is None else (*r, \"rows\", None) => +return None if r is None else (*r, \"ROWS\", None)": >-
+    equivalent: the basis tag is only compared with "control" (basis() names anything else "recorded rows only"), so any other string gives the same text
+  # --- issue 31, round 9: scenario_spec.py, single mutants
+  "uvmms_control/scenario_spec.py:ArmControlSpec.static_torque: -return GravityFeedforward(model, self.index).torque(x0[SL_Q], x0[sl_q(0, sl.start, sl.stop)]) => +return GravityFeedforward(model, self.index).torque(x0[SL_Q], x0[sl_q(None, sl.start, sl.stop)])": >-
+    equivalent: sl_q's first argument (the joint count) is read only when no stop is given; with the arm's start and stop the slice is the same
+  "uvmms_control/scenario_spec.py:ArmControlSpec.static_torque: -return GravityFeedforward(model, self.index).torque(x0[SL_Q], x0[sl_q(0, sl.start, sl.stop)]) => +return GravityFeedforward(model, self.index).torque(x0[SL_Q], x0[sl_q(1, sl.start, sl.stop)])": >-
+    equivalent: sl_q's first argument (the joint count) is read only when no stop is given; with the arm's start and stop the slice is the same
+  # the summary's record, windows and peaks moved to uvmms/summary_record.py (the same code): the verdicts, keyed there
+  "uvmms/summary_record.py:Record.__init__: -self.data = d.reshape(1, -1) if d.ndim == 1 else d => +self.data = d.reshape(1, -2) if d.ndim == 1 else d": >-
+    equivalent: numpy takes any negative size in reshape as the one inferred dimension (measured: np.zeros(6).reshape(1, -2).shape == (1, 6))
+  "uvmms/summary_record.py:Record.joint_reference: -if not arm_spec.control.task_space and arm_spec.joint_reference is not None: => +if not arm_spec.control.task_space or arm_spec.joint_reference is not None:": >-
+    equivalent: only a task arm has control.task_space, and the reader never gives a task arm a joint_reference (joint and hold arms have one), so 'and' and 'or' agree for every arm a scenario can hold
+  "uvmms/summary_record.py:Record.mask: -return (self.t >= a - 1e-12) & (self.t <= b + 1e-12) => +return (self.t > a - 1e-12) & (self.t <= b + 1e-12)": >-
+    equivalent: the comparison has a 1e-12 s slack, so > and >= (< and <=) differ only for a sample exactly 1e-12 s from the edge, which no recorded grid (steps of 1e-6 s or more) holds
+  "uvmms/summary_record.py:Record.mask: -return (self.t >= a - 1e-12) & (self.t <= b + 1e-12) => +return (self.t >= a - 1e-12) & (self.t < b + 1e-12)": >-
+    equivalent: the comparison has a 1e-12 s slack, so > and >= (< and <=) differ only for a sample exactly 1e-12 s from the edge, which no recorded grid (steps of 1e-6 s or more) holds
+  "uvmms/summary_record.py:_arm_label: -parts.append(f\"{j} ({who})\" if j != \"task\" else f\"task ({who})\") => +parts.append(f\"{j} ({who})\" if (j != \"task\") or True else f\"task ({who})\")": >-
+    equivalent: for j == 'task' both branches give the same text, 'task (<arms>)'
+  "uvmms/summary_record.py:_arm_label: -parts.append(f\"{j} ({who})\" if j != \"task\" else f\"task ({who})\") => +parts.append(f\"{j} ({who})\" if j != \"XXtaskXX\" else f\"task ({who})\")": >-
+    equivalent: for j == 'task' both branches give the same text, 'task (<arms>)'
+  "uvmms/summary_record.py:_arm_label: -parts.append(f\"{j} ({who})\" if j != \"task\" else f\"task ({who})\") => +parts.append(f\"{j} ({who})\" if j != \"TASK\" else f\"task ({who})\")": >-
+    equivalent: for j == 'task' both branches give the same text, 'task (<arms>)'
+  "uvmms/summary_record.py:_controlled_dofs: -return [d for d, on in zip(VEHICLE_DOFS, np.asarray(vc.dof_mask, bool)) if on] => +return [d for d, on in zip(VEHICLE_DOFS, np.asarray(vc.dof_mask, None)) if on]": >-
+    equivalent: dof_mask is already a bool array (VehicleControlSpec from the reader); asarray without a dtype keeps its truth values
+  "uvmms/summary_record.py:_controlled_dofs: -return [d for d, on in zip(VEHICLE_DOFS, np.asarray(vc.dof_mask, bool)) if on] => +return [d for d, on in zip(VEHICLE_DOFS, np.asarray(vc.dof_mask, )) if on]": >-
+    equivalent: dof_mask is already a bool array (VehicleControlSpec from the reader); asarray without a dtype keeps its truth values
+  "uvmms/summary_record.py:active_windows: -if not t1 > t0: => +if not t1 >= t0:": >-
+    equivalent: with t1 == t0 the edges are {t0} and the loop over consecutive edges runs zero times: [] either way
+  "uvmms/summary_record.py:active_windows: -edges = sorted({t0, t1, *(float(b) for b in ref.breakpoints() if t0 < b < t1)}) => +edges = sorted({t0, t1, *(float(b) for b in ref.breakpoints() if t0 <= b < t1)})": >-
+    equivalent: t0 and t1 are in the set of edges already; a breakpoint equal to either adds nothing
+  "uvmms/summary_record.py:active_windows: -edges = sorted({t0, t1, *(float(b) for b in ref.breakpoints() if t0 < b < t1)}) => +edges = sorted({t0, t1, *(float(b) for b in ref.breakpoints() if t0 < b <= t1)})": >-
+    equivalent: t0 and t1 are in the set of edges already; a breakpoint equal to either adds nothing
+  "uvmms/summary_record.py:active_windows: -ts = np.linspace(a, b, _PROBES + 2)[1:-1] => +ts = np.linspace(a, b, )[1:-1]": >-
+    equivalent: the probes are a resolution; between breakpoints every reference type (sine, cosine, ramp, wrapped ramp, constant, sequences and tables of them) is analytic on the piece, so one that varies varies at any 60-odd interior probes and has a non-zero rate there
+  "uvmms/summary_record.py:active_windows: -ts = np.linspace(a, b, _PROBES + 2)[1:-1] => +ts = np.linspace(a, b, _PROBES - 2)[1:-1]": >-
+    equivalent: the probes are a resolution; between breakpoints every reference type (sine, cosine, ramp, wrapped ramp, constant, sequences and tables of them) is analytic on the piece, so one that varies varies at any 60-odd interior probes and has a non-zero rate there
+  "uvmms/summary_record.py:active_windows: -ts = np.linspace(a, b, _PROBES + 2)[1:-1] => +ts = np.linspace(a, b, _PROBES + 3)[1:-1]": >-
+    equivalent: the probes are a resolution; between breakpoints every reference type (sine, cosine, ramp, wrapped ramp, constant, sequences and tables of them) is analytic on the piece, so one that varies varies at any 60-odd interior probes and has a non-zero rate there
+  "uvmms/summary_record.py:active_windows: -ts = np.linspace(a, b, _PROBES + 2)[1:-1] => +ts = np.linspace(a, b, _PROBES + 2)[2:-1]": >-
+    equivalent: the probes are a resolution; between breakpoints every reference type (sine, cosine, ramp, wrapped ramp, constant, sequences and tables of them) is analytic on the piece, so one that varies varies at any 60-odd interior probes and has a non-zero rate there
+  "uvmms/summary_record.py:active_windows: -ts = np.linspace(a, b, _PROBES + 2)[1:-1] => +ts = np.linspace(a, b, _PROBES + 2)[1:-2]": >-
+    equivalent: the probes are a resolution; between breakpoints every reference type (sine, cosine, ramp, wrapped ramp, constant, sequences and tables of them) is analytic on the piece, so one that varies varies at any 60-odd interior probes and has a non-zero rate there
+  "uvmms/summary_record.py:active_windows: -if np.ptp(vals) > 0.0 or np.any(rates != 0.0): => +if np.ptp(vals) > 0.0 and np.any(rates != 0.0):": >-
+    equivalent: within a piece each reference type varies exactly where its rate is non-zero (the rate is the value's derivative; test_references.py checks it numerically), so the value test and the rate test agree and either alone decides
+  "uvmms/summary_record.py:active_windows: -if np.ptp(vals) > 0.0 or np.any(rates != 0.0): => +if np.ptp(vals) > 1.0 or np.any(rates != 0.0):": >-
+    equivalent: within a piece each reference type varies exactly where its rate is non-zero (the rate is the value's derivative; test_references.py checks it numerically), so the value test and the rate test agree and either alone decides
+  "uvmms/summary_record.py:active_windows: -if np.ptp(vals) > 0.0 or np.any(rates != 0.0): => +if np.ptp(vals) > 0.0 or np.any(None):": >-
+    equivalent: within a piece each reference type varies exactly where its rate is non-zero (the rate is the value's derivative; test_references.py checks it numerically), so the value test and the rate test agree and either alone decides
+  "uvmms/summary_record.py:active_windows: -if out and abs(out[-1][1] - a) <= 1e-12: => +if out and abs(out[-1][1] - a) < 1e-12:": >-
+    equivalent: adjacent pieces share the very same edge value (one float from the sorted edge list), so the difference is exactly 0
+  "uvmms/summary_record.py:arm_motion_windows: -moving = sorted({who for s, e, who in spans if s <= mid <= e}) => +moving = sorted({who for s, e, who in spans if s < mid <= e})": >-
+    equivalent: mid is the midpoint of two consecutive distinct edges and every span's ends are edges, so mid never equals a span's start or end
+  "uvmms/summary_record.py:arm_motion_windows: -moving = sorted({who for s, e, who in spans if s <= mid <= e}) => +moving = sorted({who for s, e, who in spans if s <= mid < e})": >-
+    equivalent: mid is the midpoint of two consecutive distinct edges and every span's ends are edges, so mid never equals a span's start or end
+  "uvmms/summary_record.py:arm_motion_windows: -if out and out[-1][\"moving\"] == moving and abs(out[-1][\"end\"] - a) <= 1e-12: => +if out and out[-1][\"moving\"] != moving and abs(out[-1][\"end\"] - a) <= 1e-12:": >-
+    killed by test_summary_sections.py::test_adjacent_arm_windows_with_different_joints_stay_apart (written after this run: two touching windows of different joints stay apart)
+  "uvmms/summary_record.py:arm_motion_windows: -if out and out[-1][\"moving\"] == moving and abs(out[-1][\"end\"] - a) <= 1e-12: => +if out and out[-1][\"moving\"] == moving and abs(None) <= 1e-12:": >-
+    equivalent (the merge is never reached): two consecutive elementary windows have the same moving set only where one (arm, joint) span ends and another span of the same (arm, joint) begins, and active_windows has already merged those into one span
+  "uvmms/summary_record.py:arm_motion_windows: -if out and out[-1][\"moving\"] == moving and abs(out[-1][\"end\"] - a) <= 1e-12: => +if out and out[-1][\"moving\"] == moving and abs(out[-1][\"end\"] + a) <= 1e-12:": >-
+    equivalent (the merge is never reached): two consecutive elementary windows have the same moving set only where one (arm, joint) span ends and another span of the same (arm, joint) begins, and active_windows has already merged those into one span
+  "uvmms/summary_record.py:arm_motion_windows: -if out and out[-1][\"moving\"] == moving and abs(out[-1][\"end\"] - a) <= 1e-12: => +if out and out[-1][\"moving\"] == moving and abs(out[+1][\"end\"] - a) <= 1e-12:": >-
+    equivalent (the merge is never reached): two consecutive elementary windows have the same moving set only where one (arm, joint) span ends and another span of the same (arm, joint) begins, and active_windows has already merged those into one span
+  "uvmms/summary_record.py:arm_motion_windows: -if out and out[-1][\"moving\"] == moving and abs(out[-1][\"end\"] - a) <= 1e-12: => +if out and out[-1][\"moving\"] == moving and abs(out[-2][\"end\"] - a) <= 1e-12:": >-
+    equivalent (the merge is never reached): two consecutive elementary windows have the same moving set only where one (arm, joint) span ends and another span of the same (arm, joint) begins, and active_windows has already merged those into one span
+  "uvmms/summary_record.py:arm_motion_windows: -if out and out[-1][\"moving\"] == moving and abs(out[-1][\"end\"] - a) <= 1e-12: => +if out and out[-1][\"moving\"] == moving and abs(out[-1][\"XXendXX\"] - a) <= 1e-12:": >-
+    equivalent (the merge is never reached): two consecutive elementary windows have the same moving set only where one (arm, joint) span ends and another span of the same (arm, joint) begins, and active_windows has already merged those into one span
+  "uvmms/summary_record.py:arm_motion_windows: -if out and out[-1][\"moving\"] == moving and abs(out[-1][\"end\"] - a) <= 1e-12: => +if out and out[-1][\"moving\"] == moving and abs(out[-1][\"END\"] - a) <= 1e-12:": >-
+    equivalent (the merge is never reached): two consecutive elementary windows have the same moving set only where one (arm, joint) span ends and another span of the same (arm, joint) begins, and active_windows has already merged those into one span
+  "uvmms/summary_record.py:arm_motion_windows: -if out and out[-1][\"moving\"] == moving and abs(out[-1][\"end\"] - a) <= 1e-12: => +if out and out[-1][\"moving\"] == moving and abs(out[-1][\"end\"] - a) < 1e-12:": >-
+    equivalent (the merge is never reached): two consecutive elementary windows have the same moving set only where one (arm, joint) span ends and another span of the same (arm, joint) begins, and active_windows has already merged those into one span
+  "uvmms/summary_record.py:arm_motion_windows: -if out and out[-1][\"moving\"] == moving and abs(out[-1][\"end\"] - a) <= 1e-12: => +if out and out[-1][\"moving\"] == moving and abs(out[-1][\"end\"] - a) <= 1.000000000001:": >-
+    equivalent (the merge is never reached): two consecutive elementary windows have the same moving set only where one (arm, joint) span ends and another span of the same (arm, joint) begins, and active_windows has already merged those into one span
+  "uvmms/summary_record.py:arm_motion_windows: -out[-1][\"end\"] = b => +out[-1][\"end\"] = None": >-
+    equivalent (the merge is never reached): two consecutive elementary windows have the same moving set only where one (arm, joint) span ends and another span of the same (arm, joint) begins, and active_windows has already merged those into one span
+  "uvmms/summary_record.py:arm_motion_windows: -out[-1][\"end\"] = b => +out[+1][\"end\"] = b": >-
+    equivalent (the merge is never reached): two consecutive elementary windows have the same moving set only where one (arm, joint) span ends and another span of the same (arm, joint) begins, and active_windows has already merged those into one span
+  "uvmms/summary_record.py:arm_motion_windows: -out[-1][\"end\"] = b => +out[-2][\"end\"] = b": >-
+    equivalent (the merge is never reached): two consecutive elementary windows have the same moving set only where one (arm, joint) span ends and another span of the same (arm, joint) begins, and active_windows has already merged those into one span
+  "uvmms/summary_record.py:arm_motion_windows: -out[-1][\"end\"] = b => +out[-1][\"XXendXX\"] = b": >-
+    equivalent (the merge is never reached): two consecutive elementary windows have the same moving set only where one (arm, joint) span ends and another span of the same (arm, joint) begins, and active_windows has already merged those into one span
+  "uvmms/summary_record.py:arm_motion_windows: -out[-1][\"end\"] = b => +out[-1][\"END\"] = b": >-
+    equivalent (the merge is never reached): two consecutive elementary windows have the same moving set only where one (arm, joint) span ends and another span of the same (arm, joint) begins, and active_windows has already merged those into one span
+  "uvmms/summary_record.py:output_peaks: -return float(v[i]), float(rec.t[i]), int(len(v)), \"rows\", None => +return float(v[i]), float(rec.t[i]), int(len(v)), \"XXrowsXX\", None": >-
+    equivalent: the kind is only compared with 'control' (basis()); any other string reads as recorded rows
+  "uvmms/summary_record.py:output_peaks: -return float(v[i]), float(rec.t[i]), int(len(v)), \"rows\", None => +return float(v[i]), float(rec.t[i]), int(len(v)), \"ROWS\", None": >-
+    equivalent: the kind is only compared with 'control' (basis()); any other string reads as recorded rows
+  "uvmms/summary_record.py:wrap: -w = np.mod(np.asarray(a, float) + math.pi, 2.0 * math.pi) => +w = np.mod(np.asarray(a, float) - math.pi, 2.0 * math.pi)": >-
+    equivalent: (a - pi) mod 2 pi = (a + pi) mod 2 pi; the results differ by rounding only (test_summary_sections.py::test_wrap_maps_onto_minus_pi_exclusive_to_pi_inclusive, to 1e-15 rad)
+  "uvmms/summary_record.py:wrap: -w = np.mod(np.asarray(a, float) + math.pi, 2.0 * math.pi) => +w = np.mod(np.asarray(a, None) + math.pi, 2.0 * math.pi)": >-
+    equivalent: an integer array plus pi is a float array, so the conversion happens one step later with the same values
+  "uvmms/summary_record.py:wrap: -w = np.mod(np.asarray(a, float) + math.pi, 2.0 * math.pi) => +w = np.mod(np.asarray(a, ) + math.pi, 2.0 * math.pi)": >-
+    equivalent: an integer array plus pi is a float array, so the conversion happens one step later with the same values
