@@ -135,6 +135,7 @@ def _warm():
 def fresh_worker(tmp: Path, stop: float) -> dict:
     """Part 2: the first run on a new worker against a second one on it."""
     from dask.distributed import Client, LocalCluster
+    from uvmms_physics.approach import Approach
 
     from uvmms.study import load_study
     from uvmms.study.runner import execute
@@ -163,12 +164,12 @@ def throughput(tmp: Path, samples: int, stop: float) -> dict:
             c = Client(cl)
             c.run(_warm)
             clusters[n] = (cl, c)
-            for approach in ("intermediate", "coarse"):  # each worker's first runs (FMU loading) outside the clock
+            for approach in (Approach.INTERMEDIATE.value, Approach.COARSE.value):  # each worker's first runs (FMU loading) outside the clock
                 _study(study_file(tmp, f"w{n}{approach}", samples=2 * n, stop=0.05, approach=approach, seed=99),
                        tmp / f"w{n}{approach}", cl.scheduler_address)
         got, k = {}, 0
-        for approach in ("intermediate", "coarse"):
-            for n in (1, 2) if approach == "intermediate" else (2, 1):
+        for approach in (Approach.INTERMEDIATE.value, Approach.COARSE.value):
+            for n in (1, 2) if Approach.parse(approach).cosim else (2, 1):
                 k += 1
                 name = f"mc{k}"
                 wall, cpu, _ = _study(study_file(tmp, name, samples=samples, stop=stop, approach=approach, seed=k),

@@ -420,6 +420,30 @@ def test_disk_full_mid_run_keeps_whole_rows_and_metadata(cli, small_disk):
     assert not list(folder.glob("*.png")) and "plots or summary not written" in meta["results_incomplete"]
 
 
+def test_metadata_grown_past_its_reserve_still_lands_on_a_full_disk(small_disk):
+    """A run's final metadata that outgrew the space reserved at the start (the kernel lists
+    after a first compile in a long-lived process are kilobytes) still says how the run ended
+    when the disk is full: first with the kernel lists as counts, else the essential keys."""
+    from uvmms.results import RunFolder
+
+    folder = small_disk / "run"
+    folder.mkdir()
+    rf = RunFolder(folder, {"scenario": "s.yaml", "approach": "coarse", "stop_time": 1.0})
+    with open(small_disk / "filler", "wb", buffering=0) as fh:  # the rows took the rest of the disk
+        try:
+            while True:
+                fh.write(b"\0" * 512)
+        except OSError:
+            pass
+    rf.meta.update(status="failed: cannot write signals.csv: No space left on device", last_time=0.42,
+                   notes="x" * 20000)  # far more than the space the first metadata holds
+    assert rf.save_metadata(1) == 1
+    meta = json.loads((folder / "metadata.json").read_text())
+    assert meta["status"] == "failed: cannot write signals.csv: No space left on device"
+    assert meta["last_time"] == 0.42 and meta["scenario"] == "s.yaml" and "notes" not in meta
+    assert "disk was full" in meta["metadata_truncated"]
+
+
 def test_recorder_on_a_full_disk_leaves_whole_rows(small_disk):
     from orchestrator.recording import Recorder
     from uvmms.results import keep_whole_rows

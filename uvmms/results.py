@@ -210,6 +210,24 @@ def write_metadata(path: Path, meta: dict, *, reserve: int = 0) -> None:
         fh.write(text + " " * (held - len(text.encode())))  # blanks keep the space for the next write
 
 
+ESSENTIAL_KEYS = ("status", "last_time", "results_incomplete", "scenario", "scenario_sha256", "system", "approach",
+                  "start_time", "stop_time", "step_size", "signal")
+
+
+def _kernel_counts(meta: dict) -> dict:
+    """``meta`` with the kernel lists (long after a first compile) given as counts."""
+    rep = meta.get("kernels") or {}
+    counts = {k: (len(v) if isinstance(v, list) else v) for k, v in rep.items()}
+    return {**meta, "kernels": {**counts, "lists": "left out: the disk was full"}}
+
+
+def _essentials(meta: dict) -> dict:
+    """The keys that say what ran and how it ended, for a disk too full for the rest."""
+    out = {k: meta[k] for k in ESSENTIAL_KEYS if k in meta}
+    out["metadata_truncated"] = "the disk was full: only the essential keys were written"
+    return out
+
+
 class RunFolder:
     """A run folder's metadata.json, written when the folder is made (status "running",
     with disk space reserved) and again when the run ends, so that even a full disk or a
@@ -243,7 +261,15 @@ class RunFolder:
         try:
             write_metadata(self.path, self.meta, reserve=METADATA_RESERVE)
             return code
-        except OSError as exc:
-            print(f"uvmms: cannot write {self.path}: {exc.strerror or exc}; it still says how far the run got "
-                  "when it was last written", file=sys.stderr)
-            return max(code, 1)
+        except OSError:
+            pass
+        err = None
+        for shorter in (_kernel_counts(self.meta), _essentials(self.meta)):  # a full disk: what fits the space held
+            try:
+                write_metadata(self.path, shorter)
+                return code
+            except OSError as exc:
+                err = exc
+        print(f"uvmms: cannot write {self.path}: {err.strerror or err}; it still says how far the run got "
+              "when it was last written", file=sys.stderr)
+        return max(code, 1)
