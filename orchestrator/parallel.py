@@ -111,6 +111,12 @@ class Plan:
 #   * and the run has at least AUTO_MIN_STEPS macro steps (the start-up is paid once).
 AUTO_MIN_VARIABLES = 1200
 AUTO_MIN_STEPS = 2000
+# On an idle 2-core machine (load 0.7, bench/bench_parallel.py --seconds 1 --pairs 2, 2026-12-24)
+# parallel stepping was still slower in every case, including the two the rule above admits
+# (step loop: refined 6.6 0.76x, 8 arms 0.62x; whole run with the workers' start-up 0.41x,
+# 0.27x). So "auto" does not step in parallel until a measurement shows a gain: set this to
+# True where bench/bench_parallel.py does.
+AUTO_PARALLEL_MEASURED_FASTER = False
 
 
 def _eligible(c) -> bool:
@@ -238,6 +244,9 @@ def choose(system, mode: str = "off", *, n_steps: int | None = None, workers: in
         return Plan(mode, reason=f"auto: sequential, {per_worker:.0f} variables per worker < {AUTO_MIN_VARIABLES}")
     if n_steps is not None and n_steps < AUTO_MIN_STEPS:
         return Plan(mode, reason=f"auto: sequential, {n_steps} steps < {AUTO_MIN_STEPS}")
+    if not AUTO_PARALLEL_MEASURED_FASTER:
+        return Plan(mode, reason="auto: sequential, parallel stepping measured slower on an idle 2-core machine "
+                                 "(bench/bench_parallel.py; --parallel on forces it)")
     return Plan(mode, groups, reason=f"auto: {per_worker:.0f} variables per worker >= {AUTO_MIN_VARIABLES}"
                 + (f", {n_steps} steps >= {AUTO_MIN_STEPS}" if n_steps is not None else ""))
 

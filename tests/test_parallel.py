@@ -81,6 +81,13 @@ def test_choice_of_auto_and_on(case, monkeypatch):
         assert (f"arm{k}" in moved) == (f"arm{k}_controller" in moved)
     auto = parallel.choose(ss.system, "auto", n_steps=10)
     assert not auto.on and auto.reason.startswith("auto: sequential"), auto.reason  # 4 arms, 10 steps
+    # a system every rule admits still steps sequentially: parallel was measured slower (docs/master.md)
+    monkeypatch.setattr(parallel, "AUTO_MIN_VARIABLES", 0)
+    monkeypatch.setattr(parallel.os, "getloadavg", lambda: (0.0, 0.0, 0.0))
+    big = parallel.choose(ss.system, "auto", n_steps=10 ** 6)
+    assert not big.on and "measured slower" in big.reason, big.reason
+    monkeypatch.setattr(parallel, "AUTO_PARALLEL_MEASURED_FASTER", True)
+    assert parallel.choose(ss.system, "auto", n_steps=10 ** 6).on
     monkeypatch.setattr(multiprocessing, "current_process", lambda: type("P", (), {"daemon": True})())
     assert "daemonic" in parallel.choose(ss.system, "auto").reason
     with pytest.raises(ValueError, match="daemonic"):
