@@ -113,7 +113,7 @@ AUTO_MIN_VARIABLES = 1200
 AUTO_MIN_STEPS = 2000
 # On an idle 2-core machine (load 0.7, bench/bench_parallel.py --seconds 1 --pairs 2, 2026-12-24)
 # parallel stepping was still slower in every case, including the two the rule above admits
-# (step loop: refined 6.6 0.76x, 8 arms 0.62x; whole run with the workers' start-up 0.41x,
+# (step loop: 0.76x and 0.62x on the two largest systems of that bench; whole run with the start-up 0.41x,
 # 0.27x). So "auto" does not step in parallel until a measurement shows a gain: set this to
 # True where bench/bench_parallel.py does.
 AUTO_PARALLEL_MEASURED_FASTER = False
